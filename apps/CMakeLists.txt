@@ -1,0 +1,12 @@
+add_executable(groundstar
+  groundstar/main.cpp
+  groundstar/mission.cpp
+  groundstar/plan_json.cpp
+  groundstar/plan_command.cpp
+  groundstar/bench_command.cpp
+  groundstar/output.cpp
+)
+target_include_directories(groundstar PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/groundstar)
+target_link_libraries(groundstar PRIVATE groundstar::planner groundstar::worlds groundstar::vehicles
+                                         CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog)
+groundstar_warnings(groundstar)

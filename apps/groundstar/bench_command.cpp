@@ -1,0 +1,185 @@
+// `groundstar bench paper`: the paper's Table 1 on the built-in scenarios, with our figures
+// beside the paper's. Medians over --repeat runs; one process, so ratios are comparable.
+
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+#include "groundstar/common/error.hpp"
+#include "groundstar/worlds/builtin_scenes.hpp"
+#include "output.hpp"
+#include "plan_json.hpp"
+
+namespace groundstar::cli {
+namespace {
+
+struct BenchArgs {
+  std::string suite;
+  int repeat = 5;
+  std::string json;
+};
+
+struct Setting {
+  const char* name;
+  planner::Heuristic heuristic;
+  planner::NeighborMode neighbors;
+};
+
+struct Record {
+  std::string scene, setting;
+  planner::PlannerKind planner;
+  planner::PlanStats stats;  // medians of the timings
+  double length_m = 0, raw_length_m = 0, resolution_m = 0;
+  std::size_t climbs = 0;
+  planner::PlanStatus status = planner::PlanStatus::kNoPath;
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+Record run(const std::string& scene, const worlds::World& world, const planner::PlanningMap& map,
+           const vehicles::VehicleSpec& vehicle, const Setting& setting,
+           planner::PlannerKind kind, int repeat) {
+  planner::PlannerParams p;
+  p.planner = kind;
+  p.heuristic = setting.heuristic;
+  p.neighbors = setting.neighbors;
+  std::vector<double> build, search, total;
+  planner::PlanResult last;
+  for (int i = 0; i < repeat; ++i) {
+    last = planner::plan(map, *world.start_m, *world.goal_m, vehicle.limits, p);
+    build.push_back(last.stats.build_ms);
+    search.push_back(last.stats.search_ms);
+    total.push_back(last.stats.total_ms);
+  }
+  Record r;
+  r.scene = scene;
+  r.setting = setting.name;
+  r.planner = kind;
+  r.stats = last.stats;
+  r.stats.build_ms = median(build);
+  r.stats.search_ms = median(search);
+  r.stats.total_ms = median(total);
+  r.length_m = last.path.length_m;
+  r.raw_length_m = last.raw_length_m;
+  r.resolution_m = map.grid.resolution_m;
+  r.climbs = last.path.climbs.size();
+  r.status = last.status;
+  return r;
+}
+
+void print_table(const std::vector<Record>& recs, const std::string& setting) {
+  // recs for this setting in order: s1 grid, s1 octree, s2 grid, s2 octree
+  std::vector<const Record*> r;
+  for (const auto& x : recs) {
+    if (x.setting == setting) r.push_back(&x);
+  }
+  if (r.size() != 4) return;
+  const Record &g1 = *r[0], &o1 = *r[1], &g2 = *r[2], &o2 = *r[3];
+  std::printf("\nTable 1, settings '%s'\n", setting.c_str());
+  std::printf("%-22s %10s %10s | %10s %10s | %8s %8s\n", "", "A* S1", "A* S2", "Oct S1", "Oct S2",
+              "A*/Oct S1", "A*/Oct S2");
+  const auto row = [](const char* name, double a, double b, double c, double d, bool ratio) {
+    std::printf("%-22s %10.2f %10.2f | %10.2f %10.2f", name, a, b, c, d);
+    if (ratio) std::printf(" | %8.1fx %8.1fx", c > 0 ? a / c : 0.0, d > 0 ? b / d : 0.0);
+    std::printf("\n");
+  };
+  row("Path length [m]", g1.length_m, g2.length_m, o1.length_m, o2.length_m, false);
+  row("Path length [cells]", g1.length_m / g1.resolution_m, g2.length_m / g2.resolution_m,
+      o1.length_m / o1.resolution_m, o2.length_m / o2.resolution_m, false);
+  row("Raw length [cells]", g1.raw_length_m / g1.resolution_m, g2.raw_length_m / g2.resolution_m,
+      o1.raw_length_m / o1.resolution_m, o2.raw_length_m / o2.resolution_m, false);
+  row("Comp. time [ms]", g1.stats.total_ms, g2.stats.total_ms, o1.stats.total_ms,
+      o2.stats.total_ms, true);
+  row("  build [ms]", g1.stats.build_ms, g2.stats.build_ms, o1.stats.build_ms, o2.stats.build_ms,
+      false);
+  row("  search [ms]", g1.stats.search_ms, g2.stats.search_ms, o1.stats.search_ms,
+      o2.stats.search_ms, true);
+  row("Structure [KiB]", double(g1.stats.structure_bytes) / 1024.0, double(g2.stats.structure_bytes) / 1024.0,
+      double(o1.stats.structure_bytes) / 1024.0, double(o2.stats.structure_bytes) / 1024.0, true);
+  row("Search memory [KiB]", double(g1.stats.search_bytes) / 1024.0, double(g2.stats.search_bytes) / 1024.0,
+      double(o1.stats.search_bytes) / 1024.0, double(o2.stats.search_bytes) / 1024.0, true);
+  row("Expanded", double(g1.stats.expanded), double(g2.stats.expanded), double(o1.stats.expanded),
+      double(o2.stats.expanded), true);
+  row("Expansions/s [M]", double(g1.stats.expanded) / g1.stats.search_ms / 1e3,
+      double(g2.stats.expanded) / g2.stats.search_ms / 1e3, double(o1.stats.expanded) / o1.stats.search_ms / 1e3,
+      double(o2.stats.expanded) / o2.stats.search_ms / 1e3, false);
+  row("Nodes (cells/leaves)", double(g1.stats.leaves), double(g2.stats.leaves),
+      double(o1.stats.leaves), double(o2.stats.leaves), false);
+  row("Climbs", double(g1.climbs), double(g2.climbs), double(o1.climbs), double(o2.climbs), false);
+  std::printf("%-22s %10.1f %10.1f | %10.1f %10.1f | %8.1fx %8.1fx\n", "Paper: length [m]", 121.5,
+              125.0, 122.0, 124.0, 0.0, 0.0);
+  std::printf("%-22s %10.1f %10.1f | %10.1f %10.1f | %8.1fx %8.1fx\n", "Paper: time [ms]", 927.7,
+              7495.0, 68.4, 661.0, 927.7 / 68.4, 7495.0 / 661.0);
+  std::printf("%-22s %10.1f %10.1f | %10.1f %10.1f | %8.1fx %8.1fx\n", "Paper: memory [kB]", 8192.0,
+              8192.0, 367.4, 608.7, 8192.0 / 367.4, 8192.0 / 608.7);
+}
+
+int run_paper(const BenchArgs& args) {
+  if (args.repeat < 1) throw InputError("--repeat = " + std::to_string(args.repeat) + ": must be >= 1");
+  const Setting settings[] = {
+      {"ours", planner::Heuristic::kEuclidean, planner::NeighborMode::kComplete},
+      {"paper", planner::Heuristic::kManhattan, planner::NeighborMode::kPaper},
+  };
+  std::vector<Record> recs;
+  for (const Setting& setting : settings) {
+    for (const char* scene : {"paper-s1", "paper-s2"}) {
+      const worlds::World world = worlds::builtin_scene(scene);
+      const auto map = planner::PlanningMap::build(world);
+      const auto vehicle = vehicles::resolve_vehicle(world.vehicle);
+      for (auto kind : {planner::PlannerKind::kGrid, planner::PlannerKind::kOctree}) {
+        recs.push_back(run(scene, world, map, vehicle, setting, kind, args.repeat));
+        const Record& r = recs.back();
+        std::fprintf(stderr, "bench %s %s %-6s: %s, %.2f m, total %.3f ms\n", setting.name, scene,
+                     std::string(planner::to_string(kind)).c_str(),
+                     std::string(planner::to_string(r.status)).c_str(), r.length_m,
+                     r.stats.total_ms);
+      }
+    }
+  }
+  std::printf("groundstar bench paper: medians of %d runs; settings 'ours' = euclidean heuristic,"
+              " complete neighbours; 'paper' = manhattan, 26-probe neighbours; alpha 1,"
+              " priority penalty, vehicle paper-robot\n",
+              args.repeat);
+  for (const Setting& s : settings) print_table(recs, s.name);
+  if (!args.json.empty()) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& r : recs) {
+      nlohmann::json j = {{"scene", r.scene},
+                          {"planner", std::string(planner::to_string(r.planner))},
+                          {"settings", r.setting},
+                          {"status", std::string(planner::to_string(r.status))},
+                          {"path_length_m", r.length_m},
+                          {"path_length_cells", r.length_m / r.resolution_m},
+                          {"raw_path_length_m", r.raw_length_m},
+                          {"climbs", r.climbs},
+                          {"repeat", args.repeat}};
+      j["stats"] = stats_to_json(r.stats);
+      for (auto& [k, v] : j["stats"].items()) j[k] = v;  // flat copies for table tools
+      out.push_back(j);
+    }
+    write_file_atomic(args.json, out.dump(1) + "\n");
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Runner add_bench_command(CLI::App& app) {
+  auto args = std::make_shared<BenchArgs>();
+  CLI::App* cmd = app.add_subcommand("bench", "Benchmarks (paper: the paper's Table 1)");
+  cmd->add_option("suite", args->suite, "Benchmark suite: paper")->required();
+  cmd->add_option("--repeat", args->repeat, "Runs per case; the median is reported");
+  cmd->add_option("--json", args->json, "Write one record per scene x planner to FILE");
+  return [args]() {
+    if (args->suite == "paper") return run_paper(*args);
+    throw InputError("bench suite '" + args->suite + "': unknown (known: paper)");
+  };
+}
+
+}  // namespace groundstar::cli

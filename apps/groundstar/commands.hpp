@@ -1,0 +1,16 @@
+#pragma once
+// Each subcommand registers its options on the app and returns the exit code when run.
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace groundstar::cli {
+
+/// Exit codes shared by every command.
+enum ExitCode : int { kExitOk = 0, kExitBadInput = 1, kExitNoPath = 2 };
+
+using Runner = std::function<int()>;
+Runner add_plan_command(CLI::App& app);
+Runner add_bench_command(CLI::App& app);
+
+}  // namespace groundstar::cli

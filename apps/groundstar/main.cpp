@@ -1,0 +1,36 @@
+// groundstar: plan, benchmark (and later simulate and render) ground-vehicle missions.
+
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+
+#include "commands.hpp"
+#include "groundstar/common/error.hpp"
+
+int main(int argc, char** argv) {
+  using namespace groundstar::cli;
+  CLI::App app{"groundstar: 3D path planning for ground vehicles, checked by physics"};
+  app.require_subcommand(1);
+  bool verbose = false;
+  app.add_flag("-v,--verbose", verbose, "Log details to stderr");
+  const Runner plan = add_plan_command(app);
+  const Runner bench = add_bench_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitBadInput;
+  }
+  spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::warn);
+  spdlog::set_pattern("%^%l%$: %v");
+  try {
+    if (app.got_subcommand("plan")) return plan();
+    if (app.got_subcommand("bench")) return bench();
+  } catch (const groundstar::InputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "error: out of memory (try a coarser --resolution)\n";
+    return kExitBadInput;
+  }
+  return kExitBadInput;
+}

@@ -1,0 +1,90 @@
+#include "mission.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "groundstar/common/error.hpp"
+
+namespace groundstar::cli {
+
+Vec3 parse_point(const std::string& text, const std::string& what) {
+  std::stringstream ss(text);
+  std::string part;
+  double v[3];
+  int n = 0;
+  while (std::getline(ss, part, ',')) {
+    if (n == 3) break;
+    try {
+      std::size_t used = 0;
+      v[n] = std::stod(part, &used);
+      if (used != part.size() || !std::isfinite(v[n])) throw std::invalid_argument(part);
+    } catch (const std::exception&) {
+      throw InputError(what + " = '" + text + "': expected X,Y,Z in metres");
+    }
+    ++n;
+  }
+  if (n != 3 || std::getline(ss, part, ',')) {
+    throw InputError(what + " = '" + text + "': expected X,Y,Z in metres");
+  }
+  return {v[0], v[1], v[2]};
+}
+
+Mission load_mission(const MissionArgs& args) {
+  Mission m;
+  worlds::LoadOptions lo;
+  if (args.resolution_m) {
+    if (!(*args.resolution_m > 0.0) || !std::isfinite(*args.resolution_m)) {
+      std::ostringstream os;
+      os << "--resolution = " << *args.resolution_m << ": must be > 0";
+      throw InputError(os.str());
+    }
+    lo.resolution_m = *args.resolution_m;
+  }
+  if (args.up) {
+    if (*args.up == "y") {
+      lo.up_axis = worlds::UpAxis::kY;
+    } else if (*args.up == "z") {
+      lo.up_axis = worlds::UpAxis::kZ;
+    } else {
+      throw InputError("--up = '" + *args.up + "': expected y or z");
+    }
+  }
+  m.world = worlds::load_world(args.scene, lo);
+
+  const std::string vehicle =
+      !args.vehicle.empty() ? args.vehicle
+                            : (!m.world.vehicle.empty() ? m.world.vehicle : std::string("paper-robot"));
+  m.vehicle = vehicles::resolve_vehicle(vehicle);
+
+  m.params = planner::parse_planner_params(m.world.planner_yaml, m.world.source);
+  if (args.planner) m.params.planner = planner::parse_planner_kind(*args.planner, "--planner");
+  if (args.heuristic) m.params.heuristic = planner::parse_heuristic(*args.heuristic, "--heuristic");
+  if (args.penalty) m.params.penalty = planner::parse_penalty(*args.penalty, "--penalty");
+  if (args.neighbors) m.params.neighbors = planner::parse_neighbors(*args.neighbors, "--neighbors");
+  if (args.alpha) {
+    if (!(*args.alpha >= 0.0) || !std::isfinite(*args.alpha)) {
+      std::ostringstream os;
+      os << "--alpha = " << *args.alpha << ": must be >= 0";
+      throw InputError(os.str());
+    }
+    m.params.alpha = *args.alpha;
+  }
+
+  if (args.start) {
+    m.start_m = parse_point(*args.start, "--start");
+  } else if (m.world.start_m) {
+    m.start_m = *m.world.start_m;
+  } else {
+    throw InputError(m.world.source + ": no start: give --start X,Y,Z or start_m in the scene");
+  }
+  if (args.goal) {
+    m.goal_m = parse_point(*args.goal, "--goal");
+  } else if (m.world.goal_m) {
+    m.goal_m = *m.world.goal_m;
+  } else {
+    throw InputError(m.world.source + ": no goal: give --goal X,Y,Z or goal_m in the scene");
+  }
+  return m;
+}
+
+}  // namespace groundstar::cli

@@ -1,0 +1,36 @@
+#pragma once
+// Turns CLI arguments into what the planner needs: a World, a vehicle, settings, endpoints.
+
+#include <optional>
+#include <string>
+
+#include "groundstar/planner/planner.hpp"
+#include "groundstar/vehicles/vehicle.hpp"
+#include "groundstar/worlds/scene.hpp"
+
+namespace groundstar::cli {
+
+/// Options shared by commands that plan.
+struct MissionArgs {
+  std::string scene;
+  std::string vehicle;  // empty: the scene's, else paper-robot
+  std::optional<std::string> planner, heuristic, penalty, neighbors, up;
+  std::optional<double> alpha, resolution_m;
+  std::optional<std::string> start, goal;  // "X,Y,Z"
+};
+
+struct Mission {
+  worlds::World world;
+  vehicles::VehicleSpec vehicle;
+  planner::PlannerParams params;
+  Vec3 start_m = Vec3::Zero();
+  Vec3 goal_m = Vec3::Zero();
+};
+
+/// Loads and checks everything; throws InputError for bad input.
+Mission load_mission(const MissionArgs& args);
+
+/// Parses "X,Y,Z" (metres). Throws InputError naming `what`.
+Vec3 parse_point(const std::string& text, const std::string& what);
+
+}  // namespace groundstar::cli

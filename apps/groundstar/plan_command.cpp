@@ -1,0 +1,86 @@
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+#include "mission.hpp"
+#include "output.hpp"
+#include "plan_json.hpp"
+
+namespace groundstar::cli {
+namespace {
+
+struct PlanArgs {
+  MissionArgs mission;
+  std::string json;
+};
+
+void print_summary(const Mission& m, const planner::PlanResult& r) {
+  const auto& g = m.world.grid;
+  const double res = g.resolution_m;
+  std::printf("scene    %s: %d x %d x %d cells at %g m; vehicle %s (step %g m, slope %g deg)\n",
+              m.world.source.c_str(), g.size_cells[0], g.size_cells[1], g.size_cells[2], res,
+              m.vehicle.name.c_str(), m.vehicle.limits.max_step_m, m.vehicle.limits.max_slope_deg);
+  std::printf("planner  %s, alpha %g, %s heuristic, %s penalty, %s neighbours\n",
+              std::string(planner::to_string(m.params.planner)).c_str(), m.params.alpha,
+              std::string(planner::to_string(m.params.heuristic)).c_str(),
+              std::string(planner::to_string(m.params.penalty)).c_str(),
+              std::string(planner::to_string(m.params.neighbors)).c_str());
+  for (const auto* e : {&r.start, &r.goal}) {
+    if (!e->note.empty()) std::printf("note     %s\n", e->note.c_str());
+  }
+  std::printf("status   %s\n", std::string(planner::to_string(r.status)).c_str());
+  if (r.status == planner::PlanStatus::kOk) {
+    std::printf("path     %.2f m (%.1f cells) draped, %.2f m (%.1f cells) raw; %zu climbs",
+                r.path.length_m, r.path.length_m / res, r.raw_length_m, r.raw_length_m / res,
+                r.path.climbs.size());
+    if (!r.path.climbs.empty()) std::printf(", highest %.2f m", r.path.max_step_m);
+    std::printf("\n");
+    for (const auto& c : r.path.climbs) {
+      std::printf("climb    at %.1f m: %.2f m up at (%.2f, %.2f)\n", c.at_m, c.height_m,
+                  c.from.x(), c.from.y());
+    }
+  }
+  const auto& s = r.stats;
+  std::printf("time     voxelize %.2f ms, build %.3f ms, search %.3f ms, total %.3f ms\n",
+              s.voxelize_ms, s.build_ms, s.search_ms, s.total_ms);
+  std::printf("search   %llu expanded, %zu %s; structure %s, search %s\n",
+              static_cast<unsigned long long>(s.expanded), s.leaves,
+              r.planner == planner::PlannerKind::kGrid ? "cells" : "leaves",
+              format_bytes(double(s.structure_bytes)).c_str(),
+              format_bytes(double(s.search_bytes)).c_str());
+}
+
+}  // namespace
+
+Runner add_plan_command(CLI::App& app) {
+  auto args = std::make_shared<PlanArgs>();
+  CLI::App* cmd = app.add_subcommand("plan", "Plan a path on a scene and print a summary");
+  MissionArgs& m = args->mission;
+  cmd->add_option("scene", m.scene, "Built-in scene name, scene file (.yaml) or mesh file")
+      ->required();
+  cmd->add_option("--planner", m.planner, "grid | octree (default: octree)");
+  cmd->add_option("--alpha", m.alpha, "Height penalty weight (default 1)");
+  cmd->add_option("--heuristic", m.heuristic, "manhattan | euclidean | octile");
+  cmd->add_option("--penalty", m.penalty, "priority | accumulated");
+  cmd->add_option("--neighbors", m.neighbors, "paper | complete (octree only)");
+  cmd->add_option("--start", m.start, "Start X,Y,Z in metres");
+  cmd->add_option("--goal", m.goal, "Goal X,Y,Z in metres");
+  cmd->add_option("--resolution", m.resolution_m, "Cell size in metres (re-fits the grid)");
+  cmd->add_option("--up", m.up, "Up axis of a mesh file: y | z");
+  cmd->add_option("--vehicle", m.vehicle, "Built-in vehicle name or vehicle file");
+  cmd->add_option("--json", args->json, "Write the plan as JSON to FILE");
+  return [args]() {
+    const Mission mission = load_mission(args->mission);
+    const auto map = planner::PlanningMap::build(mission.world);
+    const auto result =
+        planner::plan(map, mission.start_m, mission.goal_m, mission.vehicle.limits, mission.params);
+    print_summary(mission, result);
+    if (!args->json.empty()) {
+      write_file_atomic(args->json, plan_to_json(mission, result).dump(1) + "\n");
+    }
+    return result.status == planner::PlanStatus::kOk ? kExitOk : kExitNoPath;
+  };
+}
+
+}  // namespace groundstar::cli

@@ -1,0 +1,12 @@
+# Header-only value types shared by every subsystem (errors, geometry).
+add_library(groundstar_common INTERFACE)
+add_library(groundstar::common ALIAS groundstar_common)
+target_include_directories(groundstar_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(groundstar_common INTERFACE Eigen3::Eigen)
+
+# YAML field readers with user-facing error messages. Internal: linked PRIVATE.
+add_library(groundstar_yaml STATIC src/yaml_fields.cpp)
+add_library(groundstar::yaml ALIAS groundstar_yaml)
+target_include_directories(groundstar_yaml PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(groundstar_yaml PUBLIC yaml-cpp groundstar_common)
+groundstar_warnings(groundstar_yaml)

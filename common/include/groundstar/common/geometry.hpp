@@ -1,0 +1,43 @@
+#pragma once
+// Geometric value types, SI units (metres), z up.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+
+namespace groundstar {
+
+using Vec3 = Eigen::Vector3d;
+
+/// Axis-aligned box in metres; empty when min > max on any axis.
+struct Aabb {
+  Vec3 min = Vec3::Constant(std::numeric_limits<double>::infinity());
+  Vec3 max = Vec3::Constant(-std::numeric_limits<double>::infinity());
+
+  bool empty() const { return (min.array() > max.array()).any(); }
+  void extend(const Vec3& p) {
+    min = min.cwiseMin(p);
+    max = max.cwiseMax(p);
+  }
+  void extend(const Aabb& b) {
+    if (b.empty()) return;
+    extend(b.min);
+    extend(b.max);
+  }
+  Vec3 size() const { return empty() ? Vec3::Zero() : Vec3(max - min); }
+  bool contains(const Vec3& p) const {
+    return (p.array() >= min.array()).all() && (p.array() <= max.array()).all();
+  }
+};
+
+/// Integer cell coordinates in a grid; x varies fastest in flat storage.
+struct CellIndex {
+  std::int32_t x = 0;
+  std::int32_t y = 0;
+  std::int32_t z = 0;
+  friend bool operator==(const CellIndex&, const CellIndex&) = default;
+};
+
+}  // namespace groundstar

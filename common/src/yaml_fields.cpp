@@ -1,0 +1,149 @@
+#include "groundstar/common/yaml_fields.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "groundstar/common/error.hpp"
+
+namespace groundstar::yaml {
+
+Context Context::child(std::string_view key) const {
+  Context c{file, path};
+  c.path = path.empty() ? std::string(key) : path + "." + std::string(key);
+  return c;
+}
+
+std::string Context::where(std::string_view key) const {
+  std::string field = path;
+  if (!key.empty()) field = field.empty() ? std::string(key) : field + "." + std::string(key);
+  if (field.empty()) return file;
+  return file + ": field '" + field + "'";
+}
+
+std::string describe(const YAML::Node& node) {
+  if (!node || node.IsNull()) return "(empty)";
+  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  std::ostringstream os;
+  os << YAML::Dump(node);
+  std::string s = os.str();
+  std::replace(s.begin(), s.end(), '\n', ' ');
+  if (s.size() > 60) s = s.substr(0, 57) + "...";
+  return "'" + s + "'";
+}
+
+YAML::Node load_file(const std::string& file) {
+  try {
+    return YAML::LoadFile(file);
+  } catch (const YAML::BadFile&) {
+    throw InputError(file + ": cannot open file");
+  } catch (const YAML::ParserException& e) {
+    throw InputError(file + ": YAML syntax error at line " + std::to_string(e.mark.line + 1) +
+                     ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
+  }
+}
+
+void require_keys(const YAML::Node& node, const Context& ctx,
+                  std::initializer_list<std::string_view> allowed) {
+  if (!node.IsMap()) {
+    throw InputError(ctx.where() + " must be a mapping, got " + describe(node));
+  }
+  for (const auto& kv : node) {
+    const std::string key = kv.first.as<std::string>();
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+      std::string list;
+      for (auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+      throw InputError(ctx.where(key) + ": unknown field (allowed: " + list + ")");
+    }
+  }
+}
+
+YAML::Node require(const YAML::Node& node, const Context& ctx, std::string_view key) {
+  YAML::Node v = node[std::string(key)];
+  if (!v || v.IsNull()) throw InputError(ctx.where(key) + ": missing required field");
+  return v;
+}
+
+namespace {
+double to_double(const YAML::Node& v, const Context& ctx, std::string_view key) {
+  double d = 0.0;
+  if (!v.IsScalar() || !YAML::convert<double>::decode(v, d)) {
+    throw InputError(ctx.where(key) + " = " + describe(v) + ": expected a number");
+  }
+  if (!std::isfinite(d)) throw InputError(ctx.where(key) + " = " + describe(v) + ": not finite");
+  return d;
+}
+}  // namespace
+
+double get_double(const YAML::Node& node, const Context& ctx, std::string_view key) {
+  return to_double(require(node, ctx, key), ctx, key);
+}
+
+double get_double(const YAML::Node& node, const Context& ctx, std::string_view key,
+                  double fallback) {
+  YAML::Node v = node[std::string(key)];
+  if (!v || v.IsNull()) return fallback;
+  return to_double(v, ctx, key);
+}
+
+int get_int(const YAML::Node& node, const Context& ctx, std::string_view key, int fallback) {
+  YAML::Node v = node[std::string(key)];
+  if (!v || v.IsNull()) return fallback;
+  int i = 0;
+  if (!v.IsScalar() || !YAML::convert<int>::decode(v, i)) {
+    throw InputError(ctx.where(key) + " = " + describe(v) + ": expected an integer");
+  }
+  return i;
+}
+
+bool get_bool(const YAML::Node& node, const Context& ctx, std::string_view key, bool fallback) {
+  YAML::Node v = node[std::string(key)];
+  if (!v || v.IsNull()) return fallback;
+  bool b = false;
+  if (!v.IsScalar() || !YAML::convert<bool>::decode(v, b)) {
+    throw InputError(ctx.where(key) + " = " + describe(v) + ": expected true or false");
+  }
+  return b;
+}
+
+std::string get_string(const YAML::Node& node, const Context& ctx, std::string_view key) {
+  YAML::Node v = require(node, ctx, key);
+  if (!v.IsScalar()) throw InputError(ctx.where(key) + " = " + describe(v) + ": expected text");
+  return v.Scalar();
+}
+
+std::string get_string(const YAML::Node& node, const Context& ctx, std::string_view key,
+                       const std::string& fallback) {
+  YAML::Node v = node[std::string(key)];
+  if (!v || v.IsNull()) return fallback;
+  if (!v.IsScalar()) throw InputError(ctx.where(key) + " = " + describe(v) + ": expected text");
+  return v.Scalar();
+}
+
+std::array<double, 3> get_vec3(const YAML::Node& node, const Context& ctx, std::string_view key) {
+  YAML::Node v = require(node, ctx, key);
+  if (!v.IsSequence() || v.size() != 3) {
+    throw InputError(ctx.where(key) + " = " + describe(v) + ": expected [x, y, z]");
+  }
+  std::array<double, 3> out{};
+  for (std::size_t i = 0; i < 3; ++i) out[i] = to_double(v[i], ctx, key);
+  return out;
+}
+
+void require_positive(double value, const Context& ctx, std::string_view key) {
+  if (!(value > 0.0)) {
+    std::ostringstream os;
+    os << ctx.where(key) << " = " << value << ": must be > 0";
+    throw InputError(os.str());
+  }
+}
+
+void require_non_negative(double value, const Context& ctx, std::string_view key) {
+  if (!(value >= 0.0)) {
+    std::ostringstream os;
+    os << ctx.where(key) << " = " << value << ": must be >= 0";
+    throw InputError(os.str());
+  }
+}
+
+}  // namespace groundstar::yaml

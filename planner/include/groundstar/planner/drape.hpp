@@ -1,0 +1,65 @@
+#pragma once
+// Paths a vehicle drives: the raw node path lowered onto the surface, shortened by
+// line-of-sight shortcuts that never cut through obstacles, never climb a step above the
+// limit and never add a climb the search did not choose, then labelled segment by segment.
+
+#include <string_view>
+#include <vector>
+
+#include "groundstar/common/geometry.hpp"
+#include "groundstar/planner/limits.hpp"
+#include "groundstar/planner/surface_index.hpp"
+#include "groundstar/worlds/grid_spec.hpp"
+
+namespace groundstar::planner {
+
+enum class SegmentKind { kGround, kObstacle, kClimb, kDescent };
+std::string_view to_string(SegmentKind k);
+
+struct PathSegment {
+  SegmentKind kind = SegmentKind::kGround;
+  Vec3 from = Vec3::Zero();
+  Vec3 to = Vec3::Zero();
+  double height_change_m = 0.0;
+};
+
+struct Climb {
+  double at_m = 0.0;  // arc length along the draped path where the climb starts
+  Vec3 from = Vec3::Zero();
+  Vec3 to = Vec3::Zero();
+  double height_m = 0.0;
+};
+
+struct DrapedPath {
+  std::vector<Vec3> points;  // on the surface, metres
+  std::vector<PathSegment> segments;
+  std::vector<Climb> climbs;
+  double length_m = 0.0;
+  double max_step_m = 0.0;       // tallest vertical change along the path
+  int limit_violations = 0;      // raw edges the surface walk could not follow (0 when sound)
+};
+
+/// A raw path node: where it is (metres) and the surface level it stands on (cell z).
+struct RawNode {
+  Vec3 point_m = Vec3::Zero();
+  std::int32_t level = 0;
+};
+
+struct DrapeOptions {
+  bool shortcut = true;
+  /// A level change of one cell onto or off a surface at least this steep is a slope
+  /// (a voxelised ramp), not a climb.
+  double ramp_min_slope_deg = 5.0;
+};
+
+/// Whether a vehicle standing on `level_a` at `a` can drive the straight line to `b` (cells,
+/// x-y) over surfaces within the limits and arrive on `level_b`.
+bool walkable(const SurfaceIndex& surfaces, const CellLimits& limits, const Eigen::Vector2d& a,
+              const Eigen::Vector2d& b, std::int32_t level_a, std::int32_t level_b);
+
+/// Drapes `raw` (at least one node). Preconditions: every node lies inside the grid.
+DrapedPath drape(const std::vector<RawNode>& raw, const SurfaceIndex& surfaces,
+                 const worlds::GridSpec& grid, const CellLimits& limits,
+                 const DrapeOptions& options = {});
+
+}  // namespace groundstar::planner

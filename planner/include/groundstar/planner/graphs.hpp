@@ -1,0 +1,181 @@
+#pragma once
+// The two graphs the A* engine searches: the uniform 26-connected grid and the octree's
+// leaves. Both evaluate a node's validity and r(n) the first time a search reaches it and
+// cache it for that search, so nothing is precomputed per cell.
+
+#include <Eigen/Core>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "groundstar/planner/limits.hpp"
+#include "groundstar/planner/octree.hpp"
+#include "groundstar/planner/surface_index.hpp"
+
+namespace groundstar::planner {
+
+enum class NeighborMode { kPaper, kComplete };
+std::string_view to_string(NeighborMode m);
+
+/// What a vehicle at a node stands on: valid nodes are free, supported within the limits.
+struct Support {
+  bool valid = false;
+  std::int32_t gap = 0;    // free cells between the surface and the node's bottom
+  std::int32_t level = 0;  // the surface's z (first free cell above it)
+};
+
+class GridGraph {
+ public:
+  using NodeId = std::uint32_t;
+
+  GridGraph(const worlds::VoxelGrid& occupancy, const SurfaceIndex& surfaces,
+            const CellLimits& limits);
+
+  std::size_t capacity() const { return n_; }
+  NodeId id(const CellIndex& c) const {
+    return NodeId((std::size_t(c.z) * std::size_t(ny_) + std::size_t(c.y)) * std::size_t(nx_) +
+                  std::size_t(c.x));
+  }
+  CellIndex cell(NodeId id) const {
+    const std::uint32_t x = id % std::uint32_t(nx_), yz = id / std::uint32_t(nx_);
+    return {std::int32_t(x), std::int32_t(yz % std::uint32_t(ny_)),
+            std::int32_t(yz / std::uint32_t(ny_))};
+  }
+  Eigen::Vector3f point(NodeId id) const {
+    const CellIndex c = cell(id);
+    return Eigen::Vector3f(float(c.x) + 0.5f, float(c.y) + 0.5f, float(c.z) + 0.5f) * res_;
+  }
+  float penalty_r(NodeId id) const { return (float(gap_[id]) + 0.5f) * res_; }
+  /// Support surface z of a node the search has reached.
+  std::int32_t level(NodeId id) const { return cell(id).z - gap_[id]; }
+  std::size_t cache_bytes() const { return n_ * (1 + sizeof(std::uint16_t)); }
+
+  /// Evaluates (and caches) whether a vehicle may occupy cell `c`. Precondition: inside.
+  Support support(const CellIndex& c) {
+    const NodeId v = id(c);
+    if (state_[v] == 0) evaluate(v, c);
+    return {state_[v] == 2, gap_[v], c.z - gap_[v]};
+  }
+
+  /// Limits the search to the cell box [lo, hi) (default: the whole grid).
+  void restrict_to(const CellIndex& lo, const CellIndex& hi) {
+    lo_ = {std::max(lo.x, 0), std::max(lo.y, 0), std::max(lo.z, 0)};
+    hi_ = {std::min(hi.x, nx_), std::min(hi.y, ny_), std::min(hi.z, nz_)};
+  }
+
+  /// The 26 neighbours a vehicle can move to: valid, within a step of u's surface, and for
+  /// a diagonal in x-y, passing by at least one of the two side cells (no squeezing between
+  /// two obstacles that meet at a corner).
+  template <class F>
+  void for_each_neighbor(NodeId u, F&& f) {
+    const CellIndex c = cell(u);
+    const std::int32_t level_u = c.z - gap_[u];
+    for (int d = 0; d < 26; ++d) {
+      const CellIndex nb{c.x + dirs_[d][0], c.y + dirs_[d][1], c.z + dirs_[d][2]};
+      if (nb.x < lo_.x || nb.y < lo_.y || nb.z < lo_.z || nb.x >= hi_.x || nb.y >= hi_.y ||
+          nb.z >= hi_.z) {
+        continue;
+      }
+      const NodeId v = NodeId(std::int64_t(u) + offsets_[d]);
+      if (!reachable(v, nb, level_u)) continue;
+      if (dirs_[d][0] != 0 && dirs_[d][1] != 0 &&
+          !reachable(NodeId(std::int64_t(v) - dirs_[d][1] * std::int64_t(nx_)),
+                     {nb.x, c.y, nb.z}, level_u) &&
+          !reachable(NodeId(std::int64_t(v) - dirs_[d][0]), {c.x, nb.y, nb.z}, level_u)) {
+        continue;
+      }
+      f(v, lengths_[d]);
+    }
+  }
+
+ private:
+  void evaluate(NodeId v, const CellIndex& c);
+  bool reachable(NodeId v, const CellIndex& c, std::int32_t level_u) {
+    if (state_[v] == 0) evaluate(v, c);
+    return state_[v] == 2 && std::abs(c.z - gap_[v] - level_u) <= limits_.max_step_cells;
+  }
+
+  const worlds::VoxelGrid& occupancy_;
+  const SurfaceIndex& surfaces_;
+  CellLimits limits_;
+  std::int32_t nx_, ny_, nz_;
+  std::size_t n_;
+  float res_;
+  CellIndex lo_{0, 0, 0}, hi_;
+  std::array<std::array<std::int32_t, 3>, 26> dirs_;
+  std::array<std::int64_t, 26> offsets_;
+  std::array<float, 26> lengths_;
+  std::vector<std::uint8_t> state_;       // 0 unknown, 1 invalid, 2 valid
+  std::unique_ptr<std::uint16_t[]> gap_;  // read only where state_ != 0
+};
+
+class OctreeGraph {
+ public:
+  using NodeId = std::uint32_t;
+
+  /// A leaf stands in for every cell of its bottom layer. Its support is the best of the
+  /// surfaces under its footprint: the nearest one below its bottom face among those the
+  /// limits accept, so a leaf resting partly on a box top counts as on that box, and
+  /// r(leaf) = (gap + 1/2) res. Its point is the centre of its bottom layer when the centre
+  /// column has that support, else the centre of the first column (in x-y order) that has;
+  /// start and goal leaves use the start and goal cells. See README ("Leaves and the ground").
+  OctreeGraph(const Octree& tree, const SurfaceIndex& surfaces, const CellLimits& limits,
+              double resolution_m, NeighborMode mode);
+
+  std::size_t capacity() const { return tree_.slot_count(); }
+  Eigen::Vector3f point(NodeId id) const { return anchor_[id]; }
+  float penalty_r(NodeId id) const { return (float(info_[id].gap) + 0.5f) * res_; }
+  std::size_t cache_bytes() const {
+    return capacity() * (sizeof(Info) + sizeof(Eigen::Vector3f));
+  }
+
+  /// Registers `leaf` (from Octree::locate) and evaluates its support; `anchor_cell`, if
+  /// given, replaces its point (start and goal).
+  Support add(const OctreeLeaf& leaf, const CellIndex* anchor_cell = nullptr);
+  OctreeKey key(NodeId id) const { return unpack(info_[id]); }
+  std::int32_t level(NodeId id) const { return info_[id].level; }
+
+  template <class F>
+  void for_each_neighbor(NodeId u, F&& f) {
+    const OctreeLeaf leaf{u, key(u), false};
+    const std::int32_t level_u = info_[u].level;
+    const Eigen::Vector3f pu = anchor_[u];
+    auto visit = [&](const OctreeLeaf& nb) {
+      if (nb.occupied) return;
+      Info& in = info_[nb.slot];
+      if (in.state == 0) add(nb);
+      if (in.state != 2) return;
+      if (std::abs(std::int32_t(in.level) - level_u) > limits_.max_step_cells) return;
+      f(nb.slot, (anchor_[nb.slot] - pu).norm());
+    };
+    if (mode_ == NeighborMode::kComplete) {
+      tree_.for_each_neighbor_complete(leaf, visit);
+    } else {
+      tree_.for_each_neighbor_paper(leaf, visit);
+    }
+  }
+
+ private:
+  struct Info {
+    std::uint16_t x, y, z;
+    std::uint8_t level_log2;
+    std::uint8_t state;  // 0 unknown, 1 invalid, 2 valid
+    std::uint16_t gap;
+    std::int32_t level;  // support surface z
+  };
+  static OctreeKey unpack(const Info& in) { return {in.x, in.y, in.z, in.level_log2}; }
+  // Support of a leaf and the column (cells) its point stands over.
+  Support evaluate(const OctreeKey& k, Eigen::Vector2f& column) const;
+
+  const Octree& tree_;
+  const SurfaceIndex& surfaces_;
+  CellLimits limits_;
+  float res_;
+  NeighborMode mode_;
+  std::vector<Info> info_;                     // zeroed: state 0 means not yet seen
+  std::unique_ptr<Eigen::Vector3f[]> anchor_;  // written when a slot is first seen
+};
+
+}  // namespace groundstar::planner

@@ -1,0 +1,40 @@
+#pragma once
+// A vehicle's planner limits expressed in cells of one grid.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "groundstar/planner/surface_index.hpp"
+#include "groundstar/vehicles/vehicle.hpp"
+
+namespace groundstar::planner {
+
+struct CellLimits {
+  /// Adjacent support surfaces may differ by at most this many cells (floor(max_step / res)).
+  std::int32_t max_step_cells = 0;
+  /// A node may float at most this many free cells above its surface: max_step_cells - 1, so
+  /// the air nodes beside a step of max_step_cells reach its top and no higher. The node's
+  /// centre is then at most max_step_m - res/2 above the surface, within the step limit.
+  std::int32_t max_gap_cells = 0;
+  /// Free cells the body needs above the surface (ceil(clearance / res), at least 1).
+  std::int32_t clearance_cells = 1;
+  float max_slope_rad = 0.35f;
+
+  static CellLimits from(const vehicles::PlannerLimits& limits, double resolution_m) {
+    CellLimits c;
+    c.max_step_cells = std::int32_t(std::floor(limits.max_step_m / resolution_m + 1e-9));
+    c.max_gap_cells = std::max(0, c.max_step_cells - 1);
+    c.clearance_cells =
+        std::max(1, std::int32_t(std::ceil(limits.clearance_m / resolution_m - 1e-9)));
+    c.max_slope_rad = float(limits.max_slope_deg * 3.14159265358979 / 180.0);
+    return c;
+  }
+
+  /// Whether a vehicle may stand on `s` at `gap` free cells above it.
+  bool supports(const Surface& s, std::int32_t gap) const {
+    return gap <= max_gap_cells && s.headroom >= clearance_cells && s.slope_rad <= max_slope_rad;
+  }
+};
+
+}  // namespace groundstar::planner

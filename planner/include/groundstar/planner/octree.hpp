@@ -1,0 +1,169 @@
+#pragma once
+// A pointer-free octree over a VoxelGrid. A node is a leaf when it is uniform (all free or
+// all occupied) or a single cell. Only internal nodes are stored, in breadth-first
+// (level-by-level, Morton-within-parent) order, as two child masks and the index of the
+// first internal child: 6 bytes per internal node, no per-leaf storage at all. A leaf is
+// named by its slot: parent index * 8 + child number (child bits: x = 1, y = 2, z = 4).
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "groundstar/worlds/voxel_grid.hpp"
+
+namespace groundstar::planner {
+
+/// A cubic node: min corner in cells and size 2^level.
+struct OctreeKey {
+  std::int32_t x = 0, y = 0, z = 0;
+  std::int32_t level = 0;
+  std::int32_t size() const { return std::int32_t{1} << level; }
+  friend bool operator==(const OctreeKey&, const OctreeKey&) = default;
+};
+
+struct OctreeLeaf {
+  std::uint32_t slot = 0;
+  OctreeKey key;
+  bool occupied = false;
+};
+
+class Octree {
+ public:
+  Octree() = default;
+  /// Builds the tree over the smallest power-of-two cube holding the grid; cells outside the
+  /// grid count as occupied.
+  explicit Octree(const worlds::VoxelGrid& grid);
+
+  std::int32_t depth() const { return depth_; }
+  std::int32_t side() const { return std::int32_t{1} << depth_; }
+  std::size_t internal_count() const { return first_child_.size(); }
+  std::size_t leaf_count() const { return root_is_leaf() ? 1 : 7 * internal_count() + 1; }
+  /// Upper bound of leaf slots, for flat per-leaf search arrays.
+  std::size_t slot_count() const { return root_is_leaf() ? 1 : 8 * internal_count(); }
+  std::size_t memory_bytes() const {
+    return internal_count() * (2 * sizeof(std::uint8_t) + sizeof(std::uint32_t));
+  }
+  bool root_is_leaf() const { return first_child_.empty(); }
+
+  /// Algorithm 1 of the paper (coordinate-driven leaf search): descend from the root, picking
+  /// the child that holds the cell from one bit of each coordinate per level.
+  /// Precondition: 0 <= c < side() on every axis.
+  OctreeLeaf locate(const CellIndex& c) const;
+
+  /// Calls f(const OctreeLeaf&) for every leaf that intersects the cell box [lo, hi),
+  /// in depth-first Morton order.
+  template <class F>
+  void for_each_leaf_in_box(const CellIndex& lo, const CellIndex& hi, F&& f) const;
+
+  template <class F>
+  void for_each_leaf(F&& f) const {
+    for_each_leaf_in_box({0, 0, 0}, {side(), side(), side()}, f);
+  }
+
+  /// Every leaf sharing a face, an edge or a corner with `leaf`, however small: the leaves
+  /// that meet the one-cell shell around it. f(const OctreeLeaf&).
+  template <class F>
+  void for_each_neighbor_complete(const OctreeLeaf& leaf, F&& f) const {
+    const OctreeKey& k = leaf.key;
+    const std::int32_t s = k.size();
+    for_each_leaf_in_box({k.x - 1, k.y - 1, k.z - 1}, {k.x + s + 1, k.y + s + 1, k.z + s + 1},
+                         [&](const OctreeLeaf& n) {
+                           if (n.slot != leaf.slot) f(n);
+                         });
+  }
+
+  /// Algorithm 2 of the paper: probe the 26 points just outside the leaf, one half cell past
+  /// each face, edge and corner of its centre, and locate each. Misses neighbours smaller
+  /// than the leaf's faces; returns each found leaf once. f(const OctreeLeaf&).
+  template <class F>
+  void for_each_neighbor_paper(const OctreeLeaf& leaf, F&& f) const;
+
+ private:
+  bool internal_child(std::uint32_t node, int child) const {
+    return (internal_mask_[node] >> child) & 1u;
+  }
+  std::uint32_t child_node(std::uint32_t node, int child) const {
+    const std::uint32_t below = internal_mask_[node] & ((1u << child) - 1u);
+    return first_child_[node] + std::uint32_t(std::popcount(below));
+  }
+
+  std::int32_t depth_ = 0;
+  bool root_occupied_ = false;               // when the root is a leaf
+  std::vector<std::uint8_t> internal_mask_;  // children that are internal nodes
+  std::vector<std::uint8_t> occupied_mask_;  // leaf children that are occupied
+  std::vector<std::uint32_t> first_child_;   // index of the first internal child
+};
+
+template <class F>
+void Octree::for_each_leaf_in_box(const CellIndex& lo_in, const CellIndex& hi_in, F&& f) const {
+  const std::int32_t n = side();
+  const CellIndex lo{std::max(lo_in.x, 0), std::max(lo_in.y, 0), std::max(lo_in.z, 0)};
+  const CellIndex hi{std::min(hi_in.x, n), std::min(hi_in.y, n), std::min(hi_in.z, n)};
+  if (lo.x >= hi.x || lo.y >= hi.y || lo.z >= hi.z) return;
+  if (root_is_leaf()) {
+    f(OctreeLeaf{0, OctreeKey{0, 0, 0, depth_}, root_occupied_});
+    return;
+  }
+  struct Item {
+    std::uint32_t node;
+    OctreeKey key;
+  };
+  // Depth-first with an explicit stack; at most 7 siblings wait per level.
+  std::array<Item, 8 * 24> stack;
+  int top = 0;
+  stack[top++] = {0, OctreeKey{0, 0, 0, depth_}};
+  while (top > 0) {
+    const Item it = stack[--top];
+    const std::int32_t h = std::int32_t{1} << (it.key.level - 1);
+    // Children in reverse so the stack pops them in Morton order.
+    for (int c = 7; c >= 0; --c) {
+      const OctreeKey ck{it.key.x + ((c & 1) ? h : 0), it.key.y + ((c & 2) ? h : 0),
+                         it.key.z + ((c & 4) ? h : 0), it.key.level - 1};
+      if (ck.x >= hi.x || ck.x + h <= lo.x || ck.y >= hi.y || ck.y + h <= lo.y || ck.z >= hi.z ||
+          ck.z + h <= lo.z) {
+        continue;
+      }
+      if (internal_child(it.node, c)) {
+        stack[top++] = {child_node(it.node, c), ck};
+      } else {
+        // Deferred leaves would reorder output; emitting here visits leaves in reverse
+        // sibling order within a parent, which is still deterministic.
+        f(OctreeLeaf{it.node * 8u + std::uint32_t(c), ck, bool((occupied_mask_[it.node] >> c) & 1u)});
+      }
+    }
+  }
+}
+
+template <class F>
+void Octree::for_each_neighbor_paper(const OctreeLeaf& leaf, F&& f) const {
+  const OctreeKey& k = leaf.key;
+  const double half = 0.5 * k.size();
+  const double cx = k.x + half, cy = k.y + half, cz = k.z + half;
+  std::array<std::uint32_t, 26> seen{};
+  int n_seen = 0;
+  const std::int32_t n = side();
+  for (int dz = -1; dz <= 1; ++dz) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (dx == 0 && dy == 0 && dz == 0) continue;
+        // ComputeAdjacents: centre + direction * (half size + half a cell).
+        const double px = cx + dx * (half + 0.5), py = cy + dy * (half + 0.5),
+                     pz = cz + dz * (half + 0.5);
+        const CellIndex c{std::int32_t(std::floor(px)), std::int32_t(std::floor(py)),
+                          std::int32_t(std::floor(pz))};
+        if (c.x < 0 || c.y < 0 || c.z < 0 || c.x >= n || c.y >= n || c.z >= n) continue;
+        const OctreeLeaf nb = locate(c);
+        bool dup = false;
+        for (int i = 0; i < n_seen && !dup; ++i) dup = seen[std::size_t(i)] == nb.slot;
+        if (dup) continue;
+        seen[std::size_t(n_seen++)] = nb.slot;
+        f(nb);
+      }
+    }
+  }
+}
+
+}  // namespace groundstar::planner

@@ -1,0 +1,102 @@
+#pragma once
+// The planner's front door: prepare a World once, then plan any number of missions on it.
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "groundstar/planner/drape.hpp"
+#include "groundstar/planner/graphs.hpp"
+#include "groundstar/planner/search.hpp"
+#include "groundstar/planner/surface_index.hpp"
+#include "groundstar/vehicles/vehicle.hpp"
+#include "groundstar/worlds/voxelizer.hpp"
+#include "groundstar/worlds/world.hpp"
+
+namespace groundstar::planner {
+
+enum class PlannerKind { kGrid, kOctree };
+enum class PlanStatus { kOk, kNoPath, kExpansionLimit, kTimeout };
+std::string_view to_string(PlannerKind k);
+std::string_view to_string(PlanStatus s);
+
+/// Every planner setting, with its default. Loaded from YAML by parse_planner_params only.
+struct PlannerParams {
+  PlannerKind planner = PlannerKind::kOctree;
+  double alpha = 1.0;  // weight of r(n), metres per metre of height above the surface
+  Heuristic heuristic = Heuristic::kEuclidean;
+  PenaltyMode penalty = PenaltyMode::kPriority;
+  NeighborMode neighbors = NeighborMode::kComplete;
+  std::uint64_t max_expansions = 50'000'000;
+  double timeout_ms = 60'000.0;
+  /// A start or goal that is not a valid cell moves to the nearest valid one within this.
+  double snap_tolerance_m = 1.0;
+  bool shortcut = true;  // smooth the draped path
+};
+
+/// Parses a `planner:` mapping (YAML text) over `defaults`. Keys: planner, alpha, heuristic,
+/// penalty, neighbors, max_expansions, timeout_ms, snap_tolerance_m, shortcut. Throws
+/// InputError naming `source`, field and value.
+PlannerParams parse_planner_params(const std::string& yaml_text, const std::string& source,
+                                   PlannerParams defaults = {});
+/// Parsers for single values (CLI flags); throw InputError naming `what`.
+PlannerKind parse_planner_kind(std::string_view s, std::string_view what);
+Heuristic parse_heuristic(std::string_view s, std::string_view what);
+PenaltyMode parse_penalty(std::string_view s, std::string_view what);
+NeighborMode parse_neighbors(std::string_view s, std::string_view what);
+
+/// The voxelised world and its surface index, built once and shared by all plans.
+struct PlanningMap {
+  worlds::GridSpec grid;
+  worlds::VoxelizedWorld voxels;
+  SurfaceIndex surfaces;
+  std::string source;
+  double voxelize_ms = 0.0;  // voxelisation plus surface index
+
+  static PlanningMap build(const worlds::World& world,
+                           const worlds::VoxelizeOptions& options = {});
+};
+
+struct PlanStats {
+  double voxelize_ms = 0.0;
+  double build_ms = 0.0;   // the planner's structure (octree) from the voxels
+  double search_ms = 0.0;
+  double total_ms = 0.0;   // build + search, as the paper counts it
+  double drape_ms = 0.0;
+  std::uint64_t expanded = 0;
+  std::uint64_t generated = 0;
+  std::size_t leaves = 0;           // graph nodes: octree leaves, or grid cells
+  std::size_t structure_bytes = 0;  // occupancy structure + surface index
+  std::size_t search_bytes = 0;
+  std::size_t repaired_edges = 0;  // octree edges re-planned on the fine grid
+};
+
+/// A start or goal after checking: where planning actually starts, and why it moved.
+struct Endpoint {
+  Vec3 requested_m = Vec3::Zero();
+  Vec3 used_m = Vec3::Zero();  // centre of the cell planned from
+  CellIndex cell;
+  std::int32_t level = 0;
+  double snapped_m = 0.0;  // distance moved (0 if the request was valid as given)
+  std::string note;        // human-readable reason when moved
+};
+
+struct PlanResult {
+  PlanStatus status = PlanStatus::kNoPath;
+  PlannerKind planner = PlannerKind::kOctree;
+  Endpoint start, goal;
+  std::vector<Vec3> raw_path;  // node points, metres
+  double raw_length_m = 0.0;
+  DrapedPath path;
+  double cost = 0.0;
+  PlanStats stats;
+};
+
+/// Plans from start to goal. Throws InputError when start or goal lies outside the map, or
+/// in an obstacle or unsupported with no valid cell within params.snap_tolerance_m. An
+/// unreachable goal is PlanStatus::kNoPath, never an exception.
+PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
+                const vehicles::PlannerLimits& limits, const PlannerParams& params);
+
+}  // namespace groundstar::planner

@@ -1,0 +1,171 @@
+#pragma once
+// One A* engine for every graph (uniform grid, octree leaves), with the paper's
+// ground-aware cost f = g + h + alpha * r(n).
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <string_view>
+#include <vector>
+
+namespace groundstar::planner {
+
+enum class Heuristic {
+  kManhattan,  // the paper's; inadmissible once diagonal moves exist
+  kEuclidean,  // admissible on any graph whose edge cost is at least its length
+  kOctile,     // tight and admissible on the 26-connected grid only
+  kZero,       // Dijkstra
+};
+enum class PenaltyMode {
+  kPriority,     // the paper: alpha * r(n) enters f only
+  kAccumulated,  // alpha * r(v) * edge length is added to g: a true path cost
+};
+enum class SearchStatus { kFound, kNoPath, kExpansionLimit, kTimeout };
+
+std::string_view to_string(Heuristic h);
+std::string_view to_string(PenaltyMode p);
+std::string_view to_string(SearchStatus s);
+
+struct SearchParams {
+  double alpha = 1.0;
+  Heuristic heuristic = Heuristic::kEuclidean;
+  PenaltyMode penalty = PenaltyMode::kPriority;
+  std::uint64_t max_expansions = 100'000'000;
+  double timeout_ms = 60'000.0;
+};
+
+template <class NodeId>
+struct SearchResult {
+  SearchStatus status = SearchStatus::kNoPath;
+  std::vector<NodeId> nodes;  // start ... goal when found
+  double cost = 0.0;          // g(goal), metres (plus penalty when accumulated)
+  std::uint64_t expanded = 0;
+  std::uint64_t generated = 0;
+  std::size_t search_bytes = 0;
+  double search_ms = 0.0;
+};
+
+inline float heuristic_distance(Heuristic h, const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
+  const Eigen::Vector3f d = (a - b).cwiseAbs();
+  switch (h) {
+    case Heuristic::kManhattan:
+      return d.x() + d.y() + d.z();
+    case Heuristic::kEuclidean:
+      return d.norm();
+    case Heuristic::kOctile: {
+      float v[3] = {d.x(), d.y(), d.z()};
+      std::sort(v, v + 3);  // v[2] >= v[1] >= v[0]
+      return v[2] + (std::sqrt(2.0f) - 1.0f) * v[1] + (std::sqrt(3.0f) - std::sqrt(2.0f)) * v[0];
+    }
+    case Heuristic::kZero:
+      break;
+  }
+  return 0.0f;
+}
+
+/// A* over `graph`. A Graph provides:
+///   using NodeId = <unsigned integer>;
+///   std::size_t capacity() const;                 // ids are < capacity()
+///   Eigen::Vector3f point(NodeId) const;          // metres, for h (ids it has emitted)
+///   float penalty_r(NodeId) const;                // r(n), metres above the surface
+///   void for_each_neighbor(NodeId u, F f);        // f(NodeId v, float edge_length_m)
+///   std::size_t cache_bytes() const;              // memory the graph used for this search
+/// Ties in f go to the larger g, then to the smaller id, so results are deterministic.
+template <class Graph>
+SearchResult<typename Graph::NodeId> astar(Graph& graph, typename Graph::NodeId start,
+                                           typename Graph::NodeId goal,
+                                           const SearchParams& params) {
+  using NodeId = typename Graph::NodeId;
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  SearchResult<NodeId> result;
+
+  const std::size_t n = graph.capacity();
+  // g and parent are only read for nodes whose flag says they were reached, so they need no
+  // initialisation: pages the search never touches are never faulted in.
+  std::unique_ptr<float[]> g(new float[n]);
+  std::unique_ptr<NodeId[]> parent(new NodeId[n]);
+  std::vector<std::uint8_t> flags(n, 0);
+  constexpr std::uint8_t kReached = 1, kClosed = 2;
+
+  struct Entry {
+    float f, g;
+    NodeId id;
+  };
+  const auto worse = [](const Entry& a, const Entry& b) {
+    if (a.f != b.f) return a.f > b.f;
+    if (a.g != b.g) return a.g < b.g;
+    return a.id > b.id;
+  };
+  std::vector<Entry> heap;
+  std::size_t peak_heap = 0;
+
+  const Eigen::Vector3f goal_p = graph.point(goal);
+  const float alpha = float(params.alpha);
+  const bool accumulate = params.penalty == PenaltyMode::kAccumulated;
+  const auto priority = [&](NodeId v, float gv) {
+    const float h = heuristic_distance(params.heuristic, graph.point(v), goal_p);
+    return accumulate ? gv + h : gv + h + alpha * graph.penalty_r(v);
+  };
+
+  g[start] = 0.0f;
+  parent[start] = start;
+  flags[start] = kReached;
+  heap.push_back({priority(start, 0.0f), 0.0f, start});
+  result.status = SearchStatus::kNoPath;
+
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), worse);
+    const Entry e = heap.back();
+    heap.pop_back();
+    if ((flags[e.id] & kClosed) || e.g > g[e.id]) continue;  // stale entry
+    flags[e.id] |= kClosed;
+    if (e.id == goal) {
+      result.status = SearchStatus::kFound;
+      break;
+    }
+    if (++result.expanded >= params.max_expansions) {
+      result.status = SearchStatus::kExpansionLimit;
+      break;
+    }
+    if ((result.expanded & 1023u) == 0 &&
+        std::chrono::duration<double, std::milli>(Clock::now() - t0).count() > params.timeout_ms) {
+      result.status = SearchStatus::kTimeout;
+      break;
+    }
+    const NodeId u = e.id;
+    const float gu = e.g;
+    graph.for_each_neighbor(u, [&](NodeId v, float length) {
+      if (flags[v] & kClosed) return;
+      const float gv = gu + (accumulate ? length * (1.0f + alpha * graph.penalty_r(v)) : length);
+      if ((flags[v] & kReached) && gv >= g[v]) return;
+      g[v] = gv;
+      parent[v] = u;
+      flags[v] |= kReached;
+      heap.push_back({priority(v, gv), gv, v});
+      std::push_heap(heap.begin(), heap.end(), worse);
+      ++result.generated;
+      peak_heap = std::max(peak_heap, heap.size());
+    });
+  }
+
+  if (result.status == SearchStatus::kFound) {
+    result.cost = g[goal];
+    for (NodeId v = goal;; v = parent[v]) {
+      result.nodes.push_back(v);
+      if (v == start) break;
+    }
+    std::reverse(result.nodes.begin(), result.nodes.end());
+  }
+  result.search_bytes = n * (sizeof(float) + sizeof(NodeId) + 1) + peak_heap * sizeof(Entry) +
+                        graph.cache_bytes();
+  result.search_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace groundstar::planner

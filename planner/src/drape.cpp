@@ -1,0 +1,313 @@
+#include "groundstar/planner/drape.hpp"
+
+#include <cmath>
+#include <limits>
+#include <optional>
+
+namespace groundstar::planner {
+
+std::string_view to_string(SegmentKind k) {
+  switch (k) {
+    case SegmentKind::kGround: return "ground";
+    case SegmentKind::kObstacle: return "obstacle";
+    case SegmentKind::kClimb: return "climb";
+    case SegmentKind::kDescent: return "descent";
+  }
+  return "?";
+}
+
+namespace {
+
+// One point of a surface profile: where the walk stands, on which surface.
+struct Sample {
+  Eigen::Vector2d xy;  // cells
+  std::int32_t level;
+  bool ground;
+  float slope_rad;
+};
+
+struct WalkResult {
+  bool ok = false;
+  std::int32_t end_level = 0;
+  std::int32_t up = 0, down = 0;  // total climb and descent, cells
+};
+
+class Walker {
+ public:
+  Walker(const SurfaceIndex& s, const CellLimits& l) : surfaces_(s), limits_(l) {}
+
+  // The surface of column (x, y) a vehicle at `level` moves onto: within a step of it and
+  // acceptable to the limits; the nearest, ties upward.
+  std::optional<Surface> choose(std::int32_t x, std::int32_t y, std::int32_t level) const {
+    if (x < 0 || y < 0 || x >= surfaces_.nx() || y >= surfaces_.ny()) return std::nullopt;
+    std::optional<Surface> best;
+    const std::size_t n = surfaces_.surface_count(x, y);
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto s = surfaces_.surface(x, y, k);
+      const std::int32_t d = std::abs(s->z - level);
+      if (d > limits_.max_step_cells || !limits_.supports(*s, 0)) continue;
+      if (!best || d < std::abs(best->z - level) || (d == std::abs(best->z - level) && s->z > best->z)) {
+        best = s;
+      }
+    }
+    return best;
+  }
+
+  // Walks the straight line a -> b (cells, xy) from `level`, column by column (2D DDA).
+  // Appends samples at every surface change when `out` is given.
+  WalkResult walk(const Eigen::Vector2d& a, const Eigen::Vector2d& b, std::int32_t level,
+                  std::vector<Sample>* out) const {
+    WalkResult r;
+    const Eigen::Vector2d d = b - a;
+    // A start on a cell boundary belongs to the column the line leaves into.
+    const double len = d.norm();
+    const Eigen::Vector2d a0 = len > 0 ? Eigen::Vector2d(a + d * (1e-9 / len)) : a;
+    std::int32_t cx = std::int32_t(std::floor(a0.x())), cy = std::int32_t(std::floor(a0.y()));
+    auto s = choose(cx, cy, level);
+    if (!s) return r;
+    if (out) out->push_back({a, s->z, s->ground, s->slope_rad});
+    accumulate(r, level, s->z);
+    level = s->z;
+    bool ground = s->ground;
+    const int sx = d.x() > 0 ? 1 : -1, sy = d.y() > 0 ? 1 : -1;
+    const double inf = std::numeric_limits<double>::infinity();
+    const double tdx = d.x() != 0 ? std::abs(1.0 / d.x()) : inf;
+    const double tdy = d.y() != 0 ? std::abs(1.0 / d.y()) : inf;
+    double tx = d.x() != 0 ? ((sx > 0 ? (cx + 1 - a.x()) : (a.x() - cx)) * tdx) : inf;
+    double ty = d.y() != 0 ? ((sy > 0 ? (cy + 1 - a.y()) : (a.y() - cy)) * tdy) : inf;
+    // Column by column until the end point; one that lies on a cell boundary is reached
+    // from whichever column the line arrives in. Each step passes at least one boundary.
+    const int max_steps = int(std::abs(d.x()) + std::abs(d.y())) + 3;
+    for (int i = 0; i < max_steps && std::min(tx, ty) < 1.0 - 1e-9; ++i) {
+      double t;
+      bool step_x = tx < ty;
+      if (tx == ty) {
+        // Through a corner exactly: pass by whichever side column keeps the level best,
+        // as a diagonal grid move between two cells does.
+        const auto via_x = choose(cx + sx, cy, level), via_y = choose(cx, cy + sy, level);
+        step_x = via_x && (!via_y || std::abs(via_x->z - level) <= std::abs(via_y->z - level));
+      }
+      if (step_x) {
+        t = tx;
+        cx += sx;
+        tx += tdx;
+      } else {
+        t = ty;
+        cy += sy;
+        ty += tdy;
+      }
+      s = choose(cx, cy, level);
+      if (!s) return r;
+      if (s->z != level || s->ground != ground) {
+        if (out) out->push_back({a + std::min(t, 1.0) * d, s->z, s->ground, s->slope_rad});
+        accumulate(r, level, s->z);
+        level = s->z;
+        ground = s->ground;
+      }
+    }
+    r.ok = true;
+    r.end_level = level;
+    return r;
+  }
+
+ private:
+  static void accumulate(WalkResult& r, std::int32_t from, std::int32_t to) {
+    if (to > from) r.up += to - from;
+    if (to < from) r.down += from - to;
+  }
+  const SurfaceIndex& surfaces_;
+  const CellLimits& limits_;
+};
+
+
+// A route to drape: points (cells, xy), the level the vehicle stands on at each, and the
+// climb and descent done up to each (cells).
+struct Route {
+  std::vector<Eigen::Vector2d> xy;
+  std::vector<std::int32_t> level;
+  std::vector<std::int64_t> up, down;
+};
+
+// Inserts points so that consecutive ones are at most one cell apart, giving the shortcut
+// search candidates along long edges (octree leaves are far apart). An inserted point
+// takes its edge's end level until follow() walks it.
+Route densify(const std::vector<Eigen::Vector2d>& xy, const std::vector<std::int32_t>& level) {
+  Route r;
+  r.xy.push_back(xy[0]);
+  r.level.push_back(level[0]);
+  for (std::size_t i = 1; i < xy.size(); ++i) {
+    // floor: a diagonal grid move is not split, so no point lands on a cell corner.
+    const int pieces = std::max(1, int(std::floor((xy[i] - xy[i - 1]).norm() + 1e-9)));
+    for (int k = 1; k <= pieces; ++k) {
+      r.xy.push_back(xy[i - 1] + (xy[i] - xy[i - 1]) * (double(k) / pieces));
+      r.level.push_back(level[i]);
+    }
+  }
+  r.up.assign(r.xy.size(), 0);
+  r.down.assign(r.xy.size(), 0);
+  return r;
+}
+
+// Walks the route edge by edge from its first level; returns the edges it could not follow.
+int follow(Route& r, const Walker& walker) {
+  int failures = 0;
+  for (std::size_t i = 1; i < r.xy.size(); ++i) {
+    const WalkResult w = walker.walk(r.xy[i - 1], r.xy[i], r.level[i - 1], nullptr);
+    if (w.ok) {
+      r.level[i] = w.end_level;
+      r.up[i] = r.up[i - 1] + w.up;
+      r.down[i] = r.down[i - 1] + w.down;
+    } else {
+      // The surface walk cannot follow this edge (a coarse leaf spanning a drop): keep the
+      // node's own level and report it instead of hiding it.
+      ++failures;
+      const std::int32_t dl = r.level[i] - r.level[i - 1];
+      r.up[i] = r.up[i - 1] + std::max(0, dl);
+      r.down[i] = r.down[i - 1] + std::max(0, -dl);
+    }
+  }
+  return failures;
+}
+
+// Greedy line of sight: from each kept point, the farthest point reached by a straight walk
+// that ends on the same level and climbs and descends no more than the route did.
+std::vector<std::size_t> shortcut(const Route& r, const Walker& walker) {
+  std::vector<std::size_t> keep{0};
+  std::size_t i = 0;
+  while (i + 1 < r.xy.size()) {
+    std::size_t best = i + 1;
+    for (std::size_t j = i + 2; j < r.xy.size(); ++j) {
+      const WalkResult w = walker.walk(r.xy[i], r.xy[j], r.level[i], nullptr);
+      if (!w.ok || w.end_level != r.level[j] || w.up > r.up[j] - r.up[i] ||
+          w.down > r.down[j] - r.down[i]) {
+        break;
+      }
+      best = j;
+    }
+    keep.push_back(best);
+    i = best;
+  }
+  return keep;
+}
+
+Route select(const Route& r, const std::vector<std::size_t>& keep) {
+  Route out;
+  for (std::size_t k : keep) {
+    out.xy.push_back(r.xy[k]);
+    out.level.push_back(r.level[k]);
+    out.up.push_back(r.up[k]);
+    out.down.push_back(r.down[k]);
+  }
+  return out;
+}
+
+}  // namespace
+
+bool walkable(const SurfaceIndex& surfaces, const CellLimits& limits, const Eigen::Vector2d& a,
+              const Eigen::Vector2d& b, std::int32_t level_a, std::int32_t level_b) {
+  const WalkResult w = Walker(surfaces, limits).walk(a, b, level_a, nullptr);
+  return w.ok && w.end_level == level_b;
+}
+
+DrapedPath drape(const std::vector<RawNode>& raw, const SurfaceIndex& surfaces,
+                 const worlds::GridSpec& grid, const CellLimits& limits,
+                 const DrapeOptions& options) {
+  DrapedPath out;
+  if (raw.empty()) return out;
+  const double res = grid.resolution_m;
+  const Walker walker(surfaces, limits);
+  std::vector<Eigen::Vector2d> raw_xy(raw.size());
+  std::vector<std::int32_t> raw_level(raw.size());
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    raw_xy[i] = ((raw[i].point_m - grid.origin_m) / res).head<2>();
+    raw_level[i] = raw[i].level;
+  }
+  Route route;
+  if (options.shortcut) {
+    route = densify(raw_xy, raw_level);
+    out.limit_violations = follow(route, walker);
+    // Two rounds: the second pulls the first's corners tighter.
+    for (int round = 0; round < 2; ++round) {
+      route = select(route, shortcut(route, walker));
+      if (round == 0) {
+        Route dense = densify(route.xy, route.level);
+        follow(dense, walker);
+        // Allowances stay those of the first route: a walk the first round accepted
+        // climbed no more than the search chose.
+        route = dense;
+      }
+    }
+  } else {
+    route = {raw_xy, raw_level, std::vector<std::int64_t>(raw.size(), 0),
+             std::vector<std::int64_t>(raw.size(), 0)};
+    out.limit_violations = follow(route, walker);
+  }
+  const auto& xy = route.xy;
+  const auto& level = route.level;
+  std::vector<std::size_t> keep(xy.size());
+  for (std::size_t i = 0; i < keep.size(); ++i) keep[i] = i;
+
+  // Profile along the kept nodes.
+  std::vector<Sample> samples;
+  for (std::size_t k = 0; k + 1 < keep.size(); ++k) {
+    const std::size_t i = keep[k], j = keep[k + 1];
+    const std::size_t before = samples.size();
+    const WalkResult w = walker.walk(xy[i], xy[j], level[i], &samples);
+    if (!w.ok) {
+      // Only unsound raw edges get here: step straight to the node's level.
+      samples.resize(before);
+      samples.push_back({xy[i], level[i], false, 0.0f});
+      samples.push_back({xy[j], level[j], false, 0.0f});
+    }
+  }
+  if (samples.empty()) samples.push_back({xy[0], level[0], false, 0.0f});
+  {
+    const Sample& last = samples.back();
+    samples.push_back({xy[keep.back()], level[keep.back()], last.ground, last.slope_rad});
+  }
+
+  // Polyline: a vertical segment where the surface height jumps, unless it is one cell
+  // onto or off a slope (a ramp's voxel staircase).
+  const float ramp = float(options.ramp_min_slope_deg * 3.14159265358979 / 180.0);
+  const auto to_world = [&](const Eigen::Vector2d& p, std::int32_t lv) {
+    return Vec3(grid.origin_m.x() + p.x() * res, grid.origin_m.y() + p.y() * res,
+                grid.origin_m.z() + lv * res);
+  };
+  const auto flat_kind = [](bool ground) {
+    return ground ? SegmentKind::kGround : SegmentKind::kObstacle;
+  };
+  const auto add_segment = [&](SegmentKind kind, const Vec3& a, const Vec3& b) {
+    if ((b - a).norm() < 1e-12) return;
+    const double dz = b.z() - a.z();
+    out.segments.push_back({kind, a, b, dz});
+    if (kind == SegmentKind::kClimb) out.climbs.push_back({out.length_m, a, b, dz});
+    if (kind == SegmentKind::kClimb || kind == SegmentKind::kDescent) {
+      out.max_step_m = std::max(out.max_step_m, std::abs(dz));
+    }
+    out.length_m += (b - a).norm();
+    out.points.push_back(b);
+  };
+  Vec3 cur = to_world(samples[0].xy, samples[0].level);
+  out.points.push_back(cur);
+  bool cur_ground = samples[0].ground;
+  float cur_slope = samples[0].slope_rad;
+  for (std::size_t i = 1; i < samples.size(); ++i) {
+    const Sample& s = samples[i];
+    const Vec3 at_old = to_world(s.xy, std::int32_t(std::lround((cur.z() - grid.origin_m.z()) / res)));
+    const Vec3 at_new = to_world(s.xy, s.level);
+    const double dz = at_new.z() - at_old.z();
+    const bool is_ramp = std::abs(dz) <= 1.5 * res && std::max(cur_slope, s.slope_rad) >= ramp;
+    if (std::abs(dz) < 1e-9 || is_ramp) {
+      add_segment(flat_kind(cur_ground), cur, at_new);
+    } else {
+      add_segment(flat_kind(cur_ground), cur, at_old);
+      add_segment(dz > 0 ? SegmentKind::kClimb : SegmentKind::kDescent, at_old, at_new);
+    }
+    cur = at_new;
+    cur_ground = s.ground;
+    cur_slope = s.slope_rad;
+  }
+  return out;
+}
+
+}  // namespace groundstar::planner

@@ -1,0 +1,106 @@
+#include "groundstar/planner/graphs.hpp"
+
+#include <limits>
+
+namespace groundstar::planner {
+
+std::string_view to_string(NeighborMode m) {
+  return m == NeighborMode::kPaper ? "paper" : "complete";
+}
+
+GridGraph::GridGraph(const worlds::VoxelGrid& occupancy, const SurfaceIndex& surfaces,
+                     const CellLimits& limits)
+    : occupancy_(occupancy),
+      surfaces_(surfaces),
+      limits_(limits),
+      nx_(occupancy.nx()),
+      ny_(occupancy.ny()),
+      nz_(occupancy.nz()),
+      n_(occupancy.spec().cell_count()),
+      res_(float(occupancy.spec().resolution_m)),
+      hi_{nx_, ny_, nz_},
+      state_(n_, 0),
+      gap_(new std::uint16_t[n_]) {
+  int d = 0;
+  for (int dz = -1; dz <= 1; ++dz) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (dx == 0 && dy == 0 && dz == 0) continue;
+        dirs_[d] = {dx, dy, dz};
+        offsets_[d] = (std::int64_t(dz) * ny_ + dy) * nx_ + dx;
+        lengths_[d] = std::sqrt(float(dx * dx + dy * dy + dz * dz)) * res_;
+        ++d;
+      }
+    }
+  }
+}
+
+void GridGraph::evaluate(NodeId v, const CellIndex& c) {
+  state_[v] = 1;
+  if (occupancy_.occupied(c)) return;
+  const auto s = surfaces_.below(c.x, c.y, c.z);
+  if (!s) return;
+  const std::int32_t gap = c.z - s->z;
+  if (!limits_.supports(*s, gap)) return;
+  gap_[v] = std::uint16_t(gap);
+  state_[v] = 2;
+}
+
+OctreeGraph::OctreeGraph(const Octree& tree, const SurfaceIndex& surfaces,
+                         const CellLimits& limits, double resolution_m, NeighborMode mode)
+    : tree_(tree),
+      surfaces_(surfaces),
+      limits_(limits),
+      res_(float(resolution_m)),
+      mode_(mode),
+      info_(tree.slot_count()),
+      anchor_(new Eigen::Vector3f[tree.slot_count()]) {}
+
+Support OctreeGraph::evaluate(const OctreeKey& k, Eigen::Vector2f& column) const {
+  const std::int32_t s = k.size();
+  const std::int32_t x1 = std::min(k.x + s, surfaces_.nx()), y1 = std::min(k.y + s, surfaces_.ny());
+  if (k.z >= surfaces_.nz() || k.x >= x1 || k.y >= y1) return {};
+  const auto support_at = [&](std::int32_t x, std::int32_t y) -> Support {
+    const auto surf = surfaces_.below(x, y, k.z);
+    if (!surf || !limits_.supports(*surf, k.z - surf->z)) return {};
+    return {true, k.z - surf->z, surf->z};
+  };
+  // Most leaves rest on the floor or a box top all over: their centre column decides at once.
+  const float half = 0.5f * float(s);
+  column = {float(k.x) + half, float(k.y) + half};
+  const std::int32_t cx = std::min(k.x + s / 2, x1 - 1), cy = std::min(k.y + s / 2, y1 - 1);
+  const Support centre = support_at(cx, cy);
+  if (centre.valid && centre.gap == 0) return centre;
+  Support best = centre;
+  if (!best.valid) best.gap = std::numeric_limits<std::int32_t>::max();
+  for (std::int32_t y = k.y; y < y1 && best.gap > 0; ++y) {
+    for (std::int32_t x = k.x; x < x1; ++x) {
+      const Support here = support_at(x, y);
+      if (!here.valid || here.gap >= best.gap) continue;
+      best = here;
+      column = {float(x) + 0.5f, float(y) + 0.5f};
+      if (best.gap == 0) break;  // nothing is nearer than resting on it
+    }
+  }
+  return best.valid ? best : Support{};
+}
+
+Support OctreeGraph::add(const OctreeLeaf& leaf, const CellIndex* anchor_cell) {
+  Info& in = info_[leaf.slot];
+  const OctreeKey& k = leaf.key;
+  if (in.state == 0) {
+    Eigen::Vector2f column(0.0f, 0.0f);
+    const Support s = leaf.occupied ? Support{} : evaluate(k, column);
+    in = {std::uint16_t(k.x), std::uint16_t(k.y), std::uint16_t(k.z), std::uint8_t(k.level),
+          std::uint8_t(s.valid ? 2 : 1), std::uint16_t(s.valid ? s.gap : 0), s.level};
+    anchor_[leaf.slot] = Eigen::Vector3f(column.x(), column.y(), float(k.z) + 0.5f) * res_;
+  }
+  if (anchor_cell) {
+    anchor_[leaf.slot] = Eigen::Vector3f(float(anchor_cell->x) + 0.5f, float(anchor_cell->y) + 0.5f,
+                                         float(anchor_cell->z) + 0.5f) *
+                         res_;
+  }
+  return {in.state == 2, in.gap, in.level};
+}
+
+}  // namespace groundstar::planner

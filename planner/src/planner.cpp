@@ -1,0 +1,357 @@
+#include "groundstar/planner/planner.hpp"
+
+#include <chrono>
+#include <memory>
+#include <cmath>
+#include <sstream>
+
+#include "groundstar/common/error.hpp"
+#include "groundstar/common/yaml_fields.hpp"
+#include "groundstar/planner/octree.hpp"
+
+namespace groundstar::planner {
+
+std::string_view to_string(PlannerKind k) { return k == PlannerKind::kGrid ? "grid" : "octree"; }
+
+std::string_view to_string(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::kOk: return "ok";
+    case PlanStatus::kNoPath: return "no_path";
+    case PlanStatus::kExpansionLimit: return "expansion_limit";
+    case PlanStatus::kTimeout: return "timeout";
+  }
+  return "?";
+}
+
+std::string_view to_string(Heuristic h) {
+  switch (h) {
+    case Heuristic::kManhattan: return "manhattan";
+    case Heuristic::kEuclidean: return "euclidean";
+    case Heuristic::kOctile: return "octile";
+    case Heuristic::kZero: return "zero";
+  }
+  return "?";
+}
+
+std::string_view to_string(PenaltyMode p) {
+  return p == PenaltyMode::kPriority ? "priority" : "accumulated";
+}
+
+std::string_view to_string(SearchStatus s) {
+  switch (s) {
+    case SearchStatus::kFound: return "found";
+    case SearchStatus::kNoPath: return "no_path";
+    case SearchStatus::kExpansionLimit: return "expansion_limit";
+    case SearchStatus::kTimeout: return "timeout";
+  }
+  return "?";
+}
+
+namespace {
+
+template <class E, std::size_t N>
+E parse_enum(std::string_view s, std::string_view what, const std::array<E, N>& values) {
+  std::string known;
+  for (E v : values) {
+    if (to_string(v) == s) return v;
+    known += (known.empty() ? "" : "|") + std::string(to_string(v));
+  }
+  throw InputError(std::string(what) + " = '" + std::string(s) + "': expected " + known);
+}
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::string format_point(const Vec3& p) {
+  std::ostringstream os;
+  os.precision(4);
+  os << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+  return os.str();
+}
+
+}  // namespace
+
+PlannerKind parse_planner_kind(std::string_view s, std::string_view what) {
+  return parse_enum(s, what, std::array{PlannerKind::kGrid, PlannerKind::kOctree});
+}
+Heuristic parse_heuristic(std::string_view s, std::string_view what) {
+  return parse_enum(s, what,
+                    std::array{Heuristic::kManhattan, Heuristic::kEuclidean, Heuristic::kOctile});
+}
+PenaltyMode parse_penalty(std::string_view s, std::string_view what) {
+  return parse_enum(s, what, std::array{PenaltyMode::kPriority, PenaltyMode::kAccumulated});
+}
+NeighborMode parse_neighbors(std::string_view s, std::string_view what) {
+  return parse_enum(s, what, std::array{NeighborMode::kPaper, NeighborMode::kComplete});
+}
+
+PlannerParams parse_planner_params(const std::string& yaml_text, const std::string& source,
+                                   PlannerParams p) {
+  if (yaml_text.empty()) return p;
+  YAML::Node node;
+  try {
+    node = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(source + ": field 'planner': " + e.msg);
+  }
+  if (node.IsNull()) return p;
+  const yaml::Context ctx{source, "planner"};
+  yaml::require_keys(node, ctx,
+                     {"planner", "alpha", "heuristic", "penalty", "neighbors", "max_expansions",
+                      "timeout_ms", "snap_tolerance_m", "shortcut"});
+  const auto field = [&](std::string_view key) { return ctx.where(key); };
+  if (node["planner"]) {
+    p.planner = parse_planner_kind(yaml::get_string(node, ctx, "planner"), field("planner"));
+  }
+  p.alpha = yaml::get_double(node, ctx, "alpha", p.alpha);
+  yaml::require_non_negative(p.alpha, ctx, "alpha");
+  if (node["heuristic"]) {
+    p.heuristic = parse_heuristic(yaml::get_string(node, ctx, "heuristic"), field("heuristic"));
+  }
+  if (node["penalty"]) {
+    p.penalty = parse_penalty(yaml::get_string(node, ctx, "penalty"), field("penalty"));
+  }
+  if (node["neighbors"]) {
+    p.neighbors = parse_neighbors(yaml::get_string(node, ctx, "neighbors"), field("neighbors"));
+  }
+  const double max_exp = yaml::get_double(node, ctx, "max_expansions", double(p.max_expansions));
+  yaml::require_positive(max_exp, ctx, "max_expansions");
+  p.max_expansions = std::uint64_t(max_exp);
+  p.timeout_ms = yaml::get_double(node, ctx, "timeout_ms", p.timeout_ms);
+  yaml::require_positive(p.timeout_ms, ctx, "timeout_ms");
+  p.snap_tolerance_m = yaml::get_double(node, ctx, "snap_tolerance_m", p.snap_tolerance_m);
+  yaml::require_non_negative(p.snap_tolerance_m, ctx, "snap_tolerance_m");
+  p.shortcut = yaml::get_bool(node, ctx, "shortcut", p.shortcut);
+  return p;
+}
+
+PlanningMap PlanningMap::build(const worlds::World& world, const worlds::VoxelizeOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  PlanningMap m;
+  m.grid = world.grid;
+  m.source = world.source;
+  m.voxels = worlds::voxelize(world, options);
+  m.surfaces = SurfaceIndex(m.voxels, world.floor);
+  m.voxelize_ms = ms_since(t0);
+  return m;
+}
+
+namespace {
+
+// A vehicle may start or end on cell c when it rests on a surface there.
+bool valid_endpoint(const PlanningMap& map, const CellLimits& limits, const CellIndex& c) {
+  if (!map.grid.contains(c) || map.voxels.occupancy.occupied(c)) return false;
+  const auto s = map.surfaces.below(c.x, c.y, c.z);
+  return s && s->z == c.z && limits.supports(*s, 0);
+}
+
+Endpoint resolve_endpoint(const PlanningMap& map, const CellLimits& limits, const Vec3& p,
+                          double tolerance_m, const std::string& name) {
+  Endpoint e;
+  e.requested_m = p;
+  const auto b = map.grid.bounds();
+  if (!p.allFinite() || !b.contains(p)) {
+    throw InputError(map.source + ": " + name + " " + format_point(p) + " m is outside the map " +
+                     format_point(b.min) + " .. " + format_point(b.max));
+  }
+  CellIndex c = map.grid.cell_of(p);
+  for (int k = 0; k < 3; ++k) {  // the far faces of the map belong to the last cell
+    std::int32_t& v = k == 0 ? c.x : (k == 1 ? c.y : c.z);
+    v = std::min(v, map.grid.size_cells[std::size_t(k)] - 1);
+  }
+  const double res = map.grid.resolution_m;
+  // A point in free space stands on the surface under it.
+  if (!map.voxels.occupancy.occupied(c)) {
+    if (const auto s = map.surfaces.below(c.x, c.y, c.z); s && limits.supports(*s, 0)) {
+      c.z = s->z;
+    }
+  }
+  if (!valid_endpoint(map, limits, c)) {
+    const std::int32_t r = std::int32_t(std::ceil(tolerance_m / res));
+    const CellIndex orig = c;
+    double best = std::numeric_limits<double>::infinity();
+    for (std::int32_t dz = -r; dz <= r; ++dz) {
+      for (std::int32_t dy = -r; dy <= r; ++dy) {
+        for (std::int32_t dx = -r; dx <= r; ++dx) {
+          const CellIndex q{orig.x + dx, orig.y + dy, orig.z + dz};
+          const double d = (map.grid.cell_center(q) - p).norm();
+          if (d < best && d <= tolerance_m + 0.5 * res * std::sqrt(3.0) &&
+              valid_endpoint(map, limits, q)) {
+            best = d;
+            c = q;
+          }
+        }
+      }
+    }
+    const bool inside = map.voxels.occupancy.occupied(orig);
+    const std::string why = inside ? "lies inside an obstacle" : "is not on a surface the vehicle can stand on";
+    if (!std::isfinite(best)) {
+      std::ostringstream os;
+      os << map.source << ": " << name << " " << format_point(p) << " m " << why
+         << " and no valid cell lies within " << tolerance_m << " m (snap_tolerance_m)";
+      throw InputError(os.str());
+    }
+    std::ostringstream os;
+    os << name << " " << format_point(p) << " m " << why << "; snapped to "
+       << format_point(map.grid.cell_center(c)) << " m";
+    e.note = os.str();
+  }
+  e.cell = c;
+  e.level = c.z;
+  e.used_m = map.grid.cell_center(c);
+  e.snapped_m = (e.used_m - p).head<2>().norm();
+  return e;
+}
+
+PlanStatus to_plan_status(SearchStatus s) {
+  switch (s) {
+    case SearchStatus::kFound: return PlanStatus::kOk;
+    case SearchStatus::kNoPath: return PlanStatus::kNoPath;
+    case SearchStatus::kExpansionLimit: return PlanStatus::kExpansionLimit;
+    case SearchStatus::kTimeout: return PlanStatus::kTimeout;
+  }
+  return PlanStatus::kNoPath;
+}
+
+template <class Graph>
+void collect(PlanResult& r, const Graph& graph, const SearchResult<typename Graph::NodeId>& s,
+             const PlanningMap& map, std::vector<RawNode>& raw) {
+  r.status = to_plan_status(s.status);
+  r.cost = s.cost;
+  r.stats.search_ms = s.search_ms;
+  r.stats.expanded = s.expanded;
+  r.stats.generated = s.generated;
+  r.stats.search_bytes = s.search_bytes;
+  for (auto id : s.nodes) {
+    const Vec3 p = map.grid.origin_m + graph.point(id).template cast<double>();
+    raw.push_back({p, graph.level(id)});
+  }
+}
+
+// A leaf's point can stand where the straight drive to the next leaf's point meets a drop
+// or a wall the leaves' boxes do not show (a big leaf over a box edge). Such edges are
+// re-planned on the fine grid inside the two leaves' boxes, so the path stays drivable.
+std::vector<RawNode> repair_leaf_edges(const PlanningMap& map, const CellLimits& cl,
+                                       const SearchParams& sp, const std::vector<RawNode>& raw,
+                                       const std::vector<OctreeKey>& keys, std::size_t& repaired) {
+  const double res = map.grid.resolution_m;
+  const auto xy = [&](const RawNode& n) -> Eigen::Vector2d {
+    return ((n.point_m - map.grid.origin_m) / res).head<2>();
+  };
+  std::vector<RawNode> out{raw.front()};
+  std::unique_ptr<GridGraph> grid;  // allocated on the first repair only
+  for (std::size_t i = 1; i < raw.size(); ++i) {
+    const RawNode &a = raw[i - 1], &b = raw[i];
+    if (walkable(map.surfaces, cl, xy(a), xy(b), a.level, b.level)) {
+      out.push_back(b);
+      continue;
+    }
+    if (!grid) grid = std::make_unique<GridGraph>(map.voxels.occupancy, map.surfaces, cl);
+    const OctreeKey &ka = keys[i - 1], &kb = keys[i];
+    const auto cell_of = [&](const RawNode& n) {
+      const CellIndex c = map.grid.cell_of(n.point_m);
+      return CellIndex{c.x, c.y, n.level};
+    };
+    const CellIndex ca = cell_of(a), cb = cell_of(b);
+    GridGraph& g = *grid;
+    SearchResult<GridGraph::NodeId> local;
+    if (g.support(ca).valid && g.support(cb).valid) {
+      // The two boxes plus a margin; wider only if the detour needs it.
+      for (std::int32_t margin : {2, 8, 32}) {
+        g.restrict_to({std::min(ka.x, kb.x) - margin, std::min(ka.y, kb.y) - margin,
+                       std::min(ka.z, kb.z) - margin},
+                      {std::max(ka.x + ka.size(), kb.x + kb.size()) + margin,
+                       std::max(ka.y + ka.size(), kb.y + kb.size()) + margin,
+                       std::max(ka.z + ka.size(), kb.z + kb.size()) + margin});
+        local = astar(g, g.id(ca), g.id(cb), sp);
+        if (local.status == SearchStatus::kFound) break;
+      }
+    }
+    if (local.status != SearchStatus::kFound) {
+      out.push_back(b);  // left for the drape to report as a violation
+      continue;
+    }
+    ++repaired;
+    for (std::size_t k = 1; k + 1 < local.nodes.size(); ++k) {
+      const auto id = local.nodes[k];
+      out.push_back({map.grid.origin_m + g.point(id).cast<double>(), g.level(id)});
+    }
+    out.push_back(b);
+  }
+  return out;
+}
+
+}  // namespace
+
+PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
+                const vehicles::PlannerLimits& limits, const PlannerParams& params) {
+  PlanResult r;
+  r.planner = params.planner;
+  const CellLimits cl = CellLimits::from(limits, map.grid.resolution_m);
+  r.start = resolve_endpoint(map, cl, start_m, params.snap_tolerance_m, "start");
+  r.goal = resolve_endpoint(map, cl, goal_m, params.snap_tolerance_m, "goal");
+  r.stats.voxelize_ms = map.voxelize_ms;
+
+  SearchParams sp;
+  sp.alpha = params.alpha;
+  sp.heuristic = params.heuristic;
+  sp.penalty = params.penalty;
+  sp.max_expansions = params.max_expansions;
+  sp.timeout_ms = params.timeout_ms;
+
+  std::vector<RawNode> raw;
+  if (params.planner == PlannerKind::kGrid) {
+    GridGraph graph(map.voxels.occupancy, map.surfaces, cl);
+    graph.support(r.start.cell);
+    graph.support(r.goal.cell);
+    const auto s = astar(graph, graph.id(r.start.cell), graph.id(r.goal.cell), sp);
+    collect(r, graph, s, map, raw);
+    r.stats.leaves = map.grid.cell_count();
+    r.stats.structure_bytes = map.voxels.occupancy.memory_bytes() + map.surfaces.memory_bytes();
+  } else {
+    const auto t0 = std::chrono::steady_clock::now();
+    const Octree tree(map.voxels.occupancy);
+    r.stats.build_ms = ms_since(t0);
+    OctreeGraph graph(tree, map.surfaces, cl, map.grid.resolution_m, params.neighbors);
+    const OctreeLeaf start_leaf = tree.locate(r.start.cell);
+    const OctreeLeaf goal_leaf = tree.locate(r.goal.cell);
+    graph.add(start_leaf, &r.start.cell);
+    graph.add(goal_leaf, &r.goal.cell);
+    std::vector<OctreeKey> keys;
+    if (start_leaf.slot == goal_leaf.slot) {
+      // One leaf holds both: free and supported, so the straight move is the path.
+      r.status = PlanStatus::kOk;
+      raw.push_back({r.start.used_m, r.start.level});
+      raw.push_back({r.goal.used_m, r.goal.level});
+      keys = {start_leaf.key, start_leaf.key};
+    } else {
+      const auto s = astar(graph, start_leaf.slot, goal_leaf.slot, sp);
+      collect(r, graph, s, map, raw);
+      for (auto id : s.nodes) keys.push_back(graph.key(id));
+    }
+    if (r.status == PlanStatus::kOk) {
+      const auto t1 = std::chrono::steady_clock::now();
+      raw = repair_leaf_edges(map, cl, sp, raw, keys, r.stats.repaired_edges);
+      r.stats.search_ms += ms_since(t1);
+    }
+    r.stats.leaves = tree.leaf_count();
+    r.stats.structure_bytes = tree.memory_bytes() + map.surfaces.memory_bytes();
+  }
+  r.stats.total_ms = r.stats.build_ms + r.stats.search_ms;
+
+  if (r.status == PlanStatus::kOk) {
+    for (const RawNode& n : raw) r.raw_path.push_back(n.point_m);
+    for (std::size_t i = 1; i < r.raw_path.size(); ++i) {
+      r.raw_length_m += (r.raw_path[i] - r.raw_path[i - 1]).norm();
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    DrapeOptions dopt;
+    dopt.shortcut = params.shortcut;
+    r.path = drape(raw, map.surfaces, map.grid, cl, dopt);
+    r.stats.drape_ms = ms_since(t0);
+  }
+  return r;
+}
+
+}  // namespace groundstar::planner

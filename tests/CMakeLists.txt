@@ -1,0 +1,26 @@
+include(GoogleTest)
+
+# gs_add_test(<name> SOURCES a.cpp ... LIBS lib ...): one GoogleTest binary, run by ctest.
+function(gs_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    GS_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    GS_CLI_PATH="$<TARGET_FILE:groundstar>")
+  groundstar_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+gs_add_test(worlds_tests
+  SOURCES worlds/mesh_io_test.cpp worlds/primitives_test.cpp worlds/scene_test.cpp
+          worlds/voxelizer_test.cpp worlds/builtin_scenes_test.cpp
+  LIBS groundstar::worlds)
+gs_add_test(vehicles_tests SOURCES vehicles/vehicle_test.cpp LIBS groundstar::vehicles)
+gs_add_test(planner_tests
+  SOURCES planner/surface_index_test.cpp planner/octree_test.cpp planner/search_test.cpp
+          planner/drape_test.cpp planner/planner_test.cpp
+  LIBS groundstar::planner groundstar::worlds)
+gs_add_test(cli_tests SOURCES apps/cli_test.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(cli_tests groundstar)

@@ -1,0 +1,134 @@
+// End-to-end checks of the groundstar command line: exit codes, messages, JSON fields.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Output {
+  int code = -1;
+  std::string out;  // stdout and stderr
+};
+
+Output run(const std::string& args) {
+  const std::string cmd = std::string(GS_CLI_PATH) + " " + args + " 2>&1";
+  Output r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), int(buf.size()), p)) r.out += buf.data();
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("gs_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
+            "_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+    return dir_ / name;
+  }
+  fs::path dir_;
+};
+
+TEST_F(Cli, PlanWritesTheDocumentedJson) {
+  const fs::path json = dir_ / "plan.json";
+  const Output r = run("plan paper-s2 --planner octree --json " + json.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("status   ok"), std::string::npos) << r.out;
+  std::ifstream in(json);
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_EQ(j["planner"], "octree");
+  for (const char* key : {"path_length_m", "path_length_cells", "path", "raw_path", "segments",
+                          "climbs", "stats"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  for (const char* key : {"voxelize_ms", "build_ms", "search_ms", "total_ms", "expanded", "leaves",
+                          "structure_bytes", "search_bytes"}) {
+    EXPECT_TRUE(j["stats"].contains(key)) << key;
+  }
+  EXPECT_DOUBLE_EQ(j["stats"]["total_ms"].get<double>(),
+                   j["stats"]["build_ms"].get<double>() + j["stats"]["search_ms"].get<double>());
+  EXPECT_FALSE(j["climbs"].empty());
+  EXPECT_NEAR(j["path_length_cells"].get<double>(), j["path_length_m"].get<double>() / 0.5, 1e-9);
+  EXPECT_FALSE(fs::exists(json.string() + ".tmp." + std::to_string(::getpid())));
+}
+
+TEST_F(Cli, NoPathExitsTwo) {
+  // A pen of tall walls around the goal.
+  const fs::path scene = write("pen.yaml", R"(
+map: {resolution_m: 1.0, size_cells: [20, 20, 10]}
+floor: true
+primitives:
+  - box: {min_m: [10, 10, 0], max_m: [16, 11, 8]}
+  - box: {min_m: [10, 15, 0], max_m: [16, 16, 8]}
+  - box: {min_m: [10, 10, 0], max_m: [11, 16, 8]}
+  - box: {min_m: [15, 10, 0], max_m: [16, 16, 8]}
+start_m: [2, 2, 0]
+goal_m: [13, 13, 0]
+vehicle: ugv-small
+)");
+  const Output r = run("plan " + scene.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("no_path"), std::string::npos);
+}
+
+TEST_F(Cli, BadInputExitsOneWithOneClearLine) {
+  struct Case {
+    std::string args, expect;
+  };
+  const fs::path bad_field = write("bad.yaml", "map: {resolution_m: -2, size_cells: [4, 4, 4]}\nfloor: true\n");
+  const fs::path garbage = write("broken.stl", "this is not a mesh at all");
+  const Case cases[] = {
+      {"plan no-such-scene", "no-such-scene"},
+      {"plan " + bad_field.string(), "resolution_m"},
+      {"plan " + garbage.string(), "broken.stl"},
+      {"plan paper-s1 --start 1,2", "--start"},
+      {"plan paper-s1 --start 500,2,0", "outside the map"},
+      {"plan paper-s1 --heuristic fast", "fast"},
+      {"plan paper-s1 --resolution 0", "--resolution"},
+      {"plan paper-s1 --vehicle nope.yaml", "nope.yaml"},
+      {"bench nothing", "nothing"},
+  };
+  for (const Case& c : cases) {
+    const Output r = run(c.args);
+    EXPECT_EQ(r.code, 1) << c.args << "\n" << r.out;
+    EXPECT_NE(r.out.find(c.expect), std::string::npos) << c.args << "\n" << r.out;
+    EXPECT_EQ(r.out.find("terminate"), std::string::npos) << "crashed: " << c.args;
+  }
+}
+
+TEST_F(Cli, BenchPaperWritesOneRecordPerSceneAndPlanner) {
+  const fs::path json = dir_ / "bench.json";
+  const Output r = run("bench paper --repeat 1 --json " + json.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("Table 1"), std::string::npos);
+  std::ifstream in(json);
+  const auto j = nlohmann::json::parse(in);
+  ASSERT_EQ(j.size(), 8u);  // 2 settings x 2 scenes x 2 planners
+  for (const auto& rec : j) {
+    for (const char* key : {"scene", "planner", "path_length_m", "total_ms", "structure_bytes"}) {
+      EXPECT_TRUE(rec.contains(key)) << key;
+    }
+  }
+}
+
+}  // namespace

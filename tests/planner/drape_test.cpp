@@ -1,0 +1,85 @@
+#include "groundstar/planner/drape.hpp"
+
+#include <gtest/gtest.h>
+
+#include "groundstar/planner/planner.hpp"
+#include "test_worlds.hpp"
+
+namespace groundstar::planner {
+namespace {
+
+CellLimits cells(int step, int clearance = 1) {
+  CellLimits l;
+  l.max_step_cells = step;
+  l.max_gap_cells = std::max(0, step - 1);
+  l.clearance_cells = clearance;
+  l.max_slope_rad = 0.6f;
+  return l;
+}
+
+TEST(Drape, LabelsGroundClimbObstacleDescent) {
+  // A 2-cell box from x = 5 to 8 across the map.
+  const auto world = testing::box_world({14, 4, 6}, {{5, 0, 8, 4, 2}});
+  const auto map = PlanningMap::build(world);
+  const std::vector<RawNode> raw = {{{0.5, 1.5, 0.5}, 0}, {{6.5, 1.5, 2.5}, 2}, {{13.5, 1.5, 0.5}, 0}};
+  const DrapedPath d = drape(raw, map.surfaces, map.grid, cells(2));
+  ASSERT_EQ(d.segments.size(), 5u);
+  const SegmentKind kinds[] = {SegmentKind::kGround, SegmentKind::kClimb, SegmentKind::kObstacle,
+                               SegmentKind::kDescent, SegmentKind::kGround};
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_EQ(d.segments[i].kind, kinds[i]) << i;
+  EXPECT_DOUBLE_EQ(d.segments[1].height_change_m, 2.0);
+  EXPECT_DOUBLE_EQ(d.segments[3].height_change_m, -2.0);
+  EXPECT_DOUBLE_EQ(d.segments[1].from.x(), 5.0);  // the climb is at the box's face
+  ASSERT_EQ(d.climbs.size(), 1u);
+  EXPECT_DOUBLE_EQ(d.climbs[0].at_m, 4.5);
+  EXPECT_DOUBLE_EQ(d.length_m, 13.0 + 4.0);
+  EXPECT_EQ(d.limit_violations, 0);
+}
+
+TEST(Drape, ShortcutsNeverCrossTallObstaclesOrAddClimbs) {
+  // Raw path goes around a tall box and beside a low one; the shortcut may cut neither.
+  const auto world = testing::box_world({20, 20, 10}, {{6, 6, 12, 12, 8}, {2, 13, 5, 16, 1}});
+  const auto map = PlanningMap::build(world);
+  std::vector<RawNode> raw;
+  for (int x = 1; x <= 15; ++x) raw.push_back({{x + 0.5, 4.5, 0.5}, 0});
+  for (int y = 5; y <= 15; ++y) raw.push_back({{15.5, y + 0.5, 0.5}, 0});
+  const DrapedPath d = drape(raw, map.surfaces, map.grid, cells(1));
+  EXPECT_TRUE(d.climbs.empty());
+  for (const Vec3& p : d.points) EXPECT_DOUBLE_EQ(p.z(), 0.0);
+  // The corner is cut, but the path stays clear of the tall box [6, 12]^2.
+  EXPECT_LT(d.length_m, 14.0 + 11.0);
+  for (std::size_t i = 1; i < d.points.size(); ++i) {
+    for (double t = 0; t <= 1.0; t += 0.01) {
+      const Vec3 p = d.points[i - 1] + t * (d.points[i] - d.points[i - 1]);
+      EXPECT_FALSE(p.x() > 6 && p.x() < 12 && p.y() > 6 && p.y() < 12) << p.transpose();
+    }
+  }
+}
+
+TEST(Drape, RampStaircaseIsASlopeNotAClimb) {
+  worlds::World w;
+  w.source = "ramp";
+  w.grid.resolution_m = 0.1;
+  w.grid.size_cells = {60, 10, 10};
+  w.floor = true;
+  worlds::RampSpec r;
+  r.origin_m = Vec3(1.0, 0.5, 0.0);
+  r.length_m = 3.0;
+  r.width_m = 1.0;
+  r.height_m = 0.5;
+  w.add_part(worlds::make_ramp(r), "ramp");
+  const auto map = PlanningMap::build(w);
+  vehicles::PlannerLimits l;
+  l.max_step_m = 0.1;
+  l.clearance_m = 0.2;
+  l.max_slope_deg = 20;
+  PlannerParams p;
+  p.planner = PlannerKind::kGrid;
+  const auto res = plan(map, {0.25, 0.55, 0}, {3.95, 0.55, 0.5}, l, p);
+  ASSERT_EQ(res.status, PlanStatus::kOk);
+  EXPECT_TRUE(res.path.climbs.empty());
+  EXPECT_NEAR(res.path.points.back().z(), 0.5, 0.11);
+}
+
+}  // namespace
+}  // namespace groundstar::planner

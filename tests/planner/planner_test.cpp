@@ -1,0 +1,217 @@
+#include "groundstar/planner/planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "groundstar/worlds/builtin_scenes.hpp"
+#include "support/test_util.hpp"
+#include "test_worlds.hpp"
+
+namespace groundstar::planner {
+namespace {
+
+using ::groundstar::testing::FailsWith;
+
+vehicles::PlannerLimits limits(double step_m, double clearance_m = 1.0) {
+  vehicles::PlannerLimits l;
+  l.max_step_m = step_m;
+  l.clearance_m = clearance_m;
+  l.max_slope_deg = 30.0;
+  return l;
+}
+
+PlannerParams params(PlannerKind kind, double alpha = 1.0,
+                     PenaltyMode penalty = PenaltyMode::kPriority) {
+  PlannerParams p;
+  p.planner = kind;
+  p.alpha = alpha;
+  p.penalty = penalty;
+  return p;
+}
+
+class BothPlanners : public ::testing::TestWithParam<PlannerKind> {};
+INSTANTIATE_TEST_SUITE_P(Planner, BothPlanners,
+                         ::testing::Values(PlannerKind::kGrid, PlannerKind::kOctree),
+                         [](const auto& param_info) { return std::string(to_string(param_info.param)); });
+
+// Every horizontal piece of the draped path lies on a surface of the columns it crosses.
+void expect_on_surface(const PlanningMap& map, const DrapedPath& path) {
+  const double res = map.grid.resolution_m;
+  for (const PathSegment& s : path.segments) {
+    if (s.kind == SegmentKind::kClimb || s.kind == SegmentKind::kDescent) continue;
+    for (double t : {0.25, 0.5, 0.75}) {
+      const Vec3 p = s.from + t * (s.to - s.from);
+      // A point on a cell boundary may rest on either side's column.
+      bool on = false;
+      for (double ex : {-1e-9, 1e-9}) {
+        for (double ey : {-1e-9, 1e-9}) {
+          const CellIndex c = map.grid.cell_of(p + Vec3(ex, ey, 0));
+          if (!map.grid.contains({c.x, c.y, 0})) continue;
+          for (std::size_t k = 0; k < map.surfaces.surface_count(c.x, c.y); ++k) {
+            on |= std::abs(map.surfaces.surface(c.x, c.y, k)->z * res -
+                           (p.z() - map.grid.origin_m.z())) < 1e-6;
+          }
+        }
+      }
+      EXPECT_TRUE(on) << "point (" << p.transpose() << ") is not on a surface";
+    }
+  }
+}
+
+TEST_P(BothPlanners, FlatFloorGivesTheStraightLine) {
+  const auto world = testing::box_world({32, 16, 8}, {});
+  const auto map = PlanningMap::build(world);
+  const auto r = plan(map, {0.5, 0.5, 0}, {31.5, 15.5, 0}, limits(1.0), params(GetParam()));
+  ASSERT_EQ(r.status, PlanStatus::kOk);
+  EXPECT_NEAR(r.path.length_m, std::hypot(31.0, 15.0), 1e-6);
+  EXPECT_TRUE(r.path.climbs.empty());
+  for (const Vec3& p : r.path.points) EXPECT_DOUBLE_EQ(p.z(), 0.0);
+}
+
+TEST_P(BothPlanners, ClimbsAStepUpToTheLimitAndNeverHigher) {
+  // A wall across the whole map: the only way on is over it.
+  for (int h = 1; h <= 4; ++h) {
+    const auto world = testing::box_world({24, 12, 10}, {{10, 0, 13, 12, h}});
+    const auto map = PlanningMap::build(world);
+    const auto r = plan(map, {2.5, 6.5, 0}, {21.5, 6.5, 0}, limits(3.0), params(GetParam()));
+    if (h <= 3) {
+      ASSERT_EQ(r.status, PlanStatus::kOk) << "height " << h;
+      ASSERT_EQ(r.path.climbs.size(), 1u);
+      EXPECT_DOUBLE_EQ(r.path.climbs[0].height_m, double(h));
+      EXPECT_EQ(r.path.limit_violations, 0);
+      expect_on_surface(map, r.path);
+    } else {
+      EXPECT_EQ(r.status, PlanStatus::kNoPath) << "a 4 m wall must not be climbed with a 3 m limit";
+    }
+  }
+}
+
+TEST_P(BothPlanners, NoStepAboveTheLimitOnRandomWorlds) {
+  int planned = 0;
+  for (std::uint64_t seed = 1; seed <= 25; ++seed) {
+    const auto world = testing::random_world(seed, {28, 28, 12}, 14, 6);
+    const auto map = PlanningMap::build(world);
+    const double step = double(1 + seed % 3);
+    PlanResult r;
+    try {
+      r = plan(map, {0.5, 0.5, 0}, {27.5, 27.5, 0}, limits(step), params(GetParam()));
+    } catch (const InputError&) {
+      continue;  // a box covers an endpoint and no cell is near enough
+    }
+    if (r.status != PlanStatus::kOk) continue;
+    ++planned;
+    EXPECT_LE(r.path.max_step_m, step + 1e-9) << "seed " << seed;
+    EXPECT_EQ(r.path.limit_violations, 0) << "seed " << seed;
+    for (const Climb& c : r.path.climbs) EXPECT_LE(c.height_m, step + 1e-9);
+    expect_on_surface(map, r.path);
+  }
+  EXPECT_GT(planned, 10);
+}
+
+TEST(Planner, AccumulatedPenaltyTradesClimbsForDetours) {
+  // A climbable 2 m wall with a gap at its end; over it is shorter, around it stays low.
+  // (r is measured from node centres, so even ground nodes pay alpha * res / 2 per metre.)
+  const auto world = testing::box_world({30, 30, 8}, {{14, 0, 16, 28, 2}});
+  const auto map = PlanningMap::build(world);
+  const Vec3 a(5.5, 22.5, 0), b(25.5, 22.5, 0);
+  const auto over = plan(map, a, b, limits(2.0), params(PlannerKind::kGrid, 0.0, PenaltyMode::kAccumulated));
+  const auto around =
+      plan(map, a, b, limits(2.0), params(PlannerKind::kGrid, 20.0, PenaltyMode::kAccumulated));
+  ASSERT_EQ(over.status, PlanStatus::kOk);
+  ASSERT_EQ(around.status, PlanStatus::kOk);
+  EXPECT_EQ(over.path.climbs.size(), 1u);
+  EXPECT_TRUE(around.path.climbs.empty());
+  EXPECT_GT(around.raw_length_m, over.raw_length_m);
+  // With alpha = 0 the cost is the raw length: the shortest path on the graph.
+  EXPECT_NEAR(over.cost, over.raw_length_m, 1e-3);
+}
+
+TEST(Planner, LargeAlphaKeepsRawNodesOnTheSurface) {
+  // With alpha large, a node floats only where a climb needs it.
+  const auto world = testing::box_world({30, 12, 8}, {{12, 0, 14, 12, 2}});
+  const auto map = PlanningMap::build(world);
+  const auto r = plan(map, {2.5, 6.5, 0}, {27.5, 6.5, 0}, limits(2.0),
+                      params(PlannerKind::kGrid, 50.0, PenaltyMode::kAccumulated));
+  ASSERT_EQ(r.status, PlanStatus::kOk);
+  int floating = 0;
+  for (const Vec3& p : r.raw_path) floating += p.z() > 0.5 + 1e-9 && (p.x() < 11 || p.x() > 15);
+  EXPECT_EQ(floating, 0);
+}
+
+TEST(Planner, PaperScenarioTwoClimbsAndOneDoesNot) {
+  for (auto kind : {PlannerKind::kGrid, PlannerKind::kOctree}) {
+    for (const char* name : {"paper-s1", "paper-s2"}) {
+      const auto world = worlds::builtin_scene(name);
+      const auto map = PlanningMap::build(world);
+      const auto vehicle = vehicles::builtin_vehicle("paper-robot");
+      const auto r = plan(map, *world.start_m, *world.goal_m, vehicle.limits, params(kind));
+      ASSERT_EQ(r.status, PlanStatus::kOk) << name;
+      if (std::string_view(name) == "paper-s1") {
+        EXPECT_TRUE(r.path.climbs.empty()) << to_string(kind);
+      } else {
+        EXPECT_FALSE(r.path.climbs.empty()) << to_string(kind);
+      }
+      EXPECT_LE(r.path.max_step_m, vehicle.limits.max_step_m + 1e-9);
+      EXPECT_EQ(r.path.limit_violations, 0);
+      expect_on_surface(map, r.path);
+    }
+  }
+}
+
+TEST_P(BothPlanners, UnreachableGoalIsNoPathQuickly) {
+  // The goal sits in a pen of tall walls.
+  const auto world = testing::box_world(
+      {40, 40, 12}, {{20, 20, 30, 21, 10}, {20, 29, 30, 30, 10}, {20, 20, 21, 30, 10}, {29, 20, 30, 30, 10}});
+  const auto map = PlanningMap::build(world);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = plan(map, {2.5, 2.5, 0}, {25.5, 25.5, 0}, limits(1.0), params(GetParam()));
+  EXPECT_EQ(r.status, PlanStatus::kNoPath);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+}
+
+TEST_P(BothPlanners, SameInputsSamePath) {
+  const auto world = worlds::builtin_scene("paper-s2");
+  const auto map = PlanningMap::build(world);
+  const auto l = vehicles::builtin_vehicle("paper-robot").limits;
+  const auto a = plan(map, *world.start_m, *world.goal_m, l, params(GetParam()));
+  const auto b = plan(map, *world.start_m, *world.goal_m, l, params(GetParam()));
+  EXPECT_EQ(a.raw_path, b.raw_path);
+  EXPECT_EQ(a.path.points, b.path.points);
+  EXPECT_EQ(a.stats.expanded, b.stats.expanded);
+}
+
+TEST(Planner, BadEndpointsAreClearErrors) {
+  const auto world = testing::box_world({20, 20, 10}, {{8, 8, 12, 12, 6}});
+  const auto map = PlanningMap::build(world);
+  const auto p = params(PlannerKind::kOctree);
+  EXPECT_TRUE(FailsWith([&] { plan(map, {-1, 2, 0}, {18, 18, 0}, limits(1.0), p); },
+                        {"test-world", "start", "outside the map"}));
+  EXPECT_TRUE(FailsWith([&] { plan(map, {2, 2, 0}, {18, 25, 0}, limits(1.0), p); },
+                        {"goal", "outside the map"}));
+  // Deep inside the box: nothing valid within the 1 m snap tolerance.
+  EXPECT_TRUE(FailsWith([&] { plan(map, {10, 10, 1}, {18, 18, 0}, limits(1.0), p); },
+                        {"start", "inside an obstacle", "snap_tolerance_m"}));
+  // Just inside its face: snapped to the floor beside it, and said so.
+  const auto r = plan(map, {8.2, 10.5, 0}, {18, 18, 0}, limits(1.0), p);
+  EXPECT_EQ(r.status, PlanStatus::kOk);
+  EXPECT_NE(r.start.note.find("snapped"), std::string::npos);
+  EXPECT_NEAR(r.start.used_m.x(), 7.5, 1e-9);
+}
+
+TEST(PlannerParams, ParsesYamlAndRejectsBadFields) {
+  const auto p = parse_planner_params("{planner: grid, alpha: 2.5, heuristic: octile}", "s.yaml");
+  EXPECT_EQ(p.planner, PlannerKind::kGrid);
+  EXPECT_DOUBLE_EQ(p.alpha, 2.5);
+  EXPECT_EQ(p.heuristic, Heuristic::kOctile);
+  EXPECT_TRUE(FailsWith([] { parse_planner_params("{alpha: -1}", "s.yaml"); },
+                        {"s.yaml", "planner.alpha", "-1"}));
+  EXPECT_TRUE(FailsWith([] { parse_planner_params("{heuristic: astar}", "s.yaml"); },
+                        {"s.yaml", "planner.heuristic", "astar"}));
+  EXPECT_TRUE(FailsWith([] { parse_planner_params("{alpah: 1}", "s.yaml"); },
+                        {"s.yaml", "planner.alpah", "unknown"}));
+}
+
+}  // namespace
+}  // namespace groundstar::planner

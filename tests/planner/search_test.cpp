@@ -1,0 +1,174 @@
+#include "groundstar/planner/search.hpp"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <map>
+#include <queue>
+
+#include "groundstar/planner/graphs.hpp"
+#include "groundstar/planner/octree.hpp"
+#include "test_worlds.hpp"
+
+namespace groundstar::planner {
+namespace {
+
+// Textbook Dijkstra with a std::map, sharing nothing with the A* engine but the graph.
+template <class Graph>
+double dijkstra(Graph& graph, typename Graph::NodeId start, typename Graph::NodeId goal,
+                double alpha) {
+  using Id = typename Graph::NodeId;
+  std::map<Id, double> dist{{start, 0.0}};
+  using Item = std::pair<double, Id>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  open.push({0.0, start});
+  while (!open.empty()) {
+    const auto [d, u] = open.top();
+    open.pop();
+    if (d > dist[u]) continue;
+    if (u == goal) return d;
+    graph.for_each_neighbor(u, [&](Id v, float len) {
+      const double nd = d + double(len) * (1.0 + alpha * double(graph.penalty_r(v)));
+      auto it = dist.find(v);
+      if (it == dist.end() || nd < it->second) {
+        dist[v] = nd;
+        open.push({nd, v});
+      }
+    });
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+struct Case {
+  worlds::World world;
+  PlanningMap map;
+  vehicles::PlannerLimits limits;
+};
+
+Case make_case(std::uint64_t seed) {
+  testing::Rng rng(seed);
+  Case c{testing::random_world(seed, {rng.uniform(8, 24), rng.uniform(8, 24), 8},
+                               rng.uniform(2, 12), 5),
+         {},
+         {}};
+  c.map = PlanningMap::build(c.world);
+  c.limits.max_step_m = double(rng.uniform(1, 3));
+  c.limits.clearance_m = 1.0;
+  c.limits.max_slope_deg = 30.0;
+  return c;
+}
+
+// Two random valid cells (on a surface), or false if the world has fewer than two.
+bool pick_endpoints(const Case& c, std::uint64_t seed, CellIndex& a, CellIndex& b) {
+  const CellLimits cl = CellLimits::from(c.limits, 1.0);
+  std::vector<CellIndex> valid;
+  const auto& g = c.world.grid;
+  for (int y = 0; y < g.size_cells[1]; ++y) {
+    for (int x = 0; x < g.size_cells[0]; ++x) {
+      for (std::size_t k = 0; k < c.map.surfaces.surface_count(x, y); ++k) {
+        const auto s = c.map.surfaces.surface(x, y, k);
+        if (s->z < g.size_cells[2] && cl.supports(*s, 0)) valid.push_back({x, y, s->z});
+      }
+    }
+  }
+  if (valid.size() < 2) return false;
+  testing::Rng rng(seed * 77);
+  a = valid[std::size_t(rng.uniform(0, int(valid.size()) - 1))];
+  b = valid[std::size_t(rng.uniform(0, int(valid.size()) - 1))];
+  return !(a == b);
+}
+
+TEST(AStar, GridCostEqualsDijkstraWithAdmissibleHeuristics) {
+  int found = 0, none = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    const Case c = make_case(seed);
+    CellIndex a, b;
+    if (!pick_endpoints(c, seed, a, b)) continue;
+    const CellLimits cl = CellLimits::from(c.limits, 1.0);
+    const double alpha = double(seed % 3);
+    GridGraph ref(c.map.voxels.occupancy, c.map.surfaces, cl);
+    ref.support(a);
+    const double d = dijkstra(ref, ref.id(a), ref.id(b), alpha);
+    for (Heuristic h : {Heuristic::kEuclidean, Heuristic::kOctile, Heuristic::kZero}) {
+      GridGraph graph(c.map.voxels.occupancy, c.map.surfaces, cl);
+      graph.support(a);
+      SearchParams p;
+      p.alpha = alpha;
+      p.heuristic = h;
+      p.penalty = PenaltyMode::kAccumulated;
+      const auto r = astar(graph, graph.id(a), graph.id(b), p);
+      if (std::isinf(d)) {
+        EXPECT_EQ(r.status, SearchStatus::kNoPath);
+        ++none;
+      } else {
+        ASSERT_EQ(r.status, SearchStatus::kFound) << "seed " << seed;
+        EXPECT_NEAR(r.cost, d, 1e-4 * d) << "seed " << seed << " " << to_string(h);
+        EXPECT_EQ(r.nodes.front(), graph.id(a));
+        EXPECT_EQ(r.nodes.back(), graph.id(b));
+        ++found;
+      }
+    }
+  }
+  EXPECT_GT(found, 30);
+  EXPECT_GT(none, 0);  // some random worlds wall the goal off
+}
+
+TEST(AStar, OctreeCostEqualsDijkstraOnTheLeafGraph) {
+  int found = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    const Case c = make_case(seed);
+    CellIndex a, b;
+    if (!pick_endpoints(c, seed, a, b)) continue;
+    const CellLimits cl = CellLimits::from(c.limits, 1.0);
+    const Octree tree(c.map.voxels.occupancy);
+    const OctreeLeaf la = tree.locate(a), lb = tree.locate(b);
+    if (la.slot == lb.slot) continue;
+    const auto make_graph = [&] {
+      OctreeGraph g(tree, c.map.surfaces, cl, 1.0, NeighborMode::kComplete);
+      g.add(la, &a);
+      g.add(lb, &b);
+      return g;
+    };
+    OctreeGraph ref = make_graph();
+    const double d = dijkstra(ref, la.slot, lb.slot, 1.0);
+    OctreeGraph graph = make_graph();
+    SearchParams p;
+    p.alpha = 1.0;
+    p.penalty = PenaltyMode::kAccumulated;
+    const auto r = astar(graph, la.slot, lb.slot, p);
+    if (std::isinf(d)) {
+      EXPECT_EQ(r.status, SearchStatus::kNoPath);
+    } else {
+      ASSERT_EQ(r.status, SearchStatus::kFound);
+      EXPECT_NEAR(r.cost, d, 1e-4 * d) << "seed " << seed;
+      ++found;
+    }
+  }
+  EXPECT_GT(found, 15);
+}
+
+TEST(AStar, ExpansionLimitStopsTheSearch) {
+  const Case c = make_case(3);
+  CellIndex a, b;
+  ASSERT_TRUE(pick_endpoints(c, 3, a, b));
+  GridGraph graph(c.map.voxels.occupancy, c.map.surfaces, CellLimits::from(c.limits, 1.0));
+  graph.support(a);
+  SearchParams p;
+  p.max_expansions = 2;
+  const auto r = astar(graph, graph.id(a), graph.id(b), p);
+  EXPECT_EQ(r.status, SearchStatus::kExpansionLimit);
+  EXPECT_LE(r.expanded, 2u);
+}
+
+TEST(Heuristics, OctileIsExactOnTheGridAndManhattanOverestimates) {
+  const Eigen::Vector3f a(0, 0, 0), b(3, 2, 1);
+  EXPECT_NEAR(heuristic_distance(Heuristic::kOctile, a, b), 1 + std::sqrt(2.0f) + std::sqrt(3.0f),
+              1e-5);
+  EXPECT_NEAR(heuristic_distance(Heuristic::kEuclidean, a, b), std::sqrt(14.0f), 1e-5);
+  EXPECT_FLOAT_EQ(heuristic_distance(Heuristic::kManhattan, a, b), 6.0f);
+  EXPECT_GT(heuristic_distance(Heuristic::kManhattan, a, b),
+            heuristic_distance(Heuristic::kOctile, a, b));
+}
+
+}  // namespace
+}  // namespace groundstar::planner

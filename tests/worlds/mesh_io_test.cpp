@@ -1,0 +1,301 @@
+#include "groundstar/worlds/mesh_io.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "groundstar/common/error.hpp"
+#include "support/test_util.hpp"
+
+namespace groundstar::worlds {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kMeshes = fs::path(GS_TEST_DATA_DIR) / "meshes";
+
+using ::groundstar::testing::FailsWith;
+
+// A fresh directory per test, removed afterwards.
+class TempDir : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("gs_mesh_io_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  fs::path write(const std::string& name, std::string_view bytes) const {
+    const fs::path p = dir_ / name;
+    std::ofstream(p, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
+    return p;
+  }
+
+  fs::path dir_;
+};
+
+// Every directed edge must appear once and its reverse once: closed and consistently wound.
+bool closed_and_consistent(const TriangleMesh& m) {
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> edges;
+  for (const auto& t : m.triangles) {
+    for (int k = 0; k < 3; ++k) ++edges[{t[k], t[(k + 1) % 3]}];
+  }
+  for (const auto& [e, n] : edges) {
+    const auto rev = edges.find({e.second, e.first});
+    if (n != 1 || rev == edges.end() || rev->second != 1) return false;
+  }
+  return true;
+}
+
+double signed_volume(const TriangleMesh& m) {
+  double v = 0.0;
+  for (const auto& t : m.triangles) {
+    v += m.vertices[t[0]].dot(m.vertices[t[1]].cross(m.vertices[t[2]])) / 6.0;
+  }
+  return v;
+}
+
+bool has_vertex(const TriangleMesh& m, const Vec3& p) {
+  return std::any_of(m.vertices.begin(), m.vertices.end(),
+                     [&](const Vec3& v) { return (v - p).norm() < 1e-6; });
+}
+
+void expect_bounds(const TriangleMesh& m, const Vec3& lo, const Vec3& hi) {
+  const Aabb b = m.bounds();
+  EXPECT_LT((b.min - lo).norm(), 1e-6) << b.min.transpose();
+  EXPECT_LT((b.max - hi).norm(), 1e-6) << b.max.transpose();
+}
+
+// --- every sample format loads as the same closed unit cube -------------------------------
+
+class CubeFormat : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(CubeFormat, LoadsAsClosedUnitCube) {
+  MeshLoadStats stats;
+  const TriangleMesh m = load_mesh_file(kMeshes / GetParam(), {}, stats);
+  EXPECT_EQ(m.triangles.size(), 12u);
+  EXPECT_EQ(m.vertices.size(), 8u);  // joined, whatever the format split by normals
+  expect_bounds(m, Vec3::Zero(), Vec3::Ones());
+  EXPECT_TRUE(closed_and_consistent(m));
+  EXPECT_NEAR(signed_volume(m), 1.0, 1e-9);  // positive: faces still point outwards
+  EXPECT_EQ(stats.degenerate_dropped, 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllFormats, CubeFormat,
+                         ::testing::Values("cube.obj", "cube.stl", "cube.ply", "cube.off",
+                                           "cube.ac", "cube.gltf"),
+                         [](const auto& param_info) {
+                           std::string s = param_info.param;
+                           std::replace(s.begin(), s.end(), '.', '_');
+                           return s;
+                         });
+
+// A binary STL repeats each corner per facet; welding must still give 8 vertices.
+std::string binary_stl(const TriangleMesh& m, std::uint32_t claimed_triangles) {
+  std::string out(80, ' ');
+  out.append(reinterpret_cast<const char*>(&claimed_triangles), 4);
+  for (const auto& t : m.triangles) {
+    float rec[12] = {};
+    const Vec3 n = (m.vertices[t[1]] - m.vertices[t[0]])
+                       .cross(m.vertices[t[2]] - m.vertices[t[0]])
+                       .normalized();
+    for (int a = 0; a < 3; ++a) rec[a] = static_cast<float>(n[a]);
+    for (int k = 0; k < 3; ++k) {
+      for (int a = 0; a < 3; ++a) rec[3 + 3 * k + a] = static_cast<float>(m.vertices[t[k]][a]);
+    }
+    out.append(reinterpret_cast<const char*>(rec), sizeof rec);
+    out.append(2, '\0');  // attribute byte count
+  }
+  return out;
+}
+
+TEST_F(TempDir, BinaryStlLoadsAndWelds) {
+  const TriangleMesh cube = load_mesh_file(kMeshes / "cube.obj");
+  MeshLoadStats stats;
+  const TriangleMesh m = load_mesh_file(write("cube_bin.stl", binary_stl(cube, 12)), {}, stats);
+  EXPECT_EQ(m.triangles.size(), 12u);
+  EXPECT_EQ(m.vertices.size(), 8u);
+  EXPECT_GT(stats.vertices_welded, 0u);
+  EXPECT_TRUE(closed_and_consistent(m));
+  EXPECT_NEAR(signed_volume(m), 1.0, 1e-6);
+}
+
+// --- placement ---------------------------------------------------------------------------
+
+TEST_F(TempDir, YUpTurnsYIntoZ) {
+  const fs::path f = write("tri.obj", "v 1 2 3\nv 1 2 4\nv 1 3 3\nf 1 2 3\n");
+  MeshTransform t;
+  t.up_axis = UpAxis::kY;
+  const TriangleMesh m = load_mesh_file(f, t);
+  ASSERT_EQ(m.vertices.size(), 3u);
+  // (x, y, z) -> (x, -z, y)
+  EXPECT_TRUE(has_vertex(m, {1, -3, 2}));
+  EXPECT_TRUE(has_vertex(m, {1, -4, 2}));
+  EXPECT_TRUE(has_vertex(m, {1, -3, 3}));
+}
+
+TEST(MeshTransform, UpTurnComesBeforeScale) {
+  MeshTransform t;
+  t.up_axis = UpAxis::kY;
+  t.scale = Vec3(1, 2, 3);
+  const TriangleMesh m = load_mesh_file(kMeshes / "cube.obj", t);
+  // Turn first: y in [-1, 0], z in [0, 1]; then scale by (1, 2, 3).
+  expect_bounds(m, Vec3(0, -2, 0), Vec3(1, 0, 3));
+  EXPECT_NEAR(signed_volume(m), 6.0, 1e-9);
+}
+
+TEST(MeshTransform, RotationIsXThenYThenZAboutFixedAxes) {
+  MeshTransform t;
+  t.rotation_deg = Vec3(90, 0, 90);
+  const Eigen::Matrix3d r = mesh_transform_matrix(t);
+  // Rx(90) leaves x alone, then Rz(90) sends x to y.
+  EXPECT_LT((r * Vec3::UnitX() - Vec3::UnitY()).norm(), 1e-12);
+  // Rx(90) sends y to z, and Rz leaves z alone.
+  EXPECT_LT((r * Vec3::UnitY() - Vec3::UnitZ()).norm(), 1e-12);
+  EXPECT_NEAR(r.determinant(), 1.0, 1e-12);
+}
+
+TEST(MeshTransform, ScaleRotateTranslateOnAFile) {
+  MeshTransform t;
+  t.scale = Vec3(2, 1, 1);
+  t.rotation_deg = Vec3(0, 0, 90);
+  t.translation_m = Vec3(10, 20, 30);
+  const TriangleMesh m = load_mesh_file(kMeshes / "cube.obj", t);
+  // Scaled to [0,2]x[0,1]x[0,1], turned: x in [-1,0], y in [0,2], then moved.
+  expect_bounds(m, Vec3(9, 20, 30), Vec3(10, 22, 31));
+  EXPECT_NEAR(signed_volume(m), 2.0, 1e-9);
+}
+
+TEST(MeshTransform, RejectsNonPositiveScale) {
+  MeshTransform t;
+  t.scale = Vec3(1, 0, 1);
+  EXPECT_TRUE(
+      FailsWith([&] { load_mesh_file(kMeshes / "cube.obj", t); }, {"cube.obj", "scale", "> 0"}));
+}
+
+// --- bad input ---------------------------------------------------------------------------
+
+TEST_F(TempDir, MissingFile) {
+  const fs::path f = dir_ / "missing.obj";
+  EXPECT_TRUE(
+      FailsWith([&] { load_mesh_file(f); }, {f.string(), "cannot open file (no such file)"}));
+}
+
+TEST_F(TempDir, DirectoryIsNotAMesh) {
+  fs::create_directories(dir_ / "folder.obj");
+  EXPECT_TRUE(FailsWith([&] { load_mesh_file(dir_ / "folder.obj"); }, {"folder.obj", "directory"}));
+}
+
+TEST_F(TempDir, EmptyFiles) {
+  for (const char* name : {"empty.obj", "empty.stl", "empty.ply"}) {
+    const fs::path f = write(name, "");
+    EXPECT_TRUE(FailsWith([&] { load_mesh_file(f); }, {name, "empty"}));
+  }
+}
+
+TEST_F(TempDir, GarbageBytesWithMeshExtensions) {
+  std::string garbage;
+  for (int i = 0; i < 203; ++i) garbage.push_back(static_cast<char>((i * 37 + 11) % 256));
+  for (const char* name : {"garbage.stl", "garbage.ply", "garbage.glb"}) {
+    const fs::path f = write(name, garbage);
+    EXPECT_TRUE(FailsWith([&] { load_mesh_file(f); }, {name, "assimp cannot read it: "}));
+  }
+}
+
+TEST_F(TempDir, TruncatedBinaryStl) {
+  const TriangleMesh cube = load_mesh_file(kMeshes / "cube.obj");
+  std::string bytes = binary_stl(cube, 12);
+  bytes.resize(84 + 50 * 5 + 17);  // header says 12 triangles, body stops mid-record
+  const fs::path f = write("truncated.stl", bytes);
+  EXPECT_TRUE(FailsWith([&] { load_mesh_file(f); }, {"truncated.stl", "assimp cannot read it"}));
+}
+
+TEST_F(TempDir, NanVertex) {
+  const fs::path f = write("nan.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  EXPECT_TRUE(FailsWith([&] { load_mesh_file(f); }, {"nan.obj", "vertex", "not finite", "nan"}));
+}
+
+TEST_F(TempDir, InfiniteVertex) {
+  const fs::path f = write("inf.obj", "v inf 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  EXPECT_TRUE(FailsWith([&] { load_mesh_file(f); }, {"inf.obj", "not finite", "inf"}));
+}
+
+TEST_F(TempDir, FarAwayVertex) {
+  const fs::path f = write("far.obj", "v 2e7 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  EXPECT_TRUE(FailsWith([&] { load_mesh_file(f); }, {"far.obj", "beyond 1e7 m"}));
+  // In range in the file, out of range once scaled.
+  const fs::path g = write("near.obj", "v 2e6 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  MeshTransform t;
+  t.scale = Vec3::Constant(10);
+  EXPECT_TRUE(FailsWith([&] { load_mesh_file(g, t); }, {"near.obj", "beyond 1e7 m"}));
+}
+
+TEST_F(TempDir, FaceIndexOutOfRange) {
+  const fs::path f = write("bad_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99\n");
+  EXPECT_TRUE(FailsWith([&] { load_mesh_file(f); }, {"bad_index.obj"}));
+}
+
+TEST_F(TempDir, OnlyPointsAndLines) {
+  const fs::path f = write("lines.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nl 1 2\nl 2 3\np 1\n");
+  EXPECT_TRUE(FailsWith([&] { load_mesh_file(f); },
+                        {"lines.obj: no triangles (only points/lines or empty)"}));
+  const fs::path g = write("verts.obj", "# vertices, no faces\nv 0 0 0\nv 1 0 0\nv 0 1 0\n");
+  EXPECT_TRUE(FailsWith([&] { load_mesh_file(g); }, {"verts.obj", "no triangles"}));
+}
+
+TEST_F(TempDir, PointsAndLinesAreDroppedBesideTriangles) {
+  const fs::path f = write("mixed.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 5 5 5\nf 1 2 3\nl 3 4\n");
+  const TriangleMesh m = load_mesh_file(f);
+  EXPECT_EQ(m.triangles.size(), 1u);
+  expect_bounds(m, Vec3::Zero(), Vec3(1, 1, 0));  // the line's far end is gone
+}
+
+TEST_F(TempDir, DegenerateTrianglesAreDroppedAndCounted) {
+  std::ifstream in(kMeshes / "cube.obj");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text += "v 0.5 0 0\nf 1 2 9\n";  // three collinear points on an edge
+  MeshLoadStats stats;
+  const TriangleMesh m = load_mesh_file(write("cube_sliver.obj", text), {}, stats);
+  EXPECT_EQ(stats.degenerate_dropped, 1u);
+  EXPECT_EQ(m.triangles.size(), 12u);
+  EXPECT_EQ(m.vertices.size(), 8u);  // the sliver's own vertex is unreferenced, so removed
+  EXPECT_TRUE(closed_and_consistent(m));
+}
+
+TEST_F(TempDir, AllDegenerateIsAnError) {
+  const fs::path f = write("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n");
+  EXPECT_TRUE(
+      FailsWith([&] { load_mesh_file(f); }, {"flat.obj", "no triangles with non-zero area"}));
+}
+
+TEST(ValidateMesh, InMemoryChecks) {
+  TriangleMesh m;
+  EXPECT_TRUE(FailsWith([&] { validate_mesh(m, "generator"); }, {"generator", "no triangles"}));
+  m.vertices = {Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY()};
+  m.triangles = {{0, 1, 99}};
+  EXPECT_TRUE(FailsWith([&] { validate_mesh(m, "generator"); }, {"generator", "99", "3 vertices"}));
+  m.triangles = {{0, 1, 2}};
+  EXPECT_NO_THROW(validate_mesh(m, "generator"));
+  m.vertices[1] = Vec3(std::nan(""), 0, 1);
+  EXPECT_TRUE(FailsWith([&] { validate_mesh(m, "generator"); },
+                        {"generator: vertex 1 is not finite (nan, 0, 1)"}));
+}
+
+}  // namespace
+}  // namespace groundstar::worlds

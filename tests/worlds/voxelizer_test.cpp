@@ -1,0 +1,129 @@
+#include "groundstar/worlds/voxelizer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "groundstar/worlds/primitives.hpp"
+#include "support/test_util.hpp"
+
+namespace groundstar::worlds {
+namespace {
+
+World empty_world(std::array<std::int32_t, 3> size, double res = 0.5) {
+  World w;
+  w.source = "test";
+  w.grid.resolution_m = res;
+  w.grid.size_cells = size;
+  return w;
+}
+
+std::uint64_t count_in(const VoxelGrid& g, CellIndex lo, CellIndex hi) {
+  std::uint64_t n = 0;
+  for (int z = lo.z; z < hi.z; ++z)
+    for (int y = lo.y; y < hi.y; ++y)
+      for (int x = lo.x; x < hi.x; ++x) n += g.occupied({x, y, z});
+  return n;
+}
+
+TEST(TriangleBoxOverlap, SeparatesAndTouches) {
+  const Vec3 c(0, 0, 0), h(0.5, 0.5, 0.5);
+  // A triangle through the box centre overlaps.
+  EXPECT_TRUE(triangle_box_overlap(c, h, {-1, -1, 0}, {1, -1, 0}, {0, 1, 0}));
+  // Entirely above it does not.
+  EXPECT_FALSE(triangle_box_overlap(c, h, {-1, -1, 0.6}, {1, -1, 0.6}, {0, 1, 0.6}));
+  // A tilted triangle passing beside the corner: only the edge-cross axes separate it.
+  EXPECT_FALSE(triangle_box_overlap(c, h, {0.9, 0.9, -1}, {0.9, 0.9, 1}, {2, -0.5, 0}));
+  // Touching a face counts as overlap for the exact test.
+  EXPECT_TRUE(triangle_box_overlap(c, h, {0.5, -1, -1}, {0.5, 1, -1}, {0.5, 0, 1}));
+}
+
+TEST(Voxelize, GridAlignedBoxFillsExactlyItsCells) {
+  World w = empty_world({10, 10, 10});
+  BoxSpec b;
+  b.center_m = Vec3(2.0, 1.5, 0.75);  // [1, 3] x [1, 2] x [0, 1.5]
+  b.size_m = Vec3(2.0, 1.0, 1.5);
+  w.add_part(make_box(b), "box");
+  const VoxelizedWorld v = voxelize(w);
+  EXPECT_EQ(v.occupancy.count_occupied(), 4u * 2u * 3u);
+  EXPECT_EQ(count_in(v.occupancy, {2, 2, 0}, {6, 4, 3}), 24u);
+  EXPECT_TRUE(v.slopes.empty());  // flat and vertical faces only
+}
+
+TEST(Voxelize, UnalignedBoxIsConservative) {
+  World w = empty_world({8, 8, 8});
+  BoxSpec b;
+  b.center_m = Vec3(1.05, 1.05, 1.05);  // [0.8, 1.3]^3 touches cells 1 and 2 on each axis
+  b.size_m = Vec3(0.5, 0.5, 0.5);
+  w.add_part(make_box(b), "box");
+  const VoxelizedWorld v = voxelize(w);
+  EXPECT_EQ(v.occupancy.count_occupied(), 8u);
+  EXPECT_EQ(count_in(v.occupancy, {1, 1, 1}, {3, 3, 3}), 8u);
+}
+
+TEST(Voxelize, SolidPartsAreFilledAndShellsStayHollow) {
+  BoxSpec b;
+  b.center_m = Vec3(2.5, 2.5, 2.5);  // [0.5, 4.5]^3 at 0.5 m: cells 1..8
+  b.size_m = Vec3(4.0, 4.0, 4.0);
+  World solid = empty_world({10, 10, 10});
+  solid.add_part(make_box(b), "box", /*solid=*/true);
+  EXPECT_EQ(voxelize(solid).occupancy.count_occupied(), 8u * 8u * 8u);
+
+  World shell = empty_world({10, 10, 10});
+  shell.add_part(make_box(b), "box", /*solid=*/false);
+  // Faces on grid planes mark no cell: a hollow grid-aligned shell leaves nothing.
+  EXPECT_EQ(voxelize(shell).occupancy.count_occupied(), 0u);
+
+  BoxSpec off = b;
+  off.center_m = Vec3(2.6, 2.6, 2.6);  // faces inside cells: a one-cell-thick shell
+  World shell2 = empty_world({12, 12, 12});
+  shell2.add_part(make_box(off), "box", false);
+  const VoxelizedWorld v = voxelize(shell2);
+  // Cells 1..9 on each axis touched by faces at 0.6 and 4.6 -> shell of the 9^3 block.
+  EXPECT_EQ(v.occupancy.count_occupied(), 9u * 9u * 9u - 7u * 7u * 7u);
+  EXPECT_FALSE(v.occupancy.occupied({5, 5, 5}));
+}
+
+TEST(Voxelize, OpenHeightSurfaceIsSolidUnderneath) {
+  // A single up-facing quad at z = 1.2 m: terrain. Everything under it is solid.
+  World w = empty_world({6, 6, 6});
+  TriangleMesh quad;
+  quad.vertices = {{0, 0, 1.2}, {3, 0, 1.2}, {3, 3, 1.2}, {0, 3, 1.2}};
+  quad.triangles = {{0, 1, 2}, {0, 2, 3}};
+  w.add_part(quad, "terrain", true);
+  const VoxelizedWorld v = voxelize(w);
+  for (int x = 0; x < 6; ++x) {
+    for (int y = 0; y < 6; ++y) {
+      for (int z = 0; z < 6; ++z) {
+        EXPECT_EQ(v.occupancy.occupied({x, y, z}), z <= 2) << x << "," << y << "," << z;
+      }
+    }
+  }
+}
+
+TEST(Voxelize, RampCellsCarryTheirSlope) {
+  World w = empty_world({40, 10, 10}, 0.1);
+  RampSpec r;
+  r.origin_m = Vec3(0.5, 0.5, 0.0);
+  r.length_m = 2.0;
+  r.width_m = 0.4;
+  r.height_m = 0.5;
+  w.add_part(make_ramp(r), "ramp");
+  const VoxelizedWorld v = voxelize(w);
+  ASSERT_FALSE(v.slopes.empty());
+  const float expected = float(std::atan2(0.5, 2.0));
+  int ramp_cells = 0;
+  for (const CellSlope& s : v.slopes) {
+    EXPECT_TRUE(v.occupancy.occupied({int(s.cell % 40), int(s.cell / 40 % 10), int(s.cell / 400)}));
+    if (std::abs(s.slope_rad - expected) < 1e-3f) ++ramp_cells;
+  }
+  EXPECT_GT(ramp_cells, 20);
+}
+
+TEST(Voxelize, RefusesGridsTooLargeForMemory) {
+  World w = empty_world({100000, 100000, 1000});
+  EXPECT_TRUE(::groundstar::testing::FailsWith([&] { voxelize(w); }, {"test", "GiB", "100000"}));
+}
+
+}  // namespace
+}  // namespace groundstar::worlds

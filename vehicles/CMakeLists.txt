@@ -1,0 +1,16 @@
+# Built-in vehicles are the YAML files in data/, compiled in so the binary needs no data dir.
+set(GS_VEHICLE_FILES paper-robot ugv-small)
+set(GS_EMBED "")
+foreach(name ${GS_VEHICLE_FILES})
+  file(READ ${CMAKE_CURRENT_SOURCE_DIR}/data/${name}.yaml content)
+  string(APPEND GS_EMBED "  {\"${name}\", R\"gsyaml(${content})gsyaml\"},\n")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS data/${name}.yaml)
+endforeach()
+configure_file(src/builtin_vehicles.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_vehicles.cpp @ONLY)
+
+add_library(groundstar_vehicles src/vehicle.cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_vehicles.cpp)
+add_library(groundstar::vehicles ALIAS groundstar_vehicles)
+target_include_directories(groundstar_vehicles PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                               PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(groundstar_vehicles PUBLIC groundstar::common PRIVATE groundstar::yaml)
+groundstar_warnings(groundstar_vehicles)

@@ -1,0 +1,15 @@
+add_library(groundstar_worlds
+  src/mesh.cpp
+  src/mesh_io.cpp
+  src/primitives.cpp
+  src/world.cpp
+  src/scene.cpp
+  src/builtin_scenes.cpp
+  src/voxel_grid.cpp
+  src/voxelizer.cpp
+)
+add_library(groundstar::worlds ALIAS groundstar_worlds)
+target_include_directories(groundstar_worlds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(groundstar_worlds PUBLIC groundstar::common
+                                        PRIVATE groundstar::yaml assimp::assimp)
+groundstar_warnings(groundstar_worlds)

@@ -1,0 +1,48 @@
+#pragma once
+// Mesh files through assimp: OBJ, STL, PLY, glTF/GLB, AC3D, OFF, ...
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+
+#include "groundstar/worlds/mesh.hpp"
+
+namespace groundstar::worlds {
+
+enum class UpAxis { kZ, kY };
+
+/// How a mesh file is placed in the world. Applied in this order: the up-axis turn
+/// (y-up files become z-up: (x, y, z) -> (x, -z, y)), scale, rotation (degrees, about
+/// x then y then z, fixed axes), translation (metres).
+struct MeshTransform {
+  Vec3 scale = Vec3::Ones();
+  UpAxis up_axis = UpAxis::kZ;
+  Vec3 rotation_deg = Vec3::Zero();
+  Vec3 translation_m = Vec3::Zero();
+};
+
+/// Loads every triangle of a mesh file: triangulated, identical vertices joined, node
+/// transforms baked in, points and lines dropped.
+/// Throws InputError (naming the file) when the file is missing or unreadable, assimp
+/// cannot parse it (with assimp's message), it has no triangles, a vertex is NaN/Inf or
+/// beyond 1e7 m, or a face index is out of range.
+TriangleMesh load_mesh_file(const std::filesystem::path& file, const MeshTransform& transform = {});
+
+/// What load_mesh_file repaired silently; none of it is an error.
+struct MeshLoadStats {
+  std::size_t input_triangles = 0;     // triangles assimp delivered
+  std::size_t degenerate_dropped = 0;  // zero-area or repeated-corner triangles removed
+  std::size_t vertices_welded = 0;     // duplicate positions joined (e.g. per-face normals)
+};
+/// As above, and reports the repairs in `stats`. Vertices at exactly the same position are
+/// always joined, so a closed solid stays closed even if the file split it by normals or UVs.
+TriangleMesh load_mesh_file(const std::filesystem::path& file, const MeshTransform& transform,
+                            MeshLoadStats& stats);
+
+/// The matrix M in p -> M p + t that `transform` applies (up-axis turn, scale, rotation).
+Eigen::Matrix3d mesh_transform_matrix(const MeshTransform& transform);
+
+/// Checks a mesh built in memory the same way; `source` names it in errors.
+void validate_mesh(const TriangleMesh& mesh, const std::string& source);
+
+}  // namespace groundstar::worlds

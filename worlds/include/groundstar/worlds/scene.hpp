@@ -1,0 +1,52 @@
+#pragma once
+// Scene files (YAML) and the one entry point that turns a user's SCENE argument into a World.
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "groundstar/worlds/mesh_io.hpp"
+#include "groundstar/worlds/world.hpp"
+
+namespace groundstar::worlds {
+
+/// Parses a scene file. Paths inside it are relative to the file. Strict: an unknown
+/// field, a wrong type or a bad value throws InputError naming file, field and value.
+/// The format is documented in README.md ("Scene files").
+/// Without map.size_cells the grid is fitted to all geometry plus start and goal, with
+/// map.margin_m (default 1 m) on every side, except that with `floor: true` the grid's
+/// bottom (the floor) is at the lowest point instead of a margin below it.
+/// A `vehicle:` that contains '/' or ends in .yaml/.yml is a file relative to the scene
+/// (stored resolved in World::vehicle); anything else is kept as a built-in vehicle name.
+/// Refuses grids above LoadOptions{}.max_cells.
+World load_scene_file(const std::filesystem::path& file);
+
+/// Overrides that apply to whatever `load_world` loads.
+struct LoadOptions {
+  std::optional<double> resolution_m;    // re-fit the grid at this cell size
+  std::optional<UpAxis> up_axis;         // for a bare mesh file
+  double margin_m = 1.0;                 // around a bare mesh when the grid is fitted
+  std::uint64_t max_cells = 1ull << 34;  // refuse grids larger than this (dense)
+};
+
+/// SCENE may be a built-in name (see builtin_scene_names()), a scene file (.yaml/.yml),
+/// or a mesh file (any format assimp reads; the grid is fitted to it).
+/// A bare mesh becomes one solid part, no floor, at `up_axis` (default z), fitted with
+/// `margin_m` at `resolution_m` or else default_mesh_resolution().
+/// `resolution_m` on a scene or built-in keeps the grid origin (so the floor stays put) and
+/// re-sizes the grid to cover at least the same extent.
+/// Throws InputError when the grid exceeds `max_cells` (saying how large it is), when
+/// start or goal lie outside the grid, or when SCENE is neither a built-in nor a file.
+World load_world(const std::string& scene, const LoadOptions& options = {});
+
+/// Cell size for a bare mesh without an override: the longest side of `bounds` / 256,
+/// rounded up to 1, 2 or 5 times a power of ten, and at least 0.01 m.
+double default_mesh_resolution(const Aabb& bounds);
+
+/// Fits `size_cells` and `origin_m` so the grid covers `bounds` plus `margin_m` on every side,
+/// keeping `resolution_m`. Throws InputError naming `source` if resolution is not > 0.
+GridSpec fit_grid(const Aabb& bounds, double resolution_m, double margin_m,
+                  const std::string& source);
+
+}  // namespace groundstar::worlds

@@ -1,0 +1,42 @@
+#pragma once
+// Triangle meshes -> occupancy. Conservative surface cells plus solid filling.
+
+#include <cstdint>
+#include <vector>
+
+#include "groundstar/worlds/voxel_grid.hpp"
+#include "groundstar/worlds/world.hpp"
+
+namespace groundstar::worlds {
+
+/// Slope of the flattest up-facing triangle that touches a cell; cells no such triangle
+/// touches are flat (their top face is a grid plane).
+struct CellSlope {
+  std::uint64_t cell = 0;  // x + nx * (y + ny * z)
+  float slope_rad = 0.0f;
+};
+
+struct VoxelizedWorld {
+  VoxelGrid occupancy;
+  std::vector<CellSlope> slopes;  // sorted by cell, one entry per cell
+};
+
+struct VoxelizeOptions {
+  /// Refuse to allocate a dense grid larger than this.
+  std::uint64_t max_dense_bytes = std::uint64_t{8} << 30;
+};
+
+/// Marks every cell a triangle overlaps (triangle-box SAT, Akenine-Moeller), except cells
+/// the triangle only touches on their boundary, so a box whose faces lie on grid planes
+/// occupies exactly the cells inside it. Parts with `solid` are then filled by ray parity
+/// along z through cell centres, counted from the top: a cell is inside when an odd number
+/// of the part's surfaces lie above it. A closed mesh fills its inside; an open height
+/// surface (terrain) fills everything under it. Throws InputError if the grid is too large.
+VoxelizedWorld voxelize(const World& world, const VoxelizeOptions& options = {});
+
+/// Exact triangle / axis-aligned box overlap test (separating axes). Boxes are given by
+/// centre and half size. Touching counts as overlap.
+bool triangle_box_overlap(const Vec3& box_center, const Vec3& box_half, const Vec3& a,
+                          const Vec3& b, const Vec3& c);
+
+}  // namespace groundstar::worlds

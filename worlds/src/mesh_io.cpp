@@ -1,0 +1,251 @@
+#include "groundstar/worlds/mesh_io.hpp"
+
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <Eigen/Geometry>  // cross()
+#include <algorithm>
+#include <assimp/Importer.hpp>
+#include <bit>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <system_error>
+#include <unordered_map>
+
+#include "groundstar/common/error.hpp"
+
+namespace groundstar::worlds {
+namespace {
+
+constexpr double kMaxCoordinate = 1e7;  // metres; beyond this doubles lose sub-mm precision
+
+std::string format_point(const Vec3& p) {
+  std::ostringstream os;
+  os << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+  return os.str();
+}
+
+// Assimp messages sometimes span lines; ours must stay one line.
+std::string one_line(std::string s) {
+  std::replace(s.begin(), s.end(), '\n', ' ');
+  std::replace(s.begin(), s.end(), '\r', ' ');
+  while (!s.empty() && s.back() == ' ') s.pop_back();
+  return s;
+}
+
+// Fails early with a message users understand; assimp only says "Unable to open file".
+void check_readable(const std::filesystem::path& file, const std::string& name) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(file, ec);
+  if (!std::filesystem::exists(status)) {
+    throw InputError(name + ": cannot open file (no such file)");
+  }
+  if (std::filesystem::is_directory(status)) {
+    throw InputError(name + ": cannot open file (it is a directory)");
+  }
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(name + ": cannot open file (permission denied or unreadable)");
+  if (in.peek() == std::ifstream::traits_type::eof()) {
+    throw InputError(name + ": file is empty");
+  }
+}
+
+Eigen::Matrix3d axis_rotation(int axis, double deg) {
+  const double r = deg * std::numbers::pi / 180.0;
+  const double c = std::cos(r);
+  const double s = std::sin(r);
+  Eigen::Matrix3d m = Eigen::Matrix3d::Identity();
+  const int a = (axis + 1) % 3;
+  const int b = (axis + 2) % 3;
+  m(a, a) = c;
+  m(a, b) = -s;
+  m(b, a) = s;
+  m(b, b) = c;
+  return m;
+}
+
+// Keys on exact bit patterns; -0.0 is folded into 0.0 so mirrored exports still join.
+struct PositionKey {
+  std::array<std::uint64_t, 3> bits;
+  bool operator==(const PositionKey&) const = default;
+};
+struct PositionKeyHash {
+  std::size_t operator()(const PositionKey& k) const {
+    std::uint64_t h = 1469598103934665603ull;
+    for (std::uint64_t b : k.bits) h = (h ^ b) * 1099511628211ull;
+    return static_cast<std::size_t>(h);
+  }
+};
+PositionKey key_of(const Vec3& p) {
+  PositionKey k{};
+  for (int i = 0; i < 3; ++i) k.bits[i] = std::bit_cast<std::uint64_t>(p[i] + 0.0);
+  return k;
+}
+
+bool degenerate(const std::vector<Vec3>& v, const std::array<std::uint32_t, 3>& t) {
+  if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) return true;
+  const Vec3& a = v[t[0]];
+  const Vec3 e1 = v[t[1]] - a;
+  const Vec3 e2 = v[t[2]] - a;
+  const double longest = std::max({e1.squaredNorm(), e2.squaredNorm(), (e2 - e1).squaredNorm()});
+  // Twice the area relative to the longest edge squared: scale-free sliver test.
+  return e1.cross(e2).norm() <= 1e-12 * longest;
+}
+
+// Joins equal positions, drops degenerate triangles and unreferenced vertices.
+TriangleMesh weld_and_clean(const TriangleMesh& in, MeshLoadStats& stats) {
+  std::unordered_map<PositionKey, std::uint32_t, PositionKeyHash> first;
+  first.reserve(in.vertices.size());
+  std::vector<std::uint32_t> canonical(in.vertices.size());
+  for (std::size_t i = 0; i < in.vertices.size(); ++i) {
+    auto [it, inserted] = first.emplace(key_of(in.vertices[i]), static_cast<std::uint32_t>(i));
+    canonical[i] = it->second;
+    if (!inserted) ++stats.vertices_welded;
+  }
+  std::vector<std::uint32_t> remap(in.vertices.size(), UINT32_MAX);
+  TriangleMesh out;
+  for (const auto& t : in.triangles) {
+    const std::array<std::uint32_t, 3> c{canonical[t[0]], canonical[t[1]], canonical[t[2]]};
+    if (degenerate(in.vertices, c)) {
+      ++stats.degenerate_dropped;
+      continue;
+    }
+    std::array<std::uint32_t, 3> o{};
+    for (int k = 0; k < 3; ++k) {
+      std::uint32_t& r = remap[c[k]];
+      if (r == UINT32_MAX) {
+        r = static_cast<std::uint32_t>(out.vertices.size());
+        out.vertices.push_back(in.vertices[c[k]]);
+      }
+      o[k] = r;
+    }
+    out.triangles.push_back(o);
+  }
+  return out;
+}
+
+bool has_faces(const aiScene& scene) {
+  for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
+    const aiMesh* am = scene.mMeshes[m];
+    if (am == nullptr) continue;
+    for (unsigned f = 0; f < am->mNumFaces; ++f) {
+      if (am->mFaces[f].mNumIndices >= 3) return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+Eigen::Matrix3d mesh_transform_matrix(const MeshTransform& transform) {
+  Eigen::Matrix3d up = Eigen::Matrix3d::Identity();
+  if (transform.up_axis == UpAxis::kY) {
+    // (x, y, z) -> (x, -z, y): a +90 degree turn about x.
+    up << 1, 0, 0, 0, 0, -1, 0, 1, 0;
+  }
+  const Eigen::Matrix3d rot = axis_rotation(2, transform.rotation_deg.z()) *
+                              axis_rotation(1, transform.rotation_deg.y()) *
+                              axis_rotation(0, transform.rotation_deg.x());
+  return rot * transform.scale.asDiagonal() * up;
+}
+
+void validate_mesh(const TriangleMesh& mesh, const std::string& source) {
+  if (mesh.triangles.empty()) {
+    throw InputError(source + ": no triangles (only points/lines or empty)");
+  }
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const Vec3& v = mesh.vertices[i];
+    if (!v.allFinite()) {
+      throw InputError(source + ": vertex " + std::to_string(i) + " is not finite " +
+                       format_point(v));
+    }
+    if (v.cwiseAbs().maxCoeff() > kMaxCoordinate) {
+      throw InputError(source + ": vertex " + std::to_string(i) + " " + format_point(v) +
+                       " is beyond 1e7 m from the origin; check the units or scale");
+    }
+  }
+  const auto n = mesh.vertices.size();
+  for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+    for (std::uint32_t idx : mesh.triangles[i]) {
+      if (idx >= n) {
+        throw InputError(source + ": triangle " + std::to_string(i) + " uses vertex index " +
+                         std::to_string(idx) + " but there are only " + std::to_string(n) +
+                         " vertices");
+      }
+    }
+  }
+}
+
+TriangleMesh load_mesh_file(const std::filesystem::path& file, const MeshTransform& transform) {
+  MeshLoadStats stats;
+  return load_mesh_file(file, transform, stats);
+}
+
+TriangleMesh load_mesh_file(const std::filesystem::path& file, const MeshTransform& transform,
+                            MeshLoadStats& stats) {
+  const std::string name = file.string();
+  if (!transform.scale.allFinite() || (transform.scale.array() <= 0.0).any()) {
+    throw InputError(name + ": scale " + format_point(transform.scale) + " must be > 0");
+  }
+  if (!transform.rotation_deg.allFinite() || !transform.translation_m.allFinite()) {
+    throw InputError(name + ": rotation/translation must be finite");
+  }
+  check_readable(file, name);
+
+  Assimp::Importer importer;
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
+                              aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                         aiProcess_PreTransformVertices | aiProcess_SortByPType;
+  const aiScene* scene = nullptr;
+  try {
+    scene = importer.ReadFile(name, flags);
+  } catch (const std::exception& e) {  // assimp normally reports by return value
+    throw InputError(name + ": assimp cannot read it: " + one_line(e.what()));
+  }
+  if (scene == nullptr) {
+    const std::string why = one_line(importer.GetErrorString());
+    // Post-processing fails ("No meshes remaining", "all meshes are orphaned") when a file
+    // parses but holds no faces; a raw re-read tells that apart from an unreadable file.
+    Assimp::Importer raw_importer;
+    const aiScene* raw = raw_importer.ReadFile(name, 0);
+    if (raw != nullptr && !has_faces(*raw)) {
+      throw InputError(name + ": no triangles (only points/lines or empty)");
+    }
+    throw InputError(name + ": assimp cannot read it: " + why);
+  }
+
+  TriangleMesh raw;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* am = scene->mMeshes[m];
+    if (am == nullptr || (am->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) == 0) continue;
+    const auto base = static_cast<std::uint32_t>(raw.vertices.size());
+    for (unsigned v = 0; v < am->mNumVertices; ++v) {
+      const aiVector3D& p = am->mVertices[v];
+      raw.vertices.emplace_back(p.x, p.y, p.z);
+    }
+    for (unsigned f = 0; f < am->mNumFaces; ++f) {
+      const aiFace& face = am->mFaces[f];
+      if (face.mNumIndices != 3) continue;  // leftovers of a mixed mesh
+      raw.triangles.push_back(
+          {base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
+    }
+  }
+  stats.input_triangles = raw.triangles.size();
+
+  // Indices are checked before any vertex is looked up through them.
+  validate_mesh(raw, name);
+  raw.transform(mesh_transform_matrix(transform), transform.translation_m);
+  validate_mesh(raw, name);  // scale or translation may push vertices out of range
+
+  TriangleMesh mesh = weld_and_clean(raw, stats);
+  if (mesh.empty()) {
+    throw InputError(name + ": no triangles with non-zero area (" +
+                     std::to_string(stats.degenerate_dropped) + " degenerate ones dropped)");
+  }
+  return mesh;
+}
+
+}  // namespace groundstar::worlds

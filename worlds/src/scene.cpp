@@ -1,0 +1,488 @@
+#include "groundstar/worlds/scene.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <climits>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <sstream>
+
+#include "groundstar/common/error.hpp"
+#include "groundstar/common/yaml_fields.hpp"
+#include "groundstar/worlds/builtin_scenes.hpp"
+#include "groundstar/worlds/primitives.hpp"
+
+namespace groundstar::worlds {
+namespace {
+
+namespace fs = std::filesystem;
+using yaml::Context;
+
+constexpr int kMaxStairSteps = 10000;  // far beyond any real flight; bounds the mesh size
+
+// "1.6e11" style: short, for sizes in messages.
+std::string sci(double v) {
+  if (v < 1e6) {
+    std::ostringstream os;
+    os << v;
+    return os.str();
+  }
+  const int e = static_cast<int>(std::floor(std::log10(v)));
+  double mant = v / std::pow(10.0, e);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1fe%d", mant, e);
+  return buf;
+}
+
+std::string fmt(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+std::string fmt(const Vec3& v) {
+  return "[" + fmt(v.x()) + ", " + fmt(v.y()) + ", " + fmt(v.z()) + "]";
+}
+
+// Cells needed to cover `extent`; the tolerance keeps exact multiples (4 m at 0.5 m) from
+// gaining a cell to rounding error.
+double cells_for(double extent, double resolution) {
+  return std::ceil(extent / resolution * (1.0 - 1e-12));
+}
+
+Vec3 to_vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
+
+bool has(const YAML::Node& node, const char* key) {
+  const YAML::Node v = node[key];
+  return v && !v.IsNull();
+}
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::string join(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& s : items) out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+
+Vec3 positive_vec3(const YAML::Node& node, const Context& ctx, const char* key) {
+  const Vec3 v = to_vec(yaml::get_vec3(node, ctx, key));
+  if ((v.array() <= 0.0).any()) {
+    throw InputError(ctx.where(key) + " = " + fmt(v) + ": every component must be > 0");
+  }
+  return v;
+}
+
+double positive(const YAML::Node& node, const Context& ctx, const char* key) {
+  const double v = yaml::get_double(node, ctx, key);
+  yaml::require_positive(v, ctx, key);
+  return v;
+}
+
+// Scenes give sizes as [nx, ny, nz] integers.
+std::array<std::int32_t, 3> get_size_cells(const YAML::Node& node, const Context& ctx,
+                                           const char* key) {
+  const YAML::Node v = yaml::require(node, ctx, key);
+  if (!v.IsSequence() || v.size() != 3) {
+    throw InputError(ctx.where(key) + " = " + yaml::describe(v) + ": expected [nx, ny, nz]");
+  }
+  std::array<std::int32_t, 3> out{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    long long n = 0;
+    if (!v[i].IsScalar() || !YAML::convert<long long>::decode(v[i], n)) {
+      throw InputError(ctx.where(key) + " = " + yaml::describe(v) + ": expected whole numbers");
+    }
+    if (n < 1 || n > INT32_MAX) {
+      throw InputError(ctx.where(key) + " = " + yaml::describe(v) +
+                       ": each size must be between 1 and 2147483647");
+    }
+    out[i] = static_cast<std::int32_t>(n);
+  }
+  return out;
+}
+
+// Throws, saying how large the grid is, unless it fits in `max_cells`.
+void check_grid_size(const GridSpec& g, std::uint64_t max_cells, const std::string& source,
+                     const std::string& hint) {
+  const std::uint64_t cells = g.cell_count();
+  if (cells <= max_cells) return;
+  // Bytes as VoxelGrid stores them: each x row padded to whole 64-bit words.
+  const double row_bytes = 8.0 * std::ceil(g.size_cells[0] / 64.0);
+  const double bytes = row_bytes * g.size_cells[1] * double(g.size_cells[2]);
+  char gib[32];
+  std::snprintf(gib, sizeof gib, "%.1f", bytes / double(1ull << 30));
+  throw InputError(source + ": map of " + std::to_string(g.size_cells[0]) + " x " +
+                   std::to_string(g.size_cells[1]) + " x " + std::to_string(g.size_cells[2]) +
+                   " cells (" + sci(double(cells)) + " cells, " + gib +
+                   " GiB as a dense bit grid) exceeds the limit of " + sci(double(max_cells)) +
+                   " cells; " + hint);
+}
+
+void check_inside(const std::optional<Vec3>& p, const GridSpec& g, const std::string& where) {
+  if (!p) return;
+  const Aabb b = g.bounds();
+  if (b.contains(*p)) return;
+  throw InputError(where + " = " + fmt(*p) + ": outside the map (x " + fmt(b.min.x()) + ".." +
+                   fmt(b.max.x()) + ", y " + fmt(b.min.y()) + ".." + fmt(b.max.y()) + ", z " +
+                   fmt(b.min.z()) + ".." + fmt(b.max.z()) + " m)");
+}
+
+// A path-like value (has a separator or a YAML extension) names a file relative to the scene.
+bool looks_like_path(const std::string& s) {
+  const std::string ext = lower(fs::path(s).extension().string());
+  return s.find('/') != std::string::npos || ext == ".yaml" || ext == ".yml";
+}
+
+fs::path relative_to(const fs::path& scene_file, const std::string& p) {
+  const fs::path path(p);
+  return path.is_absolute() ? path : scene_file.parent_path() / path;
+}
+
+void parse_mesh_item(const YAML::Node& item, const Context& ctx, const fs::path& scene_file,
+                     World& world) {
+  yaml::require_keys(item, ctx,
+                     {"file", "scale", "up_axis", "translation_m", "rotation_deg", "solid"});
+  const std::string file = yaml::get_string(item, ctx, "file");
+  const fs::path path = relative_to(scene_file, file);
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) {
+    throw InputError(ctx.where("file") + " = '" + file +
+                     "': cannot open file (no such file: " + path.string() + ")");
+  }
+
+  MeshTransform t;
+  const YAML::Node scale = item["scale"];
+  if (scale && !scale.IsNull()) {
+    if (scale.IsSequence()) {
+      t.scale = to_vec(yaml::get_vec3(item, ctx, "scale"));
+    } else {
+      t.scale = Vec3::Constant(yaml::get_double(item, ctx, "scale"));
+    }
+    if ((t.scale.array() <= 0.0).any()) {
+      throw InputError(ctx.where("scale") + " = " + yaml::describe(scale) + ": must be > 0");
+    }
+  }
+  const std::string up = yaml::get_string(item, ctx, "up_axis", "z");
+  if (up == "z" || up == "Z") {
+    t.up_axis = UpAxis::kZ;
+  } else if (up == "y" || up == "Y") {
+    t.up_axis = UpAxis::kY;
+  } else {
+    throw InputError(ctx.where("up_axis") + " = '" + up + "': expected z or y");
+  }
+  if (has(item, "translation_m"))
+    t.translation_m = to_vec(yaml::get_vec3(item, ctx, "translation_m"));
+  if (has(item, "rotation_deg")) t.rotation_deg = to_vec(yaml::get_vec3(item, ctx, "rotation_deg"));
+  const bool solid = yaml::get_bool(item, ctx, "solid", true);
+
+  TriangleMesh mesh;
+  try {
+    mesh = load_mesh_file(path, t);
+  } catch (const InputError& e) {
+    throw InputError(ctx.where("file") + " = '" + file + "': " + e.what());
+  }
+  world.add_part(mesh, ctx.file + ": " + ctx.path + " (" + path.filename().string() + ")", solid);
+}
+
+void parse_box(const YAML::Node& node, const Context& ctx, const std::string& source,
+               World& world) {
+  yaml::require_keys(node, ctx, {"center_m", "size_m", "min_m", "max_m", "yaw_deg"});
+  BoxSpec spec;
+  const bool centre_form = has(node, "center_m") || has(node, "size_m");
+  const bool corner_form = has(node, "min_m") || has(node, "max_m");
+  if (centre_form == corner_form) {
+    throw InputError(ctx.where() + ": give either center_m + size_m or min_m + max_m");
+  }
+  if (centre_form) {
+    spec.center_m = to_vec(yaml::get_vec3(node, ctx, "center_m"));
+    spec.size_m = positive_vec3(node, ctx, "size_m");
+  } else {
+    const Vec3 lo = to_vec(yaml::get_vec3(node, ctx, "min_m"));
+    const Vec3 hi = to_vec(yaml::get_vec3(node, ctx, "max_m"));
+    if ((hi.array() <= lo.array()).any()) {
+      throw InputError(ctx.where("max_m") + " = " + fmt(hi) + ": must exceed min_m = " + fmt(lo) +
+                       " on every axis");
+    }
+    spec.center_m = 0.5 * (lo + hi);
+    spec.size_m = hi - lo;
+  }
+  spec.yaw_deg = yaml::get_double(node, ctx, "yaw_deg", 0.0);
+  world.add_part(make_box(spec), source, true);
+  world.boxes.push_back(
+      {spec.center_m, 0.5 * spec.size_m, spec.yaw_deg * std::numbers::pi / 180.0});
+}
+
+void parse_ramp(const YAML::Node& node, const Context& ctx, const std::string& source,
+                World& world) {
+  yaml::require_keys(node, ctx, {"origin_m", "length_m", "width_m", "height_m", "yaw_deg"});
+  RampSpec spec;
+  spec.origin_m = to_vec(yaml::get_vec3(node, ctx, "origin_m"));
+  spec.length_m = positive(node, ctx, "length_m");
+  spec.width_m = positive(node, ctx, "width_m");
+  spec.height_m = positive(node, ctx, "height_m");
+  spec.yaw_deg = yaml::get_double(node, ctx, "yaw_deg", 0.0);
+  world.add_part(make_ramp(spec), source, true);
+}
+
+void parse_stairs(const YAML::Node& node, const Context& ctx, const std::string& source,
+                  World& world) {
+  yaml::require_keys(node, ctx,
+                     {"origin_m", "steps", "step_height_m", "step_depth_m", "width_m", "yaw_deg"});
+  StairsSpec spec;
+  spec.origin_m = to_vec(yaml::get_vec3(node, ctx, "origin_m"));
+  yaml::require(node, ctx, "steps");
+  spec.steps = yaml::get_int(node, ctx, "steps", 0);
+  if (spec.steps < 1 || spec.steps > kMaxStairSteps) {
+    throw InputError(ctx.where("steps") + " = " + std::to_string(spec.steps) +
+                     ": must be between 1 and " + std::to_string(kMaxStairSteps));
+  }
+  spec.step_height_m = positive(node, ctx, "step_height_m");
+  spec.step_depth_m = positive(node, ctx, "step_depth_m");
+  spec.width_m = positive(node, ctx, "width_m");
+  spec.yaw_deg = yaml::get_double(node, ctx, "yaw_deg", 0.0);
+  world.add_part(make_stairs(spec), source, true);
+}
+
+void parse_primitive_item(const YAML::Node& item, const Context& ctx, World& world) {
+  yaml::require_keys(item, ctx, {"box", "ramp", "stairs"});
+  if (item.size() != 1) {
+    std::string kinds;
+    for (const auto& kv : item)
+      kinds += (kinds.empty() ? "" : " and ") + kv.first.as<std::string>();
+    throw InputError(ctx.where() + " has " + (kinds.empty() ? std::string("nothing") : kinds) +
+                     ": each item must have exactly one of box, ramp, stairs");
+  }
+  const std::string kind = item.begin()->first.as<std::string>();
+  const YAML::Node body = item.begin()->second;
+  const std::string source = ctx.file + ": " + ctx.path + " (" + kind + ")";
+  const Context c = ctx.child(kind);
+  if (kind == "box") {
+    parse_box(body, c, source, world);
+  } else if (kind == "ramp") {
+    parse_ramp(body, c, source, world);
+  } else {
+    parse_stairs(body, c, source, world);
+  }
+}
+
+// Sequences are optional; a present one must really be a list.
+YAML::Node optional_list(const YAML::Node& root, const Context& ctx, const char* key) {
+  const YAML::Node v = root[key];
+  if (!v || v.IsNull()) return {};
+  if (!v.IsSequence()) {
+    throw InputError(ctx.where(key) + " = " + yaml::describe(v) + ": expected a list");
+  }
+  return v;
+}
+
+World parse_scene(const fs::path& file, std::uint64_t max_cells) {
+  const std::string name = file.string();
+  const YAML::Node root = yaml::load_file(name);
+  const Context ctx{name, ""};
+  // A future top-level section (e.g. dynamics/physics) is added to this list and parsed below.
+  yaml::require_keys(
+      root, ctx,
+      {"name", "map", "floor", "meshes", "primitives", "start_m", "goal_m", "vehicle", "planner"});
+  World world;
+  world.source = name;
+  world.name = yaml::get_string(root, ctx, "name", file.stem().string());
+
+  const YAML::Node map = yaml::require(root, ctx, "map");
+  const Context mctx = ctx.child("map");
+  yaml::require_keys(map, mctx, {"resolution_m", "size_cells", "origin_m", "margin_m"});
+  const double resolution = positive(map, mctx, "resolution_m");
+  const bool explicit_size = has(map, "size_cells");
+  if (!explicit_size && has(map, "origin_m")) {
+    throw InputError(mctx.where("origin_m") + " = " + yaml::describe(map["origin_m"]) +
+                     ": only allowed together with map.size_cells (a fitted map picks its origin)");
+  }
+  if (explicit_size && has(map, "margin_m")) {
+    throw InputError(mctx.where("margin_m") + " = " + yaml::describe(map["margin_m"]) +
+                     ": only used when the map is fitted; drop it or drop map.size_cells");
+  }
+  const double margin = yaml::get_double(map, mctx, "margin_m", 1.0);
+  yaml::require_non_negative(margin, mctx, "margin_m");
+
+  world.floor = yaml::get_bool(root, ctx, "floor", false);
+
+  const YAML::Node meshes = optional_list(root, ctx, "meshes");
+  for (std::size_t i = 0; i < meshes.size(); ++i) {
+    parse_mesh_item(meshes[i], ctx.child("meshes[" + std::to_string(i) + "]"), file, world);
+  }
+  const YAML::Node prims = optional_list(root, ctx, "primitives");
+  for (std::size_t i = 0; i < prims.size(); ++i) {
+    parse_primitive_item(prims[i], ctx.child("primitives[" + std::to_string(i) + "]"), world);
+  }
+  if (world.mesh.empty() && !world.floor) {
+    throw InputError(name + ": no geometry: add meshes, primitives or floor: true");
+  }
+
+  if (has(root, "start_m")) world.start_m = to_vec(yaml::get_vec3(root, ctx, "start_m"));
+  if (has(root, "goal_m")) world.goal_m = to_vec(yaml::get_vec3(root, ctx, "goal_m"));
+
+  const std::string vehicle = yaml::get_string(root, ctx, "vehicle", "");
+  if (looks_like_path(vehicle)) {
+    const fs::path vp = relative_to(file, vehicle);
+    std::error_code ec;
+    if (!fs::is_regular_file(vp, ec)) {
+      throw InputError(ctx.where("vehicle") + " = '" + vehicle +
+                       "': cannot open file (no such file: " + vp.string() + ")");
+    }
+    world.vehicle = vp.string();
+  } else {
+    world.vehicle = vehicle;  // a built-in name, checked by the vehicles module
+  }
+
+  const YAML::Node planner = root["planner"];
+  if (planner && !planner.IsNull()) {
+    if (!planner.IsMap()) {
+      throw InputError(ctx.where("planner") + " = " + yaml::describe(planner) +
+                       ": expected a mapping");
+    }
+    world.planner_yaml = YAML::Dump(planner);
+  }
+
+  if (explicit_size) {
+    world.grid.resolution_m = resolution;
+    world.grid.size_cells = get_size_cells(map, mctx, "size_cells");
+    world.grid.origin_m =
+        has(map, "origin_m") ? to_vec(yaml::get_vec3(map, mctx, "origin_m")) : Vec3::Zero();
+  } else {
+    // Fit geometry plus start and goal, so a fitted map never leaves them outside.
+    Aabb b = world.mesh.bounds();
+    if (world.start_m) b.extend(*world.start_m);
+    if (world.goal_m) b.extend(*world.goal_m);
+    if (b.empty()) {
+      throw InputError(mctx.where() + ": a scene with only a floor needs map.size_cells");
+    }
+    world.grid = fit_grid(b, resolution, margin, name);
+    if (world.floor) {
+      // The floor lies at the map's bottom; put it under the lowest geometry, not a margin below.
+      const double top = world.grid.origin_m.z() + resolution * world.grid.size_cells[2];
+      world.grid.origin_m.z() = b.min.z();
+      world.grid.size_cells[2] =
+          static_cast<std::int32_t>(std::max(1.0, cells_for(top - b.min.z(), resolution)));
+    }
+  }
+  check_grid_size(world.grid, max_cells, name, "use a coarser map.resolution_m");
+  check_inside(world.start_m, world.grid, ctx.where("start_m"));
+  check_inside(world.goal_m, world.grid, ctx.where("goal_m"));
+  return world;
+}
+
+// 1, 2 or 5 times a power of ten, at least `v`. Negative powers divide, so 0.05 comes out
+// as the double nearest 0.05 rather than 5 * 0.01.
+double nice_ceil(double v) {
+  const int e = static_cast<int>(std::floor(std::log10(v)));
+  const double p = std::pow(10.0, std::abs(e));
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    const double c = e < 0 ? m / p : m * p;
+    if (c >= v * (1 - 1e-12)) return c;
+  }
+  return e < 0 ? 10.0 / p : 10.0 * p;
+}
+
+World load_bare_mesh(const fs::path& file, const LoadOptions& options) {
+  MeshTransform t;
+  t.up_axis = options.up_axis.value_or(UpAxis::kZ);
+  World world;
+  world.name = file.stem().string();
+  world.source = file.string();
+  world.floor = false;
+  world.add_part(load_mesh_file(file, t), file.string(), true);
+  const Aabb b = world.mesh.bounds();
+  const double res = options.resolution_m.value_or(default_mesh_resolution(b));
+  world.grid = fit_grid(b, res, options.margin_m, file.string());
+  return world;
+}
+
+// Keeps the origin (and so the floor) and covers at least the same extent.
+void refit_resolution(GridSpec& g, double res) {
+  const Vec3 extent = g.bounds().size();
+  for (int i = 0; i < 3; ++i) {
+    const double n = cells_for(extent[i], res);
+    g.size_cells[static_cast<std::size_t>(i)] =
+        static_cast<std::int32_t>(std::clamp(n, 1.0, double(INT32_MAX)));
+  }
+  g.resolution_m = res;
+}
+
+}  // namespace
+
+double default_mesh_resolution(const Aabb& bounds) {
+  const double longest = bounds.size().maxCoeff();
+  if (!(longest > 0.0)) return 0.01;
+  return std::max(0.01, nice_ceil(longest / 256.0));
+}
+
+World load_scene_file(const fs::path& file) { return parse_scene(file, LoadOptions{}.max_cells); }
+
+World load_world(const std::string& scene, const LoadOptions& options) {
+  if (options.resolution_m &&
+      !(*options.resolution_m > 0.0 && std::isfinite(*options.resolution_m))) {
+    throw InputError("resolution override = " + fmt(*options.resolution_m) + ": must be > 0");
+  }
+  World world;
+  std::string hint = "use a coarser resolution";
+  bool fitted_at_override = false;  // a bare mesh is fitted at the override directly
+  if (is_builtin_scene(scene)) {
+    world = builtin_scene(scene);
+  } else {
+    const fs::path path(scene);
+    const std::string ext = lower(path.extension().string());
+    std::error_code ec;
+    if (!fs::exists(path, ec)) {
+      if (ext.empty() && scene.find('/') == std::string::npos) {
+        throw InputError("unknown scene '" + scene + "': not a built-in (" +
+                         join(builtin_scene_names()) + ") and no such file");
+      }
+      throw InputError(scene + ": cannot open file (no such file)");
+    }
+    if (ext == ".yaml" || ext == ".yml") {
+      // No size limit yet: a resolution override may shrink the grid first.
+      world = parse_scene(path, UINT64_MAX);
+      if (!options.resolution_m) hint = "use a coarser map.resolution_m";
+    } else {
+      world = load_bare_mesh(path, options);
+      fitted_at_override = true;
+    }
+  }
+  if (options.resolution_m && !fitted_at_override) {
+    refit_resolution(world.grid, *options.resolution_m);
+  }
+  const std::string source = world.source.empty() ? scene : world.source;
+  check_grid_size(world.grid, options.max_cells, source, hint);
+  check_inside(world.start_m, world.grid, source + ": start_m");
+  check_inside(world.goal_m, world.grid, source + ": goal_m");
+  return world;
+}
+
+GridSpec fit_grid(const Aabb& bounds, double resolution_m, double margin_m,
+                  const std::string& source) {
+  if (!(resolution_m > 0.0) || !std::isfinite(resolution_m)) {
+    throw InputError(source + ": resolution_m = " + fmt(resolution_m) + ": must be > 0");
+  }
+  if (!(margin_m >= 0.0) || !std::isfinite(margin_m)) {
+    throw InputError(source + ": margin_m = " + fmt(margin_m) + ": must be >= 0");
+  }
+  if (bounds.empty()) throw InputError(source + ": nothing to fit the map to (no geometry)");
+  GridSpec g;
+  g.resolution_m = resolution_m;
+  g.origin_m = bounds.min - Vec3::Constant(margin_m);
+  const Vec3 extent = bounds.size() + Vec3::Constant(2.0 * margin_m);
+  for (int i = 0; i < 3; ++i) {
+    const double n = cells_for(extent[i], resolution_m);
+    if (n > double(INT32_MAX)) {
+      throw InputError(source + ": map of " + sci(n) + " cells along " + "xyz"[i] +
+                       " at resolution " + fmt(resolution_m) + " m; use a coarser resolution");
+    }
+    g.size_cells[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(std::max(1.0, n));
+  }
+  return g;
+}
+
+}  // namespace groundstar::worlds

@@ -1,0 +1,17 @@
+#include "groundstar/worlds/world.hpp"
+
+#include <utility>
+
+namespace groundstar::worlds {
+
+void World::add_part(const TriangleMesh& part, std::string part_source, bool solid) {
+  MeshPart p;
+  p.source = std::move(part_source);
+  p.first_triangle = static_cast<std::uint32_t>(mesh.triangles.size());
+  p.triangle_count = static_cast<std::uint32_t>(part.triangles.size());
+  p.solid = solid;
+  mesh.append(part);
+  parts.push_back(std::move(p));
+}
+
+}  // namespace groundstar::worlds
