@@ -54,7 +54,8 @@ E parse_enum(std::string_view s, std::string_view what, const std::array<E, N>& 
   std::string known;
   for (E v : values) {
     if (to_string(v) == s) return v;
-    known += (known.empty() ? "" : "|") + std::string(to_string(v));
+    if (!known.empty()) known += '|';
+    known += to_string(v);
   }
   throw InputError(std::string(what) + " = '" + std::string(s) + "': expected " + known);
 }

@@ -151,7 +151,19 @@ class OctreeGraph {
       f(nb.slot, (anchor_[nb.slot] - pu).norm());
     };
     if (mode_ == NeighborMode::kComplete) {
-      tree_.for_each_neighbor_complete(leaf, visit);
+      // Ground-aware: a neighbour a vehicle can move to rests within a step of this leaf's
+      // surface and floats at most max_gap above its own, so its bottom face lies within
+      // `reach` of this leaf's bottom face. Only that slab of the shell is searched, which
+      // spares a big leaf on the floor the whole height of its sides.
+      const OctreeKey& k = leaf.key;
+      const std::int32_t reach = limits_.max_gap_cells + limits_.max_step_cells;
+      const std::int32_t s = k.size();
+      tree_.for_each_leaf_in_box(
+          {k.x - 1, k.y - 1, std::max(k.z - 1, k.z - reach)},
+          {k.x + s + 1, k.y + s + 1, std::min(k.z + s + 1, k.z + reach + 1)},
+          [&](const OctreeLeaf& nb) {
+            if (nb.slot != u && std::abs(nb.key.z - k.z) <= reach) visit(nb);
+          });
     } else {
       tree_.for_each_neighbor_paper(leaf, visit);
     }
