@@ -53,7 +53,8 @@ OctreeGraph::OctreeGraph(const Octree& tree, const SurfaceIndex& surfaces,
       limits_(limits),
       res_(float(resolution_m)),
       mode_(mode),
-      info_(tree.slot_count()),
+      state_(tree.slot_count(), 0),
+      info_(new Info[tree.slot_count()]),
       anchor_(new Eigen::Vector3f[tree.slot_count()]) {}
 
 Support OctreeGraph::evaluate(const OctreeKey& k, Eigen::Vector2f& column) const {
@@ -88,11 +89,12 @@ Support OctreeGraph::evaluate(const OctreeKey& k, Eigen::Vector2f& column) const
 Support OctreeGraph::add(const OctreeLeaf& leaf, const CellIndex* anchor_cell) {
   Info& in = info_[leaf.slot];
   const OctreeKey& k = leaf.key;
-  if (in.state == 0) {
+  if (state_[leaf.slot] == 0) {
     Eigen::Vector2f column(0.0f, 0.0f);
     const Support s = leaf.occupied ? Support{} : evaluate(k, column);
+    state_[leaf.slot] = s.valid ? 2 : 1;
     in = {std::uint16_t(k.x), std::uint16_t(k.y), std::uint16_t(k.z), std::uint8_t(k.level),
-          std::uint8_t(s.valid ? 2 : 1), std::uint16_t(s.valid ? s.gap : 0), s.level};
+          std::uint16_t(s.valid ? s.gap : 0), s.level};
     anchor_[leaf.slot] = Eigen::Vector3f(column.x(), column.y(), float(k.z) + 0.5f) * res_;
   }
   if (anchor_cell) {
@@ -100,7 +102,7 @@ Support OctreeGraph::add(const OctreeLeaf& leaf, const CellIndex* anchor_cell) {
                                          float(anchor_cell->z) + 0.5f) *
                          res_;
   }
-  return {in.state == 2, in.gap, in.level};
+  return {state_[leaf.slot] == 2, in.gap, in.level};
 }
 
 }  // namespace groundstar::planner

@@ -313,6 +313,15 @@ Octree::Octree(const worlds::VoxelGrid& grid) {
       stack[std::size_t(l)] = {x, y, z, visit(l, x, y, z, i, next[std::size_t(l) - 1])};
     }
   }
+  link_parents();
+}
+
+void Octree::link_parents() {
+  parent_.assign(internal_count(), 0);
+  for (std::uint32_t i = 0; i < internal_count(); ++i) {
+    const std::uint32_t n = std::uint32_t(std::popcount(unsigned(internal_mask_[i])));
+    for (std::uint32_t k = 0; k < n; ++k) parent_[first_child_[i] + k] = i;
+  }
 }
 
 OctreeLeaf Octree::locate(const CellIndex& c) const {

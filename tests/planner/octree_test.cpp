@@ -128,6 +128,24 @@ TEST(Octree, CompleteNeighboursMatchBruteForce) {
   }
 }
 
+TEST(Octree, BoxQueryFromANearbyLeafEqualsTheQueryFromTheRoot) {
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    const worlds::VoxelGrid grid = random_grid(seed);
+    const Octree tree(grid);
+    Rng rng(seed);
+    for (const OctreeLeaf& l : all_leaves(tree)) {
+      const OctreeKey& k = l.key;
+      const int m = rng.uniform(0, 3);
+      const CellIndex lo{k.x - m, k.y - rng.uniform(0, 2), k.z - 1};
+      const CellIndex hi{k.x + k.size() + rng.uniform(0, 2), k.y + k.size() + m, k.z + 2};
+      std::vector<std::uint32_t> a, b;
+      tree.for_each_leaf_in_box(lo, hi, [&](const OctreeLeaf& x) { a.push_back(x.slot); });
+      tree.for_each_leaf_in_box_near(l, lo, hi, [&](const OctreeLeaf& x) { b.push_back(x.slot); });
+      ASSERT_EQ(a, b) << "seed " << seed;
+    }
+  }
+}
+
 TEST(Octree, PaperNeighboursAreASubsetAndMissSmallOnes) {
   std::uint64_t missed = 0;
   for (std::uint64_t seed = 1; seed <= 40; ++seed) {

@@ -128,7 +128,7 @@ class OctreeGraph {
   Eigen::Vector3f point(NodeId id) const { return anchor_[id]; }
   float penalty_r(NodeId id) const { return (float(info_[id].gap) + 0.5f) * res_; }
   std::size_t cache_bytes() const {
-    return capacity() * (sizeof(Info) + sizeof(Eigen::Vector3f));
+    return capacity() * (1 + sizeof(Info) + sizeof(Eigen::Vector3f));
   }
 
   /// Registers `leaf` (from Octree::locate) and evaluates its support; `anchor_cell`, if
@@ -144,10 +144,9 @@ class OctreeGraph {
     const Eigen::Vector3f pu = anchor_[u];
     auto visit = [&](const OctreeLeaf& nb) {
       if (nb.occupied) return;
-      Info& in = info_[nb.slot];
-      if (in.state == 0) add(nb);
-      if (in.state != 2) return;
-      if (std::abs(std::int32_t(in.level) - level_u) > limits_.max_step_cells) return;
+      if (state_[nb.slot] == 0) add(nb);
+      if (state_[nb.slot] != 2) return;
+      if (std::abs(info_[nb.slot].level - level_u) > limits_.max_step_cells) return;
       f(nb.slot, (anchor_[nb.slot] - pu).norm());
     };
     if (mode_ == NeighborMode::kComplete) {
@@ -158,8 +157,8 @@ class OctreeGraph {
       const OctreeKey& k = leaf.key;
       const std::int32_t reach = limits_.max_gap_cells + limits_.max_step_cells;
       const std::int32_t s = k.size();
-      tree_.for_each_leaf_in_box(
-          {k.x - 1, k.y - 1, std::max(k.z - 1, k.z - reach)},
+      tree_.for_each_leaf_in_box_near(
+          leaf, {k.x - 1, k.y - 1, std::max(k.z - 1, k.z - reach)},
           {k.x + s + 1, k.y + s + 1, std::min(k.z + s + 1, k.z + reach + 1)},
           [&](const OctreeLeaf& nb) {
             if (nb.slot != u && std::abs(nb.key.z - k.z) <= reach) visit(nb);
@@ -173,7 +172,6 @@ class OctreeGraph {
   struct Info {
     std::uint16_t x, y, z;
     std::uint8_t level_log2;
-    std::uint8_t state;  // 0 unknown, 1 invalid, 2 valid
     std::uint16_t gap;
     std::int32_t level;  // support surface z
   };
@@ -186,8 +184,9 @@ class OctreeGraph {
   CellLimits limits_;
   float res_;
   NeighborMode mode_;
-  std::vector<Info> info_;                     // zeroed: state 0 means not yet seen
-  std::unique_ptr<Eigen::Vector3f[]> anchor_;  // written when a slot is first seen
+  std::vector<std::uint8_t> state_;            // 0 not yet seen, 1 invalid, 2 valid
+  std::unique_ptr<Info[]> info_;               // written when a slot is first seen
+  std::unique_ptr<Eigen::Vector3f[]> anchor_;  // likewise
 };
 
 }  // namespace groundstar::planner

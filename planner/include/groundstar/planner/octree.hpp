@@ -44,7 +44,7 @@ class Octree {
   /// Upper bound of leaf slots, for flat per-leaf search arrays.
   std::size_t slot_count() const { return root_is_leaf() ? 1 : 8 * internal_count(); }
   std::size_t memory_bytes() const {
-    return internal_count() * (2 * sizeof(std::uint8_t) + sizeof(std::uint32_t));
+    return internal_count() * (2 * sizeof(std::uint8_t) + 2 * sizeof(std::uint32_t));
   }
   bool root_is_leaf() const { return first_child_.empty(); }
 
@@ -58,6 +58,12 @@ class Octree {
   template <class F>
   void for_each_leaf_in_box(const CellIndex& lo, const CellIndex& hi, F&& f) const;
 
+  /// As for_each_leaf_in_box, for a box around `near`: the walk starts at the lowest
+  /// ancestor of `near` that holds the box instead of at the root. Same leaves, same order.
+  template <class F>
+  void for_each_leaf_in_box_near(const OctreeLeaf& near, const CellIndex& lo, const CellIndex& hi,
+                                 F&& f) const;
+
   template <class F>
   void for_each_leaf(F&& f) const {
     for_each_leaf_in_box({0, 0, 0}, {side(), side(), side()}, f);
@@ -69,10 +75,10 @@ class Octree {
   void for_each_neighbor_complete(const OctreeLeaf& leaf, F&& f) const {
     const OctreeKey& k = leaf.key;
     const std::int32_t s = k.size();
-    for_each_leaf_in_box({k.x - 1, k.y - 1, k.z - 1}, {k.x + s + 1, k.y + s + 1, k.z + s + 1},
-                         [&](const OctreeLeaf& n) {
-                           if (n.slot != leaf.slot) f(n);
-                         });
+    for_each_leaf_in_box_near(leaf, {k.x - 1, k.y - 1, k.z - 1},
+                              {k.x + s + 1, k.y + s + 1, k.z + s + 1}, [&](const OctreeLeaf& n) {
+                                if (n.slot != leaf.slot) f(n);
+                              });
   }
 
   /// Algorithm 2 of the paper: probe the 26 points just outside the leaf, one half cell past
@@ -95,6 +101,13 @@ class Octree {
   std::vector<std::uint8_t> internal_mask_;  // children that are internal nodes
   std::vector<std::uint8_t> occupied_mask_;  // leaf children that are occupied
   std::vector<std::uint32_t> first_child_;   // index of the first internal child
+  std::vector<std::uint32_t> parent_;        // of each internal node (the root: 0)
+
+  void link_parents();
+  // Depth-first over the leaves under `node` (with key `key`) that meet [lo, hi).
+  template <class F>
+  void walk_box(std::uint32_t node, const OctreeKey& key, const CellIndex& lo, const CellIndex& hi,
+                F&& f) const;
 };
 
 template <class F>
@@ -107,6 +120,40 @@ void Octree::for_each_leaf_in_box(const CellIndex& lo_in, const CellIndex& hi_in
     f(OctreeLeaf{0, OctreeKey{0, 0, 0, depth_}, root_occupied_});
     return;
   }
+  walk_box(0, OctreeKey{0, 0, 0, depth_}, lo, hi, f);
+}
+
+template <class F>
+void Octree::for_each_leaf_in_box_near(const OctreeLeaf& near, const CellIndex& lo_in,
+                                       const CellIndex& hi_in, F&& f) const {
+  const std::int32_t n = side();
+  const CellIndex lo{std::max(lo_in.x, 0), std::max(lo_in.y, 0), std::max(lo_in.z, 0)};
+  const CellIndex hi{std::min(hi_in.x, n), std::min(hi_in.y, n), std::min(hi_in.z, n)};
+  if (lo.x >= hi.x || lo.y >= hi.y || lo.z >= hi.z) return;
+  if (root_is_leaf()) {
+    f(OctreeLeaf{0, OctreeKey{0, 0, 0, depth_}, root_occupied_});
+    return;
+  }
+  // The leaf's parent is slot / 8; climb until the node's box holds the query box.
+  std::uint32_t node = near.slot / 8u;
+  std::int32_t level = near.key.level + 1;
+  for (;;) {
+    const std::int32_t mask = ~((std::int32_t{1} << level) - 1);
+    const OctreeKey key{near.key.x & mask, near.key.y & mask, near.key.z & mask, level};
+    const std::int32_t s = key.size();
+    if (node == 0 || (lo.x >= key.x && lo.y >= key.y && lo.z >= key.z && hi.x <= key.x + s &&
+                      hi.y <= key.y + s && hi.z <= key.z + s)) {
+      walk_box(node, key, lo, hi, f);
+      return;
+    }
+    node = parent_[node];
+    ++level;
+  }
+}
+
+template <class F>
+void Octree::walk_box(std::uint32_t node, const OctreeKey& key, const CellIndex& lo,
+                      const CellIndex& hi, F&& f) const {
   struct Item {
     std::uint32_t node;
     OctreeKey key;
@@ -114,11 +161,11 @@ void Octree::for_each_leaf_in_box(const CellIndex& lo_in, const CellIndex& hi_in
   // Depth-first with an explicit stack; at most 7 siblings wait per level.
   std::array<Item, 8 * 24> stack;
   int top = 0;
-  stack[top++] = {0, OctreeKey{0, 0, 0, depth_}};
+  stack[top++] = {node, key};
   while (top > 0) {
     const Item it = stack[--top];
     const std::int32_t h = std::int32_t{1} << (it.key.level - 1);
-    // Children in reverse so the stack pops them in Morton order.
+    // Children in reverse, so internal ones pop in Morton order.
     for (int c = 7; c >= 0; --c) {
       const OctreeKey ck{it.key.x + ((c & 1) ? h : 0), it.key.y + ((c & 2) ? h : 0),
                          it.key.z + ((c & 4) ? h : 0), it.key.level - 1};
@@ -129,9 +176,8 @@ void Octree::for_each_leaf_in_box(const CellIndex& lo_in, const CellIndex& hi_in
       if (internal_child(it.node, c)) {
         stack[top++] = {child_node(it.node, c), ck};
       } else {
-        // Deferred leaves would reorder output; emitting here visits leaves in reverse
-        // sibling order within a parent, which is still deterministic.
-        f(OctreeLeaf{it.node * 8u + std::uint32_t(c), ck, bool((occupied_mask_[it.node] >> c) & 1u)});
+        f(OctreeLeaf{it.node * 8u + std::uint32_t(c), ck,
+                     bool((occupied_mask_[it.node] >> c) & 1u)});
       }
     }
   }
