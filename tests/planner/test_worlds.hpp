@@ -4,26 +4,13 @@
 #include <cstdint>
 #include <vector>
 
+#include "groundstar/common/rng.hpp"
 #include "groundstar/planner/planner.hpp"
 #include "groundstar/worlds/primitives.hpp"
 
 namespace groundstar::planner::testing {
 
-/// splitmix64, so random test worlds are the same everywhere.
-class Rng {
- public:
-  explicit Rng(std::uint64_t seed) : s_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (s_ += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  int uniform(int lo, int hi) { return lo + int(next() % std::uint64_t(hi - lo + 1)); }
-
- private:
-  std::uint64_t s_;
-};
+using Rng = SplitMix64;
 
 /// A world of `size` cells at `res` with a floor and boxes given in cells:
 /// {x0, y0, x1, y1, height} (half-open, from the floor).

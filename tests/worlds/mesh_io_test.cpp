@@ -20,6 +20,8 @@
 #include "groundstar/common/error.hpp"
 #include "support/test_util.hpp"
 
+#include "support/mesh_checks.hpp"
+
 namespace groundstar::worlds {
 namespace {
 
@@ -50,26 +52,8 @@ class TempDir : public ::testing::Test {
   fs::path dir_;
 };
 
-// Every directed edge must appear once and its reverse once: closed and consistently wound.
-bool closed_and_consistent(const TriangleMesh& m) {
-  std::map<std::pair<std::uint32_t, std::uint32_t>, int> edges;
-  for (const auto& t : m.triangles) {
-    for (int k = 0; k < 3; ++k) ++edges[{t[k], t[(k + 1) % 3]}];
-  }
-  for (const auto& [e, n] : edges) {
-    const auto rev = edges.find({e.second, e.first});
-    if (n != 1 || rev == edges.end() || rev->second != 1) return false;
-  }
-  return true;
-}
-
-double signed_volume(const TriangleMesh& m) {
-  double v = 0.0;
-  for (const auto& t : m.triangles) {
-    v += m.vertices[t[0]].dot(m.vertices[t[1]].cross(m.vertices[t[2]])) / 6.0;
-  }
-  return v;
-}
+using ::groundstar::testing::closed_and_consistent;
+using ::groundstar::testing::signed_volume;
 
 bool has_vertex(const TriangleMesh& m, const Vec3& p) {
   return std::any_of(m.vertices.begin(), m.vertices.end(),

@@ -5,30 +5,13 @@
 #include <string>
 
 #include "groundstar/common/error.hpp"
+#include "groundstar/common/rng.hpp"
 #include "groundstar/worlds/primitives.hpp"
 
 namespace groundstar::worlds {
 namespace {
 
-// splitmix64: a fixed, portable generator (std:: distributions differ between standard
-// libraries, and scenes must be identical everywhere for a given seed).
-class Rng {
- public:
-  explicit Rng(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  /// Uniform integer in [lo, hi].
-  int uniform(int lo, int hi) {
-    return lo + static_cast<int>(next() % std::uint64_t(hi - lo + 1));
-  }
-
- private:
-  std::uint64_t state_;
-};
+using Rng = SplitMix64;
 
 // Boxes in whole cells: [x0, x1) x [y0, y1) x [0, h).
 struct CellBox {

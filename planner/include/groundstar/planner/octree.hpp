@@ -104,6 +104,13 @@ class Octree {
   std::vector<std::uint32_t> parent_;        // of each internal node (the root: 0)
 
   void link_parents();
+  // Clips [lo, hi) to the cube; false when nothing is left.
+  bool clip(CellIndex& lo, CellIndex& hi) const {
+    const std::int32_t n = side();
+    lo = {std::max(lo.x, 0), std::max(lo.y, 0), std::max(lo.z, 0)};
+    hi = {std::min(hi.x, n), std::min(hi.y, n), std::min(hi.z, n)};
+    return lo.x < hi.x && lo.y < hi.y && lo.z < hi.z;
+  }
   // Depth-first over the leaves under `node` (with key `key`) that meet [lo, hi).
   template <class F>
   void walk_box(std::uint32_t node, const OctreeKey& key, const CellIndex& lo, const CellIndex& hi,
@@ -112,10 +119,8 @@ class Octree {
 
 template <class F>
 void Octree::for_each_leaf_in_box(const CellIndex& lo_in, const CellIndex& hi_in, F&& f) const {
-  const std::int32_t n = side();
-  const CellIndex lo{std::max(lo_in.x, 0), std::max(lo_in.y, 0), std::max(lo_in.z, 0)};
-  const CellIndex hi{std::min(hi_in.x, n), std::min(hi_in.y, n), std::min(hi_in.z, n)};
-  if (lo.x >= hi.x || lo.y >= hi.y || lo.z >= hi.z) return;
+  CellIndex lo = lo_in, hi = hi_in;
+  if (!clip(lo, hi)) return;
   if (root_is_leaf()) {
     f(OctreeLeaf{0, OctreeKey{0, 0, 0, depth_}, root_occupied_});
     return;
@@ -126,14 +131,12 @@ void Octree::for_each_leaf_in_box(const CellIndex& lo_in, const CellIndex& hi_in
 template <class F>
 void Octree::for_each_leaf_in_box_near(const OctreeLeaf& near, const CellIndex& lo_in,
                                        const CellIndex& hi_in, F&& f) const {
-  const std::int32_t n = side();
-  const CellIndex lo{std::max(lo_in.x, 0), std::max(lo_in.y, 0), std::max(lo_in.z, 0)};
-  const CellIndex hi{std::min(hi_in.x, n), std::min(hi_in.y, n), std::min(hi_in.z, n)};
-  if (lo.x >= hi.x || lo.y >= hi.y || lo.z >= hi.z) return;
   if (root_is_leaf()) {
-    f(OctreeLeaf{0, OctreeKey{0, 0, 0, depth_}, root_occupied_});
+    for_each_leaf_in_box(lo_in, hi_in, f);
     return;
   }
+  CellIndex lo = lo_in, hi = hi_in;
+  if (!clip(lo, hi)) return;
   // The leaf's parent is slot / 8; climb until the node's box holds the query box.
   std::uint32_t node = near.slot / 8u;
   std::int32_t level = near.key.level + 1;
