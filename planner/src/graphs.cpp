@@ -1,6 +1,9 @@
 #include "groundstar/planner/graphs.hpp"
 
 #include <limits>
+#include <string>
+
+#include "groundstar/common/error.hpp"
 
 namespace groundstar::planner {
 
@@ -10,24 +13,36 @@ std::string_view to_string(NeighborMode m) {
 
 GridGraph::GridGraph(const worlds::VoxelGrid& occupancy, const SurfaceIndex& surfaces,
                      const CellLimits& limits)
+    : GridGraph(occupancy, surfaces, limits, {0, 0, 0},
+                {occupancy.nx(), occupancy.ny(), occupancy.nz()}) {}
+
+GridGraph::GridGraph(const worlds::VoxelGrid& occupancy, const SurfaceIndex& surfaces,
+                     const CellLimits& limits, const CellIndex& lo, const CellIndex& hi)
     : occupancy_(occupancy),
       surfaces_(surfaces),
       limits_(limits),
-      nx_(occupancy.nx()),
-      ny_(occupancy.ny()),
-      nz_(occupancy.nz()),
-      n_(occupancy.spec().cell_count()),
-      res_(float(occupancy.spec().resolution_m)),
-      hi_{nx_, ny_, nz_},
-      state_(n_, 0),
-      gap_(new std::uint16_t[n_]) {
+      lo_{std::max(lo.x, 0), std::max(lo.y, 0), std::max(lo.z, 0)},
+      hi_{std::max(lo_.x, std::min(hi.x, occupancy.nx())),
+          std::max(lo_.y, std::min(hi.y, occupancy.ny())),
+          std::max(lo_.z, std::min(hi.z, occupancy.nz()))},
+      wx_(hi_.x - lo_.x),
+      wy_(hi_.y - lo_.y),
+      wz_(hi_.z - lo_.z),
+      n_(std::size_t(wx_) * std::size_t(wy_) * std::size_t(wz_)),
+      res_(float(occupancy.spec().resolution_m)) {
+  if (n_ > std::size_t(std::numeric_limits<NodeId>::max())) {
+    throw InputError("grid search over " + std::to_string(n_) +
+                     " cells exceeds 2^32 cells; use the octree planner or a coarser resolution");
+  }
+  state_.assign(n_, 0);
+  gap_.reset(new std::uint16_t[n_]);
   int d = 0;
   for (int dz = -1; dz <= 1; ++dz) {
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dx = -1; dx <= 1; ++dx) {
         if (dx == 0 && dy == 0 && dz == 0) continue;
         dirs_[d] = {dx, dy, dz};
-        offsets_[d] = (std::int64_t(dz) * ny_ + dy) * nx_ + dx;
+        offsets_[d] = (std::int64_t(dz) * wy_ + dy) * wx_ + dx;
         lengths_[d] = std::sqrt(float(dx * dx + dy * dy + dz * dz)) * res_;
         ++d;
       }

@@ -19,6 +19,7 @@ std::string_view to_string(PlanStatus s) {
     case PlanStatus::kNoPath: return "no_path";
     case PlanStatus::kExpansionLimit: return "expansion_limit";
     case PlanStatus::kTimeout: return "timeout";
+    case PlanStatus::kUnsoundPath: return "unsound_path";
   }
   return "?";
 }
@@ -240,47 +241,56 @@ std::vector<RawNode> repair_leaf_edges(const PlanningMap& map, const CellLimits&
   const auto xy = [&](const RawNode& n) -> Eigen::Vector2d {
     return ((n.point_m - map.grid.origin_m) / res).head<2>();
   };
+  const auto cell_of = [&](const RawNode& n) {
+    const CellIndex c = map.grid.cell_of(n.point_m);
+    return CellIndex{c.x, c.y, n.level};
+  };
   std::vector<RawNode> out{raw.front()};
-  std::unique_ptr<GridGraph> grid;  // allocated on the first repair only
   for (std::size_t i = 1; i < raw.size(); ++i) {
     const RawNode &a = raw[i - 1], &b = raw[i];
     if (walkable(map.surfaces, cl, xy(a), xy(b), a.level, b.level)) {
       out.push_back(b);
       continue;
     }
-    if (!grid) grid = std::make_unique<GridGraph>(map.voxels.occupancy, map.surfaces, cl);
     const OctreeKey &ka = keys[i - 1], &kb = keys[i];
-    const auto cell_of = [&](const RawNode& n) {
-      const CellIndex c = map.grid.cell_of(n.point_m);
-      return CellIndex{c.x, c.y, n.level};
-    };
     const CellIndex ca = cell_of(a), cb = cell_of(b);
-    GridGraph& g = *grid;
-    SearchResult<GridGraph::NodeId> local;
-    if (g.support(ca).valid && g.support(cb).valid) {
-      // The two boxes plus a margin; wider only if the detour needs it.
-      for (std::int32_t margin : {2, 8, 32}) {
-        g.restrict_to({std::min(ka.x, kb.x) - margin, std::min(ka.y, kb.y) - margin,
-                       std::min(ka.z, kb.z) - margin},
-                      {std::max(ka.x + ka.size(), kb.x + kb.size()) + margin,
-                       std::max(ka.y + ka.size(), kb.y + kb.size()) + margin,
-                       std::max(ka.z + ka.size(), kb.z + kb.size()) + margin});
-        local = astar(g, g.id(ca), g.id(cb), sp);
-        if (local.status == SearchStatus::kFound) break;
+    // The two boxes plus a margin; wider only if the detour needs it.
+    bool found = false;
+    for (std::int32_t margin : {2, 8, 32}) {
+      GridGraph g(map.voxels.occupancy, map.surfaces, cl,
+                  {std::min(ka.x, kb.x) - margin, std::min(ka.y, kb.y) - margin,
+                   std::min(ka.z, kb.z) - margin},
+                  {std::max(ka.x + ka.size(), kb.x + kb.size()) + margin,
+                   std::max(ka.y + ka.size(), kb.y + kb.size()) + margin,
+                   std::max(ka.z + ka.size(), kb.z + kb.size()) + margin});
+      if (!g.support(ca).valid || !g.support(cb).valid) break;
+      const auto local = astar(g, g.id(ca), g.id(cb), sp);
+      if (local.status != SearchStatus::kFound) continue;
+      for (std::size_t k = 1; k + 1 < local.nodes.size(); ++k) {
+        const auto id = local.nodes[k];
+        out.push_back({map.grid.origin_m + g.point(id).cast<double>(), g.level(id)});
       }
+      found = true;
+      break;
     }
-    if (local.status != SearchStatus::kFound) {
-      out.push_back(b);  // left for the drape to report as a violation
-      continue;
-    }
-    ++repaired;
-    for (std::size_t k = 1; k + 1 < local.nodes.size(); ++k) {
-      const auto id = local.nodes[k];
-      out.push_back({map.grid.origin_m + g.point(id).cast<double>(), g.level(id)});
-    }
-    out.push_back(b);
+    repaired += found;
+    out.push_back(b);  // unrepaired edges are left for the drape to report
   }
   return out;
+}
+
+// Dense search state of the grid planner, refused before allocating when it cannot fit.
+void check_grid_memory(const PlanningMap& map, std::size_t limit_bytes) {
+  const double bytes = double(map.grid.cell_count()) * double(GridGraph::kBytesPerCell);
+  if (bytes > double(limit_bytes)) {
+    std::ostringstream os;
+    os.precision(3);
+    os << map.source << ": the grid planner needs " << bytes / double(1ull << 30) << " GiB for "
+       << map.grid.size_cells[0] << " x " << map.grid.size_cells[1] << " x "
+       << map.grid.size_cells[2] << " cells (limit " << double(limit_bytes) / double(1ull << 30)
+       << " GiB); use --planner octree or a coarser resolution";
+    throw InputError(os.str());
+  }
 }
 
 }  // namespace
@@ -303,6 +313,7 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
 
   std::vector<RawNode> raw;
   if (params.planner == PlannerKind::kGrid) {
+    check_grid_memory(map, params.max_search_bytes);
     GridGraph graph(map.voxels.occupancy, map.surfaces, cl);
     graph.support(r.start.cell);
     graph.support(r.goal.cell);
@@ -351,6 +362,10 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
     dopt.shortcut = params.shortcut;
     r.path = drape(raw, map.surfaces, map.grid, cl, dopt);
     r.stats.drape_ms = ms_since(t0);
+    if (r.path.limit_violations > 0) {
+      // Never hand out a path the vehicle cannot drive.
+      r.status = PlanStatus::kUnsoundPath;
+    }
   }
   return r;
 }

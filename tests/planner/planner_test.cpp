@@ -90,6 +90,7 @@ TEST_P(BothPlanners, ClimbsAStepUpToTheLimitAndNeverHigher) {
 
 TEST_P(BothPlanners, NoStepAboveTheLimitOnRandomWorlds) {
   int planned = 0;
+  std::size_t repaired = 0;
   for (std::uint64_t seed = 1; seed <= 25; ++seed) {
     const auto world = testing::random_world(seed, {28, 28, 12}, 14, 6);
     const auto map = PlanningMap::build(world);
@@ -102,12 +103,15 @@ TEST_P(BothPlanners, NoStepAboveTheLimitOnRandomWorlds) {
     }
     if (r.status != PlanStatus::kOk) continue;
     ++planned;
+    repaired += r.stats.repaired_edges;
     EXPECT_LE(r.path.max_step_m, step + 1e-9) << "seed " << seed;
     EXPECT_EQ(r.path.limit_violations, 0) << "seed " << seed;
     for (const Climb& c : r.path.climbs) EXPECT_LE(c.height_m, step + 1e-9);
     expect_on_surface(map, r.path);
   }
   EXPECT_GT(planned, 10);
+  // These worlds include octree edges only the fine-grid repair makes drivable.
+  if (GetParam() == PlannerKind::kOctree) EXPECT_GT(repaired, 0u);
 }
 
 TEST(Planner, AccumulatedPenaltyTradesClimbsForDetours) {
@@ -198,6 +202,17 @@ TEST(Planner, BadEndpointsAreClearErrors) {
   EXPECT_EQ(r.status, PlanStatus::kOk);
   EXPECT_NE(r.start.note.find("snapped"), std::string::npos);
   EXPECT_NEAR(r.start.used_m.x(), 7.5, 1e-9);
+}
+
+TEST(Planner, GridPlannerRefusesMapsItsSearchStateCannotFit) {
+  const auto world = testing::box_world({64, 64, 32}, {});
+  const auto map = PlanningMap::build(world);
+  PlannerParams p = params(PlannerKind::kGrid);
+  p.max_search_bytes = 1 << 20;
+  EXPECT_TRUE(FailsWith([&] { plan(map, {1, 1, 0}, {60, 60, 0}, limits(1.0), p); },
+                        {"test-world", "grid planner needs", "GiB", "64 x 64 x 32"}));
+  p.planner = PlannerKind::kOctree;  // the octree needs no dense search state
+  EXPECT_EQ(plan(map, {1, 1, 0}, {60, 60, 0}, limits(1.0), p).status, PlanStatus::kOk);
 }
 
 TEST(PlannerParams, ParsesYamlAndRejectsBadFields) {

@@ -26,22 +26,36 @@ struct Support {
   std::int32_t level = 0;  // the surface's z (first free cell above it)
 };
 
+/// The 26-connected grid over a box of cells (the whole map by default). Node ids are
+/// local to the box, so a small box needs small arrays.
 class GridGraph {
  public:
   using NodeId = std::uint32_t;
 
+  /// Throws InputError when the box has more cells than 32-bit ids can name.
   GridGraph(const worlds::VoxelGrid& occupancy, const SurfaceIndex& surfaces,
             const CellLimits& limits);
+  GridGraph(const worlds::VoxelGrid& occupancy, const SurfaceIndex& surfaces,
+            const CellLimits& limits, const CellIndex& lo, const CellIndex& hi);
+
+  /// Bytes of search state a graph over `cells` cells needs (graph cache and A* arrays).
+  static constexpr std::size_t kBytesPerCell = 1 + sizeof(std::uint16_t) + 2 * sizeof(float) + 1;
 
   std::size_t capacity() const { return n_; }
+  bool contains(const CellIndex& c) const {
+    return c.x >= lo_.x && c.y >= lo_.y && c.z >= lo_.z && c.x < hi_.x && c.y < hi_.y &&
+           c.z < hi_.z;
+  }
+  /// Precondition: contains(c).
   NodeId id(const CellIndex& c) const {
-    return NodeId((std::size_t(c.z) * std::size_t(ny_) + std::size_t(c.y)) * std::size_t(nx_) +
-                  std::size_t(c.x));
+    return NodeId((std::size_t(c.z - lo_.z) * std::size_t(wy_) + std::size_t(c.y - lo_.y)) *
+                      std::size_t(wx_) +
+                  std::size_t(c.x - lo_.x));
   }
   CellIndex cell(NodeId id) const {
-    const std::uint32_t x = id % std::uint32_t(nx_), yz = id / std::uint32_t(nx_);
-    return {std::int32_t(x), std::int32_t(yz % std::uint32_t(ny_)),
-            std::int32_t(yz / std::uint32_t(ny_))};
+    const std::uint32_t x = id % std::uint32_t(wx_), yz = id / std::uint32_t(wx_);
+    return {lo_.x + std::int32_t(x), lo_.y + std::int32_t(yz % std::uint32_t(wy_)),
+            lo_.z + std::int32_t(yz / std::uint32_t(wy_))};
   }
   Eigen::Vector3f point(NodeId id) const {
     const CellIndex c = cell(id);
@@ -52,17 +66,11 @@ class GridGraph {
   std::int32_t level(NodeId id) const { return cell(id).z - gap_[id]; }
   std::size_t cache_bytes() const { return n_ * (1 + sizeof(std::uint16_t)); }
 
-  /// Evaluates (and caches) whether a vehicle may occupy cell `c`. Precondition: inside.
+  /// Evaluates (and caches) whether a vehicle may occupy cell `c`. Precondition: contains(c).
   Support support(const CellIndex& c) {
     const NodeId v = id(c);
     if (state_[v] == 0) evaluate(v, c);
     return {state_[v] == 2, gap_[v], c.z - gap_[v]};
-  }
-
-  /// Limits the search to the cell box [lo, hi) (default: the whole grid).
-  void restrict_to(const CellIndex& lo, const CellIndex& hi) {
-    lo_ = {std::max(lo.x, 0), std::max(lo.y, 0), std::max(lo.z, 0)};
-    hi_ = {std::min(hi.x, nx_), std::min(hi.y, ny_), std::min(hi.z, nz_)};
   }
 
   /// The 26 neighbours a vehicle can move to: valid, within a step of u's surface, and for
@@ -74,14 +82,11 @@ class GridGraph {
     const std::int32_t level_u = c.z - gap_[u];
     for (int d = 0; d < 26; ++d) {
       const CellIndex nb{c.x + dirs_[d][0], c.y + dirs_[d][1], c.z + dirs_[d][2]};
-      if (nb.x < lo_.x || nb.y < lo_.y || nb.z < lo_.z || nb.x >= hi_.x || nb.y >= hi_.y ||
-          nb.z >= hi_.z) {
-        continue;
-      }
+      if (!contains(nb)) continue;
       const NodeId v = NodeId(std::int64_t(u) + offsets_[d]);
       if (!reachable(v, nb, level_u)) continue;
       if (dirs_[d][0] != 0 && dirs_[d][1] != 0 &&
-          !reachable(NodeId(std::int64_t(v) - dirs_[d][1] * std::int64_t(nx_)),
+          !reachable(NodeId(std::int64_t(v) - dirs_[d][1] * std::int64_t(wx_)),
                      {nb.x, c.y, nb.z}, level_u) &&
           !reachable(NodeId(std::int64_t(v) - dirs_[d][0]), {c.x, nb.y, nb.z}, level_u)) {
         continue;
@@ -100,10 +105,10 @@ class GridGraph {
   const worlds::VoxelGrid& occupancy_;
   const SurfaceIndex& surfaces_;
   CellLimits limits_;
-  std::int32_t nx_, ny_, nz_;
+  CellIndex lo_, hi_;
+  std::int32_t wx_, wy_, wz_;
   std::size_t n_;
   float res_;
-  CellIndex lo_{0, 0, 0}, hi_;
   std::array<std::array<std::int32_t, 3>, 26> dirs_;
   std::array<std::int64_t, 26> offsets_;
   std::array<float, 26> lengths_;

@@ -17,7 +17,9 @@
 namespace groundstar::planner {
 
 enum class PlannerKind { kGrid, kOctree };
-enum class PlanStatus { kOk, kNoPath, kExpansionLimit, kTimeout };
+/// kUnsoundPath: the octree's route has an edge that no drivable fine-grid detour near it
+/// repairs (the path is returned for inspection, but must not be driven).
+enum class PlanStatus { kOk, kNoPath, kExpansionLimit, kTimeout, kUnsoundPath };
 std::string_view to_string(PlannerKind k);
 std::string_view to_string(PlanStatus s);
 
@@ -33,6 +35,8 @@ struct PlannerParams {
   /// A start or goal that is not a valid cell moves to the nearest valid one within this.
   double snap_tolerance_m = 1.0;
   bool shortcut = true;  // smooth the draped path
+  /// The grid planner refuses maps whose dense search state would exceed this.
+  std::size_t max_search_bytes = std::size_t{8} << 30;
 };
 
 /// Parses a `planner:` mapping (YAML text) over `defaults`. Keys: planner, alpha, heuristic,
