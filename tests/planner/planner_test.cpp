@@ -111,7 +111,9 @@ TEST_P(BothPlanners, NoStepAboveTheLimitOnRandomWorlds) {
   }
   EXPECT_GT(planned, 10);
   // These worlds include octree edges only the fine-grid repair makes drivable.
-  if (GetParam() == PlannerKind::kOctree) EXPECT_GT(repaired, 0u);
+  if (GetParam() == PlannerKind::kOctree) {
+    EXPECT_GT(repaired, 0u);
+  }
 }
 
 TEST(Planner, AccumulatedPenaltyTradesClimbsForDetours) {
