@@ -41,15 +41,12 @@ class Walker {
   std::optional<Surface> choose(std::int32_t x, std::int32_t y, std::int32_t level) const {
     if (x < 0 || y < 0 || x >= surfaces_.nx() || y >= surfaces_.ny()) return std::nullopt;
     std::optional<Surface> best;
-    const std::size_t n = surfaces_.surface_count(x, y);
-    for (std::size_t k = 0; k < n; ++k) {
-      const auto s = surfaces_.surface(x, y, k);
-      const std::int32_t d = std::abs(s->z - level);
-      if (d > limits_.max_step_cells || !limits_.supports(*s, 0)) continue;
-      if (!best || d < std::abs(best->z - level) || (d == std::abs(best->z - level) && s->z > best->z)) {
-        best = s;
-      }
-    }
+    surfaces_.for_each_surface(x, y, [&](const Surface& s) {
+      const std::int32_t d = std::abs(s.z - level);
+      if (d > limits_.max_step_cells || !limits_.supports(s, 0)) return;
+      const std::int32_t best_d = best ? std::abs(best->z - level) : d + 1;
+      if (d < best_d || (d == best_d && s.z > best->z)) best = s;
+    });
     return best;
   }
 

@@ -75,21 +75,17 @@ SurfaceIndex::SurfaceIndex(const worlds::VoxelizedWorld& voxels, bool floor)
 }
 
 std::size_t SurfaceIndex::surface_count(std::int32_t x, std::int32_t y) const {
-  const auto runs = column(x, y);
   std::size_t n = 0;
-  for (std::size_t i = 0; i <= runs.size(); ++i) n += surface_at(runs, i).has_value();
+  for_each_surface(x, y, [&](const Surface&) { ++n; });
   return n;
 }
 
 std::optional<Surface> SurfaceIndex::surface(std::int32_t x, std::int32_t y, std::size_t k) const {
-  const auto runs = column(x, y);
-  for (std::size_t i = 0; i <= runs.size(); ++i) {
-    auto s = surface_at(runs, i);
-    if (!s) continue;
-    if (k == 0) return s;
-    --k;
-  }
-  return std::nullopt;
+  std::optional<Surface> found;
+  for_each_surface(x, y, [&](const Surface& s) {
+    if (!found && k-- == 0) found = s;
+  });
+  return found;
 }
 
 }  // namespace groundstar::planner

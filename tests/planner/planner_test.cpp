@@ -206,6 +206,32 @@ TEST(Planner, BadEndpointsAreClearErrors) {
   EXPECT_NEAR(r.start.used_m.x(), 7.5, 1e-9);
 }
 
+TEST_P(BothPlanners, BridgeOverARoadIsPlannedOnBothLevels) {
+  // A deck at z in [3, 4) over x in [8, 24) on two piers at y in [6, 8); three one-metre
+  // stairs at y in [4, 8) lead up to its west end.
+  worlds::World world = testing::box_world(
+      {32, 8, 10}, {{8, 6, 9, 8, 3}, {23, 6, 24, 8, 3}, {7, 4, 8, 8, 3}, {6, 4, 7, 8, 2}, {5, 4, 6, 8, 1}});
+  worlds::BoxSpec deck;
+  deck.center_m = Vec3(16, 4, 3.5);
+  deck.size_m = Vec3(16, 8, 1);
+  world.add_part(worlds::make_box(deck), "deck");
+  const auto map = PlanningMap::build(world);
+  const auto l = limits(1.0);
+  // Under the deck: the road (z = 0), through the 3 m gap below it.
+  const auto under = plan(map, {2.5, 1.5, 0}, {30.5, 1.5, 0}, l, params(GetParam()));
+  ASSERT_EQ(under.status, PlanStatus::kOk);
+  for (const Vec3& p : under.path.points) EXPECT_DOUBLE_EQ(p.z(), 0.0);
+  // On the deck: a start and goal given above it stand on the deck (z = 4).
+  const auto over = plan(map, {10.5, 3.5, 4.2}, {21.5, 5.5, 4.2}, l, params(GetParam()));
+  ASSERT_EQ(over.status, PlanStatus::kOk);
+  for (const Vec3& p : over.path.points) EXPECT_DOUBLE_EQ(p.z(), 4.0);
+  // From the road onto the deck: up the stairs, three one-metre climbs.
+  const auto up = plan(map, {2.5, 6.5, 0}, {20.5, 6.5, 4.2}, l, params(GetParam()));
+  ASSERT_EQ(up.status, PlanStatus::kOk);
+  EXPECT_EQ(up.path.climbs.size(), 4u);  // three stairs, then the deck's last metre
+  EXPECT_DOUBLE_EQ(up.path.points.back().z(), 4.0);
+}
+
 TEST(Planner, GridPlannerRefusesMapsItsSearchStateCannotFit) {
   const auto world = testing::box_world({64, 64, 32}, {});
   const auto map = PlanningMap::build(world);

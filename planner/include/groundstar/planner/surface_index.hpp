@@ -63,8 +63,15 @@ class SurfaceIndex {
     return surface_at(runs, i);
   }
 
+  /// Calls f(const Surface&) for every surface of a column, bottom to top.
+  template <class F>
+  void for_each_surface(std::int32_t x, std::int32_t y, F&& f) const {
+    const auto runs = column(x, y);
+    for (std::size_t i = 0; i <= runs.size(); ++i) {
+      if (const auto s = surface_at(runs, i)) f(*s);
+    }
+  }
   /// The k-th surface of a column counted from the bottom (k = 0 may be the floor), or empty.
-  /// Lets callers walk every level of a column in ascending order.
   std::optional<Surface> surface(std::int32_t x, std::int32_t y, std::size_t k) const;
   std::size_t surface_count(std::int32_t x, std::int32_t y) const;
 
