@@ -30,6 +30,9 @@ void print_summary(const Mission& m, const planner::PlanResult& r) {
     if (!e->note.empty()) std::printf("note     %s\n", e->note.c_str());
   }
   std::printf("status   %s\n", std::string(planner::to_string(r.status)).c_str());
+  if (r.fell_back_to_grid) {
+    std::printf("note     the octree route could not be made drivable; the grid planner answered\n");
+  }
   if (r.status == planner::PlanStatus::kOk) {
     std::printf("path     %.2f m (%.1f cells) draped, %.2f m (%.1f cells) raw; %zu climbs",
                 r.path.length_m, r.path.length_m / res, r.raw_length_m, r.raw_length_m / res,
@@ -42,8 +45,8 @@ void print_summary(const Mission& m, const planner::PlanResult& r) {
     }
   }
   const auto& s = r.stats;
-  std::printf("time     voxelize %.2f ms, build %.3f ms, search %.3f ms, total %.3f ms\n",
-              s.voxelize_ms, s.build_ms, s.search_ms, s.total_ms);
+  std::printf("time     voxelize %.2f ms, build %.3f ms, search %.3f ms, total %.3f ms; drape %.2f ms\n",
+              s.voxelize_ms, s.build_ms, s.search_ms, s.total_ms, s.drape_ms);
   std::printf("search   %llu expanded, %zu %s; structure %s, search %s\n",
               static_cast<unsigned long long>(s.expanded), s.leaves,
               r.planner == planner::PlannerKind::kGrid ? "cells" : "leaves",

@@ -75,6 +75,7 @@ nlohmann::json plan_to_json(const Mission& m, const planner::PlanResult& r) {
   j["climbs"] = climbs;
   j["max_step_m"] = r.path.max_step_m;
   j["limit_violations"] = r.path.limit_violations;
+  j["fell_back_to_grid"] = r.fell_back_to_grid;
   j["stats"] = stats_to_json(r.stats);
   return j;
 }

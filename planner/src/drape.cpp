@@ -136,7 +136,15 @@ Route densify(const std::vector<Eigen::Vector2d>& xy, const std::vector<std::int
     // floor: a diagonal grid move is not split, so no point lands on a cell corner.
     const int pieces = std::max(1, int(std::floor((xy[i] - xy[i - 1]).norm() + 1e-9)));
     for (int k = 1; k <= pieces; ++k) {
-      r.xy.push_back(xy[i - 1] + (xy[i] - xy[i - 1]) * (double(k) / pieces));
+      double t = double(k) / pieces;
+      Eigen::Vector2d p = xy[i - 1] + (xy[i] - xy[i - 1]) * t;
+      // A point exactly on a cell corner would let the walks on either side of it skip the
+      // corner rule; move it a hair along its edge.
+      if (k < pieces && p.x() == std::round(p.x()) && p.y() == std::round(p.y())) {
+        t -= 1e-3 / pieces;
+        p = xy[i - 1] + (xy[i] - xy[i - 1]) * t;
+      }
+      r.xy.push_back(p);
       r.level.push_back(level[i]);
     }
   }
@@ -166,23 +174,35 @@ int follow(Route& r, const Walker& walker) {
   return failures;
 }
 
-// Greedy line of sight: from each kept point, the farthest point reached by a straight walk
-// that ends on the same level and climbs and descends no more than the route did.
+// Greedy line of sight: from each kept point, a far point reached by a straight walk that
+// ends on the same level and climbs and descends no more than the route did. Reach is
+// searched by doubling then bisection, so a long straight route costs O(n log n) walks
+// of total length, not O(n^2).
 std::vector<std::size_t> shortcut(const Route& r, const Walker& walker) {
+  const std::size_t n = r.xy.size();
+  const auto sees = [&](std::size_t i, std::size_t j) {
+    const WalkResult w = walker.walk(r.xy[i], r.xy[j], r.level[i], nullptr);
+    return w.ok && w.end_level == r.level[j] && w.up <= r.up[j] - r.up[i] &&
+           w.down <= r.down[j] - r.down[i];
+  };
   std::vector<std::size_t> keep{0};
   std::size_t i = 0;
-  while (i + 1 < r.xy.size()) {
-    std::size_t best = i + 1;
-    for (std::size_t j = i + 2; j < r.xy.size(); ++j) {
-      const WalkResult w = walker.walk(r.xy[i], r.xy[j], r.level[i], nullptr);
-      if (!w.ok || w.end_level != r.level[j] || w.up > r.up[j] - r.up[i] ||
-          w.down > r.down[j] - r.down[i]) {
+  while (i + 1 < n) {
+    std::size_t good = i + 1, bad = n;  // i sees `good`; `bad` is past the reach
+    for (std::size_t step = 2; good + 1 < n; step *= 2) {
+      const std::size_t j = std::min(n - 1, i + step);
+      if (!sees(i, j)) {
+        bad = j;
         break;
       }
-      best = j;
+      good = j;
     }
-    keep.push_back(best);
-    i = best;
+    while (bad - good > 1) {
+      const std::size_t mid = good + (bad - good) / 2;
+      (sees(i, mid) ? good : bad) = mid;
+    }
+    keep.push_back(good);
+    i = good;
   }
   return keep;
 }

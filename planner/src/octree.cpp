@@ -2,6 +2,8 @@
 
 #include <memory>
 
+#include <string>
+
 #include "groundstar/common/error.hpp"
 
 namespace groundstar::planner {
@@ -147,7 +149,12 @@ std::uint64_t coarsen(const Level& in, const Level& out, std::uint64_t* pyr) {
 Octree::Octree(const worlds::VoxelGrid& grid) {
   const std::int32_t extent = std::max({grid.nx(), grid.ny(), grid.nz(), 1});
   while ((std::int32_t{1} << depth_) < extent) ++depth_;
-  if (depth_ > 16) throw InputError("map too large for the octree (more than 65536 cells a side)");
+  if (depth_ > 16) {
+    throw InputError("map of " + std::to_string(grid.nx()) + " x " + std::to_string(grid.ny()) +
+                     " x " + std::to_string(grid.nz()) +
+                     " cells is too large for the octree (at most 65536 cells a side); use a "
+                     "coarser resolution");
+  }
   if (depth_ == 0) {
     root_occupied_ = grid.occupied_or_outside({0, 0, 0});
     return;

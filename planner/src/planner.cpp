@@ -118,7 +118,11 @@ PlannerParams parse_planner_params(const std::string& yaml_text, const std::stri
     p.neighbors = parse_neighbors(yaml::get_string(node, ctx, "neighbors"), field("neighbors"));
   }
   const double max_exp = yaml::get_double(node, ctx, "max_expansions", double(p.max_expansions));
-  yaml::require_positive(max_exp, ctx, "max_expansions");
+  if (!(max_exp >= 1.0 && max_exp <= 1e15 && max_exp == std::floor(max_exp))) {
+    std::ostringstream os;
+    os << ctx.where("max_expansions") << " = " << max_exp << ": must be a whole number in [1, 1e15]";
+    throw InputError(os.str());
+  }
   p.max_expansions = std::uint64_t(max_exp);
   p.timeout_ms = yaml::get_double(node, ctx, "timeout_ms", p.timeout_ms);
   yaml::require_positive(p.timeout_ms, ctx, "timeout_ms");
@@ -133,8 +137,21 @@ PlanningMap PlanningMap::build(const worlds::World& world, const worlds::Voxeliz
   PlanningMap m;
   m.grid = world.grid;
   m.source = world.source;
+  // The octree's keys and the surface index's runs hold 16-bit coordinates.
+  constexpr std::int32_t kMaxSide = 65536;
+  const auto& n = world.grid.size_cells;
+  if (n[0] > kMaxSide || n[1] > kMaxSide || n[2] > kMaxSide - 1) {
+    throw InputError(world.source + ": map of " + std::to_string(n[0]) + " x " +
+                     std::to_string(n[1]) + " x " + std::to_string(n[2]) +
+                     " cells is too large to plan on (at most 65536 cells a side and 65535 "
+                     "high); use a coarser resolution");
+  }
   m.voxels = worlds::voxelize(world, options);
-  m.surfaces = SurfaceIndex(m.voxels, world.floor);
+  try {
+    m.surfaces = SurfaceIndex(m.voxels, world.floor);
+  } catch (const InputError& e) {
+    throw InputError(world.source + ": " + e.what());
+  }
   m.voxelize_ms = ms_since(t0);
   return m;
 }
@@ -169,40 +186,54 @@ Endpoint resolve_endpoint(const PlanningMap& map, const CellLimits& limits, cons
       c.z = s->z;
     }
   }
+  // Where a vehicle on cell q stands: the middle of the cell's floor.
+  const auto surface_point = [&](const CellIndex& q) {
+    return Vec3(map.grid.cell_center(q).x(), map.grid.cell_center(q).y(),
+                map.grid.origin_m.z() + q.z * res);
+  };
   if (!valid_endpoint(map, limits, c)) {
-    const std::int32_t r = std::int32_t(std::ceil(tolerance_m / res));
+    // Nearest valid cell within the tolerance, searched in growing cube shells (clipped to
+    // the map and to kMaxSnapCells) and stopped once no farther shell can be nearer.
+    constexpr std::int32_t kMaxSnapCells = 64;
+    const std::int32_t r =
+        std::int32_t(std::min(std::ceil(tolerance_m / res), double(kMaxSnapCells)));
     const CellIndex orig = c;
     double best = std::numeric_limits<double>::infinity();
-    for (std::int32_t dz = -r; dz <= r; ++dz) {
-      for (std::int32_t dy = -r; dy <= r; ++dy) {
-        for (std::int32_t dx = -r; dx <= r; ++dx) {
-          const CellIndex q{orig.x + dx, orig.y + dy, orig.z + dz};
-          const double d = (map.grid.cell_center(q) - p).norm();
-          if (d < best && d <= tolerance_m + 0.5 * res * std::sqrt(3.0) &&
-              valid_endpoint(map, limits, q)) {
-            best = d;
-            c = q;
+    for (std::int32_t k = 0; k <= r && (k - 1) * res <= best; ++k) {
+      for (std::int32_t dz = -k; dz <= k; ++dz) {
+        for (std::int32_t dy = -k; dy <= k; ++dy) {
+          for (std::int32_t dx = -k; dx <= k; ++dx) {
+            if (std::max({std::abs(dx), std::abs(dy), std::abs(dz)}) != k) continue;  // shell
+            const CellIndex q{orig.x + dx, orig.y + dy, orig.z + dz};
+            if (!map.grid.contains(q)) continue;
+            const double d = (surface_point(q) - p).norm();
+            if (d < best && d <= tolerance_m && valid_endpoint(map, limits, q)) {
+              best = d;
+              c = q;
+            }
           }
         }
       }
     }
     const bool inside = map.voxels.occupancy.occupied(orig);
-    const std::string why = inside ? "lies inside an obstacle" : "is not on a surface the vehicle can stand on";
+    const std::string why =
+        inside ? "lies inside an obstacle" : "is not on a surface the vehicle can stand on";
     if (!std::isfinite(best)) {
       std::ostringstream os;
       os << map.source << ": " << name << " " << format_point(p) << " m " << why
-         << " and no valid cell lies within " << tolerance_m << " m (snap_tolerance_m)";
+         << " and no valid cell lies within " << std::min(tolerance_m, kMaxSnapCells * res)
+         << " m (snap_tolerance_m, at most " << kMaxSnapCells << " cells)";
       throw InputError(os.str());
     }
+    e.snapped_m = best;
     std::ostringstream os;
-    os << name << " " << format_point(p) << " m " << why << "; snapped to "
-       << format_point(map.grid.cell_center(c)) << " m";
+    os << name << " " << format_point(p) << " m " << why << "; snapped " << best << " m to "
+       << format_point(surface_point(c)) << " m";
     e.note = os.str();
   }
   e.cell = c;
   e.level = c.z;
-  e.used_m = map.grid.cell_center(c);
-  e.snapped_m = (e.used_m - p).head<2>().norm();
+  e.used_m = surface_point(c);
   return e;
 }
 
@@ -254,16 +285,19 @@ std::vector<RawNode> repair_leaf_edges(const PlanningMap& map, const CellLimits&
     }
     const OctreeKey &ka = keys[i - 1], &kb = keys[i];
     const CellIndex ca = cell_of(a), cb = cell_of(b);
-    // The two boxes plus a margin; wider only if the detour needs it.
+    // The two boxes (down to the surfaces their points stand on) plus a margin; wider only
+    // if the detour needs it.
     bool found = false;
     for (std::int32_t margin : {2, 8, 32}) {
       GridGraph g(map.voxels.occupancy, map.surfaces, cl,
                   {std::min(ka.x, kb.x) - margin, std::min(ka.y, kb.y) - margin,
-                   std::min(ka.z, kb.z) - margin},
+                   std::min({ka.z, kb.z, a.level, b.level}) - margin},
                   {std::max(ka.x + ka.size(), kb.x + kb.size()) + margin,
                    std::max(ka.y + ka.size(), kb.y + kb.size()) + margin,
                    std::max(ka.z + ka.size(), kb.z + kb.size()) + margin});
-      if (!g.support(ca).valid || !g.support(cb).valid) break;
+      if (!g.contains(ca) || !g.contains(cb) || !g.support(ca).valid || !g.support(cb).valid) {
+        break;
+      }
       const auto local = astar(g, g.id(ca), g.id(cb), sp);
       if (local.status != SearchStatus::kFound) continue;
       for (std::size_t k = 1; k + 1 < local.nodes.size(); ++k) {
@@ -323,7 +357,13 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
     r.stats.structure_bytes = map.voxels.occupancy.memory_bytes() + map.surfaces.memory_bytes();
   } else {
     const auto t0 = std::chrono::steady_clock::now();
-    const Octree tree(map.voxels.occupancy);
+    const Octree tree = [&] {
+      try {
+        return Octree(map.voxels.occupancy);
+      } catch (const InputError& e) {
+        throw InputError(map.source + ": " + e.what());
+      }
+    }();
     r.stats.build_ms = ms_since(t0);
     OctreeGraph graph(tree, map.surfaces, cl, map.grid.resolution_m, params.neighbors);
     const OctreeLeaf start_leaf = tree.locate(r.start.cell);
@@ -334,8 +374,8 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
     if (start_leaf.slot == goal_leaf.slot) {
       // One leaf holds both: free and supported, so the straight move is the path.
       r.status = PlanStatus::kOk;
-      raw.push_back({r.start.used_m, r.start.level});
-      raw.push_back({r.goal.used_m, r.goal.level});
+      raw.push_back({map.grid.cell_center(r.start.cell), r.start.level});
+      raw.push_back({map.grid.cell_center(r.goal.cell), r.goal.level});
       keys = {start_leaf.key, start_leaf.key};
     } else {
       const auto s = astar(graph, start_leaf.slot, goal_leaf.slot, sp);
@@ -363,8 +403,26 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
     r.path = drape(raw, map.surfaces, map.grid, cl, dopt);
     r.stats.drape_ms = ms_since(t0);
     if (r.path.limit_violations > 0) {
-      // Never hand out a path the vehicle cannot drive.
+      // Never hand out a path the vehicle cannot drive: the octree's coarse route crossed
+      // something no nearby detour fixes (a narrow trench under a big leaf), so the fine
+      // grid decides, when its search state fits; otherwise say so.
       r.status = PlanStatus::kUnsoundPath;
+      if (params.planner == PlannerKind::kOctree &&
+          double(map.grid.cell_count()) * double(GridGraph::kBytesPerCell) <=
+              double(params.max_search_bytes)) {
+        PlannerParams grid_params = params;
+        grid_params.planner = PlannerKind::kGrid;
+        PlanResult g = plan(map, start_m, goal_m, limits, grid_params);
+        g.planner = PlannerKind::kOctree;
+        g.fell_back_to_grid = true;
+        g.stats.build_ms += r.stats.build_ms;
+        g.stats.search_ms += r.stats.search_ms;
+        g.stats.total_ms = g.stats.build_ms + g.stats.search_ms;
+        g.stats.expanded += r.stats.expanded;
+        g.stats.generated += r.stats.generated;
+        g.stats.repaired_edges = r.stats.repaired_edges;
+        return g;
+      }
     }
   }
   return r;

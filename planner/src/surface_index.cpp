@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <string>
 
 #include "groundstar/common/error.hpp"
 
@@ -11,7 +12,11 @@ namespace groundstar::planner {
 SurfaceIndex::SurfaceIndex(const worlds::VoxelizedWorld& voxels, bool floor)
     : nx_(voxels.occupancy.nx()), ny_(voxels.occupancy.ny()), nz_(voxels.occupancy.nz()),
       floor_(floor) {
-  if (nz_ > 65535) throw InputError("map is taller than 65535 cells; use a coarser resolution");
+  if (nz_ > 65535) {
+    throw InputError("map of " + std::to_string(nx_) + " x " + std::to_string(ny_) + " x " +
+                     std::to_string(nz_) +
+                     " cells is taller than 65535 cells; use a coarser resolution");
+  }
   const worlds::VoxelGrid& grid = voxels.occupancy;
   const std::size_t columns = std::size_t(nx_) * std::size_t(ny_);
   const std::int32_t wpr = grid.words_per_row();

@@ -56,6 +56,40 @@ TEST(Drape, ShortcutsNeverCrossTallObstaclesOrAddClimbs) {
   }
 }
 
+TEST(Drape, ShortcutsDoNotSqueezeThroughACorner) {
+  // Two pillars meet at the corner (2, 2); the raw edge through it is not drivable, and
+  // densifying it for shortcuts must not hide that.
+  worlds::GridSpec g;
+  g.resolution_m = 1;
+  g.size_cells = {5, 5, 4};
+  std::vector<CellIndex> occ;
+  for (int z = 0; z < 4; ++z) {
+    occ.push_back({1, 2, z});
+    occ.push_back({2, 1, z});
+  }
+  const auto v = testing::voxels_from(g, occ);
+  const SurfaceIndex si(v, true);
+  const std::vector<RawNode> raw = {{{0.5, 0.5, 0.5}, 0}, {{3.5, 3.5, 0.5}, 0}};
+  EXPECT_FALSE(walkable(si, cells(1), {0.5, 0.5}, {3.5, 3.5}, 0, 0));
+  for (bool shortcut : {false, true}) {
+    DrapeOptions o;
+    o.shortcut = shortcut;
+    EXPECT_EQ(drape(raw, si, g, cells(1), o).limit_violations, 1) << "shortcut " << shortcut;
+  }
+}
+
+TEST(Drape, LongStraightRoutesStayCheap) {
+  // 20000 collinear raw nodes: shortcutting must not walk O(n^2) columns (a ctest timeout
+  // would catch it); the result is one straight segment.
+  const auto world = testing::box_world({20000, 1, 2}, {});
+  const auto map = PlanningMap::build(world);
+  std::vector<RawNode> raw;
+  for (int x = 0; x < 20000; ++x) raw.push_back({{x + 0.5, 0.5, 0.5}, 0});
+  const DrapedPath d = drape(raw, map.surfaces, map.grid, cells(1));
+  EXPECT_EQ(d.segments.size(), 1u);
+  EXPECT_DOUBLE_EQ(d.length_m, 19999.0);
+}
+
 TEST(Drape, RampStaircaseIsASlopeNotAClimb) {
   worlds::World w;
   w.source = "ramp";

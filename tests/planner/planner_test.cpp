@@ -232,6 +232,40 @@ TEST_P(BothPlanners, BridgeOverARoadIsPlannedOnBothLevels) {
   EXPECT_DOUBLE_EQ(up.path.points.back().z(), 4.0);
 }
 
+TEST(Planner, OctreeRoutesOverANarrowTrenchFallBackToTheGrid) {
+  // A 2-cell trench (floor removed: the map has no floor, a slab is the ground) splits the
+  // map; one bridge crosses it far away. A big leaf spans the trench, but the vehicle cannot.
+  worlds::World w;
+  w.name = w.source = "trench";
+  w.grid.resolution_m = 1.0;
+  w.grid.size_cells = {64, 64, 16};
+  const auto slab = [&](double x0, double x1, double y0, double y1) {
+    worlds::BoxSpec b;
+    b.center_m = Vec3((x0 + x1) / 2, (y0 + y1) / 2, 1.0);
+    b.size_m = Vec3(x1 - x0, y1 - y0, 2.0);
+    w.add_part(worlds::make_box(b), "slab");
+  };
+  slab(0, 31, 0, 64);
+  slab(33, 64, 0, 64);
+  slab(31, 33, 56, 60);  // the bridge
+  const auto map = PlanningMap::build(w);
+  const auto l = limits(1.0);
+  const auto grid = plan(map, {20.5, 10.5, 2}, {44.5, 10.5, 2}, l, params(PlannerKind::kGrid));
+  const auto oct = plan(map, {20.5, 10.5, 2}, {44.5, 10.5, 2}, l, params(PlannerKind::kOctree));
+  ASSERT_EQ(grid.status, PlanStatus::kOk);
+  ASSERT_EQ(oct.status, PlanStatus::kOk);
+  EXPECT_EQ(oct.path.limit_violations, 0);
+  EXPECT_GT(oct.path.length_m, 90.0);  // around by the bridge, not across the trench
+  EXPECT_NEAR(oct.path.length_m, grid.path.length_m, 0.02 * grid.path.length_m);
+  // Start and goal in one leaf across the trench from each other, no bridge: no path.
+  worlds::World cut = w;
+  cut.parts.pop_back();
+  cut.mesh.triangles.resize(cut.parts.back().first_triangle + cut.parts.back().triangle_count);
+  const auto cut_map = PlanningMap::build(cut);
+  EXPECT_EQ(plan(cut_map, {29.5, 40.5, 2}, {34.5, 40.5, 2}, l, params(PlannerKind::kOctree)).status,
+            PlanStatus::kNoPath);
+}
+
 TEST(Planner, GridPlannerRefusesMapsItsSearchStateCannotFit) {
   const auto world = testing::box_world({64, 64, 32}, {});
   const auto map = PlanningMap::build(world);

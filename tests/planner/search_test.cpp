@@ -160,6 +160,23 @@ TEST(AStar, ExpansionLimitStopsTheSearch) {
   EXPECT_LE(r.expanded, 2u);
 }
 
+TEST(AStar, ExpansionLimitCountsExpandedNodes) {
+  // A straight 1 x 4 corridor: the goal is reached after expanding the 3 cells before it.
+  const auto world = testing::box_world({4, 1, 3}, {});
+  const auto map = PlanningMap::build(world);
+  vehicles::PlannerLimits l;
+  l.clearance_m = 1.0;
+  for (std::uint64_t limit : {3u, 2u}) {
+    GridGraph graph(map.voxels.occupancy, map.surfaces, CellLimits::from(l, 1.0));
+    graph.support({0, 0, 0});
+    SearchParams p;
+    p.max_expansions = limit;
+    const auto r = astar(graph, graph.id({0, 0, 0}), graph.id({3, 0, 0}), p);
+    EXPECT_EQ(r.status, limit == 3 ? SearchStatus::kFound : SearchStatus::kExpansionLimit);
+    EXPECT_LE(r.expanded, limit);
+  }
+}
+
 TEST(Heuristics, OctileIsExactOnTheGridAndManhattanOverestimates) {
   const Eigen::Vector3f a(0, 0, 0), b(3, 2, 1);
   EXPECT_NEAR(heuristic_distance(Heuristic::kOctile, a, b), 1 + std::sqrt(2.0f) + std::sqrt(3.0f),

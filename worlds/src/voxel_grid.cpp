@@ -5,7 +5,7 @@
 namespace groundstar::worlds {
 
 VoxelGrid::VoxelGrid(const GridSpec& spec)
-    : spec_(spec), words_per_row_((spec.size_cells[0] + 63) / 64) {
+    : spec_(spec), words_per_row_(std::int32_t((std::int64_t(spec.size_cells[0]) + 63) / 64)) {
   words_.assign(std::size_t(words_per_row_) * std::size_t(spec.size_cells[1]) *
                     std::size_t(spec.size_cells[2]),
                 0);

@@ -49,6 +49,11 @@ bool triangle_box_overlap(const Vec3& box_center, const Vec3& box_half, const Ve
 
 namespace {
 
+// floor/ceil of a cell coordinate as an int, clamped to [-1, n] first so geometry far off
+// the grid cannot overflow the conversion.
+int cell_floor(double v, int n) { return static_cast<int>(std::floor(std::clamp(v, -1.0, double(n)))); }
+int cell_ceil(double v, int n) { return static_cast<int>(std::ceil(std::clamp(v, -1.0, double(n)))); }
+
 struct Crossing {
   std::uint64_t column;  // x + nx * y
   double z;              // in cells, relative to the grid origin
@@ -95,8 +100,8 @@ class Voxelizer {
     const Vec3 lo = a.cwiseMin(b).cwiseMin(c), hi = a.cwiseMax(b).cwiseMax(c);
     int i0[3], i1[3];
     for (int k = 0; k < 3; ++k) {
-      i0[k] = std::max(0, static_cast<int>(std::floor(lo[k])));
-      i1[k] = std::min(spec_.size_cells[k] - 1, static_cast<int>(std::floor(hi[k])));
+      i0[k] = std::max(0, cell_floor(lo[k], spec_.size_cells[k]));
+      i1[k] = std::min(spec_.size_cells[k] - 1, cell_floor(hi[k], spec_.size_cells[k]));
       if (i0[k] > i1[k]) return;
     }
     const Vec3 normal = (b - a).cross(c - a);
@@ -136,10 +141,11 @@ class Voxelizer {
     const double xmin = std::min({a.x(), b.x(), c.x()}), xmax = std::max({a.x(), b.x(), c.x()});
     const double ymin = std::min({a.y(), b.y(), c.y()}), ymax = std::max({a.y(), b.y(), c.y()});
     // Column centres x + 0.5 within [xmin, xmax].
-    const int x0 = std::max(0, static_cast<int>(std::ceil(xmin - 0.5)));
-    const int x1 = std::min(spec_.size_cells[0] - 1, static_cast<int>(std::floor(xmax - 0.5)));
-    const int y0 = std::max(0, static_cast<int>(std::ceil(ymin - 0.5)));
-    const int y1 = std::min(spec_.size_cells[1] - 1, static_cast<int>(std::floor(ymax - 0.5)));
+    const int nx = spec_.size_cells[0], ny = spec_.size_cells[1];
+    const int x0 = std::max(0, cell_ceil(xmin - 0.5, nx));
+    const int x1 = std::min(nx - 1, cell_floor(xmax - 0.5, nx));
+    const int y0 = std::max(0, cell_ceil(ymin - 0.5, ny));
+    const int y1 = std::min(ny - 1, cell_floor(ymax - 0.5, ny));
     const Vec3* v[3] = {&a, &b, &c};
     for (int y = y0; y <= y1; ++y) {
       const double py = y + 0.5;
@@ -187,8 +193,8 @@ class Voxelizer {
   // Cells whose centre lies in (bottom, top).
   void fill_column(std::int32_t x, std::int32_t y, double bottom, double top, std::int32_t nz) {
     const double lo = std::max(bottom, -1.0);
-    const int z0 = std::max(0, static_cast<int>(std::floor(lo + 0.5)));
-    const int z1 = std::min(nz - 1, static_cast<int>(std::ceil(top - 0.5)) - 1);
+    const int z0 = std::max(0, cell_floor(lo + 0.5, nz));
+    const int z1 = std::min(nz - 1, cell_ceil(top - 0.5, nz) - 1);
     for (int z = z0; z <= z1; ++z) {
       if (z + 0.5 > bottom && z + 0.5 < top) out_.occupancy.set({x, y, z});
     }
@@ -229,7 +235,7 @@ VoxelizedWorld voxelize(const World& world, const VoxelizeOptions& options) {
     }
   }
   const std::uint64_t bytes =
-      std::uint64_t((g.size_cells[0] + 63) / 64) * 8u * std::uint64_t(g.size_cells[1]) *
+      ((std::uint64_t(g.size_cells[0]) + 63) / 64) * 8u * std::uint64_t(g.size_cells[1]) *
       std::uint64_t(g.size_cells[2]);
   if (bytes > options.max_dense_bytes) {
     std::ostringstream os;

@@ -23,10 +23,13 @@ struct CellLimits {
 
   static CellLimits from(const vehicles::PlannerLimits& limits, double resolution_m) {
     CellLimits c;
-    c.max_step_cells = std::int32_t(std::floor(limits.max_step_m / resolution_m + 1e-9));
+    // Clamped to the tallest possible column, so absurd limits cannot overflow.
+    constexpr double kMaxCells = 65536.0;
+    c.max_step_cells = std::int32_t(
+        std::floor(std::clamp(limits.max_step_m / resolution_m + 1e-9, 0.0, kMaxCells)));
     c.max_gap_cells = std::max(0, c.max_step_cells - 1);
-    c.clearance_cells =
-        std::max(1, std::int32_t(std::ceil(limits.clearance_m / resolution_m - 1e-9)));
+    c.clearance_cells = std::max(
+        1, std::int32_t(std::ceil(std::clamp(limits.clearance_m / resolution_m - 1e-9, 0.0, kMaxCells))));
     c.max_slope_rad = float(limits.max_slope_deg * 3.14159265358979 / 180.0);
     return c;
   }

@@ -17,8 +17,9 @@
 namespace groundstar::planner {
 
 enum class PlannerKind { kGrid, kOctree };
-/// kUnsoundPath: the octree's route has an edge that no drivable fine-grid detour near it
-/// repairs (the path is returned for inspection, but must not be driven).
+/// kUnsoundPath: the octree's route has an edge no fine-grid detour near it repairs, and the
+/// map is too large for the grid planner to decide instead (the path is returned for
+/// inspection, but must not be driven).
 enum class PlanStatus { kOk, kNoPath, kExpansionLimit, kTimeout, kUnsoundPath };
 std::string_view to_string(PlannerKind k);
 std::string_view to_string(PlanStatus s);
@@ -79,10 +80,10 @@ struct PlanStats {
 /// A start or goal after checking: where planning actually starts, and why it moved.
 struct Endpoint {
   Vec3 requested_m = Vec3::Zero();
-  Vec3 used_m = Vec3::Zero();  // centre of the cell planned from
+  Vec3 used_m = Vec3::Zero();  // where the vehicle stands: the middle of the cell's floor
   CellIndex cell;
   std::int32_t level = 0;
-  double snapped_m = 0.0;  // distance moved (0 if the request was valid as given)
+  double snapped_m = 0.0;  // distance moved by snapping (0 when the request was valid)
   std::string note;        // human-readable reason when moved
 };
 
@@ -95,6 +96,9 @@ struct PlanResult {
   DrapedPath path;
   double cost = 0.0;
   PlanStats stats;
+  /// The octree's route could not be made drivable, so the grid planner answered (its path,
+  /// status and cost; the stats add both searches).
+  bool fell_back_to_grid = false;
 };
 
 /// Plans from start to goal. Throws InputError when start or goal lies outside the map, or

@@ -35,7 +35,7 @@ struct SearchParams {
   double alpha = 1.0;
   Heuristic heuristic = Heuristic::kEuclidean;
   PenaltyMode penalty = PenaltyMode::kPriority;
-  std::uint64_t max_expansions = 100'000'000;
+  std::uint64_t max_expansions = 100'000'000;  // nodes expanded at most
   double timeout_ms = 60'000.0;
 };
 
@@ -129,10 +129,11 @@ SearchResult<typename Graph::NodeId> astar(Graph& graph, typename Graph::NodeId 
       result.status = SearchStatus::kFound;
       break;
     }
-    if (++result.expanded >= params.max_expansions) {
+    if (result.expanded == params.max_expansions) {
       result.status = SearchStatus::kExpansionLimit;
       break;
     }
+    ++result.expanded;
     if ((result.expanded & 1023u) == 0 &&
         std::chrono::duration<double, std::milli>(Clock::now() - t0).count() > params.timeout_ms) {
       result.status = SearchStatus::kTimeout;

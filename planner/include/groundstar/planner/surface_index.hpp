@@ -25,7 +25,7 @@ struct Surface {
   std::int32_t z = 0;         // first free cell above the surface (cell units)
   std::int32_t headroom = 0;  // free cells from z up to the next occupied cell or the map top
   float slope_rad = 0.0f;
-  bool ground = false;  // the floor, or the top of a run rising from the map bottom
+  bool ground = false;  // the floor; without a floor, the top of a run rising from z = 0
 };
 
 class SurfaceIndex {
