@@ -34,6 +34,7 @@ struct Record {
   double length_m = 0, raw_length_m = 0, resolution_m = 0;
   std::size_t climbs = 0;
   planner::PlanStatus status = planner::PlanStatus::kNoPath;
+  bool fell_back = false;
 };
 
 double median(std::vector<double> v) {
@@ -70,6 +71,7 @@ Record run(const std::string& scene, const worlds::World& world, const planner::
   r.resolution_m = map.grid.resolution_m;
   r.climbs = last.path.climbs.size();
   r.status = last.status;
+  r.fell_back = last.fell_back_to_grid;
   return r;
 }
 
@@ -112,6 +114,9 @@ void print_table(const std::vector<Record>& recs, const std::string& setting) {
   row("Nodes (cells/leaves)", double(g1.stats.leaves), double(g2.stats.leaves),
       double(o1.stats.leaves), double(o2.stats.leaves), false);
   row("Climbs", double(g1.climbs), double(g2.climbs), double(o1.climbs), double(o2.climbs), false);
+  row("Fell back to grid", 0, 0, o1.fell_back, o2.fell_back, false);
+  row("Found a path", g1.status == planner::PlanStatus::kOk, g2.status == planner::PlanStatus::kOk,
+      o1.status == planner::PlanStatus::kOk, o2.status == planner::PlanStatus::kOk, false);
   std::printf("%-22s %10.1f %10.1f | %10.1f %10.1f | %8.1fx %8.1fx\n", "Paper: length [m]", 121.5,
               125.0, 122.0, 124.0, 0.0, 0.0);
   std::printf("%-22s %10.1f %10.1f | %10.1f %10.1f | %8.1fx %8.1fx\n", "Paper: time [ms]", 927.7,
@@ -158,6 +163,7 @@ int run_paper(const BenchArgs& args) {
                           {"path_length_cells", r.length_m / r.resolution_m},
                           {"raw_path_length_m", r.raw_length_m},
                           {"climbs", r.climbs},
+                          {"fell_back_to_grid", r.fell_back},
                           {"repeat", args.repeat}};
       j["stats"] = stats_to_json(r.stats);
       for (auto& [k, v] : j["stats"].items()) j[k] = v;  // flat copies for table tools

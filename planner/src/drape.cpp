@@ -78,7 +78,7 @@ class Walker {
     for (int i = 0; i < max_steps && std::min(tx, ty) < 1.0 - 1e-9; ++i) {
       double t;
       bool step_x = tx < ty;
-      if (tx == ty) {
+      if (std::abs(tx - ty) < 1e-9) {
         // Through a corner exactly: pass by whichever side column keeps the level best,
         // as a diagonal grid move between two cells does.
         const auto via_x = choose(cx + sx, cy, level), via_y = choose(cx, cy + sy, level);

@@ -421,6 +421,7 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
         g.stats.expanded += r.stats.expanded;
         g.stats.generated += r.stats.generated;
         g.stats.repaired_edges = r.stats.repaired_edges;
+        g.stats.leaves = r.stats.leaves;  // the octree's; the grid's structure was used too
         return g;
       }
     }
