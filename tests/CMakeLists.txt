@@ -22,5 +22,5 @@ gs_add_test(planner_tests
   SOURCES planner/surface_index_test.cpp planner/octree_test.cpp planner/search_test.cpp
           planner/drape_test.cpp planner/planner_test.cpp
   LIBS groundstar::planner groundstar::worlds)
-gs_add_test(cli_tests SOURCES apps/cli_test.cpp LIBS nlohmann_json::nlohmann_json)
+gs_add_test(cli_tests SOURCES apps/cli_test.cpp LIBS groundstar::common nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests groundstar)

@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "support/test_util.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -32,21 +34,7 @@ Output run(const std::string& args) {
   return r;
 }
 
-class Cli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("gs_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
-            "_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path write(const std::string& name, const std::string& text) {
-    std::ofstream(dir_ / name) << text;
-    return dir_ / name;
-  }
-  fs::path dir_;
-};
+using Cli = ::groundstar::testing::TempDirTest;
 
 TEST_F(Cli, PlanWritesTheDocumentedJson) {
   const fs::path json = dir_ / "plan.json";

@@ -178,22 +178,7 @@ TEST(DriveType, Names) {
   }
 }
 
-class VehicleFiles : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("gs_vehicle_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir_ / name) << text;
-    return dir_ / name;
-  }
-  fs::path dir_;
-};
+using VehicleFiles = ::groundstar::testing::TempDirTest;
 
 TEST_F(VehicleFiles, LoadAndResolve) {
   const fs::path f = write("rover.yaml", "name: rover\n" + kLimits);

@@ -31,26 +31,7 @@ const fs::path kMeshes = fs::path(GS_TEST_DATA_DIR) / "meshes";
 
 using ::groundstar::testing::FailsWith;
 
-// A fresh directory per test, removed afterwards.
-class TempDir : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("gs_mesh_io_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path write(const std::string& name, std::string_view bytes) const {
-    const fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
-    return p;
-  }
-
-  fs::path dir_;
-};
+using TempDir = ::groundstar::testing::TempDirTest;
 
 using ::groundstar::testing::closed_and_consistent;
 using ::groundstar::testing::signed_volume;

@@ -24,23 +24,12 @@ const fs::path kMeshes = fs::path(GS_TEST_DATA_DIR) / "meshes";
 
 using ::groundstar::testing::FailsWith;
 
-class SceneTest : public ::testing::Test {
+class SceneTest : public ::groundstar::testing::TempDirTest {
  protected:
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("gs_scene_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
+    TempDirTest::SetUp();
     fs::create_directories(dir_ / "parts");
     fs::copy_file(kMeshes / "cube.obj", dir_ / "parts" / "cube.obj");
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path write(const std::string& name, std::string_view text) const {
-    const fs::path p = dir_ / name;
-    fs::create_directories(p.parent_path());
-    std::ofstream(p) << text;
-    return p;
   }
   // A minimal valid scene with `extra` appended at the top level.
   fs::path scene(std::string_view extra,
@@ -48,8 +37,6 @@ class SceneTest : public ::testing::Test {
     return write("scene.yaml", std::string(map) + "floor: true\n" + std::string(extra));
   }
   World load(std::string_view extra) const { return load_scene_file(scene(extra)); }
-
-  fs::path dir_;
 };
 
 TEST_F(SceneTest, FullSceneParses) {
