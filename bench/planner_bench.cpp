@@ -50,10 +50,14 @@ void BM_Plan(benchmark::State& state, const char* name, planner::PlannerKind kin
 
 BENCHMARK_CAPTURE(BM_OctreeBuild, s1, "paper-s1")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_OctreeBuild, s2, "paper-s2")->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Plan, s1_grid, "paper-s1", planner::PlannerKind::kGrid)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Plan, s1_octree, "paper-s1", planner::PlannerKind::kOctree)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Plan, s2_grid, "paper-s2", planner::PlannerKind::kGrid)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Plan, s2_octree, "paper-s2", planner::PlannerKind::kOctree)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Plan, s1_grid, "paper-s1", planner::PlannerKind::kGrid)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Plan, s1_octree, "paper-s1", planner::PlannerKind::kOctree)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Plan, s2_grid, "paper-s2", planner::PlannerKind::kGrid)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Plan, s2_octree, "paper-s2", planner::PlannerKind::kOctree)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

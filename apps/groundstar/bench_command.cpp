@@ -44,8 +44,8 @@ double median(std::vector<double> v) {
 }
 
 Record run(const std::string& scene, const worlds::World& world, const planner::PlanningMap& map,
-           const vehicles::VehicleSpec& vehicle, const Setting& setting,
-           planner::PlannerKind kind, int repeat) {
+           const vehicles::VehicleSpec& vehicle, const Setting& setting, planner::PlannerKind kind,
+           int repeat) {
   planner::PlannerParams p;
   p.planner = kind;
   p.heuristic = setting.heuristic;
@@ -96,20 +96,23 @@ void print_table(const std::vector<Record>& recs, const std::string& setting) {
       o1.length_m / o1.resolution_m, o2.length_m / o2.resolution_m, false);
   row("Raw length [cells]", g1.raw_length_m / g1.resolution_m, g2.raw_length_m / g2.resolution_m,
       o1.raw_length_m / o1.resolution_m, o2.raw_length_m / o2.resolution_m, false);
-  row("Comp. time [ms]", g1.stats.total_ms, g2.stats.total_ms, o1.stats.total_ms,
-      o2.stats.total_ms, true);
+  row("Comp. time [ms]", g1.stats.total_ms, g2.stats.total_ms, o1.stats.total_ms, o2.stats.total_ms,
+      true);
   row("  build [ms]", g1.stats.build_ms, g2.stats.build_ms, o1.stats.build_ms, o2.stats.build_ms,
       false);
   row("  search [ms]", g1.stats.search_ms, g2.stats.search_ms, o1.stats.search_ms,
       o2.stats.search_ms, true);
-  row("Structure [KiB]", double(g1.stats.structure_bytes) / 1024.0, double(g2.stats.structure_bytes) / 1024.0,
-      double(o1.stats.structure_bytes) / 1024.0, double(o2.stats.structure_bytes) / 1024.0, true);
-  row("Search memory [KiB]", double(g1.stats.search_bytes) / 1024.0, double(g2.stats.search_bytes) / 1024.0,
-      double(o1.stats.search_bytes) / 1024.0, double(o2.stats.search_bytes) / 1024.0, true);
+  row("Structure [KiB]", double(g1.stats.structure_bytes) / 1024.0,
+      double(g2.stats.structure_bytes) / 1024.0, double(o1.stats.structure_bytes) / 1024.0,
+      double(o2.stats.structure_bytes) / 1024.0, true);
+  row("Search memory [KiB]", double(g1.stats.search_bytes) / 1024.0,
+      double(g2.stats.search_bytes) / 1024.0, double(o1.stats.search_bytes) / 1024.0,
+      double(o2.stats.search_bytes) / 1024.0, true);
   row("Expanded", double(g1.stats.expanded), double(g2.stats.expanded), double(o1.stats.expanded),
       double(o2.stats.expanded), true);
   row("Expansions/s [M]", double(g1.stats.expanded) / g1.stats.search_ms / 1e3,
-      double(g2.stats.expanded) / g2.stats.search_ms / 1e3, double(o1.stats.expanded) / o1.stats.search_ms / 1e3,
+      double(g2.stats.expanded) / g2.stats.search_ms / 1e3,
+      double(o1.stats.expanded) / o1.stats.search_ms / 1e3,
       double(o2.stats.expanded) / o2.stats.search_ms / 1e3, false);
   row("Nodes (cells/leaves)", double(g1.stats.leaves), double(g2.stats.leaves),
       double(o1.stats.leaves), double(o2.stats.leaves), false);
@@ -126,7 +129,8 @@ void print_table(const std::vector<Record>& recs, const std::string& setting) {
 }
 
 int run_paper(const BenchArgs& args) {
-  if (args.repeat < 1) throw InputError("--repeat = " + std::to_string(args.repeat) + ": must be >= 1");
+  if (args.repeat < 1)
+    throw InputError("--repeat = " + std::to_string(args.repeat) + ": must be >= 1");
   const Setting settings[] = {
       {"ours", planner::Heuristic::kEuclidean, planner::NeighborMode::kComplete},
       {"paper", planner::Heuristic::kManhattan, planner::NeighborMode::kPaper},
@@ -147,10 +151,11 @@ int run_paper(const BenchArgs& args) {
       }
     }
   }
-  std::printf("groundstar bench paper: medians of %d runs; settings 'ours' = euclidean heuristic,"
-              " complete neighbours; 'paper' = manhattan, 26-probe neighbours; alpha 1,"
-              " priority penalty, vehicle paper-robot\n",
-              args.repeat);
+  std::printf(
+      "groundstar bench paper: medians of %d runs; settings 'ours' = euclidean heuristic,"
+      " complete neighbours; 'paper' = manhattan, 26-probe neighbours; alpha 1,"
+      " priority penalty, vehicle paper-robot\n",
+      args.repeat);
   for (const Setting& s : settings) print_table(recs, s.name);
   if (!args.json.empty()) {
     nlohmann::json out = nlohmann::json::array();

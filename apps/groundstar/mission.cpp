@@ -52,8 +52,9 @@ Mission load_mission(const MissionArgs& args) {
   m.world = worlds::load_world(args.scene, lo);
 
   const std::string vehicle =
-      !args.vehicle.empty() ? args.vehicle
-                            : (!m.world.vehicle.empty() ? m.world.vehicle : std::string("paper-robot"));
+      !args.vehicle.empty()
+          ? args.vehicle
+          : (!m.world.vehicle.empty() ? m.world.vehicle : std::string("paper-robot"));
   m.vehicle = vehicles::resolve_vehicle(vehicle);
 
   m.params = planner::parse_planner_params(m.world.planner_yaml, m.world.source);

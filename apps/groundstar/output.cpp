@@ -1,9 +1,10 @@
 #include "output.hpp"
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 #include "groundstar/common/error.hpp"
 

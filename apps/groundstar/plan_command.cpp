@@ -31,7 +31,8 @@ void print_summary(const Mission& m, const planner::PlanResult& r) {
   }
   std::printf("status   %s\n", std::string(planner::to_string(r.status)).c_str());
   if (r.fell_back_to_grid) {
-    std::printf("note     the octree route could not be made drivable; the grid planner answered\n");
+    std::printf(
+        "note     the octree route could not be made drivable; the grid planner answered\n");
   }
   if (r.status == planner::PlanStatus::kOk) {
     std::printf("path     %.2f m (%.1f cells) draped, %.2f m (%.1f cells) raw; %zu climbs",
@@ -40,13 +41,14 @@ void print_summary(const Mission& m, const planner::PlanResult& r) {
     if (!r.path.climbs.empty()) std::printf(", highest %.2f m", r.path.max_step_m);
     std::printf("\n");
     for (const auto& c : r.path.climbs) {
-      std::printf("climb    at %.1f m: %.2f m up at (%.2f, %.2f)\n", c.at_m, c.height_m,
-                  c.from.x(), c.from.y());
+      std::printf("climb    at %.1f m: %.2f m up at (%.2f, %.2f)\n", c.at_m, c.height_m, c.from.x(),
+                  c.from.y());
     }
   }
   const auto& s = r.stats;
-  std::printf("time     voxelize %.2f ms, build %.3f ms, search %.3f ms, total %.3f ms; drape %.2f ms\n",
-              s.voxelize_ms, s.build_ms, s.search_ms, s.total_ms, s.drape_ms);
+  std::printf(
+      "time     voxelize %.2f ms, build %.3f ms, search %.3f ms, total %.3f ms; drape %.2f ms\n",
+      s.voxelize_ms, s.build_ms, s.search_ms, s.total_ms, s.drape_ms);
   std::printf("search   %llu expanded, %zu %s; structure %s, search %s\n",
               static_cast<unsigned long long>(s.expanded), s.leaves,
               r.planner == planner::PlannerKind::kGrid ? "cells" : "leaves",

@@ -22,11 +22,16 @@ nlohmann::json endpoint(const planner::Endpoint& e) {
 }  // namespace
 
 nlohmann::json stats_to_json(const planner::PlanStats& s) {
-  return {{"voxelize_ms", s.voxelize_ms}, {"build_ms", s.build_ms},
-          {"search_ms", s.search_ms},     {"total_ms", s.total_ms},
-          {"drape_ms", s.drape_ms},       {"expanded", s.expanded},
-          {"generated", s.generated},     {"leaves", s.leaves},
-          {"structure_bytes", s.structure_bytes}, {"search_bytes", s.search_bytes},
+  return {{"voxelize_ms", s.voxelize_ms},
+          {"build_ms", s.build_ms},
+          {"search_ms", s.search_ms},
+          {"total_ms", s.total_ms},
+          {"drape_ms", s.drape_ms},
+          {"expanded", s.expanded},
+          {"generated", s.generated},
+          {"leaves", s.leaves},
+          {"structure_bytes", s.structure_bytes},
+          {"search_bytes", s.search_bytes},
           {"repaired_edges", s.repaired_edges}};
 }
 

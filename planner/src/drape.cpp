@@ -8,10 +8,14 @@ namespace groundstar::planner {
 
 std::string_view to_string(SegmentKind k) {
   switch (k) {
-    case SegmentKind::kGround: return "ground";
-    case SegmentKind::kObstacle: return "obstacle";
-    case SegmentKind::kClimb: return "climb";
-    case SegmentKind::kDescent: return "descent";
+    case SegmentKind::kGround:
+      return "ground";
+    case SegmentKind::kObstacle:
+      return "obstacle";
+    case SegmentKind::kClimb:
+      return "climb";
+    case SegmentKind::kDescent:
+      return "descent";
   }
   return "?";
 }
@@ -115,7 +119,6 @@ class Walker {
   const SurfaceIndex& surfaces_;
   const CellLimits& limits_;
 };
-
 
 // A route to drape: points (cells, xy), the level the vehicle stands on at each, and the
 // climb and descent done up to each (cells).
@@ -310,7 +313,8 @@ DrapedPath drape(const std::vector<RawNode>& raw, const SurfaceIndex& surfaces,
   float cur_slope = samples[0].slope_rad;
   for (std::size_t i = 1; i < samples.size(); ++i) {
     const Sample& s = samples[i];
-    const Vec3 at_old = to_world(s.xy, std::int32_t(std::lround((cur.z() - grid.origin_m.z()) / res)));
+    const Vec3 at_old =
+        to_world(s.xy, std::int32_t(std::lround((cur.z() - grid.origin_m.z()) / res)));
     const Vec3 at_new = to_world(s.xy, s.level);
     const double dz = at_new.z() - at_old.z();
     const bool is_ramp = std::abs(dz) <= 1.5 * res && std::max(cur_slope, s.slope_rad) >= ramp;

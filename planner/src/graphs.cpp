@@ -61,8 +61,8 @@ void GridGraph::evaluate(NodeId v, const CellIndex& c) {
   state_[v] = 2;
 }
 
-OctreeGraph::OctreeGraph(const Octree& tree, const SurfaceIndex& surfaces,
-                         const CellLimits& limits, double resolution_m, NeighborMode mode)
+OctreeGraph::OctreeGraph(const Octree& tree, const SurfaceIndex& surfaces, const CellLimits& limits,
+                         double resolution_m, NeighborMode mode)
     : tree_(tree),
       surfaces_(surfaces),
       limits_(limits),
@@ -108,8 +108,12 @@ Support OctreeGraph::add(const OctreeLeaf& leaf, const CellIndex* anchor_cell) {
     Eigen::Vector2f column(0.0f, 0.0f);
     const Support s = leaf.occupied ? Support{} : evaluate(k, column);
     state_[leaf.slot] = s.valid ? 2 : 1;
-    in = {std::uint16_t(k.x), std::uint16_t(k.y), std::uint16_t(k.z), std::uint8_t(k.level),
-          std::uint16_t(s.valid ? s.gap : 0), s.level};
+    in = {std::uint16_t(k.x),
+          std::uint16_t(k.y),
+          std::uint16_t(k.z),
+          std::uint8_t(k.level),
+          std::uint16_t(s.valid ? s.gap : 0),
+          s.level};
     anchor_[leaf.slot] = Eigen::Vector3f(column.x(), column.y(), float(k.z) + 0.5f) * res_;
   }
   if (anchor_cell) {

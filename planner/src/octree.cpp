@@ -1,7 +1,6 @@
 #include "groundstar/planner/octree.hpp"
 
 #include <memory>
-
 #include <string>
 
 #include "groundstar/common/error.hpp"

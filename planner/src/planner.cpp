@@ -1,8 +1,8 @@
 #include "groundstar/planner/planner.hpp"
 
 #include <chrono>
-#include <memory>
 #include <cmath>
+#include <memory>
 #include <sstream>
 
 #include "groundstar/common/error.hpp"
@@ -15,21 +15,30 @@ std::string_view to_string(PlannerKind k) { return k == PlannerKind::kGrid ? "gr
 
 std::string_view to_string(PlanStatus s) {
   switch (s) {
-    case PlanStatus::kOk: return "ok";
-    case PlanStatus::kNoPath: return "no_path";
-    case PlanStatus::kExpansionLimit: return "expansion_limit";
-    case PlanStatus::kTimeout: return "timeout";
-    case PlanStatus::kUnsoundPath: return "unsound_path";
+    case PlanStatus::kOk:
+      return "ok";
+    case PlanStatus::kNoPath:
+      return "no_path";
+    case PlanStatus::kExpansionLimit:
+      return "expansion_limit";
+    case PlanStatus::kTimeout:
+      return "timeout";
+    case PlanStatus::kUnsoundPath:
+      return "unsound_path";
   }
   return "?";
 }
 
 std::string_view to_string(Heuristic h) {
   switch (h) {
-    case Heuristic::kManhattan: return "manhattan";
-    case Heuristic::kEuclidean: return "euclidean";
-    case Heuristic::kOctile: return "octile";
-    case Heuristic::kZero: return "zero";
+    case Heuristic::kManhattan:
+      return "manhattan";
+    case Heuristic::kEuclidean:
+      return "euclidean";
+    case Heuristic::kOctile:
+      return "octile";
+    case Heuristic::kZero:
+      return "zero";
   }
   return "?";
 }
@@ -40,10 +49,14 @@ std::string_view to_string(PenaltyMode p) {
 
 std::string_view to_string(SearchStatus s) {
   switch (s) {
-    case SearchStatus::kFound: return "found";
-    case SearchStatus::kNoPath: return "no_path";
-    case SearchStatus::kExpansionLimit: return "expansion_limit";
-    case SearchStatus::kTimeout: return "timeout";
+    case SearchStatus::kFound:
+      return "found";
+    case SearchStatus::kNoPath:
+      return "no_path";
+    case SearchStatus::kExpansionLimit:
+      return "expansion_limit";
+    case SearchStatus::kTimeout:
+      return "timeout";
   }
   return "?";
 }
@@ -120,7 +133,8 @@ PlannerParams parse_planner_params(const std::string& yaml_text, const std::stri
   const double max_exp = yaml::get_double(node, ctx, "max_expansions", double(p.max_expansions));
   if (!(max_exp >= 1.0 && max_exp <= 1e15 && max_exp == std::floor(max_exp))) {
     std::ostringstream os;
-    os << ctx.where("max_expansions") << " = " << max_exp << ": must be a whole number in [1, 1e15]";
+    os << ctx.where("max_expansions") << " = " << max_exp
+       << ": must be a whole number in [1, 1e15]";
     throw InputError(os.str());
   }
   p.max_expansions = std::uint64_t(max_exp);
@@ -239,10 +253,14 @@ Endpoint resolve_endpoint(const PlanningMap& map, const CellLimits& limits, cons
 
 PlanStatus to_plan_status(SearchStatus s) {
   switch (s) {
-    case SearchStatus::kFound: return PlanStatus::kOk;
-    case SearchStatus::kNoPath: return PlanStatus::kNoPath;
-    case SearchStatus::kExpansionLimit: return PlanStatus::kExpansionLimit;
-    case SearchStatus::kTimeout: return PlanStatus::kTimeout;
+    case SearchStatus::kFound:
+      return PlanStatus::kOk;
+    case SearchStatus::kNoPath:
+      return PlanStatus::kNoPath;
+    case SearchStatus::kExpansionLimit:
+      return PlanStatus::kExpansionLimit;
+    case SearchStatus::kTimeout:
+      return PlanStatus::kTimeout;
   }
   return PlanStatus::kNoPath;
 }

@@ -10,7 +10,9 @@
 namespace groundstar::planner {
 
 SurfaceIndex::SurfaceIndex(const worlds::VoxelizedWorld& voxels, bool floor)
-    : nx_(voxels.occupancy.nx()), ny_(voxels.occupancy.ny()), nz_(voxels.occupancy.nz()),
+    : nx_(voxels.occupancy.nx()),
+      ny_(voxels.occupancy.ny()),
+      nz_(voxels.occupancy.nz()),
       floor_(floor) {
   if (nz_ > 65535) {
     throw InputError("map of " + std::to_string(nx_) + " x " + std::to_string(ny_) + " x " +

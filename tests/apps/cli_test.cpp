@@ -45,8 +45,8 @@ TEST_F(Cli, PlanWritesTheDocumentedJson) {
   const auto j = nlohmann::json::parse(in);
   EXPECT_EQ(j["status"], "ok");
   EXPECT_EQ(j["planner"], "octree");
-  for (const char* key : {"path_length_m", "path_length_cells", "path", "raw_path", "segments",
-                          "climbs", "stats"}) {
+  for (const char* key :
+       {"path_length_m", "path_length_cells", "path", "raw_path", "segments", "climbs", "stats"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   for (const char* key : {"voxelize_ms", "build_ms", "search_ms", "total_ms", "expanded", "leaves",
@@ -83,7 +83,8 @@ TEST_F(Cli, BadInputExitsOneWithOneClearLine) {
   struct Case {
     std::string args, expect;
   };
-  const fs::path bad_field = write("bad.yaml", "map: {resolution_m: -2, size_cells: [4, 4, 4]}\nfloor: true\n");
+  const fs::path bad_field =
+      write("bad.yaml", "map: {resolution_m: -2, size_cells: [4, 4, 4]}\nfloor: true\n");
   const fs::path garbage = write("broken.stl", "this is not a mesh at all");
   const Case cases[] = {
       {"plan no-such-scene", "no-such-scene"},

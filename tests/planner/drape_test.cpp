@@ -21,7 +21,8 @@ TEST(Drape, LabelsGroundClimbObstacleDescent) {
   // A 2-cell box from x = 5 to 8 across the map.
   const auto world = testing::box_world({14, 4, 6}, {{5, 0, 8, 4, 2}});
   const auto map = PlanningMap::build(world);
-  const std::vector<RawNode> raw = {{{0.5, 1.5, 0.5}, 0}, {{6.5, 1.5, 2.5}, 2}, {{13.5, 1.5, 0.5}, 0}};
+  const std::vector<RawNode> raw = {
+      {{0.5, 1.5, 0.5}, 0}, {{6.5, 1.5, 2.5}, 2}, {{13.5, 1.5, 0.5}, 0}};
   const DrapedPath d = drape(raw, map.surfaces, map.grid, cells(2));
   ASSERT_EQ(d.segments.size(), 5u);
   const SegmentKind kinds[] = {SegmentKind::kGround, SegmentKind::kClimb, SegmentKind::kObstacle,

@@ -36,11 +36,15 @@ worlds::VoxelGrid random_grid(std::uint64_t seed) {
   return grid;
 }
 
-bool cell_occupied(const worlds::VoxelGrid& g, const CellIndex& c) { return g.occupied_or_outside(c); }
+bool cell_occupied(const worlds::VoxelGrid& g, const CellIndex& c) {
+  return g.occupied_or_outside(c);
+}
 
 bool touches(const OctreeKey& a, const OctreeKey& b) {
   // Closed boxes meet (face, edge or corner) but interiors are disjoint.
-  const auto overlap = [](int a0, int as, int b0, int bs) { return a0 <= b0 + bs && b0 <= a0 + as; };
+  const auto overlap = [](int a0, int as, int b0, int bs) {
+    return a0 <= b0 + bs && b0 <= a0 + as;
+  };
   return overlap(a.x, a.size(), b.x, b.size()) && overlap(a.y, a.size(), b.y, b.size()) &&
          overlap(a.z, a.size(), b.z, b.size());
 }
@@ -122,8 +126,8 @@ TEST(Octree, CompleteNeighboursMatchBruteForce) {
       tree.for_each_neighbor_complete(l, [&](const OctreeLeaf& m) {
         EXPECT_TRUE(got.insert(m.slot).second) << "neighbour reported twice";
       });
-      ASSERT_EQ(got, expected) << "seed " << seed << " leaf at " << l.key.x << "," << l.key.y
-                               << "," << l.key.z << " size " << l.key.size();
+      ASSERT_EQ(got, expected) << "seed " << seed << " leaf at " << l.key.x << "," << l.key.y << ","
+                               << l.key.z << " size " << l.key.size();
     }
   }
 }
@@ -154,9 +158,8 @@ TEST(Octree, PaperNeighboursAreASubsetAndMissSmallOnes) {
     for (const OctreeLeaf& l : all_leaves(tree)) {
       std::set<std::uint32_t> complete, paper;
       tree.for_each_neighbor_complete(l, [&](const OctreeLeaf& m) { complete.insert(m.slot); });
-      tree.for_each_neighbor_paper(l, [&](const OctreeLeaf& m) {
-        EXPECT_TRUE(paper.insert(m.slot).second);
-      });
+      tree.for_each_neighbor_paper(
+          l, [&](const OctreeLeaf& m) { EXPECT_TRUE(paper.insert(m.slot).second); });
       for (auto s : paper) EXPECT_TRUE(complete.count(s)) << "paper probe found a non-neighbour";
       missed += complete.size() - paper.size();
     }

@@ -34,7 +34,9 @@ PlannerParams params(PlannerKind kind, double alpha = 1.0,
 class BothPlanners : public ::testing::TestWithParam<PlannerKind> {};
 INSTANTIATE_TEST_SUITE_P(Planner, BothPlanners,
                          ::testing::Values(PlannerKind::kGrid, PlannerKind::kOctree),
-                         [](const auto& param_info) { return std::string(to_string(param_info.param)); });
+                         [](const auto& param_info) {
+                           return std::string(to_string(param_info.param));
+                         });
 
 // Every horizontal piece of the draped path lies on a surface of the columns it crosses.
 void expect_on_surface(const PlanningMap& map, const DrapedPath& path) {
@@ -122,7 +124,8 @@ TEST(Planner, AccumulatedPenaltyTradesClimbsForDetours) {
   const auto world = testing::box_world({30, 30, 8}, {{14, 0, 16, 28, 2}});
   const auto map = PlanningMap::build(world);
   const Vec3 a(5.5, 22.5, 0), b(25.5, 22.5, 0);
-  const auto over = plan(map, a, b, limits(2.0), params(PlannerKind::kGrid, 0.0, PenaltyMode::kAccumulated));
+  const auto over =
+      plan(map, a, b, limits(2.0), params(PlannerKind::kGrid, 0.0, PenaltyMode::kAccumulated));
   const auto around =
       plan(map, a, b, limits(2.0), params(PlannerKind::kGrid, 20.0, PenaltyMode::kAccumulated));
   ASSERT_EQ(over.status, PlanStatus::kOk);
@@ -169,7 +172,8 @@ TEST(Planner, PaperScenarioTwoClimbsAndOneDoesNot) {
 TEST_P(BothPlanners, UnreachableGoalIsNoPathQuickly) {
   // The goal sits in a pen of tall walls.
   const auto world = testing::box_world(
-      {40, 40, 12}, {{20, 20, 30, 21, 10}, {20, 29, 30, 30, 10}, {20, 20, 21, 30, 10}, {29, 20, 30, 30, 10}});
+      {40, 40, 12},
+      {{20, 20, 30, 21, 10}, {20, 29, 30, 30, 10}, {20, 20, 21, 30, 10}, {29, 20, 30, 30, 10}});
   const auto map = PlanningMap::build(world);
   const auto t0 = std::chrono::steady_clock::now();
   const auto r = plan(map, {2.5, 2.5, 0}, {25.5, 25.5, 0}, limits(1.0), params(GetParam()));
@@ -192,13 +196,22 @@ TEST(Planner, BadEndpointsAreClearErrors) {
   const auto world = testing::box_world({20, 20, 10}, {{8, 8, 12, 12, 6}});
   const auto map = PlanningMap::build(world);
   const auto p = params(PlannerKind::kOctree);
-  EXPECT_TRUE(FailsWith([&] { plan(map, {-1, 2, 0}, {18, 18, 0}, limits(1.0), p); },
-                        {"test-world", "start", "outside the map"}));
-  EXPECT_TRUE(FailsWith([&] { plan(map, {2, 2, 0}, {18, 25, 0}, limits(1.0), p); },
-                        {"goal", "outside the map"}));
+  EXPECT_TRUE(FailsWith(
+      [&] {
+        plan(map, {-1, 2, 0}, {18, 18, 0}, limits(1.0), p);
+      },
+      {"test-world", "start", "outside the map"}));
+  EXPECT_TRUE(FailsWith(
+      [&] {
+        plan(map, {2, 2, 0}, {18, 25, 0}, limits(1.0), p);
+      },
+      {"goal", "outside the map"}));
   // Deep inside the box: nothing valid within the 1 m snap tolerance.
-  EXPECT_TRUE(FailsWith([&] { plan(map, {10, 10, 1}, {18, 18, 0}, limits(1.0), p); },
-                        {"start", "inside an obstacle", "snap_tolerance_m"}));
+  EXPECT_TRUE(FailsWith(
+      [&] {
+        plan(map, {10, 10, 1}, {18, 18, 0}, limits(1.0), p);
+      },
+      {"start", "inside an obstacle", "snap_tolerance_m"}));
   // Just inside its face: snapped to the floor beside it, and said so.
   const auto r = plan(map, {8.2, 10.5, 0}, {18, 18, 0}, limits(1.0), p);
   EXPECT_EQ(r.status, PlanStatus::kOk);
@@ -210,7 +223,8 @@ TEST_P(BothPlanners, BridgeOverARoadIsPlannedOnBothLevels) {
   // A deck at z in [3, 4) over x in [8, 24) on two piers at y in [6, 8); three one-metre
   // stairs at y in [4, 8) lead up to its west end.
   worlds::World world = testing::box_world(
-      {32, 8, 10}, {{8, 6, 9, 8, 3}, {23, 6, 24, 8, 3}, {7, 4, 8, 8, 3}, {6, 4, 7, 8, 2}, {5, 4, 6, 8, 1}});
+      {32, 8, 10},
+      {{8, 6, 9, 8, 3}, {23, 6, 24, 8, 3}, {7, 4, 8, 8, 3}, {6, 4, 7, 8, 2}, {5, 4, 6, 8, 1}});
   worlds::BoxSpec deck;
   deck.center_m = Vec3(16, 4, 3.5);
   deck.size_m = Vec3(16, 8, 1);
@@ -271,8 +285,11 @@ TEST(Planner, GridPlannerRefusesMapsItsSearchStateCannotFit) {
   const auto map = PlanningMap::build(world);
   PlannerParams p = params(PlannerKind::kGrid);
   p.max_search_bytes = 1 << 20;
-  EXPECT_TRUE(FailsWith([&] { plan(map, {1, 1, 0}, {60, 60, 0}, limits(1.0), p); },
-                        {"test-world", "grid planner needs", "GiB", "64 x 64 x 32"}));
+  EXPECT_TRUE(FailsWith(
+      [&] {
+        plan(map, {1, 1, 0}, {60, 60, 0}, limits(1.0), p);
+      },
+      {"test-world", "grid planner needs", "GiB", "64 x 64 x 32"}));
   p.planner = PlannerKind::kOctree;  // the octree needs no dense search state
   EXPECT_EQ(plan(map, {1, 1, 0}, {60, 60, 0}, limits(1.0), p).status, PlanStatus::kOk);
 }

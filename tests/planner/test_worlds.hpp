@@ -36,7 +36,8 @@ inline worlds::World random_world(std::uint64_t seed, std::array<std::int32_t, 3
   Rng rng(seed);
   std::vector<std::array<int, 5>> boxes;
   for (int i = 0; i < count; ++i) {
-    const int w = rng.uniform(1, std::max(1, size[0] / 4)), d = rng.uniform(1, std::max(1, size[1] / 4));
+    const int w = rng.uniform(1, std::max(1, size[0] / 4)),
+              d = rng.uniform(1, std::max(1, size[1] / 4));
     const int x0 = rng.uniform(0, size[0] - w), y0 = rng.uniform(0, size[1] - d);
     boxes.push_back({x0, y0, x0 + w, y0 + d, rng.uniform(1, max_height)});
   }

@@ -18,9 +18,8 @@
 #include <vector>
 
 #include "groundstar/common/error.hpp"
-#include "support/test_util.hpp"
-
 #include "support/mesh_checks.hpp"
+#include "support/test_util.hpp"
 
 namespace groundstar::worlds {
 namespace {

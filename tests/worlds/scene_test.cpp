@@ -12,8 +12,8 @@
 #include <string_view>
 
 #include "groundstar/common/error.hpp"
-#include "support/test_util.hpp"
 #include "groundstar/worlds/builtin_scenes.hpp"
+#include "support/test_util.hpp"
 
 namespace groundstar::worlds {
 namespace {

@@ -14,8 +14,8 @@ namespace {
 bool axis_separates(const Vec3& axis, const Vec3& v0, const Vec3& v1, const Vec3& v2,
                     const Vec3& half) {
   const double p0 = axis.dot(v0), p1 = axis.dot(v1), p2 = axis.dot(v2);
-  const double r = half.x() * std::abs(axis.x()) + half.y() * std::abs(axis.y()) +
-                   half.z() * std::abs(axis.z());
+  const double r =
+      half.x() * std::abs(axis.x()) + half.y() * std::abs(axis.y()) + half.z() * std::abs(axis.z());
   return std::min({p0, p1, p2}) > r || std::max({p0, p1, p2}) < -r;
 }
 
@@ -51,8 +51,12 @@ namespace {
 
 // floor/ceil of a cell coordinate as an int, clamped to [-1, n] first so geometry far off
 // the grid cannot overflow the conversion.
-int cell_floor(double v, int n) { return static_cast<int>(std::floor(std::clamp(v, -1.0, double(n)))); }
-int cell_ceil(double v, int n) { return static_cast<int>(std::ceil(std::clamp(v, -1.0, double(n)))); }
+int cell_floor(double v, int n) {
+  return static_cast<int>(std::floor(std::clamp(v, -1.0, double(n))));
+}
+int cell_ceil(double v, int n) {
+  return static_cast<int>(std::ceil(std::clamp(v, -1.0, double(n))));
+}
 
 struct Crossing {
   std::uint64_t column;  // x + nx * y
@@ -109,8 +113,8 @@ class Voxelizer {
     if (nn == 0.0) return;  // degenerate: no area, no surface
     // Up-facing triangles carry a slope the planner can test against the vehicle.
     const bool up_facing = normal.z() > 1e-9 * nn;
-    const float slope = up_facing ? static_cast<float>(std::acos(std::min(1.0, normal.z() / nn)))
-                                  : 0.0f;
+    const float slope =
+        up_facing ? static_cast<float>(std::acos(std::min(1.0, normal.z() / nn))) : 0.0f;
     // Cells the triangle only touches on their faces stay free (shrunk box).
     const Vec3 half = Vec3::Constant(0.5 - 1e-7);
     for (int z = i0[2]; z <= i1[2]; ++z) {
@@ -209,9 +213,9 @@ class Voxelizer {
                         [](const CellSlope& l, const CellSlope& r) { return l.cell == r.cell; }),
             s.end());
     // Flat cells are the default; only sloped ones need storing.
-    s.erase(std::remove_if(s.begin(), s.end(),
-                           [](const CellSlope& c) { return c.slope_rad < 1e-4f; }),
-            s.end());
+    s.erase(
+        std::remove_if(s.begin(), s.end(), [](const CellSlope& c) { return c.slope_rad < 1e-4f; }),
+        s.end());
     s.shrink_to_fit();
   }
 
@@ -234,15 +238,14 @@ VoxelizedWorld voxelize(const World& world, const VoxelizeOptions& options) {
       throw InputError(world.source + ": map size_cells must be >= 1 on every axis");
     }
   }
-  const std::uint64_t bytes =
-      ((std::uint64_t(g.size_cells[0]) + 63) / 64) * 8u * std::uint64_t(g.size_cells[1]) *
-      std::uint64_t(g.size_cells[2]);
+  const std::uint64_t bytes = ((std::uint64_t(g.size_cells[0]) + 63) / 64) * 8u *
+                              std::uint64_t(g.size_cells[1]) * std::uint64_t(g.size_cells[2]);
   if (bytes > options.max_dense_bytes) {
     std::ostringstream os;
     os << world.source << ": map of " << g.size_cells[0] << " x " << g.size_cells[1] << " x "
        << g.size_cells[2] << " cells needs " << double(bytes) / double(1ull << 30)
-       << " GiB as a dense grid; the limit is " << double(options.max_dense_bytes) / double(1ull << 30)
-       << " GiB (use a coarser resolution)";
+       << " GiB as a dense grid; the limit is "
+       << double(options.max_dense_bytes) / double(1ull << 30) << " GiB (use a coarser resolution)";
     throw InputError(os.str());
   }
   VoxelizedWorld out{VoxelGrid(g), {}};

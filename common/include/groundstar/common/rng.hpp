@@ -17,9 +17,7 @@ class SplitMix64 {
     return z ^ (z >> 31);
   }
   /// Uniform integer in [lo, hi] (modulo bias is negligible for small ranges).
-  int uniform(int lo, int hi) {
-    return lo + static_cast<int>(next() % std::uint64_t(hi - lo + 1));
-  }
+  int uniform(int lo, int hi) { return lo + static_cast<int>(next() % std::uint64_t(hi - lo + 1)); }
 
  private:
   std::uint64_t state_;

@@ -32,7 +32,8 @@ void require_keys(const YAML::Node& node, const Context& ctx,
 YAML::Node require(const YAML::Node& node, const Context& ctx, std::string_view key);
 
 double get_double(const YAML::Node& node, const Context& ctx, std::string_view key);
-double get_double(const YAML::Node& node, const Context& ctx, std::string_view key, double fallback);
+double get_double(const YAML::Node& node, const Context& ctx, std::string_view key,
+                  double fallback);
 int get_int(const YAML::Node& node, const Context& ctx, std::string_view key, int fallback);
 bool get_bool(const YAML::Node& node, const Context& ctx, std::string_view key, bool fallback);
 std::string get_string(const YAML::Node& node, const Context& ctx, std::string_view key);

@@ -35,8 +35,8 @@ struct DrapedPath {
   std::vector<PathSegment> segments;
   std::vector<Climb> climbs;
   double length_m = 0.0;
-  double max_step_m = 0.0;       // tallest vertical change along the path
-  int limit_violations = 0;      // raw edges the surface walk could not follow (0 when sound)
+  double max_step_m = 0.0;   // tallest vertical change along the path
+  int limit_violations = 0;  // raw edges the surface walk could not follow (0 when sound)
 };
 
 /// A raw path node: where it is (metres) and the surface level it stands on (cell z).

@@ -86,8 +86,8 @@ class GridGraph {
       const NodeId v = NodeId(std::int64_t(u) + offsets_[d]);
       if (!reachable(v, nb, level_u)) continue;
       if (dirs_[d][0] != 0 && dirs_[d][1] != 0 &&
-          !reachable(NodeId(std::int64_t(v) - dirs_[d][1] * std::int64_t(wx_)),
-                     {nb.x, c.y, nb.z}, level_u) &&
+          !reachable(NodeId(std::int64_t(v) - dirs_[d][1] * std::int64_t(wx_)), {nb.x, c.y, nb.z},
+                     level_u) &&
           !reachable(NodeId(std::int64_t(v) - dirs_[d][0]), {c.x, nb.y, nb.z}, level_u)) {
         continue;
       }

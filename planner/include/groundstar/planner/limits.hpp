@@ -29,7 +29,8 @@ struct CellLimits {
         std::floor(std::clamp(limits.max_step_m / resolution_m + 1e-9, 0.0, kMaxCells)));
     c.max_gap_cells = std::max(0, c.max_step_cells - 1);
     c.clearance_cells = std::max(
-        1, std::int32_t(std::ceil(std::clamp(limits.clearance_m / resolution_m - 1e-9, 0.0, kMaxCells))));
+        1, std::int32_t(
+               std::ceil(std::clamp(limits.clearance_m / resolution_m - 1e-9, 0.0, kMaxCells))));
     c.max_slope_rad = float(limits.max_slope_deg * 3.14159265358979 / 180.0);
     return c;
   }

@@ -59,15 +59,14 @@ struct PlanningMap {
   std::string source;
   double voxelize_ms = 0.0;  // voxelisation plus surface index
 
-  static PlanningMap build(const worlds::World& world,
-                           const worlds::VoxelizeOptions& options = {});
+  static PlanningMap build(const worlds::World& world, const worlds::VoxelizeOptions& options = {});
 };
 
 struct PlanStats {
   double voxelize_ms = 0.0;
-  double build_ms = 0.0;   // the planner's structure (octree) from the voxels
+  double build_ms = 0.0;  // the planner's structure (octree) from the voxels
   double search_ms = 0.0;
-  double total_ms = 0.0;   // build + search, as the paper counts it
+  double total_ms = 0.0;  // build + search, as the paper counts it
   double drape_ms = 0.0;
   std::uint64_t expanded = 0;
   std::uint64_t generated = 0;

@@ -163,8 +163,8 @@ SearchResult<typename Graph::NodeId> astar(Graph& graph, typename Graph::NodeId 
     }
     std::reverse(result.nodes.begin(), result.nodes.end());
   }
-  result.search_bytes = n * (sizeof(float) + sizeof(NodeId) + 1) + peak_heap * sizeof(Entry) +
-                        graph.cache_bytes();
+  result.search_bytes =
+      n * (sizeof(float) + sizeof(NodeId) + 1) + peak_heap * sizeof(Entry) + graph.cache_bytes();
   result.search_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   return result;
 }

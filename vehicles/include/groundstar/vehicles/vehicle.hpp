@@ -10,9 +10,9 @@ namespace groundstar::vehicles {
 
 /// Hard limits the planner enforces for this vehicle.
 struct PlannerLimits {
-  double max_step_m = 0.1;     // tallest vertical step the vehicle may climb or descend
-  double max_slope_deg = 20.0; // steepest surface it may stand on
-  double clearance_m = 0.4;    // free height it needs above the surface (body height)
+  double max_step_m = 0.1;      // tallest vertical step the vehicle may climb or descend
+  double max_slope_deg = 20.0;  // steepest surface it may stand on
+  double clearance_m = 0.4;     // free height it needs above the surface (body height)
 };
 
 struct BodySpec {
@@ -32,8 +32,8 @@ struct WheelSpec {
 };
 
 struct MotorSpec {
-  double max_torque_nm = 10.0;      // per wheel
-  double max_speed_rad_s = 10.0;    // wheel speed
+  double max_torque_nm = 10.0;    // per wheel
+  double max_speed_rad_s = 10.0;  // wheel speed
 };
 
 enum class DriveType { kSkidSteer, kTracked, kLegged };

@@ -26,7 +26,8 @@ struct GridSpec {
   /// The cell containing `p` (may lie outside the grid).
   CellIndex cell_of(const Vec3& p) const {
     const Vec3 q = (p - origin_m) / resolution_m;
-    return {static_cast<std::int32_t>(std::floor(q.x())), static_cast<std::int32_t>(std::floor(q.y())),
+    return {static_cast<std::int32_t>(std::floor(q.x())),
+            static_cast<std::int32_t>(std::floor(q.y())),
             static_cast<std::int32_t>(std::floor(q.z()))};
   }
   Vec3 cell_center(const CellIndex& c) const {
