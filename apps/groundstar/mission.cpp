@@ -49,6 +49,8 @@ Mission load_mission(const MissionArgs& args) {
       throw InputError("--up = '" + *args.up + "': expected y or z");
     }
   }
+  lo.seed = args.seed;
+  m.seed = args.seed;
   m.world = worlds::load_world(args.scene, lo);
 
   const std::string vehicle =

@@ -17,6 +17,7 @@ struct MissionArgs {
   std::optional<std::string> planner, heuristic, penalty, neighbors, up;
   std::optional<double> alpha, resolution_m;
   std::optional<std::string> start, goal;  // "X,Y,Z"
+  std::uint64_t seed = 1;                   // built-in scenes
 };
 
 struct Mission {
@@ -25,6 +26,7 @@ struct Mission {
   planner::PlannerParams params;
   Vec3 start_m = Vec3::Zero();
   Vec3 goal_m = Vec3::Zero();
+  std::uint64_t seed = 1;
 };
 
 /// Loads and checks everything; throws InputError for bad input.

@@ -74,6 +74,7 @@ Runner add_plan_command(CLI::App& app) {
   cmd->add_option("--resolution", m.resolution_m, "Cell size in metres (re-fits the grid)");
   cmd->add_option("--up", m.up, "Up axis of a mesh file: y | z");
   cmd->add_option("--vehicle", m.vehicle, "Built-in vehicle name or vehicle file");
+  cmd->add_option("--seed", m.seed, "Seed of a built-in (generated) scene (default 1)");
   cmd->add_option("--json", args->json, "Write the plan as JSON to FILE");
   return [args]() {
     const Mission mission = load_mission(args->mission);

@@ -43,6 +43,7 @@ nlohmann::json plan_to_json(const Mission& m, const planner::PlanResult& r) {
   j["status"] = std::string(planner::to_string(r.status));
   j["planner"] = std::string(planner::to_string(r.planner));
   j["scene"] = m.world.source;
+  j["seed"] = m.seed;
   j["vehicle"] = m.vehicle.name;
   j["params"] = {{"alpha", m.params.alpha},
                  {"heuristic", std::string(planner::to_string(m.params.heuristic))},

@@ -60,6 +60,19 @@ TEST_F(Cli, PlanWritesTheDocumentedJson) {
   EXPECT_FALSE(fs::exists(json.string() + ".tmp." + std::to_string(::getpid())));
 }
 
+TEST_F(Cli, SeedChangesTheGeneratedSceneAndOnlyIt) {
+  const auto plan = [&](const std::string& seed) {
+    const fs::path json = dir_ / ("seed" + seed + ".json");
+    const Output r = run("plan paper-s1 --seed " + seed + " --json " + json.string());
+    EXPECT_EQ(r.code, 0) << r.out;
+    std::ifstream in(json);
+    return nlohmann::json::parse(in)["path"];
+  };
+  const auto a = plan("3"), b = plan("3"), c = plan("4");
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+}
+
 TEST_F(Cli, NoPathExitsTwo) {
   // A pen of tall walls around the goal.
   const fs::path scene = write("pen.yaml", R"(

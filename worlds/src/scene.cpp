@@ -430,7 +430,7 @@ World load_world(const std::string& scene, const LoadOptions& options) {
   std::string hint = "use a coarser resolution";
   bool fitted_at_override = false;  // a bare mesh is fitted at the override directly
   if (is_builtin_scene(scene)) {
-    world = builtin_scene(scene);
+    world = builtin_scene(scene, BuiltinOptions{options.seed});
   } else {
     const fs::path path(scene);
     const std::string ext = lower(path.extension().string());

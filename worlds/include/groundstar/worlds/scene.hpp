@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "groundstar/worlds/builtin_scenes.hpp"
 #include "groundstar/worlds/mesh_io.hpp"
 #include "groundstar/worlds/world.hpp"
 
@@ -28,6 +29,7 @@ struct LoadOptions {
   std::optional<UpAxis> up_axis;         // for a bare mesh file
   double margin_m = 1.0;                 // around a bare mesh when the grid is fitted
   std::uint64_t max_cells = 1ull << 34;  // refuse grids larger than this (dense)
+  std::uint64_t seed = 1;                // for built-in (generated) scenes
 };
 
 /// SCENE may be a built-in name (see builtin_scene_names()), a scene file (.yaml/.yml),
