@@ -168,14 +168,21 @@ void Octree::walk_box(std::uint32_t node, const OctreeKey& key, const CellIndex&
   while (top > 0) {
     const Item it = stack[--top];
     const std::int32_t h = std::int32_t{1} << (it.key.level - 1);
+    // Children meeting the box, from which halves of the node it covers on each axis (the
+    // node itself meets it): one mask instead of eight box tests.
+    const auto halves = [h](std::int32_t base, std::int32_t l, std::int32_t u, unsigned low,
+                            unsigned high) {
+      return (l < base + h ? low : 0u) | (u > base + h ? high : 0u);
+    };
+    unsigned mask = halves(it.key.x, lo.x, hi.x, 0x55u, 0xAAu) &
+                    halves(it.key.y, lo.y, hi.y, 0x33u, 0xCCu) &
+                    halves(it.key.z, lo.z, hi.z, 0x0Fu, 0xF0u);
     // Children in reverse, so internal ones pop in Morton order.
-    for (int c = 7; c >= 0; --c) {
+    while (mask) {
+      const int c = 31 - std::countl_zero(mask);
+      mask &= ~(1u << c);
       const OctreeKey ck{it.key.x + ((c & 1) ? h : 0), it.key.y + ((c & 2) ? h : 0),
                          it.key.z + ((c & 4) ? h : 0), it.key.level - 1};
-      if (ck.x >= hi.x || ck.x + h <= lo.x || ck.y >= hi.y || ck.y + h <= lo.y || ck.z >= hi.z ||
-          ck.z + h <= lo.z) {
-        continue;
-      }
       if (internal_child(it.node, c)) {
         stack[top++] = {child_node(it.node, c), ck};
       } else {
