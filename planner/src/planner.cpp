@@ -331,9 +331,14 @@ std::vector<RawNode> repair_leaf_edges(const PlanningMap& map, const CellLimits&
   return out;
 }
 
-// Dense search state of the grid planner, refused before allocating when it cannot fit.
+// Dense search state of the grid planner over the whole map.
+double grid_search_bytes(const PlanningMap& map) {
+  return double(map.grid.cell_count()) * double(GridGraph::kBytesPerCell);
+}
+
+// Refused before allocating when it cannot fit.
 void check_grid_memory(const PlanningMap& map, std::size_t limit_bytes) {
-  const double bytes = double(map.grid.cell_count()) * double(GridGraph::kBytesPerCell);
+  const double bytes = grid_search_bytes(map);
   if (bytes > double(limit_bytes)) {
     std::ostringstream os;
     os.precision(3);
@@ -390,7 +395,7 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
     graph.add(goal_leaf, &r.goal.cell);
     std::vector<OctreeKey> keys;
     if (start_leaf.slot == goal_leaf.slot) {
-      // One leaf holds both: free and supported, so the straight move is the path.
+      // One leaf holds both: the straight move is the route, checked below like any edge.
       r.status = PlanStatus::kOk;
       raw.push_back({map.grid.cell_center(r.start.cell), r.start.level});
       raw.push_back({map.grid.cell_center(r.goal.cell), r.goal.level});
@@ -426,8 +431,7 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
       // grid decides, when its search state fits; otherwise say so.
       r.status = PlanStatus::kUnsoundPath;
       if (params.planner == PlannerKind::kOctree &&
-          double(map.grid.cell_count()) * double(GridGraph::kBytesPerCell) <=
-              double(params.max_search_bytes)) {
+          grid_search_bytes(map) <= double(params.max_search_bytes)) {
         PlannerParams grid_params = params;
         grid_params.planner = PlannerKind::kGrid;
         PlanResult g = plan(map, start_m, goal_m, limits, grid_params);
