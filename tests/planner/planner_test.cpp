@@ -294,6 +294,48 @@ TEST(Planner, GridPlannerRefusesMapsItsSearchStateCannotFit) {
   EXPECT_EQ(plan(map, {1, 1, 0}, {60, 60, 0}, limits(1.0), p).status, PlanStatus::kOk);
 }
 
+TEST(Planner, FineResolutionRepairsStayInsideTheirWindow) {
+  // 0.2 m cells: the paper robot floats up to 6 cells, more than the repair's first margin,
+  // and this scene needs one repair.
+  worlds::World world = worlds::builtin_scene("paper-s2");
+  world.grid.resolution_m = 0.2;
+  world.grid.size_cells = {320, 320, 160};
+  const auto map = PlanningMap::build(world);
+  const auto l = vehicles::builtin_vehicle("paper-robot").limits;
+  const auto r = plan(map, *world.start_m, *world.goal_m, l, params(PlannerKind::kOctree));
+  EXPECT_EQ(r.status, PlanStatus::kOk);
+  EXPECT_FALSE(r.fell_back_to_grid);
+  EXPECT_GE(r.stats.repaired_edges, 1u);
+  EXPECT_EQ(r.path.limit_violations, 0);
+}
+
+TEST(Planner, FarAwayGeometryAndHugeTolerancesAreHandled) {
+  // A slab from -1e10 to 1e10 m under a small map is still the ground.
+  worlds::World w;
+  w.name = w.source = "far";
+  w.grid.resolution_m = 1.0;
+  w.grid.size_cells = {20, 20, 10};
+  worlds::BoxSpec b;
+  b.center_m = Vec3(0, 0, 0.5);
+  b.size_m = Vec3(2e10, 2e10, 1.0);
+  w.add_part(worlds::make_box(b), "slab");
+  const auto map = PlanningMap::build(w);
+  PlannerParams p = params(PlannerKind::kOctree);
+  const auto r = plan(map, {2.5, 2.5, 1}, {17.5, 17.5, 1}, limits(1.0), p);
+  ASSERT_EQ(r.status, PlanStatus::kOk);
+  EXPECT_DOUBLE_EQ(r.path.points.front().z(), 1.0);
+  // A start deep inside the slab with an absurd tolerance: bounded search, clear answer.
+  p.snap_tolerance_m = 1e10;
+  const auto s = plan(map, {2.5, 2.5, 0.2}, {17.5, 17.5, 1}, limits(1.0), p);
+  EXPECT_NE(s.start.note.find("snapped"), std::string::npos);
+  EXPECT_NEAR(s.start.snapped_m, 0.8, 1e-9);
+}
+
+TEST(Planner, MapsTooLargeToPlanNameTheirSize) {
+  worlds::World w = testing::box_world({70000, 1, 2}, {});
+  EXPECT_TRUE(FailsWith([&] { PlanningMap::build(w); }, {"test-world", "70000 x 1 x 2", "65536"}));
+}
+
 TEST(PlannerParams, ParsesYamlAndRejectsBadFields) {
   const auto p = parse_planner_params("{planner: grid, alpha: 2.5, heuristic: octile}", "s.yaml");
   EXPECT_EQ(p.planner, PlannerKind::kGrid);
@@ -305,6 +347,8 @@ TEST(PlannerParams, ParsesYamlAndRejectsBadFields) {
                         {"s.yaml", "planner.heuristic", "astar"}));
   EXPECT_TRUE(FailsWith([] { parse_planner_params("{alpah: 1}", "s.yaml"); },
                         {"s.yaml", "planner.alpah", "unknown"}));
+  EXPECT_TRUE(FailsWith([] { parse_planner_params("{max_expansions: 0.5}", "s.yaml"); },
+                        {"s.yaml", "planner.max_expansions", "whole number"}));
 }
 
 }  // namespace
