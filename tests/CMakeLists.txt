@@ -8,6 +8,7 @@ function(gs_add_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     GS_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    GS_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
     GS_CLI_PATH="$<TARGET_FILE:groundstar>")
   groundstar_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -17,7 +17,7 @@ struct MissionArgs {
   std::optional<std::string> planner, heuristic, penalty, neighbors, up;
   std::optional<double> alpha, resolution_m;
   std::optional<std::string> start, goal;  // "X,Y,Z"
-  std::uint64_t seed = 1;                   // built-in scenes
+  std::uint64_t seed = 1;                  // built-in scenes
 };
 
 struct Mission {

@@ -309,24 +309,34 @@ DrapedPath drape(const std::vector<RawNode>& raw, const SurfaceIndex& surfaces,
   };
   Vec3 cur = to_world(samples[0].xy, samples[0].level);
   out.points.push_back(cur);
+  std::int32_t cur_level = samples[0].level;  // may be one cell above cur on a ramp
   bool cur_ground = samples[0].ground;
   float cur_slope = samples[0].slope_rad;
   for (std::size_t i = 1; i < samples.size(); ++i) {
     const Sample& s = samples[i];
-    const Vec3 at_old =
-        to_world(s.xy, std::int32_t(std::lround((cur.z() - grid.origin_m.z()) / res)));
+    const Vec3 at_old = to_world(s.xy, cur_level);
     const Vec3 at_new = to_world(s.xy, s.level);
     const double dz = at_new.z() - at_old.z();
     const bool is_ramp = std::abs(dz) <= 1.5 * res && std::max(cur_slope, s.slope_rad) >= ramp;
-    if (std::abs(dz) < 1e-9 || is_ramp) {
+    if (std::abs(dz) < 1e-9 || (is_ramp && i + 1 == samples.size())) {
       add_segment(flat_kind(cur_ground), cur, at_new);
+      cur = at_new;
+    } else if (is_ramp) {
+      // A voxelised ramp rises a cell at each crossing: the path meets each crossing at the
+      // level before it, so the slope runs from crossing to crossing.
+      add_segment(flat_kind(cur_ground), cur, at_old);
+      cur = at_old;
     } else {
       add_segment(flat_kind(cur_ground), cur, at_old);
       add_segment(dz > 0 ? SegmentKind::kClimb : SegmentKind::kDescent, at_old, at_new);
+      cur = at_new;
     }
-    cur = at_new;
+    cur_level = s.level;
     cur_ground = s.ground;
     cur_slope = s.slope_rad;
+  }
+  if (cur.z() != to_world(samples.back().xy, cur_level).z()) {
+    add_segment(flat_kind(cur_ground), cur, to_world(samples.back().xy, cur_level));
   }
   return out;
 }

@@ -188,7 +188,9 @@ Endpoint resolve_endpoint(const PlanningMap& map, const CellLimits& limits, cons
     throw InputError(map.source + ": " + name + " " + format_point(p) + " m is outside the map " +
                      format_point(b.min) + " .. " + format_point(b.max));
   }
-  CellIndex c = map.grid.cell_of(p);
+  // A point given exactly on a surface (z = 0.3 on a 0.05 m grid is 5.999... cells) stands
+  // on it, not in the cell below.
+  CellIndex c = map.grid.cell_of(p + Vec3(0, 0, 1e-6 * map.grid.resolution_m));
   for (int k = 0; k < 3; ++k) {  // the far faces of the map belong to the last cell
     std::int32_t& v = k == 0 ? c.x : (k == 1 ? c.y : c.z);
     v = std::min(v, map.grid.size_cells[std::size_t(k)] - 1);

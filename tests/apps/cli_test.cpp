@@ -73,6 +73,19 @@ TEST_F(Cli, SeedChangesTheGeneratedSceneAndOnlyIt) {
   EXPECT_NE(a, c);
 }
 
+TEST_F(Cli, ExampleCourtyardClimbsTheCurbAndTakesTheRamp) {
+  const fs::path json = dir_ / "courtyard.json";
+  const Output r =
+      run("plan " + std::string(GS_EXAMPLES_DIR) + "/courtyard.yaml --json " + json.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream in(json);
+  const auto j = nlohmann::json::parse(in);
+  ASSERT_EQ(j["climbs"].size(), 1u);  // the 10 cm curb; the ramp is a slope, the stairs too tall
+  EXPECT_NEAR(j["climbs"][0]["height_m"].get<double>(), 0.10, 1e-9);
+  EXPECT_NEAR(j["path"].back()[2].get<double>(), 0.30, 1e-9);  // on the landing
+  EXPECT_LE(j["max_step_m"].get<double>(), 0.12);
+}
+
 TEST_F(Cli, NoPathExitsTwo) {
   // A pen of tall walls around the goal.
   const fs::path scene = write("pen.yaml", R"(
