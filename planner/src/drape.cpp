@@ -250,11 +250,10 @@ DrapedPath drape(const std::vector<RawNode>& raw, const SurfaceIndex& surfaces,
     for (int round = 0; round < 2; ++round) {
       route = select(route, shortcut(route, walker));
       if (round == 0) {
-        Route dense = densify(route.xy, route.level);
-        follow(dense, walker);
-        // Allowances stay those of the first route: a walk the first round accepted
-        // climbed no more than the search chose.
-        route = dense;
+        // The second round's allowances are the first round's climbs, which are no more
+        // than the search chose.
+        route = densify(route.xy, route.level);
+        follow(route, walker);
       }
     }
   } else {
@@ -264,13 +263,10 @@ DrapedPath drape(const std::vector<RawNode>& raw, const SurfaceIndex& surfaces,
   }
   const auto& xy = route.xy;
   const auto& level = route.level;
-  std::vector<std::size_t> keep(xy.size());
-  for (std::size_t i = 0; i < keep.size(); ++i) keep[i] = i;
 
-  // Profile along the kept nodes.
+  // Surface profile along the route.
   std::vector<Sample> samples;
-  for (std::size_t k = 0; k + 1 < keep.size(); ++k) {
-    const std::size_t i = keep[k], j = keep[k + 1];
+  for (std::size_t i = 0, j = 1; j < xy.size(); ++i, ++j) {
     const std::size_t before = samples.size();
     const WalkResult w = walker.walk(xy[i], xy[j], level[i], &samples);
     if (!w.ok) {
@@ -283,7 +279,7 @@ DrapedPath drape(const std::vector<RawNode>& raw, const SurfaceIndex& surfaces,
   if (samples.empty()) samples.push_back({xy[0], level[0], false, 0.0f});
   {
     const Sample& last = samples.back();
-    samples.push_back({xy[keep.back()], level[keep.back()], last.ground, last.slope_rad});
+    samples.push_back({xy.back(), level.back(), last.ground, last.slope_rad});
   }
 
   // Polyline: a vertical segment where the surface height jumps, unless it is one cell
