@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <vector>
 
 #include "groundstar/common/error.hpp"
 
@@ -48,8 +49,17 @@ void require_keys(const YAML::Node& node, const Context& ctx,
   if (!node.IsMap()) {
     throw InputError(ctx.where() + " must be a mapping, got " + describe(node));
   }
+  std::vector<std::string> seen;
   for (const auto& kv : node) {
-    const std::string key = kv.first.as<std::string>();
+    if (!kv.first.IsScalar()) {
+      throw InputError(ctx.where() + ": key " + describe(kv.first) + " is not a field name");
+    }
+    const std::string key = kv.first.Scalar();
+    // yaml-cpp keeps the first of two equal keys; a hand-written file meant one of them.
+    if (std::find(seen.begin(), seen.end(), key) != seen.end()) {
+      throw InputError(ctx.where(key) + ": given twice");
+    }
+    seen.push_back(key);
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
       std::string list;
       for (auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);

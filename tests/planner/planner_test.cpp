@@ -310,7 +310,8 @@ TEST(Planner, FineResolutionRepairsStayInsideTheirWindow) {
 }
 
 TEST(Planner, FarAwayGeometryAndHugeTolerancesAreHandled) {
-  // A slab from -1e10 to 1e10 m under a small map is still the ground.
+  // A slab 2000 km wide under a small map is still the ground (cells far off the grid must
+  // not overflow); one beyond 1e7 m is refused as a units mistake.
   worlds::World w;
   w.name = w.source = "far";
   w.grid.resolution_m = 1.0;
@@ -318,6 +319,9 @@ TEST(Planner, FarAwayGeometryAndHugeTolerancesAreHandled) {
   worlds::BoxSpec b;
   b.center_m = Vec3(0, 0, 0.5);
   b.size_m = Vec3(2e10, 2e10, 1.0);
+  EXPECT_TRUE(FailsWith([&] { w.add_part(worlds::make_box(b), "huge slab"); },
+                        {"huge slab", "beyond 1e7 m"}));
+  b.size_m = Vec3(2e6, 2e6, 1.0);
   w.add_part(worlds::make_box(b), "slab");
   const auto map = PlanningMap::build(w);
   PlannerParams p = params(PlannerKind::kOctree);

@@ -19,7 +19,6 @@ void TriangleMesh::append(const TriangleMesh& other) {
   }
   const auto base = static_cast<std::uint32_t>(vertices.size());
   vertices.insert(vertices.end(), other.vertices.begin(), other.vertices.end());
-  triangles.reserve(triangles.size() + other.triangles.size());
   for (const auto& t : other.triangles)
     triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
 }

@@ -197,11 +197,40 @@ TriangleMesh load_mesh_file(const std::filesystem::path& file, const MeshTransfo
   Assimp::Importer importer;
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
                               aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                         aiProcess_PreTransformVertices | aiProcess_SortByPType;
+  // Two phases. Reading with ValidateDataStructure rejects out-of-range indices (a PLY face
+  // `3 0 1 -1` crashes Triangulate otherwise); then the primitive types of every mesh are
+  // recounted from its faces, since a truncated file can claim polygons it lacks and trip
+  // an assertion (an abort) in Triangulate; only then does post-processing run.
+  const unsigned post = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                        aiProcess_PreTransformVertices | aiProcess_SortByPType;
   const aiScene* scene = nullptr;
   try {
-    scene = importer.ReadFile(name, flags);
+    scene = importer.ReadFile(name, aiProcess_ValidateDataStructure);
+    if (scene != nullptr) {
+      // The importer owns the scene and post-processes it in place; fixing the counts the
+      // steps rely on first is the supported way to hand it a consistent one.
+      aiScene* mutable_scene = const_cast<aiScene*>(scene);
+      for (unsigned m = 0; m < mutable_scene->mNumMeshes; ++m) {
+        aiMesh* am = mutable_scene->mMeshes[m];
+        if (am == nullptr) continue;
+        unsigned types = 0;
+        for (unsigned f = 0; f < am->mNumFaces; ++f) {
+          const unsigned n = am->mFaces[f].mNumIndices;
+          if (n == 0) {
+            throw InputError(name + ": face " + std::to_string(f) +
+                             " has no vertices (a truncated or broken file)");
+          }
+          types |= n == 1   ? aiPrimitiveType_POINT
+                   : n == 2 ? aiPrimitiveType_LINE
+                   : n == 3 ? aiPrimitiveType_TRIANGLE
+                            : aiPrimitiveType_POLYGON;
+        }
+        am->mPrimitiveTypes = types;
+      }
+      scene = importer.ApplyPostProcessing(post);
+    }
+  } catch (const InputError&) {
+    throw;
   } catch (const std::exception& e) {  // assimp normally reports by return value
     throw InputError(name + ": assimp cannot read it: " + one_line(e.what()));
   }

@@ -50,13 +50,10 @@ bool triangle_box_overlap(const Vec3& box_center, const Vec3& box_half, const Ve
 namespace {
 
 // floor/ceil of a cell coordinate as an int, clamped to [-1, n] first so geometry far off
-// the grid cannot overflow the conversion.
-int cell_floor(double v, int n) {
-  return static_cast<int>(std::floor(std::clamp(v, -1.0, double(n))));
-}
-int cell_ceil(double v, int n) {
-  return static_cast<int>(std::ceil(std::clamp(v, -1.0, double(n))));
-}
+// the grid cannot overflow the conversion; NaN counts as below the grid.
+double clamp_cell(double v, int n) { return v >= -1.0 ? std::min(v, double(n)) : -1.0; }
+int cell_floor(double v, int n) { return static_cast<int>(std::floor(clamp_cell(v, n))); }
+int cell_ceil(double v, int n) { return static_cast<int>(std::ceil(clamp_cell(v, n))); }
 
 struct Crossing {
   std::uint64_t column;  // x + nx * y

@@ -1,10 +1,13 @@
 #include "groundstar/worlds/world.hpp"
 
+#include "groundstar/worlds/mesh_io.hpp"
+
 #include <utility>
 
 namespace groundstar::worlds {
 
 void World::add_part(const TriangleMesh& part, std::string part_source, bool solid) {
+  validate_mesh(part, part_source);  // primitives too: no NaN, nothing beyond 1e7 m
   MeshPart p;
   p.source = std::move(part_source);
   p.first_triangle = static_cast<std::uint32_t>(mesh.triangles.size());
