@@ -131,6 +131,7 @@ void print_table(const std::vector<Record>& recs, const std::string& setting) {
 int run_paper(const BenchArgs& args) {
   if (args.repeat < 1)
     throw InputError("--repeat = " + std::to_string(args.repeat) + ": must be >= 1");
+  if (!args.json.empty()) check_output_path(args.json);
   const Setting settings[] = {
       {"ours", planner::Heuristic::kEuclidean, planner::NeighborMode::kComplete},
       {"paper", planner::Heuristic::kManhattan, planner::NeighborMode::kPaper},

@@ -18,7 +18,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? kExitOk : kExitBadInput;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    std::cerr << "error: " << e.what() << " (see groundstar --help)\n";
+    return kExitBadInput;
   }
   spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::warn);
   spdlog::set_pattern("%^%l%$: %v");
@@ -30,6 +32,10 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   } catch (const std::bad_alloc&) {
     std::cerr << "error: out of memory (try a coarser --resolution)\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    // Backstop: a library error we did not turn into an InputError is still one clear line.
+    std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;
   }
   return kExitBadInput;

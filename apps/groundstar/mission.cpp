@@ -8,23 +8,21 @@
 namespace groundstar::cli {
 
 Vec3 parse_point(const std::string& text, const std::string& what) {
-  std::stringstream ss(text);
-  std::string part;
+  const auto bad = [&] { return InputError(what + " = '" + text + "': expected X,Y,Z in metres"); };
   double v[3];
-  int n = 0;
-  while (std::getline(ss, part, ',')) {
-    if (n == 3) break;
+  std::size_t pos = 0;
+  for (int n = 0; n < 3; ++n) {
+    const std::size_t end = n < 2 ? text.find(',', pos) : text.size();
+    if (end == std::string::npos) throw bad();
+    const std::string part = text.substr(pos, end - pos);
     try {
       std::size_t used = 0;
       v[n] = std::stod(part, &used);
-      if (used != part.size() || !std::isfinite(v[n])) throw std::invalid_argument(part);
-    } catch (const std::exception&) {
-      throw InputError(what + " = '" + text + "': expected X,Y,Z in metres");
+      if (used != part.size() || !std::isfinite(v[n])) throw bad();
+    } catch (const std::logic_error&) {  // invalid_argument, out_of_range
+      throw bad();
     }
-    ++n;
-  }
-  if (n != 3 || std::getline(ss, part, ',')) {
-    throw InputError(what + " = '" + text + "': expected X,Y,Z in metres");
+    pos = end + 1;
   }
   return {v[0], v[1], v[2]};
 }

@@ -10,8 +10,29 @@
 
 namespace groundstar::cli {
 
-void write_file_atomic(const std::filesystem::path& path, const std::string& content) {
+namespace {
+// Through a symlink to its target, so the link survives.
+std::filesystem::path resolve_target(const std::filesystem::path& path) {
   std::error_code ec;
+  if (!std::filesystem::is_symlink(path, ec)) return path;
+  const std::filesystem::path target = std::filesystem::read_symlink(path, ec);
+  if (ec) return path;
+  return target.is_absolute() ? target : path.parent_path() / target;
+}
+}  // namespace
+
+void check_output_path(const std::filesystem::path& path) {
+  std::error_code ec;
+  const std::filesystem::path target = resolve_target(path);
+  if (std::filesystem::exists(target, ec) && !std::filesystem::is_regular_file(target, ec)) {
+    throw InputError(path.string() + ": exists and is not a regular file; not replacing it");
+  }
+}
+
+void write_file_atomic(const std::filesystem::path& path_in, const std::string& content) {
+  std::error_code ec;
+  check_output_path(path_in);  // never over a device, directory or other special file
+  const std::filesystem::path path = resolve_target(path_in);
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
   const std::filesystem::path tmp =
       path.string() + ".tmp." + std::to_string(static_cast<long>(::getpid()));

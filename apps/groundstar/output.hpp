@@ -11,6 +11,10 @@ namespace groundstar::cli {
 /// directories. Throws InputError naming the path on failure.
 void write_file_atomic(const std::filesystem::path& path, const std::string& content);
 
+/// Throws InputError if `path` exists and is not a regular file (or a link to one), so a
+/// command can refuse before doing its work.
+void check_output_path(const std::filesystem::path& path);
+
 /// "12.3 KiB", "4.0 MiB".
 std::string format_bytes(double bytes);
 

@@ -74,9 +74,17 @@ Runner add_plan_command(CLI::App& app) {
   cmd->add_option("--resolution", m.resolution_m, "Cell size in metres (re-fits the grid)");
   cmd->add_option("--up", m.up, "Up axis of a mesh file: y | z");
   cmd->add_option("--vehicle", m.vehicle, "Built-in vehicle name or vehicle file");
-  cmd->add_option("--seed", m.seed, "Seed of a built-in (generated) scene (default 1)");
+  cmd->add_option("--seed", m.seed, "Seed of a built-in (generated) scene (default 1)")
+      ->check(CLI::Validator(
+          [](const std::string& v) {
+            const bool ok = !v.empty() && v.size() <= 19 &&
+                            v.find_first_not_of("0123456789") == std::string::npos;
+            return ok ? std::string() : "'" + v + "' is not a whole number from 0 to 10^19";
+          },
+          "SEED"));
   cmd->add_option("--json", args->json, "Write the plan as JSON to FILE");
   return [args]() {
+    if (!args->json.empty()) check_output_path(args->json);
     const Mission mission = load_mission(args->mission);
     const auto map = planner::PlanningMap::build(mission.world);
     const auto result =

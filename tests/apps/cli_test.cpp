@@ -86,6 +86,17 @@ TEST_F(Cli, ExampleCourtyardClimbsTheCurbAndTakesTheRamp) {
   EXPECT_LE(j["max_step_m"].get<double>(), 0.12);
 }
 
+TEST_F(Cli, JsonGoesThroughLinksAndNeverOverSpecialFiles) {
+  fs::create_symlink(dir_ / "target.json", dir_ / "link.json");
+  EXPECT_EQ(run("plan paper-s1 --json " + (dir_ / "link.json").string()).code, 0);
+  EXPECT_TRUE(fs::is_symlink(dir_ / "link.json"));
+  EXPECT_TRUE(fs::is_regular_file(dir_ / "target.json"));
+  const Output r = run("plan paper-s1 --json " + dir_.string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("not a regular file"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::is_directory(dir_));
+}
+
 TEST_F(Cli, NoPathExitsTwo) {
   // A pen of tall walls around the goal.
   const fs::path scene = write("pen.yaml", R"(
@@ -118,6 +129,9 @@ TEST_F(Cli, BadInputExitsOneWithOneClearLine) {
       {"plan " + garbage.string(), "broken.stl"},
       {"plan paper-s1 --start 1,2", "--start"},
       {"plan paper-s1 --start 500,2,0", "outside the map"},
+      {"plan paper-s1 --start 1,2,0,9", "--start"},
+      {"plan paper-s1 --seed -1", "--seed"},
+      {"plan paper-s1 --bogus", "--bogus"},
       {"plan paper-s1 --heuristic fast", "fast"},
       {"plan paper-s1 --resolution 0", "--resolution"},
       {"plan paper-s1 --vehicle nope.yaml", "nope.yaml"},

@@ -1,8 +1,8 @@
 #include "groundstar/worlds/world.hpp"
 
-#include "groundstar/worlds/mesh_io.hpp"
-
 #include <utility>
+
+#include "groundstar/worlds/mesh_io.hpp"
 
 namespace groundstar::worlds {
 
