@@ -154,6 +154,17 @@ PlanningMap PlanningMap::build(const worlds::World& world, const worlds::Voxeliz
   // The octree's keys and the surface index's runs hold 16-bit coordinates.
   constexpr std::int32_t kMaxSide = 65536;
   const auto& n = world.grid.size_cells;
+  // The surface index keeps about 12 bytes per (x, y) column while it is built.
+  constexpr double kMaxColumnBytes = double(std::uint64_t{4} << 30);
+  if (double(n[0]) * double(n[1]) * 12.0 > kMaxColumnBytes) {
+    std::ostringstream os;
+    os.precision(3);
+    os << world.source << ": map of " << n[0] << " x " << n[1] << " x " << n[2] << " cells has "
+       << double(n[0]) * double(n[1]) << " columns; their surface index needs "
+       << double(n[0]) * double(n[1]) * 12.0 / double(1ull << 30)
+       << " GiB (limit 4 GiB); use a coarser resolution";
+    throw InputError(os.str());
+  }
   if (n[0] > kMaxSide || n[1] > kMaxSide || n[2] > kMaxSide - 1) {
     throw InputError(world.source + ": map of " + std::to_string(n[0]) + " x " +
                      std::to_string(n[1]) + " x " + std::to_string(n[2]) +

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <numbers>
 #include <string>
@@ -259,6 +260,40 @@ TEST(ValidateMesh, InMemoryChecks) {
   m.vertices[1] = Vec3(std::nan(""), 0, 1);
   EXPECT_TRUE(FailsWith([&] { validate_mesh(m, "generator"); },
                         {"generator: vertex 1 is not finite (nan, 0, 1)"}));
+}
+
+}  // namespace
+}  // namespace groundstar::worlds
+
+namespace groundstar::worlds {
+namespace {
+
+using ::groundstar::testing::FailsWith;
+using BrokenFiles = ::groundstar::testing::TempDirTest;
+
+TEST_F(BrokenFiles, HeadersClaimingMoreElementsThanBytesAreRefusedUpFront) {
+  const auto off = write("huge.off", "OFF\n1000000000 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  EXPECT_TRUE(FailsWith([&] { load_mesh_file(off); }, {"huge.off", "declares", "bytes"}));
+  const auto ply = write("huge.ply",
+                         "ply\nformat ascii 1.0\nelement vertex 4294967295\nproperty float x\n"
+                         "property float y\nproperty float z\nelement face 1\n"
+                         "property list uchar int vertex_indices\nend_header\n0 0 0\n");
+  EXPECT_TRUE(FailsWith([&] { load_mesh_file(ply); }, {"huge.ply", "declares"}));
+}
+
+TEST_F(BrokenFiles, BadIndicesAndTruncationAreErrorsNotCrashes) {
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0\n1 0 0\n0 1 0\n";
+  const auto neg = write("neg.ply", header + "3 0 1 -1\n");
+  EXPECT_TRUE(FailsWith([&] { load_mesh_file(neg); }, {"neg.ply"}));
+  const std::string cube = [] {
+    std::ifstream in(kMeshes / "cube.ply");
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }();
+  const auto cut = write("cut.ply", cube.substr(0, cube.find("end_header") + 40));
+  EXPECT_TRUE(FailsWith([&] { load_mesh_file(cut); }, {"cut.ply"}));
 }
 
 }  // namespace

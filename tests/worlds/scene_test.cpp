@@ -396,5 +396,10 @@ TEST(DefaultMeshResolution, NiceValues) {
   EXPECT_DOUBLE_EQ(res(256.0), 1.0);  // exact
 }
 
+TEST_F(SceneTest, DuplicateAndNonTextKeysAreErrors) {
+  EXPECT_TRUE(FailsWith([&] { load("floor: false\n"); }, {"scene.yaml", "'floor'", "twice"}));
+  EXPECT_TRUE(FailsWith([&] { load("? [a, b]\n: 1\n"); }, {"scene.yaml", "not a field name"}));
+}
+
 }  // namespace
 }  // namespace groundstar::worlds

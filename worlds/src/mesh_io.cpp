@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <assimp/Importer.hpp>
 #include <bit>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -183,6 +184,54 @@ TriangleMesh load_mesh_file(const std::filesystem::path& file, const MeshTransfo
   return load_mesh_file(file, transform, stats);
 }
 
+namespace {
+
+// OFF and PLY headers declare element counts that assimp allocates for before reading them;
+// a 60-byte file declaring 10^9 vertices would take gigabytes. Every element needs at least
+// one byte of the file, so a count beyond the file size is refused up front.
+void check_declared_counts(const std::filesystem::path& file, const std::string& name) {
+  std::string ext = file.extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (ext != ".off" && ext != ".ply") return;
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(file, ec);
+  if (ec) return;
+  std::ifstream in(file, std::ios::binary);
+  std::string line;
+  double declared = 0.0;
+  const auto refuse = [&] {
+    std::ostringstream os;
+    os << name << ": header declares " << declared << " elements but the file has only " << size
+       << " bytes (truncated or corrupt)";
+    throw InputError(os.str());
+  };
+  if (ext == ".off") {
+    std::getline(in, line);  // "OFF" (the counts may follow on the same line)
+    std::istringstream first(line);
+    std::string tag;
+    first >> tag;
+    double nv = 0, nf = 0;
+    if (!(first >> nv >> nf)) {
+      while (std::getline(in, line) && (line.empty() || line[0] == '#')) {
+      }
+      std::istringstream counts(line);
+      counts >> nv >> nf;
+    }
+    declared = nv + nf;
+  } else {
+    for (int n = 0; n < 1000 && std::getline(in, line); ++n) {
+      if (line.rfind("end_header", 0) == 0) break;
+      std::istringstream words(line);
+      std::string kw, elem;
+      double count = 0;
+      if (words >> kw >> elem >> count && kw == "element") declared += count;
+    }
+  }
+  if (declared > double(size)) refuse();
+}
+
+}  // namespace
+
 TriangleMesh load_mesh_file(const std::filesystem::path& file, const MeshTransform& transform,
                             MeshLoadStats& stats) {
   const std::string name = file.string();
@@ -193,6 +242,7 @@ TriangleMesh load_mesh_file(const std::filesystem::path& file, const MeshTransfo
     throw InputError(name + ": rotation/translation must be finite");
   }
   check_readable(file, name);
+  check_declared_counts(file, name);
 
   Assimp::Importer importer;
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
