@@ -63,9 +63,9 @@ Mission load_mission(const MissionArgs& args) {
   if (args.penalty) m.params.penalty = planner::parse_penalty(*args.penalty, "--penalty");
   if (args.neighbors) m.params.neighbors = planner::parse_neighbors(*args.neighbors, "--neighbors");
   if (args.alpha) {
-    if (!(*args.alpha >= 0.0) || !std::isfinite(*args.alpha)) {
+    if (!(*args.alpha >= 0.0 && *args.alpha <= planner::kMaxAlpha)) {
       std::ostringstream os;
-      os << "--alpha = " << *args.alpha << ": must be >= 0";
+      os << "--alpha = " << *args.alpha << ": must be in [0, " << planner::kMaxAlpha << "]";
       throw InputError(os.str());
     }
     m.params.alpha = *args.alpha;

@@ -121,6 +121,11 @@ PlannerParams parse_planner_params(const std::string& yaml_text, const std::stri
   }
   p.alpha = yaml::get_double(node, ctx, "alpha", p.alpha);
   yaml::require_non_negative(p.alpha, ctx, "alpha");
+  if (p.alpha > kMaxAlpha) {
+    std::ostringstream os;
+    os << ctx.where("alpha") << " = " << p.alpha << ": must be at most " << kMaxAlpha;
+    throw InputError(os.str());
+  }
   if (node["heuristic"]) {
     p.heuristic = parse_heuristic(yaml::get_string(node, ctx, "heuristic"), field("heuristic"));
   }
@@ -154,6 +159,15 @@ PlanningMap PlanningMap::build(const worlds::World& world, const worlds::Voxeliz
   // The octree's keys and the surface index's runs hold 16-bit coordinates.
   constexpr std::int32_t kMaxSide = 65536;
   const auto& n = world.grid.size_cells;
+  // Like mesh vertices, a map beyond 1e7 m is a units mistake (and overflows bounds maths).
+  const double extent = world.grid.resolution_m * double(std::max({n[0], n[1], n[2]}));
+  if (!(extent <= 1e7) || !world.grid.origin_m.allFinite() ||
+      world.grid.origin_m.cwiseAbs().maxCoeff() > 1e7) {
+    std::ostringstream os;
+    os << world.source << ": map of " << n[0] << " x " << n[1] << " x " << n[2] << " cells at "
+       << world.grid.resolution_m << " m reaches beyond 1e7 m; check the units or resolution";
+    throw InputError(os.str());
+  }
   // The surface index keeps about 12 bytes per (x, y) column while it is built.
   constexpr double kMaxColumnBytes = double(std::uint64_t{4} << 30);
   if (double(n[0]) * double(n[1]) * 12.0 > kMaxColumnBytes) {

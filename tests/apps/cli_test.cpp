@@ -132,6 +132,8 @@ TEST_F(Cli, BadInputExitsOneWithOneClearLine) {
       {"plan paper-s1 --start 1,2,0,9", "--start"},
       {"plan paper-s1 --seed -1", "--seed"},
       {"plan paper-s1 --bogus", "--bogus"},
+      {"plan paper-s1 --alpha 1e300", "--alpha"},
+      {"plan paper-s1 --resolution 1e300", "beyond 1e7 m"},
       {"plan paper-s1 --heuristic fast", "fast"},
       {"plan paper-s1 --resolution 0", "--resolution"},
       {"plan paper-s1 --vehicle nope.yaml", "nope.yaml"},

@@ -24,6 +24,9 @@ enum class PlanStatus { kOk, kNoPath, kExpansionLimit, kTimeout, kUnsoundPath };
 std::string_view to_string(PlannerKind k);
 std::string_view to_string(PlanStatus s);
 
+/// Larger weights drown g + h in rounding (float costs); refused as input.
+inline constexpr double kMaxAlpha = 1e6;
+
 /// Every planner setting, with its default. Loaded from YAML by parse_planner_params only.
 struct PlannerParams {
   PlannerKind planner = PlannerKind::kOctree;
