@@ -294,6 +294,8 @@ TEST_F(BrokenFiles, BadIndicesAndTruncationAreErrorsNotCrashes) {
   }();
   const auto cut = write("cut.ply", cube.substr(0, cube.find("end_header") + 40));
   EXPECT_TRUE(FailsWith([&] { load_mesh_file(cut); }, {"cut.ply"}));
+  const auto off = write("bad.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n");
+  EXPECT_TRUE(FailsWith([&] { load_mesh_file(off); }, {"bad.off", "face 0", "vertex 7 of 3"}));
 }
 
 }  // namespace

@@ -218,6 +218,34 @@ void check_declared_counts(const std::filesystem::path& file, const std::string&
       counts >> nv >> nf;
     }
     declared = nv + nf;
+    if (declared > double(size)) refuse();
+    // assimp's OFF reader clamps out-of-range face indices (wrong geometry, no error), so
+    // plain ASCII OFF faces are checked here.
+    if (tag != "OFF") return;
+    const auto next_line = [&](std::string& out) {
+      while (std::getline(in, out)) {
+        const auto first_char = out.find_first_not_of(" \t\r");
+        if (first_char != std::string::npos && out[first_char] != '#') return true;
+      }
+      return false;
+    };
+    for (double v = 0; v < nv; ++v) {
+      if (!next_line(line)) return;  // truncated: assimp reports it
+    }
+    for (long f = 0; f < long(nf) && next_line(line); ++f) {
+      std::istringstream face(line);
+      long k = 0;
+      face >> k;
+      for (long i = 0; i < k; ++i) {
+        long idx = 0;
+        if (!(face >> idx)) break;
+        if (idx < 0 || double(idx) >= nv) {
+          throw InputError(name + ": face " + std::to_string(f) + " uses vertex " +
+                           std::to_string(idx) + " of " + std::to_string(long(nv)));
+        }
+      }
+    }
+    return;
   } else {
     for (int n = 0; n < 1000 && std::getline(in, line); ++n) {
       if (line.rfind("end_header", 0) == 0) break;
