@@ -19,20 +19,24 @@ std::filesystem::path resolve_target(const std::filesystem::path& path) {
   if (ec) return path;
   return target.is_absolute() ? target : path.parent_path() / target;
 }
-}  // namespace
 
-void check_output_path(const std::filesystem::path& path) {
+// The file a write lands in, refused unless it is absent or a regular file.
+std::filesystem::path checked_target(const std::filesystem::path& path) {
   std::error_code ec;
   const std::filesystem::path target = resolve_target(path);
   if (std::filesystem::exists(target, ec) && !std::filesystem::is_regular_file(target, ec)) {
     throw InputError(path.string() + ": exists and is not a regular file; not replacing it");
   }
+  return target;
 }
+}  // namespace
+
+void check_output_path(const std::filesystem::path& path) { checked_target(path); }
 
 void write_file_atomic(const std::filesystem::path& path_in, const std::string& content) {
   std::error_code ec;
-  check_output_path(path_in);  // never over a device, directory or other special file
-  const std::filesystem::path path = resolve_target(path_in);
+  // Never over a device, directory or other special file; through a link to its target.
+  const std::filesystem::path path = checked_target(path_in);
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
   const std::filesystem::path tmp =
       path.string() + ".tmp." + std::to_string(static_cast<long>(::getpid()));

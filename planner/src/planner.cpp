@@ -151,46 +151,54 @@ PlannerParams parse_planner_params(const std::string& yaml_text, const std::stri
   return p;
 }
 
-PlanningMap PlanningMap::build(const worlds::World& world, const worlds::VoxelizeOptions& options) {
-  const auto t0 = std::chrono::steady_clock::now();
-  PlanningMap m;
-  m.grid = world.grid;
-  m.source = world.source;
-  // The octree's keys and the surface index's runs hold 16-bit coordinates.
-  constexpr std::int32_t kMaxSide = 65536;
+namespace {
+
+// "source: map of 20 x 30 x 10 cells", the start of every size error.
+std::string map_of(const std::string& source, const worlds::GridSpec& g) {
+  return source + ": map of " + std::to_string(g.size_cells[0]) + " x " +
+         std::to_string(g.size_cells[1]) + " x " + std::to_string(g.size_cells[2]) + " cells";
+}
+
+// Everything the planner's structures cannot hold, refused before anything is allocated.
+void check_plannable(const worlds::World& world) {
   const auto& n = world.grid.size_cells;
   // Like mesh vertices, a map beyond 1e7 m is a units mistake (and overflows bounds maths).
   const double extent = world.grid.resolution_m * double(std::max({n[0], n[1], n[2]}));
   if (!(extent <= 1e7) || !world.grid.origin_m.allFinite() ||
       world.grid.origin_m.cwiseAbs().maxCoeff() > 1e7) {
     std::ostringstream os;
-    os << world.source << ": map of " << n[0] << " x " << n[1] << " x " << n[2] << " cells at "
-       << world.grid.resolution_m << " m reaches beyond 1e7 m; check the units or resolution";
+    os << map_of(world.source, world.grid) << " at " << world.grid.resolution_m
+       << " m reaches beyond 1e7 m; check the units or resolution";
     throw InputError(os.str());
   }
   // The surface index keeps about 12 bytes per (x, y) column while it is built.
-  constexpr double kMaxColumnBytes = double(std::uint64_t{4} << 30);
-  if (double(n[0]) * double(n[1]) * 12.0 > kMaxColumnBytes) {
+  const double column_bytes = double(n[0]) * double(n[1]) * 12.0;
+  if (column_bytes > double(std::uint64_t{4} << 30)) {
     std::ostringstream os;
     os.precision(3);
-    os << world.source << ": map of " << n[0] << " x " << n[1] << " x " << n[2] << " cells has "
-       << double(n[0]) * double(n[1]) << " columns; their surface index needs "
-       << double(n[0]) * double(n[1]) * 12.0 / double(1ull << 30)
+    os << map_of(world.source, world.grid) << " has " << double(n[0]) * double(n[1])
+       << " columns; their surface index needs " << column_bytes / double(1ull << 30)
        << " GiB (limit 4 GiB); use a coarser resolution";
     throw InputError(os.str());
   }
-  if (n[0] > kMaxSide || n[1] > kMaxSide || n[2] > kMaxSide - 1) {
-    throw InputError(world.source + ": map of " + std::to_string(n[0]) + " x " +
-                     std::to_string(n[1]) + " x " + std::to_string(n[2]) +
-                     " cells is too large to plan on (at most 65536 cells a side and 65535 "
-                     "high); use a coarser resolution");
+  // The octree's keys and the surface index's runs hold 16-bit coordinates.
+  if (n[0] > 65536 || n[1] > 65536 || n[2] > 65535) {
+    throw InputError(map_of(world.source, world.grid) +
+                     " is too large to plan on (at most 65536 cells a side and 65535 high); "
+                     "use a coarser resolution");
   }
+}
+
+}  // namespace
+
+PlanningMap PlanningMap::build(const worlds::World& world, const worlds::VoxelizeOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  check_plannable(world);
+  PlanningMap m;
+  m.grid = world.grid;
+  m.source = world.source;
   m.voxels = worlds::voxelize(world, options);
-  try {
-    m.surfaces = SurfaceIndex(m.voxels, world.floor);
-  } catch (const InputError& e) {
-    throw InputError(world.source + ": " + e.what());
-  }
+  m.surfaces = SurfaceIndex(m.voxels, world.floor);  // sizes checked above
   m.voxelize_ms = ms_since(t0);
   return m;
 }
@@ -369,9 +377,8 @@ void check_grid_memory(const PlanningMap& map, std::size_t limit_bytes) {
   if (bytes > double(limit_bytes)) {
     std::ostringstream os;
     os.precision(3);
-    os << map.source << ": the grid planner needs " << bytes / double(1ull << 30) << " GiB for "
-       << map.grid.size_cells[0] << " x " << map.grid.size_cells[1] << " x "
-       << map.grid.size_cells[2] << " cells (limit " << double(limit_bytes) / double(1ull << 30)
+    os << map_of(map.source, map.grid) << ": the grid planner needs " << bytes / double(1ull << 30)
+       << " GiB (limit " << double(limit_bytes) / double(1ull << 30)
        << " GiB); use --planner octree or a coarser resolution";
     throw InputError(os.str());
   }
@@ -407,13 +414,7 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
     r.stats.structure_bytes = map.voxels.occupancy.memory_bytes() + map.surfaces.memory_bytes();
   } else {
     const auto t0 = std::chrono::steady_clock::now();
-    const Octree tree = [&] {
-      try {
-        return Octree(map.voxels.occupancy);
-      } catch (const InputError& e) {
-        throw InputError(map.source + ": " + e.what());
-      }
-    }();
+    const Octree tree(map.voxels.occupancy);  // PlanningMap::build checked its size
     r.stats.build_ms = ms_since(t0);
     OctreeGraph graph(tree, map.surfaces, cl, map.grid.resolution_m, params.neighbors);
     const OctreeLeaf start_leaf = tree.locate(r.start.cell);
