@@ -81,18 +81,4 @@ SurfaceIndex::SurfaceIndex(const worlds::VoxelizedWorld& voxels, bool floor)
   }
 }
 
-std::size_t SurfaceIndex::surface_count(std::int32_t x, std::int32_t y) const {
-  std::size_t n = 0;
-  for_each_surface(x, y, [&](const Surface&) { ++n; });
-  return n;
-}
-
-std::optional<Surface> SurfaceIndex::surface(std::int32_t x, std::int32_t y, std::size_t k) const {
-  std::optional<Surface> found;
-  for_each_surface(x, y, [&](const Surface& s) {
-    if (!found && k-- == 0) found = s;
-  });
-  return found;
-}
-
 }  // namespace groundstar::planner

@@ -51,10 +51,9 @@ void expect_on_surface(const PlanningMap& map, const DrapedPath& path) {
         for (double ey : {-1e-9, 1e-9}) {
           const CellIndex c = map.grid.cell_of(p + Vec3(ex, ey, 0));
           if (!map.grid.contains({c.x, c.y, 0})) continue;
-          for (std::size_t k = 0; k < map.surfaces.surface_count(c.x, c.y); ++k) {
-            on |= std::abs(map.surfaces.surface(c.x, c.y, k)->z * res -
-                           (p.z() - map.grid.origin_m.z())) < 1e-6;
-          }
+          map.surfaces.for_each_surface(c.x, c.y, [&](const Surface& surf) {
+            on |= std::abs(surf.z * res - (p.z() - map.grid.origin_m.z())) < 1e-6;
+          });
         }
       }
       EXPECT_TRUE(on) << "point (" << p.transpose() << ") is not on a surface";

@@ -65,10 +65,9 @@ bool pick_endpoints(const Case& c, std::uint64_t seed, CellIndex& a, CellIndex& 
   const auto& g = c.world.grid;
   for (int y = 0; y < g.size_cells[1]; ++y) {
     for (int x = 0; x < g.size_cells[0]; ++x) {
-      for (std::size_t k = 0; k < c.map.surfaces.surface_count(x, y); ++k) {
-        const auto s = c.map.surfaces.surface(x, y, k);
-        if (s->z < g.size_cells[2] && cl.supports(*s, 0)) valid.push_back({x, y, s->z});
-      }
+      c.map.surfaces.for_each_surface(x, y, [&](const Surface& s) {
+        if (s.z < g.size_cells[2] && cl.supports(s, 0)) valid.push_back({x, y, s.z});
+      });
     }
   }
   if (valid.size() < 2) return false;

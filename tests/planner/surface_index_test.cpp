@@ -21,7 +21,9 @@ TEST(SurfaceIndex, BridgeOverRoadHasTwoLevels) {
   const auto v = testing::voxels_from(spec(3, 1, 12), {{1, 0, 5}, {1, 0, 6}});
   const SurfaceIndex s(v, /*floor=*/true);
   ASSERT_EQ(s.column(1, 0).size(), 1u);
-  EXPECT_EQ(s.surface_count(1, 0), 2u);
+  std::vector<std::int32_t> levels;
+  s.for_each_surface(1, 0, [&](const Surface& surf) { levels.push_back(surf.z); });
+  EXPECT_EQ(levels, (std::vector<std::int32_t>{0, 7}));
   // Under the deck the vehicle stands on the road, with 5 cells of headroom.
   const auto under = s.below(1, 0, 2);
   ASSERT_TRUE(under);

@@ -71,9 +71,6 @@ class SurfaceIndex {
       if (const auto s = surface_at(runs, i)) f(*s);
     }
   }
-  /// The k-th surface of a column counted from the bottom (k = 0 may be the floor), or empty.
-  std::optional<Surface> surface(std::int32_t x, std::int32_t y, std::size_t k) const;
-  std::size_t surface_count(std::int32_t x, std::int32_t y) const;
 
   std::size_t run_count() const { return runs_.size(); }
   std::size_t memory_bytes() const {
