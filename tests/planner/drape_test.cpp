@@ -79,9 +79,9 @@ TEST(Drape, ShortcutsDoNotSqueezeThroughACorner) {
   }
 }
 
-TEST(Drape, LongStraightRoutesStayCheap) {
-  // 20000 collinear raw nodes: shortcutting must not walk O(n^2) columns (a ctest timeout
-  // would catch it); the result is one straight segment.
+TEST(Drape, LongStraightRouteBecomesOneSegment) {
+  // 20000 collinear raw nodes (the case that was quadratic before the shortcut search
+  // doubled and bisected; its cost is a benchmark matter, not asserted here).
   const auto world = testing::box_world({20000, 1, 2}, {});
   const auto map = PlanningMap::build(world);
   std::vector<RawNode> raw;
