@@ -24,11 +24,13 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(assimp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
+find_package(PkgConfig REQUIRED)
 
 add_subdirectory(common)
 add_subdirectory(worlds)
 add_subdirectory(vehicles)
 add_subdirectory(planner)
+add_subdirectory(sim)
 add_subdirectory(apps)
 
 if(GROUNDSTAR_BUILD_TESTS)

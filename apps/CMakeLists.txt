@@ -4,9 +4,14 @@ add_executable(groundstar
   groundstar/plan_json.cpp
   groundstar/plan_command.cpp
   groundstar/bench_command.cpp
+  groundstar/bench_sim.cpp
   groundstar/output.cpp
+  groundstar/report_json.cpp
+  groundstar/sim_command.cpp
+  groundstar/calibrate_command.cpp
+  groundstar/validate_command.cpp
 )
 target_include_directories(groundstar PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/groundstar)
-target_link_libraries(groundstar PRIVATE groundstar::planner groundstar::worlds groundstar::vehicles
+target_link_libraries(groundstar PRIVATE groundstar::sim groundstar::planner groundstar::worlds groundstar::vehicles
                                          CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog)
 groundstar_warnings(groundstar)

@@ -1,5 +1,6 @@
 add_library(groundstar_planner
   src/surface_index.cpp
+  src/footprint.cpp
   src/octree.cpp
   src/graphs.cpp
   src/drape.cpp

@@ -21,7 +21,10 @@ gs_add_test(worlds_tests
 gs_add_test(vehicles_tests SOURCES vehicles/vehicle_test.cpp LIBS groundstar::vehicles)
 gs_add_test(planner_tests
   SOURCES planner/surface_index_test.cpp planner/octree_test.cpp planner/search_test.cpp
-          planner/drape_test.cpp planner/planner_test.cpp
+          planner/drape_test.cpp planner/planner_test.cpp planner/mission_scenes_test.cpp
   LIBS groundstar::planner groundstar::worlds)
 gs_add_test(cli_tests SOURCES apps/cli_test.cpp LIBS groundstar::common nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests groundstar)
+gs_add_test(sim_tests
+  SOURCES sim/simulation_test.cpp sim/replay_test.cpp sim/controller_test.cpp
+  LIBS groundstar::sim)

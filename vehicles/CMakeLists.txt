@@ -1,5 +1,5 @@
 # Built-in vehicles are the YAML files in data/, compiled in so the binary needs no data dir.
-set(GS_VEHICLE_FILES paper-robot ugv-small)
+set(GS_VEHICLE_FILES paper-robot ugv-large ugv-small)
 set(GS_EMBED "")
 foreach(name ${GS_VEHICLE_FILES})
   file(READ ${CMAKE_CURRENT_SOURCE_DIR}/data/${name}.yaml content)

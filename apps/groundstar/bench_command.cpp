@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 
+#include "bench_sim.hpp"
 #include "commands.hpp"
 #include "groundstar/common/error.hpp"
 #include "groundstar/worlds/builtin_scenes.hpp"
@@ -19,6 +20,7 @@ struct BenchArgs {
   std::string suite;
   int repeat = 5;
   std::string json;
+  std::string scene = "yard", vehicle;  // bench sim
 };
 
 struct Setting {
@@ -184,13 +186,19 @@ int run_paper(const BenchArgs& args) {
 
 Runner add_bench_command(CLI::App& app) {
   auto args = std::make_shared<BenchArgs>();
-  CLI::App* cmd = app.add_subcommand("bench", "Benchmarks (paper: the paper's Table 1)");
-  cmd->add_option("suite", args->suite, "Benchmark suite: paper")->required();
+  CLI::App* cmd = app.add_subcommand(
+      "bench", "Benchmarks (paper: the paper's Table 1; sim: simulation real-time factor)");
+  cmd->add_option("suite", args->suite, "Benchmark suite: paper | sim")->required();
   cmd->add_option("--repeat", args->repeat, "Runs per case; the median is reported");
-  cmd->add_option("--json", args->json, "Write one record per scene x planner to FILE");
+  cmd->add_option("--json", args->json, "Write one record per case to FILE");
+  cmd->add_option("--scene", args->scene, "bench sim: the mission's scene (default yard)");
+  cmd->add_option("--vehicle", args->vehicle, "bench sim: the vehicle (default: the scene's)");
   return [args]() {
     if (args->suite == "paper") return run_paper(*args);
-    throw InputError("bench suite '" + args->suite + "': unknown (known: paper)");
+    if (args->suite == "sim") {
+      return run_sim_bench({args->scene, args->vehicle, args->repeat, args->json});
+    }
+    throw InputError("bench suite '" + args->suite + "': unknown (known: paper, sim)");
   };
 }
 

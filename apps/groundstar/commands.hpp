@@ -7,10 +7,13 @@
 namespace groundstar::cli {
 
 /// Exit codes shared by every command.
-enum ExitCode : int { kExitOk = 0, kExitBadInput = 1, kExitNoPath = 2 };
+enum ExitCode : int { kExitOk = 0, kExitBadInput = 1, kExitNoPath = 2, kExitMissionFailed = 3 };
 
 using Runner = std::function<int()>;
 Runner add_plan_command(CLI::App& app);
 Runner add_bench_command(CLI::App& app);
+Runner add_sim_command(CLI::App& app);
+Runner add_calibrate_command(CLI::App& app);
+Runner add_validate_command(CLI::App& app);
 
 }  // namespace groundstar::cli

@@ -1,4 +1,4 @@
-// groundstar: plan, benchmark (and later simulate and render) ground-vehicle missions.
+// groundstar: plan, simulate and benchmark ground-vehicle missions.
 
 #include <spdlog/spdlog.h>
 
@@ -15,6 +15,9 @@ int main(int argc, char** argv) {
   app.add_flag("-v,--verbose", verbose, "Log details to stderr");
   const Runner plan = add_plan_command(app);
   const Runner bench = add_bench_command(app);
+  const Runner sim = add_sim_command(app);
+  const Runner calibrate = add_calibrate_command(app);
+  const Runner validate = add_validate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -27,6 +30,9 @@ int main(int argc, char** argv) {
   try {
     if (app.got_subcommand("plan")) return plan();
     if (app.got_subcommand("bench")) return bench();
+    if (app.got_subcommand("sim")) return sim();
+    if (app.got_subcommand("calibrate")) return calibrate();
+    if (app.got_subcommand("validate")) return validate();
   } catch (const groundstar::InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;

@@ -27,6 +27,29 @@ Vec3 parse_point(const std::string& text, const std::string& what) {
   return {v[0], v[1], v[2]};
 }
 
+void add_mission_options(CLI::App& cmd, MissionArgs& args) {
+  cmd.add_option("scene", args.scene, "Built-in scene name, scene file (.yaml) or mesh file")
+      ->required();
+  cmd.add_option("--planner", args.planner, "grid | octree (default: octree)");
+  cmd.add_option("--alpha", args.alpha, "Height penalty weight (default 1)");
+  cmd.add_option("--heuristic", args.heuristic, "manhattan | euclidean | octile");
+  cmd.add_option("--penalty", args.penalty, "priority | accumulated");
+  cmd.add_option("--neighbors", args.neighbors, "paper | complete (octree only)");
+  cmd.add_option("--start", args.start, "Start X,Y,Z in metres");
+  cmd.add_option("--goal", args.goal, "Goal X,Y,Z in metres");
+  cmd.add_option("--resolution", args.resolution_m, "Cell size in metres (re-fits the grid)");
+  cmd.add_option("--up", args.up, "Up axis of a mesh file: y | z");
+  cmd.add_option("--vehicle", args.vehicle, "Built-in vehicle name or vehicle file");
+  cmd.add_option("--seed", args.seed, "Seed of a built-in (generated) scene (default 1)")
+      ->check(CLI::Validator(
+          [](const std::string& v) {
+            const bool ok = !v.empty() && v.size() <= 19 &&
+                            v.find_first_not_of("0123456789") == std::string::npos;
+            return ok ? std::string() : "'" + v + "' is not a whole number from 0 to 10^19";
+          },
+          "SEED"));
+}
+
 Mission load_mission(const MissionArgs& args) {
   Mission m;
   worlds::LoadOptions lo;

@@ -1,6 +1,7 @@
 #pragma once
 // Turns CLI arguments into what the planner needs: a World, a vehicle, settings, endpoints.
 
+#include <CLI/CLI.hpp>
 #include <optional>
 #include <string>
 
@@ -28,6 +29,9 @@ struct Mission {
   Vec3 goal_m = Vec3::Zero();
   std::uint64_t seed = 1;
 };
+
+/// Registers SCENE and the planning flags shared by every command that plans.
+void add_mission_options(CLI::App& cmd, MissionArgs& args);
 
 /// Loads and checks everything; throws InputError for bad input.
 Mission load_mission(const MissionArgs& args);

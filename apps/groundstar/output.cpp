@@ -33,28 +33,45 @@ std::filesystem::path checked_target(const std::filesystem::path& path) {
 
 void check_output_path(const std::filesystem::path& path) { checked_target(path); }
 
-void write_file_atomic(const std::filesystem::path& path_in, const std::string& content) {
+AtomicOutputFile::AtomicOutputFile(const std::filesystem::path& path_in) {
   std::error_code ec;
   // Never over a device, directory or other special file; through a link to its target.
-  const std::filesystem::path path = checked_target(path_in);
-  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
-  const std::filesystem::path tmp =
-      path.string() + ".tmp." + std::to_string(static_cast<long>(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path.string() + ": cannot write file");
-    out << content;
-    out.flush();
-    if (!out) {
-      std::filesystem::remove(tmp, ec);
-      throw InputError(path.string() + ": write failed");
-    }
+  path_ = checked_target(path_in);
+  if (path_.has_parent_path()) std::filesystem::create_directories(path_.parent_path(), ec);
+  tmp_ = path_.string() + ".tmp." + std::to_string(static_cast<long>(::getpid()));
+  out_.open(tmp_, std::ios::binary | std::ios::trunc);
+  if (!out_) throw InputError(path_.string() + ": cannot write file");
+}
+
+AtomicOutputFile::~AtomicOutputFile() {
+  if (committed_) return;
+  out_.close();
+  std::error_code ec;
+  std::filesystem::remove(tmp_, ec);
+}
+
+void AtomicOutputFile::commit() {
+  out_.flush();
+  const bool ok = static_cast<bool>(out_);
+  out_.close();
+  std::error_code ec;
+  if (!ok) {
+    std::filesystem::remove(tmp_, ec);
+    committed_ = true;
+    throw InputError(path_.string() + ": write failed");
   }
-  std::filesystem::rename(tmp, path, ec);
+  std::filesystem::rename(tmp_, path_, ec);
+  committed_ = true;
   if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError(path.string() + ": cannot rename temporary file into place");
+    std::filesystem::remove(tmp_, ec);
+    throw InputError(path_.string() + ": cannot rename temporary file into place");
   }
+}
+
+void write_file_atomic(const std::filesystem::path& path, const std::string& content) {
+  AtomicOutputFile out(path);
+  out.stream() << content;
+  out.commit();
 }
 
 std::string format_bytes(double bytes) {

@@ -61,27 +61,7 @@ void print_summary(const Mission& m, const planner::PlanResult& r) {
 Runner add_plan_command(CLI::App& app) {
   auto args = std::make_shared<PlanArgs>();
   CLI::App* cmd = app.add_subcommand("plan", "Plan a path on a scene and print a summary");
-  MissionArgs& m = args->mission;
-  cmd->add_option("scene", m.scene, "Built-in scene name, scene file (.yaml) or mesh file")
-      ->required();
-  cmd->add_option("--planner", m.planner, "grid | octree (default: octree)");
-  cmd->add_option("--alpha", m.alpha, "Height penalty weight (default 1)");
-  cmd->add_option("--heuristic", m.heuristic, "manhattan | euclidean | octile");
-  cmd->add_option("--penalty", m.penalty, "priority | accumulated");
-  cmd->add_option("--neighbors", m.neighbors, "paper | complete (octree only)");
-  cmd->add_option("--start", m.start, "Start X,Y,Z in metres");
-  cmd->add_option("--goal", m.goal, "Goal X,Y,Z in metres");
-  cmd->add_option("--resolution", m.resolution_m, "Cell size in metres (re-fits the grid)");
-  cmd->add_option("--up", m.up, "Up axis of a mesh file: y | z");
-  cmd->add_option("--vehicle", m.vehicle, "Built-in vehicle name or vehicle file");
-  cmd->add_option("--seed", m.seed, "Seed of a built-in (generated) scene (default 1)")
-      ->check(CLI::Validator(
-          [](const std::string& v) {
-            const bool ok = !v.empty() && v.size() <= 19 &&
-                            v.find_first_not_of("0123456789") == std::string::npos;
-            return ok ? std::string() : "'" + v + "' is not a whole number from 0 to 10^19";
-          },
-          "SEED"));
+  add_mission_options(*cmd, args->mission);
   cmd->add_option("--json", args->json, "Write the plan as JSON to FILE");
   return [args]() {
     if (!args->json.empty()) check_output_path(args->json);

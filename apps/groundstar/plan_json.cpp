@@ -1,5 +1,11 @@
 #include "plan_json.hpp"
 
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "groundstar/common/error.hpp"
+
 namespace groundstar::cli {
 namespace {
 
@@ -23,6 +29,7 @@ nlohmann::json endpoint(const planner::Endpoint& e) {
 
 nlohmann::json stats_to_json(const planner::PlanStats& s) {
   return {{"voxelize_ms", s.voxelize_ms},
+          {"footprint_ms", s.footprint_ms},
           {"build_ms", s.build_ms},
           {"search_ms", s.search_ms},
           {"total_ms", s.total_ms},
@@ -51,7 +58,8 @@ nlohmann::json plan_to_json(const Mission& m, const planner::PlanResult& r) {
                  {"neighbors", std::string(planner::to_string(m.params.neighbors))}};
   j["limits"] = {{"max_step_m", m.vehicle.limits.max_step_m},
                  {"max_slope_deg", m.vehicle.limits.max_slope_deg},
-                 {"clearance_m", m.vehicle.limits.clearance_m}};
+                 {"clearance_m", m.vehicle.limits.clearance_m},
+                 {"footprint_radius_m", m.vehicle.limits.footprint_radius_m}};
   const auto& g = m.world.grid;
   j["grid"] = {{"origin_m", point(g.origin_m)},
                {"resolution_m", res},
@@ -84,6 +92,107 @@ nlohmann::json plan_to_json(const Mission& m, const planner::PlanResult& r) {
   j["fell_back_to_grid"] = r.fell_back_to_grid;
   j["stats"] = stats_to_json(r.stats);
   return j;
+}
+
+namespace {
+
+using nlohmann::json;
+
+Vec3 read_point(const json& j, const std::string& where) {
+  if (!j.is_array() || j.size() != 3) {
+    throw InputError(where + " = " + j.dump() + ": expected [x, y, z]");
+  }
+  Vec3 p;
+  for (int i = 0; i < 3; ++i) {
+    if (!j[std::size_t(i)].is_number() || !std::isfinite(j[std::size_t(i)].get<double>())) {
+      throw InputError(where + " = " + j.dump() + ": expected three finite numbers");
+    }
+    p[i] = j[std::size_t(i)].get<double>();
+  }
+  return p;
+}
+
+double read_number(const json& obj, const char* key, const std::string& where) {
+  if (!obj.contains(key)) throw InputError(where + "." + key + ": missing");
+  const json& v = obj[key];
+  if (!v.is_number() || !std::isfinite(v.get<double>())) {
+    throw InputError(where + "." + key + " = " + v.dump() + ": expected a finite number");
+  }
+  return v.get<double>();
+}
+
+std::string read_string(const json& obj, const char* key, const std::string& where) {
+  if (!obj.contains(key)) throw InputError(where + "." + key + ": missing");
+  if (!obj[key].is_string()) {
+    throw InputError(where + "." + key + " = " + obj[key].dump() + ": expected a string");
+  }
+  return obj[key].get<std::string>();
+}
+
+}  // namespace
+
+PlanFile read_plan_json(const std::string& file) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) {
+    throw InputError(file + ": cannot open plan file (no such file)");
+  }
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file + ": cannot open plan file (unreadable)");
+  std::ostringstream text;
+  text << in.rdbuf();
+  const json j = json::parse(text.str(), nullptr, false);
+  if (j.is_discarded() || !j.is_object()) {
+    throw InputError(file + ": not a JSON object (expected a plan from groundstar plan --json)");
+  }
+  const std::string where = file + ": field";
+  if (!j.contains("format") || j["format"] != "groundstar.plan") {
+    throw InputError(where +
+                     " 'format' = " + (j.contains("format") ? j["format"].dump() : "missing") +
+                     ": expected \"groundstar.plan\"");
+  }
+  if (!j.contains("version") || j["version"] != 1) {
+    throw InputError(where +
+                     " 'version' = " + (j.contains("version") ? j["version"].dump() : "missing") +
+                     ": this build reads version 1");
+  }
+  PlanFile plan;
+  plan.status = read_string(j, "status", file);
+  plan.planner = j.value("planner", "");
+  plan.scene = j.value("scene", "");
+  plan.vehicle = j.value("vehicle", "");
+  if (plan.status != "ok") return plan;
+  plan.path_length_m = read_number(j, "path_length_m", file);
+  if (!j.contains("path") || !j["path"].is_array()) {
+    throw InputError(file + ": path: missing or not a list of [x, y, z]");
+  }
+  for (std::size_t i = 0; i < j["path"].size(); ++i) {
+    plan.path.points.push_back(
+        read_point(j["path"][i], file + ": path[" + std::to_string(i) + "]"));
+  }
+  if (plan.path.points.size() < 2) {
+    throw InputError(file + ": path has " + std::to_string(plan.path.points.size()) +
+                     " point(s): a drivable plan needs at least two");
+  }
+  double length = 0.0;
+  for (std::size_t i = 1; i < plan.path.points.size(); ++i) {
+    length += (plan.path.points[i] - plan.path.points[i - 1]).norm();
+  }
+  if (j.contains("climbs")) {
+    if (!j["climbs"].is_array()) throw InputError(file + ": climbs: expected a list");
+    for (std::size_t i = 0; i < j["climbs"].size(); ++i) {
+      const std::string w = file + ": climbs[" + std::to_string(i) + "]";
+      const json& c = j["climbs"][i];
+      if (!c.is_object()) throw InputError(w + " = " + c.dump() + ": expected an object");
+      sim::PlannedClimb climb{read_number(c, "at_m", w), read_number(c, "height_m", w)};
+      if (climb.at_m < 0 || climb.at_m > length + 1e-6) {
+        std::ostringstream os;
+        os << w << ".at_m = " << climb.at_m << ": outside the path (0 to " << length << " m)";
+        throw InputError(os.str());
+      }
+      plan.path.climbs.push_back(climb);
+    }
+  }
+  return plan;
 }
 
 }  // namespace groundstar::cli

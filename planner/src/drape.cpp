@@ -47,7 +47,7 @@ class Walker {
     std::optional<Surface> best;
     surfaces_.for_each_surface(x, y, [&](const Surface& s) {
       const std::int32_t d = std::abs(s.z - level);
-      if (d > limits_.max_step_cells || !limits_.supports(s, 0)) return;
+      if (d > limits_.max_step_cells || !limits_.supports(x, y, s, 0)) return;
       const std::int32_t best_d = best ? std::abs(best->z - level) : d + 1;
       if (d < best_d || (d == best_d && s.z > best->z)) best = s;
     });
@@ -239,7 +239,14 @@ DrapedPath drape(const std::vector<RawNode>& raw, const SurfaceIndex& surfaces,
   std::vector<Eigen::Vector2d> raw_xy(raw.size());
   std::vector<std::int32_t> raw_level(raw.size());
   for (std::size_t i = 0; i < raw.size(); ++i) {
-    raw_xy[i] = ((raw[i].point_m - grid.origin_m) / res).head<2>();
+    // Node points are cell or leaf centres, on the half-cell lattice, but arrive a hair off
+    // it (single-precision anchors; 1.525 / 0.05 = 30.4999...), which would make a diagonal
+    // move through a cell corner miss the corner rule and cut through a side column.
+    const Eigen::Vector2d q = ((raw[i].point_m - grid.origin_m) / res).head<2>();
+    raw_xy[i] = q.unaryExpr([](double v) {
+      const double h = std::round(v * 2.0) / 2.0;
+      return std::abs(v - h) < 1e-4 ? h : v;
+    });
     raw_level[i] = raw[i].level;
   }
   Route route;

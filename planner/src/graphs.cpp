@@ -56,7 +56,7 @@ void GridGraph::evaluate(NodeId v, const CellIndex& c) {
   const auto s = surfaces_.below(c.x, c.y, c.z);
   if (!s) return;
   const std::int32_t gap = c.z - s->z;
-  if (!limits_.supports(*s, gap)) return;
+  if (!limits_.supports(c.x, c.y, *s, gap)) return;
   gap_[v] = std::uint16_t(gap);
   state_[v] = 2;
 }
@@ -78,7 +78,7 @@ Support OctreeGraph::evaluate(const OctreeKey& k, Eigen::Vector2f& column) const
   if (k.z >= surfaces_.nz() || k.x >= x1 || k.y >= y1) return {};
   const auto support_at = [&](std::int32_t x, std::int32_t y) -> Support {
     const auto surf = surfaces_.below(x, y, k.z);
-    if (!surf || !limits_.supports(*surf, k.z - surf->z)) return {};
+    if (!surf || !limits_.supports(x, y, *surf, k.z - surf->z)) return {};
     return {true, k.z - surf->z, surf->z};
   };
   // Most leaves rest on the floor or a box top all over: their centre column decides at once.

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "groundstar/common/error.hpp"
@@ -209,7 +210,7 @@ namespace {
 bool valid_endpoint(const PlanningMap& map, const CellLimits& limits, const CellIndex& c) {
   if (!map.grid.contains(c) || map.voxels.occupancy.occupied(c)) return false;
   const auto s = map.surfaces.below(c.x, c.y, c.z);
-  return s && s->z == c.z && limits.supports(*s, 0);
+  return s && s->z == c.z && limits.supports(c.x, c.y, *s, 0);
 }
 
 Endpoint resolve_endpoint(const PlanningMap& map, const CellLimits& limits, const Vec3& p,
@@ -231,7 +232,7 @@ Endpoint resolve_endpoint(const PlanningMap& map, const CellLimits& limits, cons
   const double res = map.grid.resolution_m;
   // A point in free space stands on the surface under it.
   if (!map.voxels.occupancy.occupied(c)) {
-    if (const auto s = map.surfaces.below(c.x, c.y, c.z); s && limits.supports(*s, 0)) {
+    if (const auto s = map.surfaces.below(c.x, c.y, c.z); s && limits.supports(c.x, c.y, *s, 0)) {
       c.z = s->z;
     }
   }
@@ -390,7 +391,16 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
                 const vehicles::PlannerLimits& limits, const PlannerParams& params) {
   PlanResult r;
   r.planner = params.planner;
-  const CellLimits cl = CellLimits::from(limits, map.grid.resolution_m);
+  // The vehicle's width as a dilated copy of the occupancy, built per plan: it depends on
+  // the vehicle, the map does not. Under half a cell it covers only the node's own column,
+  // which the clearance check already keeps free.
+  const auto tf = std::chrono::steady_clock::now();
+  const double radius_cells = limits.footprint_radius_m / map.grid.resolution_m;
+  std::optional<FootprintMask> footprint;
+  if (radius_cells >= 0.5) footprint.emplace(map.voxels.occupancy, radius_cells);
+  r.stats.footprint_ms = ms_since(tf);
+  const CellLimits cl =
+      CellLimits::from(limits, map.grid.resolution_m, footprint ? &*footprint : nullptr);
   r.start = resolve_endpoint(map, cl, start_m, params.snap_tolerance_m, "start");
   r.goal = resolve_endpoint(map, cl, goal_m, params.snap_tolerance_m, "goal");
   r.stats.voxelize_ms = map.voxelize_ms;

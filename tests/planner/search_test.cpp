@@ -66,7 +66,7 @@ bool pick_endpoints(const Case& c, std::uint64_t seed, CellIndex& a, CellIndex& 
   for (int y = 0; y < g.size_cells[1]; ++y) {
     for (int x = 0; x < g.size_cells[0]; ++x) {
       c.map.surfaces.for_each_surface(x, y, [&](const Surface& s) {
-        if (s.z < g.size_cells[2] && cl.supports(s, 0)) valid.push_back({x, y, s.z});
+        if (s.z < g.size_cells[2] && cl.supports(x, y, s, 0)) valid.push_back({x, y, s.z});
       });
     }
   }

@@ -8,3 +8,4 @@ limits:
   max_step_m: 1.5      # 3 cells of 0.5 m
   max_slope_deg: 35
   clearance_m: 1.0     # body height plus a little, 2 cells of 0.5 m
+  footprint_radius_m: 0  # a point, as the paper plans

@@ -1,5 +1,6 @@
 #include "groundstar/vehicles/vehicle.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -13,6 +14,21 @@ namespace {
 
 using yaml::Context;
 
+constexpr double kGravity = 9.81;  // m/s^2, for the static-sag rule
+
+// "file: field 'a.b' = v: <what>", formatting the number the way the readers do.
+[[noreturn]] void fail(const Context& ctx, const char* key, double value, const std::string& what) {
+  std::ostringstream os;
+  os << ctx.where(key) << " = " << value << ": " << what;
+  throw InputError(os.str());
+}
+
+std::string num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
 std::string known_names() {
   std::string out;
   for (const auto& n : builtin_vehicle_names()) out += (out.empty() ? "" : ", ") + n;
@@ -24,6 +40,27 @@ double positive(const YAML::Node& node, const Context& ctx, const char* key, dou
   const double v = yaml::get_double(node, ctx, key, fallback);
   yaml::require_positive(v, ctx, key);
   return v;
+}
+
+// Reads an optional number that must be > 0 when given; absent, it stays 0 ("derived").
+double optional_positive(const YAML::Node& node, const Context& ctx, const char* key) {
+  const YAML::Node v = node[key];
+  if (!v || v.IsNull()) return 0.0;
+  const double d = yaml::get_double(node, ctx, key);
+  yaml::require_positive(d, ctx, key);
+  return d;
+}
+
+// Whether the file sets root[sec][key]; a value it leaves out is a default, said so in errors.
+bool given(const YAML::Node& root, const char* sec, const char* key) {
+  const YAML::Node s = root[sec];
+  if (!s || !s.IsMap()) return false;
+  const YAML::Node v = s[key];
+  return v && !v.IsNull();
+}
+
+std::string default_note(const YAML::Node& root, const char* sec, const char* key) {
+  return given(root, sec, key) ? "" : " (the default; set it in the file)";
 }
 
 // A section that may be absent (null node); present, it must be a mapping of known keys.
@@ -44,6 +81,19 @@ DriveType parse_drive(const std::string& s, const Context& ctx) {
 }
 
 }  // namespace
+
+double VehicleSpec::suspension_stiffness_n_m() const {
+  if (suspension.stiffness_n_m > 0.0) return suspension.stiffness_n_m;
+  // Static sag of a third of the travel: each wheel carries an equal share of the weight.
+  const double load_n = total_mass_kg() * kGravity / wheels.count;
+  return load_n / (suspension.travel_m / 3.0);
+}
+
+double VehicleSpec::suspension_damping_n_s_m() const {
+  // A fraction of critical damping, 2 * sqrt(k * m), for the wheel's share of the mass.
+  const double mass_share_kg = total_mass_kg() / wheels.count;
+  return suspension.damping_ratio * 2.0 * std::sqrt(suspension_stiffness_n_m() * mass_share_kg);
+}
 
 std::string_view to_string(DriveType drive) {
   switch (drive) {
@@ -67,10 +117,9 @@ VehicleSpec parse_vehicle_yaml(const std::string& text, const std::string& sourc
     }
   }();
   const Context ctx{source, ""};
-  // A `dynamics:` section (physics: inertia, motor curves, ...) will be added to this list
-  // and parsed into its own spec after `limits` below.
-  yaml::require_keys(root, ctx,
-                     {"name", "description", "drive", "body", "wheels", "motors", "limits"});
+  yaml::require_keys(
+      root, ctx,
+      {"name", "description", "drive", "body", "wheels", "suspension", "motors", "limits"});
   VehicleSpec v;
   v.source = source;
   v.name = yaml::get_string(root, ctx, "name");
@@ -92,8 +141,9 @@ VehicleSpec parse_vehicle_yaml(const std::string& text, const std::string& sourc
     b.ground_clearance_m = yaml::get_double(n, c, "ground_clearance_m", b.ground_clearance_m);
     yaml::require_non_negative(b.ground_clearance_m, c, "ground_clearance_m");
   }
-  if (const auto sec =
-          section(root, ctx, "wheels", {"count", "radius_m", "width_m", "mass_kg", "friction"})) {
+  if (const auto sec = section(root, ctx, "wheels",
+                               {"count", "radius_m", "width_m", "mass_kg", "friction",
+                                "rolling_friction", "wheelbase_m", "track_m"})) {
     const YAML::Node& n = *sec;
     const Context c = ctx.child("wheels");
     WheelSpec& w = v.wheels;
@@ -106,6 +156,25 @@ VehicleSpec parse_vehicle_yaml(const std::string& text, const std::string& sourc
     w.width_m = positive(n, c, "width_m", w.width_m);
     w.mass_kg = positive(n, c, "mass_kg", w.mass_kg);
     w.friction = positive(n, c, "friction", w.friction);
+    // Zero rolling friction is a legal (ideal) wheel; negative would push it along.
+    w.rolling_friction = yaml::get_double(n, c, "rolling_friction", w.rolling_friction);
+    yaml::require_non_negative(w.rolling_friction, c, "rolling_friction");
+    // Absent: 0, resolved by VehicleSpec::wheelbase_m() / track_m(). Given: a real length.
+    w.wheelbase_m = optional_positive(n, c, "wheelbase_m");
+    w.track_m = optional_positive(n, c, "track_m");
+  }
+  if (const auto sec =
+          section(root, ctx, "suspension", {"stiffness_n_m", "damping_ratio", "travel_m"})) {
+    const YAML::Node& n = *sec;
+    const Context c = ctx.child("suspension");
+    SuspensionSpec& s = v.suspension;
+    s.stiffness_n_m = yaml::get_double(n, c, "stiffness_n_m", s.stiffness_n_m);
+    yaml::require_non_negative(s.stiffness_n_m, c, "stiffness_n_m");  // 0: derived
+    s.damping_ratio = yaml::get_double(n, c, "damping_ratio", s.damping_ratio);
+    if (!(s.damping_ratio > 0.0 && s.damping_ratio <= 10.0)) {
+      fail(c, "damping_ratio", s.damping_ratio, "must be > 0 and <= 10 (1 = critical damping)");
+    }
+    s.travel_m = positive(n, c, "travel_m", s.travel_m);
   }
   if (const auto sec = section(root, ctx, "motors", {"max_torque_nm", "max_speed_rad_s"})) {
     const YAML::Node& n = *sec;
@@ -114,10 +183,35 @@ VehicleSpec parse_vehicle_yaml(const std::string& text, const std::string& sourc
     v.motors.max_speed_rad_s = positive(n, c, "max_speed_rad_s", v.motors.max_speed_rad_s);
   }
 
+  // Cross-field checks of the running gear. They apply to wheeled and tracked drives only,
+  // whether or not the file has a wheels section (absent, the default wheels are what the
+  // simulator mounts). A legged vehicle has no wheels: its wheels/suspension values are
+  // unused, and its body (e.g. paper-robot's 0.3 m clearance) need not fit the default wheels.
+  if (v.drive != DriveType::kLegged) {
+    const WheelSpec& w = v.wheels;
+    // The chassis underside sits at ground_clearance_m and the wheel centres at radius_m, so
+    // the wheel tops (2 * radius_m) must rise above the underside to be mounted on it.
+    if (!(v.body.ground_clearance_m < 2.0 * w.radius_m)) {
+      fail(ctx.child("body"), "ground_clearance_m", v.body.ground_clearance_m,
+           "must be < 2 * wheels.radius_m = " + num(2.0 * w.radius_m) +
+               " (the wheels must reach the ground below the chassis)" +
+               default_note(root, "body", "ground_clearance_m"));
+    }
+    if (w.track_m > 0.0 && !(w.track_m > w.width_m)) {
+      fail(ctx.child("wheels"), "track_m", w.track_m,
+           "must be > wheels.width_m = " + num(w.width_m) + " (left and right wheels overlap)");
+    }
+    if (!(v.suspension.travel_m < w.radius_m)) {
+      fail(ctx.child("suspension"), "travel_m", v.suspension.travel_m,
+           "must be < wheels.radius_m = " + num(w.radius_m) +
+               default_note(root, "suspension", "travel_m"));
+    }
+  }
+
   // Limits drive every plan, so they are never guessed: all three are required.
   const YAML::Node n = yaml::require(root, ctx, "limits");
   const Context c = ctx.child("limits");
-  yaml::require_keys(n, c, {"max_step_m", "max_slope_deg", "clearance_m"});
+  yaml::require_keys(n, c, {"max_step_m", "max_slope_deg", "clearance_m", "footprint_radius_m"});
   PlannerLimits& l = v.limits;
   l.max_step_m = yaml::get_double(n, c, "max_step_m");
   yaml::require_positive(l.max_step_m, c, "max_step_m");
@@ -130,6 +224,10 @@ VehicleSpec parse_vehicle_yaml(const std::string& text, const std::string& sourc
   }
   l.clearance_m = yaml::get_double(n, c, "clearance_m");
   yaml::require_positive(l.clearance_m, c, "clearance_m");
+  // Optional: 0 plans for a point (the paper's robot); absent, half the widest part of the
+  // vehicle plus a margin, so paths keep its wheels and body off walls.
+  l.footprint_radius_m = yaml::get_double(n, c, "footprint_radius_m", v.default_footprint_radius_m());
+  yaml::require_non_negative(l.footprint_radius_m, c, "footprint_radius_m");
   return v;
 }
 

@@ -2,7 +2,12 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
+#include <climits>
+#include <cmath>
+#include <numbers>
 #include <string>
+#include <system_error>
 
 #include "groundstar/common/error.hpp"
 #include "groundstar/common/rng.hpp"
@@ -50,11 +55,8 @@ World paper_world(const std::string& name, const std::vector<CellBox>& boxes) {
   const double r = kPaperResolution;
   for (std::size_t i = 0; i < boxes.size(); ++i) {
     const CellBox& b = boxes[i];
-    BoxSpec spec;
-    spec.size_m = Vec3(b.x1 - b.x0, b.y1 - b.y0, b.h) * r;
-    spec.center_m = Vec3(b.x0 + b.x1, b.y0 + b.y1, b.h) * (0.5 * r);
-    w.add_part(make_box(spec), w.source + " box " + std::to_string(i));
-    w.boxes.push_back({spec.center_m, spec.size_m / 2, 0.0});
+    w.add_box(Vec3(b.x0 + b.x1, b.y0 + b.y1, b.h) * (0.5 * r),
+              Vec3(b.x1 - b.x0, b.y1 - b.y0, b.h) * r, 0.0, w.source + " box " + std::to_string(i));
   }
   w.start_m = Vec3((kStartCell[0] + 0.5) * r, (kStartCell[1] + 0.5) * r, 0.0);
   w.goal_m = Vec3((kGoalCell[0] + 0.5) * r, (kGoalCell[1] + 0.5) * r, 0.0);
@@ -113,18 +115,281 @@ World paper_s2(std::uint64_t seed) {
   return paper_world("paper-s2", boxes);
 }
 
+// --- Calibration scenes -------------------------------------------------------------------
+
+constexpr double kHeadroomM = 1.0;  // free height above the highest platform
+constexpr double kMaxStepHeightM = 2.0;
+constexpr double kMaxRampAngleDeg = 60.0;
+constexpr double kMaxStairRiseM = 1.0;
+constexpr int kMaxStairSteps = 100;
+
+// Shortest text that reads back as `v` ("0.15", not "0.1499999...").
+std::string num(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+// Cells needed to cover `extent`; exact multiples (6 m at 0.01 m) gain no cell to rounding.
+// Clamped so an absurd spec cannot overflow; load_world then refuses the grid by its size.
+std::int32_t cells_for(double extent, double resolution) {
+  const double n = std::ceil(extent / resolution * (1.0 - 1e-12));
+  return static_cast<std::int32_t>(std::clamp(n, 1.0, double(INT32_MAX)));
+}
+
+// Throws "<scene> scene: <field> = <value>: must be <rule>" unless `ok`.
+void require(bool ok, const char* scene, const char* field, double value, const char* rule) {
+  if (!ok) {
+    throw InputError(std::string(scene) + " scene: " + field + " = " + num(value) + ": must be " +
+                     rule);
+  }
+}
+
+bool positive(double v) { return v > 0.0 && std::isfinite(v); }
+
+// A floor-only world of `length` x `width` x (top + headroom) metres at `res`, for ugv-small.
+World strip_world(const std::string& name, double res, double length, double width, double top) {
+  World w;
+  w.name = name;
+  w.source = "builtin:" + name;
+  w.grid.origin_m = Vec3::Zero();
+  w.grid.resolution_m = res;
+  w.grid.size_cells = {cells_for(length, res), cells_for(width, res),
+                       cells_for(top + kHeadroomM, res)};
+  w.floor = true;
+  w.vehicle = "ugv-small";
+  return w;
+}
+
+// A box from `lo` to `hi`, as a mesh part and as an exact box for physics.
+void add_box(World& w, const Vec3& lo, const Vec3& hi, const std::string& what) {
+  w.add_box(0.5 * (lo + hi), hi - lo, 0.0, w.source + " " + what);
+}
+
+// The grid's far end along x (the platforms run to it, so no floor shows behind them).
+double grid_end_x(const World& w) { return w.grid.size_cells[0] * w.grid.resolution_m; }
+double grid_width(const World& w) { return w.grid.size_cells[1] * w.grid.resolution_m; }
+
+// --- The yard -----------------------------------------------------------------------------
+
+constexpr double kYardSize = 20.0, kYardHeight = 2.0, kYardResolution = 0.05;
+constexpr double kWallH = 1.5, kCurbH = 0.06, kPalletH = 0.14, kLowStepH = 0.08, kDeckH = 0.3,
+                 kYardRampDeg = 11.0;
+
+struct YardBox {
+  const char* what;
+  double x0, y0, x1, y1, h;
+  double z0 = 0.0;  // base height (a crate standing on the deck)
+};
+
+// The fixed layout (metres; start (1.5, 1.5) in the south-west, goal (18.5, 18.5, 0.3) on the
+// deck in the north-east). Heights at 0.05 m cells: curb and low step 2 cells (climbable with
+// ugv-small's 0.12 m = 2 cells), pallets 3 cells (not for ugv-small, yes for ugv-large's
+// 0.25 m), deck 6 cells, crates and walls never.
+//  - A wall (1.5 m, 0.2 m thick) crosses the whole yard at y = 7 with two 2 m gaps: the one
+//    on the straight line (x 6..8) is plugged by two pallets side by side, the one further
+//    east (x 12.5..14.5) by a curb. So ugv-small must detour east and climb the curb.
+//  - A low step (a slab 0.08 m high, y 10..12) crosses the whole yard: every route climbs on
+//    and steps off it.
+//  - The deck (x 15..20, y 15..20, 0.3 m) is reachable only by an 11 degree ramp (1.5 m wide)
+//    rising along +y to its south edge at x = 16.75, or by climbing 0.3 m.
+//  - Crates (0.6..1.2 m) and pallets lie on the straight lines between start, the gaps, the
+//    ramp foot and the goal (one crate on the deck), so the route weaves around them; one
+//    free-standing wall stands in the north-west.
+// Passages between things a vehicle cannot climb are at least 1.4 m wide, so the routes stay
+// open for a vehicle's width (ugv-large's footprint radius is 0.65 m) and not only for a point.
+const YardBox kYardBoxes[] = {
+    {"wall south-barrier west", 0.0, 6.9, 6.0, 7.1, kWallH},
+    {"wall south-barrier middle", 8.0, 6.9, 12.5, 7.1, kWallH},
+    {"wall south-barrier east", 14.5, 6.9, 20.0, 7.1, kWallH},
+    {"wall north-west", 8.0, 13.0, 8.2, 18.0, kWallH},
+    {"pallet in the barrier gap (west)", 6.0, 6.4, 7.0, 7.6, kPalletH},
+    {"pallet in the barrier gap (east)", 7.0, 6.4, 8.0, 7.6, kPalletH},
+    {"curb in the barrier gap", 12.5, 6.9, 14.5, 7.1, kCurbH},
+    {"low step", 0.0, 10.0, 20.0, 12.0, kLowStepH},
+    {"deck", 15.0, 15.0, 20.0, 20.0, kDeckH},
+    {"crate 1", 3.0, 2.5, 4.0, 3.5, 1.0},
+    {"crate 2", 9.5, 4.6, 10.7, 5.8, 1.2},
+    {"crate 3", 15.5, 2.0, 16.5, 3.0, 0.8},
+    {"crate 4", 13.8, 8.2, 14.8, 9.2, 1.0},
+    {"crate 5", 8.5, 8.2, 9.5, 9.2, 0.7},
+    {"crate 6", 12.5, 13.6, 13.5, 14.6, 1.2},
+    {"crate 7", 10.5, 16.5, 11.5, 17.5, 0.9},
+    {"crate 8", 18.0, 12.5, 19.0, 13.5, 1.0},
+    {"crate 9 on the deck", 17.4, 16.4, 18.2, 17.2, 0.8, kDeckH},
+    {"pallet 1", 6.5, 3.5, 7.7, 4.3, kPalletH},
+    {"pallet 2", 11.8, 2.5, 13.0, 3.3, kPalletH},
+    {"pallet 3", 2.0, 5.0, 2.8, 6.2, kPalletH},
+    {"pallet 4", 11.0, 8.0, 12.2, 8.8, kPalletH},
+    {"pallet 5", 14.2, 12.6, 15.4, 13.4, kPalletH},
+    {"pallet 6", 3.0, 14.0, 4.2, 14.8, kPalletH},
+};
+
 }  // namespace
 
-std::vector<std::string> builtin_scene_names() { return {"paper-s1", "paper-s2"}; }
+World make_step_scene(const StepSceneSpec& s) {
+  require(s.height_m > 0.0 && s.height_m <= kMaxStepHeightM, "step", "height_m", s.height_m,
+          "> 0 and <= 2");
+  require(positive(s.resolution_m), "step", "resolution_m", s.resolution_m, "> 0");
+  require(positive(s.length_m), "step", "length_m", s.length_m, "> 0");
+  require(positive(s.width_m), "step", "width_m", s.width_m, "> 0");
+  require(s.step_x_m > 0.0 && s.step_x_m < s.length_m, "step", "step_x_m", s.step_x_m,
+          "inside (0, length_m)");
+  require(s.start_x_m > 0.0 && s.start_x_m < s.step_x_m, "step", "start_x_m", s.start_x_m,
+          "inside (0, step_x_m)");
+  require(s.goal_x_m > s.step_x_m && s.goal_x_m < s.length_m, "step", "goal_x_m", s.goal_x_m,
+          "inside (step_x_m, length_m)");
+  World w =
+      strip_world("step:" + num(s.height_m), s.resolution_m, s.length_m, s.width_m, s.height_m);
+  const double wy = grid_width(w);
+  add_box(w, Vec3(s.step_x_m, 0.0, 0.0), Vec3(grid_end_x(w), wy, s.height_m), "step");
+  w.start_m = Vec3(s.start_x_m, 0.5 * wy, 0.0);
+  w.goal_m = Vec3(s.goal_x_m, 0.5 * wy, s.height_m);
+  return w;
+}
+
+World make_ramp_scene(const RampSceneSpec& s) {
+  require(s.angle_deg > 0.0 && s.angle_deg < kMaxRampAngleDeg, "ramp", "angle_deg", s.angle_deg,
+          "> 0 and < 60");
+  require(positive(s.height_m), "ramp", "height_m", s.height_m, "> 0");
+  require(positive(s.resolution_m), "ramp", "resolution_m", s.resolution_m, "> 0");
+  require(positive(s.width_m), "ramp", "width_m", s.width_m, "> 0");
+  require(positive(s.ramp_x_m), "ramp", "ramp_x_m", s.ramp_x_m, "> 0");
+  require(positive(s.platform_length_m), "ramp", "platform_length_m", s.platform_length_m, "> 0");
+  require(s.start_x_m > 0.0 && s.start_x_m < s.ramp_x_m, "ramp", "start_x_m", s.start_x_m,
+          "inside (0, ramp_x_m)");
+  const double ramp_len = s.height_m / std::tan(s.angle_deg * std::numbers::pi / 180.0);
+  const double ramp_end = s.ramp_x_m + ramp_len;
+  World w = strip_world("ramp:" + num(s.angle_deg), s.resolution_m, ramp_end + s.platform_length_m,
+                        s.width_m, s.height_m);
+  const double wy = grid_width(w);
+  RampSpec ramp;
+  ramp.origin_m = Vec3(s.ramp_x_m, 0.5 * wy, 0.0);
+  ramp.length_m = ramp_len;
+  ramp.width_m = wy;
+  ramp.height_m = s.height_m;
+  w.add_part(make_ramp(ramp), w.source + " ramp");
+  add_box(w, Vec3(ramp_end, 0.0, 0.0), Vec3(grid_end_x(w), wy, s.height_m), "platform");
+  w.start_m = Vec3(s.start_x_m, 0.5 * wy, 0.0);
+  w.goal_m = Vec3(ramp_end + 0.5 * s.platform_length_m, 0.5 * wy, s.height_m);
+  return w;
+}
+
+World make_stairs_scene(const StairsSceneSpec& s) {
+  require(s.steps >= 1 && s.steps <= kMaxStairSteps, "stairs", "steps", s.steps,
+          "between 1 and 100");
+  require(s.rise_m > 0.0 && s.rise_m <= kMaxStairRiseM, "stairs", "rise_m", s.rise_m,
+          "> 0 and <= 1");
+  require(positive(s.depth_m), "stairs", "depth_m", s.depth_m, "> 0");
+  require(positive(s.resolution_m), "stairs", "resolution_m", s.resolution_m, "> 0");
+  require(positive(s.width_m), "stairs", "width_m", s.width_m, "> 0");
+  require(positive(s.stairs_x_m), "stairs", "stairs_x_m", s.stairs_x_m, "> 0");
+  require(positive(s.platform_length_m), "stairs", "platform_length_m", s.platform_length_m, "> 0");
+  require(s.start_x_m > 0.0 && s.start_x_m < s.stairs_x_m, "stairs", "start_x_m", s.start_x_m,
+          "inside (0, stairs_x_m)");
+  const double top = s.steps * s.rise_m;
+  const double stairs_end = s.stairs_x_m + s.steps * s.depth_m;
+  World w = strip_world("stairs:" + num(s.rise_m), s.resolution_m, stairs_end + s.platform_length_m,
+                        s.width_m, top);
+  const double wy = grid_width(w);
+  StairsSpec stairs;
+  stairs.origin_m = Vec3(s.stairs_x_m, 0.5 * wy, 0.0);
+  stairs.steps = s.steps;
+  stairs.step_height_m = s.rise_m;
+  stairs.step_depth_m = s.depth_m;
+  stairs.width_m = wy;
+  w.add_part(make_stairs(stairs), w.source + " stairs");
+  add_box(w, Vec3(stairs_end, 0.0, 0.0), Vec3(grid_end_x(w), wy, top), "platform");
+  w.start_m = Vec3(s.start_x_m, 0.5 * wy, 0.0);
+  w.goal_m = Vec3(stairs_end + 0.5 * s.platform_length_m, 0.5 * wy, top);
+  return w;
+}
+
+World make_yard_scene() {
+  World w = strip_world("yard", kYardResolution, kYardSize, kYardSize, kYardHeight - kHeadroomM);
+  for (const YardBox& b : kYardBoxes) {
+    add_box(w, Vec3(b.x0, b.y0, b.z0), Vec3(b.x1, b.y1, b.z0 + b.h), b.what);
+  }
+  // The ramp rises along +y (yaw 90 degrees) and ends at the deck's south edge.
+  RampSpec ramp;
+  ramp.length_m = kDeckH / std::tan(kYardRampDeg * std::numbers::pi / 180.0);
+  ramp.origin_m = Vec3(16.75, 15.0 - ramp.length_m, 0.0);
+  ramp.width_m = 1.5;
+  ramp.height_m = kDeckH;
+  ramp.yaw_deg = 90.0;
+  w.add_part(make_ramp(ramp), w.source + " ramp");
+  w.start_m = Vec3(1.5, 1.5, 0.0);
+  w.goal_m = Vec3(18.5, 18.5, kDeckH);
+  return w;
+}
+
+namespace {
+
+// A built-in name's parameter, `step:0.15`: what it is, its unit and its range (0, max].
+struct ParamRule {
+  const char* what;
+  const char* unit;
+  double max;
+  bool max_inclusive;
+};
+
+double parse_param(std::string_view name, std::string_view text, const ParamRule& rule) {
+  const std::string where =
+      "builtin scene '" + std::string(name) + "': " + rule.what + " '" + std::string(text) + "'";
+  double v = 0.0;
+  const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (text.empty() || r.ec != std::errc() || r.ptr != text.data() + text.size() || std::isnan(v)) {
+    throw InputError(where + " is not a number");
+  }
+  const bool below_max = rule.max_inclusive ? v <= rule.max : v < rule.max;
+  if (!(v > 0.0 && below_max)) {
+    throw InputError(where + " is out of range: must be > 0 and " +
+                     (rule.max_inclusive ? "<= " : "< ") + num(rule.max) + " " + rule.unit);
+  }
+  return v;
+}
+
+}  // namespace
+
+std::vector<std::string> builtin_scene_names() {
+  return {"paper-s1", "paper-s2", "step", "ramp", "stairs", "yard"};
+}
 
 bool is_builtin_scene(std::string_view name) {
+  const std::string_view base = name.substr(0, name.find(':'));
   const auto names = builtin_scene_names();
-  return std::find(names.begin(), names.end(), name) != names.end();
+  return std::find(names.begin(), names.end(), base) != names.end();
 }
 
 World builtin_scene(std::string_view name, const BuiltinOptions& options) {
-  if (name == "paper-s1") return paper_s1(options.seed);
-  if (name == "paper-s2") return paper_s2(options.seed);
+  const std::size_t colon = name.find(':');
+  const std::string_view base = name.substr(0, colon);
+  const bool has_param = colon != std::string_view::npos;
+  const std::string_view param = has_param ? name.substr(colon + 1) : std::string_view{};
+  if (base == "step") {
+    StepSceneSpec spec;
+    if (has_param) spec.height_m = parse_param(name, param, {"height", "m", kMaxStepHeightM, true});
+    return make_step_scene(spec);
+  }
+  if (base == "ramp") {
+    RampSceneSpec spec;
+    if (has_param) {
+      spec.angle_deg = parse_param(name, param, {"angle", "degrees", kMaxRampAngleDeg, false});
+    }
+    return make_ramp_scene(spec);
+  }
+  if (base == "stairs") {
+    StairsSceneSpec spec;
+    if (has_param) spec.rise_m = parse_param(name, param, {"rise", "m", kMaxStairRiseM, true});
+    return make_stairs_scene(spec);
+  }
+  if (is_builtin_scene(base) && has_param) {
+    throw InputError("builtin scene '" + std::string(name) + "': '" + std::string(base) +
+                     "' takes no parameter");
+  }
+  if (base == "paper-s1") return paper_s1(options.seed);
+  if (base == "paper-s2") return paper_s2(options.seed);
+  if (base == "yard") return make_yard_scene();  // a fixed layout: the seed is not used
   std::string known;
   for (const auto& n : builtin_scene_names()) known += (known.empty() ? "" : ", ") + n;
   throw InputError("unknown built-in scene '" + std::string(name) + "' (known: " + known + ")");

@@ -211,9 +211,7 @@ void parse_box(const YAML::Node& node, const Context& ctx, const std::string& so
     spec.size_m = hi - lo;
   }
   spec.yaw_deg = yaml::get_double(node, ctx, "yaw_deg", 0.0);
-  world.add_part(make_box(spec), source, true);
-  world.boxes.push_back(
-      {spec.center_m, 0.5 * spec.size_m, spec.yaw_deg * std::numbers::pi / 180.0});
+  world.add_box(spec.center_m, spec.size_m, spec.yaw_deg * std::numbers::pi / 180.0, source);
 }
 
 void parse_ramp(const YAML::Node& node, const Context& ctx, const std::string& source,

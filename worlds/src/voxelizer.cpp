@@ -114,9 +114,24 @@ class Voxelizer {
         up_facing ? static_cast<float>(std::acos(std::min(1.0, normal.z() / nn))) : 0.0f;
     // Cells the triangle only touches on their faces stay free (shrunk box).
     const Vec3 half = Vec3::Constant(0.5 - 1e-7);
-    for (int z = i0[2]; z <= i1[2]; ++z) {
-      for (int y = i0[1]; y <= i1[1]; ++y) {
-        for (int x = i0[0]; x <= i1[0]; ++x) {
+    // A cell can only overlap the triangle where the triangle's plane passes through the
+    // cell's column, so each column tests just the z range the plane spans over its square
+    // (padded for rounding) rather than the whole bounding box: the same cells, found much
+    // faster for large sloped triangles (ramps). Steep planes test the whole range.
+    const bool use_plane = std::abs(normal.z()) > 1e-3 * nn;
+    const double dzdx = use_plane ? -normal.x() / normal.z() : 0.0;
+    const double dzdy = use_plane ? -normal.y() / normal.z() : 0.0;
+    const double reach = 0.5 * (std::abs(dzdx) + std::abs(dzdy)) + 1e-6;
+    for (int y = i0[1]; y <= i1[1]; ++y) {
+      for (int x = i0[0]; x <= i1[0]; ++x) {
+        int z0 = i0[2], z1 = i1[2];
+        // The plane's height at the column's centre; it moves by `reach` within the square.
+        const double zc = a.z() + dzdx * (x + 0.5 - a.x()) + dzdy * (y + 0.5 - a.y());
+        if (use_plane && std::isfinite(zc)) {
+          z0 = std::max(z0, static_cast<int>(std::floor(std::max(zc - reach, double(z0)))));
+          z1 = std::min(z1, static_cast<int>(std::floor(std::min(zc + reach, double(z1)))));
+        }
+        for (int z = z0; z <= z1; ++z) {
           const Vec3 center(x + 0.5, y + 0.5, z + 0.5);
           if (!triangle_box_overlap(center, half, a, b, c)) continue;
           out_.occupancy.set({x, y, z});

@@ -2,7 +2,10 @@
 
 #include <utility>
 
+#include <numbers>
+
 #include "groundstar/worlds/mesh_io.hpp"
+#include "groundstar/worlds/primitives.hpp"
 
 namespace groundstar::worlds {
 
@@ -15,6 +18,16 @@ void World::add_part(const TriangleMesh& part, std::string part_source, bool sol
   p.solid = solid;
   mesh.append(part);
   parts.push_back(std::move(p));
+}
+
+void World::add_box(const Vec3& center_m, const Vec3& size_m, double yaw_rad,
+                    std::string part_source) {
+  BoxSpec spec;
+  spec.center_m = center_m;
+  spec.size_m = size_m;
+  spec.yaw_deg = yaw_rad * 180.0 / std::numbers::pi;
+  add_part(make_box(spec), std::move(part_source));
+  boxes.push_back({center_m, size_m / 2, yaw_rad, static_cast<std::int32_t>(parts.size() - 1)});
 }
 
 }  // namespace groundstar::worlds

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "groundstar/planner/footprint.hpp"
 #include "groundstar/planner/surface_index.hpp"
 #include "groundstar/vehicles/vehicle.hpp"
 
@@ -20,8 +21,13 @@ struct CellLimits {
   /// Free cells the body needs above the surface (ceil(clearance / res), at least 1).
   std::int32_t clearance_cells = 1;
   float max_slope_rad = 0.35f;
+  /// The vehicle's width: occupancy dilated by its footprint radius; null plans for a point.
+  /// Not owned; outlives the limits.
+  const FootprintMask* footprint = nullptr;
 
-  static CellLimits from(const vehicles::PlannerLimits& limits, double resolution_m) {
+  /// Preconditions: `footprint` (if any) was built for the same grid.
+  static CellLimits from(const vehicles::PlannerLimits& limits, double resolution_m,
+                         const FootprintMask* footprint = nullptr) {
     CellLimits c;
     // Clamped to the tallest possible column, so absurd limits cannot overflow.
     constexpr double kMaxCells = 65536.0;
@@ -32,12 +38,17 @@ struct CellLimits {
         1, std::int32_t(
                std::ceil(std::clamp(limits.clearance_m / resolution_m - 1e-9, 0.0, kMaxCells))));
     c.max_slope_rad = float(limits.max_slope_deg * 3.14159265358979 / 180.0);
+    c.footprint = footprint;
     return c;
   }
 
-  /// Whether a vehicle may stand on `s` at `gap` free cells above it.
-  bool supports(const Surface& s, std::int32_t gap) const {
-    return gap <= max_gap_cells && s.headroom >= clearance_cells && s.slope_rad <= max_slope_rad;
+  /// Whether a vehicle may stand on surface `s` of column (x, y) at `gap` free cells above
+  /// it: within the limits, with room for its body, and nothing it cannot climb (taller than
+  /// a step) within its footprint below its clearance height.
+  bool supports(std::int32_t x, std::int32_t y, const Surface& s, std::int32_t gap) const {
+    return gap <= max_gap_cells && s.headroom >= clearance_cells && s.slope_rad <= max_slope_rad &&
+           (footprint == nullptr ||
+            !footprint->any_in_band(x, y, s.z + max_step_cells, s.z + clearance_cells));
   }
 };
 

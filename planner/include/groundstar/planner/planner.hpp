@@ -67,6 +67,7 @@ struct PlanningMap {
 
 struct PlanStats {
   double voxelize_ms = 0.0;
+  double footprint_ms = 0.0;  // dilating the occupancy by the vehicle's footprint
   double build_ms = 0.0;  // the planner's structure (octree) from the voxels
   double search_ms = 0.0;
   double total_ms = 0.0;  // build + search, as the paper counts it

@@ -1,6 +1,7 @@
 #pragma once
 // Vehicle definitions and the planner limits they imply. SI units throughout.
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -13,6 +14,9 @@ struct PlannerLimits {
   double max_step_m = 0.1;      // tallest vertical step the vehicle may climb or descend
   double max_slope_deg = 20.0;  // steepest surface it may stand on
   double clearance_m = 0.4;     // free height it needs above the surface (body height)
+  /// Nothing taller than max_step_m may stand within this distance of the path (the
+  /// vehicle's half-width plus a margin); 0 plans for a point.
+  double footprint_radius_m = 0.0;
 };
 
 struct BodySpec {
@@ -24,15 +28,28 @@ struct BodySpec {
 };
 
 struct WheelSpec {
-  int count = 4;  // per vehicle, split evenly left and right
+  int count = 4;  // per vehicle, split evenly left and right, spread evenly front to back
   double radius_m = 0.15;
   double width_m = 0.08;
   double mass_kg = 1.5;
-  double friction = 1.0;
+  double friction = 1.0;           // Coulomb coefficient against the world (world's is 1)
+  double rolling_friction = 0.01;  // Bullet rolling friction coefficient (>= 0)
+  /// Front-to-rear axle distance; 0 means "the body length" (wheels at the body's ends).
+  double wheelbase_m = 0.0;
+  /// Left-to-right wheel-centre distance; 0 means body width + wheel width (wheels
+  /// outside the body).
+  double track_m = 0.0;
+};
+
+/// Per-wheel spring-damper between the chassis and the wheel hub, along the chassis' z.
+struct SuspensionSpec {
+  double stiffness_n_m = 0.0;  // 0: chosen so the static sag is a third of the travel
+  double damping_ratio = 0.7;  // of critical damping for the wheel's share of the mass
+  double travel_m = 0.03;      // hub moves +-travel_m about its rest position
 };
 
 struct MotorSpec {
-  double max_torque_nm = 10.0;    // per wheel
+  double max_torque_nm = 10.0;    // per wheel, at the wheel (gearbox included)
   double max_speed_rad_s = 10.0;  // wheel speed
 };
 
@@ -46,12 +63,34 @@ struct VehicleSpec {
   DriveType drive = DriveType::kSkidSteer;
   BodySpec body;
   WheelSpec wheels;
+  SuspensionSpec suspension;
   MotorSpec motors;
   PlannerLimits limits;
+
+  /// Derived geometry (SI): axle spacing, track and top speed, with the defaults above
+  /// resolved.
+  double wheelbase_m() const { return wheels.wheelbase_m > 0 ? wheels.wheelbase_m : body.length_m; }
+  double track_m() const {
+    return wheels.track_m > 0 ? wheels.track_m : body.width_m + wheels.width_m;
+  }
+  double max_speed_m_s() const { return motors.max_speed_rad_s * wheels.radius_m; }
+  double total_mass_kg() const { return body.mass_kg + wheels.count * wheels.mass_kg; }
+  /// Half the widest part (body, or wheels outside it) plus 5 cm.
+  double default_footprint_radius_m() const {
+    const double wheeled = drive == DriveType::kLegged ? 0.0 : track_m() + wheels.width_m;
+    return 0.5 * std::max(body.width_m, wheeled) + 0.05;
+  }
+  /// Spring rate per wheel (resolving 0 to the static-sag rule), N/m.
+  double suspension_stiffness_n_m() const;
+  /// Damper rate per wheel, N·s/m.
+  double suspension_damping_n_s_m() const;
 };
 
-/// Parses vehicle YAML text. `source` names it in errors. Unknown fields, wrong types and
-/// non-positive sizes/masses throw InputError naming source, field and value.
+/// Parses vehicle YAML text. `source` names it in errors. Unknown fields, wrong types,
+/// out-of-range values (non-positive sizes/masses/torques, negative rolling friction, ...) and,
+/// for non-legged drives, running gear that does not fit (ground clearance >= wheel diameter,
+/// suspension travel >= wheel radius, track <= wheel width) throw InputError naming source,
+/// field and value.
 VehicleSpec parse_vehicle_yaml(const std::string& text, const std::string& source);
 VehicleSpec load_vehicle_file(const std::filesystem::path& file);
 

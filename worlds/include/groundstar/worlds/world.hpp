@@ -25,6 +25,8 @@ struct BoxObstacle {
   Vec3 center_m = Vec3::Zero();
   Vec3 half_extents_m = Vec3::Constant(0.5);
   double yaw_rad = 0.0;
+  /// Index into World::parts of the same box as triangles; -1 when it has none.
+  std::int32_t part = -1;
 };
 
 struct World {
@@ -43,6 +45,9 @@ struct World {
 
   /// Appends a part to `mesh` and `parts`.
   void add_part(const TriangleMesh& part, std::string part_source, bool solid = true);
+  /// Adds an exact box: its closed mesh as a solid part and its record in `boxes`.
+  /// Preconditions: sizes > 0.
+  void add_box(const Vec3& center_m, const Vec3& size_m, double yaw_rad, std::string part_source);
 };
 
 }  // namespace groundstar::worlds

@@ -1,0 +1,74 @@
+// `groundstar bench sim`: how much faster than real time a mission simulates, headless, on
+// one core (the physics is single-threaded by design: determinism).
+
+#include "bench_sim.hpp"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "groundstar/common/error.hpp"
+#include "groundstar/planner/planner.hpp"
+#include "groundstar/sim/simulation.hpp"
+#include "groundstar/worlds/scene.hpp"
+#include "output.hpp"
+#include "report_json.hpp"
+
+namespace groundstar::cli {
+
+int run_sim_bench(const SimBenchArgs& args) {
+  if (args.repeat < 1 || args.repeat > 1000) {
+    throw InputError("--repeat = " + std::to_string(args.repeat) + ": must be in 1..1000");
+  }
+  if (!args.json.empty()) check_output_path(args.json);
+  const worlds::World world = worlds::load_world(args.scene);
+  const vehicles::VehicleSpec vehicle = vehicles::resolve_vehicle(
+      !args.vehicle.empty() ? args.vehicle : (world.vehicle.empty() ? "ugv-small" : world.vehicle));
+  if (!world.start_m || !world.goal_m) {
+    throw InputError(world.source + ": bench sim needs a scene with start_m and goal_m");
+  }
+  const auto map = planner::PlanningMap::build(world);
+  const auto plan = planner::plan(map, *world.start_m, *world.goal_m, vehicle.limits, {});
+  if (plan.status != planner::PlanStatus::kOk) {
+    throw InputError(world.source + ": no path for " + vehicle.name + " (" +
+                     std::string(planner::to_string(plan.status)) + "): nothing to simulate");
+  }
+  const sim::MissionPath path = sim::MissionPath::from_draped(plan.path);
+
+  nlohmann::json records = nlohmann::json::array();
+  std::printf(
+      "groundstar bench sim: %s, %s, %.1f m path with %zu climbs; medians of %d runs, "
+      "one core, step %.5f s\n",
+      world.source.c_str(), vehicle.name.c_str(), plan.path.length_m, path.climbs.size(),
+      args.repeat, sim::SimParams{}.time_step_s);
+  std::printf("%-16s %-10s %10s %10s %12s %14s\n", "collision", "outcome", "sim [s]", "wall [s]",
+              "steps/s", "real-time x");
+  for (const bool boxes : {true, false}) {
+    sim::SimParams params;
+    params.box_primitives = boxes;
+    std::vector<double> walls;
+    sim::MissionReport last;
+    for (int i = 0; i < args.repeat; ++i) {
+      last = sim::run_mission(world, vehicle, path, params);
+      walls.push_back(last.wall_time_s);
+    }
+    std::sort(walls.begin(), walls.end());
+    const double wall = walls[walls.size() / 2];
+    const double rtf = wall > 0 ? last.sim_time_s / wall : 0.0;
+    const char* name = boxes ? "boxes + mesh" : "mesh only";
+    std::printf("%-16s %-10s %10.2f %10.3f %12.0f %14.0f\n", name,
+                std::string(sim::to_string(last.outcome)).c_str(), last.sim_time_s, wall,
+                double(last.steps) / wall, rtf);
+    nlohmann::json j = report_to_json(last);
+    j["collision"] = name;
+    j["scene"] = world.source;
+    j["vehicle"] = vehicle.name;
+    j["repeat"] = args.repeat;
+    j["median_wall_time_s"] = wall;
+    j["real_time_factor"] = rtf;
+    records.push_back(j);
+  }
+  if (!args.json.empty()) write_file_atomic(args.json, records.dump(1) + "\n");
+  return kExitOk;
+}
+
+}  // namespace groundstar::cli

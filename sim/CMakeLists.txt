@@ -1,0 +1,19 @@
+# Bullet in double precision (Debian's bullet-float64): worlds span kilometres and runs must
+# be bit-for-bit repeatable; linked PRIVATE, never seen in public headers.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+
+add_library(groundstar_sim
+  src/physics_world.cpp
+  src/skid_steer.cpp
+  src/controller.cpp
+  src/simulation.cpp
+  src/replay.cpp
+  src/calibration.cpp
+)
+add_library(groundstar::sim ALIAS groundstar_sim)
+target_include_directories(groundstar_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                          PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(groundstar_sim PUBLIC groundstar::planner groundstar::worlds
+                                            groundstar::vehicles
+                                     PRIVATE PkgConfig::BULLET nlohmann_json::nlohmann_json)
+groundstar_warnings(groundstar_sim)

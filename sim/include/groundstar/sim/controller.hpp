@@ -1,0 +1,94 @@
+#pragma once
+// Path following for ground vehicles: arc-length progress tracking and regulated pure
+// pursuit (Macenski et al., 2023) with skid-steer wheel speeds. No physics in here.
+
+#include <vector>
+
+#include "groundstar/common/geometry.hpp"
+#include "groundstar/sim/mission.hpp"
+
+namespace groundstar::sim {
+
+/// A polyline with arc length, and the vehicle's progress along it.
+class PathTracker {
+ public:
+  /// Preconditions: at least two points. Repeated points are dropped.
+  explicit PathTracker(const std::vector<Vec3>& points);
+
+  struct Projection {
+    double s_m = 0.0;            // arc length of the closest point
+    double cross_track_m = 0.0;  // distance to it (3D)
+    Vec3 point = Vec3::Zero();
+  };
+  /// The closest path point to `p` within a window around the previous projection, so a
+  /// path that passes over or near itself (a bridge, a hairpin) is followed in order.
+  Projection project(const Vec3& p);
+  void reset() { last_s_ = 0.0; }
+
+  double length_m() const { return s_.back(); }
+  /// The point at arc length s (clamped to the path).
+  Vec3 point_at(double s) const;
+  const std::vector<Vec3>& points() const { return points_; }
+
+ private:
+  std::vector<Vec3> points_;
+  std::vector<double> s_;  // cumulative arc length at each point
+  double last_s_ = 0.0;
+};
+
+/// A planar vehicle state for the controller.
+struct PlanarState {
+  Eigen::Vector2d position_m = Eigen::Vector2d::Zero();
+  double yaw_rad = 0.0;
+  double speed_m_s = 0.0;
+};
+
+struct DriveCommand {
+  double speed_m_s = 0.0;
+  double curvature_1_m = 0.0;
+  bool turn_in_place = false;
+  double yaw_rate_rad_s = 0.0;  // only when turning in place
+};
+
+/// Regulated pure pursuit: look-ahead scaled with speed, speed cut on tight curves, before
+/// planned climbs and near the goal, and acceleration-limited.
+class PurePursuit {
+ public:
+  struct Config {
+    double cruise_speed_m_s = 1.0;
+    double climb_speed_m_s = 0.35;
+    double climb_slowdown_m = 0.8;  // before a climb
+    double climb_pass_m = 0.6;      // after a climb starts (the vehicle's length over it)
+    double accel_m_s2 = 1.0;
+    double lookahead_time_s = 0.8;
+    double lookahead_min_m = 0.5;
+    double lookahead_max_m = 2.0;
+    double min_turn_radius_m = 1.0;
+    double turn_in_place_rad = 1.05;
+    double turn_rate_rad_s = 1.0;
+    double goal_decel_m_s2 = 0.5;
+  };
+  PurePursuit(const Config& config, std::vector<PlannedClimb> climbs);
+
+  /// One control step of `dt_s`, from the vehicle's state and its progress on `path`.
+  DriveCommand update(const PlanarState& state, double progress_m, const PathTracker& path,
+                      double dt_s);
+  void reset() { last_speed_ = 0.0; }
+
+ private:
+  Config config_;
+  std::vector<PlannedClimb> climbs_;
+  double last_speed_ = 0.0;
+};
+
+struct WheelSpeeds {
+  double left_rad_s = 0.0;
+  double right_rad_s = 0.0;
+};
+
+/// Skid-steer wheel speeds for a command: v ± ω·track/2 over the wheel radius, scaled down
+/// together so neither side exceeds `max_wheel_speed_rad_s`.
+WheelSpeeds skid_steer_wheel_speeds(const DriveCommand& cmd, double track_m, double wheel_radius_m,
+                                    double max_wheel_speed_rad_s);
+
+}  // namespace groundstar::sim

@@ -1,0 +1,104 @@
+#pragma once
+// What a simulated mission is asked to do and what came of it. SI units throughout.
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "groundstar/common/geometry.hpp"
+#include "groundstar/planner/drape.hpp"
+
+namespace groundstar::sim {
+
+/// How a mission ended: reached, or the first failure detected.
+enum class MissionOutcome { kReached, kStuck, kTipped, kFell, kOffPath, kTimeout, kUnstable };
+/// What physics made of one climb the planner chose. kNotReached: the mission ended before
+/// the vehicle got there.
+enum class ClimbOutcome { kClimbed, kFailed, kBypassed, kNotReached };
+std::string_view to_string(MissionOutcome o);
+std::string_view to_string(ClimbOutcome o);
+
+/// A climb the planner chose, located by arc length along the path.
+struct PlannedClimb {
+  double at_m = 0.0;  // arc length where the climb starts
+  double height_m = 0.0;
+};
+
+/// The route to drive: a draped path (on the surface, metres) and its planned climbs.
+struct MissionPath {
+  std::vector<Vec3> points;
+  std::vector<PlannedClimb> climbs;
+
+  /// From the planner's draped path (same points and climbs).
+  static MissionPath from_draped(const planner::DrapedPath& path);
+};
+
+/// Every simulation and controller setting, with its default.
+struct SimParams {
+  // Physics.
+  double time_step_s = 1.0 / 240.0;
+  int solver_iterations = 20;
+  int control_every_steps = 4;  // physics steps per control tick (60 Hz)
+  double settle_time_s = 0.5;   // wheels braked while the suspension settles
+  /// Scene boxes collide as exact boxes (false: as the same triangles the planner voxelised).
+  bool box_primitives = true;
+  double world_friction = 1.0;
+
+  // Regulated pure pursuit.
+  double cruise_speed_m_s = 1.0;  // capped at 80 % of the vehicle's top speed
+  double climb_speed_m_s = 0.35;  // near a planned climb
+  double climb_slowdown_m = 0.8;  // slow down this far before a climb
+  double accel_m_s2 = 1.0;
+  double lookahead_time_s = 0.8;
+  double lookahead_min_m = 0.5;  // raised to the wheelbase for large vehicles
+  double lookahead_max_m = 2.0;
+  double min_turn_radius_m = 1.0;   // tighter curves slow down proportionally
+  double turn_in_place_deg = 60.0;  // heading error above which it turns on the spot
+  double turn_rate_rad_s = 1.0;     // yaw rate when turning on the spot
+  double goal_tolerance_m = 0.3;    // raised to half the body length
+  /// Tilt guard: the motors brake while roll or pitch exceeds this, as real UGVs do, so a
+  /// vehicle that starts to wheelie up a wall falls back instead of flipping over.
+  double tilt_guard_deg = 40.0;
+
+  // Failure detection.
+  double stuck_time_s = 6.0;         // no progress for this long
+  double stuck_progress_m = 0.05;    // ... of at least this much
+  double tip_angle_deg = 60.0;       // roll or pitch beyond
+  double off_path_m = 1.0;           // cross-track error beyond (raised to the track width)
+  double timeout_s = 0.0;            // 0: 30 s + 3 x the path's driving time at cruise speed
+  double max_body_speed_m_s = 50.0;  // faster means the solver exploded
+
+  double replay_rate_hz = 30.0;
+};
+
+struct ClimbVerdict {
+  double at_m = 0.0;
+  double planned_height_m = 0.0;
+  ClimbOutcome outcome = ClimbOutcome::kNotReached;
+  double time_s = 0.0;             // from the front wheels reaching it to the rear passing
+  double achieved_height_m = 0.0;  // chassis rise over the climb
+  double peak_torque_nm = 0.0;     // largest motor torque during the climb
+  double max_slip = 0.0;           // largest wheel slip ratio during the climb
+};
+
+struct MissionReport {
+  MissionOutcome outcome = MissionOutcome::kTimeout;
+  std::string reason;  // one line: why it ended
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;
+  std::uint64_t steps = 0;
+  double path_length_m = 0.0;
+  double progress_m = 0.0;  // furthest arc length reached along the path
+  double distance_m = 0.0;  // odometry of the chassis
+  double cross_track_rms_m = 0.0;
+  double cross_track_max_m = 0.0;
+  double max_roll_deg = 0.0;
+  double max_pitch_deg = 0.0;
+  double time_at_torque_cap_s = 0.0;  // any motor at >= 98 % of its torque
+  int chassis_strikes = 0;            // times the chassis body touched the world
+  Vec3 final_position_m = Vec3::Zero();
+  std::vector<ClimbVerdict> climbs;
+};
+
+}  // namespace groundstar::sim

@@ -1,0 +1,83 @@
+#pragma once
+// A headless physics run of one vehicle driving one path through one world.
+//
+// The World and VehicleSpec are immutable inputs; a Simulation owns the mutable state and
+// advances it in fixed control ticks. The same inputs always give bit-identical results:
+// bodies are created in a fixed order, the time step never varies and nothing is random.
+
+#include <iosfwd>
+#include <memory>
+
+#include "groundstar/sim/mission.hpp"
+#include "groundstar/vehicles/vehicle.hpp"
+#include "groundstar/worlds/world.hpp"
+
+namespace groundstar::sim {
+
+/// A rigid-body pose in the world frame.
+struct Pose {
+  Vec3 position_m = Vec3::Zero();
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+};
+
+/// What the controller sees and does at one control tick.
+struct SimState {
+  double time_s = 0.0;
+  std::uint64_t step = 0;
+  Pose chassis;
+  double speed_m_s = 0.0;  // chassis speed along its heading (negative when reversing)
+  double roll_rad = 0.0, pitch_rad = 0.0, yaw_rad = 0.0;
+  double progress_m = 0.0;     // arc length of the closest path point
+  double cross_track_m = 0.0;  // distance to the path
+  double cmd_speed_m_s = 0.0;
+  double cmd_curvature_1_m = 0.0;
+  double left_wheel_cmd_rad_s = 0.0, right_wheel_cmd_rad_s = 0.0;
+  double max_motor_torque_nm = 0.0;  // largest |torque| of any motor over the last tick
+  double max_wheel_slip = 0.0;
+  int active_climb = -1;  // index into the path's climbs while on one, else -1
+  bool chassis_contact = false;
+  bool finished = false;
+};
+
+/// Optional streams a run writes as it goes (nullptr: not written).
+struct SimOutputs {
+  std::ostream* telemetry_csv = nullptr;  // one row per control tick
+  std::ostream* replay = nullptr;         // groundstar.replay v1, JSON lines
+};
+
+class Simulation {
+ public:
+  /// Builds the physics world and places the vehicle at the path's start, facing along it.
+  /// Throws InputError if the vehicle cannot be simulated (legged) or the path has fewer
+  /// than two points. `world`, `vehicle` and `path` are copied where needed; outputs must
+  /// outlive the Simulation.
+  Simulation(const worlds::World& world, const vehicles::VehicleSpec& vehicle, MissionPath path,
+             const SimParams& params = {}, const SimOutputs& outputs = {});
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  /// Advances one control tick. Returns false once the mission has ended.
+  bool tick();
+  /// Runs ticks until the mission ends; returns the report.
+  MissionReport run();
+  /// Back to time zero with a freshly built physics world (outputs are not rewound).
+  void reset();
+
+  const SimState& state() const;
+  /// The report so far (final once state().finished).
+  MissionReport report() const;
+  /// Bodies in replay order, their current poses (chassis first, then wheels).
+  std::vector<Pose> body_poses() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Convenience: one run start to finish.
+MissionReport run_mission(const worlds::World& world, const vehicles::VehicleSpec& vehicle,
+                          const MissionPath& path, const SimParams& params = {},
+                          const SimOutputs& outputs = {});
+
+}  // namespace groundstar::sim

@@ -1,0 +1,56 @@
+#pragma once
+// Bullet's static world: the scene's collision geometry. Internal to groundstar::sim.
+
+#include <btBulletDynamicsCommon.h>
+
+#include <memory>
+#include <vector>
+
+#include "groundstar/worlds/world.hpp"
+
+namespace groundstar::sim::detail {
+
+struct PhysicsWorldOptions {
+  bool box_primitives = true;
+  double friction = 1.0;
+  int solver_iterations = 20;
+};
+
+/// Owns every Bullet object of the static scene and the dynamics world the vehicle joins.
+/// Creation order is fixed, which (with a fixed step) makes runs bit-for-bit repeatable.
+class PhysicsWorld {
+ public:
+  PhysicsWorld(const worlds::World& world, const PhysicsWorldOptions& options);
+  ~PhysicsWorld();
+  PhysicsWorld(const PhysicsWorld&) = delete;
+  PhysicsWorld& operator=(const PhysicsWorld&) = delete;
+
+  btDiscreteDynamicsWorld& dynamics() { return *dynamics_; }
+  const btDiscreteDynamicsWorld& dynamics() const { return *dynamics_; }
+  /// True for the world's static bodies (floor, boxes, mesh).
+  bool is_static(const btCollisionObject* o) const;
+
+ private:
+  void add_static(std::unique_ptr<btCollisionShape> shape, const btTransform& pose,
+                  bool triangle_mesh);
+
+  std::unique_ptr<btDefaultCollisionConfiguration> config_;
+  std::unique_ptr<btCollisionDispatcher> dispatcher_;
+  std::unique_ptr<btDbvtBroadphase> broadphase_;
+  std::unique_ptr<btSequentialImpulseConstraintSolver> solver_;
+  std::unique_ptr<btDiscreteDynamicsWorld> dynamics_;
+
+  // Mesh storage Bullet reads in place.
+  std::vector<btScalar> vertices_;
+  std::vector<int> indices_;
+  std::unique_ptr<btTriangleIndexVertexArray> mesh_interface_;
+  std::unique_ptr<btTriangleInfoMap> triangle_info_;
+
+  std::vector<std::unique_ptr<btCollisionShape>> shapes_;
+  std::vector<std::unique_ptr<btRigidBody>> bodies_;
+};
+
+inline btVector3 to_bt(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+inline Vec3 from_bt(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
+
+}  // namespace groundstar::sim::detail

@@ -1,0 +1,182 @@
+#include "groundstar/sim/replay.hpp"
+
+#include <cmath>
+#include <istream>
+#include <nlohmann/json.hpp>
+#include <ostream>
+
+#include "groundstar/common/error.hpp"
+
+namespace groundstar::sim {
+namespace {
+
+using nlohmann::json;
+
+// Micrometre and 1e-7 quaternion resolution: finer than any pixel, half the bytes.
+double round_to(double v, double scale) { return std::round(v * scale) / scale; }
+
+json vec_json(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+}  // namespace
+
+ReplayWriter::ReplayWriter(std::ostream& out, const ReplayHeader& header) : out_(&out) {
+  json h;
+  h["format"] = "groundstar.replay";
+  h["version"] = kReplayVersion;
+  h["rate_hz"] = header.rate_hz;
+  h["scene"] = header.scene;
+  h["vehicle"] = header.vehicle;
+  json bodies = json::array();
+  for (const ReplayBody& b : header.bodies) {
+    json j;
+    j["name"] = b.name;
+    if (b.shape == ReplayBody::Shape::kBox) {
+      j["shape"] = "box";
+      j["half_extents_m"] = vec_json(b.half_extents_m);
+    } else {
+      j["shape"] = "cylinder";
+      j["radius_m"] = b.radius_m;
+      j["width_m"] = b.width_m;
+    }
+    bodies.push_back(std::move(j));
+  }
+  h["bodies"] = std::move(bodies);
+  json path = json::array();
+  for (const Vec3& p : header.path) path.push_back(vec_json(p));
+  h["path"] = std::move(path);
+  json climbs = json::array();
+  for (const PlannedClimb& c : header.climbs) {
+    climbs.push_back({{"at_m", c.at_m}, {"height_m", c.height_m}});
+  }
+  h["climbs"] = std::move(climbs);
+  *out_ << h.dump() << '\n';
+}
+
+void ReplayWriter::write(const ReplayFrame& frame) {
+  json poses = json::array();
+  for (const Pose& p : frame.poses) {
+    const Vec3& x = p.position_m;
+    const Eigen::Quaterniond& q = p.orientation;
+    poses.push_back({round_to(x.x(), 1e6), round_to(x.y(), 1e6), round_to(x.z(), 1e6),
+                     round_to(q.w(), 1e7), round_to(q.x(), 1e7), round_to(q.y(), 1e7),
+                     round_to(q.z(), 1e7)});
+  }
+  json f;
+  f["t"] = round_to(frame.time_s, 1e6);
+  f["speed"] = round_to(frame.speed_m_s, 1e4);
+  f["climb"] = frame.climb;
+  f["poses"] = std::move(poses);
+  *out_ << f.dump() << '\n';
+}
+
+void ReplayWriter::finish(const ReplayEnd& end) {
+  json e;
+  e["end"] = {{"outcome", end.outcome}, {"reason", end.reason}};
+  *out_ << e.dump() << '\n';
+  out_->flush();
+}
+
+ReplayReader::ReplayReader(std::istream& in, std::string source)
+    : in_(&in), source_(std::move(source)) {
+  std::string text;
+  auto fail = [&](const std::string& what) -> InputError {
+    return InputError(source_ + ": line " + std::to_string(line_) + ": " + what);
+  };
+  if (!std::getline(*in_, text)) {
+    line_ = 1;
+    throw fail("empty file (expected a groundstar.replay header)");
+  }
+  line_ = 1;
+  json h = json::parse(text, nullptr, false);
+  if (h.is_discarded() || !h.is_object()) throw fail("not a JSON object");
+  if (!h.contains("format") || h["format"] != "groundstar.replay") {
+    throw fail("field 'format' is not \"groundstar.replay\" (not a replay file)");
+  }
+  if (!h.contains("version") || !h["version"].is_number_integer() ||
+      h["version"].get<int>() != kReplayVersion) {
+    throw fail("field 'version' = " + (h.contains("version") ? h["version"].dump() : "missing") +
+               ": this build reads version " + std::to_string(kReplayVersion));
+  }
+  try {
+    header_.rate_hz = h.at("rate_hz").get<double>();
+    header_.scene = h.value("scene", "");
+    header_.vehicle = h.value("vehicle", "");
+    for (const json& b : h.at("bodies")) {
+      ReplayBody body;
+      body.name = b.at("name").get<std::string>();
+      const std::string shape = b.at("shape").get<std::string>();
+      if (shape == "box") {
+        const auto e = b.at("half_extents_m").get<std::vector<double>>();
+        if (e.size() != 3) throw fail("body '" + body.name + "': half_extents_m needs 3 numbers");
+        body.half_extents_m = Vec3(e[0], e[1], e[2]);
+      } else if (shape == "cylinder") {
+        body.shape = ReplayBody::Shape::kCylinder;
+        body.radius_m = b.at("radius_m").get<double>();
+        body.width_m = b.at("width_m").get<double>();
+      } else {
+        throw fail("body '" + body.name + "': unknown shape '" + shape + "'");
+      }
+      header_.bodies.push_back(std::move(body));
+    }
+    for (const json& p : h.value("path", json::array())) {
+      const auto v = p.get<std::vector<double>>();
+      if (v.size() != 3) throw fail("path point needs 3 numbers");
+      header_.path.emplace_back(v[0], v[1], v[2]);
+    }
+    for (const json& c : h.value("climbs", json::array())) {
+      header_.climbs.push_back({c.at("at_m").get<double>(), c.at("height_m").get<double>()});
+    }
+  } catch (const json::exception& e) {
+    throw fail(std::string("bad header: ") + e.what());
+  }
+  if (!(header_.rate_hz > 0) || !std::isfinite(header_.rate_hz)) {
+    throw fail("field 'rate_hz' must be a positive number");
+  }
+  if (header_.bodies.empty()) throw fail("field 'bodies' is empty");
+}
+
+bool ReplayReader::next(ReplayFrame& frame) {
+  std::string text;
+  while (std::getline(*in_, text)) {
+    ++line_;
+    if (text.empty()) continue;
+    auto fail = [&](const std::string& what) {
+      return InputError(source_ + ": line " + std::to_string(line_) + ": " + what);
+    };
+    const json j = json::parse(text, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) throw fail("not a JSON object (truncated file?)");
+    if (j.contains("end")) {
+      ReplayEnd e;
+      e.outcome = j["end"].value("outcome", "");
+      e.reason = j["end"].value("reason", "");
+      end_ = e;
+      return false;
+    }
+    try {
+      frame.time_s = j.at("t").get<double>();
+      frame.speed_m_s = j.value("speed", 0.0);
+      frame.climb = j.value("climb", -1);
+      const json& poses = j.at("poses");
+      if (poses.size() != header_.bodies.size()) {
+        throw fail("frame has " + std::to_string(poses.size()) + " poses for " +
+                   std::to_string(header_.bodies.size()) + " bodies");
+      }
+      frame.poses.resize(poses.size());
+      for (std::size_t i = 0; i < poses.size(); ++i) {
+        const auto v = poses[i].get<std::vector<double>>();
+        if (v.size() != 7) throw fail("a pose needs 7 numbers (x y z qw qx qy qz)");
+        for (double x : v) {
+          if (!std::isfinite(x)) throw fail("non-finite pose");
+        }
+        frame.poses[i].position_m = Vec3(v[0], v[1], v[2]);
+        frame.poses[i].orientation = Eigen::Quaterniond(v[3], v[4], v[5], v[6]).normalized();
+      }
+    } catch (const json::exception& e) {
+      throw fail(std::string("bad frame: ") + e.what());
+    }
+    return true;
+  }
+  return false;
+}
+
+}  // namespace groundstar::sim

@@ -1,0 +1,493 @@
+#include "groundstar/sim/simulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <ostream>
+#include <sstream>
+
+#include "groundstar/common/error.hpp"
+#include "groundstar/sim/controller.hpp"
+#include "groundstar/sim/replay.hpp"
+#include "physics_world.hpp"
+#include "vehicle_model.hpp"
+
+namespace groundstar::sim {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+// Where the vehicle first faces: along the path's first stretch of at least 0.3 m.
+double initial_yaw(const std::vector<Vec3>& pts) {
+  for (const Vec3& p : pts) {
+    const Eigen::Vector2d d = p.head<2>() - pts.front().head<2>();
+    if (d.norm() >= 0.3) return std::atan2(d.y(), d.x());
+  }
+  const Eigen::Vector2d d = pts.back().head<2>() - pts.front().head<2>();
+  return d.norm() > 1e-9 ? std::atan2(d.y(), d.x()) : 0.0;
+}
+
+// A climb counts as made when every wheel's hub rose to at least this share of the planned
+// height above the surface the climb starts from. Planned heights are whole cells, so the
+// real step may be up to a cell lower than planned.
+constexpr double kClimbedShare = 0.4;
+
+struct ClimbTrack {
+  bool entered = false, exited = false;
+  double t_enter = 0.0;
+  double base_z = 0.0;          // surface height where the climb starts (from the path)
+  std::vector<double> hub_top;  // per wheel: highest hub z in the window
+  ClimbVerdict verdict;
+
+  // Wheels' lowest peak rise above the base surface (hubs rest a radius above it).
+  double rise(double wheel_radius) const {
+    if (hub_top.empty()) return 0.0;
+    return std::max(0.0, *std::min_element(hub_top.begin(), hub_top.end()) - base_z - wheel_radius);
+  }
+  bool made() const {
+    return verdict.achieved_height_m >= kClimbedShare * verdict.planned_height_m;
+  }
+};
+
+const char* kTelemetryHeader =
+    "t_s,x_m,y_m,z_m,roll_deg,pitch_deg,yaw_deg,speed_m_s,progress_m,cross_track_m,"
+    "cmd_speed_m_s,cmd_curvature_1_m,left_wheel_cmd_rad_s,right_wheel_cmd_rad_s,"
+    "max_torque_nm,max_slip,climb,chassis_contact\n";
+
+}  // namespace
+
+std::string_view to_string(MissionOutcome o) {
+  switch (o) {
+    case MissionOutcome::kReached:
+      return "reached";
+    case MissionOutcome::kStuck:
+      return "stuck";
+    case MissionOutcome::kTipped:
+      return "tipped";
+    case MissionOutcome::kFell:
+      return "fell";
+    case MissionOutcome::kOffPath:
+      return "off_path";
+    case MissionOutcome::kTimeout:
+      return "timeout";
+    case MissionOutcome::kUnstable:
+      return "unstable";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(ClimbOutcome o) {
+  switch (o) {
+    case ClimbOutcome::kClimbed:
+      return "climbed";
+    case ClimbOutcome::kFailed:
+      return "failed";
+    case ClimbOutcome::kBypassed:
+      return "bypassed";
+    case ClimbOutcome::kNotReached:
+      return "not_reached";
+  }
+  return "unknown";
+}
+
+MissionPath MissionPath::from_draped(const planner::DrapedPath& path) {
+  MissionPath m;
+  m.points = path.points;
+  for (const planner::Climb& c : path.climbs) m.climbs.push_back({c.at_m, c.height_m});
+  return m;
+}
+
+struct Simulation::Impl {
+  // Inputs (immutable for the life of the simulation).
+  worlds::World world;
+  vehicles::VehicleSpec vehicle;
+  MissionPath path;
+  SimParams params;
+  SimOutputs outputs;
+  // Derived settings.
+  double cruise = 0.0, timeout_s = 0.0, goal_tol = 0.0, off_path = 0.0;
+  double climb_before = 0.0, climb_after = 0.0;  // climb window around at_m
+  Aabb bounds;
+
+  // Mutable state, rebuilt by reset().
+  std::unique_ptr<detail::PhysicsWorld> physics;
+  std::unique_ptr<detail::VehicleModel> model;
+  std::unique_ptr<PathTracker> tracker;
+  std::unique_ptr<PurePursuit> pursuit;
+  std::unique_ptr<ReplayWriter> replay;
+  SimState state;
+  MissionReport report;
+  std::vector<ClimbTrack> climbs;
+  double best_progress = 0.0, best_progress_time = 0.0;
+  double cross_track_sq_sum = 0.0;
+  std::uint64_t ticks = 0;
+  std::uint64_t report_samples = 0;
+  Vec3 last_position = Vec3::Zero();
+  bool was_in_contact = false;
+  std::uint64_t replay_every_ticks = 2;
+  double wall_s = 0.0;
+
+  void build();
+  void tick();
+  void measure();
+  void finish(MissionOutcome outcome, std::string reason);
+  void update_climbs();
+  void write_telemetry();
+  void write_frame();
+  bool chassis_touches_world() const;
+};
+
+void Simulation::Impl::build() {
+  detail::PhysicsWorldOptions wo;
+  wo.box_primitives = params.box_primitives;
+  wo.friction = params.world_friction;
+  wo.solver_iterations = params.solver_iterations;
+  physics = std::make_unique<detail::PhysicsWorld>(world, wo);
+  model = detail::make_skid_steer(*physics, vehicle, path.points.front(), initial_yaw(path.points));
+  tracker = std::make_unique<PathTracker>(path.points);
+
+  const double r = vehicle.wheels.radius_m, half_base = vehicle.wheelbase_m() / 2;
+  climb_before = half_base + r + 0.05;
+  climb_after = half_base + r + 0.05;
+  PurePursuit::Config pc;
+  pc.cruise_speed_m_s = cruise;
+  pc.climb_speed_m_s = std::min(params.climb_speed_m_s, cruise);
+  pc.climb_slowdown_m = params.climb_slowdown_m + climb_before;
+  pc.climb_pass_m = climb_after;
+  pc.accel_m_s2 = params.accel_m_s2;
+  pc.lookahead_time_s = params.lookahead_time_s;
+  pc.lookahead_min_m = std::max(params.lookahead_min_m, vehicle.wheelbase_m());
+  pc.lookahead_max_m = std::max(params.lookahead_max_m, pc.lookahead_min_m);
+  pc.min_turn_radius_m = params.min_turn_radius_m;
+  pc.turn_in_place_rad = params.turn_in_place_deg / kRadToDeg;
+  pc.turn_rate_rad_s = params.turn_rate_rad_s;
+  pursuit = std::make_unique<PurePursuit>(pc, path.climbs);
+
+  state = SimState{};
+  report = MissionReport{};
+  report.path_length_m = tracker->length_m();
+  climbs.assign(path.climbs.size(), ClimbTrack{});
+  for (std::size_t i = 0; i < climbs.size(); ++i) {
+    climbs[i].verdict.at_m = path.climbs[i].at_m;
+    climbs[i].verdict.planned_height_m = path.climbs[i].height_m;
+    // The lowest path point within half a metre before the climb: paths whose climb is not
+    // a vertical segment (hand-made ones) still get the surface it starts from.
+    double base = std::numeric_limits<double>::infinity();
+    for (int k = 0; k <= 10; ++k) {
+      base = std::min(base, tracker->point_at(path.climbs[i].at_m - 0.05 * k).z());
+    }
+    climbs[i].base_z = base;
+  }
+  best_progress = best_progress_time = cross_track_sq_sum = 0.0;
+  ticks = report_samples = 0;
+  was_in_contact = false;
+  wall_s = 0.0;
+  measure();
+  last_position = state.chassis.position_m;
+
+  const double control_hz = 1.0 / (params.time_step_s * params.control_every_steps);
+  replay_every_ticks = std::max<std::uint64_t>(
+      1, static_cast<std::uint64_t>(std::lround(control_hz / params.replay_rate_hz)));
+  if (outputs.replay != nullptr) {
+    ReplayHeader h;
+    h.rate_hz = control_hz / double(replay_every_ticks);
+    h.scene = world.source;
+    h.vehicle = vehicle.name;
+    h.bodies = model->describe_bodies();
+    h.path = path.points;
+    h.climbs = path.climbs;
+    replay = std::make_unique<ReplayWriter>(*outputs.replay, h);
+    write_frame();
+  }
+  if (outputs.telemetry_csv != nullptr) *outputs.telemetry_csv << kTelemetryHeader;
+}
+
+// Reads the chassis pose into state and the progress along the path.
+void Simulation::Impl::measure() {
+  const btRigidBody& c = model->chassis();
+  const btTransform& t = c.getWorldTransform();
+  const btQuaternion q = t.getRotation();
+  state.chassis.position_m = detail::from_bt(t.getOrigin());
+  state.chassis.orientation = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z());
+  const btMatrix3x3& m = t.getBasis();
+  state.roll_rad = std::atan2(m[2][1], m[2][2]);
+  state.pitch_rad = std::asin(std::clamp(-m[2][0], -1.0, 1.0));
+  state.yaw_rad = std::atan2(m[1][0], m[0][0]);
+  state.speed_m_s = c.getLinearVelocity().dot(m.getColumn(0));
+  // Progress is measured where the vehicle meets the ground: under the chassis centre.
+  const double chassis_z = vehicle.body.ground_clearance_m + vehicle.body.height_m / 2;
+  const Vec3 ground = state.chassis.position_m - Vec3(0, 0, chassis_z);
+  const PathTracker::Projection pr = tracker->project(ground);
+  state.progress_m = pr.s_m;
+  state.cross_track_m = (pr.point.head<2>() - state.chassis.position_m.head<2>()).norm();  // planar
+}
+
+bool Simulation::Impl::chassis_touches_world() const {
+  const btCollisionDispatcher& d =
+      *static_cast<const btCollisionDispatcher*>(physics->dynamics().getDispatcher());
+  const btCollisionObject* chassis = &model->chassis();
+  for (int i = 0; i < d.getNumManifolds(); ++i) {
+    const btPersistentManifold* m = d.getManifoldByIndexInternal(i);
+    const btCollisionObject* a = m->getBody0();
+    const btCollisionObject* b = m->getBody1();
+    if (a != chassis && b != chassis) continue;
+    if (!physics->is_static(a == chassis ? b : a)) continue;
+    for (int k = 0; k < m->getNumContacts(); ++k) {
+      if (m->getContactPoint(k).getDistance() < 0.002) return true;
+    }
+  }
+  return false;
+}
+
+void Simulation::Impl::finish(MissionOutcome outcome, std::string reason) {
+  state.finished = true;
+  report.outcome = outcome;
+  report.reason = std::move(reason);
+  for (ClimbTrack& c : climbs) {
+    if (!c.entered || c.exited) continue;
+    // Still on it when the mission ended: at the goal (just past the climb) it counts as
+    // made if the front wheels got up; otherwise the climb is where the mission failed.
+    const double r = vehicle.wheels.radius_m;
+    const bool front_up = std::any_of(c.hub_top.begin(), c.hub_top.end(), [&](double z) {
+      return z - c.base_z - r >= kClimbedShare * c.verdict.planned_height_m;
+    });
+    c.verdict.outcome = outcome == MissionOutcome::kReached
+                            ? (front_up ? ClimbOutcome::kClimbed : ClimbOutcome::kBypassed)
+                            : ClimbOutcome::kFailed;
+    c.verdict.time_s = state.time_s - c.t_enter;
+  }
+  report.climbs.clear();
+  for (const ClimbTrack& c : climbs) report.climbs.push_back(c.verdict);
+  if (replay) {
+    write_frame();
+    replay->finish({std::string(to_string(outcome)), report.reason});
+  }
+}
+
+void Simulation::Impl::update_climbs() {
+  state.active_climb = -1;
+  const std::vector<Pose> poses = model->body_poses();
+  for (std::size_t i = 0; i < climbs.size(); ++i) {
+    ClimbTrack& c = climbs[i];
+    if (c.exited) continue;
+    const double at = c.verdict.at_m;
+    if (!c.entered) {
+      if (state.progress_m < at - climb_before) continue;
+      c.entered = true;
+      c.t_enter = state.time_s;
+      c.hub_top.assign(poses.size() - 1, -std::numeric_limits<double>::infinity());
+    }
+    for (std::size_t w = 0; w < c.hub_top.size(); ++w) {
+      c.hub_top[w] = std::max(c.hub_top[w], poses[w + 1].position_m.z());
+    }
+    ClimbVerdict& v = c.verdict;
+    v.peak_torque_nm = std::max(v.peak_torque_nm, state.max_motor_torque_nm);
+    v.max_slip = std::max(v.max_slip, state.max_wheel_slip);
+    v.achieved_height_m = c.rise(vehicle.wheels.radius_m);
+    if (state.progress_m >= at + climb_after) {
+      // Past it: every wheel went up and over, or the vehicle went round.
+      c.exited = true;
+      v.time_s = state.time_s - c.t_enter;
+      v.outcome = c.made() ? ClimbOutcome::kClimbed : ClimbOutcome::kBypassed;
+    } else if (state.active_climb < 0) {
+      state.active_climb = static_cast<int>(i);
+    }
+  }
+}
+
+void Simulation::Impl::write_telemetry() {
+  char line[512];
+  const Vec3& p = state.chassis.position_m;
+  std::snprintf(line, sizeof line,
+                "%.4f,%.6f,%.6f,%.6f,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.4f,%.4f,"
+                "%d,%d\n",
+                state.time_s, p.x(), p.y(), p.z(), state.roll_rad * kRadToDeg,
+                state.pitch_rad * kRadToDeg, state.yaw_rad * kRadToDeg, state.speed_m_s,
+                state.progress_m, state.cross_track_m, state.cmd_speed_m_s, state.cmd_curvature_1_m,
+                state.left_wheel_cmd_rad_s, state.right_wheel_cmd_rad_s, state.max_motor_torque_nm,
+                state.max_wheel_slip, state.active_climb, state.chassis_contact ? 1 : 0);
+  *outputs.telemetry_csv << line;
+}
+
+void Simulation::Impl::write_frame() {
+  ReplayFrame f;
+  f.time_s = state.time_s;
+  f.speed_m_s = state.speed_m_s;
+  f.climb = state.active_climb;
+  f.poses = model->body_poses();
+  replay->write(f);
+}
+
+void Simulation::Impl::tick() {
+  const double dt_control = params.time_step_s * params.control_every_steps;
+  const bool settling = state.time_s < params.settle_time_s;
+  const double guard = params.tilt_guard_deg / kRadToDeg;
+  const bool tilted = std::abs(state.roll_rad) > guard || std::abs(state.pitch_rad) > guard;
+  if (settling || tilted) {
+    if (tilted) pursuit->reset();  // start again from standstill once level
+    model->brake();
+    state.cmd_speed_m_s = state.cmd_curvature_1_m = 0.0;
+    state.left_wheel_cmd_rad_s = state.right_wheel_cmd_rad_s = 0.0;
+  } else {
+    PlanarState ps;
+    ps.position_m = state.chassis.position_m.head<2>();
+    ps.yaw_rad = state.yaw_rad;
+    ps.speed_m_s = state.speed_m_s;
+    const DriveCommand cmd = pursuit->update(ps, state.progress_m, *tracker, dt_control);
+    model->command(cmd);
+    const WheelSpeeds ws = skid_steer_wheel_speeds(cmd, vehicle.track_m(), vehicle.wheels.radius_m,
+                                                   vehicle.motors.max_speed_rad_s);
+    state.cmd_speed_m_s = cmd.speed_m_s;
+    state.cmd_curvature_1_m = cmd.turn_in_place ? 0.0 : cmd.curvature_1_m;
+    state.left_wheel_cmd_rad_s = ws.left_rad_s;
+    state.right_wheel_cmd_rad_s = ws.right_rad_s;
+  }
+  for (int i = 0; i < params.control_every_steps; ++i) {
+    // maxSubSteps = 0: exactly one step of time_step_s, no interpolation.
+    physics->dynamics().stepSimulation(params.time_step_s, 0, params.time_step_s);
+    model->after_step(params.time_step_s);
+    ++state.step;
+  }
+  ++ticks;
+  state.time_s = double(state.step) * params.time_step_s;
+  report.sim_time_s = state.time_s;
+  report.steps = state.step;
+
+  if (model->unstable(params.max_body_speed_m_s)) {
+    finish(MissionOutcome::kUnstable, "the physics state became non-finite or exploded");
+    return;
+  }
+  const detail::ActuatorSample a = model->take_sample();
+  state.max_motor_torque_nm = a.max_torque_nm;
+  state.max_wheel_slip = a.max_slip;
+  if (a.at_torque_cap && !settling) report.time_at_torque_cap_s += dt_control;
+  measure();
+  const Vec3& p = state.chassis.position_m;
+  report.distance_m += (p - last_position).norm();
+  last_position = p;
+  report.final_position_m = p;
+  state.chassis_contact = chassis_touches_world();
+  if (state.chassis_contact && !was_in_contact && !settling) ++report.chassis_strikes;
+  was_in_contact = state.chassis_contact;
+  update_climbs();
+
+  if (!settling) {
+    report.max_roll_deg = std::max(report.max_roll_deg, std::abs(state.roll_rad) * kRadToDeg);
+    report.max_pitch_deg = std::max(report.max_pitch_deg, std::abs(state.pitch_rad) * kRadToDeg);
+    cross_track_sq_sum += state.cross_track_m * state.cross_track_m;
+    report.cross_track_max_m = std::max(report.cross_track_max_m, state.cross_track_m);
+    ++report_samples;
+    report.cross_track_rms_m = std::sqrt(cross_track_sq_sum / double(report_samples));
+  }
+  if (state.progress_m > best_progress + params.stuck_progress_m) {
+    best_progress = state.progress_m;
+    best_progress_time = state.time_s;
+  }
+  report.progress_m = std::max(report.progress_m, state.progress_m);
+  if (outputs.telemetry_csv != nullptr) write_telemetry();
+  if (replay && ticks % replay_every_ticks == 0) write_frame();
+
+  std::ostringstream why;
+  why.precision(3);
+  const Vec3& goal = path.points.back();
+  const double tip = params.tip_angle_deg;
+  if (p.z() < bounds.min.z() - 0.5 || p.x() < bounds.min.x() - 0.5 ||
+      p.y() < bounds.min.y() - 0.5 || p.x() > bounds.max.x() + 0.5 ||
+      p.y() > bounds.max.y() + 0.5) {
+    why << "left the map at (" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+    finish(MissionOutcome::kFell, why.str());
+  } else if (std::abs(state.roll_rad) * kRadToDeg > tip ||
+             std::abs(state.pitch_rad) * kRadToDeg > tip) {
+    why << "roll " << state.roll_rad * kRadToDeg << " deg, pitch " << state.pitch_rad * kRadToDeg
+        << " deg beyond " << tip << " deg at " << state.progress_m << " m";
+    finish(MissionOutcome::kTipped, why.str());
+  } else if ((p.head<2>() - goal.head<2>()).norm() <= goal_tol &&
+             state.progress_m >= report.path_length_m - 2 * goal_tol) {
+    why << "within " << goal_tol << " m of the goal";
+    finish(MissionOutcome::kReached, why.str());
+  } else if (!settling && state.cross_track_m > off_path) {
+    why << "cross-track error " << state.cross_track_m << " m beyond " << off_path << " m at "
+        << state.progress_m << " m";
+    finish(MissionOutcome::kOffPath, why.str());
+  } else if (state.time_s - best_progress_time > params.stuck_time_s + params.settle_time_s) {
+    why << "no progress for " << params.stuck_time_s << " s at " << state.progress_m << " m of "
+        << report.path_length_m << " m";
+    finish(MissionOutcome::kStuck, why.str());
+  } else if (state.time_s >= timeout_s) {
+    why << "time limit " << timeout_s << " s reached at " << state.progress_m << " m";
+    finish(MissionOutcome::kTimeout, why.str());
+  }
+}
+
+Simulation::Simulation(const worlds::World& world, const vehicles::VehicleSpec& vehicle,
+                       MissionPath path, const SimParams& params, const SimOutputs& outputs)
+    : impl_(std::make_unique<Impl>()) {
+  if (vehicle.drive == vehicles::DriveType::kLegged) {
+    throw InputError("vehicle '" + vehicle.name + "' (" + vehicle.source +
+                     ") is legged: the simulator drives wheeled (skid_steer, tracked) vehicles");
+  }
+  if (path.points.size() < 2) {
+    throw InputError("the path to simulate has " + std::to_string(path.points.size()) +
+                     " point(s): it needs at least two");
+  }
+  for (const Vec3& p : path.points) {
+    if (!p.allFinite()) throw InputError("the path to simulate has a non-finite point");
+  }
+  Impl& m = *impl_;
+  m.world = world;
+  m.vehicle = vehicle;
+  m.path = std::move(path);
+  m.params = params;
+  m.outputs = outputs;
+  m.bounds = world.grid.bounds();
+  m.cruise = std::min(params.cruise_speed_m_s, 0.8 * vehicle.max_speed_m_s());
+  m.goal_tol = std::max(params.goal_tolerance_m, vehicle.body.length_m / 2);
+  m.off_path = std::max(params.off_path_m, vehicle.track_m());
+  double length = 0.0;
+  for (std::size_t i = 1; i < m.path.points.size(); ++i) {
+    length += (m.path.points[i] - m.path.points[i - 1]).norm();
+  }
+  m.timeout_s =
+      params.timeout_s > 0 ? params.timeout_s : 30.0 + 3.0 * length / std::max(m.cruise, 0.05);
+  m.build();
+}
+
+Simulation::~Simulation() = default;
+
+bool Simulation::tick() {
+  if (impl_->state.finished) return false;
+  const auto t0 = std::chrono::steady_clock::now();
+  impl_->tick();
+  impl_->wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  impl_->report.wall_time_s = impl_->wall_s;
+  return !impl_->state.finished;
+}
+
+MissionReport Simulation::run() {
+  while (tick()) {
+  }
+  return report();
+}
+
+void Simulation::reset() {
+  impl_->model.reset();
+  impl_->physics.reset();
+  impl_->replay.reset();
+  impl_->build();
+}
+
+const SimState& Simulation::state() const { return impl_->state; }
+MissionReport Simulation::report() const { return impl_->report; }
+std::vector<Pose> Simulation::body_poses() const { return impl_->model->body_poses(); }
+
+MissionReport run_mission(const worlds::World& world, const vehicles::VehicleSpec& vehicle,
+                          const MissionPath& path, const SimParams& params,
+                          const SimOutputs& outputs) {
+  Simulation sim(world, vehicle, path, params, outputs);
+  return sim.run();
+}
+
+}  // namespace groundstar::sim

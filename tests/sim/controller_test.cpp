@@ -1,0 +1,78 @@
+#include "groundstar/sim/controller.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace groundstar::sim {
+namespace {
+
+TEST(PathTracker, ProjectsOntoTheClosestSegmentWithArcLength) {
+  PathTracker t({{0, 0, 0}, {2, 0, 0}, {2, 2, 0}});
+  EXPECT_DOUBLE_EQ(t.length_m(), 4.0);
+  const auto p = t.project({1.0, 0.3, 0});
+  EXPECT_NEAR(p.s_m, 1.0, 1e-12);
+  EXPECT_NEAR(p.cross_track_m, 0.3, 1e-12);
+  EXPECT_TRUE(t.point_at(3.0).isApprox(Vec3(2, 1, 0)));
+  EXPECT_TRUE(t.point_at(-1.0).isApprox(Vec3(0, 0, 0)));
+  EXPECT_TRUE(t.point_at(9.0).isApprox(Vec3(2, 2, 0)));
+}
+
+TEST(PathTracker, FollowsAHairpinInOrder) {
+  // Out along y = 0 and back along y = 0.4: near the turn both legs are close; the window
+  // keeps the projection on the leg the vehicle is driving.
+  PathTracker t({{0, 0, 0}, {5, 0, 0}, {5, 0.4, 0}, {0, 0.4, 0}});
+  double s = 0.0;
+  for (double x = 0.0; x <= 4.5; x += 0.25) s = t.project({x, 0.15, 0}).s_m;
+  EXPECT_NEAR(s, 4.5, 1e-9);  // still the outbound leg, though y = 0.15 is nearer 0.4 - 0.15?
+  const double back = t.project({4.0, 0.3, 0}).s_m;
+  EXPECT_GT(back, 5.4);  // now the return leg (0.1 from it, 0.3 from the outbound one)
+}
+
+TEST(PurePursuit, SteersTowardThePathAndSlowsBeforeAClimb) {
+  PathTracker path({{0, 0, 0}, {10, 0, 0}});
+  PurePursuit::Config c;
+  c.cruise_speed_m_s = 1.0;
+  c.climb_speed_m_s = 0.3;
+  c.climb_slowdown_m = 1.0;
+  c.accel_m_s2 = 100.0;  // no ramp-up, to see the regulation alone
+  PurePursuit pp(c, {{5.0, 0.1}});
+  PlanarState s;
+  s.position_m = {1.0, 0.5};  // left of the path: must turn right (negative curvature)
+  s.speed_m_s = 1.0;
+  const DriveCommand left = pp.update(s, 1.0, path, 0.1);
+  EXPECT_LT(left.curvature_1_m, 0.0);
+  EXPECT_FALSE(left.turn_in_place);
+  s.position_m = {4.5, 0.0};
+  const DriveCommand near_climb = pp.update(s, 4.5, path, 0.1);
+  EXPECT_NEAR(near_climb.speed_m_s, 0.3, 1e-12);
+  s.position_m = {2.0, 0.0};
+  EXPECT_NEAR(pp.update(s, 2.0, path, 0.1).speed_m_s, 1.0, 1e-12);
+}
+
+TEST(PurePursuit, TurnsInPlaceWhenFacingAway) {
+  PathTracker path({{0, 0, 0}, {10, 0, 0}});
+  PurePursuit pp(PurePursuit::Config{}, {});
+  PlanarState s;
+  s.yaw_rad = std::numbers::pi;  // facing -x
+  const DriveCommand cmd = pp.update(s, 0.0, path, 0.1);
+  EXPECT_TRUE(cmd.turn_in_place);
+  EXPECT_DOUBLE_EQ(cmd.speed_m_s, 0.0);
+}
+
+TEST(SkidSteer, WheelSpeedsFromSpeedAndCurvature) {
+  DriveCommand cmd;
+  cmd.speed_m_s = 1.0;
+  cmd.curvature_1_m = 0.5;  // turning left: right side faster
+  const WheelSpeeds w = skid_steer_wheel_speeds(cmd, 0.5, 0.1, 100.0);
+  EXPECT_NEAR(w.left_rad_s, (1.0 - 0.5 * 0.25) / 0.1, 1e-12);
+  EXPECT_NEAR(w.right_rad_s, (1.0 + 0.5 * 0.25) / 0.1, 1e-12);
+  // Capped together: the ratio (the curvature) survives.
+  const WheelSpeeds capped = skid_steer_wheel_speeds(cmd, 0.5, 0.1, 5.0);
+  EXPECT_NEAR(capped.right_rad_s, 5.0, 1e-12);
+  EXPECT_NEAR(capped.left_rad_s / capped.right_rad_s, w.left_rad_s / w.right_rad_s, 1e-12);
+}
+
+}  // namespace
+}  // namespace groundstar::sim

@@ -1,0 +1,204 @@
+#include "groundstar/sim/simulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <sstream>
+
+#include "groundstar/vehicles/vehicle.hpp"
+#include "groundstar/worlds/world.hpp"
+#include "support/test_util.hpp"
+
+namespace groundstar::sim {
+namespace {
+
+// A floor-only world, x in [0, 12], y in [0, 6].
+worlds::World flat_world() {
+  worlds::World w;
+  w.name = "flat";
+  w.source = "test:flat";
+  w.floor = true;
+  w.grid.origin_m = Vec3::Zero();
+  w.grid.resolution_m = 0.1;
+  w.grid.size_cells = {120, 60, 20};
+  return w;
+}
+
+MissionPath straight(const Vec3& a, const Vec3& b, double spacing = 0.1) {
+  MissionPath p;
+  const int n = std::max(1, int((b - a).norm() / spacing));
+  for (int i = 0; i <= n; ++i) p.points.push_back(a + (b - a) * (double(i) / n));
+  return p;
+}
+
+TEST(Simulation, VehicleAtRestStaysAtRest) {
+  const auto vehicle = vehicles::builtin_vehicle("ugv-small");
+  SimParams params;
+  params.settle_time_s = 10.5;  // brakes held for the whole run
+  params.timeout_s = 10.5;
+  Simulation sim(flat_world(), vehicle, straight({2, 3, 0}, {8, 3, 0}), params);
+  for (int i = 0; i < 60; ++i) sim.tick();  // settle 1 s
+  const Vec3 p0 = sim.state().chassis.position_m;
+  while (sim.tick()) {
+  }
+  const Vec3 p1 = sim.state().chassis.position_m;
+  EXPECT_LT((p1 - p0).norm(), 0.01)
+      << "drifted from " << p0.transpose() << " to " << p1.transpose();
+  EXPECT_NEAR(sim.state().roll_rad, 0.0, 0.01);
+  EXPECT_NEAR(sim.state().pitch_rad, 0.0, 0.01);
+}
+
+TEST(Simulation, FlatStraightDriveReachesTheGoal) {
+  for (const char* name : {"ugv-small", "ugv-large"}) {
+    const auto vehicle = vehicles::builtin_vehicle(name);
+    const MissionReport r = run_mission(flat_world(), vehicle, straight({2, 3, 0}, {10, 3, 0}));
+    EXPECT_EQ(r.outcome, MissionOutcome::kReached) << name << ": " << r.reason;
+    EXPECT_LT(r.cross_track_max_m, 0.1) << name;
+    EXPECT_LT(r.max_pitch_deg, 5.0) << name;
+    EXPECT_GT(r.distance_m, 7.0) << name;
+    EXPECT_LT(r.sim_time_s, 20.0) << name;
+  }
+}
+
+TEST(Simulation, TurnsAlongAnLShapedPath) {
+  const auto vehicle = vehicles::builtin_vehicle("ugv-small");
+  MissionPath p = straight({2, 1, 0}, {8, 1, 0});
+  const MissionPath leg = straight({8, 1, 0}, {8, 5, 0});
+  p.points.insert(p.points.end(), leg.points.begin() + 1, leg.points.end());
+  const MissionReport r = run_mission(flat_world(), vehicle, p);
+  EXPECT_EQ(r.outcome, MissionOutcome::kReached) << r.reason;
+  EXPECT_LT(r.cross_track_max_m, 0.6);
+}
+
+struct RunText {
+  MissionReport report;
+  std::string telemetry, replay;
+};
+
+RunText run_with_outputs(const worlds::World& world, const vehicles::VehicleSpec& v,
+                         const MissionPath& path) {
+  std::ostringstream tel, rep;
+  SimOutputs out;
+  out.telemetry_csv = &tel;
+  out.replay = &rep;
+  RunText r;
+  r.report = run_mission(world, v, path, {}, out);
+  r.telemetry = tel.str();
+  r.replay = rep.str();
+  return r;
+}
+
+// A step across the whole map: a platform of `height_m` from x = 5 on.
+worlds::World step_world(double height_m) {
+  worlds::World w = flat_world();
+  w.add_box(Vec3(8.5, 3, height_m / 2), Vec3(7, 6, height_m), 0.0, "step");
+  return w;
+}
+
+// The draped path over step_world: x 2 -> 8 at y = 3, up the step at x = 5 (arc length 3).
+// Like the planner's draped paths, the climb is a vertical segment.
+MissionPath step_path(double height_m) {
+  MissionPath p = straight({2, 3, 0}, {5, 3, 0});
+  for (const Vec3& q : straight({5, 3, height_m}, {8, 3, height_m}).points) p.points.push_back(q);
+  p.climbs.push_back({3.0, height_m});
+  return p;
+}
+
+TEST(Simulation, TwoRunsAreBitIdentical) {
+  const auto vehicle = vehicles::builtin_vehicle("ugv-small");
+  const MissionPath path = step_path(0.06);
+  const worlds::World world = step_world(0.06);
+  const RunText a = run_with_outputs(world, vehicle, path);
+  const RunText b = run_with_outputs(world, vehicle, path);
+  EXPECT_EQ(a.report.outcome, MissionOutcome::kReached) << a.report.reason;
+  EXPECT_EQ(a.telemetry, b.telemetry);
+  EXPECT_EQ(a.replay, b.replay);
+  EXPECT_EQ(a.report.sim_time_s, b.report.sim_time_s);
+  EXPECT_EQ(a.report.final_position_m, b.report.final_position_m);
+  EXPECT_GT(std::count(a.replay.begin(), a.replay.end(), '\n'), 100);
+}
+
+TEST(Simulation, ResetReplaysTheSameRun) {
+  const auto vehicle = vehicles::builtin_vehicle("ugv-small");
+  Simulation sim(flat_world(), vehicle, straight({2, 3, 0}, {6, 3, 0}));
+  const MissionReport first = sim.run();
+  sim.reset();
+  EXPECT_EQ(sim.state().time_s, 0.0);
+  const MissionReport second = sim.run();
+  EXPECT_EQ(first.outcome, MissionOutcome::kReached);
+  EXPECT_EQ(first.final_position_m, second.final_position_m);
+  EXPECT_EQ(first.steps, second.steps);
+}
+
+TEST(Simulation, ClimbsALowStepAndJudgesIt) {
+  const auto vehicle = vehicles::builtin_vehicle("ugv-small");
+  const MissionReport r = run_mission(step_world(0.06), vehicle, step_path(0.06));
+  EXPECT_EQ(r.outcome, MissionOutcome::kReached) << r.reason;
+  ASSERT_EQ(r.climbs.size(), 1u);
+  EXPECT_EQ(r.climbs[0].outcome, ClimbOutcome::kClimbed);
+  EXPECT_NEAR(r.climbs[0].achieved_height_m, 0.06, 0.01);
+  EXPECT_GT(r.climbs[0].time_s, 0.0);
+  EXPECT_GT(r.climbs[0].peak_torque_nm, 0.0);
+}
+
+TEST(Simulation, AStepTallerThanTheWheelsIsAFailedClimb) {
+  const auto vehicle = vehicles::builtin_vehicle("ugv-small");
+  const MissionReport r = run_mission(step_world(0.3), vehicle, step_path(0.3));
+  EXPECT_EQ(r.outcome, MissionOutcome::kStuck) << r.reason;
+  ASSERT_EQ(r.climbs.size(), 1u);
+  EXPECT_EQ(r.climbs[0].outcome, ClimbOutcome::kFailed);
+  EXPECT_LT(r.climbs[0].achieved_height_m, 0.15);
+}
+
+TEST(Simulation, APlanThroughAWallEndsStuckOrOffPathNeverACrash) {
+  const auto vehicle = vehicles::builtin_vehicle("ugv-small");
+  worlds::World w = flat_world();
+  w.add_box(Vec3(5, 3, 0.75), Vec3(0.2, 6, 1.5), 0.0, "wall");
+  for (bool boxes : {true, false}) {
+    SimParams p;
+    p.box_primitives = boxes;
+    const MissionReport r = run_mission(w, vehicle, straight({2, 3, 0}, {8, 3, 0}), p);
+    EXPECT_TRUE(r.outcome == MissionOutcome::kStuck || r.outcome == MissionOutcome::kOffPath)
+        << to_string(r.outcome) << ": " << r.reason;
+    EXPECT_LT(r.progress_m, 3.0);
+    EXPECT_GE(r.chassis_strikes + (r.time_at_torque_cap_s > 0 ? 1 : 0), 1);
+  }
+}
+
+TEST(Simulation, AClimbDrivenAroundIsBypassed) {
+  // The plan says "climb at 3 m" but there is nothing there: no wheel rises.
+  const auto vehicle = vehicles::builtin_vehicle("ugv-small");
+  MissionPath path = straight({2, 3, 0}, {8, 3, 0});
+  path.climbs.push_back({3.0, 0.1});
+  const MissionReport r = run_mission(flat_world(), vehicle, path);
+  EXPECT_EQ(r.outcome, MissionOutcome::kReached);
+  ASSERT_EQ(r.climbs.size(), 1u);
+  EXPECT_EQ(r.climbs[0].outcome, ClimbOutcome::kBypassed);
+}
+
+TEST(Simulation, DrivingOffTheMapIsFell) {
+  const auto vehicle = vehicles::builtin_vehicle("ugv-small");
+  worlds::World w = flat_world();
+  w.floor = false;  // nothing under the vehicle: it drops out of the map
+  SimParams p;
+  const MissionReport r = run_mission(w, vehicle, straight({2, 3, 0}, {8, 3, 0}), p);
+  EXPECT_EQ(r.outcome, MissionOutcome::kFell) << r.reason;
+}
+
+TEST(Simulation, RefusesLeggedVehiclesAndDegeneratePaths) {
+  using ::groundstar::testing::FailsWith;
+  EXPECT_TRUE(FailsWith(
+      [] {
+        Simulation(flat_world(), vehicles::builtin_vehicle("paper-robot"),
+                   straight({2, 3, 0}, {8, 3, 0}));
+      },
+      {"paper-robot", "legged"}));
+  MissionPath one;
+  one.points = {{1, 1, 0}};
+  EXPECT_TRUE(
+      FailsWith([&] { Simulation(flat_world(), vehicles::builtin_vehicle("ugv-small"), one); },
+                {"1 point(s)"}));
+}
+
+}  // namespace
+}  // namespace groundstar::sim
