@@ -17,14 +17,21 @@ $(BUILD_DIR)/CMakeCache.txt: | deps
 build: deps $(BUILD_DIR)/CMakeCache.txt
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 
-# The default mission: plan the built-in paper-s2 scene with both planners and compare.
+# The default mission: plan the built-in yard for ugv-small, drive the plan with the physics
+# vehicle and judge every climb; then the paper's comparison on paper-s2 and its Table 1.
+GS := $(BUILD_DIR)/apps/groundstar
 demo: build
 	@mkdir -p out
-	$(BUILD_DIR)/apps/groundstar plan paper-s2 --planner grid --json out/plan-grid.json
+	$(GS) plan yard --vehicle ugv-small --json out/plan.json
 	@echo
-	$(BUILD_DIR)/apps/groundstar plan paper-s2 --planner octree --json out/plan.json
+	$(GS) sim yard --vehicle ugv-small --plan out/plan.json --json out/report.json \
+	  --telemetry out/telemetry.csv --replay out/replay.jsonl
 	@echo
-	$(BUILD_DIR)/apps/groundstar bench paper --repeat 3 --json out/bench-paper.json
+	$(GS) plan paper-s2 --planner grid --json out/plan-paper-s2-grid.json
+	@echo
+	$(GS) plan paper-s2 --planner octree --json out/plan-paper-s2-octree.json
+	@echo
+	$(GS) bench paper --repeat 3 --json out/bench-paper.json
 
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
@@ -37,7 +44,8 @@ test-asan: deps
 	  ctest --output-on-failure -j $(JOBS)
 
 bench: build
-	$(BUILD_DIR)/apps/groundstar bench paper --repeat 9
+	$(GS) bench paper --repeat 9
+	$(GS) bench sim --repeat 5
 	$(BUILD_DIR)/bench/groundstar_microbench
 
 format:

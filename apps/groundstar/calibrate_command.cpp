@@ -20,7 +20,7 @@ namespace {
 struct CalibrateArgs {
   std::string vehicle, json;
   std::vector<double> speeds;
-  std::optional<double> margin;
+  std::optional<double> margin, step_tolerance, slope_tolerance;
   bool no_ramps = false;
 };
 
@@ -121,6 +121,10 @@ Runner add_calibrate_command(CLI::App& app) {
       ->delimiter(',');
   cmd->add_option("--margin", args->margin,
                   "Safety margin: suggested = margin x the physical maximum (default 0.95)");
+  cmd->add_option("--step-tolerance", args->step_tolerance,
+                  "Stop bisecting steps at this bracket width in m (default 0.002)");
+  cmd->add_option("--slope-tolerance", args->slope_tolerance,
+                  "Stop bisecting ramps at this bracket width in degrees (default 0.5)");
   cmd->add_flag("--no-ramps", args->no_ramps, "Calibrate steps only");
   return [args]() {
     if (!args->json.empty()) check_output_path(args->json);
@@ -137,6 +141,20 @@ Runner add_calibrate_command(CLI::App& app) {
         throw InputError("--margin = " + std::to_string(*args->margin) + ": must be in (0, 1]");
       }
       options.safety_margin = *args->margin;
+    }
+    if (args->step_tolerance) {
+      if (!(*args->step_tolerance >= 1e-4 && *args->step_tolerance <= 0.5)) {
+        throw InputError("--step-tolerance = " + std::to_string(*args->step_tolerance) +
+                         ": must be in [0.0001, 0.5] m");
+      }
+      options.step_tolerance_m = *args->step_tolerance;
+    }
+    if (args->slope_tolerance) {
+      if (!(*args->slope_tolerance >= 0.01 && *args->slope_tolerance <= 30.0)) {
+        throw InputError("--slope-tolerance = " + std::to_string(*args->slope_tolerance) +
+                         ": must be in [0.01, 30] degrees");
+      }
+      options.slope_tolerance_deg = *args->slope_tolerance;
     }
     options.ramps = !args->no_ramps;
     const sim::CalibrationResult result = sim::calibrate(vehicle, options);

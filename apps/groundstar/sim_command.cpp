@@ -80,6 +80,7 @@ Runner add_sim_command(CLI::App& app) {
     params.box_primitives = !args->mesh_collision;
 
     const Mission mission = load_mission(args->mission);
+    sim::require_simulable(mission.vehicle);
     nlohmann::json plan_info;
     sim::MissionPath path;
     if (!args->plan.empty()) {

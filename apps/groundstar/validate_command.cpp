@@ -106,9 +106,10 @@ Runner add_validate_command(CLI::App& app) {
   cmd->add_option("--max-step", args->max_step,
                   "Validate a candidate limit (m) instead of the vehicle's max_step_m");
   cmd->add_option("--cases", args->cases, "Step heights swept, 0.25x to 2x the limit (default 36)");
-  cmd->add_option("--resolution", args->resolution,
-                  "Planning grid resolution in m (default: at most min(0.01, limit / 10), dividing the "
-                  "limit into whole cells)");
+  cmd->add_option(
+      "--resolution", args->resolution,
+      "Planning grid resolution in m (default: at most min(0.01, limit / 10), dividing the "
+      "limit into whole cells)");
   cmd->add_option("--speed", args->speed,
                   "Approach speed in m/s (default 10 % of the top speed, calibrate's slowest)");
   return [args]() {

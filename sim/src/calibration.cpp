@@ -288,9 +288,8 @@ ValidationResult validate(const vehicles::VehicleSpec& vehicle, const Validation
                  ">= 0 and at most max_step_m");
   require_option(o.speed_m_s >= 0 && o.speed_m_s <= 100, "speed_m_s", o.speed_m_s,
                  "in [0, 100] m/s");
-  res.resolution_m = o.resolution_m > 0
-                         ? o.resolution_m
-                         : limit / std::max(10.0, std::ceil(limit / 0.01 - 1e-9));
+  res.resolution_m =
+      o.resolution_m > 0 ? o.resolution_m : limit / std::max(10.0, std::ceil(limit / 0.01 - 1e-9));
   res.speed_m_s = o.speed_m_s > 0 ? o.speed_m_s : default_calibration_speeds(vehicle).front();
   const SimParams params = trial_params(o.sim, res.speed_m_s);
 

@@ -145,13 +145,17 @@ void Simulation::Impl::build() {
   wo.box_primitives = params.box_primitives;
   wo.friction = params.world_friction;
   wo.solver_iterations = params.solver_iterations;
+  wo.solver_residual = params.solver_residual;
   physics = std::make_unique<detail::PhysicsWorld>(world, wo);
   model = detail::make_skid_steer(*physics, vehicle, path.points.front(), initial_yaw(path.points));
   tracker = std::make_unique<PathTracker>(path.points);
 
-  const double r = vehicle.wheels.radius_m, half_base = vehicle.wheelbase_m() / 2;
-  climb_before = half_base + r + 0.05;
-  climb_after = half_base + r + 0.05;
+  // The climb window spans from the first wheel touching the edge to the last one past it,
+  // for any crossing angle: the wheels' half-diagonal plus a radius either side.
+  const double reach = std::hypot(vehicle.wheelbase_m() / 2, vehicle.track_m() / 2) +
+                       vehicle.wheels.radius_m + 0.05;
+  climb_before = reach;
+  climb_after = reach;
   PurePursuit::Config pc;
   pc.cruise_speed_m_s = cruise;
   pc.climb_speed_m_s = std::min(params.climb_speed_m_s, cruise);
@@ -422,13 +426,17 @@ void Simulation::Impl::tick() {
   }
 }
 
-Simulation::Simulation(const worlds::World& world, const vehicles::VehicleSpec& vehicle,
-                       MissionPath path, const SimParams& params, const SimOutputs& outputs)
-    : impl_(std::make_unique<Impl>()) {
+void require_simulable(const vehicles::VehicleSpec& vehicle) {
   if (vehicle.drive == vehicles::DriveType::kLegged) {
     throw InputError("vehicle '" + vehicle.name + "' (" + vehicle.source +
                      ") is legged: the simulator drives wheeled (skid_steer, tracked) vehicles");
   }
+}
+
+Simulation::Simulation(const worlds::World& world, const vehicles::VehicleSpec& vehicle,
+                       MissionPath path, const SimParams& params, const SimOutputs& outputs)
+    : impl_(std::make_unique<Impl>()) {
+  require_simulable(vehicle);
   if (path.points.size() < 2) {
     throw InputError("the path to simulate has " + std::to_string(path.points.size()) +
                      " point(s): it needs at least two");

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "groundstar/planner/planner.hpp"
+#include "groundstar/vehicles/vehicle.hpp"
 #include "groundstar/worlds/builtin_scenes.hpp"
 #include "groundstar/worlds/primitives.hpp"
 
@@ -147,62 +148,37 @@ TEST_F(Yard, AVehicleThatClimbsPalletsTakesTheShorterGap) {
   EXPECT_TRUE(climbs_pallet);
 }
 
-// The yard is laid out for vehicles with a width, not only for points: with everything a
-// vehicle cannot climb grown by its footprint radius (ugv-small 0.355 m, ugv-large 0.65 m),
-// a point still finds a route of the same kind. At 0.1 m cells, to keep this quick: the
-// curb and the low step are still 1 cell, within both vehicles' step (1 and 2 cells), the
-// pallets 2 cells (only ugv-large's) and the deck 3 (neither's).
-//
-// Only the search is asserted (a route exists, and what it climbs), not that the draped path
-// is sound: the grown boxes' corners fall off the grid's cell planes, and there the drape
-// counts a limit violation wherever a diagonal move passes an obstacle's corner (graph points
-// are floats, so 8.075 m lands 4e-6 cells off the exact corner the walk tests with 1e-9), so
-// both planners may report kUnsoundPath. Tighten to kOk once the drape tolerates that.
-TEST_F(Yard, PassagesLeaveRoomForTheVehiclesWidth) {
-  const auto grown = [](double radius_m, double max_step_m) {
-    worlds::World w = *world_;
-    w.grid.resolution_m = 0.1;
-    w.grid.size_cells = {200, 200, 20};
-    for (const worlds::BoxObstacle& b : world_->boxes) {
-      if (!blocked(b) || 2 * b.half_extents_m.z() <= max_step_m) continue;
-      worlds::BoxSpec s;
-      s.center_m = b.center_m;
-      s.size_m = 2 * b.half_extents_m + Vec3(2 * radius_m, 2 * radius_m, 0);
-      w.add_part(worlds::make_box(s), "grown box");
+// The yard is laid out for vehicles with a width: with the built-in vehicles' footprints,
+// both planners find sound routes, and every point of the draped path keeps the footprint
+// radius (less a cell of quantisation) from everything the vehicle cannot climb.
+TEST_F(Yard, RoutesKeepTheVehiclesFootprintOffObstacles) {
+  for (const char* name : {"ugv-small", "ugv-large"}) {
+    const vehicles::PlannerLimits limits = vehicles::builtin_vehicle(name).limits;
+    ASSERT_GT(limits.footprint_radius_m, 0.3) << name;
+    for (const PlannerKind kind : {PlannerKind::kOctree, PlannerKind::kGrid}) {
+      PlannerParams params;
+      params.planner = kind;
+      const PlanResult r = plan(*map_, *world_->start_m, *world_->goal_m, limits, params);
+      ASSERT_EQ(r.status, PlanStatus::kOk) << name << " " << to_string(kind);
+      EXPECT_EQ(r.path.limit_violations, 0);
+      const double keep = limits.footprint_radius_m - world_->grid.resolution_m;
+      for (std::size_t i = 0; i + 1 < r.path.points.size(); ++i) {
+        const Vec3 a = r.path.points[i], b = r.path.points[i + 1];
+        const int n = 1 + static_cast<int>((b - a).norm() / 0.02);
+        for (int k = 0; k <= n; ++k) {
+          const Vec3 p = a + (b - a) * (double(k) / n);
+          for (const worlds::BoxObstacle& box : world_->boxes) {
+            if (2 * box.half_extents_m.z() <= limits.max_step_m || !blocked(box)) continue;
+            // Horizontal distance from p to the box (yaw 0 in the yard).
+            const Vec3 d = ((p - box.center_m).cwiseAbs() - box.half_extents_m).cwiseMax(0.0);
+            ASSERT_GE(std::hypot(d.x(), d.y()), keep)
+                << name << " " << to_string(kind) << ": path point (" << p.transpose()
+                << ") within " << keep << " m of the box at (" << box.center_m.transpose()
+                << ")";
+          }
+        }
+      }
     }
-    return w;
-  };
-  PlannerParams grid;  // the octree would fall back to it anyway (see above)
-  grid.planner = PlannerKind::kGrid;
-  const auto route_found = [](const PlanResult& r) {
-    return (r.status == PlanStatus::kOk || r.status == PlanStatus::kUnsoundPath) &&
-           !r.raw_path.empty();
-  };
-  // Whether the route climbs into the barrier's gap plugged by pallets (x 6..8 at y = 7).
-  const auto climbs_pallet_gap = [](const PlanResult& r) {
-    bool found = false;
-    for (const Climb& c : r.path.climbs) {
-      found |= c.from.x() > 6.0 && c.from.x() < 8.0 && std::abs(c.from.y() - 7.0) < 0.7;
-    }
-    return found;
-  };
-  {
-    const worlds::World w = grown(0.355, 0.12);
-    const PlanResult r = plan(PlanningMap::build(w), *w.start_m, *w.goal_m, ugv_small(), grid);
-    ASSERT_TRUE(route_found(r)) << to_string(r.status);
-    EXPECT_EQ(r.path.climbs.size(), 2u);  // the curb and the low step
-    for (const Climb& c : r.path.climbs) EXPECT_NEAR(c.height_m, 0.1, 1e-9);
-    EXPECT_FALSE(climbs_pallet_gap(r));
-  }
-  {
-    vehicles::PlannerLimits large;  // ugv-large
-    large.max_step_m = 0.25;
-    large.max_slope_deg = 25;
-    large.clearance_m = 0.8;
-    const worlds::World w = grown(0.65, large.max_step_m);
-    const PlanResult r = plan(PlanningMap::build(w), *w.start_m, *w.goal_m, large, grid);
-    ASSERT_TRUE(route_found(r)) << to_string(r.status);
-    EXPECT_TRUE(climbs_pallet_gap(r));
   }
 }
 

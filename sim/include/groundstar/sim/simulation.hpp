@@ -75,6 +75,10 @@ class Simulation {
   std::unique_ptr<Impl> impl_;
 };
 
+/// Throws InputError unless the simulator can drive `vehicle` (it drives wheeled vehicles:
+/// skid_steer and tracked, not legged ones). Call it before expensive work.
+void require_simulable(const vehicles::VehicleSpec& vehicle);
+
 /// Convenience: one run start to finish.
 MissionReport run_mission(const worlds::World& world, const vehicles::VehicleSpec& vehicle,
                           const MissionPath& path, const SimParams& params = {},

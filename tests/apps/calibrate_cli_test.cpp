@@ -1,0 +1,135 @@
+// End-to-end checks of `groundstar calibrate` and `groundstar validate`: exit codes, JSON
+// fields, bad input. Coarse settings keep each run to a few simulations.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "support/test_util.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Output {
+  int code = -1;
+  std::string out;  // stdout and stderr
+};
+
+Output run(const std::string& args) {
+  const std::string cmd = std::string(GS_CLI_PATH) + " " + args + " 2>&1";
+  Output r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), int(buf.size()), p)) r.out += buf.data();
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+nlohmann::json read_json(const fs::path& file) {
+  std::ifstream in(file);
+  return nlohmann::json::parse(in);
+}
+
+using CalibrateCli = ::groundstar::testing::TempDirTest;
+
+TEST_F(CalibrateCli, CalibrateWritesTheDocumentedJson) {
+  const fs::path json = dir_ / "cal.json";
+  const Output r =
+      run("calibrate --vehicle ugv-small --speeds 0.3 --step-tolerance 0.02 --slope-tolerance 5 "
+          "--json " +
+          json.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("limits:\n  max_step_m: "), std::string::npos) << r.out;
+  const auto j = read_json(json);
+  EXPECT_EQ(j["vehicle"], "ugv-small");
+  for (const char* key : {"max_step_m", "max_slope_deg", "suggested", "speeds", "runs",
+                          "wall_time_s", "sim_time_s", "safety_margin"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  const double max_step = j["max_step_m"].get<double>();
+  EXPECT_GT(max_step, 0.0);
+  EXPECT_LT(max_step, 0.15);  // below the wheel radius
+  EXPECT_GT(j["max_slope_deg"].get<double>(), 5.0);
+  EXPECT_LE(j["suggested"]["max_step_m"].get<double>(), max_step);
+  EXPECT_LE(j["suggested"]["max_slope_deg"].get<double>(), j["max_slope_deg"].get<double>());
+  ASSERT_EQ(j["speeds"].size(), 1u);
+  const auto& s = j["speeds"][0];
+  EXPECT_DOUBLE_EQ(s["speed_m_s"].get<double>(), 0.3);
+  for (const char* key : {"max_step_m", "max_slope_deg", "step", "slope", "runs", "wall_time_s"}) {
+    EXPECT_TRUE(s.contains(key)) << key;
+  }
+  EXPECT_EQ(j["runs"].get<int>(), s["runs"].get<int>());
+  EXPECT_LE(s["step"]["failed_m"].get<double>() - s["step"]["climbed_m"].get<double>(), 0.02);
+}
+
+TEST_F(CalibrateCli, ValidateWritesTheDocumentedJson) {
+  const fs::path json = dir_ / "val.json";
+  // Limit 0.08 m: 0.02 and 0.067 m are climbed by both, 0.113 and 0.16 m by neither.
+  const Output r =
+      run("validate --vehicle ugv-small --max-step 0.08 --cases 4 --json " + json.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("agreement 100.0 %"), std::string::npos) << r.out;
+  const auto j = read_json(json);
+  EXPECT_EQ(j["vehicle"], "ugv-small");
+  for (const char* key : {"agreement", "cases", "limits", "unsafe", "conservative"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_DOUBLE_EQ(j["limits"]["max_step_m"].get<double>(), 0.08);
+  EXPECT_DOUBLE_EQ(j["agreement"].get<double>(), 1.0);
+  EXPECT_EQ(j["unsafe"], 0);
+  EXPECT_EQ(j["conservative"], 0);
+  ASSERT_EQ(j["cases"].size(), 4u);
+  const char* planner[] = {"climb", "climb", "no_path", "no_path"};
+  const char* physics[] = {"climbed", "climbed", "failed", "failed"};
+  for (std::size_t i = 0; i < 4; ++i) {
+    const auto& c = j["cases"][i];
+    EXPECT_EQ(c["planner"], planner[i]) << i;
+    EXPECT_EQ(c["physics"], physics[i]) << i;
+    EXPECT_TRUE(c.contains("height_m"));
+  }
+  EXPECT_NEAR(j["cases"][0]["height_m"].get<double>(), 0.02, 1e-12);
+  EXPECT_NEAR(j["cases"][3]["height_m"].get<double>(), 0.16, 1e-12);
+}
+
+TEST_F(CalibrateCli, ValidateExitsThreeOnAnUnsafeLimit) {
+  // 0.2 m is beyond what ugv-small's 0.15 m wheels climb: the 0.167 m case is unsafe.
+  const Output r = run("validate --vehicle ugv-small --max-step 0.2 --cases 4");
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("UNSAFE"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("result    FAIL"), std::string::npos) << r.out;
+}
+
+TEST_F(CalibrateCli, BadInputExitsOneWithOneClearLine) {
+  struct Case {
+    std::string args, expect;
+  };
+  const Case cases[] = {
+      {"calibrate --vehicle no-such-vehicle", "no-such-vehicle"},
+      {"validate --vehicle no-such-vehicle", "no-such-vehicle"},
+      {"calibrate --vehicle paper-robot", "legged"},
+      {"validate --vehicle paper-robot", "legged"},
+      {"calibrate", "--vehicle"},
+      {"calibrate --vehicle ugv-small --margin 2", "--margin"},
+      {"calibrate --vehicle ugv-small --speeds 0", "--speeds"},
+      {"calibrate --vehicle ugv-small --json " + dir_.string(), "not a regular file"},
+      {"validate --vehicle ugv-small --max-step 0", "--max-step"},
+      {"validate --vehicle ugv-small --cases 1", "--cases"},
+  };
+  for (const Case& c : cases) {
+    const Output r = run(c.args);
+    EXPECT_EQ(r.code, 1) << c.args << "\n" << r.out;
+    EXPECT_NE(r.out.find(c.expect), std::string::npos) << c.args << "\n" << r.out;
+    EXPECT_EQ(r.out.find('\n'), r.out.size() - 1) << "not one line: " << c.args << "\n" << r.out;
+  }
+}
+
+}  // namespace
