@@ -8,6 +8,7 @@ add_library(groundstar_sim
   src/controller.cpp
   src/simulation.cpp
   src/replay.cpp
+  src/sim_params.cpp
   src/calibration.cpp
 )
 add_library(groundstar::sim ALIAS groundstar_sim)
@@ -15,5 +16,6 @@ target_include_directories(groundstar_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(groundstar_sim PUBLIC groundstar::planner groundstar::worlds
                                             groundstar::vehicles
-                                     PRIVATE PkgConfig::BULLET nlohmann_json::nlohmann_json)
+                                     PRIVATE PkgConfig::BULLET nlohmann_json::nlohmann_json
+                                             groundstar::yaml)
 groundstar_warnings(groundstar_sim)

@@ -63,7 +63,9 @@ Runner add_sim_command(CLI::App& app) {
     for (const std::string* f : {&args->json, &args->telemetry, &args->replay}) {
       if (!f->empty()) check_output_path(*f);
     }
-    sim::SimParams params;
+    const Mission mission = load_mission(args->mission);
+    sim::require_simulable(mission.vehicle);
+    sim::SimParams params = sim::parse_sim_params(mission.world.sim_yaml, mission.world.source);
     if (args->speed) {
       if (!(*args->speed > 0.0 && *args->speed <= 100.0)) {
         throw InputError("--speed = " + std::to_string(*args->speed) + ": must be in (0, 100] m/s");
@@ -77,10 +79,7 @@ Runner add_sim_command(CLI::App& app) {
       }
       params.timeout_s = *args->timeout;
     }
-    params.box_primitives = !args->mesh_collision;
-
-    const Mission mission = load_mission(args->mission);
-    sim::require_simulable(mission.vehicle);
+    if (args->mesh_collision) params.box_primitives = false;
     nlohmann::json plan_info;
     sim::MissionPath path;
     if (!args->plan.empty()) {

@@ -44,8 +44,9 @@ void require_option(bool ok, const std::string& field, double value, const std::
 // How the trial geometry fits the vehicle: its front (bumper or wheel) ahead of the chassis
 // centre, the goal tolerance the simulator uses, and the run-up to reach `speed`.
 struct Fit {
-  double front = 0.0;      // chassis centre to the foremost point (body or wheel)
-  double wheel_end = 0.0;  // chassis centre to the leading edge of the front wheels
+  double front = 0.0;         // chassis centre to the foremost point (body or wheel)
+  double wheel_end = 0.0;     // chassis centre to the leading edge of the front wheels
+  double climb_window = 0.0;  // how far past a step the simulator judges the climb
   double goal_tol = 0.0;
   double run_up = 0.0;
   double width = 0.0;
@@ -56,12 +57,14 @@ Fit fit(const vehicles::VehicleSpec& v, double speed_m_s) {
   Fit f;
   f.wheel_end = v.wheelbase_m() / 2 + v.wheels.radius_m;
   f.front = std::max(v.body.length_m / 2, f.wheel_end);
+  // As the simulator sizes it: the wheels' half-diagonal plus a radius and 5 cm.
+  f.climb_window = std::hypot(v.wheelbase_m() / 2, v.track_m() / 2) + v.wheels.radius_m + 0.05;
   f.goal_tol = std::max(defaults.goal_tolerance_m, v.body.length_m / 2);
   const double speed = std::min(speed_m_s, 0.8 * v.max_speed_m_s());
   f.run_up = std::max(0.5, speed * speed / (2 * defaults.accel_m_s2) + 0.3);
   const double footprint = v.limits.footprint_radius_m > 0 ? v.limits.footprint_radius_m
                                                            : v.default_footprint_radius_m();
-  f.width = std::max(2.0, 2 * (footprint + 0.5));
+  f.width = std::max(1.2, 2 * (footprint + 0.25));
   return f;
 }
 
@@ -116,9 +119,9 @@ worlds::StepSceneSpec trial_step_spec(const vehicles::VehicleSpec& vehicle, doub
   s.start_x_m = 0.5 + f.front;
   s.step_x_m = s.start_x_m + f.front + f.run_up;
   // Reached once the chassis centre is within goal_tol of the goal: by then the rear wheels
-  // stand 0.3 m onto the platform.
-  s.goal_x_m = s.step_x_m + f.goal_tol + f.wheel_end + 0.3;
-  s.length_m = s.goal_x_m + f.front + 0.5;
+  // stand 0.3 m onto the platform and the simulator has judged the climb.
+  s.goal_x_m = s.step_x_m + f.goal_tol + std::max(f.wheel_end + 0.3, f.climb_window + 0.1);
+  s.length_m = s.goal_x_m + f.front + 0.2;
   return s;
 }
 

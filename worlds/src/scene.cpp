@@ -284,7 +284,8 @@ World parse_scene(const fs::path& file, std::uint64_t max_cells) {
   // A future top-level section (e.g. dynamics/physics) is added to this list and parsed below.
   yaml::require_keys(
       root, ctx,
-      {"name", "map", "floor", "meshes", "primitives", "start_m", "goal_m", "vehicle", "planner"});
+      {"name", "map", "floor", "meshes", "primitives", "start_m", "goal_m", "vehicle", "planner",
+       "sim"});
   World world;
   world.source = name;
   world.name = yaml::get_string(root, ctx, "name", file.stem().string());
@@ -342,6 +343,13 @@ World parse_scene(const fs::path& file, std::uint64_t max_cells) {
                        ": expected a mapping");
     }
     world.planner_yaml = YAML::Dump(planner);
+  }
+  const YAML::Node sim = root["sim"];
+  if (sim && !sim.IsNull()) {
+    if (!sim.IsMap()) {
+      throw InputError(ctx.where("sim") + " = " + yaml::describe(sim) + ": expected a mapping");
+    }
+    world.sim_yaml = YAML::Dump(sim);
   }
 
   if (explicit_size) {

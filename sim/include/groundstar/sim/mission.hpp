@@ -73,6 +73,13 @@ struct SimParams {
   double replay_rate_hz = 30.0;
 };
 
+/// Parses a `sim:` mapping (YAML text, e.g. World::sim_yaml) over `defaults`. Keys:
+/// cruise_speed_m_s, climb_speed_m_s, solver_iterations, box_primitives, world_friction,
+/// timeout_s, goal_tolerance_m, stuck_time_s, tip_angle_deg, off_path_m, tilt_guard_deg,
+/// replay_rate_hz. Throws InputError naming `source`, the field and the value.
+SimParams parse_sim_params(const std::string& yaml_text, const std::string& source,
+                           SimParams defaults = {});
+
 struct ClimbVerdict {
   double at_m = 0.0;
   double planned_height_m = 0.0;

@@ -42,6 +42,7 @@ struct World {
   std::optional<Vec3> goal_m;
   std::string vehicle;       // built-in vehicle name or a vehicle file path; empty: default
   std::string planner_yaml;  // the scene's `planner:` section as YAML text; empty: defaults
+  std::string sim_yaml;      // the scene's `sim:` section (simulation settings); empty: defaults
 
   /// Appends a part to `mesh` and `parts`.
   void add_part(const TriangleMesh& part, std::string part_source, bool solid = true);
