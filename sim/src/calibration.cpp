@@ -29,14 +29,6 @@ std::string num(double v) {
   return s;
 }
 
-void require_wheeled(const vehicles::VehicleSpec& vehicle) {
-  if (vehicle.drive == vehicles::DriveType::kLegged) {
-    throw InputError("vehicle '" + vehicle.name + "' (" + vehicle.source +
-                     ") is legged: calibration drives wheeled (skid_steer, tracked) vehicles in "
-                     "the simulator");
-  }
-}
-
 void require_option(bool ok, const std::string& field, double value, const std::string& rule) {
   if (!ok) throw InputError("option '" + field + "' = " + num(value) + ": must be " + rule);
 }
@@ -184,7 +176,7 @@ TrialResult run_step_trial(const worlds::World& world, const worlds::StepSceneSp
 
 TrialResult run_step_trial(const vehicles::VehicleSpec& vehicle, double height_m, double speed_m_s,
                            const SimParams& base) {
-  require_wheeled(vehicle);
+  require_simulable(vehicle);
   const worlds::StepSceneSpec spec = trial_step_spec(vehicle, height_m, speed_m_s);
   return run_step_trial(worlds::make_step_scene(spec), spec, vehicle,
                         trial_params(base, speed_m_s));
@@ -192,7 +184,7 @@ TrialResult run_step_trial(const vehicles::VehicleSpec& vehicle, double height_m
 
 TrialResult run_ramp_trial(const vehicles::VehicleSpec& vehicle, double angle_deg, double speed_m_s,
                            const SimParams& base) {
-  require_wheeled(vehicle);
+  require_simulable(vehicle);
   const worlds::RampSceneSpec spec = trial_ramp_spec(vehicle, angle_deg, speed_m_s);
   const worlds::World world = worlds::make_ramp_scene(spec);
   TrialResult t;
@@ -210,7 +202,7 @@ std::vector<double> default_calibration_speeds(const vehicles::VehicleSpec& vehi
 
 CalibrationResult calibrate(const vehicles::VehicleSpec& vehicle,
                             const CalibrationOptions& options) {
-  require_wheeled(vehicle);
+  require_simulable(vehicle);
   const auto t0 = std::chrono::steady_clock::now();
   const CalibrationOptions& o = options;
   require_option(o.step_tolerance_m > 0, "step_tolerance_m", o.step_tolerance_m, "> 0");
@@ -272,8 +264,12 @@ CalibrationResult calibrate(const vehicles::VehicleSpec& vehicle,
   return res;
 }
 
+double default_validation_resolution(double max_step_m) {
+  return max_step_m / std::max(10.0, std::ceil(max_step_m / 0.01 - 1e-9));
+}
+
 ValidationResult validate(const vehicles::VehicleSpec& vehicle, const ValidationOptions& options) {
-  require_wheeled(vehicle);
+  require_simulable(vehicle);
   const auto t0 = std::chrono::steady_clock::now();
   const ValidationOptions& o = options;
   ValidationResult res;
@@ -291,8 +287,7 @@ ValidationResult validate(const vehicles::VehicleSpec& vehicle, const Validation
                  ">= 0 and at most max_step_m");
   require_option(o.speed_m_s >= 0 && o.speed_m_s <= 100, "speed_m_s", o.speed_m_s,
                  "in [0, 100] m/s");
-  res.resolution_m =
-      o.resolution_m > 0 ? o.resolution_m : limit / std::max(10.0, std::ceil(limit / 0.01 - 1e-9));
+  res.resolution_m = o.resolution_m > 0 ? o.resolution_m : default_validation_resolution(limit);
   res.speed_m_s = o.speed_m_s > 0 ? o.speed_m_s : default_calibration_speeds(vehicle).front();
   const SimParams params = trial_params(o.sim, res.speed_m_s);
 

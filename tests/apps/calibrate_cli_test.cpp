@@ -75,7 +75,8 @@ TEST_F(CalibrateCli, ValidateWritesTheDocumentedJson) {
   const fs::path json = dir_ / "val.json";
   // Limit 0.08 m: 0.02 and 0.067 m are climbed by both, 0.113 and 0.16 m by neither.
   const Output r =
-      run("validate --vehicle ugv-small --max-step 0.08 --cases 4 --json " + json.string());
+      run("validate --vehicle ugv-small --max-step 0.08 --cases 4 --resolution 0.02 --json " +
+          json.string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("agreement 100.0 %"), std::string::npos) << r.out;
   const auto j = read_json(json);
@@ -102,7 +103,7 @@ TEST_F(CalibrateCli, ValidateWritesTheDocumentedJson) {
 
 TEST_F(CalibrateCli, ValidateExitsThreeOnAnUnsafeLimit) {
   // 0.2 m is beyond what ugv-small's 0.15 m wheels climb: the 0.167 m case is unsafe.
-  const Output r = run("validate --vehicle ugv-small --max-step 0.2 --cases 4");
+  const Output r = run("validate --vehicle ugv-small --max-step 0.2 --cases 4 --resolution 0.05");
   EXPECT_EQ(r.code, 3) << r.out;
   EXPECT_NE(r.out.find("UNSAFE"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("result    FAIL"), std::string::npos) << r.out;

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -87,14 +88,20 @@ TEST_F(Calibration, ValidatesTheSuggestedLimit) {
   ValidationOptions o;
   o.limits = result_->suggested;
   o.speed_m_s = speed();
+  // Five cells per limit instead of the default ten, to keep the ASan build quick: with the
+  // limit a whole number of cells, the planner climbs a step exactly when h <= the limit
+  // (ceil(h / res) <= limit / res) at either resolution, so the decisions are the same.
+  o.resolution_m = result_->suggested.max_step_m / 5;
+  // Five cells per limit instead of the default ten, to keep the ASan build quick: with the
+  // limit a whole number of cells, the planner climbs a step exactly when h <= the limit
+  // (ceil(h / res) <= limit / res) at either resolution, so the decisions are the same.
+  o.resolution_m = result_->suggested.max_step_m / 5;
   const ValidationResult v = validate(*vehicle_, o);
   ASSERT_EQ(v.cases.size(), 36u);
   EXPECT_EQ(v.unsafe, 0);
   EXPECT_GE(v.agreement, 0.95);
   EXPECT_DOUBLE_EQ(v.limits.max_step_m, result_->suggested.max_step_m);
-  // The planner's quantised limit is the limit itself.
-  EXPECT_NEAR(v.limits.max_step_m / v.resolution_m,
-              std::round(v.limits.max_step_m / v.resolution_m), 1e-9);
+  EXPECT_DOUBLE_EQ(v.resolution_m, o.resolution_m);
   EXPECT_NEAR(v.cases.front().height_m, 0.25 * v.limits.max_step_m, 1e-12);
   EXPECT_NEAR(v.cases.back().height_m, 2.0 * v.limits.max_step_m, 1e-12);
   for (const ValidationCase& c : v.cases) {
@@ -103,6 +110,16 @@ TEST_F(Calibration, ValidatesTheSuggestedLimit) {
       EXPECT_GT(c.height_m, v.limits.max_step_m);
       EXPECT_LT(c.height_m, result_->speeds.front().step.failed + 0.005);
     }
+  }
+}
+
+TEST(CalibrationInput, DefaultValidationGridHoldsTheLimitInWholeCells) {
+  for (double limit : {0.05, 0.082, 0.12, 0.158, 0.25}) {
+    const double res = default_validation_resolution(limit);
+    EXPECT_LE(res, 0.01 + 1e-12) << limit;
+    EXPECT_LE(res, limit / 10 + 1e-12) << limit;
+    EXPECT_NEAR(limit / res, std::round(limit / res), 1e-9) << limit;
+    EXPECT_GT(res, 0.85 * std::min(0.01, limit / 10)) << limit;  // no finer than needed
   }
 }
 

@@ -20,14 +20,18 @@ TEST(PathTracker, ProjectsOntoTheClosestSegmentWithArcLength) {
 }
 
 TEST(PathTracker, FollowsAHairpinInOrder) {
-  // Out along y = 0 and back along y = 0.4: near the turn both legs are close; the window
-  // keeps the projection on the leg the vehicle is driving.
-  PathTracker t({{0, 0, 0}, {5, 0, 0}, {5, 0.4, 0}, {0, 0.4, 0}});
-  double s = 0.0;
-  for (double x = 0.0; x <= 4.5; x += 0.25) s = t.project({x, 0.15, 0}).s_m;
-  EXPECT_NEAR(s, 4.5, 1e-9);  // still the outbound leg, though y = 0.15 is nearer 0.4 - 0.15?
-  const double back = t.project({4.0, 0.3, 0}).s_m;
-  EXPECT_GT(back, 5.4);  // now the return leg (0.1 from it, 0.3 from the outbound one)
+  // Out along y = 0 and back along y = 0.4. Early on the outbound leg, a point nearer the
+  // return leg still projects onto the outbound one: the return leg's arc length there
+  // (about 19 m) lies far outside the window around the previous projection.
+  PathTracker t({{0, 0, 0}, {10, 0, 0}, {10, 0.4, 0}, {0, 0.4, 0}});
+  for (double x = 0.0; x <= 0.75; x += 0.25) t.project({x, 0.0, 0});
+  const auto p = t.project({1.0, 0.3, 0});
+  EXPECT_NEAR(p.s_m, 1.0, 1e-9);
+  EXPECT_NEAR(p.cross_track_m, 0.3, 1e-9);
+  // Driven round the turn, the projection follows onto the return leg.
+  for (double x = 1.0; x <= 9.75; x += 0.25) t.project({x, 0.0, 0});
+  t.project({10.0, 0.2, 0});
+  EXPECT_NEAR(t.project({9.0, 0.35, 0}).s_m, 11.4, 1e-9);
 }
 
 TEST(PurePursuit, SteersTowardThePathAndSlowsBeforeAClimb) {

@@ -109,8 +109,10 @@ struct SpeedCalibration {
 struct CalibrationResult {
   std::string vehicle;
   std::vector<SpeedCalibration> speeds;
-  double max_step_m = 0.0;            // the smallest of the speeds' largest climbed steps
-  double max_slope_deg = 0.0;         // the smallest of the speeds' steepest driven ramps
+  double max_step_m = 0.0;  // the smallest of the speeds' largest climbed steps
+  /// The smallest of the speeds' steepest driven ramps. With the default SimParams the
+  /// tilt guard (40 deg) sets it: the pitch overshoots the slope at the ramp's foot.
+  double max_slope_deg = 0.0;
   vehicles::PlannerLimits suggested;  // the vehicle's limits with max_step and slope replaced
   double safety_margin = 0.0;
   int runs = 0;
@@ -124,6 +126,12 @@ CalibrationResult calibrate(const vehicles::VehicleSpec& vehicle,
 
 // --- Validation --------------------------------------------------------------------------
 
+/// The coarsest resolution of at most min(0.01 m, max_step_m / 10) that divides max_step_m
+/// into whole cells, so the planner's quantised limit (floor(max_step_m / resolution)
+/// cells) is max_step_m exactly and a step of h (ceil(h / resolution) cells) is climbed
+/// exactly when h <= max_step_m.
+double default_validation_resolution(double max_step_m);
+
 struct ValidationOptions {
   /// The limits to validate; empty: the vehicle's own (a candidate limit otherwise).
   std::optional<vehicles::PlannerLimits> limits;
@@ -131,9 +139,7 @@ struct ValidationOptions {
   double from_fraction = 0.25;
   double to_fraction = 2.0;
   int cases = 36;
-  /// Planning grid resolution; 0: the coarsest resolution of at most min(0.01 m,
-  /// max_step_m / 10) that divides max_step_m into whole cells, so the planner's quantised
-  /// limit (floor(max_step_m / resolution) cells) is max_step_m exactly.
+  /// Planning grid resolution; 0: default_validation_resolution(max_step_m).
   double resolution_m = 0.0;
   /// Approach speed of the physical runs; 0: the slowest default calibration speed
   /// (default_calibration_speeds(vehicle).front()), the hardest approach calibrate measures
