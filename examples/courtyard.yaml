@@ -14,7 +14,7 @@ meshes:
     scale: [0.6, 2.0, 0.9]
     translation_m: [6.5, 4.5, 0]
 primitives:
-  - box: {min_m: [2.0, 0.0, 0.0], max_m: [2.3, 8.0, 0.10]}        # a 10 cm curb across the yard
+  - box: {min_m: [2.0, 0.0, 0.0], max_m: [2.3, 8.0, 0.05]}        # a 5 cm curb across the yard
   - ramp: {origin_m: [7.6, 1.5, 0], length_m: 1.5, width_m: 1.0, height_m: 0.3}
   - box: {min_m: [9.1, 1.0, 0], max_m: [10.0, 2.0, 0.3]}         # the ramp's landing
   - stairs: {origin_m: [5.0, 7.0, 0], steps: 3, step_height_m: 0.2, step_depth_m: 0.3, width_m: 1.0}

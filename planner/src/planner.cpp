@@ -396,8 +396,11 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
   // which the clearance check already keeps free.
   const auto tf = std::chrono::steady_clock::now();
   const double radius_cells = limits.footprint_radius_m / map.grid.resolution_m;
+  const CellLimits point = CellLimits::from(limits, map.grid.resolution_m);
   std::optional<FootprintMask> footprint;
-  if (radius_cells >= 0.5) footprint.emplace(map.voxels.occupancy, radius_cells);
+  if (radius_cells >= 0.5) {
+    footprint.emplace(map.voxels.occupancy, map.surfaces, point.max_step_cells, radius_cells);
+  }
   r.stats.footprint_ms = ms_since(tf);
   const CellLimits cl =
       CellLimits::from(limits, map.grid.resolution_m, footprint ? &*footprint : nullptr);

@@ -80,10 +80,10 @@ TEST_F(Cli, ExampleCourtyardClimbsTheCurbAndTakesTheRamp) {
   ASSERT_EQ(r.code, 0) << r.out;
   std::ifstream in(json);
   const auto j = nlohmann::json::parse(in);
-  ASSERT_EQ(j["climbs"].size(), 1u);  // the 10 cm curb; the ramp is a slope, the stairs too tall
-  EXPECT_NEAR(j["climbs"][0]["height_m"].get<double>(), 0.10, 1e-9);
+  ASSERT_EQ(j["climbs"].size(), 1u);  // the 5 cm curb; the ramp is a slope, the stairs too tall
+  EXPECT_NEAR(j["climbs"][0]["height_m"].get<double>(), 0.05, 1e-9);
   EXPECT_NEAR(j["path"].back()[2].get<double>(), 0.30, 1e-9);  // on the landing
-  EXPECT_LE(j["max_step_m"].get<double>(), 0.12);
+  EXPECT_LE(j["max_step_m"].get<double>(), 0.082);
 }
 
 TEST_F(Cli, JsonGoesThroughLinksAndNeverOverSpecialFiles) {

@@ -15,11 +15,12 @@
 namespace groundstar::planner {
 namespace {
 
-// ugv-small's planner limits (vehicles/data/ugv-small.yaml).
-vehicles::PlannerLimits ugv_small(double max_step_m = 0.12) {
+// ugv-small's planner limits (vehicles/data/ugv-small.yaml), planned as a point.
+constexpr double kSmallStep = 0.082;
+vehicles::PlannerLimits ugv_small(double max_step_m = kSmallStep) {
   vehicles::PlannerLimits l;
   l.max_step_m = max_step_m;
-  l.max_slope_deg = 25.0;
+  l.max_slope_deg = 33.5;
   l.clearance_m = 0.4;
   return l;
 }
@@ -49,10 +50,10 @@ TEST(MissionScenes, RampWithinTheSlopeLimitIsDriven) {
   const PlanResult r = plan_scene("ramp:15", ugv_small());
   ASSERT_EQ(r.status, PlanStatus::kOk);
   EXPECT_TRUE(r.path.climbs.empty());  // a slope, not a step
-  EXPECT_LE(r.path.max_step_m, 0.12);
+  EXPECT_LE(r.path.max_step_m, kSmallStep);
   EXPECT_NEAR(r.path.points.back().z(), 0.4, 1e-9);
   // Steeper than max_slope_deg: the platform is out of reach.
-  EXPECT_EQ(plan_scene("ramp:30", ugv_small()).status, PlanStatus::kNoPath);
+  EXPECT_EQ(plan_scene("ramp:40", ugv_small()).status, PlanStatus::kNoPath);
 }
 
 TEST(MissionScenes, StairsAreThreeClimbs) {
@@ -75,7 +76,7 @@ class Yard : public ::testing::Test {
     world_.reset();
   }
 
-  static PlanResult run(PlannerKind kind, double max_step_m = 0.12) {
+  static PlanResult run(PlannerKind kind, double max_step_m = kSmallStep) {
     PlannerParams p;
     p.planner = kind;
     return plan(*map_, *world_->start_m, *world_->goal_m, ugv_small(max_step_m), p);
@@ -87,7 +88,7 @@ class Yard : public ::testing::Test {
     const Vec3& g = *world_->goal_m;
     const Vec3 lo = b.center_m - b.half_extents_m, hi = b.center_m + b.half_extents_m;
     const bool under_goal = g.x() > lo.x() && g.x() < hi.x() && g.y() > lo.y() && g.y() < hi.y();
-    return 2 * b.half_extents_m.z() > 0.12 && !under_goal;
+    return 2 * b.half_extents_m.z() > kSmallStep && !under_goal;
   }
 
   // Every point of the draped path, sampled every 1 cm, lies outside the blocked boxes'
@@ -126,13 +127,13 @@ TEST_F(Yard, UgvSmallClimbsTheLowObstaclesAndGoesAroundTheRest) {
     EXPECT_EQ(r.path.climbs.size(), 2u);
     for (const Climb& c : r.path.climbs) {
       EXPECT_GT(c.height_m, 0.0);
-      EXPECT_LE(c.height_m, 0.12);
+      EXPECT_LE(c.height_m, kSmallStep);
     }
-    EXPECT_LE(r.path.max_step_m, 0.12);
+    EXPECT_LE(r.path.max_step_m, kSmallStep);
     // Up the ramp onto the deck.
     EXPECT_NEAR(r.path.points.back().z(), 0.3, 1e-9);
     expect_avoids_blocked_boxes(r.path);
-    // Nothing but the floor, the curb and step tops (0.10 m in cells), the ramp and the deck.
+    // Nothing but the floor, the curb and step tops (0.05 m), the ramp and the deck.
     for (const Vec3& p : r.path.points) EXPECT_LE(p.z(), 0.3 + 1e-9);
   }
 }

@@ -7,4 +7,6 @@ wheels: {count: 4, radius_m: 0.15, width_m: 0.08, mass_kg: 1.0, friction: 1.0, r
          wheelbase_m: 0.42}   # shorter than the track (0.53 m) so it can skid-turn
 suspension: {damping_ratio: 0.7, travel_m: 0.03}   # stiffness derived: sag = travel / 3
 motors: {max_torque_nm: 20, max_speed_rad_s: 12}    # per wheel; 1.8 m/s top speed
-limits: {max_step_m: 0.12, max_slope_deg: 25, clearance_m: 0.4}
+# From `groundstar calibrate --vehicle ugv-small`: it physically climbs 0.087 m steps at its
+# slowest approach (0.18 m/s) and 35.5 deg ramps; 95 % of that, rounded down.
+limits: {max_step_m: 0.082, max_slope_deg: 33.5, clearance_m: 0.4}

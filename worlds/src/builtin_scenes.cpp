@@ -173,7 +173,7 @@ double grid_width(const World& w) { return w.grid.size_cells[1] * w.grid.resolut
 // --- The yard -----------------------------------------------------------------------------
 
 constexpr double kYardSize = 20.0, kYardHeight = 2.0, kYardResolution = 0.05;
-constexpr double kWallH = 1.5, kCurbH = 0.06, kPalletH = 0.14, kLowStepH = 0.08, kDeckH = 0.3,
+constexpr double kWallH = 1.5, kCurbH = 0.05, kPalletH = 0.14, kLowStepH = 0.05, kDeckH = 0.3,
                  kYardRampDeg = 11.0;
 
 struct YardBox {
@@ -183,13 +183,13 @@ struct YardBox {
 };
 
 // The fixed layout (metres; start (1.5, 1.5) in the south-west, goal (18.5, 18.5, 0.3) on the
-// deck in the north-east). Heights at 0.05 m cells: curb and low step 2 cells (climbable with
-// ugv-small's 0.12 m = 2 cells), pallets 3 cells (not for ugv-small, yes for ugv-large's
-// 0.25 m), deck 6 cells, crates and walls never.
+// deck in the north-east). Heights at 0.05 m cells: curb and low step 1 cell (climbable with
+// ugv-small's calibrated 0.082 m = 1 cell), pallets 3 cells (not for ugv-small, yes for
+// ugv-large's 0.158 m = 3 cells), deck 6 cells, crates and walls never.
 //  - A wall (1.5 m, 0.2 m thick) crosses the whole yard at y = 7 with two 2 m gaps: the one
 //    on the straight line (x 6..8) is plugged by two pallets side by side, the one further
 //    east (x 12.5..14.5) by a curb. So ugv-small must detour east and climb the curb.
-//  - A low step (a slab 0.08 m high, y 10..12) crosses the whole yard: every route climbs on
+//  - A low step (a slab 0.05 m high, y 10..12) crosses the whole yard: every route climbs on
 //    and steps off it.
 //  - The deck (x 15..20, y 15..20, 0.3 m) is reachable only by an 11 degree ramp (1.5 m wide)
 //    rising along +y to its south edge at x = 16.75, or by climbing 0.3 m.
