@@ -27,6 +27,8 @@ PhysicsWorld::PhysicsWorld(const worlds::World& world, const PhysicsWorldOptions
                                                           solver_.get(), config_.get())) {
   gContactAddedCallback = adjust_internal_edge_contacts;
   dynamics_->setGravity(btVector3(0, 0, -9.81));
+  // Static bodies never move: only the vehicle's bounding boxes need refreshing each step.
+  dynamics_->setForceUpdateAllAabbs(false);
   btContactSolverInfo& info = dynamics_->getSolverInfo();
   info.m_numIterations = options.solver_iterations;
   info.m_splitImpulse = 1;  // penetration recovery without adding energy
