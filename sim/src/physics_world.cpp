@@ -32,9 +32,6 @@ PhysicsWorld::PhysicsWorld(const worlds::World& world, const PhysicsWorldOptions
   btContactSolverInfo& info = dynamics_->getSolverInfo();
   info.m_numIterations = options.solver_iterations;
   info.m_splitImpulse = 1;  // penetration recovery without adding energy
-  // Stop iterating once the impulses have converged (most steps on flat ground): same
-  // answer, a third less work; still deterministic.
-  info.m_leastSquaresResidualThreshold = options.solver_residual;
   const double friction = options.friction;
 
   if (world.floor) {

@@ -14,7 +14,6 @@ struct PhysicsWorldOptions {
   bool box_primitives = true;
   double friction = 1.0;
   int solver_iterations = 20;
-  double solver_residual = 1e-9;
 };
 
 /// Owns every Bullet object of the static scene and the dynamics world the vehicle joins.

@@ -145,7 +145,6 @@ void Simulation::Impl::build() {
   wo.box_primitives = params.box_primitives;
   wo.friction = params.world_friction;
   wo.solver_iterations = params.solver_iterations;
-  wo.solver_residual = params.solver_residual;
   physics = std::make_unique<detail::PhysicsWorld>(world, wo);
   model = detail::make_skid_steer(*physics, vehicle, path.points.front(), initial_yaw(path.points));
   tracker = std::make_unique<PathTracker>(path.points);

@@ -39,7 +39,6 @@ struct SimParams {
   // Physics.
   double time_step_s = 1.0 / 240.0;
   int solver_iterations = 20;
-  double solver_residual = 1e-9;  // iterations stop early once impulses change less
   int control_every_steps = 4;  // physics steps per control tick (60 Hz)
   double settle_time_s = 0.5;   // wheels braked while the suspension settles
   /// Scene boxes collide as exact boxes (false: as the same triangles the planner voxelised).
