@@ -33,6 +33,16 @@ std::string describe(const YAML::Node& node) {
   return "'" + s + "'";
 }
 
+YAML::Node load_section(const std::string& text, const std::string& file,
+                        std::string_view section) {
+  if (text.empty()) return YAML::Node();
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(file + ": field '" + std::string(section) + "': " + e.msg);
+  }
+}
+
 YAML::Node load_file(const std::string& file) {
   try {
     return YAML::LoadFile(file);

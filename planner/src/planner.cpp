@@ -104,13 +104,7 @@ NeighborMode parse_neighbors(std::string_view s, std::string_view what) {
 
 PlannerParams parse_planner_params(const std::string& yaml_text, const std::string& source,
                                    PlannerParams p) {
-  if (yaml_text.empty()) return p;
-  YAML::Node node;
-  try {
-    node = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(source + ": field 'planner': " + e.msg);
-  }
+  const YAML::Node node = yaml::load_section(yaml_text, source, "planner");
   if (node.IsNull()) return p;
   const yaml::Context ctx{source, "planner"};
   yaml::require_keys(node, ctx,

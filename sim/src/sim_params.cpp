@@ -21,13 +21,7 @@ void require_range(double v, double lo, double hi, const yaml::Context& ctx, con
 
 SimParams parse_sim_params(const std::string& yaml_text, const std::string& source,
                            SimParams p) {
-  if (yaml_text.empty()) return p;
-  YAML::Node node;
-  try {
-    node = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(source + ": field 'sim': " + e.msg);
-  }
+  const YAML::Node node = yaml::load_section(yaml_text, source, "sim");
   if (node.IsNull()) return p;
   const yaml::Context ctx{source, "sim"};
   yaml::require_keys(node, ctx,

@@ -1,38 +1,22 @@
 // End-to-end checks of the groundstar command line: exit codes, messages, JSON fields.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "support/cli.hpp"
 #include "support/test_util.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Output {
-  int code = -1;
-  std::string out;  // stdout and stderr
-};
-
-Output run(const std::string& args) {
-  const std::string cmd = std::string(GS_CLI_PATH) + " " + args + " 2>&1";
-  Output r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), int(buf.size()), p)) r.out += buf.data();
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using Output = ::groundstar::testing::CliOutput;
+constexpr auto& run = ::groundstar::testing::run_cli;
 
 using Cli = ::groundstar::testing::TempDirTest;
 

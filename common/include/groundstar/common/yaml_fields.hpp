@@ -24,6 +24,12 @@ struct Context {
 /// Parses a YAML file; throws InputError on unreadable files and syntax errors.
 YAML::Node load_file(const std::string& file);
 
+/// Parses a section a scene file kept as YAML text (World::planner_yaml, sim_yaml). Empty
+/// text or a null document gives a null node; a syntax error throws InputError naming
+/// `file` and the section.
+YAML::Node load_section(const std::string& text, const std::string& file,
+                        std::string_view section);
+
 /// Throws InputError unless `node` is a mapping whose keys are all in `allowed`.
 void require_keys(const YAML::Node& node, const Context& ctx,
                   std::initializer_list<std::string_view> allowed);
