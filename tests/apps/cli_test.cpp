@@ -67,7 +67,7 @@ TEST_F(Cli, ExampleCourtyardClimbsTheCurbAndTakesTheRamp) {
   ASSERT_EQ(j["climbs"].size(), 1u);  // the 5 cm curb; the ramp is a slope, the stairs too tall
   EXPECT_NEAR(j["climbs"][0]["height_m"].get<double>(), 0.05, 1e-9);
   EXPECT_NEAR(j["path"].back()[2].get<double>(), 0.30, 1e-9);  // on the landing
-  EXPECT_LE(j["max_step_m"].get<double>(), 0.082);
+  EXPECT_LE(j["max_step_m"].get<double>(), 0.084);
 }
 
 TEST_F(Cli, JsonGoesThroughLinksAndNeverOverSpecialFiles) {

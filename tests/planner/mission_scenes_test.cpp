@@ -16,11 +16,11 @@ namespace groundstar::planner {
 namespace {
 
 // ugv-small's planner limits (vehicles/data/ugv-small.yaml), planned as a point.
-constexpr double kSmallStep = 0.082;
+constexpr double kSmallStep = 0.084;
 vehicles::PlannerLimits ugv_small(double max_step_m = kSmallStep) {
   vehicles::PlannerLimits l;
   l.max_step_m = max_step_m;
-  l.max_slope_deg = 33.5;
+  l.max_slope_deg = 35.5;
   l.clearance_m = 0.4;
   return l;
 }

@@ -184,8 +184,8 @@ struct YardBox {
 
 // The fixed layout (metres; start (1.5, 1.5) in the south-west, goal (18.5, 18.5, 0.3) on the
 // deck in the north-east). Heights at 0.05 m cells: curb and low step 1 cell (climbable with
-// ugv-small's calibrated 0.082 m = 1 cell), pallets 3 cells (not for ugv-small, yes for
-// ugv-large's 0.158 m = 3 cells), deck 6 cells, crates and walls never.
+// ugv-small's calibrated 0.084 m = 1 cell), pallets 3 cells (not for ugv-small, yes for
+// ugv-large's 0.16 m = 3 cells), deck 6 cells, crates and walls never.
 //  - A wall (1.5 m, 0.2 m thick) crosses the whole yard at y = 7 with two 2 m gaps: the one
 //    on the straight line (x 6..8) is plugged by two pallets side by side, the one further
 //    east (x 12.5..14.5) by a curb. So ugv-small must detour east and climb the curb.

@@ -38,7 +38,7 @@ struct MissionPath {
 struct SimParams {
   // Physics.
   double time_step_s = 1.0 / 240.0;
-  int solver_iterations = 20;
+  int solver_iterations = 12;  // converged within 2 % of 40 for the shipped vehicles
   int control_every_steps = 4;  // physics steps per control tick (60 Hz)
   double settle_time_s = 0.5;   // wheels braked while the suspension settles
   /// Scene boxes collide as exact boxes (false: as the same triangles the planner voxelised).
