@@ -11,10 +11,17 @@ endif()
 
 option(GROUNDSTAR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GROUNDSTAR_SANITIZE "Build with ASan + UBSan" OFF)
+option(GROUNDSTAR_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; `make fuzz`)" OFF)
 
 include(cmake/Warnings.cmake)
 if(GROUNDSTAR_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(GROUNDSTAR_FUZZ)
+  # Coverage instrumentation everywhere; the fuzz targets link the libFuzzer runtime.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -31,12 +38,17 @@ add_subdirectory(worlds)
 add_subdirectory(vehicles)
 add_subdirectory(planner)
 add_subdirectory(sim)
+add_subdirectory(render)
 add_subdirectory(apps)
 
 if(GROUNDSTAR_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+
+if(GROUNDSTAR_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 find_package(benchmark QUIET)

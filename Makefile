@@ -1,10 +1,12 @@
 # groundstar: `make demo` and `make test` work on a fresh Debian 12 machine.
 BUILD_DIR ?= build
 ASAN_DIR ?= build-asan
+FUZZ_DIR ?= build-fuzz
+FUZZ_SECONDS ?= 30
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps build demo test test-asan bench clean format
+.PHONY: all deps build demo test test-asan fuzz bench clean format
 
 all: build
 
@@ -18,7 +20,8 @@ build: deps $(BUILD_DIR)/CMakeCache.txt
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 
 # The default mission: plan the built-in yard for ugv-small, drive the plan with the physics
-# vehicle and judge every climb; then the paper's comparison on paper-s2 and its Table 1.
+# vehicle and judge every climb; then the paper's comparison on paper-s2, its figures (octree
+# leaves, the Octree-A* path), the yard's elevation profile and replay video, and Table 1.
 GS := $(BUILD_DIR)/apps/groundstar
 demo: build
 	@mkdir -p out
@@ -30,6 +33,12 @@ demo: build
 	$(GS) plan paper-s2 --planner grid --json out/plan-paper-s2-grid.json
 	@echo
 	$(GS) plan paper-s2 --planner octree --json out/plan-paper-s2-octree.json
+	@echo
+	$(GS) render figure paper-s2 --show mesh,octree -o out/figure-octree.png
+	$(GS) render figure paper-s2 --plan out/plan-paper-s2-octree.json --show mesh,path,grid --camera top \
+	  -o out/figure-path.png
+	$(GS) render profile out/plan.json -o out/profile.png
+	$(GS) render replay out/replay.jsonl --camera chase -o out/replay.mp4
 	@echo
 	$(GS) bench paper --repeat 3 --json out/bench-paper.json
 
@@ -43,9 +52,36 @@ test-asan: deps
 	cd $(ASAN_DIR) && UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --output-on-failure -j $(JOBS)
 
+# libFuzzer (clang) targets in tests/fuzz, each run for FUZZ_SECONDS from its seed corpus
+# (tests/fuzz/corpus/<target>; new inputs go to $(FUZZ_DIR)/corpus). A crash, sanitizer
+# report, leak, 10 s input or 2 GiB RSS fails the target and leaves the input as
+# $(FUZZ_DIR)/<target>-crash-* (full log: $(FUZZ_DIR)/<target>.log); every target runs, then
+# `make fuzz` fails if any did.
+FUZZ_TARGETS := fuzz_scene fuzz_mesh fuzz_plan_json fuzz_replay
+fuzz: deps
+	cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+	  -DGROUNDSTAR_FUZZ=ON -DGROUNDSTAR_BUILD_TESTS=OFF $(CMAKE_FLAGS)
+	cmake --build $(FUZZ_DIR) -j $(JOBS) --target $(FUZZ_TARGETS)
+	@failed=""; for t in $(FUZZ_TARGETS); do \
+	  mkdir -p $(FUZZ_DIR)/corpus/$$t; \
+	  echo "== $$t: $(FUZZ_SECONDS) s"; \
+	  if LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp UBSAN_OPTIONS=print_stacktrace=1 \
+	    $(FUZZ_DIR)/tests/fuzz/$$t -max_total_time=$(FUZZ_SECONDS) -timeout=10 \
+	    -rss_limit_mb=2048 -max_len=16384 -print_final_stats=1 \
+	    -artifact_prefix=$(FUZZ_DIR)/$$t- $(FUZZ_DIR)/corpus/$$t \
+	    tests/fuzz/corpus/$${t#fuzz_} > $(FUZZ_DIR)/$$t.log 2>&1; then \
+	    grep -E '^#[0-9]+.*DONE|stat::number_of_executed_units|stat::average_exec_per_sec' \
+	      $(FUZZ_DIR)/$$t.log; \
+	  else \
+	    tail -n 40 $(FUZZ_DIR)/$$t.log; failed="$$failed $$t"; \
+	  fi; \
+	done; \
+	if [ -n "$$failed" ]; then echo "fuzz: findings in$$failed (see $(FUZZ_DIR)/)"; exit 1; fi
+
 bench: build
 	$(GS) bench paper --repeat 9
 	$(GS) bench sim --repeat 5
+	$(GS) bench render
 	$(BUILD_DIR)/bench/groundstar_microbench
 
 format:

@@ -10,8 +10,10 @@ add_executable(groundstar
   groundstar/sim_command.cpp
   groundstar/calibrate_command.cpp
   groundstar/validate_command.cpp
+  groundstar/render_command.cpp
+  groundstar/bench_render.cpp
 )
 target_include_directories(groundstar PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/groundstar)
-target_link_libraries(groundstar PRIVATE groundstar::sim groundstar::planner groundstar::worlds groundstar::vehicles
+target_link_libraries(groundstar PRIVATE groundstar::render groundstar::sim groundstar::planner groundstar::worlds groundstar::vehicles
                                          CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog)
 groundstar_warnings(groundstar)

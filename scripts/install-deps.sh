@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libassimp-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libbullet-dev
+  libosmesa6-dev libpng-dev ffmpeg
 )
 
 missing=()

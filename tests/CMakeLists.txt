@@ -23,9 +23,14 @@ gs_add_test(planner_tests
   SOURCES planner/surface_index_test.cpp planner/octree_test.cpp planner/search_test.cpp
           planner/drape_test.cpp planner/planner_test.cpp planner/mission_scenes_test.cpp
   LIBS groundstar::planner groundstar::worlds)
-gs_add_test(cli_tests SOURCES apps/cli_test.cpp apps/calibrate_cli_test.cpp apps/sim_command_test.cpp LIBS groundstar::common nlohmann_json::nlohmann_json)
+gs_add_test(cli_tests SOURCES apps/cli_test.cpp apps/calibrate_cli_test.cpp apps/sim_command_test.cpp
+          apps/bad_inputs_test.cpp LIBS groundstar::common nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests groundstar)
 gs_add_test(sim_tests
   SOURCES sim/simulation_test.cpp sim/replay_test.cpp sim/controller_test.cpp
           sim/calibration_test.cpp
   LIBS groundstar::sim)
+gs_add_test(render_tests
+  SOURCES render/render_test.cpp render/render_cli_test.cpp
+  LIBS groundstar::render groundstar::worlds)
+add_dependencies(render_tests groundstar)

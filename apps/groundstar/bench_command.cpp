@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 
+#include "bench_render.hpp"
 #include "bench_sim.hpp"
 #include "commands.hpp"
 #include "groundstar/common/error.hpp"
@@ -187,18 +188,19 @@ int run_paper(const BenchArgs& args) {
 Runner add_bench_command(CLI::App& app) {
   auto args = std::make_shared<BenchArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "bench", "Benchmarks (paper: the paper's Table 1; sim: simulation real-time factor)");
-  cmd->add_option("suite", args->suite, "Benchmark suite: paper | sim")->required();
+      "bench", "Benchmarks (paper: the paper's Table 1; sim: simulation real-time factor; render: frames/s)");
+  cmd->add_option("suite", args->suite, "Benchmark suite: paper | sim | render")->required();
   cmd->add_option("--repeat", args->repeat, "Runs per case; the median is reported");
   cmd->add_option("--json", args->json, "Write one record per case to FILE");
-  cmd->add_option("--scene", args->scene, "bench sim: the mission's scene (default yard)");
-  cmd->add_option("--vehicle", args->vehicle, "bench sim: the vehicle (default: the scene's)");
+  cmd->add_option("--scene", args->scene, "bench sim/render: the mission's scene (default yard)");
+  cmd->add_option("--vehicle", args->vehicle, "bench sim/render: the vehicle (default: the scene's)");
   return [args]() {
     if (args->suite == "paper") return run_paper(*args);
     if (args->suite == "sim") {
       return run_sim_bench({args->scene, args->vehicle, args->repeat, args->json});
     }
-    throw InputError("bench suite '" + args->suite + "': unknown (known: paper, sim)");
+    if (args->suite == "render") return run_render_bench({args->scene, args->vehicle, args->json});
+    throw InputError("bench suite '" + args->suite + "': unknown (known: paper, sim, render)");
   };
 }
 

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   const Runner sim = add_sim_command(app);
   const Runner calibrate = add_calibrate_command(app);
   const Runner validate = add_validate_command(app);
+  const Runner render = add_render_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -33,6 +34,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("sim")) return sim();
     if (app.got_subcommand("calibrate")) return calibrate();
     if (app.got_subcommand("validate")) return validate();
+    if (app.got_subcommand("render")) return render();
   } catch (const groundstar::InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;

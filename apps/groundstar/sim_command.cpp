@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <memory>
 #include <optional>
+#include <sstream>
 
 #include "commands.hpp"
 #include "groundstar/common/error.hpp"
@@ -95,6 +96,29 @@ Runner add_sim_command(CLI::App& app) {
       if (!plan.scene.empty() && plan.scene != mission.world.source) {
         spdlog::warn("{} was planned on '{}'; simulating it on '{}'", args->plan, plan.scene,
                      mission.world.source);
+      }
+      // A point outside this world's map cannot be driven here (a plan of another scene, or a
+      // hand-edited 1e300): refuse it as bad input, rather than simulating until the vehicle
+      // "falls" off the map or the physics goes non-finite on an infinite path length.
+      const Aabb bounds = mission.world.grid.bounds();
+      const Vec3 slack = Vec3::Constant(mission.world.grid.resolution_m);
+      for (std::size_t i = 0; i < plan.path.points.size(); ++i) {
+        const Vec3& p = plan.path.points[i];
+        if (((p - bounds.min).array() < -slack.array()).any() ||
+            ((p - bounds.max).array() > slack.array()).any()) {
+          std::ostringstream os;
+          const auto point = [&os](const Vec3& v) {
+            os << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
+          };
+          os << args->plan << ": path[" << i << "] = ";
+          point(p);
+          os << ": outside the map of " << mission.world.source << ", ";
+          point(bounds.min);
+          os << " .. ";
+          point(bounds.max);
+          os << " m; was it planned on another scene?";
+          throw InputError(os.str());
+        }
       }
       path = plan.path;
       plan_info = {

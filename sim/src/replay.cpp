@@ -1,9 +1,11 @@
 #include "groundstar/sim/replay.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <istream>
 #include <nlohmann/json.hpp>
 #include <ostream>
+#include <sstream>
 
 #include "groundstar/common/error.hpp"
 
@@ -133,6 +135,24 @@ ReplayReader::ReplayReader(std::istream& in, std::string source)
     throw fail("field 'rate_hz' must be a positive number");
   }
   if (header_.bodies.empty()) throw fail("field 'bodies' is empty");
+  // Sizes and points feed the renderer's geometry and camera: non-finite or non-positive
+  // values would draw nothing (or NaN matrices) without saying why.
+  const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
+  for (const ReplayBody& b : header_.bodies) {
+    const bool ok = b.shape == ReplayBody::Shape::kBox
+                        ? positive(b.half_extents_m.x()) && positive(b.half_extents_m.y()) &&
+                              positive(b.half_extents_m.z())
+                        : positive(b.radius_m) && positive(b.width_m);
+    if (!ok) throw fail("body '" + b.name + "': sizes must be finite and > 0");
+  }
+  for (const Vec3& p : header_.path) {
+    if (!p.allFinite()) throw fail("field 'path': non-finite point");
+  }
+  for (const PlannedClimb& c : header_.climbs) {
+    if (!std::isfinite(c.at_m) || !std::isfinite(c.height_m)) {
+      throw fail("field 'climbs': non-finite at_m or height_m");
+    }
+  }
 }
 
 bool ReplayReader::next(ReplayFrame& frame) {
@@ -154,6 +174,21 @@ bool ReplayReader::next(ReplayFrame& frame) {
     }
     try {
       frame.time_s = j.at("t").get<double>();
+      // Frames come every 1 / rate_hz s. Time must not run backwards or jump: a renderer
+      // resampling to another fps would otherwise draw (t_last - t_first) * fps frames, and a
+      // hand-edited t of 1e12 made `render replay --fps 10` run for ever.
+      if (!std::isfinite(frame.time_s)) throw fail("field 't' is not a finite number");
+      if (last_time_s_) {
+        const double gap = frame.time_s - *last_time_s_;
+        const double max_gap = std::max(1.0, 10.0 / header_.rate_hz);
+        if (gap < 0.0 || gap > max_gap) {
+          std::ostringstream os;
+          os << "field 't' = " << frame.time_s << " after " << *last_time_s_
+             << ": frames must be in time order, at most " << max_gap << " s apart";
+          throw fail(os.str());
+        }
+      }
+      last_time_s_ = frame.time_s;
       frame.speed_m_s = j.value("speed", 0.0);
       frame.climb = j.value("climb", -1);
       const json& poses = j.at("poses");
@@ -169,7 +204,9 @@ bool ReplayReader::next(ReplayFrame& frame) {
           if (!std::isfinite(x)) throw fail("non-finite pose");
         }
         frame.poses[i].position_m = Vec3(v[0], v[1], v[2]);
-        frame.poses[i].orientation = Eigen::Quaterniond(v[3], v[4], v[5], v[6]).normalized();
+        const Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
+        if (!(q.norm() > 1e-9)) throw fail("a pose's quaternion has zero length");
+        frame.poses[i].orientation = q.normalized();
       }
     } catch (const json::exception& e) {
       throw fail(std::string("bad frame: ") + e.what());

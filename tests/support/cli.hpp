@@ -14,9 +14,9 @@ struct CliOutput {
   std::string out;  // stdout and stderr
 };
 
-/// `args` go through the shell as written; stderr is merged into `out`.
-inline CliOutput run_cli(const std::string& args) {
-  const std::string cmd = std::string(GS_CLI_PATH) + " " + args + " 2>&1";
+/// Runs `prefix GS_CLI_PATH args` through the shell; stderr is merged into `out`.
+inline CliOutput run_cli_prefixed(const std::string& prefix, const std::string& args) {
+  const std::string cmd = prefix + std::string(GS_CLI_PATH) + " " + args + " 2>&1";
   CliOutput r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
@@ -25,6 +25,14 @@ inline CliOutput run_cli(const std::string& args) {
   const int status = pclose(p);
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+/// `args` go through the shell as written; stderr is merged into `out`.
+inline CliOutput run_cli(const std::string& args) { return run_cli_prefixed("", args); }
+
+/// As run_cli, but killed after `seconds` (coreutils timeout): code 124 means it timed out.
+inline CliOutput run_cli_timeout(int seconds, const std::string& args) {
+  return run_cli_prefixed("timeout -k 5 " + std::to_string(seconds) + " ", args);
 }
 
 }  // namespace groundstar::testing

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
@@ -41,9 +42,11 @@ class TempDirTest : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = std::filesystem::temp_directory_path() /
-           ("gs_" + std::string(info->test_suite_name()) + "_" + std::string(info->name()) + "_" +
-            std::to_string(::getpid()));
+    std::string name = "gs_" + std::string(info->test_suite_name()) + "_" +
+                       std::string(info->name()) + "_" + std::to_string(::getpid());
+    // Parameterised tests are named "Prefix/Suite" and "Test/param": keep it one directory.
+    std::replace(name.begin(), name.end(), '/', '_');
+    dir_ = std::filesystem::temp_directory_path() / name;
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
   }

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <system_error>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "groundstar/common/error.hpp"
 
@@ -95,7 +96,26 @@ bool degenerate(const std::vector<Vec3>& v, const std::array<std::uint32_t, 3>& 
   return e1.cross(e2).norm() <= 1e-12 * longest;
 }
 
-// Joins equal positions, drops degenerate triangles and unreferenced vertices.
+// A triangle's corners rotated so the smallest index leads: the same key for the same
+// triangle with the same winding, a different key for the opposite winding.
+struct TriangleKeyHash {
+  std::size_t operator()(const std::array<std::uint32_t, 3>& t) const {
+    std::uint64_t h = 1469598103934665603ull;
+    for (std::uint32_t i : t) h = (h ^ i) * 1099511628211ull;
+    return static_cast<std::size_t>(h);
+  }
+};
+std::array<std::uint32_t, 3> rotated_key(const std::array<std::uint32_t, 3>& t) {
+  const int lead = t[0] <= t[1] && t[0] <= t[2] ? 0 : (t[1] <= t[2] ? 1 : 2);
+  return {t[std::size_t(lead)], t[std::size_t((lead + 1) % 3)], t[std::size_t((lead + 2) % 3)]};
+}
+
+// Joins equal positions, drops degenerate triangles, repeated copies of a triangle and
+// unreferenced vertices. Copies (same corners, same winding) are a doubled face, not more
+// surface: a file of 10^6 copies of one quad made the voxeliser's solid fill store 10^6
+// crossings per column (out of memory after minutes), and an even number of copies cancelled
+// out in the parity fill, so the surface vanished. The same corners with the opposite winding
+// are two solids touching and are both kept.
 TriangleMesh weld_and_clean(const TriangleMesh& in, MeshLoadStats& stats) {
   std::unordered_map<PositionKey, std::uint32_t, PositionKeyHash> first;
   first.reserve(in.vertices.size());
@@ -106,11 +126,17 @@ TriangleMesh weld_and_clean(const TriangleMesh& in, MeshLoadStats& stats) {
     if (!inserted) ++stats.vertices_welded;
   }
   std::vector<std::uint32_t> remap(in.vertices.size(), UINT32_MAX);
+  std::unordered_set<std::array<std::uint32_t, 3>, TriangleKeyHash> seen;
+  seen.reserve(in.triangles.size());
   TriangleMesh out;
   for (const auto& t : in.triangles) {
     const std::array<std::uint32_t, 3> c{canonical[t[0]], canonical[t[1]], canonical[t[2]]};
     if (degenerate(in.vertices, c)) {
       ++stats.degenerate_dropped;
+      continue;
+    }
+    if (!seen.insert(rotated_key(c)).second) {
+      ++stats.duplicates_dropped;
       continue;
     }
     std::array<std::uint32_t, 3> o{};

@@ -1,6 +1,7 @@
 #include "groundstar/worlds/scene.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <climits>
 #include <cmath>
@@ -105,21 +106,38 @@ std::array<std::int32_t, 3> get_size_cells(const YAML::Node& node, const Context
   return out;
 }
 
-// Throws, saying how large the grid is, unless it fits in `max_cells`.
-void check_grid_size(const GridSpec& g, std::uint64_t max_cells, const std::string& source,
-                     const std::string& hint) {
-  const std::uint64_t cells = g.cell_count();
-  if (cells <= max_cells) return;
+// Throws, saying how large the grid is, unless it fits in `max_cells`. The sizes are doubles:
+// the product of three int32 sizes overflows 64 bits (GridSpec::cell_count() wraps, so
+// [4194304, 4194304, 1048576] counted 0 cells and passed), and a resolution override may ask
+// for more than INT32_MAX cells a side, which the message must report truly, not clamped.
+void check_cell_counts(const std::array<double, 3>& n, std::uint64_t max_cells,
+                       const std::string& source, const std::string& hint) {
+  const double cells = n[0] * n[1] * n[2];
+  // UINT64_MAX means "no limit yet" (load_world checks after a resolution override).
+  if (max_cells == UINT64_MAX || cells <= double(max_cells)) return;
   // Bytes as VoxelGrid stores them: each x row padded to whole 64-bit words.
-  const double row_bytes = 8.0 * std::ceil(g.size_cells[0] / 64.0);
-  const double bytes = row_bytes * g.size_cells[1] * double(g.size_cells[2]);
-  char gib[32];
-  std::snprintf(gib, sizeof gib, "%.1f", bytes / double(1ull << 30));
-  throw InputError(source + ": map of " + std::to_string(g.size_cells[0]) + " x " +
-                   std::to_string(g.size_cells[1]) + " x " + std::to_string(g.size_cells[2]) +
-                   " cells (" + sci(double(cells)) + " cells, " + gib +
+  const double bytes = 8.0 * std::ceil(n[0] / 64.0) * n[1] * n[2];
+  const double gib = bytes / double(1ull << 30);
+  char gib_text[32];
+  if (gib < 1e6) {
+    std::snprintf(gib_text, sizeof gib_text, "%.1f", gib);
+  } else {
+    std::snprintf(gib_text, sizeof gib_text, "%s", sci(gib).c_str());
+  }
+  // Whole numbers while they fit an int32 size; beyond that (only from an override) "1.0e10".
+  const auto size = [](double v) {
+    return v <= double(INT32_MAX) ? std::to_string(static_cast<long long>(v)) : sci(v);
+  };
+  throw InputError(source + ": map of " + size(n[0]) + " x " + size(n[1]) + " x " + size(n[2]) +
+                   " cells (" + sci(cells) + " cells, " + gib_text +
                    " GiB as a dense bit grid) exceeds the limit of " + sci(double(max_cells)) +
                    " cells; " + hint);
+}
+
+void check_grid_size(const GridSpec& g, std::uint64_t max_cells, const std::string& source,
+                     const std::string& hint) {
+  check_cell_counts({double(g.size_cells[0]), double(g.size_cells[1]), double(g.size_cells[2])},
+                    max_cells, source, hint);
 }
 
 void check_inside(const std::optional<Vec3>& p, const GridSpec& g, const std::string& where) {
@@ -150,8 +168,12 @@ void parse_mesh_item(const YAML::Node& item, const Context& ctx, const fs::path&
   const fs::path path = relative_to(scene_file, file);
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) {
-    throw InputError(ctx.where("file") + " = '" + file +
-                     "': cannot open file (no such file: " + path.string() + ")");
+    // Say what is there instead: "no such file" for a directory sends users looking for typos.
+    const char* why = fs::is_directory(path, ec) ? "it is a directory"
+                      : fs::exists(path, ec)     ? "not a regular file"
+                                                 : "no such file";
+    throw InputError(ctx.where("file") + " = '" + file + "': cannot open file (" + why + ": " +
+                     path.string() + ")");
   }
 
   MeshTransform t;
@@ -282,10 +304,9 @@ World parse_scene(const fs::path& file, std::uint64_t max_cells) {
   const YAML::Node root = yaml::load_file(name);
   const Context ctx{name, ""};
   // A future top-level section (e.g. dynamics/physics) is added to this list and parsed below.
-  yaml::require_keys(
-      root, ctx,
-      {"name", "map", "floor", "meshes", "primitives", "start_m", "goal_m", "vehicle", "planner",
-       "sim"});
+  yaml::require_keys(root, ctx,
+                     {"name", "map", "floor", "meshes", "primitives", "start_m", "goal_m",
+                      "vehicle", "planner", "sim"});
   World world;
   world.source = name;
   world.name = yaml::get_string(root, ctx, "name", file.stem().string());
@@ -328,8 +349,11 @@ World parse_scene(const fs::path& file, std::uint64_t max_cells) {
     const fs::path vp = relative_to(file, vehicle);
     std::error_code ec;
     if (!fs::is_regular_file(vp, ec)) {
-      throw InputError(ctx.where("vehicle") + " = '" + vehicle +
-                       "': cannot open file (no such file: " + vp.string() + ")");
+      const char* why = fs::is_directory(vp, ec) ? "it is a directory"
+                        : fs::exists(vp, ec)     ? "not a regular file"
+                                                 : "no such file";
+      throw InputError(ctx.where("vehicle") + " = '" + vehicle + "': cannot open file (" + why +
+                       ": " + vp.string() + ")");
     }
     world.vehicle = vp.string();
   } else {
@@ -406,15 +430,17 @@ World load_bare_mesh(const fs::path& file, const LoadOptions& options) {
   return world;
 }
 
-// Keeps the origin (and so the floor) and covers at least the same extent.
-void refit_resolution(GridSpec& g, double res) {
+// Keeps the origin (and so the floor) and covers at least the same extent. Returns the cell
+// counts before clamping to int32, for check_cell_counts to report the true size.
+std::array<double, 3> refit_resolution(GridSpec& g, double res) {
   const Vec3 extent = g.bounds().size();
-  for (int i = 0; i < 3; ++i) {
-    const double n = cells_for(extent[i], res);
-    g.size_cells[static_cast<std::size_t>(i)] =
-        static_cast<std::int32_t>(std::clamp(n, 1.0, double(INT32_MAX)));
+  std::array<double, 3> wanted{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    wanted[i] = std::max(1.0, cells_for(extent[static_cast<int>(i)], res));
+    g.size_cells[i] = static_cast<std::int32_t>(std::min(wanted[i], double(INT32_MAX)));
   }
   g.resolution_m = res;
+  return wanted;
 }
 
 }  // namespace
@@ -457,10 +483,11 @@ World load_world(const std::string& scene, const LoadOptions& options) {
       fitted_at_override = true;
     }
   }
-  if (options.resolution_m && !fitted_at_override) {
-    refit_resolution(world.grid, *options.resolution_m);
-  }
   const std::string source = world.source.empty() ? scene : world.source;
+  if (options.resolution_m && !fitted_at_override) {
+    check_cell_counts(refit_resolution(world.grid, *options.resolution_m), options.max_cells,
+                      source, hint);
+  }
   check_grid_size(world.grid, options.max_cells, source, hint);
   check_inside(world.start_m, world.grid, source + ": start_m");
   check_inside(world.goal_m, world.grid, source + ": goal_m");

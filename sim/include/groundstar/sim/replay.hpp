@@ -82,6 +82,7 @@ class ReplayReader {
   int line_ = 0;
   ReplayHeader header_;
   std::optional<ReplayEnd> end_;
+  std::optional<double> last_time_s_;  // the previous frame's time, for the order check
 };
 
 }  // namespace groundstar::sim

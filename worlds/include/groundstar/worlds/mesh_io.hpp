@@ -33,6 +33,7 @@ struct MeshLoadStats {
   std::size_t input_triangles = 0;     // triangles assimp delivered
   std::size_t degenerate_dropped = 0;  // zero-area or repeated-corner triangles removed
   std::size_t vertices_welded = 0;     // duplicate positions joined (e.g. per-face normals)
+  std::size_t duplicates_dropped = 0;  // copies of a triangle with the same corners and winding
 };
 /// As above, and reports the repairs in `stats`. Vertices at exactly the same position are
 /// always joined, so a closed solid stays closed even if the file split it by normals or UVs.

@@ -1,0 +1,74 @@
+#pragma once
+// What the renderer draws, as plain data: triangles, an optional floor, octree leaves, a
+// path coloured by segment kind, start and goal markers and the vehicle's bodies. Built
+// from a World, an Octree and a plan (the CLI converts plan files to PathSegment lists).
+
+#include <optional>
+#include <vector>
+
+#include "groundstar/common/geometry.hpp"
+#include "groundstar/sim/replay.hpp"
+#include "groundstar/worlds/mesh.hpp"
+
+namespace groundstar::planner {
+class Octree;
+}
+namespace groundstar::worlds {
+struct World;
+struct GridSpec;
+}  // namespace groundstar::worlds
+
+namespace groundstar::render {
+
+/// The paper's colours: red on the ground, black on obstacles; climbs and descents stand out.
+enum class PathKind { kGround, kObstacle, kClimb, kDescent };
+
+struct PathSegment {
+  Vec3 from = Vec3::Zero();
+  Vec3 to = Vec3::Zero();
+  PathKind kind = PathKind::kGround;
+};
+
+/// A free octree leaf's box, with its level (size 2^level cells) for colouring.
+struct LeafBox {
+  Aabb box;
+  int level = 0;
+};
+
+struct SceneDesc {
+  worlds::TriangleMesh mesh;      // obstacles and terrain, drawn grey
+  std::optional<double> floor_z;  // an infinite floor, drawn over floor_area
+  Aabb floor_area;                // x-y extent of the floor (z ignored)
+  double grid_step_m = 0.0;       // floor grid spacing; 0: chosen from the floor's size
+  std::vector<LeafBox> leaves;
+  int max_leaf_level = 0;  // for the colour scale
+  std::vector<PathSegment> path;
+  std::optional<Vec3> start, goal;
+  std::vector<sim::ReplayBody> bodies;  // posed per frame
+
+  /// Everything static that is drawn (mesh, floor area, path, markers, leaves).
+  Aabb bounds() const;
+};
+
+/// What a figure shows (`--show mesh,octree,path,grid`).
+struct Layers {
+  bool mesh = true;
+  bool floor = true;  // the floor plane itself, whenever the scene has one
+  bool grid = true;   // grid lines on the floor
+  bool octree = false;
+  bool path = true;  // path and start/goal markers
+};
+
+/// The world's mesh, floor and start/goal. The floor area is the grid's x-y extent.
+SceneDesc scene_from_world(const worlds::World& world);
+
+/// Every free leaf of `octree` inside `grid` (leaves in the padding are occupied).
+std::vector<LeafBox> free_leaf_boxes(const planner::Octree& octree, const worlds::GridSpec& grid);
+
+/// Segments for a path without kinds (a replay's): vertical changes of more than
+/// `step_m` become climbs or descents; flat parts are ground within `step_m` of `floor_z`
+/// (or everywhere without a floor), else obstacle.
+std::vector<PathSegment> classify_path(const std::vector<Vec3>& points,
+                                       std::optional<double> floor_z, double step_m = 0.01);
+
+}  // namespace groundstar::render

@@ -1,0 +1,3 @@
+map: {resolution_m: 0.5, size_cells: [20, 20, 10]}
+start_m: [1, 1, 0]
+goal_m: [8, 8, 0]

@@ -1,0 +1,4 @@
+map: {resolution_m: 0.5, size_cells: [2147483647, 2147483647, 2147483647]}
+floor: true
+start_m: [1, 1, 0]
+goal_m: [8, 8, 0]

@@ -1,0 +1,2 @@
+map: {resolution_m: 0.5
+floor: [true

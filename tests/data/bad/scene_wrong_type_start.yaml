@@ -1,0 +1,4 @@
+map: {resolution_m: 0.5, size_cells: [20, 20, 10]}
+floor: true
+start_m: [1, 1]
+goal_m: [8, 8, 0]

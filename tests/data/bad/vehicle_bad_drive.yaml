@@ -1,0 +1,2 @@
+name: v
+drive: hover

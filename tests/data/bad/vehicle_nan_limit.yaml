@@ -1,0 +1,2 @@
+name: v
+limits: {max_step_m: .nan}

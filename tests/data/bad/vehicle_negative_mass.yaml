@@ -1,0 +1,2 @@
+name: v
+body: {mass_kg: -30}

@@ -1,0 +1,1 @@
+body: {length_m: 0.6}

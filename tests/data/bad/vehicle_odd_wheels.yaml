@@ -1,0 +1,2 @@
+name: v
+wheels: {count: 3}

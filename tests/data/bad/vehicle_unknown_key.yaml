@@ -1,0 +1,2 @@
+name: v
+turbo: true

@@ -1,0 +1,2 @@
+name: v
+wheels: {radius_m: big}

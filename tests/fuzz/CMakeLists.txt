@@ -1,0 +1,21 @@
+# libFuzzer targets (GROUNDSTAR_FUZZ=ON, clang). The whole build is compiled with
+# -fsanitize=fuzzer-no-link,address,undefined (top-level CMakeLists.txt); each target links
+# the fuzzer runtime. `make fuzz` builds them in build-fuzz and runs each for FUZZ_SECONDS.
+function(gs_add_fuzzer name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  groundstar_warnings(${name})
+endfunction()
+
+gs_add_fuzzer(fuzz_scene SOURCES fuzz_scene.cpp LIBS groundstar::worlds)
+gs_add_fuzzer(fuzz_mesh SOURCES fuzz_mesh.cpp LIBS groundstar::worlds)
+gs_add_fuzzer(fuzz_replay SOURCES fuzz_replay.cpp LIBS groundstar::sim)
+# The plan reader lives in the CLI; its one source file is compiled in.
+gs_add_fuzzer(fuzz_plan_json
+  SOURCES fuzz_plan_json.cpp ${PROJECT_SOURCE_DIR}/apps/groundstar/plan_json.cpp
+  LIBS groundstar::sim groundstar::planner groundstar::worlds groundstar::vehicles
+       nlohmann_json::nlohmann_json CLI11::CLI11)
+target_include_directories(fuzz_plan_json PRIVATE ${PROJECT_SOURCE_DIR}/apps/groundstar)

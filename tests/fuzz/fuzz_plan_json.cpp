@@ -1,0 +1,19 @@
+// libFuzzer target: the plan JSON reader of `groundstar sim --plan` (apps/groundstar/
+// plan_json.cpp, compiled into this target).
+
+#include <cstddef>
+#include <cstdint>
+
+#include "fuzz_util.hpp"
+#include "groundstar/common/error.hpp"
+#include "plan_json.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const auto file = groundstar::fuzz::write_input(data, size, "plan", ".json");
+  try {
+    const groundstar::cli::PlanFile plan = groundstar::cli::read_plan_json(file.string());
+    (void)plan;
+  } catch (const groundstar::InputError&) {
+  }
+  return 0;
+}
