@@ -45,11 +45,13 @@ demo: build
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
-# ASan + UBSan build of the whole test suite.
+# ASan + UBSan build of the whole test suite. tests/lsan.supp ignores one leak inside assimp
+# (its ASCII STL reader on a truncated file), which the bad-input catalogue triggers.
 test-asan: deps
 	cmake -S . -B $(ASAN_DIR) -DCMAKE_BUILD_TYPE=Debug -DGROUNDSTAR_SANITIZE=ON $(CMAKE_FLAGS)
 	cmake --build $(ASAN_DIR) -j $(JOBS)
 	cd $(ASAN_DIR) && UBSAN_OPTIONS=print_stacktrace=1 \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp \
 	  ctest --output-on-failure -j $(JOBS)
 
 # libFuzzer (clang) targets in tests/fuzz, each run for FUZZ_SECONDS from its seed corpus

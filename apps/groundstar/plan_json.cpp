@@ -160,6 +160,9 @@ PlanFile read_plan_json(const std::string& file) {
   plan.planner = j.value("planner", "");
   plan.scene = j.value("scene", "");
   plan.vehicle = j.value("vehicle", "");
+  if (j.contains("limits") && j["limits"].is_object() && j["limits"].contains("max_step_m")) {
+    plan.max_step_m = read_number(j["limits"], "max_step_m", file + ": limits");
+  }
   if (plan.status != "ok") return plan;
   plan.path_length_m = read_number(j, "path_length_m", file);
   if (!j.contains("path") || !j["path"].is_array()) {

@@ -2,6 +2,7 @@
 // The plan JSON written by `groundstar plan --json` (format in README, "Outputs").
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "groundstar/sim/mission.hpp"
@@ -17,6 +18,7 @@ struct PlanFile {
   std::string status;  // "ok", "no_path", ...
   std::string planner, scene, vehicle;
   double path_length_m = 0.0;
+  std::optional<double> max_step_m;  // limits.max_step_m: the step limit it was planned with
   sim::MissionPath path;
 };
 

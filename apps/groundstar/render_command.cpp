@@ -320,9 +320,11 @@ int run_profile(const ProfileArgs& a) {
   if (plan.status != "ok") {
     throw InputError(a.plan + ": field 'status' = \"" + plan.status + "\": no path to plot");
   }
+  // The step limit the plan was made with, unless --vehicle asks for another vehicle's.
   const std::string vehicle_name = !a.vehicle.empty() ? a.vehicle : plan.vehicle;
-  double max_step = 0.0;
-  if (!vehicle_name.empty()) max_step = vehicles::resolve_vehicle(vehicle_name).limits.max_step_m;
+  const double max_step = !a.vehicle.empty()
+                              ? vehicles::resolve_vehicle(a.vehicle).limits.max_step_m
+                              : plan.max_step_m.value_or(0.0);
   // The surface under the track needs the scene; without it the profile shows the path only.
   std::optional<planner::PlanningMap> map;
   if (!plan.scene.empty()) {

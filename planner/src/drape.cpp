@@ -223,6 +223,14 @@ Route select(const Route& r, const std::vector<std::size_t>& keep) {
 
 }  // namespace
 
+Eigen::Vector2d node_xy_cells(const Vec3& point_m, const worlds::GridSpec& grid) {
+  const Eigen::Vector2d q = ((point_m - grid.origin_m) / grid.resolution_m).head<2>();
+  return q.unaryExpr([](double v) {
+    const double h = std::round(v * 2.0) / 2.0;
+    return std::abs(v - h) < 1e-4 ? h : v;
+  });
+}
+
 bool walkable(const SurfaceIndex& surfaces, const CellLimits& limits, const Eigen::Vector2d& a,
               const Eigen::Vector2d& b, std::int32_t level_a, std::int32_t level_b) {
   const WalkResult w = Walker(surfaces, limits).walk(a, b, level_a, nullptr);
@@ -239,14 +247,7 @@ DrapedPath drape(const std::vector<RawNode>& raw, const SurfaceIndex& surfaces,
   std::vector<Eigen::Vector2d> raw_xy(raw.size());
   std::vector<std::int32_t> raw_level(raw.size());
   for (std::size_t i = 0; i < raw.size(); ++i) {
-    // Node points are cell or leaf centres, on the half-cell lattice, but arrive a hair off
-    // it (single-precision anchors; 1.525 / 0.05 = 30.4999...), which would make a diagonal
-    // move through a cell corner miss the corner rule and cut through a side column.
-    const Eigen::Vector2d q = ((raw[i].point_m - grid.origin_m) / res).head<2>();
-    raw_xy[i] = q.unaryExpr([](double v) {
-      const double h = std::round(v * 2.0) / 2.0;
-      return std::abs(v - h) < 1e-4 ? h : v;
-    });
+    raw_xy[i] = node_xy_cells(raw[i].point_m, grid);
     raw_level[i] = raw[i].level;
   }
   Route route;

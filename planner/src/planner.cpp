@@ -316,10 +316,8 @@ void collect(PlanResult& r, const Graph& graph, const SearchResult<typename Grap
 std::vector<RawNode> repair_leaf_edges(const PlanningMap& map, const CellLimits& cl,
                                        const SearchParams& sp, const std::vector<RawNode>& raw,
                                        const std::vector<OctreeKey>& keys, std::size_t& repaired) {
-  const double res = map.grid.resolution_m;
-  const auto xy = [&](const RawNode& n) -> Eigen::Vector2d {
-    return ((n.point_m - map.grid.origin_m) / res).head<2>();
-  };
+  // The same cell coordinates the drape walks, so repair and drape agree on every edge.
+  const auto xy = [&](const RawNode& n) { return node_xy_cells(n.point_m, map.grid); };
   const auto cell_of = [&](const RawNode& n) {
     const CellIndex c = map.grid.cell_of(n.point_m);
     return CellIndex{c.x, c.y, n.level};

@@ -2,12 +2,14 @@
 
 #include <BulletCollision/CollisionDispatch/btInternalEdgeUtility.h>
 
+#include <mutex>
+
 namespace groundstar::sim::detail {
 namespace {
 
-// Bullet reports mesh contacts through this process-wide hook; every world sets the same
-// function, so sharing it is harmless. Adjusting contact normals at internal edges stops
-// wheels from catching on the seams between a mesh's coplanar triangles.
+// Bullet reports mesh contacts through this process-wide hook, set once for every world. Adjusting
+// contact normals at internal edges stops wheels from catching on the seams between a mesh's
+// coplanar triangles.
 bool adjust_internal_edge_contacts(btManifoldPoint& cp, const btCollisionObjectWrapper* w0,
                                    int part0, int index0, const btCollisionObjectWrapper* w1,
                                    int part1, int index1) {
@@ -25,7 +27,8 @@ PhysicsWorld::PhysicsWorld(const worlds::World& world, const PhysicsWorldOptions
       solver_(std::make_unique<btSequentialImpulseConstraintSolver>()),
       dynamics_(std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
                                                           solver_.get(), config_.get())) {
-  gContactAddedCallback = adjust_internal_edge_contacts;
+  static std::once_flag hook_set;  // Bullet's hook is process-wide: set it once
+  std::call_once(hook_set, [] { gContactAddedCallback = adjust_internal_edge_contacts; });
   dynamics_->setGravity(btVector3(0, 0, -9.81));
   // Static bodies never move: only the vehicle's bounding boxes need refreshing each step.
   dynamics_->setForceUpdateAllAabbs(false);

@@ -10,10 +10,11 @@
 
 namespace groundstar::sim::detail {
 
+/// Set from SimParams (which holds the defaults).
 struct PhysicsWorldOptions {
   bool box_primitives = true;
   double friction = 1.0;
-  int solver_iterations = 20;
+  int solver_iterations = 12;
 };
 
 /// Owns every Bullet object of the static scene and the dynamics world the vehicle joins.
@@ -27,7 +28,7 @@ class PhysicsWorld {
 
   btDiscreteDynamicsWorld& dynamics() { return *dynamics_; }
   const btDiscreteDynamicsWorld& dynamics() const { return *dynamics_; }
-  /// True for the world's static bodies (floor, boxes, mesh).
+  /// True for static bodies: only the world's (floor, boxes, mesh) are static.
   bool is_static(const btCollisionObject* o) const;
 
  private:

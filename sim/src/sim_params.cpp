@@ -19,8 +19,7 @@ void require_range(double v, double lo, double hi, const yaml::Context& ctx, con
 
 }  // namespace
 
-SimParams parse_sim_params(const std::string& yaml_text, const std::string& source,
-                           SimParams p) {
+SimParams parse_sim_params(const std::string& yaml_text, const std::string& source, SimParams p) {
   const YAML::Node node = yaml::load_section(yaml_text, source, "sim");
   if (node.IsNull()) return p;
   const yaml::Context ctx{source, "sim"};

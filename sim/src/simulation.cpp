@@ -109,7 +109,7 @@ struct Simulation::Impl {
   SimOutputs outputs;
   // Derived settings.
   double cruise = 0.0, timeout_s = 0.0, goal_tol = 0.0, off_path = 0.0;
-  double climb_before = 0.0, climb_after = 0.0;  // climb window around at_m
+  double climb_reach = 0.0;  // a climb's window: at_m +- this
   Aabb bounds;
 
   // Mutable state, rebuilt by reset().
@@ -151,15 +151,13 @@ void Simulation::Impl::build() {
 
   // The climb window spans from the first wheel touching the edge to the last one past it,
   // for any crossing angle: the wheels' half-diagonal plus a radius either side.
-  const double reach = std::hypot(vehicle.wheelbase_m() / 2, vehicle.track_m() / 2) +
-                       vehicle.wheels.radius_m + 0.05;
-  climb_before = reach;
-  climb_after = reach;
+  climb_reach =
+      std::hypot(vehicle.wheelbase_m() / 2, vehicle.track_m() / 2) + vehicle.wheels.radius_m + 0.05;
   PurePursuit::Config pc;
   pc.cruise_speed_m_s = cruise;
   pc.climb_speed_m_s = std::min(params.climb_speed_m_s, cruise);
-  pc.climb_slowdown_m = params.climb_slowdown_m + climb_before;
-  pc.climb_pass_m = climb_after;
+  pc.climb_slowdown_m = params.climb_slowdown_m + climb_reach;
+  pc.climb_pass_m = climb_reach;
   pc.accel_m_s2 = params.accel_m_s2;
   pc.lookahead_time_s = params.lookahead_time_s;
   pc.lookahead_min_m = std::max(params.lookahead_min_m, vehicle.wheelbase_m());
@@ -184,7 +182,9 @@ void Simulation::Impl::build() {
     }
     climbs[i].base_z = base;
   }
-  best_progress = best_progress_time = cross_track_sq_sum = 0.0;
+  // Progress is expected from the end of settling on.
+  best_progress = cross_track_sq_sum = 0.0;
+  best_progress_time = params.settle_time_s;
   ticks = report_samples = 0;
   was_in_contact = false;
   wall_s = 0.0;
@@ -265,20 +265,24 @@ void Simulation::Impl::finish(MissionOutcome outcome, std::string reason) {
   report.climbs.clear();
   for (const ClimbTrack& c : climbs) report.climbs.push_back(c.verdict);
   if (replay) {
-    write_frame();
+    // The last poses, unless this tick's frame already has them or they are not finite.
+    if (outcome != MissionOutcome::kUnstable && ticks % replay_every_ticks != 0) write_frame();
     replay->finish({std::string(to_string(outcome)), report.reason});
   }
 }
 
 void Simulation::Impl::update_climbs() {
   state.active_climb = -1;
+  if (std::all_of(climbs.begin(), climbs.end(), [](const ClimbTrack& c) { return c.exited; })) {
+    return;
+  }
   const std::vector<Pose> poses = model->body_poses();
   for (std::size_t i = 0; i < climbs.size(); ++i) {
     ClimbTrack& c = climbs[i];
     if (c.exited) continue;
     const double at = c.verdict.at_m;
     if (!c.entered) {
-      if (state.progress_m < at - climb_before) continue;
+      if (state.progress_m < at - climb_reach) continue;
       c.entered = true;
       c.t_enter = state.time_s;
       c.hub_top.assign(poses.size() - 1, -std::numeric_limits<double>::infinity());
@@ -290,7 +294,7 @@ void Simulation::Impl::update_climbs() {
     v.peak_torque_nm = std::max(v.peak_torque_nm, state.max_motor_torque_nm);
     v.max_slip = std::max(v.max_slip, state.max_wheel_slip);
     v.achieved_height_m = c.rise(vehicle.wheels.radius_m);
-    if (state.progress_m >= at + climb_after) {
+    if (state.progress_m >= at + climb_reach) {
       // Past it: every wheel went up and over, or the vehicle went round.
       c.exited = true;
       v.time_s = state.time_s - c.t_enter;
@@ -351,7 +355,7 @@ void Simulation::Impl::tick() {
   for (int i = 0; i < params.control_every_steps; ++i) {
     // maxSubSteps = 0: exactly one step of time_step_s, no interpolation.
     physics->dynamics().stepSimulation(params.time_step_s, 0, params.time_step_s);
-    model->after_step(params.time_step_s);
+    model->after_step();
     ++state.step;
   }
   ++ticks;
@@ -393,35 +397,36 @@ void Simulation::Impl::tick() {
   if (outputs.telemetry_csv != nullptr) write_telemetry();
   if (replay && ticks % replay_every_ticks == 0) write_frame();
 
-  std::ostringstream why;
-  why.precision(3);
+  // One line saying why the run ended (built only then).
+  const auto why = [](const auto&... parts) {
+    std::ostringstream os;
+    os.precision(3);
+    (os << ... << parts);
+    return os.str();
+  };
   const Vec3& goal = path.points.back();
   const double tip = params.tip_angle_deg;
   if (p.z() < bounds.min.z() - 0.5 || p.x() < bounds.min.x() - 0.5 ||
       p.y() < bounds.min.y() - 0.5 || p.x() > bounds.max.x() + 0.5 ||
       p.y() > bounds.max.y() + 0.5) {
-    why << "left the map at (" << p.x() << ", " << p.y() << ", " << p.z() << ")";
-    finish(MissionOutcome::kFell, why.str());
+    finish(MissionOutcome::kFell, why("left the map at (", p.x(), ", ", p.y(), ", ", p.z(), ")"));
   } else if (std::abs(state.roll_rad) * kRadToDeg > tip ||
              std::abs(state.pitch_rad) * kRadToDeg > tip) {
-    why << "roll " << state.roll_rad * kRadToDeg << " deg, pitch " << state.pitch_rad * kRadToDeg
-        << " deg beyond " << tip << " deg at " << state.progress_m << " m";
-    finish(MissionOutcome::kTipped, why.str());
+    finish(MissionOutcome::kTipped,
+           why("roll ", state.roll_rad * kRadToDeg, " deg, pitch ", state.pitch_rad * kRadToDeg,
+               " deg beyond ", tip, " deg at ", state.progress_m, " m"));
   } else if ((p.head<2>() - goal.head<2>()).norm() <= goal_tol &&
              state.progress_m >= report.path_length_m - 2 * goal_tol) {
-    why << "within " << goal_tol << " m of the goal";
-    finish(MissionOutcome::kReached, why.str());
+    finish(MissionOutcome::kReached, why("within ", goal_tol, " m of the goal"));
   } else if (!settling && state.cross_track_m > off_path) {
-    why << "cross-track error " << state.cross_track_m << " m beyond " << off_path << " m at "
-        << state.progress_m << " m";
-    finish(MissionOutcome::kOffPath, why.str());
-  } else if (state.time_s - best_progress_time > params.stuck_time_s + params.settle_time_s) {
-    why << "no progress for " << params.stuck_time_s << " s at " << state.progress_m << " m of "
-        << report.path_length_m << " m";
-    finish(MissionOutcome::kStuck, why.str());
+    finish(MissionOutcome::kOffPath, why("cross-track error ", state.cross_track_m, " m beyond ",
+                                         off_path, " m at ", state.progress_m, " m"));
+  } else if (state.time_s - best_progress_time > params.stuck_time_s) {
+    finish(MissionOutcome::kStuck, why("no progress for ", params.stuck_time_s, " s at ",
+                                       state.progress_m, " m of ", report.path_length_m, " m"));
   } else if (state.time_s >= timeout_s) {
-    why << "time limit " << timeout_s << " s reached at " << state.progress_m << " m";
-    finish(MissionOutcome::kTimeout, why.str());
+    finish(MissionOutcome::kTimeout,
+           why("time limit ", timeout_s, " s reached at ", state.progress_m, " m"));
   }
 }
 
@@ -453,13 +458,10 @@ Simulation::Simulation(const worlds::World& world, const vehicles::VehicleSpec& 
   m.cruise = std::min(params.cruise_speed_m_s, 0.8 * vehicle.max_speed_m_s());
   m.goal_tol = std::max(params.goal_tolerance_m, vehicle.body.length_m / 2);
   m.off_path = std::max(params.off_path_m, vehicle.track_m());
-  double length = 0.0;
-  for (std::size_t i = 1; i < m.path.points.size(); ++i) {
-    length += (m.path.points[i] - m.path.points[i - 1]).norm();
-  }
-  m.timeout_s =
-      params.timeout_s > 0 ? params.timeout_s : 30.0 + 3.0 * length / std::max(m.cruise, 0.05);
   m.build();
+  m.timeout_s = params.timeout_s > 0
+                    ? params.timeout_s
+                    : 30.0 + 3.0 * m.tracker->length_m() / std::max(m.cruise, 0.05);
 }
 
 Simulation::~Simulation() = default;
@@ -483,6 +485,7 @@ void Simulation::reset() {
   impl_->model.reset();
   impl_->physics.reset();
   impl_->replay.reset();
+  impl_->outputs = {};  // the streams hold the first run; a second would corrupt them
   impl_->build();
 }
 

@@ -105,7 +105,7 @@ class SkidSteer final : public VehicleModel {
     for (Wheel& wh : wheels_) wh.joint->setTargetVelocity(3, 0.0);
   }
 
-  void after_step(double /*dt_s*/) override {
+  void after_step() override {
     const btTransform& ct = chassis_->getWorldTransform();
     const btVector3 forward = ct.getBasis().getColumn(0);
     const btVector3 axle = ct.getBasis().getColumn(1);

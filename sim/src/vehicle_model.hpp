@@ -27,8 +27,8 @@ class VehicleModel {
   virtual void command(const DriveCommand& cmd) = 0;
   /// Brakes every wheel (motors hold zero speed).
   virtual void brake() = 0;
-  /// Called after every physics step of `dt_s`.
-  virtual void after_step(double dt_s) = 0;
+  /// Called after every physics step.
+  virtual void after_step() = 0;
   /// Returns and clears what after_step gathered.
   virtual ActuatorSample take_sample() = 0;
 

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -109,7 +110,14 @@ TEST_P(BadInputs, FailsCleanly) {
   args = replace_all(args, "{tmp}", out.string());
   args = replace_all(args, "{gen}", gen.string());
 
-  const auto r = ::groundstar::testing::run_cli_timeout(c.timeout_s, args);
+  // Under ASan, assimp's one known leak (tests/lsan.supp) is ignored, also when this binary is
+  // run directly rather than through `make test-asan`, which sets the same LSAN_OPTIONS.
+  const std::string lsan =
+      std::getenv("LSAN_OPTIONS") != nullptr
+          ? std::string()
+          : "LSAN_OPTIONS=suppressions=" + (kBadDir / ".." / ".." / "lsan.supp").string() + " ";
+  const auto r = ::groundstar::testing::run_cli_prefixed(
+      lsan + "timeout -k 5 " + std::to_string(c.timeout_s) + " ", args);
   ASSERT_NE(r.code, 124) << c.name << ": timed out after " << c.timeout_s << " s\n" << r.out;
   ASSERT_EQ(r.code, c.exit) << c.name << ": groundstar " << args << "\n" << r.out;
   if (!c.message.empty()) {

@@ -87,7 +87,7 @@ TEST_F(SimCli, DrivesAPlanFileAndFailsAClimbTooHighWithExit3) {
   // The planner refuses a 0.3 m step for ugv-small; a hand-made plan drives at it anyway.
   const fs::path plan = dir_ / "plan.json", report = dir_ / "report.json";
   write_text(plan, R"({"format":"groundstar.plan","version":1,"status":"ok","planner":"manual",
-    "path_length_m":4.05,"path":[[0.75,1.0,0.0],[2.0,1.0,0.0],[2.0,1.0,0.3],[4.5,1.0,0.3]],
+    "path_length_m":4.05,"limits":{"max_step_m":0.084},"path":[[0.75,1.0,0.0],[2.0,1.0,0.0],[2.0,1.0,0.3],[4.5,1.0,0.3]],
     "climbs":[{"at_m":1.25,"height_m":0.3}]})");
   const auto r = run_cli("sim step:0.3 --vehicle ugv-small --plan " + plan.string() + " --json " +
                          report.string());

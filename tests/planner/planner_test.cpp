@@ -293,9 +293,11 @@ TEST(Planner, GridPlannerRefusesMapsItsSearchStateCannotFit) {
   EXPECT_EQ(plan(map, {1, 1, 0}, {60, 60, 0}, limits(1.0), p).status, PlanStatus::kOk);
 }
 
-TEST(Planner, FineResolutionRepairsStayInsideTheirWindow) {
-  // 0.2 m cells: the paper robot floats up to 6 cells, more than the repair's first margin,
-  // and this scene needs one repair.
+TEST(Planner, FineResolutionOctreeRoutesAreSound) {
+  // 0.2 m cells: the paper robot floats up to 6 cells, more than the repair's first margin.
+  // This scene used to need one fine-grid repair; since repair and drape walk the same
+  // lattice-snapped node points it needs none, and the route must still be sound. (Repairs
+  // themselves are exercised on the random worlds above.)
   worlds::World world = worlds::builtin_scene("paper-s2");
   world.grid.resolution_m = 0.2;
   world.grid.size_cells = {320, 320, 160};
@@ -304,7 +306,6 @@ TEST(Planner, FineResolutionRepairsStayInsideTheirWindow) {
   const auto r = plan(map, *world.start_m, *world.goal_m, l, params(PlannerKind::kOctree));
   EXPECT_EQ(r.status, PlanStatus::kOk);
   EXPECT_FALSE(r.fell_back_to_grid);
-  EXPECT_GE(r.stats.repaired_edges, 1u);
   EXPECT_EQ(r.path.limit_violations, 0);
 }
 

@@ -92,10 +92,6 @@ TEST_F(Calibration, ValidatesTheSuggestedLimit) {
   // limit a whole number of cells, the planner climbs a step exactly when h <= the limit
   // (ceil(h / res) <= limit / res) at either resolution, so the decisions are the same.
   o.resolution_m = result_->suggested.max_step_m / 5;
-  // Five cells per limit instead of the default ten, to keep the ASan build quick: with the
-  // limit a whole number of cells, the planner climbs a step exactly when h <= the limit
-  // (ceil(h / res) <= limit / res) at either resolution, so the decisions are the same.
-  o.resolution_m = result_->suggested.max_step_m / 5;
   const ValidationResult v = validate(*vehicle_, o);
   ASSERT_EQ(v.cases.size(), 36u);
   EXPECT_EQ(v.unsafe, 0);
@@ -130,6 +126,8 @@ TEST(CalibrationTrial, IsDeterministic) {
   EXPECT_EQ(a.passed, b.passed);
   EXPECT_EQ(a.report.steps, b.report.steps);
   EXPECT_EQ(a.report.final_position_m, b.report.final_position_m);
+  ASSERT_EQ(a.report.climbs.size(), 1u);
+  ASSERT_EQ(b.report.climbs.size(), 1u);
   EXPECT_EQ(a.report.climbs[0].achieved_height_m, b.report.climbs[0].achieved_height_m);
 }
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <sstream>
 
+#include "groundstar/sim/replay.hpp"
 #include "groundstar/vehicles/vehicle.hpp"
 #include "groundstar/worlds/world.hpp"
 #include "support/test_util.hpp"
@@ -198,6 +199,46 @@ TEST(Simulation, RefusesLeggedVehiclesAndDegeneratePaths) {
   EXPECT_TRUE(
       FailsWith([&] { Simulation(flat_world(), vehicles::builtin_vehicle("ugv-small"), one); },
                 {"1 point(s)"}));
+}
+
+TEST(Simulation, AnUnstableRunStillLeavesAReadableReplay) {
+  // A speed limit far below cruise speed stands in for an exploding solver.
+  const auto vehicle = vehicles::builtin_vehicle("ugv-small");
+  SimParams p;
+  p.max_body_speed_m_s = 0.7;  // reached while accelerating to 1 m/s
+  std::stringstream replay;
+  SimOutputs out;
+  out.replay = &replay;
+  const MissionReport r =
+      run_mission(flat_world(), vehicle, straight({2, 3, 0}, {8, 3, 0}), p, out);
+  ASSERT_EQ(r.outcome, MissionOutcome::kUnstable) << r.reason;
+  ReplayReader reader(replay, "mem");
+  ReplayFrame f;
+  double last_t = -1.0;
+  int frames = 0;
+  while (reader.next(f)) {
+    EXPECT_GT(f.time_s, last_t);  // one frame per time, in order
+    last_t = f.time_s;
+    ++frames;
+  }
+  EXPECT_GT(frames, 1);
+  ASSERT_TRUE(reader.end().has_value());
+  EXPECT_EQ(reader.end()->outcome, "unstable");
+}
+
+TEST(Simulation, ResetDetachesTheOutputs) {
+  const auto vehicle = vehicles::builtin_vehicle("ugv-small");
+  std::stringstream replay, telemetry;
+  SimOutputs out;
+  out.replay = &replay;
+  out.telemetry_csv = &telemetry;
+  Simulation sim(flat_world(), vehicle, straight({2, 3, 0}, {4, 3, 0}), {}, out);
+  sim.run();
+  const std::string first_replay = replay.str(), first_telemetry = telemetry.str();
+  sim.reset();
+  sim.run();
+  EXPECT_EQ(replay.str(), first_replay);
+  EXPECT_EQ(telemetry.str(), first_telemetry);
 }
 
 TEST(SimParams, ParsedFromASceneSectionStrictly) {

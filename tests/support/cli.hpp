@@ -14,7 +14,8 @@ struct CliOutput {
   std::string out;  // stdout and stderr
 };
 
-/// Runs `prefix GS_CLI_PATH args` through the shell; stderr is merged into `out`.
+/// Runs `prefix GS_CLI_PATH args` through the shell (a prefix such as "timeout 20 " or
+/// "VAR=x "); stderr is merged into `out`.
 inline CliOutput run_cli_prefixed(const std::string& prefix, const std::string& args) {
   const std::string cmd = prefix + std::string(GS_CLI_PATH) + " " + args + " 2>&1";
   CliOutput r;
@@ -29,10 +30,5 @@ inline CliOutput run_cli_prefixed(const std::string& prefix, const std::string& 
 
 /// `args` go through the shell as written; stderr is merged into `out`.
 inline CliOutput run_cli(const std::string& args) { return run_cli_prefixed("", args); }
-
-/// As run_cli, but killed after `seconds` (coreutils timeout): code 124 means it timed out.
-inline CliOutput run_cli_timeout(int seconds, const std::string& args) {
-  return run_cli_prefixed("timeout -k 5 " + std::to_string(seconds) + " ", args);
-}
 
 }  // namespace groundstar::testing

@@ -243,6 +243,18 @@ TEST_F(TempDir, DegenerateTrianglesAreDroppedAndCounted) {
   EXPECT_TRUE(closed_and_consistent(m));
 }
 
+TEST_F(TempDir, CopiesOfATriangleAreDroppedButOppositeWindingIsKept) {
+  // Two copies of the unit square's halves (separate vertices, same positions), and one half
+  // again with the opposite winding: the copies go, the reversed face (a touching solid) stays.
+  const std::string v = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n";
+  const std::string text = v + v + "f 1 2 3\nf 1 3 4\nf 5 6 7\nf 7 5 6\nf 5 7 8\nf 1 3 2\n";
+  MeshLoadStats stats;
+  const TriangleMesh m = load_mesh_file(write("copies.obj", text), {}, stats);
+  EXPECT_EQ(stats.duplicates_dropped, 3u);  // f 5 6 7, f 7 5 6 (rotated), f 5 7 8
+  EXPECT_EQ(m.triangles.size(), 3u);
+  EXPECT_EQ(m.vertices.size(), 4u);
+}
+
 TEST_F(TempDir, AllDegenerateIsAnError) {
   const fs::path f = write("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n");
   EXPECT_TRUE(

@@ -208,7 +208,8 @@ VehicleSpec parse_vehicle_yaml(const std::string& text, const std::string& sourc
     }
   }
 
-  // Limits drive every plan, so they are never guessed: all three are required.
+  // Limits drive every plan, so they are never guessed: step, slope and clearance are
+  // required (the footprint has a default derived from the vehicle's size).
   const YAML::Node n = yaml::require(root, ctx, "limits");
   const Context c = ctx.child("limits");
   yaml::require_keys(n, c, {"max_step_m", "max_slope_deg", "clearance_m", "footprint_radius_m"});

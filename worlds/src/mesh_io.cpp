@@ -273,12 +273,27 @@ void check_declared_counts(const std::filesystem::path& file, const std::string&
     }
     return;
   } else {
-    for (int n = 0; n < 1000 && std::getline(in, line); ++n) {
-      if (line.rfind("end_header", 0) == 0) break;
+    bool ended = false;
+    std::getline(in, line);
+    const bool is_ply = line.rfind("ply", 0) == 0 || line.rfind("PLY", 0) == 0;
+    while (std::getline(in, line)) {
+      // The keyword alone on its line: "end_headerX" is no end either, and hangs assimp too.
+      std::istringstream first_word(line);
+      std::string word, rest;
+      first_word >> word;
+      if (word == "end_header" && !(first_word >> rest)) {
+        ended = true;
+        break;
+      }
       std::istringstream words(line);
       std::string kw, elem;
       double count = 0;
       if (words >> kw >> elem >> count && kw == "element") declared += count;
+    }
+    // assimp 5.2's PLY reader never returns on a header without end_header (found by
+    // fuzz_mesh: it seeks and re-reads at the end of the file for ever), so that is refused.
+    if (is_ply && !ended) {
+      throw InputError(name + ": PLY header has no end_header line (truncated or corrupt)");
     }
   }
   if (declared > double(size)) refuse();
@@ -342,9 +357,15 @@ TriangleMesh load_mesh_file(const std::filesystem::path& file, const MeshTransfo
     const std::string why = one_line(importer.GetErrorString());
     // Post-processing fails ("No meshes remaining", "all meshes are orphaned") when a file
     // parses but holds no faces; a raw re-read tells that apart from an unreadable file.
+    // The re-read validates too: without it assimp's scene preprocessing dereferences the
+    // out-of-range indices of a broken OFF file (a SEGV found by fuzz_mesh).
     Assimp::Importer raw_importer;
-    const aiScene* raw = raw_importer.ReadFile(name, 0);
-    if (raw != nullptr && !has_faces(*raw)) {
+    const aiScene* raw = raw_importer.ReadFile(name, aiProcess_ValidateDataStructure);
+    // Validation itself refuses a scene without meshes or faces; that is "no triangles" too.
+    const std::string raw_why = raw_importer.GetErrorString();
+    const bool faceless = raw_why.find("mNumMeshes is 0") != std::string::npos ||
+                          raw_why.find("contains no faces") != std::string::npos;
+    if ((raw != nullptr && !has_faces(*raw)) || (raw == nullptr && faceless)) {
       throw InputError(name + ": no triangles (only points/lines or empty)");
     }
     throw InputError(name + ": assimp cannot read it: " + why);

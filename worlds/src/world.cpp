@@ -1,8 +1,7 @@
 #include "groundstar/worlds/world.hpp"
 
-#include <utility>
-
 #include <numbers>
+#include <utility>
 
 #include "groundstar/worlds/mesh_io.hpp"
 #include "groundstar/worlds/primitives.hpp"

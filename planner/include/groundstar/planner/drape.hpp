@@ -52,6 +52,11 @@ struct DrapeOptions {
   double ramp_min_slope_deg = 5.0;
 };
 
+/// A node point (metres) in cells (x-y), on the half-cell lattice node points lie on: they
+/// arrive a hair off it (single-precision anchors; 1.525 / 0.05 = 30.4999...), which would
+/// make a diagonal move through a cell corner miss the corner rule of the surface walk.
+Eigen::Vector2d node_xy_cells(const Vec3& point_m, const worlds::GridSpec& grid);
+
 /// Whether a vehicle standing on `level_a` at `a` can drive the straight line to `b` (cells,
 /// x-y) over surfaces within the limits and arrive on `level_b`.
 bool walkable(const SurfaceIndex& surfaces, const CellLimits& limits, const Eigen::Vector2d& a,

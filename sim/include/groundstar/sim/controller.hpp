@@ -23,7 +23,6 @@ class PathTracker {
   /// The closest path point to `p` within a window around the previous projection, so a
   /// path that passes over or near itself (a bridge, a hairpin) is followed in order.
   Projection project(const Vec3& p);
-  void reset() { last_s_ = 0.0; }
 
   double length_m() const { return s_.back(); }
   /// The point at arc length s (clamped to the path).

@@ -38,7 +38,7 @@ struct MissionPath {
 struct SimParams {
   // Physics.
   double time_step_s = 1.0 / 240.0;
-  int solver_iterations = 12;  // converged within 2 % of 40 for the shipped vehicles
+  int solver_iterations = 12;   // converged within 2 % of 40 for the shipped vehicles
   int control_every_steps = 4;  // physics steps per control tick (60 Hz)
   double settle_time_s = 0.5;   // wheels braked while the suspension settles
   /// Scene boxes collide as exact boxes (false: as the same triangles the planner voxelised).
@@ -84,7 +84,7 @@ struct ClimbVerdict {
   double planned_height_m = 0.0;
   ClimbOutcome outcome = ClimbOutcome::kNotReached;
   double time_s = 0.0;             // from the front wheels reaching it to the rear passing
-  double achieved_height_m = 0.0;  // chassis rise over the climb
+  double achieved_height_m = 0.0;  // the lowest wheel hub's rise over the climb
   double peak_torque_nm = 0.0;     // largest motor torque during the climb
   double max_slip = 0.0;           // largest wheel slip ratio during the climb
 };

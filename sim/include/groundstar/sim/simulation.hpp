@@ -61,7 +61,8 @@ class Simulation {
   bool tick();
   /// Runs ticks until the mission ends; returns the report.
   MissionReport run();
-  /// Back to time zero with a freshly built physics world (outputs are not rewound).
+  /// Back to time zero with a freshly built physics world. The outputs are detached: they
+  /// hold the first run, and streams cannot be rewound.
   void reset();
 
   const SimState& state() const;
