@@ -16,7 +16,6 @@ namespace groundstar::cli {
 namespace {
 
 // Agreement below this, or any unsafe case, fails the validation.
-constexpr double kMinAgreement = 0.95;
 
 struct ValidateArgs {
   std::string vehicle, json;
@@ -60,9 +59,9 @@ void print_result(const sim::ValidationResult& r, const vehicles::VehicleSpec& v
   }
   std::printf("runs      %zu simulations, %.0f s simulated in %.1f s wall\n", r.cases.size(),
               r.sim_time_s, r.wall_time_s);
-  const bool ok = r.agreement >= kMinAgreement && r.unsafe == 0;
+  const bool ok = r.passes();
   std::printf("result    %s (needs agreement >= %.0f %% and no unsafe case)\n",
-              ok ? "pass" : "FAIL", 100.0 * kMinAgreement);
+              ok ? "pass" : "FAIL", 100.0 * sim::kMinAgreement);
 }
 
 nlohmann::json result_json(const sim::ValidationResult& r) {
@@ -79,7 +78,7 @@ nlohmann::json result_json(const sim::ValidationResult& r) {
   j["agreement"] = r.agreement;
   j["unsafe"] = r.unsafe;
   j["conservative"] = r.conservative;
-  j["pass"] = r.agreement >= kMinAgreement && r.unsafe == 0;
+  j["pass"] = r.passes();
   nlohmann::json cases = nlohmann::json::array();
   for (const sim::ValidationCase& c : r.cases) {
     cases.push_back({{"height_m", c.height_m},
@@ -146,7 +145,7 @@ Runner add_validate_command(CLI::App& app) {
     const sim::ValidationResult result = sim::validate(vehicle, options);
     print_result(result, vehicle);
     if (!args->json.empty()) write_file_atomic(args->json, result_json(result).dump(1) + "\n");
-    const bool ok = result.agreement >= kMinAgreement && result.unsafe == 0;
+    const bool ok = result.passes();
     return ok ? kExitOk : kExitMissionFailed;
   };
 }

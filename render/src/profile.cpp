@@ -6,6 +6,7 @@
 
 #include "groundstar/common/error.hpp"
 #include "groundstar/planner/planner.hpp"
+#include "ticks.hpp"
 
 namespace groundstar::render {
 namespace {
@@ -23,14 +24,7 @@ std::optional<double> surface_under(const planner::PlanningMap& map, const Vec3&
   return best;
 }
 
-double nice_step(double span, int target) {
-  const double raw = std::max(span / target, 1e-9);
-  const double p = std::pow(10.0, std::floor(std::log10(raw)));
-  for (const double m : {1.0, 2.0, 5.0, 10.0}) {
-    if (m * p >= raw) return m * p;
-  }
-  return 10 * p;
-}
+using detail::nice_step;
 
 std::string fmt(double v, double step) {
   char buf[32];

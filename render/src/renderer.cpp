@@ -12,6 +12,7 @@
 
 #include "gl.hpp"
 #include "groundstar/common/error.hpp"
+#include "ticks.hpp"
 
 namespace groundstar::render {
 namespace {
@@ -138,16 +139,6 @@ Color leaf_color(int level, int max_level) {
   const float f = x - float(i);
   const Color &a = kStops[i], &b = kStops[i + 1];
   return {a.r + (b.r - a.r) * f, a.g + (b.g - a.g) * f, a.b + (b.b - a.b) * f, 0.55f};
-}
-
-double nice_step(double span) {
-  // About 20 lines across, at 1, 2 or 5 times a power of ten.
-  const double raw = std::max(span / 20.0, 1e-6);
-  const double p = std::pow(10.0, std::floor(std::log10(raw)));
-  for (const double m : {1.0, 2.0, 5.0, 10.0}) {
-    if (m * p >= raw) return m * p;
-  }
-  return 10 * p;
 }
 
 constexpr const char* kVertexShader = R"(#version 330 core
@@ -385,9 +376,10 @@ struct Renderer::Impl {
     if (scene.floor_z && layers.grid && !scene.floor_area.empty()) {
       const double z = *scene.floor_z;
       const Aabb& a = scene.floor_area;
-      const double step = scene.grid_step_m > 0
-                              ? scene.grid_step_m
-                              : nice_step(std::max(a.max.x() - a.min.x(), a.max.y() - a.min.y()));
+      const double step =
+          scene.grid_step_m > 0
+              ? scene.grid_step_m
+              : detail::nice_step(std::max(a.max.x() - a.min.x(), a.max.y() - a.min.y()), 20);
       const Color c = to_color({178, 174, 162});
       for (double x = std::ceil(a.min.x() / step) * step; x <= a.max.x() + 1e-9; x += step) {
         push_line(v, {x, a.min.y(), z}, {x, a.max.y(), z}, c);

@@ -162,6 +162,9 @@ struct ValidationCase {
   bool conservative() const { return !planner_climbs && physics_climbed; }
 };
 
+/// Fraction of cases planner and physics must agree on for a limit to pass.
+inline constexpr double kMinAgreement = 0.95;
+
 struct ValidationResult {
   std::string vehicle;
   vehicles::PlannerLimits limits;
@@ -173,6 +176,8 @@ struct ValidationResult {
   int conservative = 0;
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
+  /// The acceptance rule: at least kMinAgreement of the cases agree and none is unsafe.
+  bool passes() const { return agreement >= kMinAgreement && unsafe == 0; }
 };
 
 /// Throws InputError for a legged vehicle or bad options (a limit <= 0, a sweep that does
