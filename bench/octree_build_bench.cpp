@@ -9,6 +9,7 @@
 
 #include "groundstar/planner/octree.hpp"
 #include "groundstar/worlds/voxel_grid.hpp"
+#include "groundstar/worlds/voxelizer.hpp"
 
 namespace {
 
@@ -54,6 +55,24 @@ void BM_OctreeBuildShape(benchmark::State& state, const worlds::VoxelGrid& (*gri
   state.counters["internal"] = double(planner::Octree(g).internal_count());
 }
 
+// The same trees from column runs (what PlanningMap uses on large maps), 1 and 2 threads.
+void BM_OctreeBuildShapeSparse(benchmark::State& state, const worlds::VoxelGrid& (*grid)()) {
+  const worlds::ColumnOccupancy cols = worlds::to_columns(worlds::VoxelizedWorld{grid(), {}});
+  const int threads = int(state.range(0));
+  for (auto _ : state) {
+    planner::Octree tree(cols, threads);
+    benchmark::DoNotOptimize(tree.internal_count());
+  }
+}
+
+BENCHMARK_CAPTURE(BM_OctreeBuildShapeSparse, 400x400x40, flat)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_OctreeBuildShapeSparse, 1024x1024x128, large)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_OctreeBuildShape, 20x13x9, small)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_OctreeBuildShape, 400x400x40, flat)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_OctreeBuildShape, 1024x1024x128, large)->Unit(benchmark::kMillisecond);

@@ -7,6 +7,7 @@
 #include "groundstar/planner/planner.hpp"
 #include "groundstar/vehicles/vehicle.hpp"
 #include "groundstar/worlds/builtin_scenes.hpp"
+#include "groundstar/worlds/voxelizer.hpp"
 
 namespace {
 
@@ -29,10 +30,21 @@ const Scene& scene(const char* name) {
   return std::string_view(name) == "paper-s1" ? s1 : s2;
 }
 
-void BM_OctreeBuild(benchmark::State& state, const char* name) {
+// The dense build (bit pyramid over a VoxelGrid) against the sparse one (column runs) that
+// PlanningMap uses; both give the same tree.
+void BM_OctreeBuildDense(benchmark::State& state, const char* name) {
+  const Scene& s = scene(name);
+  const worlds::VoxelizedWorld dense = worlds::voxelize(s.world);
+  for (auto _ : state) {
+    planner::Octree tree(dense.occupancy);
+    benchmark::DoNotOptimize(tree.internal_count());
+  }
+}
+
+void BM_OctreeBuildSparse(benchmark::State& state, const char* name) {
   const Scene& s = scene(name);
   for (auto _ : state) {
-    planner::Octree tree(s.map.voxels.occupancy);
+    planner::Octree tree(s.map.surfaces.columns(), 1);
     benchmark::DoNotOptimize(tree.internal_count());
   }
 }
@@ -48,8 +60,10 @@ void BM_Plan(benchmark::State& state, const char* name, planner::PlannerKind kin
   }
 }
 
-BENCHMARK_CAPTURE(BM_OctreeBuild, s1, "paper-s1")->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_OctreeBuild, s2, "paper-s2")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_OctreeBuildDense, s1, "paper-s1")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_OctreeBuildDense, s2, "paper-s2")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_OctreeBuildSparse, s1, "paper-s1")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_OctreeBuildSparse, s2, "paper-s2")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Plan, s1_grid, "paper-s1", planner::PlannerKind::kGrid)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Plan, s1_octree, "paper-s1", planner::PlannerKind::kOctree)

@@ -10,3 +10,11 @@ add_library(groundstar::yaml ALIAS groundstar_yaml)
 target_include_directories(groundstar_yaml PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(groundstar_yaml PUBLIC yaml-cpp groundstar_common)
 groundstar_warnings(groundstar_yaml)
+
+# Runtime helpers for long runs: progress on stderr, a parallel loop, memory use.
+find_package(Threads REQUIRED)
+add_library(groundstar_runtime STATIC src/progress.cpp src/resources.cpp src/parallel.cpp)
+add_library(groundstar::runtime ALIAS groundstar_runtime)
+target_include_directories(groundstar_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(groundstar_runtime PUBLIC groundstar_common Threads::Threads)
+groundstar_warnings(groundstar_runtime)

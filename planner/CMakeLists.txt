@@ -1,7 +1,7 @@
 add_library(groundstar_planner
-  src/surface_index.cpp
   src/footprint.cpp
   src/octree.cpp
+  src/octree_sparse.cpp
   src/graphs.cpp
   src/drape.cpp
   src/planner.cpp
@@ -9,5 +9,5 @@ add_library(groundstar_planner
 add_library(groundstar::planner ALIAS groundstar_planner)
 target_include_directories(groundstar_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(groundstar_planner PUBLIC groundstar::worlds groundstar::vehicles
-                                         PRIVATE groundstar::yaml)
+                                         PUBLIC groundstar::runtime PRIVATE groundstar::yaml)
 groundstar_warnings(groundstar_planner)

@@ -14,6 +14,9 @@ function(gs_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
+gs_add_test(common_tests
+  SOURCES common/progress_test.cpp common/parallel_test.cpp common/resources_test.cpp
+  LIBS groundstar::runtime)
 gs_add_test(worlds_tests
   SOURCES worlds/mesh_io_test.cpp worlds/primitives_test.cpp worlds/scene_test.cpp
           worlds/voxelizer_test.cpp worlds/builtin_scenes_test.cpp

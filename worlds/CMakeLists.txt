@@ -6,10 +6,11 @@ add_library(groundstar_worlds
   src/scene.cpp
   src/builtin_scenes.cpp
   src/voxel_grid.cpp
+  src/columns.cpp
   src/voxelizer.cpp
 )
 add_library(groundstar::worlds ALIAS groundstar_worlds)
 target_include_directories(groundstar_worlds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(groundstar_worlds PUBLIC groundstar::common
-                                        PRIVATE groundstar::yaml assimp::assimp)
+                                        PRIVATE groundstar::yaml groundstar::runtime assimp::assimp)
 groundstar_warnings(groundstar_worlds)

@@ -46,7 +46,9 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-Record run(const std::string& scene, const worlds::World& world, const planner::PlanningMap& map,
+// Each repetition builds the map afresh, so the octree's build time is a median too (the
+// paper counts it in the total).
+Record run(const std::string& scene, const worlds::World& world,
            const vehicles::VehicleSpec& vehicle, const Setting& setting, planner::PlannerKind kind,
            int repeat) {
   planner::PlannerParams p;
@@ -55,7 +57,11 @@ Record run(const std::string& scene, const worlds::World& world, const planner::
   p.neighbors = setting.neighbors;
   std::vector<double> build, search, total;
   planner::PlanResult last;
+  double resolution_m = world.grid.resolution_m;
   for (int i = 0; i < repeat; ++i) {
+    planner::MapOptions mo;
+    mo.octree = kind == planner::PlannerKind::kOctree;
+    const auto map = planner::PlanningMap::build(world, mo);
     last = planner::plan(map, *world.start_m, *world.goal_m, vehicle.limits, p);
     build.push_back(last.stats.build_ms);
     search.push_back(last.stats.search_ms);
@@ -71,7 +77,7 @@ Record run(const std::string& scene, const worlds::World& world, const planner::
   r.stats.total_ms = median(total);
   r.length_m = last.path.length_m;
   r.raw_length_m = last.raw_length_m;
-  r.resolution_m = map.grid.resolution_m;
+  r.resolution_m = resolution_m;
   r.climbs = last.path.climbs.size();
   r.status = last.status;
   r.fell_back = last.fell_back_to_grid;
@@ -143,10 +149,9 @@ int run_paper(const BenchArgs& args) {
   for (const Setting& setting : settings) {
     for (const char* scene : {"paper-s1", "paper-s2"}) {
       const worlds::World world = worlds::builtin_scene(scene);
-      const auto map = planner::PlanningMap::build(world);
       const auto vehicle = vehicles::resolve_vehicle(world.vehicle);
       for (auto kind : {planner::PlannerKind::kGrid, planner::PlannerKind::kOctree}) {
-        recs.push_back(run(scene, world, map, vehicle, setting, kind, args.repeat));
+        recs.push_back(run(scene, world, vehicle, setting, kind, args.repeat));
         const Record& r = recs.back();
         std::fprintf(stderr, "bench %s %s %-6s: %s, %.2f m, total %.3f ms\n", setting.name, scene,
                      std::string(planner::to_string(kind)).c_str(),
@@ -187,13 +192,15 @@ int run_paper(const BenchArgs& args) {
 
 Runner add_bench_command(CLI::App& app) {
   auto args = std::make_shared<BenchArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "bench", "Benchmarks (paper: the paper's Table 1; sim: simulation real-time factor; render: frames/s)");
+  CLI::App* cmd = app.add_subcommand("bench",
+                                     "Benchmarks (paper: the paper's Table 1; sim: simulation "
+                                     "real-time factor; render: frames/s)");
   cmd->add_option("suite", args->suite, "Benchmark suite: paper | sim | render")->required();
   cmd->add_option("--repeat", args->repeat, "Runs per case; the median is reported");
   cmd->add_option("--json", args->json, "Write one record per case to FILE");
   cmd->add_option("--scene", args->scene, "bench sim/render: the mission's scene (default yard)");
-  cmd->add_option("--vehicle", args->vehicle, "bench sim/render: the vehicle (default: the scene's)");
+  cmd->add_option("--vehicle", args->vehicle,
+                  "bench sim/render: the vehicle (default: the scene's)");
   return [args]() {
     if (args->suite == "paper") return run_paper(*args);
     if (args->suite == "sim") {

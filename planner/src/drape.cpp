@@ -40,14 +40,15 @@ class Walker {
  public:
   Walker(const SurfaceIndex& s, const CellLimits& l) : surfaces_(s), limits_(l) {}
 
-  // The surface of column (x, y) a vehicle at `level` moves onto: within a step of it and
-  // acceptable to the limits; the nearest, ties upward.
-  std::optional<Surface> choose(std::int32_t x, std::int32_t y, std::int32_t level) const {
+  // The surface of column (x, y) a vehicle on `level` (a slope if `sloped`) moves onto:
+  // within a step of it and acceptable to the limits; the nearest, ties upward.
+  std::optional<Surface> choose(std::int32_t x, std::int32_t y, std::int32_t level,
+                                bool sloped) const {
     if (x < 0 || y < 0 || x >= surfaces_.nx() || y >= surfaces_.ny()) return std::nullopt;
     std::optional<Surface> best;
     surfaces_.for_each_surface(x, y, [&](const Surface& s) {
       const std::int32_t d = std::abs(s.z - level);
-      if (d > limits_.max_step_cells || !limits_.supports(x, y, s, 0)) return;
+      if (!limits_.step_ok(level, sloped, s.z, s.sloped) || !limits_.supports(x, y, s, 0)) return;
       const std::int32_t best_d = best ? std::abs(best->z - level) : d + 1;
       if (d < best_d || (d == best_d && s.z > best->z)) best = s;
     });
@@ -64,12 +65,12 @@ class Walker {
     const double len = d.norm();
     const Eigen::Vector2d a0 = len > 0 ? Eigen::Vector2d(a + d * (1e-9 / len)) : a;
     std::int32_t cx = std::int32_t(std::floor(a0.x())), cy = std::int32_t(std::floor(a0.y()));
-    auto s = choose(cx, cy, level);
+    auto s = choose(cx, cy, level, false);
     if (!s) return r;
     if (out) out->push_back({a, s->z, s->ground, s->slope_rad});
     accumulate(r, level, s->z);
     level = s->z;
-    bool ground = s->ground;
+    bool ground = s->ground, sloped = s->sloped;
     const int sx = d.x() > 0 ? 1 : -1, sy = d.y() > 0 ? 1 : -1;
     const double inf = std::numeric_limits<double>::infinity();
     const double tdx = d.x() != 0 ? std::abs(1.0 / d.x()) : inf;
@@ -85,7 +86,8 @@ class Walker {
       if (std::abs(tx - ty) < 1e-9) {
         // Through a corner exactly: pass by whichever side column keeps the level best,
         // as a diagonal grid move between two cells does.
-        const auto via_x = choose(cx + sx, cy, level), via_y = choose(cx, cy + sy, level);
+        const auto via_x = choose(cx + sx, cy, level, sloped),
+                   via_y = choose(cx, cy + sy, level, sloped);
         step_x = via_x && (!via_y || std::abs(via_x->z - level) <= std::abs(via_y->z - level));
       }
       if (step_x) {
@@ -97,8 +99,9 @@ class Walker {
         cy += sy;
         ty += tdy;
       }
-      s = choose(cx, cy, level);
+      s = choose(cx, cy, level, sloped);
       if (!s) return r;
+      sloped = s->sloped;
       if (s->z != level || s->ground != ground) {
         if (out) out->push_back({a + std::min(t, 1.0) * d, s->z, s->ground, s->slope_rad});
         accumulate(r, level, s->z);

@@ -1,73 +1,98 @@
 #include "groundstar/planner/footprint.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
+
+#include "groundstar/common/parallel.hpp"
 
 namespace groundstar::planner {
 
 namespace {
 
-// Wall cells, in the occupancy's row layout: occupied cells with a free 4-neighbour (in x-y,
-// same z) that stands on a surface more than max_step_cells below the cell's top. Only cells
-// on an obstacle's side are visited, a word of 64 at a time.
-std::vector<std::uint64_t> wall_cells(const worlds::VoxelGrid& occ, const SurfaceIndex& surfaces,
-                                      std::int32_t max_step_cells) {
-  const std::int32_t nx = occ.nx(), ny = occ.ny(), nz = occ.nz(), wpr = occ.words_per_row();
-  std::vector<std::uint64_t> walls(std::size_t(wpr) * std::size_t(ny) * std::size_t(nz), 0);
-  const std::uint64_t last_mask =
-      (nx % 64) == 0 ? ~std::uint64_t{0} : (std::uint64_t{1} << (nx % 64)) - 1;
-  // Whether the occupied cell at height z, seen from the free cell (x, y, z) beside it, is
-  // more than a step above the surface a vehicle there stands on.
-  const auto wall_from = [&](std::int32_t x, std::int32_t y, std::int32_t z) {
-    if (x < 0 || y < 0 || x >= nx || y >= ny) return false;  // the map's edge
-    if (occ.occupied({x, y, z})) return false;
-    const auto s = surfaces.below(x, y, z);
-    // Nothing to stand on beside it (no floor): no vehicle comes from there.
-    return s && z + 1 - s->z > max_step_cells;
-  };
-  for (std::int32_t z = 0; z < nz; ++z) {
-    for (std::int32_t y = 0; y < ny; ++y) {
-      const std::uint64_t* row = occ.row(y, z);
-      const std::uint64_t* south = y > 0 ? occ.row(y - 1, z) : nullptr;
-      const std::uint64_t* north = y + 1 < ny ? occ.row(y + 1, z) : nullptr;
-      std::uint64_t* out =
-          walls.data() + (std::size_t(z) * std::size_t(ny) + std::size_t(y)) * std::size_t(wpr);
-      for (std::int32_t w = 0; w < wpr; ++w) {
-        const std::uint64_t valid = w + 1 == wpr ? last_mask : ~std::uint64_t{0};
-        const std::uint64_t c = row[w] & valid;
-        if (c == 0) continue;
-        const std::uint64_t lo = w > 0 ? row[w - 1] : 0, hi = w + 1 < wpr ? row[w + 1] : 0;
-        const std::uint64_t west = (c << 1) | (lo >> 63);  // bit x: cell x-1 occupied
-        const std::uint64_t east = (c >> 1) | (hi << 63);  // bit x: cell x+1 occupied
-        // Occupied cells with at least one free 4-neighbour (candidates only).
-        std::uint64_t exposed =
-            c & ~(west & east & (south ? south[w] : 0) & (north ? north[w] : 0));
-        while (exposed) {
-          const int b = std::countr_zero(exposed);
-          exposed &= exposed - 1;
-          const std::int32_t x = w * 64 + b;
-          if (wall_from(x - 1, y, z) || wall_from(x + 1, y, z) || wall_from(x, y - 1, z) ||
-              wall_from(x, y + 1, z)) {
-            out[w] |= std::uint64_t{1} << b;
+struct Wall {
+  std::uint32_t column;  // row-major
+  std::uint16_t z_begin, z_end;
+  bool operator<(const Wall& o) const {
+    return column != o.column ? column < o.column : z_begin < o.z_begin;
+  }
+};
+
+// Sorted walls -> merged runs per column.
+template <class Run>
+void merge_walls(const std::vector<Wall>& walls, std::size_t columns,
+                 std::vector<std::uint32_t>& offsets, std::vector<Run>& runs) {
+  offsets.assign(columns + 1, 0);
+  runs.clear();
+  std::size_t col = 0;
+  for (std::size_t i = 0; i < walls.size();) {
+    const std::uint32_t c = walls[i].column;
+    while (col < c) offsets[++col] = std::uint32_t(runs.size());
+    std::uint16_t z0 = walls[i].z_begin, z1 = walls[i].z_end;
+    std::size_t j = i + 1;
+    for (; j < walls.size() && walls[j].column == c; ++j) {
+      if (walls[j].z_begin <= z1) {
+        z1 = std::max(z1, walls[j].z_end);
+      } else {
+        runs.push_back({z0, z1});
+        z0 = walls[j].z_begin;
+        z1 = walls[j].z_end;
+      }
+    }
+    runs.push_back({z0, z1});
+    i = j;
+  }
+  while (col < columns) offsets[++col] = std::uint32_t(runs.size());
+}
+
+// Wall cells of one row of columns: cells of an occupied run of column (x, y) that face a
+// free gap of a 4-neighbour and lie above what a vehicle standing in that gap can climb.
+void row_walls(const SurfaceIndex& s, std::int32_t y, std::int32_t max_step,
+               std::vector<Wall>& out) {
+  const std::int32_t nx = s.nx(), ny = s.ny(), nz = s.nz();
+  const std::array<std::array<std::int32_t, 2>, 4> dirs{{{-1, 0}, {1, 0}, {0, -1}, {0, 1}}};
+  std::vector<Wall> col_walls;
+  for (std::int32_t x = 0; x < nx; ++x) {
+    const auto runs = s.column(x, y);
+    if (runs.empty()) continue;
+    col_walls.clear();
+    for (const auto& d : dirs) {
+      const std::int32_t ax = x + d[0], ay = y + d[1];
+      if (ax < 0 || ay < 0 || ax >= nx || ay >= ny) continue;  // the map's edge
+      const auto nb = s.column(ax, ay);
+      // Gap i of the neighbour: free cells [lo, hi) standing on surface z `surface` (none
+      // below the first run without a floor: no vehicle comes from there).
+      for (std::size_t i = 0; i <= nb.size(); ++i) {
+        const std::int32_t lo = i == 0 ? 0 : nb[i - 1].z_end;
+        const std::int32_t hi = i < nb.size() ? nb[i].z_begin : nz;
+        if (lo >= hi || (i == 0 && !s.has_floor())) continue;
+        const std::int32_t surface = lo;
+        const bool surface_sloped = i > 0 && nb[i - 1].top_slope_cdeg >= kSlopedCdeg;
+        for (const auto& r : runs) {
+          if (r.z_end <= lo) continue;
+          if (r.z_begin >= hi) break;
+          const bool sloped = surface_sloped || r.top_slope_cdeg >= kSlopedCdeg;
+          if (r.z_end - surface <= rise_limit(max_step, sloped)) continue;  // climbable
+          const std::int32_t z0 = std::max({std::int32_t(r.z_begin), lo, surface + max_step});
+          const std::int32_t z1 = std::min(std::int32_t(r.z_end), hi);
+          if (z0 < z1) {
+            col_walls.push_back({std::uint32_t(std::size_t(y) * std::size_t(nx) + std::size_t(x)),
+                                 std::uint16_t(z0), std::uint16_t(z1)});
           }
         }
       }
     }
+    std::sort(col_walls.begin(), col_walls.end());
+    out.insert(out.end(), col_walls.begin(), col_walls.end());
   }
-  return walls;
 }
 
 }  // namespace
 
-FootprintMask::FootprintMask(const worlds::VoxelGrid& occupancy, const SurfaceIndex& surfaces,
-                             std::int32_t max_step_cells, double radius_cells)
-    : nx_(occupancy.nx()),
-      ny_(occupancy.ny()),
-      nz_(occupancy.nz()),
-      wpr_(occupancy.words_per_row()),
-      words_(std::size_t(wpr_) * std::size_t(ny_) * std::size_t(nz_), 0) {
-  const std::vector<std::uint64_t> walls = wall_cells(occupancy, surfaces, max_step_cells);
+FootprintMask::FootprintMask(const SurfaceIndex& surfaces, std::int32_t max_step_cells,
+                             double radius_cells, int threads)
+    : nx_(surfaces.nx()), ny_(surfaces.ny()) {
+  threads = resolve_threads(threads);
+  const std::size_t columns = std::size_t(nx_) * std::size_t(ny_);
   // Half-widths of the disc per row offset: column (dx, dy) counts when its nearest point,
   // (|dx| - 1/2, |dy| - 1/2) clamped at 0, lies strictly within the radius.
   const double r = std::max(0.0, radius_cells);
@@ -79,42 +104,41 @@ FootprintMask::FootprintMask(const worlds::VoxelGrid& occupancy, const SurfaceIn
     half.push_back(rest <= 0 ? 0 : std::int32_t(std::ceil(0.5 + std::sqrt(rest))) - 1);
   }
   const std::int32_t reach = std::int32_t(half.size()) - 1;
-  const std::int32_t widest = half.front();
-  const std::size_t wpr = std::size_t(wpr_);
-  // Per layer: every row dilated along x by 0 .. widest columns (bit b of word w is
-  // x = 64 w + b), then each output row ORs the rows within reach at their half-width.
-  std::vector<std::uint64_t> dilated(std::size_t(ny_) * std::size_t(widest + 1) * wpr);
-  auto at = [&](std::int32_t y, std::int32_t k) {
-    return dilated.data() + (std::size_t(y) * std::size_t(widest + 1) + std::size_t(k)) * wpr;
-  };
-  std::vector<char> empty_row(static_cast<std::size_t>(ny_));
-  for (std::int32_t z = 0; z < nz_; ++z) {
-    for (std::int32_t y = 0; y < ny_; ++y) {
-      const std::uint64_t* in =
-          walls.data() + (std::size_t(z) * std::size_t(ny_) + std::size_t(y)) * wpr;
-      empty_row[std::size_t(y)] = std::none_of(in, in + wpr_, [](std::uint64_t w) { return w; });
-      if (empty_row[std::size_t(y)]) continue;
-      std::copy(in, in + wpr_, at(y, 0));
-      for (std::int32_t k = 1; k <= widest; ++k) {
-        const std::uint64_t* c = at(y, k - 1);
-        std::uint64_t* n = at(y, k);
-        for (std::size_t w = 0; w < wpr; ++w) {
-          const std::uint64_t lo = w > 0 ? c[w - 1] : 0, hi = w + 1 < wpr ? c[w + 1] : 0;
-          n[w] = c[w] | (c[w] << 1) | (lo >> 63) | (c[w] >> 1) | (hi << 63);
+
+  // Walls per row in parallel, then each scattered over the disc of columns around it.
+  const auto n_rows = static_cast<std::size_t>(ny_);
+  std::vector<std::vector<Wall>> rows(n_rows);
+  parallel_for(std::size_t(ny_), threads, [&](std::size_t y) {
+    row_walls(surfaces, std::int32_t(y), max_step_cells, rows[y]);
+  });
+  // Output rows in parallel too: row y gathers the walls of rows y - reach .. y + reach.
+  std::vector<std::vector<Wall>> dilated(n_rows);
+  parallel_for(std::size_t(ny_), threads, [&](std::size_t yo) {
+    std::vector<Wall>& out = dilated[yo];
+    for (std::int32_t dy = -reach; dy <= reach; ++dy) {
+      const std::int32_t ys = std::int32_t(yo) + dy;
+      if (ys < 0 || ys >= ny_) continue;
+      const std::int32_t hw = half[std::size_t(std::abs(dy))];
+      for (const Wall& w : rows[std::size_t(ys)]) {
+        const std::int32_t x = std::int32_t(w.column - std::uint32_t(ys) * std::uint32_t(nx_));
+        for (std::int32_t xo = std::max(0, x - hw); xo <= std::min(nx_ - 1, x + hw); ++xo) {
+          out.push_back(
+              {std::uint32_t(yo) * std::uint32_t(nx_) + std::uint32_t(xo), w.z_begin, w.z_end});
         }
       }
     }
-    for (std::int32_t y = 0; y < ny_; ++y) {
-      std::uint64_t* out =
-          words_.data() + (std::size_t(z) * std::size_t(ny_) + std::size_t(y)) * wpr;
-      for (std::int32_t dy = -reach; dy <= reach; ++dy) {
-        const std::int32_t yy = y + dy;
-        if (yy < 0 || yy >= ny_ || empty_row[std::size_t(yy)]) continue;
-        const std::uint64_t* src = at(yy, half[std::size_t(std::abs(dy))]);
-        for (std::size_t w = 0; w < wpr; ++w) out[w] |= src[w];
-      }
-    }
+    std::sort(out.begin(), out.end());
+  });
+  rows = {};
+  std::vector<Wall> all;
+  std::size_t total = 0;
+  for (const auto& d : dilated) total += d.size();
+  all.reserve(total);
+  for (auto& d : dilated) {
+    all.insert(all.end(), d.begin(), d.end());
+    d = {};
   }
+  merge_walls(all, columns, offsets_, walls_);
 }
 
 }  // namespace groundstar::planner

@@ -11,30 +11,35 @@ std::string_view to_string(NeighborMode m) {
   return m == NeighborMode::kPaper ? "paper" : "complete";
 }
 
-GridGraph::GridGraph(const worlds::VoxelGrid& occupancy, const SurfaceIndex& surfaces,
-                     const CellLimits& limits)
-    : GridGraph(occupancy, surfaces, limits, {0, 0, 0},
-                {occupancy.nx(), occupancy.ny(), occupancy.nz()}) {}
+namespace {
 
-GridGraph::GridGraph(const worlds::VoxelGrid& occupancy, const SurfaceIndex& surfaces,
-                     const CellLimits& limits, const CellIndex& lo, const CellIndex& hi)
-    : occupancy_(occupancy),
-      surfaces_(surfaces),
+std::size_t checked_cells(std::size_t n) {
+  if (n > std::size_t(std::numeric_limits<GridGraph::NodeId>::max())) {
+    throw InputError("grid search over " + std::to_string(n) +
+                     " cells exceeds 2^32 cells; use the octree planner or a coarser resolution");
+  }
+  return n;
+}
+
+}  // namespace
+
+GridGraph::GridGraph(const SurfaceIndex& surfaces, const CellLimits& limits)
+    : GridGraph(surfaces, limits, {0, 0, 0}, {surfaces.nx(), surfaces.ny(), surfaces.nz()}) {}
+
+GridGraph::GridGraph(const SurfaceIndex& surfaces, const CellLimits& limits, const CellIndex& lo,
+                     const CellIndex& hi)
+    : surfaces_(surfaces),
       limits_(limits),
       lo_{std::max(lo.x, 0), std::max(lo.y, 0), std::max(lo.z, 0)},
-      hi_{std::max(lo_.x, std::min(hi.x, occupancy.nx())),
-          std::max(lo_.y, std::min(hi.y, occupancy.ny())),
-          std::max(lo_.z, std::min(hi.z, occupancy.nz()))},
+      hi_{std::max(lo_.x, std::min(hi.x, surfaces.nx())),
+          std::max(lo_.y, std::min(hi.y, surfaces.ny())),
+          std::max(lo_.z, std::min(hi.z, surfaces.nz()))},
       wx_(hi_.x - lo_.x),
       wy_(hi_.y - lo_.y),
       wz_(hi_.z - lo_.z),
-      n_(std::size_t(wx_) * std::size_t(wy_) * std::size_t(wz_)),
-      res_(float(occupancy.spec().resolution_m)) {
-  if (n_ > std::size_t(std::numeric_limits<NodeId>::max())) {
-    throw InputError("grid search over " + std::to_string(n_) +
-                     " cells exceeds 2^32 cells; use the octree planner or a coarser resolution");
-  }
-  state_.assign(n_, 0);
+      n_(checked_cells(std::size_t(wx_) * std::size_t(wy_) * std::size_t(wz_))),
+      res_(float(surfaces.columns().spec().resolution_m)),
+      state_(n_) {
   gap_.reset(new std::uint16_t[n_]);
   int d = 0;
   for (int dz = -1; dz <= 1; ++dz) {
@@ -51,14 +56,13 @@ GridGraph::GridGraph(const worlds::VoxelGrid& occupancy, const SurfaceIndex& sur
 }
 
 void GridGraph::evaluate(NodeId v, const CellIndex& c) {
-  state_[v] = 1;
-  if (occupancy_.occupied(c)) return;
-  const auto s = surfaces_.below(c.x, c.y, c.z);
+  state_[v] = kInvalid;
+  const auto s = surfaces_.free_below(c.x, c.y, c.z);
   if (!s) return;
   const std::int32_t gap = c.z - s->z;
   if (!limits_.supports(c.x, c.y, *s, gap)) return;
   gap_[v] = std::uint16_t(gap);
-  state_[v] = 2;
+  state_[v] = s->sloped ? kValidSloped : kValid;
 }
 
 OctreeGraph::OctreeGraph(const Octree& tree, const SurfaceIndex& surfaces, const CellLimits& limits,
@@ -68,7 +72,7 @@ OctreeGraph::OctreeGraph(const Octree& tree, const SurfaceIndex& surfaces, const
       limits_(limits),
       res_(float(resolution_m)),
       mode_(mode),
-      state_(tree.slot_count(), 0),
+      state_(tree.slot_count()),
       info_(new Info[tree.slot_count()]),
       anchor_(new Eigen::Vector3f[tree.slot_count()]) {}
 
@@ -79,7 +83,7 @@ Support OctreeGraph::evaluate(const OctreeKey& k, Eigen::Vector2f& column) const
   const auto support_at = [&](std::int32_t x, std::int32_t y) -> Support {
     const auto surf = surfaces_.below(x, y, k.z);
     if (!surf || !limits_.supports(x, y, *surf, k.z - surf->z)) return {};
-    return {true, k.z - surf->z, surf->z};
+    return {true, k.z - surf->z, surf->z, surf->sloped};
   };
   // Most leaves rest on the floor or a box top all over: their centre column decides at once.
   const float half = 0.5f * float(s);
@@ -112,6 +116,7 @@ Support OctreeGraph::add(const OctreeLeaf& leaf, const CellIndex* anchor_cell) {
           std::uint16_t(k.y),
           std::uint16_t(k.z),
           std::uint8_t(k.level),
+          s.sloped,
           std::uint16_t(s.valid ? s.gap : 0),
           s.level};
     anchor_[leaf.slot] = Eigen::Vector3f(column.x(), column.y(), float(k.z) + 0.5f) * res_;
@@ -121,7 +126,7 @@ Support OctreeGraph::add(const OctreeLeaf& leaf, const CellIndex* anchor_cell) {
                                          float(anchor_cell->z) + 0.5f) *
                          res_;
   }
-  return {state_[leaf.slot] == 2, in.gap, in.level};
+  return {state_[leaf.slot] == 2, in.gap, in.level, in.sloped};
 }
 
 }  // namespace groundstar::planner

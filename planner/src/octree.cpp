@@ -145,15 +145,20 @@ std::uint64_t coarsen(const Level& in, const Level& out, std::uint64_t* pyr) {
 
 }  // namespace
 
-Octree::Octree(const worlds::VoxelGrid& grid) {
-  const std::int32_t extent = std::max({grid.nx(), grid.ny(), grid.nz(), 1});
-  while ((std::int32_t{1} << depth_) < extent) ++depth_;
+void Octree::set_depth(std::int32_t nx, std::int32_t ny, std::int32_t nz) {
+  const std::int32_t extent = std::max({nx, ny, nz, 1});
+  depth_ = 0;
+  while (depth_ <= 16 && (std::int32_t{1} << depth_) < extent) ++depth_;
   if (depth_ > 16) {
-    throw InputError("map of " + std::to_string(grid.nx()) + " x " + std::to_string(grid.ny()) +
-                     " x " + std::to_string(grid.nz()) +
+    throw InputError("map of " + std::to_string(nx) + " x " + std::to_string(ny) + " x " +
+                     std::to_string(nz) +
                      " cells is too large for the octree (at most 65536 cells a side); use a "
                      "coarser resolution");
   }
+}
+
+Octree::Octree(const worlds::VoxelGrid& grid) {
+  set_depth(grid.nx(), grid.ny(), grid.nz());
   if (depth_ == 0) {
     root_occupied_ = grid.occupied_or_outside({0, 0, 0});
     return;

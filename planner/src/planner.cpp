@@ -5,8 +5,10 @@
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 
 #include "groundstar/common/error.hpp"
+#include "groundstar/common/resources.hpp"
 #include "groundstar/common/yaml_fields.hpp"
 #include "groundstar/planner/octree.hpp"
 
@@ -186,15 +188,32 @@ void check_plannable(const worlds::World& world) {
 
 }  // namespace
 
-PlanningMap PlanningMap::build(const worlds::World& world, const worlds::VoxelizeOptions& options) {
+namespace {
+// Maps up to this many bytes of dense bits build their octree through the dense grid.
+constexpr std::uint64_t kDenseOctreeBytes = std::uint64_t{8} << 20;
+}  // namespace
+
+PlanningMap PlanningMap::build(const worlds::World& world, const MapOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   check_plannable(world);
   PlanningMap m;
   m.grid = world.grid;
   m.source = world.source;
-  m.voxels = worlds::voxelize(world, options);
-  m.surfaces = SurfaceIndex(m.voxels, world.floor);  // sizes checked above
+  m.surfaces = SurfaceIndex(worlds::voxelize_columns(world, options.voxelize), world.floor);
+  // Small maps also get a dense bit grid, for the octree only: its bit pyramid builds the
+  // same tree about ten times faster than the column-run merge. Part of voxelising.
+  std::optional<worlds::VoxelGrid> dense;
+  if (options.octree && m.grid.cell_count() / 8 <= kDenseOctreeBytes) {
+    dense = worlds::to_dense(m.surfaces.columns());
+  }
   m.voxelize_ms = ms_since(t0);
+  if (options.octree) {
+    const auto t1 = std::chrono::steady_clock::now();
+    ProgressStage stage(options.voxelize.progress, "octree", 0, "");
+    m.octree = dense ? Octree(*dense) : Octree(m.surfaces.columns(), options.voxelize.threads);
+    m.has_octree = true;
+    m.octree_ms = ms_since(t1);
+  }
   return m;
 }
 
@@ -202,7 +221,7 @@ namespace {
 
 // A vehicle may start or end on cell c when it rests on a surface there.
 bool valid_endpoint(const PlanningMap& map, const CellLimits& limits, const CellIndex& c) {
-  if (!map.grid.contains(c) || map.voxels.occupancy.occupied(c)) return false;
+  if (!map.grid.contains(c) || map.surfaces.occupied(c.x, c.y, c.z)) return false;
   const auto s = map.surfaces.below(c.x, c.y, c.z);
   return s && s->z == c.z && limits.supports(c.x, c.y, *s, 0);
 }
@@ -225,7 +244,7 @@ Endpoint resolve_endpoint(const PlanningMap& map, const CellLimits& limits, cons
   }
   const double res = map.grid.resolution_m;
   // A point in free space stands on the surface under it.
-  if (!map.voxels.occupancy.occupied(c)) {
+  if (!map.surfaces.occupied(c.x, c.y, c.z)) {
     if (const auto s = map.surfaces.below(c.x, c.y, c.z); s && limits.supports(c.x, c.y, *s, 0)) {
       c.z = s->z;
     }
@@ -259,7 +278,7 @@ Endpoint resolve_endpoint(const PlanningMap& map, const CellLimits& limits, cons
         }
       }
     }
-    const bool inside = map.voxels.occupancy.occupied(orig);
+    const bool inside = map.surfaces.occupied(orig.x, orig.y, orig.z);
     const std::string why =
         inside ? "lies inside an obstacle" : "is not on a surface the vehicle can stand on";
     if (!std::isfinite(best)) {
@@ -335,7 +354,7 @@ std::vector<RawNode> repair_leaf_edges(const PlanningMap& map, const CellLimits&
     // if the detour needs it.
     bool found = false;
     for (std::int32_t margin : {2, 8, 32}) {
-      GridGraph g(map.voxels.occupancy, map.surfaces, cl,
+      GridGraph g(map.surfaces, cl,
                   {std::min(ka.x, kb.x) - margin, std::min(ka.y, kb.y) - margin,
                    std::min({ka.z, kb.z, a.level, b.level}) - margin},
                   {std::max(ka.x + ka.size(), kb.x + kb.size()) + margin,
@@ -391,7 +410,7 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
   const CellLimits point = CellLimits::from(limits, map.grid.resolution_m);
   std::optional<FootprintMask> footprint;
   if (radius_cells >= 0.5) {
-    footprint.emplace(map.voxels.occupancy, map.surfaces, point.max_step_cells, radius_cells);
+    footprint.emplace(map.surfaces, point.max_step_cells, radius_cells, params.threads);
   }
   r.stats.footprint_ms = ms_since(tf);
   const CellLimits cl =
@@ -406,21 +425,24 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
   sp.penalty = params.penalty;
   sp.max_expansions = params.max_expansions;
   sp.timeout_ms = params.timeout_ms;
+  sp.progress = params.progress;
 
   std::vector<RawNode> raw;
   if (params.planner == PlannerKind::kGrid) {
     check_grid_memory(map, params.max_search_bytes);
-    GridGraph graph(map.voxels.occupancy, map.surfaces, cl);
+    GridGraph graph(map.surfaces, cl);
     graph.support(r.start.cell);
     graph.support(r.goal.cell);
     const auto s = astar(graph, graph.id(r.start.cell), graph.id(r.goal.cell), sp);
     collect(r, graph, s, map, raw);
     r.stats.leaves = map.grid.cell_count();
-    r.stats.structure_bytes = map.voxels.occupancy.memory_bytes() + map.surfaces.memory_bytes();
+    r.stats.structure_bytes = map.surfaces.memory_bytes();
   } else {
-    const auto t0 = std::chrono::steady_clock::now();
-    const Octree tree(map.voxels.occupancy);  // PlanningMap::build checked its size
-    r.stats.build_ms = ms_since(t0);
+    if (!map.has_octree) {
+      throw std::logic_error("plan: the octree planner needs a map built with its octree");
+    }
+    const Octree& tree = map.octree;
+    r.stats.build_ms = map.octree_ms;
     OctreeGraph graph(tree, map.surfaces, cl, map.grid.resolution_m, params.neighbors);
     const OctreeLeaf start_leaf = tree.locate(r.start.cell);
     const OctreeLeaf goal_leaf = tree.locate(r.goal.cell);
@@ -481,6 +503,7 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
       }
     }
   }
+  r.stats.peak_rss_bytes = peak_rss_bytes();
   return r;
 }
 

@@ -69,7 +69,7 @@ TEST(Drape, ShortcutsDoNotSqueezeThroughACorner) {
     occ.push_back({2, 1, z});
   }
   const auto v = testing::voxels_from(g, occ);
-  const SurfaceIndex si(v, true);
+  const SurfaceIndex si(worlds::to_columns(v), true);
   const std::vector<RawNode> raw = {{{0.5, 0.5, 0.5}, 0}, {{3.5, 3.5, 0.5}, 0}};
   EXPECT_FALSE(walkable(si, cells(1), {0.5, 0.5}, {3.5, 3.5}, 0, 0));
   for (bool shortcut : {false, true}) {

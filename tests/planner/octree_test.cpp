@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <set>
 
+#include "groundstar/worlds/builtin_scenes.hpp"
 #include "test_worlds.hpp"
 
 namespace groundstar::planner {
@@ -183,6 +184,27 @@ TEST(Octree, UniformGridsAreASingleLeaf) {
   EXPECT_FALSE(p.root_is_leaf());
   EXPECT_TRUE(p.locate({12, 0, 0}).occupied);
   EXPECT_FALSE(p.locate({9, 9, 9}).occupied);
+}
+
+// The sparse build (column runs, what PlanningMap uses) must give the dense build's tree,
+// node for node, whatever the thread count.
+TEST(Octree, SparseBuildEqualsDenseBuild) {
+  for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+    worlds::VoxelizedWorld v{random_grid(seed), {}};
+    const Octree dense(v.occupancy);
+    const worlds::ColumnOccupancy cols = worlds::to_columns(v);
+    for (int threads : {1, 2, 3}) {
+      EXPECT_TRUE(Octree(cols, threads) == dense) << "seed " << seed << " threads " << threads;
+    }
+  }
+}
+
+TEST(Octree, SparseBuildEqualsDenseBuildOnBuiltinScenes) {
+  for (const char* name : {"paper-s1", "paper-s2", "yard", "step", "stairs"}) {
+    const worlds::World w = worlds::builtin_scene(name);
+    const worlds::VoxelizedWorld v = worlds::voxelize(w);
+    EXPECT_TRUE(Octree(worlds::voxelize_columns(w), 2) == Octree(v.occupancy)) << name;
+  }
 }
 
 }  // namespace

@@ -85,11 +85,11 @@ TEST(AStar, GridCostEqualsDijkstraWithAdmissibleHeuristics) {
     if (!pick_endpoints(c, seed, a, b)) continue;
     const CellLimits cl = CellLimits::from(c.limits, 1.0);
     const double alpha = double(seed % 3);
-    GridGraph ref(c.map.voxels.occupancy, c.map.surfaces, cl);
+    GridGraph ref(c.map.surfaces, cl);
     ref.support(a);
     const double d = dijkstra(ref, ref.id(a), ref.id(b), alpha);
     for (Heuristic h : {Heuristic::kEuclidean, Heuristic::kOctile, Heuristic::kZero}) {
-      GridGraph graph(c.map.voxels.occupancy, c.map.surfaces, cl);
+      GridGraph graph(c.map.surfaces, cl);
       graph.support(a);
       SearchParams p;
       p.alpha = alpha;
@@ -119,7 +119,7 @@ TEST(AStar, OctreeCostEqualsDijkstraOnTheLeafGraph) {
     CellIndex a, b;
     if (!pick_endpoints(c, seed, a, b)) continue;
     const CellLimits cl = CellLimits::from(c.limits, 1.0);
-    const Octree tree(c.map.voxels.occupancy);
+    const Octree& tree = c.map.octree;
     const OctreeLeaf la = tree.locate(a), lb = tree.locate(b);
     if (la.slot == lb.slot) continue;
     const auto make_graph = [&] {
@@ -150,7 +150,7 @@ TEST(AStar, ExpansionLimitStopsTheSearch) {
   const Case c = make_case(3);
   CellIndex a, b;
   ASSERT_TRUE(pick_endpoints(c, 3, a, b));
-  GridGraph graph(c.map.voxels.occupancy, c.map.surfaces, CellLimits::from(c.limits, 1.0));
+  GridGraph graph(c.map.surfaces, CellLimits::from(c.limits, 1.0));
   graph.support(a);
   SearchParams p;
   p.max_expansions = 2;
@@ -166,7 +166,7 @@ TEST(AStar, ExpansionLimitCountsExpandedNodes) {
   vehicles::PlannerLimits l;
   l.clearance_m = 1.0;
   for (std::uint64_t limit : {3u, 2u}) {
-    GridGraph graph(map.voxels.occupancy, map.surfaces, CellLimits::from(l, 1.0));
+    GridGraph graph(map.surfaces, CellLimits::from(l, 1.0));
     graph.support({0, 0, 0});
     SearchParams p;
     p.max_expansions = limit;

@@ -19,7 +19,7 @@ worlds::GridSpec spec(std::int32_t nx, std::int32_t ny, std::int32_t nz) {
 TEST(SurfaceIndex, BridgeOverRoadHasTwoLevels) {
   // Column (1, 0): road on the floor, a deck occupying z = 5..6 above it.
   const auto v = testing::voxels_from(spec(3, 1, 12), {{1, 0, 5}, {1, 0, 6}});
-  const SurfaceIndex s(v, /*floor=*/true);
+  const SurfaceIndex s(worlds::to_columns(v), /*floor=*/true);
   ASSERT_EQ(s.column(1, 0).size(), 1u);
   std::vector<std::int32_t> levels;
   s.for_each_surface(1, 0, [&](const Surface& surf) { levels.push_back(surf.z); });
@@ -42,7 +42,7 @@ TEST(SurfaceIndex, BridgeOverRoadHasTwoLevels) {
 
 TEST(SurfaceIndex, WithoutFloorOnlyGeometrySupports) {
   const auto v = testing::voxels_from(spec(2, 1, 6), {{0, 0, 0}, {0, 0, 1}});
-  const SurfaceIndex s(v, /*floor=*/false);
+  const SurfaceIndex s(worlds::to_columns(v), /*floor=*/false);
   EXPECT_FALSE(s.below(1, 0, 3).has_value());  // nothing under column 1
   const auto t = s.below(0, 0, 4);
   ASSERT_TRUE(t);
@@ -62,7 +62,7 @@ TEST(SurfaceIndex, MatchesBruteForceOnRandomGrids) {
           if (rng.uniform(0, 99) < density) occ.push_back({x, y, z});
     const auto v = testing::voxels_from(g, occ);
     const bool floor = seed % 2 == 0;
-    const SurfaceIndex s(v, floor);
+    const SurfaceIndex s(worlds::to_columns(v), floor);
     for (int y = 0; y < g.size_cells[1]; ++y) {
       for (int x = 0; x < g.size_cells[0]; ++x) {
         for (int z = 0; z < g.size_cells[2]; ++z) {

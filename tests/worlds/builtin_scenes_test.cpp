@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 #include <utility>
@@ -259,6 +261,297 @@ TEST(BuiltinScenes, LoadWorldTakesParametrisedNames) {
   EXPECT_DOUBLE_EQ(c.grid.resolution_m, 0.05);
   EXPECT_GE(c.grid.bounds().max.x(), w.grid.bounds().max.x() - 1.0);
   EXPECT_TRUE(FailsWith([] { load_world("stairs:abc"); }, {"stairs:abc", "'abc'", "not a number"}));
+}
+
+// --- terrain-1km ----------------------------------------------------------------------------
+
+// The default terrain, built once for the tests that only read it.
+const World& default_terrain() {
+  static const World w = builtin_scene("terrain-1km");
+  return w;
+}
+
+// Slope of a triangle in degrees (angle of its normal from +z); > 90 when it faces down.
+double slope_deg(const World& w, const std::array<std::uint32_t, 3>& t) {
+  const Vec3& a = w.mesh.vertices[t[0]];
+  const Vec3 n = (w.mesh.vertices[t[1]] - a).cross(w.mesh.vertices[t[2]] - a);
+  return std::acos(std::clamp(n.z() / n.norm(), -1.0, 1.0)) * 180.0 / std::numbers::pi;
+}
+
+// Height at (x, y) of the part's triangles, interpolated in the triangle that covers the
+// point (found by brute force, independently of terrain_height); NaN if none does.
+double mesh_height(const World& w, const MeshPart& part, double x, double y) {
+  for (std::uint32_t k = part.first_triangle; k < part.first_triangle + part.triangle_count; ++k) {
+    const auto& t = w.mesh.triangles[k];
+    const Vec3 &a = w.mesh.vertices[t[0]], &b = w.mesh.vertices[t[1]], &c = w.mesh.vertices[t[2]];
+    const double d = (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+    const double l1 = ((x - a.x()) * (c.y() - a.y()) - (y - a.y()) * (c.x() - a.x())) / d;
+    const double l2 = ((b.x() - a.x()) * (y - a.y()) - (b.y() - a.y()) * (x - a.x())) / d;
+    const double eps = 1e-12;
+    if (l1 < -eps || l2 < -eps || l1 + l2 > 1 + eps) continue;
+    return a.z() + l1 * (b.z() - a.z()) + l2 * (c.z() - a.z());
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+TEST(TerrainScene, IsABuiltinWithoutParameterThatUsesTheSeed) {
+  const auto names = builtin_scene_names();
+  EXPECT_NE(std::find(names.begin(), names.end(), "terrain-1km"), names.end());
+  EXPECT_TRUE(is_builtin_scene("terrain-1km"));
+  const World& w = default_terrain();
+  EXPECT_EQ(w.name, "terrain-1km");
+  EXPECT_EQ(w.source, "builtin:terrain-1km");
+  EXPECT_EQ(w.vehicle, "ugv-large");
+  EXPECT_FALSE(w.floor);
+  EXPECT_EQ(w.grid.origin_m, Vec3::Zero());
+  EXPECT_DOUBLE_EQ(w.grid.resolution_m, 0.25);
+  EXPECT_EQ(w.grid.size_cells, (std::array<std::int32_t, 3>{4000, 4000, 800}));
+  EXPECT_TRUE(FailsWith([] { builtin_scene("terrain-1km:2"); },
+                        {"builtin scene 'terrain-1km:2'", "takes no parameter"}));
+  const World other = builtin_scene("terrain-1km", {2});
+  EXPECT_NE(other.mesh.vertices, w.mesh.vertices);
+  TerrainSceneSpec seeded;
+  seeded.seed = 2;
+  EXPECT_EQ(make_terrain_scene(seeded).mesh.vertices, other.mesh.vertices);
+}
+
+TEST(TerrainScene, DefaultHasAbout100kTrianglesInOneSolidHeightFieldPart) {
+  const World& w = default_terrain();
+  ASSERT_EQ(w.parts.size(), 5u);  // height field, bridge deck, tunnel west, east, roof
+  const MeshPart& hf = w.parts[0];
+  EXPECT_EQ(hf.first_triangle, 0u);
+  EXPECT_EQ(hf.triangle_count, 2u * 223u * 223u);
+  EXPECT_TRUE(hf.solid);
+  EXPECT_NEAR(double(w.mesh.triangles.size()), 100000.0, 1000.0);
+  // Shared vertices: one per grid point, not three per triangle.
+  std::uint32_t max_index = 0;
+  for (std::uint32_t k = 0; k < hf.triangle_count; ++k) {
+    for (std::uint32_t v : w.mesh.triangles[k]) max_index = std::max(max_index, v);
+  }
+  EXPECT_EQ(max_index + 1, 224u * 224u);
+  ASSERT_EQ(w.boxes.size(), 4u);
+  for (std::size_t i = 0; i < w.boxes.size(); ++i) EXPECT_EQ(w.boxes[i].part, int(i) + 1);
+}
+
+TEST(TerrainScene, SameSpecSameMeshAndFastToBuild) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const World a = make_terrain_scene();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const World b = make_terrain_scene();
+  EXPECT_EQ(a.mesh.vertices, b.mesh.vertices);
+  EXPECT_EQ(a.mesh.triangles, b.mesh.triangles);
+  EXPECT_EQ(a.mesh.vertices, default_terrain().mesh.vertices);
+  // About 0.05 s in Release; the bound leaves room for sanitiser and debug builds.
+  EXPECT_LT(seconds, 2.0);
+  RecordProperty("terrain_build_ms", std::to_string(seconds * 1e3));
+}
+
+TEST(TerrainScene, NoHeightFieldTriangleIsSteeperThan20Degrees) {
+  TerrainSceneSpec small;
+  small.size_m = 100.0;
+  small.resolution_m = 0.5;
+  small.vertices_per_side = 64;
+  TerrainSceneSpec seed7;
+  seed7.seed = 7;
+  for (const TerrainSceneSpec& spec : {TerrainSceneSpec{}, seed7, small}) {
+    SCOPED_TRACE(spec.size_m);
+    const World w = make_terrain_scene(spec);
+    const MeshPart& hf = w.parts[0];
+    double steepest = 0.0, lo = 1e9, hi = -1e9;
+    for (std::uint32_t k = 0; k < hf.triangle_count; ++k) {
+      steepest = std::max(steepest, slope_deg(w, w.mesh.triangles[k]));  // > 90 if facing down
+      for (std::uint32_t v : w.mesh.triangles[k]) {
+        lo = std::min(lo, w.mesh.vertices[v].z());
+        hi = std::max(hi, w.mesh.vertices[v].z());
+      }
+    }
+    EXPECT_LE(steepest, 20.0);
+    if (spec.size_m == 1000.0) {
+      EXPECT_GE(lo, 4.0);
+      EXPECT_LE(hi, 51.0);
+      EXPECT_GT(hi - lo, 25.0);
+    }
+  }
+}
+
+TEST(TerrainScene, RoadRunsInAFlatValleyAcrossTheMap) {
+  const TerrainSceneSpec spec;
+  const TerrainLandmarks m = terrain_landmarks(spec);
+  const TerrainHeightField hf = make_terrain_height_field(spec);
+  EXPECT_NEAR(m.road_center_x_m, 500.0, 1e-9);
+  EXPECT_NEAR(m.road_width_m, 8.0, 1e-9);
+  for (double y : {0.0, 123.4, 500.0, 877.7, 1000.0}) {
+    SCOPED_TRACE(y);
+    for (double dx : {-4.0, -2.0, 0.0, 3.3, 4.0}) {
+      EXPECT_NEAR(hf.height_at(m.road_center_x_m + dx, y), m.road_z_m, 1e-9);
+    }
+    for (double side : {-1.0, 1.0}) {
+      EXPECT_NEAR(hf.height_at(m.road_center_x_m + side * 0.5 * m.valley_width_m, y),
+                  m.bank_top_z_m, 1e-9);
+    }
+  }
+  EXPECT_GE(m.bank_top_z_m - m.road_z_m, 6.0);
+  EXPECT_NEAR(terrain_height(spec, 500.0, 321.0), m.road_z_m, 1e-9);
+}
+
+TEST(TerrainScene, BridgeDeckIsLevelWithTheBanksAndClearsTheRoad) {
+  const TerrainSceneSpec spec;
+  const World& w = default_terrain();
+  const TerrainLandmarks m = terrain_landmarks(spec);
+  const TerrainHeightField hf = make_terrain_height_field(spec);
+  const BoxObstacle& deck = w.boxes[0];
+  EXPECT_TRUE(deck.center_m.isApprox(m.bridge_deck_center_m));
+  EXPECT_TRUE((2 * deck.half_extents_m).isApprox(m.bridge_deck_size_m));
+  EXPECT_NEAR(m.bridge_deck_size_m.y(), 6.0, 1.0);
+  EXPECT_NEAR(m.bridge_deck_size_m.z(), 1.0, 0.25);
+  const Vec3 lo = deck.center_m - deck.half_extents_m, hi = deck.center_m + deck.half_extents_m;
+  // Spans the valley; its ends lie on the rim, flush with the terrain there.
+  EXPECT_LT(lo.x(), m.road_center_x_m - 0.5 * m.valley_width_m);
+  EXPECT_GT(hi.x(), m.road_center_x_m + 0.5 * m.valley_width_m);
+  for (double y : {lo.y(), deck.center_m.y(), hi.y()}) {
+    for (double x : {lo.x(), lo.x() + 0.5, hi.x() - 0.5, hi.x()}) {
+      EXPECT_NEAR(hf.height_at(x, y), hi.z(), 0.3) << x << ", " << y;
+    }
+    // Clearance over the road and the banks' lower halves.
+    for (double dx = -10.0; dx <= 10.0; dx += 0.5) {
+      EXPECT_GE(lo.z() - hf.height_at(m.road_center_x_m + dx, y), 5.0) << dx;
+    }
+  }
+}
+
+TEST(TerrainScene, TunnelRoofClearsTheRoadUnderARidgeAboveTheBanks) {
+  const TerrainSceneSpec spec;
+  const World& w = default_terrain();
+  const TerrainLandmarks m = terrain_landmarks(spec);
+  const TerrainHeightField hf = make_terrain_height_field(spec);
+  const BoxObstacle& roof = w.boxes[3];
+  EXPECT_TRUE(roof.center_m.isApprox(m.tunnel_roof_center_m));
+  EXPECT_TRUE((2 * roof.half_extents_m).isApprox(m.tunnel_roof_size_m));
+  const Vec3 lo = roof.center_m - roof.half_extents_m, hi = roof.center_m + roof.half_extents_m;
+  EXPECT_GT(std::abs(roof.center_m.y() - m.bridge_deck_center_m.y()), 50.0);
+  for (double y : {lo.y(), roof.center_m.y(), hi.y()}) {
+    for (double x = lo.x(); x <= hi.x(); x += 1.0) {
+      EXPECT_GE(lo.z() - hf.height_at(x, y), 5.0) << x << ", " << y;
+    }
+  }
+  EXPECT_NEAR(hi.z(), m.tunnel_ridge_top_z_m, 1e-9);
+  EXPECT_GT(m.tunnel_ridge_top_z_m, m.bank_top_z_m + 1.0);
+  // Side blocks flank the road up to the ridge top and reach past the bank tops.
+  for (int i : {1, 2}) {
+    const BoxObstacle& b = w.boxes[std::size_t(i)];
+    const Vec3 blo = b.center_m - b.half_extents_m, bhi = b.center_m + b.half_extents_m;
+    EXPECT_NEAR(bhi.z(), m.tunnel_ridge_top_z_m, 1e-9);
+    EXPECT_LE(blo.z(), m.road_z_m);
+    EXPECT_NEAR(blo.y(), lo.y(), 1e-9);
+    EXPECT_NEAR(bhi.y(), hi.y(), 1e-9);
+    const double inner = i == 1 ? bhi.x() : blo.x(), outer = i == 1 ? blo.x() : bhi.x();
+    EXPECT_NEAR(std::abs(inner - m.road_center_x_m), 0.5 * m.road_width_m, 1e-9);
+    EXPECT_GT(std::abs(outer - m.road_center_x_m), 0.5 * m.valley_width_m);
+  }
+}
+
+TEST(TerrainScene, StartAndGoalLieOnTheTriangulatedSurfaceInOppositeCorners) {
+  const World& w = default_terrain();
+  ASSERT_TRUE(w.start_m && w.goal_m);
+  EXPECT_NEAR(w.start_m->x(), 20.0, 1e-9);
+  EXPECT_NEAR(w.start_m->y(), 20.0, 1e-9);
+  EXPECT_NEAR(w.goal_m->x(), 980.0, 1e-9);
+  EXPECT_NEAR(w.goal_m->y(), 980.0, 1e-9);
+  for (const Vec3& p : {*w.start_m, *w.goal_m}) {
+    EXPECT_NEAR(p.z(), mesh_height(w, w.parts[0], p.x(), p.y()), 1e-9) << p.transpose();
+    EXPECT_NEAR(p.z(), terrain_height({}, p.x(), p.y()), 1e-12);
+    EXPECT_TRUE(w.grid.bounds().contains(p));
+  }
+  // terrain_height is the mesh's surface elsewhere too, including off the vertices.
+  const TerrainHeightField hf = make_terrain_height_field();
+  for (const auto& [x, y] : {std::pair{123.45, 678.9}, {497.0, 400.0}, {1000.0, 0.0}}) {
+    EXPECT_NEAR(hf.height_at(x, y), mesh_height(w, w.parts[0], x, y), 1e-9) << x << ", " << y;
+  }
+}
+
+TEST(TerrainScene, BadSpecsAreInputErrorsNamingTheField) {
+  struct Case {
+    TerrainSceneSpec spec;
+    std::vector<std::string> pieces;
+  };
+  std::vector<Case> cases;
+  const auto add = [&](auto edit, std::vector<std::string> pieces) {
+    TerrainSceneSpec s;
+    edit(s);
+    cases.push_back({s, std::move(pieces)});
+  };
+  add([](auto& s) { s.size_m = 0; }, {"terrain scene", "size_m = 0", "> 0"});
+  add([](auto& s) { s.size_m = 20000; }, {"size_m = 20000", "<= 10000"});
+  add([](auto& s) { s.size_m = std::nan(""); }, {"size_m = nan"});
+  add([](auto& s) { s.resolution_m = -1; }, {"resolution_m = -1", "> 0"});
+  add([](auto& s) { s.resolution_m = 0.01; }, {"resolution_m = 0.01", "65536 cells across"});
+  add([](auto& s) { s.height_m = 0; }, {"height_m = 0", "> 0"});
+  add([](auto& s) { s.height_m = 30; }, {"height_m = 30", "headroom"});
+  add(
+      [](auto& s) {
+        s.size_m = 100;
+        s.resolution_m = 0.002;
+      },
+      {"resolution_m = 0.002", "65535 cells high"});
+  add([](auto& s) { s.vertices_per_side = 1; }, {"vertices_per_side = 1", "between 2 and 4096"});
+  add([](auto& s) { s.vertices_per_side = 5000; }, {"vertices_per_side = 5000"});
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.pieces[0]);
+    for (const auto& fn : {+[](const TerrainSceneSpec& s) { make_terrain_scene(s); },
+                           +[](const TerrainSceneSpec& s) { terrain_landmarks(s); },
+                           +[](const TerrainSceneSpec& s) { terrain_height(s, 1.0, 1.0); }}) {
+      const auto r = FailsWith([&] { fn(c.spec); }, {});
+      EXPECT_TRUE(r);
+      for (const std::string& p : c.pieces) {
+        EXPECT_NE(std::string(r.message()).find(p), std::string::npos) << r.message();
+      }
+    }
+  }
+}
+
+TEST(TerrainScene, SmallSpecVoxelisesWithTheDeckAboveTheRoad) {
+  TerrainSceneSpec spec;
+  spec.size_m = 100.0;
+  spec.resolution_m = 0.5;
+  spec.vertices_per_side = 64;
+  spec.height_m = 20.0;
+  const World w = make_terrain_scene(spec);
+  EXPECT_EQ(w.name, "terrain-100m");
+  EXPECT_EQ(w.grid.size_cells, (std::array<std::int32_t, 3>{200, 200, 40}));
+  EXPECT_EQ(w.parts[0].triangle_count, 2u * 63u * 63u);
+  const TerrainLandmarks m = terrain_landmarks(spec);
+  const VoxelizedWorld v = voxelize(w);
+  // Occupied runs [from, to) of the column under (x, y).
+  const auto runs = [&](double x, double y) {
+    const CellIndex c = w.grid.cell_of(Vec3(x, y, 0.0));
+    std::vector<std::pair<int, int>> out;
+    for (int z = 0; z < w.grid.size_cells[2]; ++z) {
+      if (!v.occupancy.occupied({c.x, c.y, z})) continue;
+      if (out.empty() || out.back().second != z) out.push_back({z, z});
+      out.back().second = z + 1;
+    }
+    return out;
+  };
+  const double r = spec.resolution_m;
+  const int road = static_cast<int>(std::lround(m.road_z_m / r));
+  const int deck0 = static_cast<int>(std::lround((m.bank_top_z_m - m.bridge_deck_size_m.z()) / r));
+  const int deck1 = static_cast<int>(std::lround(m.bank_top_z_m / r));
+  const auto bridge = runs(m.road_center_x_m + 0.1, m.bridge_deck_center_m.y() + 0.1);
+  ASSERT_EQ(bridge.size(), 2u);
+  EXPECT_EQ(bridge[0], std::make_pair(0, road));  // the road: solid ground up to its surface
+  EXPECT_EQ(bridge[1], std::make_pair(deck0, deck1));
+  EXPECT_GT(deck0 - road, 2);  // free cells between
+  // Away from the bridge the road's column is ground only; under the roof, road and roof.
+  const auto open = runs(m.road_center_x_m + 0.1, 20.1);
+  ASSERT_EQ(open.size(), 1u);
+  EXPECT_EQ(open[0], std::make_pair(0, road));
+  EXPECT_EQ(runs(m.road_center_x_m + 0.1, m.tunnel_roof_center_m.y() + 0.1).size(), 2u);
+  // Start and goal are on the ground: the solid under them ends within a cell or so of their
+  // z (the surface's cells reach up as far as its slope takes it across the cell).
+  for (const Vec3& p : {*w.start_m, *w.goal_m}) {
+    EXPECT_NEAR(column_top(w, v, p) * r, p.z(), 1.5 * r) << p.transpose();
+  }
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "groundstar/worlds/builtin_scenes.hpp"
 #include "groundstar/worlds/primitives.hpp"
 #include "support/test_util.hpp"
 
@@ -123,6 +124,70 @@ TEST(Voxelize, RampCellsCarryTheirSlope) {
 TEST(Voxelize, RefusesGridsTooLargeForMemory) {
   World w = empty_world({100000, 100000, 1000});
   EXPECT_TRUE(::groundstar::testing::FailsWith([&] { voxelize(w); }, {"test", "GiB", "100000"}));
+}
+
+// The sparse voxeliser (what the planner uses) gives exactly the dense reference's cells and
+// top slopes, on every built-in scene and whatever the thread count; tiles cut through boxes,
+// ramps and the terrain's triangles.
+TEST(VoxelizeColumns, EqualsTheDenseReference) {
+  TerrainSceneSpec small_terrain;
+  small_terrain.size_m = 120.0;
+  small_terrain.resolution_m = 0.5;
+  small_terrain.height_m = 60.0;
+  small_terrain.vertices_per_side = 48;
+  std::vector<World> worlds{make_terrain_scene(small_terrain)};
+  for (const char* name : {"paper-s1", "paper-s2", "yard", "ramp", "stairs", "step"}) {
+    worlds.push_back(builtin_scene(name));
+  }
+  for (const World& w : worlds) {
+    const ColumnOccupancy reference = to_columns(voxelize(w));
+    for (int threads : {1, 2, 3}) {
+      VoxelizeOptions o;
+      o.threads = threads;
+      const ColumnOccupancy sparse = voxelize_columns(w, o);
+      EXPECT_TRUE(sparse == reference) << w.name << " threads " << threads;
+      EXPECT_EQ(sparse.count_occupied(), reference.count_occupied()) << w.name;
+    }
+  }
+}
+
+TEST(VoxelizeColumns, SolidsFillAndShellsStayHollowAsInTheReference) {
+  for (bool solid : {true, false}) {
+    World w = empty_world({12, 12, 12});
+    BoxSpec b;
+    b.center_m = Vec3(2.6, 3.1, 2.2);  // off the grid planes: the shell marks cells
+    b.size_m = Vec3(3.3, 2.2, 2.9);
+    w.add_part(make_box(b), "box", solid);
+    const ColumnOccupancy c = voxelize_columns(w);
+    EXPECT_TRUE(c == to_columns(voxelize(w))) << solid;
+    // A cell in the middle of the box: filled only when solid.
+    EXPECT_EQ(c.occupied(c.spec().cell_of(b.center_m)), solid);
+  }
+}
+
+TEST(VoxelizeColumns, ColumnsNeedNoDenseGrid) {
+  // 8192 x 8192 x 60000 cells: 470 GB as dense bits; the columns take 270 MB, the box's runs
+  // a few bytes.
+  World w = empty_world({8192, 8192, 60000}, 0.1);
+  BoxSpec b;
+  b.center_m = Vec3(25, 25, 1000);  // [24, 26]^2 x [999, 1001]: 20^3 cells
+  b.size_m = Vec3(2, 2, 2);
+  w.add_part(make_box(b), "box");
+  const ColumnOccupancy c = voxelize_columns(w);
+  EXPECT_EQ(c.count_occupied(), 20u * 20u * 20u);
+  EXPECT_EQ(c.run_count(), 20u * 20u);
+}
+
+TEST(VoxelizeColumns, RefusesRunsBeyondTheLimit) {
+  World w = empty_world({64, 64, 64});
+  BoxSpec b;
+  b.center_m = Vec3(16, 16, 16);
+  b.size_m = Vec3(30, 30, 30);
+  w.add_part(make_box(b), "box");
+  VoxelizeOptions o;
+  o.max_sparse_bytes = 1000;
+  EXPECT_TRUE(::groundstar::testing::FailsWith([&] { voxelize_columns(w, o); },
+                                               {"test", "column runs", "limit"}));
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <string_view>
 #include <system_error>
 
 #include "groundstar/common/error.hpp"
@@ -138,10 +139,10 @@ std::int32_t cells_for(double extent, double resolution) {
 }
 
 // Throws "<scene> scene: <field> = <value>: must be <rule>" unless `ok`.
-void require(bool ok, const char* scene, const char* field, double value, const char* rule) {
+void require(bool ok, const char* scene, const char* field, double value, std::string_view rule) {
   if (!ok) {
     throw InputError(std::string(scene) + " scene: " + field + " = " + num(value) + ": must be " +
-                     rule);
+                     std::string(rule));
   }
 }
 
@@ -224,6 +225,243 @@ const YardBox kYardBoxes[] = {
     {"pallet 5", 14.2, 12.6, 15.4, 13.4, kPalletH},
     {"pallet 6", 3.0, 14.0, 4.2, 14.8, kPalletH},
 };
+
+// --- Terrain ------------------------------------------------------------------------------
+
+// Lengths at the default 1 km (f = 1). Vehicle-scale features (road, bridge, tunnel) shrink
+// only on maps under 200 m so they keep fitting; the hills scale with the map (up to 1 km)
+// so their slopes do not depend on its size.
+constexpr double kTerrainMaxSize = 10000.0;
+constexpr double kTerrainMaxCellsAcross = 65536.0, kTerrainMaxCellsHigh = 65535.0;
+constexpr int kTerrainMaxVertices = 4096;
+constexpr double kFeatureFullSize = 200.0;  // maps at least this big get full-size features
+constexpr double kRoadWidth = 8.0;          // the valley's flat bottom
+constexpr double kValleyDepth = 8.0;        // road to rim
+constexpr double kBankDeg = 16.0;           // bank slope, under the 20 degree limit
+constexpr double kRimMargin = 10.0;         // flat rim beyond each bank top before hills
+constexpr double kBlendFraction = 0.15;     // of the size: rim to full hills
+constexpr double kHillMid = 27.5, kHillHalfRange = 22.5;  // hills 5..50 m at 1 km
+constexpr double kMinRoadZ = 2.5;                         // road above the grid's bottom
+constexpr double kHeadroom = 5.0;                         // free height above the highest hill
+constexpr double kDeckWidth = 6.0, kDeckThickness = 1.0, kDeckBury = 2.0;
+constexpr double kBridgeY = 0.4, kTunnelY = 0.7;  // fractions of the size
+constexpr double kTunnelLength = 20.0, kTunnelClearance = 6.0, kRidgeAboveRim = 4.0;
+constexpr double kSideBlockBury = 0.5;  // side blocks reach below the road: no gap
+constexpr double kCornerInset = 20.0, kCornerInsetFraction = 0.02;  // start and goal
+constexpr double kMaxTerrainSlopeDeg = 19.0;  // hills are flattened until the mesh obeys it
+constexpr int kBumps = 36, kSines = 3;
+
+// Everything about the terrain that follows from the spec but not from the seed.
+struct TerrainLayout {
+  double size = 0.0;
+  double hill_scale = 0.0;  // horizontal scale of the hills (size / 1 km)
+  double relief = 0.0;      // hills' half range around the rim level
+  double bank_tan = 0.0;
+  double plateau_half = 0.0, blend_end = 0.0;  // |x - road x| where hills start / are full
+  double headroom = 0.0;
+  TerrainLandmarks marks;
+};
+
+double round_to(double v, double step) { return std::round(v / step) * step; }
+
+TerrainLayout terrain_layout(const TerrainSceneSpec& s) {
+  const char* scene = "terrain";
+  require(s.size_m > 0.0 && s.size_m <= kTerrainMaxSize, scene, "size_m", s.size_m,
+          "> 0 and <= 10000");
+  require(positive(s.resolution_m), scene, "resolution_m", s.resolution_m, "> 0");
+  require(positive(s.height_m), scene, "height_m", s.height_m, "> 0");
+  require(double(cells_for(s.size_m, s.resolution_m)) <= kTerrainMaxCellsAcross, scene,
+          "resolution_m", s.resolution_m,
+          "at least size_m / 65536 = " + num(s.size_m / kTerrainMaxCellsAcross) +
+              " (at most 65536 cells across)");
+  require(double(cells_for(s.height_m, s.resolution_m)) <= kTerrainMaxCellsHigh, scene,
+          "resolution_m", s.resolution_m,
+          "at least height_m / 65535 = " + num(s.height_m / kTerrainMaxCellsHigh) +
+              " (at most 65535 cells high)");
+  require(s.vertices_per_side >= 2 && s.vertices_per_side <= kTerrainMaxVertices, scene,
+          "vertices_per_side", s.vertices_per_side, "between 2 and 4096");
+
+  TerrainLayout l;
+  l.size = s.size_m;
+  l.hill_scale = s.size_m / 1000.0;
+  const double vertical = std::min(1.0, l.hill_scale);  // bigger maps: wider, not higher hills
+  const double f = std::min(1.0, s.size_m / kFeatureFullSize);
+  l.relief = kHillHalfRange * vertical;
+  l.bank_tan = std::tan(kBankDeg * std::numbers::pi / 180.0);
+  l.headroom = kHeadroom * f;
+  double depth = kValleyDepth * f;
+  double rim = std::max(kHillMid * vertical, depth + kMinRoadZ * f);
+  // On fine grids the road and the rim lie on cell planes, so their cells are exactly flat.
+  if (s.resolution_m <= depth / 4.0) {
+    depth = round_to(depth, s.resolution_m);
+    rim = std::ceil(rim / s.resolution_m) * s.resolution_m;
+  }
+  TerrainLandmarks& m = l.marks;
+  m.road_center_x_m = 0.5 * s.size_m;
+  m.road_width_m = kRoadWidth * f;
+  m.road_z_m = rim - depth;
+  m.bank_top_z_m = rim;
+  m.valley_width_m = m.road_width_m + 2.0 * depth / l.bank_tan;
+  l.plateau_half = 0.5 * m.valley_width_m + kRimMargin * f;
+  l.blend_end = l.plateau_half + kBlendFraction * s.size_m;
+
+  const double deck_t = kDeckThickness * f;
+  m.bridge_deck_center_m = Vec3(m.road_center_x_m, kBridgeY * s.size_m, rim - 0.5 * deck_t);
+  m.bridge_deck_size_m = Vec3(m.valley_width_m + 2.0 * kDeckBury * f, kDeckWidth * f, deck_t);
+  m.tunnel_ridge_top_z_m = rim + kRidgeAboveRim * f;
+  const double ceiling = m.road_z_m + kTunnelClearance * f;
+  m.tunnel_roof_center_m =
+      Vec3(m.road_center_x_m, kTunnelY * s.size_m, 0.5 * (ceiling + m.tunnel_ridge_top_z_m));
+  m.tunnel_roof_size_m = Vec3(m.road_width_m, kTunnelLength * f, m.tunnel_ridge_top_z_m - ceiling);
+
+  const double top = std::max(rim + l.relief, m.tunnel_ridge_top_z_m) + l.headroom;
+  require(s.height_m >= top, scene, "height_m", s.height_m,
+          "at least " + num(top) + " (the hills and the tunnel ridge reach " +
+              num(top - l.headroom) + " m, plus " + num(l.headroom) + " m of headroom)");
+  return l;
+}
+
+// Vertex columns: evenly spaced, except that the valley's four edges (bank tops, road
+// edges) are moved onto the nearest columns and the columns between them re-spaced evenly,
+// so the triangulated road bottom and rim are flat. Too few vertices: plain even spacing.
+std::vector<double> terrain_columns(int n, const TerrainLayout& l) {
+  std::vector<double> xs(static_cast<std::size_t>(n));
+  const double step = l.size / (n - 1);
+  for (int i = 0; i < n; ++i) xs[std::size_t(i)] = step * i;
+  xs.back() = l.size;
+  const TerrainLandmarks& m = l.marks;
+  const double c = m.road_center_x_m, v = 0.5 * m.valley_width_m, r = 0.5 * m.road_width_m;
+  const std::array<double, 4> edges{c - v, c - r, c + r, c + v};
+  std::array<int, 6> at{};  // anchor columns: 0, the four edges, n - 1
+  std::array<double, 6> x{0.0, edges[0], edges[1], edges[2], edges[3], l.size};
+  for (int k = 1; k <= 4; ++k) {
+    at[std::size_t(k)] = std::max(at[std::size_t(k - 1)] + 1,
+                                  static_cast<int>(std::lround(x[std::size_t(k)] / step)));
+  }
+  if (at[4] > n - 2) return xs;
+  at[5] = n - 1;
+  for (std::size_t k = 0; k + 1 < at.size(); ++k) {
+    const int i0 = at[k], i1 = at[k + 1];
+    for (int i = i0; i <= i1; ++i) {
+      xs[std::size_t(i)] = x[k] + (x[k + 1] - x[k]) * double(i - i0) / double(i1 - i0);
+    }
+  }
+  return xs;
+}
+
+double uniform01(Rng& rng) { return double(rng.next() >> 11) * 0x1.0p-53; }
+double uniform(Rng& rng, double lo, double hi) { return lo + (hi - lo) * uniform01(rng); }
+
+// Steepest triangle of the field (tan of its slope). Squares split along (i, j)-(i+1, j+1);
+// each triangle has one edge along x and one along y, whose differences are its gradient.
+double steepest_tan(const TerrainHeightField& hf) {
+  const std::size_t nx = hf.xs_m.size(), ny = hf.ys_m.size();
+  double worst = 0.0;
+  for (std::size_t j = 0; j + 1 < ny; ++j) {
+    const double dy = hf.ys_m[j + 1] - hf.ys_m[j];
+    const double* z0 = hf.z_m.data() + j * nx;
+    const double* z1 = z0 + nx;
+    for (std::size_t i = 0; i + 1 < nx; ++i) {
+      const double dx = hf.xs_m[i + 1] - hf.xs_m[i];
+      const double ax = (z0[i + 1] - z0[i]) / dx, ay = (z1[i + 1] - z0[i + 1]) / dy;
+      const double bx = (z1[i + 1] - z1[i]) / dx, by = (z1[i] - z0[i]) / dy;
+      worst = std::max({worst, ax * ax + ay * ay, bx * bx + by * by});
+    }
+  }
+  return std::sqrt(worst);
+}
+
+TerrainHeightField build_height_field(const TerrainSceneSpec& spec, const TerrainLayout& l) {
+  const int n = spec.vertices_per_side;
+  const std::size_t nn = std::size_t(n);
+  TerrainHeightField hf;
+  hf.xs_m = terrain_columns(n, l);
+  hf.ys_m.resize(nn);
+  for (std::size_t j = 0; j < nn; ++j) hf.ys_m[j] = l.size * double(j) / double(n - 1);
+  hf.ys_m.back() = l.size;
+
+  // Hills: seeded Gaussian bumps (separable, so one exp per bump and row or column) and a
+  // few map-scale sine waves. Unitless here; scaled to metres below.
+  Rng rng(spec.seed * 1000003u + 3u);
+  std::vector<double> relief(nn * nn, 0.0), ex(nn), ey(nn);
+  for (int b = 0; b < kBumps; ++b) {
+    const double cx = uniform(rng, -0.1, 1.1) * l.size, cy = uniform(rng, -0.1, 1.1) * l.size;
+    const double sigma = uniform(rng, 50.0, 150.0) * l.hill_scale;
+    const double amp = uniform(rng, -1.0, 1.0);
+    const double k = -0.5 / (sigma * sigma);
+    for (std::size_t i = 0; i < nn; ++i) {
+      ex[i] = std::exp(k * (hf.xs_m[i] - cx) * (hf.xs_m[i] - cx));
+      ey[i] = amp * std::exp(k * (hf.ys_m[i] - cy) * (hf.ys_m[i] - cy));
+    }
+    for (std::size_t j = 0; j < nn; ++j) {
+      double* row = relief.data() + j * nn;
+      for (std::size_t i = 0; i < nn; ++i) row[i] += ex[i] * ey[j];
+    }
+  }
+  for (int w = 0; w < kSines; ++w) {
+    const double kx = 2.0 * std::numbers::pi * rng.uniform(1, 3) / l.size;
+    const double ky = 2.0 * std::numbers::pi * rng.uniform(1, 3) / l.size;
+    const double phase = uniform(rng, 0.0, 2.0 * std::numbers::pi), amp = uniform(rng, 0.2, 0.5);
+    for (std::size_t j = 0; j < nn; ++j) {
+      for (std::size_t i = 0; i < nn; ++i) {
+        relief[j * nn + i] += amp * std::sin(kx * hf.xs_m[i] + ky * hf.ys_m[j] + phase);
+      }
+    }
+  }
+  const auto [lo, hi] = std::minmax_element(relief.begin(), relief.end());
+  const double mid = 0.5 * (*lo + *hi), half = 0.5 * (*hi - *lo);
+
+  // Per column: how much of the hills shows (none on the rim, all beyond blend_end; a
+  // smoothstep between) and the valley's cross-section, which caps the height.
+  const TerrainLandmarks& m = l.marks;
+  std::vector<double> fade(nn), valley(nn);
+  for (std::size_t i = 0; i < nn; ++i) {
+    const double d = std::abs(hf.xs_m[i] - m.road_center_x_m);
+    const double t = std::clamp((d - l.plateau_half) / (l.blend_end - l.plateau_half), 0.0, 1.0);
+    fade[i] = t * t * (3.0 - 2.0 * t);
+    valley[i] = m.road_z_m + l.bank_tan * std::max(0.0, d - 0.5 * m.road_width_m);
+  }
+
+  // Scale the hills to the relief, then flatten them until no triangle is too steep. As the
+  // hills vanish only the banks remain (kBankDeg), so this ends; 40 rounds of 0.9 reach 1.5%.
+  const double limit = std::tan(kMaxTerrainSlopeDeg * std::numbers::pi / 180.0);
+  double gain = half > 0.0 ? l.relief / half : 0.0;
+  hf.z_m.resize(nn * nn);
+  for (int pass = 0;; ++pass) {
+    if (pass == 40) gain = 0.0;
+    for (std::size_t j = 0; j < nn; ++j) {
+      for (std::size_t i = 0; i < nn; ++i) {
+        const double hill = m.bank_top_z_m + gain * (relief[j * nn + i] - mid) * fade[i];
+        hf.z_m[j * nn + i] = std::min(hill, valley[i]);
+      }
+    }
+    if (gain == 0.0 || steepest_tan(hf) <= limit) break;
+    gain *= 0.9;
+  }
+  return hf;
+}
+
+TriangleMesh height_field_mesh(const TerrainHeightField& hf) {
+  const std::size_t nx = hf.xs_m.size(), ny = hf.ys_m.size();
+  TriangleMesh mesh;
+  mesh.vertices.reserve(nx * ny);
+  for (std::size_t j = 0; j < ny; ++j) {
+    for (std::size_t i = 0; i < nx; ++i) {
+      mesh.vertices.emplace_back(hf.xs_m[i], hf.ys_m[j], hf.z_m[j * nx + i]);
+    }
+  }
+  mesh.triangles.reserve(2 * (nx - 1) * (ny - 1));
+  for (std::size_t j = 0; j + 1 < ny; ++j) {
+    for (std::size_t i = 0; i + 1 < nx; ++i) {
+      const auto v00 = static_cast<std::uint32_t>(j * nx + i), v10 = v00 + 1;
+      const auto v01 = static_cast<std::uint32_t>(v00 + nx), v11 = v01 + 1;
+      // Counter-clockwise seen from above: normals up.
+      mesh.triangles.push_back({v00, v10, v11});
+      mesh.triangles.push_back({v00, v11, v01});
+    }
+  }
+  return mesh;
+}
 
 }  // namespace
 
@@ -323,6 +561,81 @@ World make_yard_scene() {
   return w;
 }
 
+TerrainLandmarks terrain_landmarks(const TerrainSceneSpec& spec) {
+  return terrain_layout(spec).marks;
+}
+
+double TerrainHeightField::height_at(double x_m, double y_m) const {
+  // The square containing (x, y): the last column/row at or before it, never the last one.
+  const auto square = [](const std::vector<double>& v, double p) {
+    const auto it = std::upper_bound(v.begin() + 1, v.end() - 1, p);
+    return static_cast<std::size_t>(it - v.begin()) - 1;
+  };
+  const double x = std::clamp(x_m, xs_m.front(), xs_m.back());
+  const double y = std::clamp(y_m, ys_m.front(), ys_m.back());
+  const std::size_t i = square(xs_m, x), j = square(ys_m, y), nx = xs_m.size();
+  const double u = (x - xs_m[i]) / (xs_m[i + 1] - xs_m[i]);
+  const double v = (y - ys_m[j]) / (ys_m[j + 1] - ys_m[j]);
+  const double z00 = z_m[j * nx + i], z10 = z_m[j * nx + i + 1];
+  const double z01 = z_m[(j + 1) * nx + i], z11 = z_m[(j + 1) * nx + i + 1];
+  // Triangle (00, 10, 11) below the diagonal, (00, 11, 01) above it.
+  return u >= v ? z00 + u * (z10 - z00) + v * (z11 - z10) : z00 + v * (z01 - z00) + u * (z11 - z01);
+}
+
+TerrainHeightField make_terrain_height_field(const TerrainSceneSpec& spec) {
+  return build_height_field(spec, terrain_layout(spec));
+}
+
+double terrain_height(const TerrainSceneSpec& spec, double x_m, double y_m) {
+  return make_terrain_height_field(spec).height_at(x_m, y_m);
+}
+
+// Layout (at 1 km; features shrink on maps under 200 m, see TerrainLayout):
+//  - Hills everywhere, 5..50 m, at most 19 degrees steep (checked on the triangles).
+//  - A road 8 m wide along y at x = size / 2, 8 m below a flat rim at 27.5 m, with 16 degree
+//    banks (a valley 63.8 m wide at the rim); the rim stays flat for 10 m beyond the bank
+//    tops, then the hills blend in over 15% of the size.
+//  - A bridge deck (6 m wide, 1 m thick) across the valley at y = 0.4 size, its top level
+//    with the rim and its ends buried 2 m into it: 7 m of clearance over the road.
+//  - A tunnel at y = 0.7 size: a ridge 20 m long, 4 m above the rim, of two side blocks on
+//    the banks and a roof over the road with 6 m of clearance.
+World make_terrain_scene(const TerrainSceneSpec& spec) {
+  const TerrainLayout l = terrain_layout(spec);
+  const TerrainHeightField hf = build_height_field(spec, l);
+  World w;
+  w.name = spec.size_m == 1000.0 ? "terrain-1km" : "terrain-" + num(spec.size_m) + "m";
+  w.source = "builtin:" + w.name;
+  w.grid.origin_m = Vec3::Zero();
+  w.grid.resolution_m = spec.resolution_m;
+  const std::int32_t across = cells_for(spec.size_m, spec.resolution_m);
+  w.grid.size_cells = {across, across, cells_for(spec.height_m, spec.resolution_m)};
+  w.floor = false;  // the terrain is the ground
+  w.vehicle = "ugv-large";
+  // Solid: the voxeliser fills everything under this single open surface.
+  w.add_part(height_field_mesh(hf), w.source + " height field", true);
+
+  const TerrainLandmarks& m = l.marks;
+  w.add_box(m.bridge_deck_center_m, m.bridge_deck_size_m, 0.0, w.source + " bridge deck");
+  const double f = std::min(1.0, spec.size_m / kFeatureFullSize);
+  const double block_bottom = m.road_z_m - kSideBlockBury * f;
+  const double outer = 0.5 * m.bridge_deck_size_m.x();  // buried in the rim like the deck
+  const double inner = 0.5 * m.road_width_m;
+  const double block_height = m.tunnel_ridge_top_z_m - block_bottom;
+  for (const double side : {-1.0, 1.0}) {
+    const Vec3 c(m.road_center_x_m + side * 0.5 * (inner + outer), m.tunnel_roof_center_m.y(),
+                 block_bottom + 0.5 * block_height);
+    w.add_box(c, Vec3(outer - inner, m.tunnel_roof_size_m.y(), block_height), 0.0,
+              w.source + (side < 0 ? " tunnel west block" : " tunnel east block"));
+  }
+  w.add_box(m.tunnel_roof_center_m, m.tunnel_roof_size_m, 0.0, w.source + " tunnel roof");
+
+  const double inset = std::min(kCornerInset, kCornerInsetFraction * spec.size_m);
+  const double far = spec.size_m - inset;
+  w.start_m = Vec3(inset, inset, hf.height_at(inset, inset));
+  w.goal_m = Vec3(far, far, hf.height_at(far, far));
+  return w;
+}
+
 namespace {
 
 // A built-in name's parameter, `step:0.15`: what it is, its unit and its range (0, max].
@@ -352,7 +665,7 @@ double parse_param(std::string_view name, std::string_view text, const ParamRule
 }  // namespace
 
 std::vector<std::string> builtin_scene_names() {
-  return {"paper-s1", "paper-s2", "step", "ramp", "stairs", "yard"};
+  return {"paper-s1", "paper-s2", "step", "ramp", "stairs", "yard", "terrain-1km"};
 }
 
 bool is_builtin_scene(std::string_view name) {
@@ -390,6 +703,11 @@ World builtin_scene(std::string_view name, const BuiltinOptions& options) {
   if (base == "paper-s1") return paper_s1(options.seed);
   if (base == "paper-s2") return paper_s2(options.seed);
   if (base == "yard") return make_yard_scene();  // a fixed layout: the seed is not used
+  if (base == "terrain-1km") {
+    TerrainSceneSpec spec;
+    spec.seed = options.seed;
+    return make_terrain_scene(spec);
+  }
   std::string known;
   for (const auto& n : builtin_scene_names()) known += (known.empty() ? "" : ", ") + n;
   throw InputError("unknown built-in scene '" + std::string(name) + "' (known: " + known + ")");

@@ -1,10 +1,14 @@
 #include "groundstar/worlds/voxelizer.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "groundstar/common/error.hpp"
+#include "groundstar/common/parallel.hpp"
+#include "groundstar/common/progress.hpp"
 
 namespace groundstar::worlds {
 namespace {
@@ -55,13 +59,63 @@ double clamp_cell(double v, int n) { return v >= -1.0 ? std::min(v, double(n)) :
 int cell_floor(double v, int n) { return static_cast<int>(std::floor(clamp_cell(v, n))); }
 int cell_ceil(double v, int n) { return static_cast<int>(std::ceil(clamp_cell(v, n))); }
 
-struct Crossing {
-  std::uint64_t column;  // x + nx * y
-  double z;              // in cells, relative to the grid origin
-  bool operator<(const Crossing& o) const {
-    return column != o.column ? column < o.column : z < o.z;
-  }
+// The columns [x0, x1) x [y0, y1) one pass voxelises: the whole grid, or one tile.
+struct Window {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
 };
+
+Vec3 to_grid(const GridSpec& spec, const Vec3& p) {
+  return (p - spec.origin_m) / spec.resolution_m;
+}
+
+// Calls cell(x, y, z, slope) for every cell inside the window the triangle (grid units)
+// overlaps, except cells it only touches on their boundary, so a box whose faces lie on grid
+// planes occupies exactly the cells inside it. Columns in row order, z ascending in each.
+// `slope` is the triangle's slope for up-facing triangles, else negative.
+template <class F>
+void for_each_surface_cell(const GridSpec& spec, const Window& win, const Vec3& a, const Vec3& b,
+                           const Vec3& c, F&& cell) {
+  const Vec3 lo = a.cwiseMin(b).cwiseMin(c), hi = a.cwiseMax(b).cwiseMax(c);
+  const int lim[3][2] = {{win.x0, win.x1}, {win.y0, win.y1}, {0, spec.size_cells[2]}};
+  int i0[3], i1[3];
+  for (int k = 0; k < 3; ++k) {
+    i0[k] = std::max(lim[k][0], cell_floor(lo[k], spec.size_cells[k]));
+    i1[k] = std::min(lim[k][1] - 1, cell_floor(hi[k], spec.size_cells[k]));
+    if (i0[k] > i1[k]) return;
+  }
+  const Vec3 normal = (b - a).cross(c - a);
+  const double nn = normal.norm();
+  if (nn == 0.0) return;  // degenerate: no area, no surface
+  // Up-facing triangles carry a slope the planner can test against the vehicle.
+  const bool up_facing = normal.z() > 1e-9 * nn;
+  const float slope =
+      up_facing ? static_cast<float>(std::acos(std::min(1.0, normal.z() / nn))) : -1.0f;
+  // Cells the triangle only touches on their faces stay free (shrunk box).
+  const Vec3 half = Vec3::Constant(0.5 - 1e-7);
+  // A cell can only overlap the triangle where the triangle's plane passes through the
+  // cell's column, so each column tests just the z range the plane spans over its square
+  // (padded for rounding) rather than the whole bounding box: the same cells, found much
+  // faster for large sloped triangles (ramps). Steep planes test the whole range.
+  const bool use_plane = std::abs(normal.z()) > 1e-3 * nn;
+  const double dzdx = use_plane ? -normal.x() / normal.z() : 0.0;
+  const double dzdy = use_plane ? -normal.y() / normal.z() : 0.0;
+  const double reach = 0.5 * (std::abs(dzdx) + std::abs(dzdy)) + 1e-6;
+  for (int y = i0[1]; y <= i1[1]; ++y) {
+    for (int x = i0[0]; x <= i1[0]; ++x) {
+      int z0 = i0[2], z1 = i1[2];
+      // The plane's height at the column's centre; it moves by `reach` within the square.
+      const double zc = a.z() + dzdx * (x + 0.5 - a.x()) + dzdy * (y + 0.5 - a.y());
+      if (use_plane && std::isfinite(zc)) {
+        z0 = std::max(z0, static_cast<int>(std::floor(std::max(zc - reach, double(z0)))));
+        z1 = std::min(z1, static_cast<int>(std::floor(std::min(zc + reach, double(z1)))));
+      }
+      for (int z = z0; z <= z1; ++z) {
+        const Vec3 center(x + 0.5, y + 0.5, z + 0.5);
+        if (triangle_box_overlap(center, half, a, b, c)) cell(x, y, z, slope);
+      }
+    }
+  }
+}
 
 // Top-left rule for a counter-clockwise triangle (y up): a point exactly on an edge belongs
 // to the triangle only for left edges (going down) and top edges (horizontal, going left),
@@ -72,150 +126,142 @@ bool edge_includes(double w, double dx, double dy) {
   return dy < 0.0 || (dy == 0.0 && dx < 0.0);
 }
 
-class Voxelizer {
+// Calls hit(x, y, z) for every column centre inside the window that the triangle (grid
+// units) covers seen from above, z its height there: the crossings of the ray parity fill.
+template <class F>
+void for_each_crossing(const GridSpec& spec, const Window& win, Vec3 a, Vec3 b, Vec3 c, F&& hit) {
+  double area2 = (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+  if (area2 == 0.0) return;  // vertical: no column crosses its interior
+  if (area2 < 0.0) {
+    std::swap(b, c);
+    area2 = -area2;
+  }
+  const double xmin = std::min({a.x(), b.x(), c.x()}), xmax = std::max({a.x(), b.x(), c.x()});
+  const double ymin = std::min({a.y(), b.y(), c.y()}), ymax = std::max({a.y(), b.y(), c.y()});
+  // Column centres x + 0.5 within [xmin, xmax].
+  const int nx = spec.size_cells[0], ny = spec.size_cells[1];
+  const int x0 = std::max(win.x0, cell_ceil(xmin - 0.5, nx));
+  const int x1 = std::min(win.x1 - 1, cell_floor(xmax - 0.5, nx));
+  const int y0 = std::max(win.y0, cell_ceil(ymin - 0.5, ny));
+  const int y1 = std::min(win.y1 - 1, cell_floor(ymax - 0.5, ny));
+  const Vec3* v[3] = {&a, &b, &c};
+  for (int y = y0; y <= y1; ++y) {
+    const double py = y + 0.5;
+    for (int x = x0; x <= x1; ++x) {
+      const double px = x + 0.5;
+      double w[3];
+      bool inside = true;
+      for (int e = 0; e < 3 && inside; ++e) {
+        const Vec3& p = *v[e];
+        const Vec3& q = *v[(e + 1) % 3];
+        const double dx = q.x() - p.x(), dy = q.y() - p.y();
+        w[e] = dx * (py - p.y()) - dy * (px - p.x());
+        inside = edge_includes(w[e], dx, dy);
+      }
+      if (!inside) continue;
+      // Barycentric weights: w[e] is opposite the vertex after the edge's end.
+      hit(x, y, (w[1] * a.z() + w[2] * b.z() + w[0] * c.z()) / area2);
+    }
+  }
+}
+
+struct Crossing {
+  std::uint64_t column;  // an index of the column, in any order consistent per pass
+  double z;              // in cells, relative to the grid origin
+  bool operator<(const Crossing& o) const {
+    return column != o.column ? column < o.column : z < o.z;
+  }
+};
+
+// Sorts a solid part's crossings and calls fill(column, z0, z1) for the cells [z0, z1] of
+// each column that lie inside it: crossings paired from the top, cells whose centre lies
+// strictly between a pair; an odd one left over means solid down to the bottom.
+template <class F>
+void fill_from_crossings(std::vector<Crossing>& crossings, int nz, F&& fill) {
+  std::sort(crossings.begin(), crossings.end());
+  std::size_t i = 0;
+  while (i < crossings.size()) {
+    std::size_t j = i;
+    while (j < crossings.size() && crossings[j].column == crossings[i].column) ++j;
+    std::size_t k = j;
+    while (k > i) {
+      const double top = crossings[k - 1].z;
+      const double bottom = (k - 1 > i) ? crossings[k - 2].z : -1e300;
+      const double lo = std::max(bottom, -1.0);
+      int z0 = std::max(0, cell_floor(lo + 0.5, nz));
+      int z1 = std::min(nz - 1, cell_ceil(top - 0.5, nz) - 1);
+      while (z0 <= z1 && !(z0 + 0.5 > bottom)) ++z0;
+      while (z1 >= z0 && !(z1 + 0.5 < top)) --z1;
+      if (z0 <= z1) fill(crossings[i].column, z0, z1);
+      k = (k - 1 > i) ? k - 2 : i;
+    }
+    i = j;
+  }
+}
+
+void check_grid(const World& world) {
+  const GridSpec& g = world.grid;
+  if (!(g.resolution_m > 0.0) || !std::isfinite(g.resolution_m)) {
+    throw InputError(world.source + ": map resolution " + std::to_string(g.resolution_m) +
+                     " m must be > 0");
+  }
+  for (int k = 0; k < 3; ++k) {
+    if (g.size_cells[k] < 1) {
+      throw InputError(world.source + ": map size_cells must be >= 1 on every axis");
+    }
+  }
+}
+
+std::string gib(double bytes) {
+  std::ostringstream os;
+  os.precision(3);
+  os << bytes / double(1ull << 30) << " GiB";
+  return os.str();
+}
+
+// The reference: every cell a bit of a dense grid.
+class DenseVoxelizer {
  public:
-  Voxelizer(const World& world, VoxelizedWorld& out)
+  DenseVoxelizer(const World& world, VoxelizedWorld& out)
       : world_(world), spec_(world.grid), out_(out) {}
 
   void run() {
+    const Window all{0, 0, spec_.size_cells[0], spec_.size_cells[1]};
+    const std::uint64_t nx = std::uint64_t(spec_.size_cells[0]);
+    const std::uint64_t ny = std::uint64_t(spec_.size_cells[1]);
+    std::vector<Crossing> crossings;
     for (const MeshPart& part : world_.parts) {
-      crossings_.clear();
+      crossings.clear();
       const std::uint32_t end = part.first_triangle + part.triangle_count;
       for (std::uint32_t t = part.first_triangle; t < end; ++t) {
         const auto& tri = world_.mesh.triangles[t];
-        const Vec3 a = to_grid(world_.mesh.vertices[tri[0]]);
-        const Vec3 b = to_grid(world_.mesh.vertices[tri[1]]);
-        const Vec3 c = to_grid(world_.mesh.vertices[tri[2]]);
-        mark_surface(a, b, c);
-        if (part.solid) collect_crossings(a, b, c);
+        const Vec3 a = to_grid(spec_, world_.mesh.vertices[tri[0]]);
+        const Vec3 b = to_grid(spec_, world_.mesh.vertices[tri[1]]);
+        const Vec3 c = to_grid(spec_, world_.mesh.vertices[tri[2]]);
+        for_each_surface_cell(spec_, all, a, b, c, [&](int x, int y, int z, float slope) {
+          out_.occupancy.set({x, y, z});
+          if (slope >= 0.0f) {
+            out_.slopes.push_back(
+                {std::uint64_t(x) + nx * (std::uint64_t(y) + ny * std::uint64_t(z)), slope});
+          }
+        });
+        if (part.solid) {
+          for_each_crossing(spec_, all, a, b, c, [&](int x, int y, double z) {
+            crossings.push_back({std::uint64_t(x) + nx * std::uint64_t(y), z});
+          });
+        }
       }
-      if (part.solid) fill_from_crossings();
+      if (part.solid) {
+        fill_from_crossings(crossings, spec_.size_cells[2], [&](std::uint64_t col, int z0, int z1) {
+          const auto x = std::int32_t(col % nx), y = std::int32_t(col / nx);
+          for (int z = z0; z <= z1; ++z) out_.occupancy.set({x, y, z});
+        });
+      }
     }
     finish_slopes();
   }
 
  private:
-  Vec3 to_grid(const Vec3& p) const { return (p - spec_.origin_m) / spec_.resolution_m; }
-
-  void mark_surface(const Vec3& a, const Vec3& b, const Vec3& c) {
-    const Vec3 lo = a.cwiseMin(b).cwiseMin(c), hi = a.cwiseMax(b).cwiseMax(c);
-    int i0[3], i1[3];
-    for (int k = 0; k < 3; ++k) {
-      i0[k] = std::max(0, cell_floor(lo[k], spec_.size_cells[k]));
-      i1[k] = std::min(spec_.size_cells[k] - 1, cell_floor(hi[k], spec_.size_cells[k]));
-      if (i0[k] > i1[k]) return;
-    }
-    const Vec3 normal = (b - a).cross(c - a);
-    const double nn = normal.norm();
-    if (nn == 0.0) return;  // degenerate: no area, no surface
-    // Up-facing triangles carry a slope the planner can test against the vehicle.
-    const bool up_facing = normal.z() > 1e-9 * nn;
-    const float slope =
-        up_facing ? static_cast<float>(std::acos(std::min(1.0, normal.z() / nn))) : 0.0f;
-    // Cells the triangle only touches on their faces stay free (shrunk box).
-    const Vec3 half = Vec3::Constant(0.5 - 1e-7);
-    // A cell can only overlap the triangle where the triangle's plane passes through the
-    // cell's column, so each column tests just the z range the plane spans over its square
-    // (padded for rounding) rather than the whole bounding box: the same cells, found much
-    // faster for large sloped triangles (ramps). Steep planes test the whole range.
-    const bool use_plane = std::abs(normal.z()) > 1e-3 * nn;
-    const double dzdx = use_plane ? -normal.x() / normal.z() : 0.0;
-    const double dzdy = use_plane ? -normal.y() / normal.z() : 0.0;
-    const double reach = 0.5 * (std::abs(dzdx) + std::abs(dzdy)) + 1e-6;
-    for (int y = i0[1]; y <= i1[1]; ++y) {
-      for (int x = i0[0]; x <= i1[0]; ++x) {
-        int z0 = i0[2], z1 = i1[2];
-        // The plane's height at the column's centre; it moves by `reach` within the square.
-        const double zc = a.z() + dzdx * (x + 0.5 - a.x()) + dzdy * (y + 0.5 - a.y());
-        if (use_plane && std::isfinite(zc)) {
-          z0 = std::max(z0, static_cast<int>(std::floor(std::max(zc - reach, double(z0)))));
-          z1 = std::min(z1, static_cast<int>(std::floor(std::min(zc + reach, double(z1)))));
-        }
-        for (int z = z0; z <= z1; ++z) {
-          const Vec3 center(x + 0.5, y + 0.5, z + 0.5);
-          if (!triangle_box_overlap(center, half, a, b, c)) continue;
-          out_.occupancy.set({x, y, z});
-          if (up_facing) {
-            const std::uint64_t cell =
-                std::uint64_t(x) +
-                std::uint64_t(spec_.size_cells[0]) *
-                    (std::uint64_t(y) + std::uint64_t(spec_.size_cells[1]) * std::uint64_t(z));
-            out_.slopes.push_back({cell, slope});
-          }
-        }
-      }
-    }
-  }
-
-  void collect_crossings(Vec3 a, Vec3 b, Vec3 c) {
-    double area2 = (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
-    if (area2 == 0.0) return;  // vertical: no column crosses its interior
-    if (area2 < 0.0) {
-      std::swap(b, c);
-      area2 = -area2;
-    }
-    const double xmin = std::min({a.x(), b.x(), c.x()}), xmax = std::max({a.x(), b.x(), c.x()});
-    const double ymin = std::min({a.y(), b.y(), c.y()}), ymax = std::max({a.y(), b.y(), c.y()});
-    // Column centres x + 0.5 within [xmin, xmax].
-    const int nx = spec_.size_cells[0], ny = spec_.size_cells[1];
-    const int x0 = std::max(0, cell_ceil(xmin - 0.5, nx));
-    const int x1 = std::min(nx - 1, cell_floor(xmax - 0.5, nx));
-    const int y0 = std::max(0, cell_ceil(ymin - 0.5, ny));
-    const int y1 = std::min(ny - 1, cell_floor(ymax - 0.5, ny));
-    const Vec3* v[3] = {&a, &b, &c};
-    for (int y = y0; y <= y1; ++y) {
-      const double py = y + 0.5;
-      for (int x = x0; x <= x1; ++x) {
-        const double px = x + 0.5;
-        double w[3];
-        bool inside = true;
-        for (int e = 0; e < 3 && inside; ++e) {
-          const Vec3& p = *v[e];
-          const Vec3& q = *v[(e + 1) % 3];
-          const double dx = q.x() - p.x(), dy = q.y() - p.y();
-          w[e] = dx * (py - p.y()) - dy * (px - p.x());
-          inside = edge_includes(w[e], dx, dy);
-        }
-        if (!inside) continue;
-        // Barycentric weights: w[e] is opposite the vertex after the edge's end.
-        const double z = (w[1] * a.z() + w[2] * b.z() + w[0] * c.z()) / area2;
-        crossings_.push_back(
-            {std::uint64_t(x) + std::uint64_t(spec_.size_cells[0]) * std::uint64_t(y), z});
-      }
-    }
-  }
-
-  void fill_from_crossings() {
-    std::sort(crossings_.begin(), crossings_.end());
-    const std::int32_t nx = spec_.size_cells[0], nz = spec_.size_cells[2];
-    std::size_t i = 0;
-    while (i < crossings_.size()) {
-      std::size_t j = i;
-      while (j < crossings_.size() && crossings_[j].column == crossings_[i].column) ++j;
-      const auto x = static_cast<std::int32_t>(crossings_[i].column % std::uint64_t(nx));
-      const auto y = static_cast<std::int32_t>(crossings_[i].column / std::uint64_t(nx));
-      // Pair crossings from the top; an odd one left over means solid down to the bottom.
-      std::size_t k = j;
-      while (k > i) {
-        const double top = crossings_[k - 1].z;
-        const double bottom = (k - 1 > i) ? crossings_[k - 2].z : -1e300;
-        fill_column(x, y, bottom, top, nz);
-        k = (k - 1 > i) ? k - 2 : i;
-      }
-      i = j;
-    }
-  }
-
-  // Cells whose centre lies in (bottom, top).
-  void fill_column(std::int32_t x, std::int32_t y, double bottom, double top, std::int32_t nz) {
-    const double lo = std::max(bottom, -1.0);
-    const int z0 = std::max(0, cell_floor(lo + 0.5, nz));
-    const int z1 = std::min(nz - 1, cell_ceil(top - 0.5, nz) - 1);
-    for (int z = z0; z <= z1; ++z) {
-      if (z + 0.5 > bottom && z + 0.5 < top) out_.occupancy.set({x, y, z});
-    }
-  }
-
   void finish_slopes() {
     auto& s = out_.slopes;
     std::sort(s.begin(), s.end(), [](const CellSlope& l, const CellSlope& r) {
@@ -234,35 +280,278 @@ class Voxelizer {
   const World& world_;
   const GridSpec& spec_;
   VoxelizedWorld& out_;
-  std::vector<Crossing> crossings_;
 };
+
+// Sparse: one tile of kTile x kTile columns at a time, its cells as z intervals per column,
+// merged into runs. Tiles are independent, so they run in parallel and are joined in order.
+constexpr int kTile = 64;
+
+struct TileRuns {
+  std::vector<std::uint32_t> counts;  // runs per column, tile-local row-major
+  std::vector<ColumnRun> runs;        // in that column order
+};
+
+struct Interval {
+  std::uint32_t column;  // tile-local
+  std::uint32_t z0, z1;  // cells [z0, z1)
+  bool operator<(const Interval& o) const {
+    return column != o.column ? column < o.column : z0 < o.z0;
+  }
+};
+
+struct TopSlope {
+  std::uint32_t column;  // tile-local
+  std::uint32_t z;
+  float slope_rad;
+  bool operator<(const TopSlope& o) const {
+    if (column != o.column) return column < o.column;
+    return z != o.z ? z < o.z : slope_rad < o.slope_rad;
+  }
+};
+
+// Triangles in grid units with the columns their bounding box reaches (clipped).
+struct GridTriangle {
+  Vec3 a, b, c;
+  int x0, y0, x1, y1;  // columns [x0, x1] x [y0, y1]; x0 > x1 when off the grid
+};
+
+TileRuns voxelize_tile(const World& world, const std::vector<GridTriangle>& tris,
+                       const std::vector<std::uint32_t>& candidates, const Window& win) {
+  const GridSpec& spec = world.grid;
+  const int w = win.x1 - win.x0;
+  const auto local = [&](int x, int y) { return std::uint32_t((y - win.y0) * w + (x - win.x0)); };
+  std::vector<Interval> cells;
+  std::vector<TopSlope> slopes;
+  std::vector<Crossing> crossings;
+  // Consecutive cells of one column become one interval as they are reported.
+  const auto add_cell = [&](std::uint32_t col, int z) {
+    if (!cells.empty() && cells.back().column == col && cells.back().z1 == std::uint32_t(z)) {
+      ++cells.back().z1;
+    } else {
+      cells.push_back({col, std::uint32_t(z), std::uint32_t(z) + 1});
+    }
+  };
+  auto next = candidates.begin();
+  for (const MeshPart& part : world.parts) {
+    const std::uint32_t end = part.first_triangle + part.triangle_count;
+    next = std::lower_bound(next, candidates.end(), part.first_triangle);
+    crossings.clear();
+    for (; next != candidates.end() && *next < end; ++next) {
+      const GridTriangle& t = tris[*next];
+      if (t.x1 < win.x0 || t.x0 >= win.x1 || t.y1 < win.y0 || t.y0 >= win.y1) continue;
+      for_each_surface_cell(spec, win, t.a, t.b, t.c, [&](int x, int y, int z, float slope) {
+        const std::uint32_t col = local(x, y);
+        add_cell(col, z);
+        if (slope >= 0.0f) slopes.push_back({col, std::uint32_t(z), slope});
+      });
+      if (part.solid) {
+        for_each_crossing(spec, win, t.a, t.b, t.c, [&](int x, int y, double z) {
+          crossings.push_back({local(x, y), z});
+        });
+      }
+    }
+    if (part.solid) {
+      fill_from_crossings(crossings, spec.size_cells[2], [&](std::uint64_t col, int z0, int z1) {
+        cells.push_back({std::uint32_t(col), std::uint32_t(z0), std::uint32_t(z1) + 1});
+      });
+    }
+  }
+  std::sort(cells.begin(), cells.end());
+  std::sort(slopes.begin(), slopes.end());
+  TileRuns out;
+  out.counts.assign(std::size_t(w) * std::size_t(win.y1 - win.y0), 0);
+  for (std::size_t i = 0; i < cells.size();) {
+    // Overlapping or touching intervals of one column make one run.
+    const std::uint32_t col = cells[i].column;
+    std::uint32_t z0 = cells[i].z0, z1 = cells[i].z1;
+    std::size_t j = i + 1;
+    for (; j < cells.size() && cells[j].column == col && cells[j].z0 <= z1; ++j) {
+      z1 = std::max(z1, cells[j].z1);
+    }
+    // The flattest up-facing triangle touching the top cell (sorted: the first entry).
+    const auto it = std::lower_bound(slopes.begin(), slopes.end(), TopSlope{col, z1 - 1, -1.0f});
+    const bool sloped = it != slopes.end() && it->column == col && it->z == z1 - 1;
+    out.runs.push_back({std::uint16_t(z0), std::uint16_t(z1),
+                        sloped ? slope_cdeg(it->slope_rad) : std::uint16_t(0)});
+    ++out.counts[col];
+    i = j;
+  }
+  return out;
+}
 
 }  // namespace
 
+std::uint16_t slope_cdeg(float slope_rad) {
+  if (!(slope_rad >= 1e-4f)) return 0;  // flat, as the dense voxeliser drops it
+  return std::uint16_t(std::lround(double(slope_rad) * 18000.0 / 3.14159265358979));
+}
+
 VoxelizedWorld voxelize(const World& world, const VoxelizeOptions& options) {
+  check_grid(world);
   const GridSpec& g = world.grid;
-  if (!(g.resolution_m > 0.0) || !std::isfinite(g.resolution_m)) {
-    throw InputError(world.source + ": map resolution " + std::to_string(g.resolution_m) +
-                     " m must be > 0");
-  }
-  for (int k = 0; k < 3; ++k) {
-    if (g.size_cells[k] < 1) {
-      throw InputError(world.source + ": map size_cells must be >= 1 on every axis");
-    }
-  }
   const std::uint64_t bytes = ((std::uint64_t(g.size_cells[0]) + 63) / 64) * 8u *
                               std::uint64_t(g.size_cells[1]) * std::uint64_t(g.size_cells[2]);
   if (bytes > options.max_dense_bytes) {
     std::ostringstream os;
     os << world.source << ": map of " << g.size_cells[0] << " x " << g.size_cells[1] << " x "
-       << g.size_cells[2] << " cells needs " << double(bytes) / double(1ull << 30)
-       << " GiB as a dense grid; the limit is "
-       << double(options.max_dense_bytes) / double(1ull << 30) << " GiB (use a coarser resolution)";
+       << g.size_cells[2] << " cells needs " << gib(double(bytes))
+       << " as a dense grid; the limit is " << gib(double(options.max_dense_bytes))
+       << " (use a coarser resolution)";
     throw InputError(os.str());
   }
   VoxelizedWorld out{VoxelGrid(g), {}};
-  Voxelizer(world, out).run();
+  DenseVoxelizer(world, out).run();
   return out;
+}
+
+ColumnOccupancy voxelize_columns(const World& world, const VoxelizeOptions& options) {
+  check_grid(world);
+  const GridSpec& g = world.grid;
+  const int nx = g.size_cells[0], ny = g.size_cells[1], nz = g.size_cells[2];
+  const std::uint64_t columns = std::uint64_t(nx) * std::uint64_t(ny);
+  const auto too_large = [&](double bytes) {
+    std::ostringstream os;
+    os << world.source << ": map of " << nx << " x " << ny << " x " << nz
+       << " cells needs more than " << gib(bytes) << " as column runs; the limit is "
+       << gib(double(options.max_sparse_bytes)) << " (use a coarser resolution)";
+    return InputError(os.str());
+  };
+  if (nz > 65535) {
+    throw InputError(world.source + ": map of " + std::to_string(nz) +
+                     " cells high is taller than 65535 cells; use a coarser resolution");
+  }
+  const std::uint64_t offset_bytes = (columns + 1) * sizeof(std::uint32_t);
+  if (offset_bytes > options.max_sparse_bytes) throw too_large(double(offset_bytes));
+
+  std::vector<GridTriangle> tris(world.mesh.triangles.size());
+  for (std::size_t i = 0; i < tris.size(); ++i) {
+    const auto& tri = world.mesh.triangles[i];
+    GridTriangle& t = tris[i];
+    t.a = to_grid(g, world.mesh.vertices[tri[0]]);
+    t.b = to_grid(g, world.mesh.vertices[tri[1]]);
+    t.c = to_grid(g, world.mesh.vertices[tri[2]]);
+    const Vec3 lo = t.a.cwiseMin(t.b).cwiseMin(t.c), hi = t.a.cwiseMax(t.b).cwiseMax(t.c);
+    t.x0 = std::max(0, cell_floor(lo.x(), nx));
+    t.x1 = std::min(nx - 1, cell_floor(hi.x(), nx));
+    t.y0 = std::max(0, cell_floor(lo.y(), ny));
+    t.y1 = std::min(ny - 1, cell_floor(hi.y(), ny));
+    if (!(cell_floor(hi.z(), nz) >= 0 && cell_floor(lo.z(), nz) < nz)) t.x0 = nx;  // off the grid
+  }
+  // Triangles per band of kTile rows, in index order (so by part).
+  const int bands = (ny + kTile - 1) / kTile, tiles_x = (nx + kTile - 1) / kTile;
+  std::vector<std::vector<std::uint32_t>> band_tris(static_cast<std::size_t>(bands));
+  for (std::size_t i = 0; i < tris.size(); ++i) {
+    const GridTriangle& t = tris[i];
+    if (t.x0 > t.x1 || t.y0 > t.y1) continue;
+    for (int b = t.y0 / kTile; b <= t.y1 / kTile; ++b) {
+      band_tris[std::size_t(b)].push_back(std::uint32_t(i));
+    }
+  }
+
+  std::vector<std::uint32_t> offsets;
+  offsets.reserve(columns + 1);
+  offsets.push_back(0);
+  std::vector<ColumnRun> runs;
+  const int threads = resolve_threads(options.threads);
+  ProgressStage progress(options.progress, "voxelise", std::uint64_t(ny), "rows");
+  std::vector<TileRuns> band(static_cast<std::size_t>(tiles_x));
+  for (int b = 0; b < bands; ++b) {
+    const int y0 = b * kTile, y1 = std::min(ny, y0 + kTile);
+    parallel_for(std::size_t(tiles_x), threads, [&](std::size_t tx) {
+      const int x0 = int(tx) * kTile;
+      band[tx] = voxelize_tile(world, tris, band_tris[std::size_t(b)],
+                               {x0, y0, std::min(nx, x0 + kTile), y1});
+    });
+    band_tris[std::size_t(b)] = {};
+    // Rows of the band in order, each across its tiles.
+    std::vector<std::size_t> next(band.size(), 0);
+    for (int y = y0; y < y1; ++y) {
+      for (std::size_t tx = 0; tx < band.size(); ++tx) {
+        const int w = std::min(nx, int(tx + 1) * kTile) - int(tx) * kTile;
+        const TileRuns& t = band[tx];
+        for (int x = 0; x < w; ++x) {
+          const std::uint32_t n = t.counts[std::size_t((y - y0) * w + x)];
+          runs.insert(runs.end(), t.runs.begin() + std::ptrdiff_t(next[tx]),
+                      t.runs.begin() + std::ptrdiff_t(next[tx] + n));
+          next[tx] += n;
+          if (runs.size() > std::numeric_limits<std::uint32_t>::max() - 1u) {
+            throw too_large(double(runs.size()) * sizeof(ColumnRun));
+          }
+          offsets.push_back(std::uint32_t(runs.size()));
+        }
+      }
+    }
+    if (double(runs.size()) * sizeof(ColumnRun) + double(offset_bytes) >
+        double(options.max_sparse_bytes)) {
+      throw too_large(double(runs.size()) * sizeof(ColumnRun) + double(offset_bytes));
+    }
+    progress.advance(std::uint64_t(y1 - y0));
+  }
+  runs.shrink_to_fit();
+  return ColumnOccupancy(g, std::move(offsets), std::move(runs));
+}
+
+ColumnOccupancy to_columns(const VoxelizedWorld& voxels) {
+  const VoxelGrid& grid = voxels.occupancy;
+  const std::int32_t nx = grid.nx(), ny = grid.ny(), nz = grid.nz();
+  if (nz > 65535) {
+    throw InputError("map of " + std::to_string(nz) +
+                     " cells high is taller than 65535 cells; use a coarser resolution");
+  }
+  const std::size_t columns = std::size_t(nx) * std::size_t(ny);
+  const std::int32_t wpr = grid.words_per_row();
+  // Scan layers bottom-up; only cells whose state differs from the layer below open or close
+  // a run, so the work is proportional to the number of transitions, not cells.
+  struct Event {
+    std::uint32_t column;
+    std::uint16_t z_begin, z_end;
+  };
+  std::vector<Event> events;
+  std::vector<std::uint16_t> open_since(columns, 0);
+  std::vector<std::uint64_t> prev(std::size_t(wpr) * std::size_t(ny), 0);
+  for (std::int32_t z = 0; z <= nz; ++z) {
+    for (std::int32_t y = 0; y < ny; ++y) {
+      const std::uint64_t* row = z < nz ? grid.row(y, z) : nullptr;
+      for (std::int32_t w = 0; w < wpr; ++w) {
+        const std::uint64_t cur = row ? row[w] : 0;
+        std::uint64_t& before = prev[std::size_t(y) * std::size_t(wpr) + std::size_t(w)];
+        std::uint64_t changed = cur ^ before;
+        while (changed) {
+          const int b = std::countr_zero(changed);
+          changed &= changed - 1;
+          const std::uint32_t x = std::uint32_t(w * 64 + b);
+          const std::size_t c = std::size_t(y) * std::size_t(nx) + x;
+          if ((cur >> b) & 1u) {
+            open_since[c] = std::uint16_t(z);
+          } else {
+            events.push_back({std::uint32_t(c), open_since[c], std::uint16_t(z)});
+          }
+        }
+        before = cur;
+      }
+    }
+  }
+  // Events are in z order; a stable counting sort by column keeps each column ascending.
+  std::vector<std::uint32_t> offsets(columns + 1, 0);
+  for (const Event& e : events) ++offsets[e.column + 1];
+  for (std::size_t c = 0; c < columns; ++c) offsets[c + 1] += offsets[c];
+  std::vector<ColumnRun> runs(events.size());
+  std::vector<std::uint32_t> fill(offsets.begin(), offsets.end() - 1);
+  for (const Event& e : events) runs[fill[e.column]++] = {e.z_begin, e.z_end, 0};
+  // Slopes of run tops, from the voxeliser's sorted sparse list.
+  const auto& slopes = voxels.slopes;
+  if (!slopes.empty()) {
+    for (std::size_t c = 0; c < columns; ++c) {
+      for (std::uint32_t i = offsets[c]; i < offsets[c + 1]; ++i) {
+        const std::uint64_t cell = c + columns * std::uint64_t(runs[i].z_end - 1);
+        auto it = std::lower_bound(slopes.begin(), slopes.end(), cell,
+                                   [](const CellSlope& s, std::uint64_t v) { return s.cell < v; });
+        if (it != slopes.end() && it->cell == cell)
+          runs[i].top_slope_cdeg = slope_cdeg(it->slope_rad);
+      }
+    }
+  }
+  return ColumnOccupancy(grid.spec(), std::move(offsets), std::move(runs));
 }
 
 }  // namespace groundstar::worlds

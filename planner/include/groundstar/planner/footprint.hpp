@@ -1,46 +1,49 @@
 #pragma once
 // The vehicle's width in the plan: the faces of obstacles too tall to climb, dilated in x-y
-// by a disc, so "does a wall stand within the footprint of this column" is a few bit tests
-// instead of a disc scan.
+// by a disc, so "does a wall stand within the footprint of this column" is a look at a few
+// z intervals instead of a disc scan. Stored as runs per column, like the map.
 
 #include <cstdint>
 #include <vector>
 
 #include "groundstar/planner/surface_index.hpp"
-#include "groundstar/worlds/voxel_grid.hpp"
 
 namespace groundstar::planner {
 
 class FootprintMask {
  public:
-  /// Marks the wall cells of `occupancy`: occupied cells beside a free cell (in x or y) whose
-  /// surface lies more than `max_step_cells` below the occupied cell's top, i.e. the faces a
+  /// Marks the wall cells of the map: occupied cells beside a free cell (in x or y) whose
+  /// surface lies more than a climbable rise below the occupied cell's top, i.e. the faces a
   /// vehicle cannot climb from there. A ramp's one-cell risers and a curb are not walls; a
   /// crate's side is. Then dilates them by every column whose nearest point lies within
   /// `radius_cells` of a column's centre (the disc a vehicle centred there covers).
-  /// Preconditions: radius_cells >= 0; `surfaces` built from `occupancy`.
-  FootprintMask(const worlds::VoxelGrid& occupancy, const SurfaceIndex& surfaces,
-                std::int32_t max_step_cells, double radius_cells);
+  /// `threads` (0: all cores) does not change the result. Precondition: radius_cells >= 0.
+  FootprintMask(const SurfaceIndex& surfaces, std::int32_t max_step_cells, double radius_cells,
+                int threads = 1);
 
   /// Whether a wall cell lies within the footprint of column (x, y) at any z in
-  /// [z_begin, z_end) (clamped to the grid). Preconditions: (x, y) inside the grid.
+  /// [z_begin, z_end). Preconditions: (x, y) inside the grid.
   bool any_in_band(std::int32_t x, std::int32_t y, std::int32_t z_begin, std::int32_t z_end) const {
-    if (z_begin < 0) z_begin = 0;
-    if (z_end > nz_) z_end = nz_;
-    for (std::int32_t z = z_begin; z < z_end; ++z) {
-      const std::uint64_t w =
-          words_[(std::size_t(z) * std::size_t(ny_) + std::size_t(y)) * std::size_t(wpr_) +
-                 std::size_t(x >> 6)];
-      if ((w >> (x & 63)) & 1u) return true;
+    const std::size_t c = std::size_t(y) * std::size_t(nx_) + std::size_t(x);
+    for (std::uint32_t i = offsets_[c]; i < offsets_[c + 1]; ++i) {
+      if (walls_[i].z_begin >= z_end) return false;
+      if (walls_[i].z_end > z_begin) return true;
     }
     return false;
   }
 
-  std::size_t memory_bytes() const { return words_.size() * sizeof(std::uint64_t); }
+  std::size_t wall_runs() const { return walls_.size(); }
+  std::size_t memory_bytes() const {
+    return offsets_.size() * sizeof(std::uint32_t) + walls_.size() * sizeof(Run);
+  }
 
  private:
-  std::int32_t nx_ = 0, ny_ = 0, nz_ = 0, wpr_ = 0;
-  std::vector<std::uint64_t> words_;  // same layout as VoxelGrid: x-fastest rows of words
+  struct Run {
+    std::uint16_t z_begin, z_end;
+  };
+  std::int32_t nx_ = 0, ny_ = 0;
+  std::vector<std::uint32_t> offsets_;  // per column, row-major, + 1
+  std::vector<Run> walls_;              // dilated wall cells, sorted and merged per column
 };
 
 }  // namespace groundstar::planner

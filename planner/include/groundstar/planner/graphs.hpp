@@ -13,6 +13,7 @@
 #include "groundstar/planner/limits.hpp"
 #include "groundstar/planner/octree.hpp"
 #include "groundstar/planner/surface_index.hpp"
+#include "groundstar/planner/zeroed_array.hpp"
 
 namespace groundstar::planner {
 
@@ -24,6 +25,7 @@ struct Support {
   bool valid = false;
   std::int32_t gap = 0;    // free cells between the surface and the node's bottom
   std::int32_t level = 0;  // the surface's z (first free cell above it)
+  bool sloped = false;     // the surface is a slope (see rise_limit)
 };
 
 /// The 26-connected grid over a box of cells (the whole map by default). Node ids are
@@ -33,10 +35,9 @@ class GridGraph {
   using NodeId = std::uint32_t;
 
   /// Throws InputError when the box has more cells than 32-bit ids can name.
-  GridGraph(const worlds::VoxelGrid& occupancy, const SurfaceIndex& surfaces,
-            const CellLimits& limits);
-  GridGraph(const worlds::VoxelGrid& occupancy, const SurfaceIndex& surfaces,
-            const CellLimits& limits, const CellIndex& lo, const CellIndex& hi);
+  GridGraph(const SurfaceIndex& surfaces, const CellLimits& limits);
+  GridGraph(const SurfaceIndex& surfaces, const CellLimits& limits, const CellIndex& lo,
+            const CellIndex& hi);
 
   /// Bytes of search state a graph over `cells` cells needs (graph cache and A* arrays).
   static constexpr std::size_t kBytesPerCell = 1 + sizeof(std::uint16_t) + 2 * sizeof(float) + 1;
@@ -70,7 +71,7 @@ class GridGraph {
   Support support(const CellIndex& c) {
     const NodeId v = id(c);
     if (state_[v] == 0) evaluate(v, c);
-    return {state_[v] == 2, gap_[v], c.z - gap_[v]};
+    return {state_[v] >= kValid, gap_[v], c.z - gap_[v], state_[v] == kValidSloped};
   }
 
   /// The 26 neighbours a vehicle can move to: valid, within a step of u's surface, and for
@@ -80,15 +81,16 @@ class GridGraph {
   void for_each_neighbor(NodeId u, F&& f) {
     const CellIndex c = cell(u);
     const std::int32_t level_u = c.z - gap_[u];
+    const bool sloped_u = state_[u] == kValidSloped;
     for (int d = 0; d < 26; ++d) {
       const CellIndex nb{c.x + dirs_[d][0], c.y + dirs_[d][1], c.z + dirs_[d][2]};
       if (!contains(nb)) continue;
       const NodeId v = NodeId(std::int64_t(u) + offsets_[d]);
-      if (!reachable(v, nb, level_u)) continue;
+      if (!reachable(v, nb, level_u, sloped_u)) continue;
       if (dirs_[d][0] != 0 && dirs_[d][1] != 0 &&
           !reachable(NodeId(std::int64_t(v) - dirs_[d][1] * std::int64_t(wx_)), {nb.x, c.y, nb.z},
-                     level_u) &&
-          !reachable(NodeId(std::int64_t(v) - dirs_[d][0]), {c.x, nb.y, nb.z}, level_u)) {
+                     level_u, sloped_u) &&
+          !reachable(NodeId(std::int64_t(v) - dirs_[d][0]), {c.x, nb.y, nb.z}, level_u, sloped_u)) {
         continue;
       }
       f(v, lengths_[d]);
@@ -96,13 +98,14 @@ class GridGraph {
   }
 
  private:
+  static constexpr std::uint8_t kInvalid = 1, kValid = 2, kValidSloped = 3;
   void evaluate(NodeId v, const CellIndex& c);
-  bool reachable(NodeId v, const CellIndex& c, std::int32_t level_u) {
+  bool reachable(NodeId v, const CellIndex& c, std::int32_t level_u, bool sloped_u) {
     if (state_[v] == 0) evaluate(v, c);
-    return state_[v] == 2 && std::abs(c.z - gap_[v] - level_u) <= limits_.max_step_cells;
+    return state_[v] >= kValid &&
+           limits_.step_ok(level_u, sloped_u, c.z - gap_[v], state_[v] == kValidSloped);
   }
 
-  const worlds::VoxelGrid& occupancy_;
   const SurfaceIndex& surfaces_;
   CellLimits limits_;
   CellIndex lo_, hi_;
@@ -112,7 +115,7 @@ class GridGraph {
   std::array<std::array<std::int32_t, 3>, 26> dirs_;
   std::array<std::int64_t, 26> offsets_;
   std::array<float, 26> lengths_;
-  std::vector<std::uint8_t> state_;       // 0 unknown, 1 invalid, 2 valid
+  ZeroedArray<std::uint8_t> state_;       // 0 unknown, else kInvalid, kValid, kValidSloped
   std::unique_ptr<std::uint16_t[]> gap_;  // read only where state_ != 0
 };
 
@@ -146,12 +149,13 @@ class OctreeGraph {
   void for_each_neighbor(NodeId u, F&& f) {
     const OctreeLeaf leaf{u, key(u), false};
     const std::int32_t level_u = info_[u].level;
+    const bool sloped_u = info_[u].sloped;
     const Eigen::Vector3f pu = anchor_[u];
     auto visit = [&](const OctreeLeaf& nb) {
       if (nb.occupied) return;
       if (state_[nb.slot] == 0) add(nb);
       if (state_[nb.slot] != 2) return;
-      if (std::abs(info_[nb.slot].level - level_u) > limits_.max_step_cells) return;
+      if (!limits_.step_ok(level_u, sloped_u, info_[nb.slot].level, info_[nb.slot].sloped)) return;
       f(nb.slot, (anchor_[nb.slot] - pu).norm());
     };
     if (mode_ == NeighborMode::kComplete) {
@@ -160,7 +164,7 @@ class OctreeGraph {
       // `reach` of this leaf's bottom face. Only that slab of the shell is searched, which
       // spares a big leaf on the floor the whole height of its sides.
       const OctreeKey& k = leaf.key;
-      const std::int32_t reach = limits_.max_gap_cells + limits_.max_step_cells;
+      const std::int32_t reach = limits_.max_gap_cells + rise_limit(limits_.max_step_cells, true);
       const std::int32_t s = k.size();
       tree_.for_each_leaf_in_box_near(
           leaf, {k.x - 1, k.y - 1, std::max(k.z - 1, k.z - reach)},
@@ -177,6 +181,7 @@ class OctreeGraph {
   struct Info {
     std::uint16_t x, y, z;
     std::uint8_t level_log2;
+    bool sloped;  // the support surface is a slope
     std::uint16_t gap;
     std::int32_t level;  // support surface z
   };
@@ -189,7 +194,7 @@ class OctreeGraph {
   CellLimits limits_;
   float res_;
   NeighborMode mode_;
-  std::vector<std::uint8_t> state_;            // 0 not yet seen, 1 invalid, 2 valid
+  ZeroedArray<std::uint8_t> state_;            // 0 not yet seen, 1 invalid, 2 valid
   std::unique_ptr<Info[]> info_;               // written when a slot is first seen
   std::unique_ptr<Eigen::Vector3f[]> anchor_;  // likewise
 };

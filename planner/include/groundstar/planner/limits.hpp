@@ -42,6 +42,13 @@ struct CellLimits {
     return c;
   }
 
+  /// Whether a vehicle may drive from a surface at `from_level` to one at `to_level` in the
+  /// next column: within a step, or one cell onto or off a slope (see rise_limit).
+  bool step_ok(std::int32_t from_level, bool from_sloped, std::int32_t to_level,
+               bool to_sloped) const {
+    return std::abs(to_level - from_level) <= rise_limit(max_step_cells, from_sloped || to_sloped);
+  }
+
   /// Whether a vehicle may stand on surface `s` of column (x, y) at `gap` free cells above
   /// it: within the limits, with room for its body, and nothing it cannot climb (taller than
   /// a step) within its footprint below its clearance height.

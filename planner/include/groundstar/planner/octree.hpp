@@ -1,6 +1,6 @@
 #pragma once
-// A pointer-free octree over a VoxelGrid. A node is a leaf when it is uniform (all free or
-// all occupied) or a single cell. Only internal nodes are stored, in breadth-first
+// A pointer-free octree over the map's occupancy. A node is a leaf when it is uniform (all
+// free or all occupied) or a single cell. Only internal nodes are stored, in breadth-first
 // (level-by-level, Morton-within-parent) order, as two child masks and the index of the
 // first internal child: 6 bytes per internal node, no per-leaf storage at all. A leaf is
 // named by its slot: parent index * 8 + child number (child bits: x = 1, y = 2, z = 4).
@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "groundstar/worlds/columns.hpp"
 #include "groundstar/worlds/voxel_grid.hpp"
 
 namespace groundstar::planner {
@@ -36,6 +37,18 @@ class Octree {
   /// Builds the tree over the smallest power-of-two cube holding the grid; cells outside the
   /// grid count as occupied.
   explicit Octree(const worlds::VoxelGrid& grid);
+  /// The same tree from column runs, without a dense grid: a quadtree of per-block z
+  /// profiles (free / occupied / mixed runs) is merged bottom-up, then the mixed nodes are
+  /// written top-down, breadth-first. Memory grows with the surfaces, not the volume.
+  /// `threads` (0: all cores) does not change the result.
+  explicit Octree(const worlds::ColumnOccupancy& columns, int threads = 1);
+
+  /// The same tree: same depth and nodes.
+  friend bool operator==(const Octree& a, const Octree& b) {
+    return a.depth_ == b.depth_ && a.root_occupied_ == b.root_occupied_ &&
+           a.internal_mask_ == b.internal_mask_ && a.occupied_mask_ == b.occupied_mask_ &&
+           a.first_child_ == b.first_child_;
+  }
 
   std::int32_t depth() const { return depth_; }
   std::int32_t side() const { return std::int32_t{1} << depth_; }
@@ -104,6 +117,7 @@ class Octree {
   std::vector<std::uint32_t> parent_;        // of each internal node (the root: 0)
 
   void link_parents();
+  void set_depth(std::int32_t nx, std::int32_t ny, std::int32_t nz);
   // Clips [lo, hi) to the cube; false when nothing is left.
   bool clip(CellIndex& lo, CellIndex& hi) const {
     const std::int32_t n = side();

@@ -8,6 +8,7 @@
 
 #include "groundstar/planner/drape.hpp"
 #include "groundstar/planner/graphs.hpp"
+#include "groundstar/planner/octree.hpp"
 #include "groundstar/planner/search.hpp"
 #include "groundstar/planner/surface_index.hpp"
 #include "groundstar/vehicles/vehicle.hpp"
@@ -41,6 +42,10 @@ struct PlannerParams {
   bool shortcut = true;  // smooth the draped path
   /// The grid planner refuses maps whose dense search state would exceed this.
   std::size_t max_search_bytes = std::size_t{8} << 30;
+  /// Worker threads for the per-plan footprint mask (0: all cores); never changes the plan.
+  int threads = 0;
+  /// Reports long searches when not null. Not owned.
+  Progress* progress = nullptr;
 };
 
 /// Parses a `planner:` mapping (YAML text) over `defaults`. Keys: planner, alpha, heuristic,
@@ -54,21 +59,32 @@ Heuristic parse_heuristic(std::string_view s, std::string_view what);
 PenaltyMode parse_penalty(std::string_view s, std::string_view what);
 NeighborMode parse_neighbors(std::string_view s, std::string_view what);
 
-/// The voxelised world and its surface index, built once and shared by all plans.
+struct MapOptions {
+  /// Threads, progress and memory limits of the voxelisation; threads also build the octree.
+  worlds::VoxelizeOptions voxelize;
+  /// Build the octree (the grid planner alone does not need it).
+  bool octree = true;
+};
+
+/// The voxelised world (sparse, as column runs) with its surfaces and its octree, built
+/// once and shared by all plans. Never holds a dense grid, so it scales with the surfaces.
 struct PlanningMap {
   worlds::GridSpec grid;
-  worlds::VoxelizedWorld voxels;
-  SurfaceIndex surfaces;
+  SurfaceIndex surfaces;  // the occupancy and what stands on it
+  Octree octree;          // a single occupied leaf when MapOptions::octree was false
+  bool has_octree = false;
   std::string source;
-  double voxelize_ms = 0.0;  // voxelisation plus surface index
+  double voxelize_ms = 0.0;  // voxelisation into column runs
+  double octree_ms = 0.0;    // building the octree from them
 
-  static PlanningMap build(const worlds::World& world, const worlds::VoxelizeOptions& options = {});
+  /// Throws InputError for a map the planner cannot hold (naming the limit and the value).
+  static PlanningMap build(const worlds::World& world, const MapOptions& options = {});
 };
 
 struct PlanStats {
   double voxelize_ms = 0.0;
   double footprint_ms = 0.0;  // dilating the occupancy by the vehicle's footprint
-  double build_ms = 0.0;  // the planner's structure (octree) from the voxels
+  double build_ms = 0.0;      // the planner's structure (octree) from the voxels
   double search_ms = 0.0;
   double total_ms = 0.0;  // build + search, as the paper counts it
   double drape_ms = 0.0;
@@ -78,6 +94,7 @@ struct PlanStats {
   std::size_t structure_bytes = 0;  // occupancy structure + surface index
   std::size_t search_bytes = 0;
   std::size_t repaired_edges = 0;  // octree edges re-planned on the fine grid
+  std::size_t peak_rss_bytes = 0;  // of the whole process when the plan finished
 };
 
 /// A start or goal after checking: where planning actually starts, and why it moved.

@@ -13,6 +13,9 @@
 #include <string_view>
 #include <vector>
 
+#include "groundstar/common/progress.hpp"
+#include "groundstar/planner/zeroed_array.hpp"
+
 namespace groundstar::planner {
 
 enum class Heuristic {
@@ -37,6 +40,7 @@ struct SearchParams {
   PenaltyMode penalty = PenaltyMode::kPriority;
   std::uint64_t max_expansions = 100'000'000;  // nodes expanded at most
   double timeout_ms = 60'000.0;
+  Progress* progress = nullptr;  // expansions, when not null; not owned
 };
 
 template <class NodeId>
@@ -90,7 +94,7 @@ SearchResult<typename Graph::NodeId> astar(Graph& graph, typename Graph::NodeId 
   // initialisation: pages the search never touches are never faulted in.
   std::unique_ptr<float[]> g(new float[n]);
   std::unique_ptr<NodeId[]> parent(new NodeId[n]);
-  std::vector<std::uint8_t> flags(n, 0);
+  ZeroedArray<std::uint8_t> flags(n);
   constexpr std::uint8_t kReached = 1, kClosed = 2;
 
   struct Entry {
@@ -113,6 +117,7 @@ SearchResult<typename Graph::NodeId> astar(Graph& graph, typename Graph::NodeId 
     return accumulate ? gv + h : gv + h + alpha * graph.penalty_r(v);
   };
 
+  ProgressStage progress(params.progress, "search", 0, "expansions");
   g[start] = 0.0f;
   parent[start] = start;
   flags[start] = kReached;
@@ -134,10 +139,13 @@ SearchResult<typename Graph::NodeId> astar(Graph& graph, typename Graph::NodeId 
       break;
     }
     ++result.expanded;
-    if ((result.expanded & 1023u) == 0 &&
-        std::chrono::duration<double, std::milli>(Clock::now() - t0).count() > params.timeout_ms) {
-      result.status = SearchStatus::kTimeout;
-      break;
+    if ((result.expanded & 1023u) == 0) {
+      progress.advance(1024);
+      if (std::chrono::duration<double, std::milli>(Clock::now() - t0).count() >
+          params.timeout_ms) {
+        result.status = SearchStatus::kTimeout;
+        break;
+      }
     }
     const NodeId u = e.id;
     const float gu = e.g;

@@ -1,6 +1,6 @@
 #pragma once
 // Seeded, file-free scenes: the paper's two scenarios, the calibration scenes (step, ramp,
-// stairs) and the default mission (yard).
+// stairs), the default mission (yard) and a generated 1 km terrain (terrain-1km).
 
 #include <cstdint>
 #include <string>
@@ -15,7 +15,8 @@ struct BuiltinOptions {
   std::uint64_t seed = 1;
 };
 
-/// Base names accepted by builtin_scene(): paper-s1, paper-s2, step, ramp, stairs, yard.
+/// Base names accepted by builtin_scene(): paper-s1, paper-s2, step, ramp, stairs, yard,
+/// terrain-1km.
 std::vector<std::string> builtin_scene_names();
 
 /// Whether `name` names a built-in scene: a base name, optionally followed by ':' and a
@@ -24,7 +25,8 @@ std::vector<std::string> builtin_scene_names();
 bool is_builtin_scene(std::string_view name);
 
 /// Builds a built-in scene. `step:H` (height, m), `ramp:DEG` (angle) and `stairs:R` (rise per
-/// step, m) take a parameter after a colon; the others take none. Throws InputError for an
+/// step, m) take a parameter after a colon; the others take none. `paper-s1`, `paper-s2` and
+/// `terrain-1km` use `options.seed`; the others are fixed. Throws InputError for an
 /// unknown name, or a parameter that is not a number or out of range (naming scene and value).
 World builtin_scene(std::string_view name, const BuiltinOptions& options = {});
 
@@ -79,5 +81,76 @@ World make_stairs_scene(const StairsSceneSpec& spec = {});
 /// builtin_scenes.cpp. Its route climbs a curb and a low step, drives a ramp up to a deck
 /// and weaves around crates, walls and pallets (pallets are too tall for ugv-small).
 World make_yard_scene();
+
+// --- Terrain ------------------------------------------------------------------------------
+
+/// A 1 km x 1 km hilly terrain for planning at scale (issue "Scale"): a seeded height field
+/// (one open, single-sided surface whose underside is solid), a road in a valley crossing the
+/// map, a bridge deck over the road (two surfaces in one column: road under, deck over) and a
+/// tunnel (a ridge of boxes the road passes through). Start and goal near opposite corners.
+struct TerrainSceneSpec {
+  double size_m = 1000.0;       // map side in x and y
+  double resolution_m = 0.25;   // cell size; the grid is size_m / resolution_m cells across
+  double height_m = 200.0;      // map height (z from 0)
+  int vertices_per_side = 224;  // height-field vertices per side: 2 (n-1)^2 ~ 99.5k triangles
+  std::uint64_t seed = 1;
+};
+
+/// Builds the terrain (layout in builtin_scenes.cpp). Grid origin (0, 0, 0), `floor = false`
+/// (the terrain is the ground), vehicle ugv-large. Parts: the height field first (one solid
+/// part of 2 (n-1)^2 triangles, counter-clockwise seen from above), then the bridge deck and
+/// the tunnel's three blocks, each also in World::boxes. Every triangle of the height field
+/// is at most 20 degrees steep. Start about (20, 20) and goal about (size - 20, size - 20)
+/// (2% of the size in from the corners on maps under 1 km), their z on the height field.
+/// Named `terrain-1km` for a 1000 m map, `terrain-<size>m` otherwise; source "builtin:"
+/// + name. The same spec gives the same mesh, bit for bit. Throws InputError naming the
+/// field and value for a bad spec, or a height_m too low for the hills.
+World make_terrain_scene(const TerrainSceneSpec& spec = {});
+
+/// Where the road, bridge and tunnel are. They depend on size_m and resolution_m (on fine
+/// grids the road and the rim lie on cell planes), not on the seed or the vertex count. The road
+/// runs along y over the whole map; its flat bottom (road_z_m) is road_width_m wide, centred on
+/// road_center_x_m, with banks up to a flat rim at bank_top_z_m, valley_width_m apart. Boxes are
+/// axis-aligned, given by centre and size.
+struct TerrainLandmarks {
+  double road_center_x_m = 0.0;
+  double road_width_m = 0.0;
+  double road_z_m = 0.0;
+  double bank_top_z_m = 0.0;
+  double valley_width_m = 0.0;  // between the bank tops
+  /// Spans the valley along x at bridge_deck_center_m.y(); its top is bank_top_z_m and its
+  /// ends are buried in the rim, so it is driven onto from the terrain without a step.
+  Vec3 bridge_deck_center_m = Vec3::Zero();
+  Vec3 bridge_deck_size_m = Vec3::Zero();
+  /// Over the road at tunnel_roof_center_m.y(), spanning the road's width between the two
+  /// side blocks; its underside is the tunnel's ceiling.
+  Vec3 tunnel_roof_center_m = Vec3::Zero();
+  Vec3 tunnel_roof_size_m = Vec3::Zero();
+  double tunnel_ridge_top_z_m = 0.0;  // top of the roof and both side blocks, above the rim
+};
+/// Throws InputError for a bad spec, like make_terrain_scene().
+TerrainLandmarks terrain_landmarks(const TerrainSceneSpec& spec = {});
+
+/// The terrain's height field as make_terrain_scene() triangulates it (no bridge, no tunnel).
+/// Vertex (i, j) is (xs_m[i], ys_m[j], z_m[j * xs_m.size() + i]). Rows are evenly spaced;
+/// columns are too except that the valley's edges (road edges, bank tops) fall on columns,
+/// so the road's bottom and the rim are flat in the triangles. Each grid square is split
+/// along its diagonal from (i, j) to (i + 1, j + 1).
+struct TerrainHeightField {
+  std::vector<double> xs_m;
+  std::vector<double> ys_m;
+  std::vector<double> z_m;
+
+  /// Height of the triangulated surface at (x, y), clamped to the map: the triangle's plane,
+  /// so it matches the mesh to rounding.
+  double height_at(double x_m, double y_m) const;
+};
+/// Builds the height field alone (about as costly as the scene). Throws like
+/// make_terrain_scene().
+TerrainHeightField make_terrain_height_field(const TerrainSceneSpec& spec = {});
+
+/// make_terrain_height_field(spec).height_at(x_m, y_m): builds the field on every call, so
+/// for many points build it once.
+double terrain_height(const TerrainSceneSpec& spec, double x_m, double y_m);
 
 }  // namespace groundstar::worlds

@@ -4,8 +4,13 @@
 #include <cstdint>
 #include <vector>
 
+#include "groundstar/worlds/columns.hpp"
 #include "groundstar/worlds/voxel_grid.hpp"
 #include "groundstar/worlds/world.hpp"
+
+namespace groundstar {
+class Progress;
+}
 
 namespace groundstar::worlds {
 
@@ -22,8 +27,14 @@ struct VoxelizedWorld {
 };
 
 struct VoxelizeOptions {
-  /// Refuse to allocate a dense grid larger than this.
+  /// voxelize(): refuse to allocate a dense grid larger than this.
   std::uint64_t max_dense_bytes = std::uint64_t{8} << 30;
+  /// voxelize_columns(): refuse when the columns' runs would need more than this.
+  std::uint64_t max_sparse_bytes = std::uint64_t{4} << 30;
+  /// voxelize_columns(): worker threads, 0 = all cores. The result does not depend on it.
+  int threads = 0;
+  /// Reports progress per band of rows when not null. Not owned.
+  Progress* progress = nullptr;
 };
 
 /// Marks every cell a triangle overlaps (triangle-box SAT, Akenine-Moeller), except cells
@@ -33,6 +44,16 @@ struct VoxelizeOptions {
 /// of the part's surfaces lie above it. A closed mesh fills its inside; an open height
 /// surface (terrain) fills everything under it. Throws InputError if the grid is too large.
 VoxelizedWorld voxelize(const World& world, const VoxelizeOptions& options = {});
+
+/// The same cells as voxelize() (and the same top slopes as to_columns() of it), straight
+/// into column runs without a dense grid: the map is cut into tiles of columns, each tile
+/// voxelises the triangles that reach it, tiles run in parallel and are joined in order.
+/// Memory grows with the runs (the surfaces), not with the volume. Throws InputError for a
+/// bad grid or when the runs exceed options.max_sparse_bytes.
+ColumnOccupancy voxelize_columns(const World& world, const VoxelizeOptions& options = {});
+
+/// Column runs of a dense voxelisation (the reference for voxelize_columns()).
+ColumnOccupancy to_columns(const VoxelizedWorld& voxels);
 
 /// Exact triangle / axis-aligned box overlap test (separating axes). Boxes are given by
 /// centre and half size. Touching counts as overlap.

@@ -1,0 +1,76 @@
+#pragma once
+// Sparse occupancy: for every (x, y) column of the grid, its occupied cells as sorted runs.
+// Memory grows with the number of surfaces a column crosses, not with its height, so a
+// kilometre of terrain at 0.25 m (4000 x 4000 x 800 cells, 1.6 GB as dense bits) takes
+// about 200 MB. This is the map the planner works on; the dense VoxelGrid is the reference.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "groundstar/worlds/grid_spec.hpp"
+
+namespace groundstar::worlds {
+
+/// Occupied cells [z_begin, z_end) of one column; the cell z_end (if inside the grid) is free.
+struct ColumnRun {
+  std::uint16_t z_begin = 0;
+  std::uint16_t z_end = 0;
+  /// Slope of the flattest up-facing triangle touching the run's top cell, 0.01 degree; 0 when
+  /// none does (a flat top, e.g. a box).
+  std::uint16_t top_slope_cdeg = 0;
+  friend bool operator==(const ColumnRun&, const ColumnRun&) = default;
+};
+
+/// Runs per column, columns in row-major order (x fastest). Immutable once built.
+class ColumnOccupancy {
+ public:
+  ColumnOccupancy() = default;
+  /// Preconditions: offsets.size() == nx * ny + 1, offsets[0] == 0, non-decreasing, the last
+  /// equal to runs.size(); each column's runs sorted, disjoint, not touching, within [0, nz).
+  /// At most 2^32 - 1 runs in all (the builders refuse more).
+  ColumnOccupancy(const GridSpec& spec, std::vector<std::uint32_t> offsets,
+                  std::vector<ColumnRun> runs);
+
+  const GridSpec& spec() const { return spec_; }
+  std::int32_t nx() const { return spec_.size_cells[0]; }
+  std::int32_t ny() const { return spec_.size_cells[1]; }
+  std::int32_t nz() const { return spec_.size_cells[2]; }
+
+  /// Precondition: 0 <= x < nx, 0 <= y < ny.
+  std::span<const ColumnRun> column(std::int32_t x, std::int32_t y) const {
+    const std::size_t c = std::size_t(y) * std::size_t(nx()) + std::size_t(x);
+    return {runs_.data() + offsets_[c], runs_.data() + offsets_[c + 1]};
+  }
+  /// Precondition: spec().contains(c).
+  bool occupied(const CellIndex& c) const {
+    for (const ColumnRun& r : column(c.x, c.y)) {
+      if (c.z < r.z_begin) return false;
+      if (c.z < r.z_end) return true;
+    }
+    return false;
+  }
+
+  std::size_t run_count() const { return runs_.size(); }
+  std::uint64_t count_occupied() const;
+  std::size_t memory_bytes() const {
+    return offsets_.size() * sizeof(std::uint32_t) + runs_.size() * sizeof(ColumnRun);
+  }
+  /// Same grid and the same runs.
+  friend bool operator==(const ColumnOccupancy& a, const ColumnOccupancy& b);
+
+ private:
+  GridSpec spec_;
+  std::vector<std::uint32_t> offsets_;  // nx * ny + 1
+  std::vector<ColumnRun> runs_;
+};
+
+class VoxelGrid;
+
+/// The dense grid of the same cells. Costs a bit per cell: for small maps only.
+VoxelGrid to_dense(const ColumnOccupancy& columns);
+
+/// A slope in radians as ColumnRun stores it: 0.01 degree, and 0 below 1e-4 rad (flat).
+std::uint16_t slope_cdeg(float slope_rad);
+
+}  // namespace groundstar::worlds
