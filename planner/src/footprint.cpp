@@ -66,11 +66,11 @@ void row_walls(const SurfaceIndex& s, std::int32_t y, std::int32_t max_step,
         const std::int32_t hi = i < nb.size() ? nb[i].z_begin : nz;
         if (lo >= hi || (i == 0 && !s.has_floor())) continue;
         const std::int32_t surface = lo;
-        const bool surface_sloped = i > 0 && nb[i - 1].top_slope_cdeg >= kSlopedCdeg;
+        const bool surface_sloped = i > 0 && sloped_top(nb[i - 1]);
         for (const auto& r : runs) {
           if (r.z_end <= lo) continue;
           if (r.z_begin >= hi) break;
-          const bool sloped = surface_sloped || r.top_slope_cdeg >= kSlopedCdeg;
+          const bool sloped = surface_sloped || sloped_top(r);
           if (r.z_end - surface <= rise_limit(max_step, sloped)) continue;  // climbable
           const std::int32_t z0 = std::max({std::int32_t(r.z_begin), lo, surface + max_step});
           const std::int32_t z1 = std::min(std::int32_t(r.z_end), hi);

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "groundstar/worlds/builtin_scenes.hpp"
+#include "groundstar/common/rng.hpp"
 #include "groundstar/worlds/primitives.hpp"
 #include "support/test_util.hpp"
 
@@ -147,6 +148,40 @@ TEST(VoxelizeColumns, EqualsTheDenseReference) {
       const ColumnOccupancy sparse = voxelize_columns(w, o);
       EXPECT_TRUE(sparse == reference) << w.name << " threads " << threads;
       EXPECT_EQ(sparse.count_occupied(), reference.count_occupied()) << w.name;
+    }
+  }
+}
+
+// Surface cells are exactly the cells the separating-axis test says a triangle overlaps
+// (cells touched only on their boundary excepted), however they are found: random gentle,
+// steep and tiny triangles against a brute-force test of every cell.
+TEST(Voxelize, SurfaceCellsAreExactlyTheOverlappingCells) {
+  SplitMix64 rng(7);
+  for (int trial = 0; trial < 40; ++trial) {
+    World w = empty_world({12, 12, 12}, 1.0);
+    TriangleMesh m;
+    const auto point = [&] {
+      return Vec3(rng.uniform(0, 12000) / 1000.0, rng.uniform(0, 12000) / 1000.0,
+                  rng.uniform(0, 12000) / 1000.0);
+    };
+    const Vec3 a = point();
+    Vec3 b = point(), c = point();
+    if (trial % 2 == 0) {  // gentle: most columns lie inside it
+      b.z() = a.z() + (b.z() - a.z()) * 0.1;
+      c.z() = a.z() + (c.z() - a.z()) * 0.1;
+    }
+    m.vertices = {a, b, c};
+    m.triangles = {{0, 1, 2}};
+    w.add_part(m, "triangle", /*solid=*/false);
+    const VoxelizedWorld v = voxelize(w);
+    const Vec3 half = Vec3::Constant(0.5 - 1e-7);
+    for (int z = 0; z < 12; ++z) {
+      for (int y = 0; y < 12; ++y) {
+        for (int x = 0; x < 12; ++x) {
+          const bool expected = triangle_box_overlap(Vec3(x + 0.5, y + 0.5, z + 0.5), half, a, b, c);
+          ASSERT_EQ(v.occupancy.occupied({x, y, z}), expected) << trial << ": " << x << "," << y << "," << z;
+        }
+      }
     }
   }
 }

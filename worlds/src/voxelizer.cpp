@@ -23,6 +23,12 @@ bool axis_separates(const Vec3& axis, const Vec3& v0, const Vec3& v1, const Vec3
   return std::min({p0, p1, p2}) > r || std::max({p0, p1, p2}) < -r;
 }
 
+// Whether the plane through `p` (box-centred) with normal `n` misses the box.
+bool plane_separates(const Vec3& n, const Vec3& p, const Vec3& half) {
+  const double r = half.x() * std::abs(n.x()) + half.y() * std::abs(n.y()) + half.z() * std::abs(n.z());
+  return std::abs(n.dot(p)) > r;
+}
+
 }  // namespace
 
 bool triangle_box_overlap(const Vec3& box_center, const Vec3& box_half, const Vec3& a,
@@ -59,6 +65,15 @@ double clamp_cell(double v, int n) { return v >= -1.0 ? std::min(v, double(n)) :
 int cell_floor(double v, int n) { return static_cast<int>(std::floor(clamp_cell(v, n))); }
 int cell_ceil(double v, int n) { return static_cast<int>(std::ceil(clamp_cell(v, n))); }
 
+// Slopes below this are flat (rounding of horizontal faces).
+constexpr float kFlatRad = 1e-4f;
+constexpr float kHalfPi = 1.5707963267948966f;
+
+// A touching triangle's part in a cell's flattest up-facing slope (infinity: not up-facing)
+// and in its steepest face (down-facing counts as vertical).
+float flattest_of(float tilt) { return tilt < kHalfPi ? tilt : std::numeric_limits<float>::infinity(); }
+float steepest_of(float tilt) { return std::min(tilt, kHalfPi); }
+
 // The columns [x0, x1) x [y0, y1) one pass voxelises: the whole grid, or one tile.
 struct Window {
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
@@ -68,10 +83,10 @@ Vec3 to_grid(const GridSpec& spec, const Vec3& p) {
   return (p - spec.origin_m) / spec.resolution_m;
 }
 
-// Calls cell(x, y, z, slope) for every cell inside the window the triangle (grid units)
+// Calls cell(x, y, z, tilt) for every cell inside the window the triangle (grid units)
 // overlaps, except cells it only touches on their boundary, so a box whose faces lie on grid
 // planes occupies exactly the cells inside it. Columns in row order, z ascending in each.
-// `slope` is the triangle's slope for up-facing triangles, else negative.
+// `tilt` is the angle of the triangle's normal from +z: its slope when up-facing (< pi/2).
 template <class F>
 void for_each_surface_cell(const GridSpec& spec, const Window& win, const Vec3& a, const Vec3& b,
                            const Vec3& c, F&& cell) {
@@ -86,10 +101,11 @@ void for_each_surface_cell(const GridSpec& spec, const Window& win, const Vec3& 
   const Vec3 normal = (b - a).cross(c - a);
   const double nn = normal.norm();
   if (nn == 0.0) return;  // degenerate: no area, no surface
-  // Up-facing triangles carry a slope the planner can test against the vehicle.
+  // Up-facing triangles carry a slope the planner can test against the vehicle; steep and
+  // down-facing ones tell a wall's edge from a ramp's voxel step.
   const bool up_facing = normal.z() > 1e-9 * nn;
-  const float slope =
-      up_facing ? static_cast<float>(std::acos(std::min(1.0, normal.z() / nn))) : -1.0f;
+  const float tilt = up_facing ? static_cast<float>(std::acos(std::min(1.0, normal.z() / nn)))
+                               : static_cast<float>(std::acos(std::max(-1.0, normal.z() / nn)));
   // Cells the triangle only touches on their faces stay free (shrunk box).
   const Vec3 half = Vec3::Constant(0.5 - 1e-7);
   // A cell can only overlap the triangle where the triangle's plane passes through the
@@ -100,6 +116,33 @@ void for_each_surface_cell(const GridSpec& spec, const Window& win, const Vec3& 
   const double dzdx = use_plane ? -normal.x() / normal.z() : 0.0;
   const double dzdy = use_plane ? -normal.y() / normal.z() : 0.0;
   const double reach = 0.5 * (std::abs(dzdx) + std::abs(dzdy)) + 1e-6;
+  // Seen from above, a column's square lies strictly inside the triangle, strictly outside
+  // one of its edges, or across an edge. Inside, the triangle fills the column's section of
+  // its plane, so a cell overlaps it exactly when the plane (and the triangle's z range)
+  // passes through the cell: two of the thirteen separating axes. Outside, no cell can
+  // overlap. Only columns across an edge need the full test. (Non-steep triangles only.)
+  enum class Column { kInside, kOutside, kEdge };
+  const double orient = normal.z() > 0.0 ? 1.0 : -1.0;
+  const Vec3* v[3] = {&a, &b, &c};
+  const auto classify = [&](int x, int y) {
+    if (!use_plane) return Column::kEdge;
+    bool inside = true;
+    for (int e = 0; e < 3; ++e) {
+      const Vec3& p = *v[e];
+      const Vec3& q = *v[(e + 1) % 3];
+      const double dx = orient * (q.x() - p.x()), dy = orient * (q.y() - p.y());
+      // The edge function at the square's corner (x, y), and its least and greatest over
+      // the four corners.
+      const double w = dx * (y - p.y()) - dy * (x - p.x());
+      const double w_min = w + std::min(0.0, -dy) + std::min(0.0, dx);
+      const double w_max = w + std::max(0.0, -dy) + std::max(0.0, dx);
+      const double eps = 1e-9 * (std::abs(dx) + std::abs(dy));
+      if (w_max < -eps) return Column::kOutside;
+      inside = inside && w_min > eps;
+    }
+    return inside ? Column::kInside : Column::kEdge;
+  };
+  const double zmin = lo.z(), zmax = hi.z();
   for (int y = i0[1]; y <= i1[1]; ++y) {
     for (int x = i0[0]; x <= i1[0]; ++x) {
       int z0 = i0[2], z1 = i1[2];
@@ -109,9 +152,19 @@ void for_each_surface_cell(const GridSpec& spec, const Window& win, const Vec3& 
         z0 = std::max(z0, static_cast<int>(std::floor(std::max(zc - reach, double(z0)))));
         z1 = std::min(z1, static_cast<int>(std::floor(std::min(zc + reach, double(z1)))));
       }
+      const Column kind = classify(x, y);
+      if (kind == Column::kOutside) continue;
+      if (kind == Column::kInside) {
+        for (int z = z0; z <= z1; ++z) {
+          const Vec3 center(x + 0.5, y + 0.5, z + 0.5);
+          if (zmin > center.z() + half.z() || zmax < center.z() - half.z()) continue;
+          if (!plane_separates(normal, a - center, half)) cell(x, y, z, tilt);
+        }
+        continue;
+      }
       for (int z = z0; z <= z1; ++z) {
         const Vec3 center(x + 0.5, y + 0.5, z + 0.5);
-        if (triangle_box_overlap(center, half, a, b, c)) cell(x, y, z, slope);
+        if (triangle_box_overlap(center, half, a, b, c)) cell(x, y, z, tilt);
       }
     }
   }
@@ -238,12 +291,10 @@ class DenseVoxelizer {
         const Vec3 a = to_grid(spec_, world_.mesh.vertices[tri[0]]);
         const Vec3 b = to_grid(spec_, world_.mesh.vertices[tri[1]]);
         const Vec3 c = to_grid(spec_, world_.mesh.vertices[tri[2]]);
-        for_each_surface_cell(spec_, all, a, b, c, [&](int x, int y, int z, float slope) {
+        for_each_surface_cell(spec_, all, a, b, c, [&](int x, int y, int z, float tilt) {
           out_.occupancy.set({x, y, z});
-          if (slope >= 0.0f) {
-            out_.slopes.push_back(
-                {std::uint64_t(x) + nx * (std::uint64_t(y) + ny * std::uint64_t(z)), slope});
-          }
+          out_.slopes.push_back({std::uint64_t(x) + nx * (std::uint64_t(y) + ny * std::uint64_t(z)),
+                                 flattest_of(tilt), steepest_of(tilt)});
         });
         if (part.solid) {
           for_each_crossing(spec_, all, a, b, c, [&](int x, int y, double z) {
@@ -262,18 +313,25 @@ class DenseVoxelizer {
   }
 
  private:
+  // One entry per cell: its flattest up-facing and its steepest triangle. Cells that are
+  // flat both ways are the default and not stored.
   void finish_slopes() {
     auto& s = out_.slopes;
-    std::sort(s.begin(), s.end(), [](const CellSlope& l, const CellSlope& r) {
-      return l.cell != r.cell ? l.cell < r.cell : l.slope_rad < r.slope_rad;
-    });
-    s.erase(std::unique(s.begin(), s.end(),
-                        [](const CellSlope& l, const CellSlope& r) { return l.cell == r.cell; }),
-            s.end());
-    // Flat cells are the default; only sloped ones need storing.
-    s.erase(
-        std::remove_if(s.begin(), s.end(), [](const CellSlope& c) { return c.slope_rad < 1e-4f; }),
-        s.end());
+    std::sort(s.begin(), s.end(),
+              [](const CellSlope& l, const CellSlope& r) { return l.cell < r.cell; });
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < s.size();) {
+      CellSlope c = s[i];
+      std::size_t j = i + 1;
+      for (; j < s.size() && s[j].cell == c.cell; ++j) {
+        c.slope_rad = std::min(c.slope_rad, s[j].slope_rad);
+        c.steepest_rad = std::max(c.steepest_rad, s[j].steepest_rad);
+      }
+      if (!std::isfinite(c.slope_rad)) c.slope_rad = 0.0f;  // no up-facing triangle
+      if (c.slope_rad >= kFlatRad || c.steepest_rad >= kFlatRad) s[n++] = c;
+      i = j;
+    }
+    s.resize(n);
     s.shrink_to_fit();
   }
 
@@ -291,21 +349,15 @@ struct TileRuns {
   std::vector<ColumnRun> runs;        // in that column order
 };
 
+// Cells [z0, z1) of one column, and the triangles touching the top cell (flattest_of and
+// steepest_of over them; none: infinity and 0). A run's top cell is the top of every interval
+// that touches it, so keeping each interval's top is enough to know every run's top.
 struct Interval {
   std::uint32_t column;  // tile-local
-  std::uint32_t z0, z1;  // cells [z0, z1)
+  std::uint32_t z0, z1;
+  float flattest, steepest;
   bool operator<(const Interval& o) const {
     return column != o.column ? column < o.column : z0 < o.z0;
-  }
-};
-
-struct TopSlope {
-  std::uint32_t column;  // tile-local
-  std::uint32_t z;
-  float slope_rad;
-  bool operator<(const TopSlope& o) const {
-    if (column != o.column) return column < o.column;
-    return z != o.z ? z < o.z : slope_rad < o.slope_rad;
   }
 };
 
@@ -320,17 +372,9 @@ TileRuns voxelize_tile(const World& world, const std::vector<GridTriangle>& tris
   const GridSpec& spec = world.grid;
   const int w = win.x1 - win.x0;
   const auto local = [&](int x, int y) { return std::uint32_t((y - win.y0) * w + (x - win.x0)); };
+  constexpr float kNone = std::numeric_limits<float>::infinity();
   std::vector<Interval> cells;
-  std::vector<TopSlope> slopes;
   std::vector<Crossing> crossings;
-  // Consecutive cells of one column become one interval as they are reported.
-  const auto add_cell = [&](std::uint32_t col, int z) {
-    if (!cells.empty() && cells.back().column == col && cells.back().z1 == std::uint32_t(z)) {
-      ++cells.back().z1;
-    } else {
-      cells.push_back({col, std::uint32_t(z), std::uint32_t(z) + 1});
-    }
-  };
   auto next = candidates.begin();
   for (const MeshPart& part : world.parts) {
     const std::uint32_t end = part.first_triangle + part.triangle_count;
@@ -339,10 +383,18 @@ TileRuns voxelize_tile(const World& world, const std::vector<GridTriangle>& tris
     for (; next != candidates.end() && *next < end; ++next) {
       const GridTriangle& t = tris[*next];
       if (t.x1 < win.x0 || t.x0 >= win.x1 || t.y1 < win.y0 || t.y0 >= win.y1) continue;
-      for_each_surface_cell(spec, win, t.a, t.b, t.c, [&](int x, int y, int z, float slope) {
+      for_each_surface_cell(spec, win, t.a, t.b, t.c, [&](int x, int y, int z, float tilt) {
         const std::uint32_t col = local(x, y);
-        add_cell(col, z);
-        if (slope >= 0.0f) slopes.push_back({col, std::uint32_t(z), slope});
+        // Consecutive cells of one column make one interval; its top is the newest cell.
+        if (!cells.empty() && cells.back().column == col && cells.back().z1 == std::uint32_t(z)) {
+          Interval& i = cells.back();
+          ++i.z1;
+          i.flattest = flattest_of(tilt);
+          i.steepest = steepest_of(tilt);
+        } else {
+          cells.push_back({col, std::uint32_t(z), std::uint32_t(z) + 1, flattest_of(tilt),
+                           steepest_of(tilt)});
+        }
       });
       if (part.solid) {
         for_each_crossing(spec, win, t.a, t.b, t.c, [&](int x, int y, double z) {
@@ -352,27 +404,34 @@ TileRuns voxelize_tile(const World& world, const std::vector<GridTriangle>& tris
     }
     if (part.solid) {
       fill_from_crossings(crossings, spec.size_cells[2], [&](std::uint64_t col, int z0, int z1) {
-        cells.push_back({std::uint32_t(col), std::uint32_t(z0), std::uint32_t(z1) + 1});
+        cells.push_back({std::uint32_t(col), std::uint32_t(z0), std::uint32_t(z1) + 1, kNone, 0.0f});
       });
     }
   }
   std::sort(cells.begin(), cells.end());
-  std::sort(slopes.begin(), slopes.end());
   TileRuns out;
   out.counts.assign(std::size_t(w) * std::size_t(win.y1 - win.y0), 0);
   for (std::size_t i = 0; i < cells.size();) {
-    // Overlapping or touching intervals of one column make one run.
+    // Overlapping or touching intervals of one column make one run; the flattest up-facing
+    // and the steepest triangle touching its top cell come from the intervals ending there.
     const std::uint32_t col = cells[i].column;
     std::uint32_t z0 = cells[i].z0, z1 = cells[i].z1;
+    float flattest = cells[i].flattest, steepest = cells[i].steepest;
     std::size_t j = i + 1;
     for (; j < cells.size() && cells[j].column == col && cells[j].z0 <= z1; ++j) {
-      z1 = std::max(z1, cells[j].z1);
+      const Interval& c = cells[j];
+      if (c.z1 > z1) {
+        z1 = c.z1;
+        flattest = c.flattest;
+        steepest = c.steepest;
+      } else if (c.z1 == z1) {
+        flattest = std::min(flattest, c.flattest);
+        steepest = std::max(steepest, c.steepest);
+      }
     }
-    // The flattest up-facing triangle touching the top cell (sorted: the first entry).
-    const auto it = std::lower_bound(slopes.begin(), slopes.end(), TopSlope{col, z1 - 1, -1.0f});
-    const bool sloped = it != slopes.end() && it->column == col && it->z == z1 - 1;
     out.runs.push_back({std::uint16_t(z0), std::uint16_t(z1),
-                        sloped ? slope_cdeg(it->slope_rad) : std::uint16_t(0)});
+                        std::isfinite(flattest) ? slope_cdeg(flattest) : std::uint16_t(0),
+                        slope_cdeg(steepest)});
     ++out.counts[col];
     i = j;
   }
@@ -382,7 +441,7 @@ TileRuns voxelize_tile(const World& world, const std::vector<GridTriangle>& tris
 }  // namespace
 
 std::uint16_t slope_cdeg(float slope_rad) {
-  if (!(slope_rad >= 1e-4f)) return 0;  // flat, as the dense voxeliser drops it
+  if (!(slope_rad >= kFlatRad)) return 0;  // flat, as the dense voxeliser drops it
   return std::uint16_t(std::lround(double(slope_rad) * 18000.0 / 3.14159265358979));
 }
 
@@ -546,8 +605,10 @@ ColumnOccupancy to_columns(const VoxelizedWorld& voxels) {
         const std::uint64_t cell = c + columns * std::uint64_t(runs[i].z_end - 1);
         auto it = std::lower_bound(slopes.begin(), slopes.end(), cell,
                                    [](const CellSlope& s, std::uint64_t v) { return s.cell < v; });
-        if (it != slopes.end() && it->cell == cell)
+        if (it != slopes.end() && it->cell == cell) {
           runs[i].top_slope_cdeg = slope_cdeg(it->slope_rad);
+          runs[i].top_steepest_cdeg = slope_cdeg(it->steepest_rad);
+        }
       }
     }
   }

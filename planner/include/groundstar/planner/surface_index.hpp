@@ -16,10 +16,13 @@ namespace groundstar::planner {
 /// and is the first cell above this run's top surface.
 using SurfaceRun = worlds::ColumnRun;
 
-/// Run tops at least this steep (0.01 degree) are slopes: a one-cell riser onto them comes
-/// from the grid cutting a ramp or a hill into steps, not from a wall, and may be driven up
-/// even when the step limit is under a cell (terrain at 0.25 m for a 0.16 m step limit).
-inline constexpr std::uint16_t kSlopedCdeg = 100;
+/// Whether a run's top is a slope: tilted, and touched by nothing steeper than 45 degrees. A
+/// one-cell riser onto or off it comes from the grid cutting a ramp or a hill into steps, not
+/// from a wall (whose edge cell its steep face touches), and may be driven even when the step
+/// limit is under a cell (terrain at 0.25 m for a 0.16 m step limit).
+inline bool sloped_top(const worlds::ColumnRun& r) {
+  return r.top_slope_cdeg > 0 && r.top_steepest_cdeg <= 4500;
+}
 
 /// The tallest level change (cells) a vehicle with `max_step_cells` may drive between two
 /// neighbouring surfaces: one cell when either is a slope (the foot or the brow of a ramp),
@@ -34,7 +37,7 @@ struct Surface {
   std::int32_t headroom = 0;  // free cells from z up to the next occupied cell or the map top
   float slope_rad = 0.0f;
   bool ground = false;  // the floor; without a floor, the top of a run rising from z = 0
-  bool sloped = false;  // top_slope_cdeg >= kSlopedCdeg
+  bool sloped = false;  // sloped_top() of its run
 };
 
 class SurfaceIndex {
@@ -107,7 +110,7 @@ class SurfaceIndex {
     const SurfaceRun& r = runs[i - 1];
     if (r.z_end >= nz_) return std::nullopt;
     return Surface{r.z_end, top - r.z_end, float(r.top_slope_cdeg) * kCdegToRad,
-                   i == 1 && !floor_ && r.z_begin == 0, r.top_slope_cdeg >= kSlopedCdeg};
+                   i == 1 && !floor_ && r.z_begin == 0, sloped_top(r)};
   }
 
   static constexpr float kCdegToRad = 3.14159265358979f / 18000.0f;

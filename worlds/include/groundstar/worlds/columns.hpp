@@ -19,6 +19,9 @@ struct ColumnRun {
   /// Slope of the flattest up-facing triangle touching the run's top cell, 0.01 degree; 0 when
   /// none does (a flat top, e.g. a box).
   std::uint16_t top_slope_cdeg = 0;
+  /// Slope of the steepest triangle touching the top cell (down-facing: 9000); a wall's edge
+  /// is steep, the step a ramp makes in the grid is not.
+  std::uint16_t top_steepest_cdeg = 0;
   friend bool operator==(const ColumnRun&, const ColumnRun&) = default;
 };
 

@@ -14,16 +14,18 @@ class Progress;
 
 namespace groundstar::worlds {
 
-/// Slope of the flattest up-facing triangle that touches a cell; cells no such triangle
-/// touches are flat (their top face is a grid plane).
+/// The triangles touching a cell: the slope of the flattest up-facing one (0 when none is, e.g.
+/// a face on a grid plane), and of the steepest one (down-facing counts as vertical), which
+/// tells a wall's top edge from a voxelised ramp.
 struct CellSlope {
   std::uint64_t cell = 0;  // x + nx * (y + ny * z)
   float slope_rad = 0.0f;
+  float steepest_rad = 0.0f;
 };
 
 struct VoxelizedWorld {
   VoxelGrid occupancy;
-  std::vector<CellSlope> slopes;  // sorted by cell, one entry per cell
+  std::vector<CellSlope> slopes;  // sorted by cell, one entry per cell that is not flat
 };
 
 struct VoxelizeOptions {
