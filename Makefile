@@ -60,7 +60,8 @@ test-asan: deps
 # $(FUZZ_DIR)/<target>-crash-* (full log: $(FUZZ_DIR)/<target>.log); every target runs, then
 # `make fuzz` fails if any did.
 FUZZ_TARGETS := fuzz_scene fuzz_mesh fuzz_plan_json fuzz_replay
-fuzz: deps
+fuzz:
+	@bash scripts/install-deps.sh --fuzz
 	cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
 	  -DGROUNDSTAR_FUZZ=ON -DGROUNDSTAR_BUILD_TESTS=OFF $(CMAKE_FLAGS)
 	cmake --build $(FUZZ_DIR) -j $(JOBS) --target $(FUZZ_TARGETS)

@@ -5,6 +5,7 @@ add_executable(groundstar
   groundstar/plan_command.cpp
   groundstar/bench_command.cpp
   groundstar/bench_sim.cpp
+  groundstar/bench_scale.cpp
   groundstar/output.cpp
   groundstar/report_json.cpp
   groundstar/sim_command.cpp

@@ -5,6 +5,7 @@ add_library(groundstar_planner
   src/graphs.cpp
   src/drape.cpp
   src/planner.cpp
+  src/check.cpp
 )
 add_library(groundstar::planner ALIAS groundstar_planner)
 target_include_directories(groundstar_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -3,6 +3,7 @@
 # present: it asks dpkg first and only runs apt-get for what is missing.
 set -euo pipefail
 
+# --fuzz: also clang and its libFuzzer runtime (for `make fuzz`).
 packages=(
   build-essential cmake pkg-config
   libeigen3-dev libassimp-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev
@@ -10,6 +11,9 @@ packages=(
   libbullet-dev
   libosmesa6-dev libpng-dev ffmpeg
 )
+if [ "${1:-}" = "--fuzz" ]; then
+  packages+=(clang libclang-rt-14-dev)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "bench_render.hpp"
+#include "bench_scale.hpp"
 #include "bench_sim.hpp"
 #include "commands.hpp"
 #include "groundstar/common/error.hpp"
@@ -192,22 +193,46 @@ int run_paper(const BenchArgs& args) {
 
 Runner add_bench_command(CLI::App& app) {
   auto args = std::make_shared<BenchArgs>();
+  auto scale = std::make_shared<ScaleBenchArgs>();
   CLI::App* cmd = app.add_subcommand("bench",
                                      "Benchmarks (paper: the paper's Table 1; sim: simulation "
-                                     "real-time factor; render: frames/s)");
-  cmd->add_option("suite", args->suite, "Benchmark suite: paper | sim | render")->required();
-  cmd->add_option("--repeat", args->repeat, "Runs per case; the median is reported");
+                                     "real-time factor; render: frames/s; scale: time and "
+                                     "memory against world size)");
+  cmd->add_option("suite", args->suite, "Benchmark suite: paper | sim | render | scale")
+      ->required();
+  CLI::Option* repeat = cmd->add_option("--repeat", args->repeat,
+                                        "Runs per case; the median is reported (scale: default 1)");
   cmd->add_option("--json", args->json, "Write one record per case to FILE");
   cmd->add_option("--scene", args->scene, "bench sim/render: the mission's scene (default yard)");
   cmd->add_option("--vehicle", args->vehicle,
                   "bench sim/render: the vehicle (default: the scene's)");
-  return [args]() {
+  cmd->add_option("--sizes", scale->sizes,
+                  "bench scale: cells across, powers of two in 16..8192 (default "
+                  "128,256,512,1024,2048,4096)");
+  cmd->add_option("--threads", scale->threads, "bench scale: threads (default 0: all cores)")
+      ->check(CLI::Range(0, 1024));
+  cmd->add_option("--seed", scale->seed, "bench scale: seed of the terrain (default 1)")
+      ->check(CLI::Validator(
+          [](const std::string& v) {
+            const bool ok = !v.empty() && v.size() <= 19 &&
+                            v.find_first_not_of("0123456789") == std::string::npos;
+            return ok ? std::string() : "'" + v + "' is not a whole number from 0 to 10^19";
+          },
+          "SEED"));
+  return [args, scale, repeat]() {
     if (args->suite == "paper") return run_paper(*args);
     if (args->suite == "sim") {
       return run_sim_bench({args->scene, args->vehicle, args->repeat, args->json});
     }
     if (args->suite == "render") return run_render_bench({args->scene, args->vehicle, args->json});
-    throw InputError("bench suite '" + args->suite + "': unknown (known: paper, sim, render)");
+    if (args->suite == "scale") {
+      ScaleBenchArgs a = *scale;
+      a.repeat = repeat->count() > 0 ? args->repeat : 1;
+      a.json = args->json;
+      return run_scale_bench(a);
+    }
+    throw InputError("bench suite '" + args->suite +
+                     "': unknown (known: paper, sim, render, scale)");
   };
 }
 

@@ -7,7 +7,13 @@
 namespace groundstar::cli {
 
 /// Exit codes shared by every command.
-enum ExitCode : int { kExitOk = 0, kExitBadInput = 1, kExitNoPath = 2, kExitMissionFailed = 3 };
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitBadInput = 1,
+  kExitNoPath = 2,
+  kExitMissionFailed = 3,
+  kExitCheckFailed = 4,  // --check found a broken invariant: a bug, never bad input
+};
 
 using Runner = std::function<int()>;
 Runner add_plan_command(CLI::App& app);

@@ -48,10 +48,28 @@ void add_mission_options(CLI::App& cmd, MissionArgs& args) {
             return ok ? std::string() : "'" + v + "' is not a whole number from 0 to 10^19";
           },
           "SEED"));
+  cmd.add_option("--threads", args.threads,
+                 "Threads for voxelising and building the map (default 0: all cores)")
+      ->check(CLI::Range(0, 1024));
+  cmd.add_flag("-q,--quiet", args.quiet, "No progress on stderr for long work");
 }
 
-Mission load_mission(const MissionArgs& args) {
+Progress make_progress(const MissionArgs& args) {
+  ProgressOptions o;
+  o.enabled = !args.quiet;
+  return Progress(o);
+}
+
+planner::MapOptions map_options(const Mission& mission, Progress* progress) {
+  planner::MapOptions o;
+  o.voxelize.threads = mission.threads;
+  o.voxelize.progress = progress;
+  return o;
+}
+
+Mission load_mission(const MissionArgs& args, Progress* progress) {
   Mission m;
+  m.threads = args.threads;
   worlds::LoadOptions lo;
   if (args.resolution_m) {
     if (!(*args.resolution_m > 0.0) || !std::isfinite(*args.resolution_m)) {
@@ -72,7 +90,10 @@ Mission load_mission(const MissionArgs& args) {
   }
   lo.seed = args.seed;
   m.seed = args.seed;
-  m.world = worlds::load_world(args.scene, lo);
+  {
+    ProgressStage stage(progress, "load", 0);
+    m.world = worlds::load_world(args.scene, lo);
+  }
 
   const std::string vehicle =
       !args.vehicle.empty()
@@ -85,6 +106,7 @@ Mission load_mission(const MissionArgs& args) {
   if (args.heuristic) m.params.heuristic = planner::parse_heuristic(*args.heuristic, "--heuristic");
   if (args.penalty) m.params.penalty = planner::parse_penalty(*args.penalty, "--penalty");
   if (args.neighbors) m.params.neighbors = planner::parse_neighbors(*args.neighbors, "--neighbors");
+  m.params.threads = args.threads;
   if (args.alpha) {
     if (!(*args.alpha >= 0.0 && *args.alpha <= planner::kMaxAlpha)) {
       std::ostringstream os;

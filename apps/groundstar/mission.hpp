@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "groundstar/common/progress.hpp"
 #include "groundstar/planner/planner.hpp"
 #include "groundstar/vehicles/vehicle.hpp"
 #include "groundstar/worlds/scene.hpp"
@@ -19,6 +20,8 @@ struct MissionArgs {
   std::optional<double> alpha, resolution_m;
   std::optional<std::string> start, goal;  // "X,Y,Z"
   std::uint64_t seed = 1;                  // built-in scenes
+  int threads = 0;                         // 0: all cores
+  bool quiet = false;                      // no progress on stderr
 };
 
 struct Mission {
@@ -28,13 +31,21 @@ struct Mission {
   Vec3 start_m = Vec3::Zero();
   Vec3 goal_m = Vec3::Zero();
   std::uint64_t seed = 1;
+  int threads = 0;
 };
 
 /// Registers SCENE and the planning flags shared by every command that plans.
 void add_mission_options(CLI::App& cmd, MissionArgs& args);
 
-/// Loads and checks everything; throws InputError for bad input.
-Mission load_mission(const MissionArgs& args);
+/// Loads and checks everything; throws InputError for bad input. `progress` (may be null)
+/// reports a slow load.
+Mission load_mission(const MissionArgs& args, Progress* progress = nullptr);
+
+/// How to build the mission's map: its threads, `progress` (may be null).
+planner::MapOptions map_options(const Mission& mission, Progress* progress);
+
+/// Progress on stderr for long work, silent with --quiet.
+Progress make_progress(const MissionArgs& args);
 
 /// Parses "X,Y,Z" (metres). Throws InputError naming `what`.
 Vec3 parse_point(const std::string& text, const std::string& what);

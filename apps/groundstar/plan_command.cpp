@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "groundstar/planner/check.hpp"
 #include "mission.hpp"
 #include "output.hpp"
 #include "plan_json.hpp"
@@ -13,7 +14,25 @@ namespace {
 struct PlanArgs {
   MissionArgs mission;
   std::string json;
+  bool check = false;
 };
+
+// --check: the octree against the map, the path against the vehicle's limits.
+bool run_checks(const Mission& m, const planner::PlanningMap& map, const planner::PlanResult& r) {
+  std::vector<std::pair<const char*, planner::CheckReport>> reports;
+  if (map.has_octree) {
+    reports.emplace_back("octree", planner::check_octree(map.octree, map.surfaces.columns()));
+  }
+  reports.emplace_back("path", planner::check_plan(map, r, m.vehicle.limits));
+  bool ok = true;
+  for (const auto& [what, rep] : reports) {
+    std::printf("check    %s: %zu invariants, %s\n", what, rep.checked,
+                rep.ok() ? "all hold" : "VIOLATED");
+    for (const auto& v : rep.violations) std::fprintf(stderr, "check failed: %s\n", v.c_str());
+    ok = ok && rep.ok();
+  }
+  return ok;
+}
 
 void print_summary(const Mission& m, const planner::PlanResult& r) {
   const auto& g = m.world.grid;
@@ -49,11 +68,12 @@ void print_summary(const Mission& m, const planner::PlanResult& r) {
   std::printf(
       "time     voxelize %.2f ms, build %.3f ms, search %.3f ms, total %.3f ms; drape %.2f ms\n",
       s.voxelize_ms, s.build_ms, s.search_ms, s.total_ms, s.drape_ms);
-  std::printf("search   %llu expanded, %zu %s; structure %s, search %s\n",
+  std::printf("search   %llu expanded, %zu %s; structure %s, search %s; peak memory %s\n",
               static_cast<unsigned long long>(s.expanded), s.leaves,
               r.planner == planner::PlannerKind::kGrid ? "cells" : "leaves",
               format_bytes(double(s.structure_bytes)).c_str(),
-              format_bytes(double(s.search_bytes)).c_str());
+              format_bytes(double(s.search_bytes)).c_str(),
+              format_bytes(double(s.peak_rss_bytes)).c_str());
 }
 
 }  // namespace
@@ -63,13 +83,20 @@ Runner add_plan_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("plan", "Plan a path on a scene and print a summary");
   add_mission_options(*cmd, args->mission);
   cmd->add_option("--json", args->json, "Write the plan as JSON to FILE");
+  cmd->add_flag("--check", args->check,
+                "Verify invariants: octree leaves tile the map, every path point is on a valid "
+                "surface, every segment is drivable (exit 4 if one fails)");
   return [args]() {
     if (!args->json.empty()) check_output_path(args->json);
-    const Mission mission = load_mission(args->mission);
-    const auto map = planner::PlanningMap::build(mission.world);
+    Progress progress = make_progress(args->mission);
+    Mission mission = load_mission(args->mission, &progress);
+    const auto map = planner::PlanningMap::build(mission.world, map_options(mission, &progress));
+    mission.params.progress = &progress;
     const auto result =
         planner::plan(map, mission.start_m, mission.goal_m, mission.vehicle.limits, mission.params);
+    progress.end();
     print_summary(mission, result);
+    if (args->check && !run_checks(mission, map, result)) return kExitCheckFailed;
     if (!args->json.empty()) {
       write_file_atomic(args->json, plan_to_json(mission, result).dump(1) + "\n");
     }

@@ -39,7 +39,8 @@ nlohmann::json stats_to_json(const planner::PlanStats& s) {
           {"leaves", s.leaves},
           {"structure_bytes", s.structure_bytes},
           {"search_bytes", s.search_bytes},
-          {"repaired_edges", s.repaired_edges}};
+          {"repaired_edges", s.repaired_edges},
+          {"peak_rss_bytes", s.peak_rss_bytes}};
 }
 
 nlohmann::json plan_to_json(const Mission& m, const planner::PlanResult& r) {

@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "groundstar/common/error.hpp"
+#include "groundstar/common/progress.hpp"
 #include "groundstar/planner/octree.hpp"
 #include "groundstar/planner/planner.hpp"
 #include "groundstar/render/profile.hpp"
@@ -223,6 +224,9 @@ int run_figure(const FigureArgs& a) {
 struct ReplayArgs {
   std::string replay, scene, camera = "chase", size = "1280x720", output;
   double fps = 0.0;
+  // Two hours at 30 fps: a limit, so a replay with a broken clock cannot render for days.
+  std::int64_t max_frames = 216000;
+  bool quiet = false;
 };
 
 std::unique_ptr<std::ifstream> open_replay(const std::string& file) {
@@ -269,6 +273,14 @@ int run_replay(const ReplayArgs& a) {
   vopt.width = w;
   vopt.height = h;
   vopt.fps = a.fps > 0 ? a.fps : header.rate_hz;
+  const double span_s = info.last_time_s - info.first_time_s;
+  const double expected_frames = std::floor(span_s * vopt.fps) + 1.0;
+  if (!(expected_frames <= double(a.max_frames))) {
+    std::ostringstream os;
+    os << a.replay << ": " << expected_frames << " frames (" << span_s << " s at " << vopt.fps
+       << " fps) exceed --max-frames " << a.max_frames << "; lower --fps or raise --max-frames";
+    throw InputError(os.str());
+  }
   std::unique_ptr<render::VideoEncoder> video;
   if (format) {
     vopt.format = *format;
@@ -289,7 +301,12 @@ int run_replay(const ReplayArgs& a) {
   sim::ReplayFrame frame;
   render::Image img;
   std::size_t n = 0;
+  ProgressOptions popt;
+  popt.enabled = !a.quiet;
+  Progress progress(popt);
+  ProgressStage stage(&progress, "render", std::uint64_t(expected_frames), "frames");
   while (player.next(frame)) {
+    stage.advance();
     renderer.render(frame, img);
     if (video) {
       video->write(img);
@@ -372,6 +389,10 @@ Runner add_render_command(CLI::App& app) {
   r->add_option("--scene", rep->scene, "The scene (default: the one the replay names)");
   r->add_option("--camera", rep->camera, "chase | orbit | iso | top (default chase)");
   r->add_option("--fps", rep->fps, "Frame rate (default: the replay's)");
+  r->add_option("--max-frames", rep->max_frames,
+                "Refuse replays that would render more frames (default 216000: 2 h at 30 fps)")
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{100'000'000}));
+  r->add_flag("-q,--quiet", rep->quiet, "No progress on stderr");
   r->add_option("--size", rep->size, "WIDTHxHEIGHT in pixels, even (default 1280x720)");
   r->add_option("-o,--output", rep->output, "FILE.mp4, FILE.webm or DIR/ (PNG sequence)")
       ->required();

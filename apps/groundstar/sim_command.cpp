@@ -126,9 +126,13 @@ Runner add_sim_command(CLI::App& app) {
       std::printf("plan     %s: %s, %.2f m, %zu climbs\n", args->plan.c_str(), plan.planner.c_str(),
                   plan.path_length_m, path.climbs.size());
     } else {
-      const auto map = planner::PlanningMap::build(mission.world);
-      const auto result = planner::plan(map, mission.start_m, mission.goal_m,
-                                        mission.vehicle.limits, mission.params);
+      Progress progress = make_progress(args->mission);
+      const auto map = planner::PlanningMap::build(mission.world, map_options(mission, &progress));
+      planner::PlannerParams plan_params = mission.params;
+      plan_params.progress = &progress;
+      const auto result =
+          planner::plan(map, mission.start_m, mission.goal_m, mission.vehicle.limits, plan_params);
+      progress.end();
       const std::string planner_name(planner::to_string(result.planner));
       if (result.status != planner::PlanStatus::kOk) {
         std::printf("plan     %s: %s; nothing to drive\n", planner_name.c_str(),

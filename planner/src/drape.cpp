@@ -28,6 +28,7 @@ struct Sample {
   std::int32_t level;
   bool ground;
   float slope_rad;
+  bool sloped;  // the surface is a slope (sloped_top)
 };
 
 struct WalkResult {
@@ -67,7 +68,7 @@ class Walker {
     std::int32_t cx = std::int32_t(std::floor(a0.x())), cy = std::int32_t(std::floor(a0.y()));
     auto s = choose(cx, cy, level, false);
     if (!s) return r;
-    if (out) out->push_back({a, s->z, s->ground, s->slope_rad});
+    if (out) out->push_back({a, s->z, s->ground, s->slope_rad, s->sloped});
     accumulate(r, level, s->z);
     level = s->z;
     bool ground = s->ground, sloped = s->sloped;
@@ -103,7 +104,8 @@ class Walker {
       if (!s) return r;
       sloped = s->sloped;
       if (s->z != level || s->ground != ground) {
-        if (out) out->push_back({a + std::min(t, 1.0) * d, s->z, s->ground, s->slope_rad});
+        if (out)
+          out->push_back({a + std::min(t, 1.0) * d, s->z, s->ground, s->slope_rad, s->sloped});
         accumulate(r, level, s->z);
         level = s->z;
         ground = s->ground;
@@ -234,6 +236,14 @@ Eigen::Vector2d node_xy_cells(const Vec3& point_m, const worlds::GridSpec& grid)
   });
 }
 
+std::optional<std::int32_t> walk_end_level(const SurfaceIndex& surfaces, const CellLimits& limits,
+                                           const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                           std::int32_t level_a) {
+  const WalkResult w = Walker(surfaces, limits).walk(a, b, level_a, nullptr);
+  if (!w.ok) return std::nullopt;
+  return w.end_level;
+}
+
 bool walkable(const SurfaceIndex& surfaces, const CellLimits& limits, const Eigen::Vector2d& a,
               const Eigen::Vector2d& b, std::int32_t level_a, std::int32_t level_b) {
   const WalkResult w = Walker(surfaces, limits).walk(a, b, level_a, nullptr);
@@ -283,14 +293,14 @@ DrapedPath drape(const std::vector<RawNode>& raw, const SurfaceIndex& surfaces,
     if (!w.ok) {
       // Only unsound raw edges get here: step straight to the node's level.
       samples.resize(before);
-      samples.push_back({xy[i], level[i], false, 0.0f});
-      samples.push_back({xy[j], level[j], false, 0.0f});
+      samples.push_back({xy[i], level[i], false, 0.0f, false});
+      samples.push_back({xy[j], level[j], false, 0.0f, false});
     }
   }
-  if (samples.empty()) samples.push_back({xy[0], level[0], false, 0.0f});
+  if (samples.empty()) samples.push_back({xy[0], level[0], false, 0.0f, false});
   {
     const Sample& last = samples.back();
-    samples.push_back({xy.back(), level.back(), last.ground, last.slope_rad});
+    samples.push_back({xy.back(), level.back(), last.ground, last.slope_rad, last.sloped});
   }
 
   // Polyline: a vertical segment where the surface height jumps, unless it is one cell
@@ -319,12 +329,15 @@ DrapedPath drape(const std::vector<RawNode>& raw, const SurfaceIndex& surfaces,
   std::int32_t cur_level = samples[0].level;  // may be one cell above cur on a ramp
   bool cur_ground = samples[0].ground;
   float cur_slope = samples[0].slope_rad;
+  bool cur_sloped = samples[0].sloped;
   for (std::size_t i = 1; i < samples.size(); ++i) {
     const Sample& s = samples[i];
     const Vec3 at_old = to_world(s.xy, cur_level);
     const Vec3 at_new = to_world(s.xy, s.level);
     const double dz = at_new.z() - at_old.z();
-    const bool is_ramp = std::abs(dz) <= 1.5 * res && std::max(cur_slope, s.slope_rad) >= ramp;
+    // One cell onto or off a slope steep enough, or any slope the planner may step by a cell.
+    const bool is_ramp = std::abs(dz) <= 1.5 * res &&
+                         (std::max(cur_slope, s.slope_rad) >= ramp || cur_sloped || s.sloped);
     if (std::abs(dz) < 1e-9 || (is_ramp && i + 1 == samples.size())) {
       add_segment(flat_kind(cur_ground), cur, at_new);
       cur = at_new;
@@ -341,6 +354,7 @@ DrapedPath drape(const std::vector<RawNode>& raw, const SurfaceIndex& surfaces,
     cur_level = s.level;
     cur_ground = s.ground;
     cur_slope = s.slope_rad;
+    cur_sloped = s.sloped;
   }
   if (cur.z() != to_world(samples.back().xy, cur_level).z()) {
     add_segment(flat_kind(cur_ground), cur, to_world(samples.back().xy, cur_level));

@@ -90,7 +90,7 @@ Support OctreeGraph::evaluate(const OctreeKey& k, Eigen::Vector2f& column) const
   column = {float(k.x) + half, float(k.y) + half};
   const std::int32_t cx = std::min(k.x + s / 2, x1 - 1), cy = std::min(k.y + s / 2, y1 - 1);
   const Support centre = support_at(cx, cy);
-  if (centre.valid && centre.gap == 0) return centre;
+  if ((centre.valid && centre.gap == 0) || s == 1) return centre;
   Support best = centre;
   if (!best.valid) best.gap = std::numeric_limits<std::int32_t>::max();
   for (std::int32_t y = k.y; y < y1 && best.gap > 0; ++y) {

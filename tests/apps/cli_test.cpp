@@ -1,5 +1,7 @@
 // End-to-end checks of the groundstar command line: exit codes, messages, JSON fields.
 
+#include "support/cli.hpp"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -8,7 +10,6 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "support/cli.hpp"
 #include "support/test_util.hpp"
 
 namespace {
@@ -42,6 +43,31 @@ TEST_F(Cli, PlanWritesTheDocumentedJson) {
   EXPECT_FALSE(j["climbs"].empty());
   EXPECT_NEAR(j["path_length_cells"].get<double>(), j["path_length_m"].get<double>() / 0.5, 1e-9);
   EXPECT_FALSE(fs::exists(json.string() + ".tmp." + std::to_string(::getpid())));
+}
+
+TEST_F(Cli, CheckVerifiesEveryBuiltinSceneWithBothPlanners) {
+  for (const char* scene : {"paper-s1", "paper-s2", "yard", "ramp", "stairs:0.05"}) {
+    for (const char* planner : {"grid", "octree"}) {
+      const Output r = run(std::string("plan ") + scene + " --planner " + planner + " --check -q");
+      ASSERT_EQ(r.code, 0) << scene << " " << planner << "\n" << r.out;
+      EXPECT_NE(r.out.find("check    path:"), std::string::npos) << r.out;
+      EXPECT_EQ(r.out.find("VIOLATED"), std::string::npos) << r.out;
+    }
+  }
+}
+
+TEST_F(Cli, PlanReportsPeakMemoryAndTheThreadCountNeverChangesIt) {
+  const fs::path a = dir_ / "a.json", b = dir_ / "b.json";
+  const Output r1 = run("plan yard --vehicle ugv-small --threads 1 -q --json " + a.string());
+  const Output r2 = run("plan yard --vehicle ugv-small --threads 2 --json " + b.string());
+  ASSERT_EQ(r1.code, 0) << r1.out;
+  ASSERT_EQ(r2.code, 0) << r2.out;
+  EXPECT_NE(r1.out.find("peak memory"), std::string::npos) << r1.out;
+  std::ifstream ia(a), ib(b);
+  const auto ja = nlohmann::json::parse(ia), jb = nlohmann::json::parse(ib);
+  EXPECT_GT(ja["stats"]["peak_rss_bytes"].get<double>(), 1e6);
+  EXPECT_EQ(ja["path"], jb["path"]);  // the thread count never changes the plan
+  EXPECT_EQ(run("plan yard --threads -1").code, 1);
 }
 
 TEST_F(Cli, SeedChangesTheGeneratedSceneAndOnlyIt) {

@@ -3,6 +3,7 @@
 // line-of-sight shortcuts that never cut through obstacles, never climb a step above the
 // limit and never add a climb the search did not choose, then labelled segment by segment.
 
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -56,6 +57,12 @@ struct DrapeOptions {
 /// arrive a hair off it (single-precision anchors; 1.525 / 0.05 = 30.4999...), which would
 /// make a diagonal move through a cell corner miss the corner rule of the surface walk.
 Eigen::Vector2d node_xy_cells(const Vec3& point_m, const worlds::GridSpec& grid);
+
+/// The level a vehicle standing on `level_a` at `a` arrives on when it drives the straight
+/// line to `b` (cells, x-y) over surfaces within the limits; empty when it cannot.
+std::optional<std::int32_t> walk_end_level(const SurfaceIndex& surfaces, const CellLimits& limits,
+                                           const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                           std::int32_t level_a);
 
 /// Whether a vehicle standing on `level_a` at `a` can drive the straight line to `b` (cells,
 /// x-y) over surfaces within the limits and arrive on `level_b`.

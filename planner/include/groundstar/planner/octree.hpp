@@ -66,8 +66,9 @@ class Octree {
   /// Precondition: 0 <= c < side() on every axis.
   OctreeLeaf locate(const CellIndex& c) const;
 
-  /// Calls f(const OctreeLeaf&) for every leaf that intersects the cell box [lo, hi),
-  /// in depth-first Morton order.
+  /// Calls f(const OctreeLeaf&) for every leaf that intersects the cell box [lo, hi), depth
+  /// first: a node's leaf children (highest child number first), then its internal ones in
+  /// Morton order. The order is fixed, so searches are deterministic.
   template <class F>
   void for_each_leaf_in_box(const CellIndex& lo, const CellIndex& hi, F&& f) const;
 

@@ -1,0 +1,34 @@
+#pragma once
+// The scaling benchmark behind `groundstar bench scale`: one generated world at growing
+// resolutions, and how time and memory grow with the side.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+
+namespace groundstar::cli {
+
+struct ScaleBenchArgs {
+  /// Cells across, comma-separated powers of two in [16, 8192]; run from small to large.
+  std::string sizes = "128,256,512,1024,2048,4096";
+  int threads = 0;  // voxelising, octree and footprint mask; 0: all cores
+  int repeat = 1;   // timings are medians of this many builds and plans
+  std::uint64_t seed = 1;
+  std::string json;
+};
+
+/// Sizes accepted by --sizes.
+inline constexpr int kScaleMinSize = 16, kScaleMaxSize = 8192;
+
+/// Parses --sizes: comma-separated powers of two in [16, 8192], returned sorted without
+/// duplicates. Throws InputError naming `--sizes` and the bad value.
+std::vector<int> parse_scale_sizes(const std::string& text);
+
+/// Builds the 1024 m terrain at each size (1024 / N m cells, 200 m high), plans its mission
+/// for ugv-large, prints one row per size and the growth exponents between the last two.
+/// A plan that fails is a row, not an error. Returns the exit code.
+int run_scale_bench(const ScaleBenchArgs& args);
+
+}  // namespace groundstar::cli

@@ -1,0 +1,174 @@
+#include "groundstar/planner/check.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <sstream>
+
+#include "groundstar/planner/drape.hpp"
+#include "groundstar/planner/footprint.hpp"
+
+namespace groundstar::planner {
+namespace {
+
+void fail(CheckReport& r, const std::string& what) {
+  if (r.violations.size() < CheckReport::kMaxViolations) r.violations.push_back(what);
+}
+
+std::string point(const Vec3& p) {
+  std::ostringstream os;
+  os.precision(6);
+  os << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+  return os.str();
+}
+
+}  // namespace
+
+CheckReport check_octree(const Octree& tree, const worlds::ColumnOccupancy& cols) {
+  CheckReport r;
+  const std::int32_t nx = cols.nx(), ny = cols.ny(), nz = cols.nz();
+  const std::uint64_t side = std::uint64_t(tree.side());
+  std::uint64_t volume = 0;
+  // Each leaf as the range of Morton indices of its cells (an aligned cube of side s covers
+  // s^3 consecutive ones): they tile the cube when, sorted, each starts where the last ended.
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> ranges;
+  tree.for_each_leaf([&](const OctreeLeaf& leaf) {
+    const OctreeKey& k = leaf.key;
+    const std::uint64_t s = std::uint64_t(k.size());
+    volume += s * s * s;
+    std::uint64_t m = 0;
+    for (int b = 0; b < 16; ++b) {
+      m |= ((std::uint64_t(k.x) >> b) & 1u) << (3 * b);
+      m |= ((std::uint64_t(k.y) >> b) & 1u) << (3 * b + 1);
+      m |= ((std::uint64_t(k.z) >> b) & 1u) << (3 * b + 2);
+    }
+    ranges.push_back({m, m + s * s * s});
+    ++r.checked;
+    const bool outside = k.x + k.size() > nx || k.y + k.size() > ny || k.z + k.size() > nz;
+    if (!leaf.occupied && outside) {
+      fail(r, "free leaf at (" + std::to_string(k.x) + ", " + std::to_string(k.y) + ", " +
+                  std::to_string(k.z) + ") size " + std::to_string(k.size()) +
+                  " reaches outside the grid");
+      return;
+    }
+    const std::int32_t x1 = std::min(k.x + k.size(), nx), y1 = std::min(k.y + k.size(), ny);
+    const std::int32_t z0 = k.z, z1 = std::max(z0, std::min(k.z + k.size(), nz));  // above: outside
+    for (std::int32_t y = k.y; y < y1; ++y) {
+      for (std::int32_t x = k.x; x < x1; ++x) {
+        // Occupied cells of this column within [z0, z1).
+        std::int32_t occupied = 0;
+        for (const worlds::ColumnRun& run : cols.column(x, y)) {
+          occupied += std::max(
+              0, std::min<std::int32_t>(run.z_end, z1) - std::max<std::int32_t>(run.z_begin, z0));
+        }
+        const bool uniform = leaf.occupied ? occupied == z1 - z0 : occupied == 0;
+        if (!uniform) {
+          fail(r, std::string(leaf.occupied ? "occupied" : "free") + " leaf at (" +
+                      std::to_string(k.x) + ", " + std::to_string(k.y) + ", " +
+                      std::to_string(k.z) + ") size " + std::to_string(k.size()) +
+                      " is not uniform in column (" + std::to_string(x) + ", " + std::to_string(y) +
+                      ")");
+          return;
+        }
+      }
+    }
+  });
+  ++r.checked;
+  if (volume != side * side * side) {
+    fail(r, "leaves cover " + std::to_string(volume) + " cells of a cube of " +
+                std::to_string(side * side * side));
+  }
+  ++r.checked;
+  std::sort(ranges.begin(), ranges.end());
+  std::uint64_t end = 0;
+  for (const auto& [begin, stop] : ranges) {
+    if (begin != end) {
+      fail(r,
+           "leaves overlap or leave a gap at Morton index " + std::to_string(std::min(begin, end)));
+      break;
+    }
+    end = stop;
+  }
+  return r;
+}
+
+CheckReport check_plan(const PlanningMap& map, const PlanResult& result,
+                       const vehicles::PlannerLimits& limits) {
+  CheckReport r;
+  if (result.status != PlanStatus::kOk) return r;
+  const worlds::GridSpec& g = map.grid;
+  const double res = g.resolution_m;
+  // The same limits the planner used, footprint included.
+  const CellLimits point_limits = CellLimits::from(limits, res);
+  const double radius_cells = limits.footprint_radius_m / res;
+  std::optional<FootprintMask> footprint;
+  if (radius_cells >= 0.5) {
+    footprint.emplace(map.surfaces, point_limits.max_step_cells, radius_cells, 0);
+  }
+  const CellLimits cl = CellLimits::from(limits, res, footprint ? &*footprint : nullptr);
+  const auto& pts = result.path.points;
+  if (pts.empty()) {
+    fail(r, "an ok plan has no path points");
+    return r;
+  }
+  const auto level_of = [&](const Vec3& p) {
+    return std::int32_t(std::lround((p.z() - g.origin_m.z()) / res));
+  };
+  // A point stands on a valid surface of one of the columns it touches (points on a cell
+  // boundary belong to both sides).
+  const auto stands = [&](const Vec3& p) {
+    const Eigen::Vector2d q = node_xy_cells(p, g);
+    const std::int32_t lv = level_of(p);
+    for (double dx : {-1e-6, 1e-6}) {
+      for (double dy : {-1e-6, 1e-6}) {
+        const auto x = std::int32_t(std::floor(q.x() + dx)),
+                   y = std::int32_t(std::floor(q.y() + dy));
+        if (x < 0 || y < 0 || x >= g.size_cells[0] || y >= g.size_cells[1]) continue;
+        if (lv < 0 || lv >= g.size_cells[2]) continue;
+        const auto s = map.surfaces.free_below(x, y, lv);
+        if (s && s->z == lv && cl.supports(x, y, *s, 0)) return true;
+      }
+    }
+    return false;
+  };
+  for (const Vec3& p : pts) {
+    ++r.checked;
+    if (!stands(p))
+      fail(r, "path point " + point(p) + " m is not on a surface the vehicle can stand on");
+  }
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    const Vec3 &a = pts[i - 1], &b = pts[i];
+    ++r.checked;
+    const Eigen::Vector2d qa = node_xy_cells(a, g), qb = node_xy_cells(b, g);
+    const std::int32_t la = level_of(a), lb = level_of(b);
+    if ((qa - qb).norm() < 1e-9) {  // a climb or a descent in place
+      if (std::abs(lb - la) > std::max(cl.max_step_cells, 1)) {
+        fail(r, "step of " + std::to_string(std::abs(lb - la)) + " cells at " + point(a) +
+                    " m exceeds the step limit");
+      }
+      continue;
+    }
+    // The drive from a reaches b's level, or one a drivable step from it: on a slope the
+    // draped point at a riser keeps the level before it, so the drive may also start one
+    // such step from a's level.
+    const std::int32_t rise = rise_limit(cl.max_step_cells, true);
+    bool drivable = false;
+    for (std::int32_t d = 0; d <= rise && !drivable; ++d) {
+      for (std::int32_t start : {la - d, la + d}) {
+        const auto end = walk_end_level(map.surfaces, cl, qa, qb, start);
+        if (end && std::abs(*end - lb) <= rise) drivable = true;
+      }
+    }
+    if (!drivable) fail(r, "path segment " + point(a) + " -> " + point(b) + " m is not drivable");
+  }
+  ++r.checked;
+  const double tol = 1e-6 + res;
+  if ((pts.front() - result.start.used_m).head<2>().norm() > tol ||
+      (pts.back() - result.goal.used_m).head<2>().norm() > tol) {
+    fail(r, "the path does not run from the start " + point(result.start.used_m) + " to the goal " +
+                point(result.goal.used_m));
+  }
+  return r;
+}
+
+}  // namespace groundstar::planner

@@ -1,0 +1,62 @@
+// `groundstar bench scale`: one terrain at growing sizes, one JSON row per size.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "support/cli.hpp"
+#include "support/test_util.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+using Output = ::groundstar::testing::CliOutput;
+constexpr auto& run = ::groundstar::testing::run_cli;
+
+using BenchScale = ::groundstar::testing::TempDirTest;
+
+TEST_F(BenchScale, GrowsWithTheSideAndWritesOneRowPerSize) {
+  const fs::path json = dir_ / "scale.json";
+  const Output r = run("bench scale --sizes 32,64 --json " + json.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("growth"), std::string::npos) << r.out;
+  // Both sizes start a row of the table.
+  EXPECT_NE(r.out.find("\n    32 "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\n    64 "), std::string::npos) << r.out;
+  std::ifstream in(json);
+  const auto j = nlohmann::json::parse(in);
+  ASSERT_TRUE(j.is_array());
+  ASSERT_EQ(j.size(), 2u);
+  EXPECT_EQ(j[0]["size_cells"], 32);
+  EXPECT_EQ(j[1]["size_cells"], 64);
+  for (const auto& row : j) {
+    EXPECT_EQ(row["status"], "ok") << row.dump();
+    for (const char* key : {"voxelize_ms", "octree_ms", "column_runs", "map_bytes", "leaves",
+                            "internal_nodes", "search_ms", "expanded", "path_length_m",
+                            "rss_after_build_bytes", "peak_rss_bytes", "dense_bytes"}) {
+      EXPECT_TRUE(row.contains(key)) << key;
+    }
+    EXPECT_GT(row["path_length_m"].get<double>(), 0.0);
+  }
+  EXPECT_GT(j[1]["leaves"].get<std::size_t>(), j[0]["leaves"].get<std::size_t>());
+  EXPECT_GT(j[1]["column_runs"].get<std::size_t>(), j[0]["column_runs"].get<std::size_t>());
+  EXPECT_GT(j[1]["dense_bytes"].get<double>(), j[0]["dense_bytes"].get<double>());
+}
+
+TEST_F(BenchScale, RefusesASizeThatIsNotAPowerOfTwo) {
+  for (const char* bad : {"100", "8", "16384", "64,abc", "-32"}) {
+    const Output r = run(std::string("bench scale --sizes ") + bad);
+    EXPECT_EQ(r.code, 1) << bad << "\n" << r.out;
+    EXPECT_NE(r.out.find("--sizes"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("terminate"), std::string::npos) << r.out;
+  }
+  const Output r = run("bench scale --sizes 100");
+  EXPECT_NE(r.out.find("100"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("side "), std::string::npos) << "ran anyway:\n" << r.out;
+}
+
+}  // namespace
