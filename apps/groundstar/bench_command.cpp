@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "groundstar/common/error.hpp"
 #include "groundstar/worlds/builtin_scenes.hpp"
+#include "mission.hpp"
 #include "output.hpp"
 #include "plan_json.hpp"
 
@@ -212,13 +213,7 @@ Runner add_bench_command(CLI::App& app) {
   cmd->add_option("--threads", scale->threads, "bench scale: threads (default 0: all cores)")
       ->check(CLI::Range(0, 1024));
   cmd->add_option("--seed", scale->seed, "bench scale: seed of the terrain (default 1)")
-      ->check(CLI::Validator(
-          [](const std::string& v) {
-            const bool ok = !v.empty() && v.size() <= 19 &&
-                            v.find_first_not_of("0123456789") == std::string::npos;
-            return ok ? std::string() : "'" + v + "' is not a whole number from 0 to 10^19";
-          },
-          "SEED"));
+      ->check(seed_validator());
   return [args, scale, repeat]() {
     if (args->suite == "paper") return run_paper(*args);
     if (args->suite == "sim") {

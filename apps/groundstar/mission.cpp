@@ -27,6 +27,16 @@ Vec3 parse_point(const std::string& text, const std::string& what) {
   return {v[0], v[1], v[2]};
 }
 
+CLI::Validator seed_validator() {
+  return CLI::Validator(
+      [](const std::string& v) {
+        const bool ok =
+            !v.empty() && v.size() <= 19 && v.find_first_not_of("0123456789") == std::string::npos;
+        return ok ? std::string() : "'" + v + "' is not a whole number from 0 to 10^19";
+      },
+      "SEED");
+}
+
 void add_mission_options(CLI::App& cmd, MissionArgs& args) {
   cmd.add_option("scene", args.scene, "Built-in scene name, scene file (.yaml) or mesh file")
       ->required();
@@ -41,13 +51,7 @@ void add_mission_options(CLI::App& cmd, MissionArgs& args) {
   cmd.add_option("--up", args.up, "Up axis of a mesh file: y | z");
   cmd.add_option("--vehicle", args.vehicle, "Built-in vehicle name or vehicle file");
   cmd.add_option("--seed", args.seed, "Seed of a built-in (generated) scene (default 1)")
-      ->check(CLI::Validator(
-          [](const std::string& v) {
-            const bool ok = !v.empty() && v.size() <= 19 &&
-                            v.find_first_not_of("0123456789") == std::string::npos;
-            return ok ? std::string() : "'" + v + "' is not a whole number from 0 to 10^19";
-          },
-          "SEED"));
+      ->check(seed_validator());
   cmd.add_option("--threads", args.threads,
                  "Threads for voxelising and building the map (default 0: all cores)")
       ->check(CLI::Range(0, 1024));

@@ -34,6 +34,9 @@ struct Mission {
   int threads = 0;
 };
 
+/// Accepts a seed: a whole number from 0 to 10^19 (no wrap-around of larger ones).
+CLI::Validator seed_validator();
+
 /// Registers SCENE and the planning flags shared by every command that plans.
 void add_mission_options(CLI::App& cmd, MissionArgs& args);
 

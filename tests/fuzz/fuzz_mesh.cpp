@@ -1,6 +1,7 @@
 // libFuzzer target: mesh loading (assimp + our checks) and voxelisation. The first byte picks
 // the format (the extension the file gets), the rest is the file. A mesh that loads is
-// voxelised on a grid fitted to it at <= 64 cells a side, as a solid part, with a floor.
+// voxelised on a grid fitted to it at <= 64 cells a side, as a solid part, with a floor, both
+// densely and into column runs, which must agree.
 
 #include <algorithm>
 #include <cstddef>
@@ -26,8 +27,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const groundstar::Aabb b = world.mesh.bounds();
     const double longest = std::max(b.size().maxCoeff(), 1e-3);
     world.grid = fit_grid(b, longest / 60.0, longest / 60.0, file.string());
+    // Differential: the sparse voxeliser the planner uses must give the dense reference's
+    // cells and slopes, whatever the mesh.
     const VoxelizedWorld v = voxelize(world);
-    (void)v;
+    VoxelizeOptions sparse;
+    sparse.threads = 2;
+    if (!(voxelize_columns(world, sparse) == to_columns(v))) __builtin_trap();
   } catch (const groundstar::InputError&) {
   }
   return 0;
