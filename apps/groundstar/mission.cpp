@@ -43,6 +43,8 @@ void add_mission_options(CLI::App& cmd, MissionArgs& args) {
   cmd.add_option("--planner", args.planner, "grid | octree (default: octree)");
   cmd.add_option("--alpha", args.alpha, "Height penalty weight (default 1)");
   cmd.add_option("--heuristic", args.heuristic, "manhattan | euclidean | octile");
+  cmd.add_option("--heuristic-weight", args.heuristic_weight,
+                 "Weighted A*: w >= 1, cost at most w times the optimum (default 1)");
   cmd.add_option("--penalty", args.penalty, "priority | accumulated");
   cmd.add_option("--neighbors", args.neighbors, "paper | complete (octree only)");
   cmd.add_option("--start", args.start, "Start X,Y,Z in metres");
@@ -108,6 +110,10 @@ Mission load_mission(const MissionArgs& args, Progress* progress) {
   m.params = planner::parse_planner_params(m.world.planner_yaml, m.world.source);
   if (args.planner) m.params.planner = planner::parse_planner_kind(*args.planner, "--planner");
   if (args.heuristic) m.params.heuristic = planner::parse_heuristic(*args.heuristic, "--heuristic");
+  if (args.heuristic_weight) {
+    m.params.heuristic_weight =
+        planner::check_heuristic_weight(*args.heuristic_weight, "--heuristic-weight");
+  }
   if (args.penalty) m.params.penalty = planner::parse_penalty(*args.penalty, "--penalty");
   if (args.neighbors) m.params.neighbors = planner::parse_neighbors(*args.neighbors, "--neighbors");
   m.params.threads = args.threads;

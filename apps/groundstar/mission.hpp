@@ -17,7 +17,7 @@ struct MissionArgs {
   std::string scene;
   std::string vehicle;  // empty: the scene's, else paper-robot
   std::optional<std::string> planner, heuristic, penalty, neighbors, up;
-  std::optional<double> alpha, resolution_m;
+  std::optional<double> alpha, resolution_m, heuristic_weight;
   std::optional<std::string> start, goal;  // "X,Y,Z"
   std::uint64_t seed = 1;                  // built-in scenes
   int threads = 0;                         // 0: all cores

@@ -34,15 +34,23 @@ bool run_checks(const Mission& m, const planner::PlanningMap& map, const planner
   return ok;
 }
 
+std::string format_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
 void print_summary(const Mission& m, const planner::PlanResult& r) {
   const auto& g = m.world.grid;
   const double res = g.resolution_m;
   std::printf("scene    %s: %d x %d x %d cells at %g m; vehicle %s (step %g m, slope %g deg)\n",
               m.world.source.c_str(), g.size_cells[0], g.size_cells[1], g.size_cells[2], res,
               m.vehicle.name.c_str(), m.vehicle.limits.max_step_m, m.vehicle.limits.max_slope_deg);
-  std::printf("planner  %s, alpha %g, %s heuristic, %s penalty, %s neighbours\n",
+  const std::string weight =
+      m.params.heuristic_weight != 1.0 ? " x" + format_number(m.params.heuristic_weight) : "";
+  std::printf("planner  %s, alpha %g, %s%s heuristic, %s penalty, %s neighbours\n",
               std::string(planner::to_string(m.params.planner)).c_str(), m.params.alpha,
-              std::string(planner::to_string(m.params.heuristic)).c_str(),
+              std::string(planner::to_string(m.params.heuristic)).c_str(), weight.c_str(),
               std::string(planner::to_string(m.params.penalty)).c_str(),
               std::string(planner::to_string(m.params.neighbors)).c_str());
   for (const auto* e : {&r.start, &r.goal}) {

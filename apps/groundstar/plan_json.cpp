@@ -55,6 +55,7 @@ nlohmann::json plan_to_json(const Mission& m, const planner::PlanResult& r) {
   j["vehicle"] = m.vehicle.name;
   j["params"] = {{"alpha", m.params.alpha},
                  {"heuristic", std::string(planner::to_string(m.params.heuristic))},
+                 {"heuristic_weight", m.params.heuristic_weight},
                  {"penalty", std::string(planner::to_string(m.params.penalty))},
                  {"neighbors", std::string(planner::to_string(m.params.neighbors))}};
   j["limits"] = {{"max_step_m", m.vehicle.limits.max_step_m},

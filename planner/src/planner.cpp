@@ -104,14 +104,23 @@ NeighborMode parse_neighbors(std::string_view s, std::string_view what) {
   return parse_enum(s, what, std::array{NeighborMode::kPaper, NeighborMode::kComplete});
 }
 
+double check_heuristic_weight(double w, std::string_view what) {
+  if (!(w >= 1.0 && w <= kMaxHeuristicWeight)) {
+    std::ostringstream os;
+    os << what << " = " << w << ": must be in [1, " << kMaxHeuristicWeight << "]";
+    throw InputError(os.str());
+  }
+  return w;
+}
+
 PlannerParams parse_planner_params(const std::string& yaml_text, const std::string& source,
                                    PlannerParams p) {
   const YAML::Node node = yaml::load_section(yaml_text, source, "planner");
   if (node.IsNull()) return p;
   const yaml::Context ctx{source, "planner"};
   yaml::require_keys(node, ctx,
-                     {"planner", "alpha", "heuristic", "penalty", "neighbors", "max_expansions",
-                      "timeout_ms", "snap_tolerance_m", "shortcut"});
+                     {"planner", "alpha", "heuristic", "heuristic_weight", "penalty", "neighbors",
+                      "max_expansions", "timeout_ms", "snap_tolerance_m", "shortcut"});
   const auto field = [&](std::string_view key) { return ctx.where(key); };
   if (node["planner"]) {
     p.planner = parse_planner_kind(yaml::get_string(node, ctx, "planner"), field("planner"));
@@ -125,6 +134,11 @@ PlannerParams parse_planner_params(const std::string& yaml_text, const std::stri
   }
   if (node["heuristic"]) {
     p.heuristic = parse_heuristic(yaml::get_string(node, ctx, "heuristic"), field("heuristic"));
+  }
+  if (node["heuristic_weight"]) {
+    p.heuristic_weight =
+        check_heuristic_weight(yaml::get_double(node, ctx, "heuristic_weight", p.heuristic_weight),
+                               ctx.where("heuristic_weight"));
   }
   if (node["penalty"]) {
     p.penalty = parse_penalty(yaml::get_string(node, ctx, "penalty"), field("penalty"));
@@ -422,6 +436,7 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
   SearchParams sp;
   sp.alpha = params.alpha;
   sp.heuristic = params.heuristic;
+  sp.heuristic_weight = params.heuristic_weight;
   sp.penalty = params.penalty;
   sp.max_expansions = params.max_expansions;
   sp.timeout_ms = params.timeout_ms;

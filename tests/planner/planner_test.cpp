@@ -353,6 +353,10 @@ TEST(PlannerParams, ParsesYamlAndRejectsBadFields) {
                         {"s.yaml", "planner.alpah", "unknown"}));
   EXPECT_TRUE(FailsWith([] { parse_planner_params("{max_expansions: 0.5}", "s.yaml"); },
                         {"s.yaml", "planner.max_expansions", "whole number"}));
+  EXPECT_DOUBLE_EQ(parse_planner_params("{heuristic_weight: 1.25}", "s.yaml").heuristic_weight,
+                   1.25);
+  EXPECT_TRUE(FailsWith([] { parse_planner_params("{heuristic_weight: 0.9}", "s.yaml"); },
+                        {"s.yaml", "planner.heuristic_weight", "0.9", "[1, 100]"}));
 }
 
 }  // namespace

@@ -112,6 +112,36 @@ TEST(AStar, GridCostEqualsDijkstraWithAdmissibleHeuristics) {
   EXPECT_GT(none, 0);  // some random worlds wall the goal off
 }
 
+// Weighted A* (f = g + w h) is bounded-suboptimal: its cost is at most w times Dijkstra's.
+TEST(AStar, WeightedHeuristicStaysWithinItsBound) {
+  int checked = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    const Case c = make_case(seed);
+    CellIndex a, b;
+    if (!pick_endpoints(c, seed, a, b)) continue;
+    const CellLimits cl = CellLimits::from(c.limits, 1.0);
+    GridGraph ref(c.map.surfaces, cl);
+    ref.support(a);
+    const double d = dijkstra(ref, ref.id(a), ref.id(b), 0.0);
+    if (std::isinf(d)) continue;
+    for (double w : {1.0, 1.1, 1.5, 3.0}) {
+      GridGraph graph(c.map.surfaces, cl);
+      graph.support(a);
+      SearchParams p;
+      p.alpha = 0.0;
+      p.heuristic_weight = w;
+      const auto r = astar(graph, graph.id(a), graph.id(b), p);
+      ASSERT_EQ(r.status, SearchStatus::kFound) << "seed " << seed << " w " << w;
+      EXPECT_LE(r.cost, w * d * (1 + 1e-5)) << "seed " << seed << " w " << w;
+      if (w == 1.0) {
+        EXPECT_NEAR(r.cost, d, 1e-4 * d) << "seed " << seed;
+      }
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 60);
+}
+
 TEST(AStar, OctreeCostEqualsDijkstraOnTheLeafGraph) {
   int found = 0;
   for (std::uint64_t seed = 1; seed <= 40; ++seed) {

@@ -27,12 +27,19 @@ std::string_view to_string(PlanStatus s);
 
 /// Larger weights drown g + h in rounding (float costs); refused as input.
 inline constexpr double kMaxAlpha = 1e6;
+inline constexpr double kMaxHeuristicWeight = 100.0;
+
+/// Checks a heuristic weight: in [1, kMaxHeuristicWeight]. Throws InputError naming `what`.
+double check_heuristic_weight(double w, std::string_view what);
 
 /// Every planner setting, with its default. Loaded from YAML by parse_planner_params only.
 struct PlannerParams {
   PlannerKind planner = PlannerKind::kOctree;
   double alpha = 1.0;  // weight of r(n), metres per metre of height above the surface
   Heuristic heuristic = Heuristic::kEuclidean;
+  /// Weighted A*: >= 1; above 1 the search is faster and its cost at most this many times
+  /// the optimum (euclidean/octile heuristics). Large maps plan much faster at 1.1-1.5.
+  double heuristic_weight = 1.0;
   PenaltyMode penalty = PenaltyMode::kPriority;
   NeighborMode neighbors = NeighborMode::kComplete;
   std::uint64_t max_expansions = 50'000'000;
@@ -49,8 +56,8 @@ struct PlannerParams {
 };
 
 /// Parses a `planner:` mapping (YAML text) over `defaults`. Keys: planner, alpha, heuristic,
-/// penalty, neighbors, max_expansions, timeout_ms, snap_tolerance_m, shortcut. Throws
-/// InputError naming `source`, field and value.
+/// heuristic_weight, penalty, neighbors, max_expansions, timeout_ms, snap_tolerance_m, shortcut.
+/// Throws InputError naming `source`, field and value.
 PlannerParams parse_planner_params(const std::string& yaml_text, const std::string& source,
                                    PlannerParams defaults = {});
 /// Parsers for single values (CLI flags); throw InputError naming `what`.

@@ -37,6 +37,9 @@ std::string_view to_string(SearchStatus s);
 struct SearchParams {
   double alpha = 1.0;
   Heuristic heuristic = Heuristic::kEuclidean;
+  /// f = g + w h (+ alpha r): w > 1 expands fewer nodes and finds paths at most w times the
+  /// optimal cost (with an admissible heuristic); 1 is plain A*.
+  double heuristic_weight = 1.0;
   PenaltyMode penalty = PenaltyMode::kPriority;
   std::uint64_t max_expansions = 100'000'000;  // nodes expanded at most
   double timeout_ms = 60'000.0;
@@ -111,9 +114,10 @@ SearchResult<typename Graph::NodeId> astar(Graph& graph, typename Graph::NodeId 
 
   const Eigen::Vector3f goal_p = graph.point(goal);
   const float alpha = float(params.alpha);
+  const float weight = float(params.heuristic_weight);
   const bool accumulate = params.penalty == PenaltyMode::kAccumulated;
   const auto priority = [&](NodeId v, float gv) {
-    const float h = heuristic_distance(params.heuristic, graph.point(v), goal_p);
+    const float h = weight * heuristic_distance(params.heuristic, graph.point(v), goal_p);
     return accumulate ? gv + h : gv + h + alpha * graph.penalty_r(v);
   };
 

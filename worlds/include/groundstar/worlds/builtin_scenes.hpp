@@ -88,6 +88,7 @@ World make_yard_scene();
 /// (one open, single-sided surface whose underside is solid), a road in a valley crossing the
 /// map, a bridge deck over the road (two surfaces in one column: road under, deck over) and a
 /// tunnel (a ridge of boxes the road passes through). Start and goal near opposite corners.
+/// Vehicle ugv-large; planner setting heuristic_weight 1.1 (weighted A*).
 struct TerrainSceneSpec {
   double size_m = 1000.0;       // map side in x and y
   double resolution_m = 0.25;   // cell size; the grid is size_m / resolution_m cells across
