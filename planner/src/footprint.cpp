@@ -105,31 +105,75 @@ FootprintMask::FootprintMask(const SurfaceIndex& surfaces, std::int32_t max_step
   }
   const std::int32_t reach = std::int32_t(half.size()) - 1;
 
-  // Walls per row in parallel, then each scattered over the disc of columns around it.
+  // Walls per row in parallel. A wall's face usually gives a row many neighbouring columns
+  // with the same z interval, so each row becomes segments (x range, interval); dilating a
+  // segment by a half-width only widens its x range. Each output row gathers the segments
+  // of the rows within reach, widened by the disc's half-width at that offset, merges the
+  // x ranges of equal intervals, then writes each column's intervals. The work follows the
+  // columns near walls, not walls times the disc's area (which at 4 mm cells and a 0.3 m
+  // footprint was billions of entries).
+  struct Segment {
+    std::uint16_t z_begin, z_end;
+    std::int32_t x_begin, x_end;  // inclusive
+    bool operator<(const Segment& o) const {
+      if (z_begin != o.z_begin) return z_begin < o.z_begin;
+      if (z_end != o.z_end) return z_end < o.z_end;
+      return x_begin < o.x_begin;
+    }
+  };
   const auto n_rows = static_cast<std::size_t>(ny_);
-  std::vector<std::vector<Wall>> rows(n_rows);
-  parallel_for(std::size_t(ny_), threads, [&](std::size_t y) {
-    row_walls(surfaces, std::int32_t(y), max_step_cells, rows[y]);
+  std::vector<std::vector<Segment>> segments(n_rows);
+  parallel_for(n_rows, threads, [&](std::size_t y) {
+    std::vector<Wall> walls;
+    row_walls(surfaces, std::int32_t(y), max_step_cells, walls);
+    std::vector<Segment> raw;
+    raw.reserve(walls.size());
+    for (const Wall& w : walls) {
+      const std::int32_t x = std::int32_t(w.column - std::uint32_t(y) * std::uint32_t(nx_));
+      raw.push_back({w.z_begin, w.z_end, x, x});
+    }
+    std::sort(raw.begin(), raw.end());
+    std::vector<Segment>& out = segments[y];
+    for (const Segment& g : raw) {
+      if (!out.empty() && out.back().z_begin == g.z_begin && out.back().z_end == g.z_end &&
+          g.x_begin <= out.back().x_end + 1) {
+        out.back().x_end = std::max(out.back().x_end, g.x_end);
+      } else {
+        out.push_back(g);
+      }
+    }
   });
-  // Output rows in parallel too: row y gathers the walls of rows y - reach .. y + reach.
   std::vector<std::vector<Wall>> dilated(n_rows);
-  parallel_for(std::size_t(ny_), threads, [&](std::size_t yo) {
-    std::vector<Wall>& out = dilated[yo];
+  parallel_for(n_rows, threads, [&](std::size_t yo) {
+    std::vector<Segment> wide;
     for (std::int32_t dy = -reach; dy <= reach; ++dy) {
       const std::int32_t ys = std::int32_t(yo) + dy;
       if (ys < 0 || ys >= ny_) continue;
       const std::int32_t hw = half[std::size_t(std::abs(dy))];
-      for (const Wall& w : rows[std::size_t(ys)]) {
-        const std::int32_t x = std::int32_t(w.column - std::uint32_t(ys) * std::uint32_t(nx_));
-        for (std::int32_t xo = std::max(0, x - hw); xo <= std::min(nx_ - 1, x + hw); ++xo) {
-          out.push_back(
-              {std::uint32_t(yo) * std::uint32_t(nx_) + std::uint32_t(xo), w.z_begin, w.z_end});
-        }
+      for (const Segment& g : segments[std::size_t(ys)]) {
+        wide.push_back(
+            {g.z_begin, g.z_end, std::max(0, g.x_begin - hw), std::min(nx_ - 1, g.x_end + hw)});
       }
+    }
+    std::sort(wide.begin(), wide.end());
+    std::vector<Wall>& out = dilated[yo];
+    const std::uint32_t row0 = std::uint32_t(yo) * std::uint32_t(nx_);
+    for (std::size_t i = 0; i < wide.size();) {
+      Segment g = wide[i];
+      std::size_t j = i + 1;
+      for (; j < wide.size() && wide[j].z_begin == g.z_begin && wide[j].z_end == g.z_end &&
+             wide[j].x_begin <= g.x_end + 1;
+           ++j) {
+        g.x_end = std::max(g.x_end, wide[j].x_end);
+      }
+      for (std::int32_t x = g.x_begin; x <= g.x_end; ++x) {
+        out.push_back({row0 + std::uint32_t(x), g.z_begin, g.z_end});
+      }
+      i = j;
     }
     std::sort(out.begin(), out.end());
   });
-  rows = {};
+  segments = {};
   std::vector<Wall> all;
   std::size_t total = 0;
   for (const auto& d : dilated) total += d.size();

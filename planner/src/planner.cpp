@@ -343,6 +343,10 @@ void collect(PlanResult& r, const Graph& graph, const SearchResult<typename Grap
   }
 }
 
+// Fine-grid windows for repairs are at most this many cells (their search state is about
+// 10 bytes a cell, committed only where the search goes).
+constexpr double kMaxRepairCells = double(std::uint64_t{1} << 27);
+
 // A leaf's point can stand where the straight drive to the next leaf's point meets a drop
 // or a wall the leaves' boxes do not show (a big leaf over a box edge). Such edges are
 // re-planned on the fine grid inside the two leaves' boxes, so the path stays drivable.
@@ -364,16 +368,21 @@ std::vector<RawNode> repair_leaf_edges(const PlanningMap& map, const CellLimits&
     }
     const OctreeKey &ka = keys[i - 1], &kb = keys[i];
     const CellIndex ca = cell_of(a), cb = cell_of(b);
-    // The two boxes (down to the surfaces their points stand on) plus a margin; wider only
-    // if the detour needs it.
+    // The two boxes' footprints plus a margin, wider only if the detour needs it. In z only
+    // the band a vehicle can use: from the lower surface to a climb above the higher one
+    // (a big leaf's height is air no vehicle reaches). Windows beyond kMaxRepairCells are
+    // not tried: memory stays bounded, and an edge left unrepaired is reported.
     bool found = false;
+    const std::int32_t band = cl.max_gap_cells + cl.clearance_cells + cl.max_step_cells + 1;
     for (std::int32_t margin : {2, 8, 32}) {
-      GridGraph g(map.surfaces, cl,
-                  {std::min(ka.x, kb.x) - margin, std::min(ka.y, kb.y) - margin,
-                   std::min({ka.z, kb.z, a.level, b.level}) - margin},
-                  {std::max(ka.x + ka.size(), kb.x + kb.size()) + margin,
-                   std::max(ka.y + ka.size(), kb.y + kb.size()) + margin,
-                   std::max(ka.z + ka.size(), kb.z + kb.size()) + margin});
+      const CellIndex lo{std::min(ka.x, kb.x) - margin, std::min(ka.y, kb.y) - margin,
+                         std::min(a.level, b.level) - margin};
+      const CellIndex hi{std::max(ka.x + ka.size(), kb.x + kb.size()) + margin,
+                         std::max(ka.y + ka.size(), kb.y + kb.size()) + margin,
+                         std::max(a.level, b.level) + band + margin};
+      const double cells = double(hi.x - lo.x) * double(hi.y - lo.y) * double(hi.z - lo.z);
+      if (cells > double(kMaxRepairCells)) break;
+      GridGraph g(map.surfaces, cl, lo, hi);
       if (!g.contains(ca) || !g.contains(cb) || !g.support(ca).valid || !g.support(cb).valid) {
         break;
       }

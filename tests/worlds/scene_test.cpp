@@ -243,8 +243,8 @@ TEST_F(SceneTest, TooLargeMap) {
       [&] {
         load_scene_file(scene("", "map: {resolution_m: 0.01, size_cells: [20000, 20000, 400]}\n"));
       },
-      {"scene.yaml: map of 20000 x 20000 x 400 cells (1.6e11 cells, 18.7 GiB as a dense bit grid)",
-       "exceeds the limit of 1.7e10 cells; use a coarser map.resolution_m"}));
+      {"scene.yaml: map of 20000 x 20000 x 400 cells has 4.0e8 columns",
+       "exceeds the limit of 2.7e8 columns; use a coarser map.resolution_m"}));
 }
 
 TEST_F(SceneTest, StartOrGoalOutsideTheMap) {

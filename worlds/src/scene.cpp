@@ -114,7 +114,21 @@ void check_cell_counts(const std::array<double, 3>& n, std::uint64_t max_cells,
                        const std::string& source, const std::string& hint) {
   const double cells = n[0] * n[1] * n[2];
   // UINT64_MAX means "no limit yet" (load_world checks after a resolution override).
-  if (max_cells == UINT64_MAX || cells <= double(max_cells)) return;
+  if (max_cells == UINT64_MAX) return;
+  // Whole numbers while they fit an int32 size; beyond that (only from an override) "1.0e10".
+  const auto size = [](double v) {
+    return v <= double(INT32_MAX) ? std::to_string(static_cast<long long>(v)) : sci(v);
+  };
+  const std::string map_of =
+      source + ": map of " + size(n[0]) + " x " + size(n[1]) + " x " + size(n[2]) + " cells";
+  // Maps are sparse, so the volume is not what costs: each (x, y) column does (4 bytes, plus
+  // its runs), so the columns are the real limit.
+  const double columns = n[0] * n[1];
+  if (columns > double(kMaxColumns)) {
+    throw InputError(map_of + " has " + sci(columns) + " columns, which exceeds the limit of " +
+                     sci(double(kMaxColumns)) + " columns; " + hint);
+  }
+  if (cells <= double(max_cells)) return;
   // Bytes as VoxelGrid stores them: each x row padded to whole 64-bit words.
   const double bytes = 8.0 * std::ceil(n[0] / 64.0) * n[1] * n[2];
   const double gib = bytes / double(1ull << 30);
@@ -124,12 +138,7 @@ void check_cell_counts(const std::array<double, 3>& n, std::uint64_t max_cells,
   } else {
     std::snprintf(gib_text, sizeof gib_text, "%s", sci(gib).c_str());
   }
-  // Whole numbers while they fit an int32 size; beyond that (only from an override) "1.0e10".
-  const auto size = [](double v) {
-    return v <= double(INT32_MAX) ? std::to_string(static_cast<long long>(v)) : sci(v);
-  };
-  throw InputError(source + ": map of " + size(n[0]) + " x " + size(n[1]) + " x " + size(n[2]) +
-                   " cells (" + sci(cells) + " cells, " + gib_text +
+  throw InputError(map_of + " (" + sci(cells) + " cells, " + gib_text +
                    " GiB as a dense bit grid) exceeds the limit of " + sci(double(max_cells)) +
                    " cells; " + hint);
 }

@@ -23,12 +23,18 @@ namespace groundstar::worlds {
 /// Refuses grids above LoadOptions{}.max_cells.
 World load_scene_file(const std::filesystem::path& file);
 
+/// Grids with more (x, y) columns than this are refused: each costs at least 4 bytes in the
+/// sparse map (2^28: 1 GiB), before any surface.
+inline constexpr std::uint64_t kMaxColumns = std::uint64_t{1} << 28;
+
 /// Overrides that apply to whatever `load_world` loads.
 struct LoadOptions {
   std::optional<double> resolution_m;    // re-fit the grid at this cell size
   std::optional<UpAxis> up_axis;         // for a bare mesh file
   double margin_m = 1.0;                 // around a bare mesh when the grid is fitted
-  std::uint64_t max_cells = 1ull << 34;  // refuse grids larger than this (dense)
+  /// Refuse grids with more cells than this. Maps are sparse, so the default only guards
+  /// against absurd sizes; the real limit is kMaxColumns.
+  std::uint64_t max_cells = 1ull << 50;
   std::uint64_t seed = 1;                // for built-in (generated) scenes
 };
 
@@ -38,7 +44,8 @@ struct LoadOptions {
 /// `margin_m` at `resolution_m` or else default_mesh_resolution().
 /// `resolution_m` on a scene or built-in keeps the grid origin (so the floor stays put) and
 /// re-sizes the grid to cover at least the same extent.
-/// Throws InputError when the grid exceeds `max_cells` (saying how large it is), when
+/// Throws InputError when the grid exceeds kMaxColumns or `max_cells` (saying how large it
+/// is), when
 /// start or goal lie outside the grid, or when SCENE is neither a built-in nor a file.
 World load_world(const std::string& scene, const LoadOptions& options = {});
 
