@@ -13,8 +13,12 @@ add_executable(groundstar
   groundstar/validate_command.cpp
   groundstar/render_command.cpp
   groundstar/bench_render.cpp
+  groundstar/sweep_spec.cpp
+  groundstar/sweep_run.cpp
+  groundstar/sweep_results.cpp
 )
 target_include_directories(groundstar PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/groundstar)
 target_link_libraries(groundstar PRIVATE groundstar::render groundstar::sim groundstar::planner groundstar::worlds groundstar::vehicles
+                                         groundstar::yaml groundstar::runtime
                                          CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog)
 groundstar_warnings(groundstar)

@@ -28,7 +28,7 @@ gs_add_test(planner_tests
           planner/scale_test.cpp planner/check_test.cpp planner/footprint_test.cpp
   LIBS groundstar::planner groundstar::worlds)
 gs_add_test(cli_tests SOURCES apps/cli_test.cpp apps/calibrate_cli_test.cpp apps/sim_command_test.cpp
-          apps/bad_inputs_test.cpp apps/bench_scale_test.cpp LIBS groundstar::common nlohmann_json::nlohmann_json)
+          apps/bad_inputs_test.cpp apps/bench_scale_test.cpp apps/sweep_test.cpp LIBS groundstar::common nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests groundstar)
 gs_add_test(sim_tests
   SOURCES sim/simulation_test.cpp sim/replay_test.cpp sim/controller_test.cpp

@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "groundstar/common/error.hpp"
+#include "sweep.hpp"
 
 int main(int argc, char** argv) {
   using namespace groundstar::cli;
@@ -19,6 +20,7 @@ int main(int argc, char** argv) {
   const Runner calibrate = add_calibrate_command(app);
   const Runner validate = add_validate_command(app);
   const Runner render = add_render_command(app);
+  const Runner sweep = add_sweep_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -35,6 +37,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("calibrate")) return calibrate();
     if (app.got_subcommand("validate")) return validate();
     if (app.got_subcommand("render")) return render();
+    if (app.got_subcommand("sweep")) return sweep();
   } catch (const groundstar::InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;

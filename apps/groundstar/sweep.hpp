@@ -1,0 +1,91 @@
+#pragma once
+// `groundstar sweep`: many missions from one YAML file, crossed, run in parallel, resumable,
+// shardable, and collected into one table (issue 7).
+//
+// A sweep file lists scenes, vehicles, seeds and planner settings; their cross product is the
+// list of cases, in a fixed order. Each case has a stable id (a 64-bit hash of a canonical
+// string of its inputs), so a case's result file `DIR/cases/<id>.json` can be found again by a
+// rerun (resume), by another shard, or by `sweep merge`.
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "commands.hpp"
+#include "groundstar/planner/planner.hpp"
+
+namespace groundstar::cli {
+
+/// What one case runs. Unset optionals take the scene's (or the CLI's) default.
+struct SweepCaseInputs {
+  std::string scene;       // as written in the sweep file: a built-in name or a relative path
+  std::string scene_path;  // what load_world gets: the built-in name or the resolved path
+  std::optional<std::uint64_t> seed;  // generated scenes only (paper-s1, paper-s2, terrain-1km)
+  std::string vehicle;                // as written; empty: the scene's vehicle
+  std::string vehicle_path;           // the built-in name or the resolved file path
+  std::optional<planner::PlannerKind> planner;
+  std::optional<double> alpha;
+  std::optional<double> max_step_m;  // overrides the vehicle's limit
+  std::optional<planner::Heuristic> heuristic;
+  std::optional<planner::NeighborMode> neighbors;
+  bool sim = true;  // plan and simulate; false: plan only
+};
+
+struct SweepCase {
+  std::size_t index = 0;   // position in the sweep's fixed order
+  std::uint64_t hash = 0;  // FNV-1a 64 of `canonical`, then the MurmurHash3 finaliser
+  std::string id;          // `hash` as 16 hex digits
+  std::string label;       // readable: "step:0.05 ugv-small alpha=1"
+  std::string canonical;   // the inputs, one "key=value" line each
+  SweepCaseInputs inputs;
+};
+
+struct SweepSpec {
+  std::string file;
+  std::string name;
+  bool sim = true;
+  std::vector<SweepCase> cases;
+};
+
+/// Most cases one sweep may have.
+inline constexpr std::size_t kMaxSweepCases = 1'000'000;
+
+/// Parses and checks a sweep file and expands its cases; resolves every scene and vehicle
+/// (built-in names, files relative to the sweep file) up front. Throws InputError naming the
+/// file, the field and the value for anything wrong, before any case runs.
+SweepSpec load_sweep_file(const std::string& file);
+
+/// FNV-1a, 64 bits.
+std::uint64_t fnv1a64(std::string_view text);
+
+/// --shard K/N: 0 <= K < N.
+struct SweepShard {
+  std::uint64_t k = 0, n = 1;
+  bool contains(std::uint64_t hash) const { return hash % n == k; }
+};
+/// Parses "K/N". Throws InputError naming --shard and the value.
+SweepShard parse_shard(const std::string& text);
+
+struct SweepRunArgs {
+  std::string file;
+  std::string out;
+  int jobs = 0;  // 0: every core
+  std::string shard;
+  bool quiet = false;
+};
+
+/// Runs the sweep's cases (those of the shard) not yet done in `out`, then writes
+/// results.csv / results.jsonl for every case with a result in `out` and prints the summary.
+int run_sweep(const SweepRunArgs& args);
+
+/// Merges sweep output directories (shards) into `out`: the cases, results and summary,
+/// identical to one local run of the same sweep.
+int merge_sweeps(const std::vector<std::string>& dirs, const std::string& out);
+
+Runner add_sweep_command(CLI::App& app);
+
+}  // namespace groundstar::cli

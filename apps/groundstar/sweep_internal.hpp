@@ -1,0 +1,62 @@
+#pragma once
+// Shared between the sweep's parts (spec, run, results); not used elsewhere.
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sweep.hpp"
+
+namespace groundstar::cli::sweep_detail {
+
+using Json = nlohmann::ordered_json;
+
+inline constexpr const char* kCaseFormat = "groundstar.sweep.case";
+inline constexpr const char* kSweepFormat = "groundstar.sweep";
+inline constexpr int kFormatVersion = 1;
+
+/// Shortest text that reads back as the same double ("0.06", "1", "1e-05"); -0 is "0".
+std::string format_number(double v);
+
+/// A case's inputs as written in the sweep (null where unset): the `inputs` of its record.
+Json inputs_to_json(const SweepCaseInputs& in);
+
+/// One case as `sweep.json` lists it.
+struct IndexEntry {
+  std::size_t index = 0;
+  std::string id;
+  std::string label;
+  Json inputs;
+};
+
+/// `DIR/sweep.json`: the whole sweep's case list (every shard writes the same file).
+struct SweepIndex {
+  std::string name;
+  bool sim = true;
+  std::vector<IndexEntry> cases;
+};
+
+SweepIndex make_index(const SweepSpec& spec);
+Json index_to_json(const SweepIndex& index);
+/// Reads DIR/sweep.json. Throws InputError naming the file.
+SweepIndex read_index(const std::filesystem::path& dir);
+
+/// The case's record at `path` when it exists, parses, and belongs to `entry` (format,
+/// version, id and inputs match); otherwise nothing (absent, truncated, corrupt, stale).
+std::optional<Json> read_case_record(const std::filesystem::path& path, const IndexEntry& entry);
+
+/// What the results and the summary are made from: each case's record, in case order.
+struct CollectedCase {
+  const IndexEntry* entry = nullptr;
+  Json record;
+};
+
+/// Writes `dir/results.jsonl` and `dir/results.csv` (no timing: byte-identical between runs).
+void write_results(const std::filesystem::path& dir, const std::vector<CollectedCase>& cases);
+
+/// Prints the per-(alpha, max_step_m) table and the error cases on stdout.
+void print_summary_table(const std::vector<CollectedCase>& cases);
+
+}  // namespace groundstar::cli::sweep_detail

@@ -1,0 +1,337 @@
+// Sweep results: the case index (sweep.json), reading case records back, results.jsonl /
+// results.csv and the summary table. Everything here is a function of the records on disk, so
+// a local run and a merge of shards give the same bytes.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "groundstar/common/error.hpp"
+#include "output.hpp"
+#include "sweep_internal.hpp"
+
+namespace groundstar::cli::sweep_detail {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::optional<std::string> read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::ostringstream os;
+  os << in.rdbuf();
+  if (in.bad()) return std::nullopt;
+  return os.str();
+}
+
+// A value of a (possibly null or absent) object member, else null.
+const Json& member(const Json& j, const char* key) {
+  static const Json null_json;
+  if (!j.is_object()) return null_json;
+  const auto it = j.find(key);
+  return it == j.end() ? null_json : *it;
+}
+
+double number_or(const Json& j, double fallback) {
+  return j.is_number() ? j.get<double>() : fallback;
+}
+
+// An effective setting: what the case ran with (settings), else what the sweep asked (inputs).
+const Json& effective(const Json& record, const char* key) {
+  const Json& s = member(member(record, "settings"), key);
+  return s.is_null() ? member(member(record, "inputs"), key) : s;
+}
+
+bool succeeded(const Json& record) {
+  if (member(record, "status") != "ok") return false;
+  const Json& mission = member(record, "mission");
+  if (!member(member(record, "inputs"), "sim").get<bool>()) return true;
+  return member(mission, "outcome") == "reached";
+}
+
+std::string csv_field(const Json& v) {
+  std::string s;
+  if (v.is_null()) return s;
+  if (v.is_string()) {
+    s = v.get<std::string>();
+  } else if (v.is_number_float()) {
+    s = format_number(v.get<double>());
+  } else {
+    s = v.dump();
+  }
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string q = "\"";
+  for (const char c : s) {
+    if (c == '"') q += '"';
+    q += c;
+  }
+  return q + "\"";
+}
+
+// The row of results.jsonl: the record without its format, version and timing, after its index.
+Json result_row(const CollectedCase& c) {
+  Json row;
+  row["index"] = c.entry->index;
+  for (const auto& [key, value] : c.record.items()) {
+    if (key == "format" || key == "version" || key == "timing") continue;
+    row[key] = value;
+  }
+  return row;
+}
+
+struct CsvColumn {
+  const char* name;
+  Json (*get)(const CollectedCase&);
+};
+
+#define GS_PLAN(field)                                                                      \
+  {                                                                                         \
+#field, [](const CollectedCase& c) { return member(member(c.record, "plan"), #field); } \
+  }
+#define GS_MISSION(field)                                                                      \
+  {                                                                                            \
+#field, [](const CollectedCase& c) { return member(member(c.record, "mission"), #field); } \
+  }
+#define GS_SETTING(field)                                                      \
+  {                                                                            \
+#field, [](const CollectedCase& c) { return effective(c.record, #field); } \
+  }
+
+const CsvColumn kColumns[] = {
+    {"index", [](const CollectedCase& c) { return Json(c.entry->index); }},
+    {"id", [](const CollectedCase& c) { return Json(c.entry->id); }},
+    {"label", [](const CollectedCase& c) { return Json(c.entry->label); }},
+    {"scene", [](const CollectedCase& c) { return member(member(c.record, "inputs"), "scene"); }},
+    {"seed", [](const CollectedCase& c) { return member(member(c.record, "inputs"), "seed"); }},
+    GS_SETTING(vehicle),
+    GS_SETTING(planner),
+    GS_SETTING(alpha),
+    GS_SETTING(max_step_m),
+    GS_SETTING(heuristic),
+    GS_SETTING(neighbors),
+    {"sim", [](const CollectedCase& c) { return member(member(c.record, "inputs"), "sim"); }},
+    {"status", [](const CollectedCase& c) { return member(c.record, "status"); }},
+    {"success", [](const CollectedCase& c) { return Json(succeeded(c.record)); }},
+    GS_PLAN(path_length_m),
+    GS_PLAN(raw_length_m),
+    GS_PLAN(climbs),
+    GS_PLAN(max_climb_m),
+    GS_PLAN(expanded),
+    GS_PLAN(leaves),
+    GS_PLAN(fell_back_to_grid),
+    GS_MISSION(outcome),
+    {"mission_time_s",
+     [](const CollectedCase& c) { return member(member(c.record, "mission"), "sim_time_s"); }},
+    GS_MISSION(progress_m),
+    GS_MISSION(climbs_climbed),
+    GS_MISSION(climbs_failed),
+    GS_MISSION(climbs_bypassed),
+    GS_MISSION(climbs_not_reached),
+    GS_MISSION(time_at_torque_cap_s),
+    GS_MISSION(chassis_strikes),
+    GS_MISSION(max_roll_deg),
+    GS_MISSION(max_pitch_deg),
+    GS_MISSION(cross_track_rms_m),
+    GS_MISSION(reason),
+    {"error", [](const CollectedCase& c) { return member(c.record, "error"); }},
+};
+
+#undef GS_PLAN
+#undef GS_MISSION
+#undef GS_SETTING
+
+// Summary groups sort by number; a missing value ("-") last.
+struct GroupKey {
+  std::optional<double> alpha, max_step_m;
+  bool operator<(const GroupKey& o) const {
+    const auto rank = [](const std::optional<double>& v) {
+      return std::make_pair(v ? 0 : 1, v.value_or(0.0));
+    };
+    return std::make_pair(rank(alpha), rank(max_step_m)) <
+           std::make_pair(rank(o.alpha), rank(o.max_step_m));
+  }
+};
+
+struct Group {
+  std::size_t cases = 0, success = 0, errors = 0, paths = 0, reached = 0;
+  std::size_t failed_climbs = 0, climbs = 0;
+  double path_sum = 0.0, time_sum = 0.0;
+};
+
+std::optional<double> opt_number(const Json& j) {
+  if (!j.is_number()) return std::nullopt;
+  return j.get<double>();
+}
+
+std::string cell(const std::optional<double>& v, const char* format) {
+  if (!v) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, *v);
+  return buf;
+}
+
+}  // namespace
+
+SweepIndex make_index(const SweepSpec& spec) {
+  SweepIndex index;
+  index.name = spec.name;
+  index.sim = spec.sim;
+  for (const SweepCase& c : spec.cases) {
+    // Through text and back, so it compares equal to the same inputs read from a file.
+    index.cases.push_back({c.index, c.id, c.label, Json::parse(inputs_to_json(c.inputs).dump())});
+  }
+  return index;
+}
+
+Json index_to_json(const SweepIndex& index) {
+  Json cases = Json::array();
+  for (const IndexEntry& e : index.cases) {
+    cases.push_back({{"index", e.index}, {"id", e.id}, {"label", e.label}, {"inputs", e.inputs}});
+  }
+  return {{"format", kSweepFormat},
+          {"version", kFormatVersion},
+          {"name", index.name},
+          {"sim", index.sim},
+          {"cases", cases}};
+}
+
+SweepIndex read_index(const fs::path& dir) {
+  const fs::path file = dir / "sweep.json";
+  const std::optional<std::string> text = read_text(file);
+  if (!text) {
+    throw InputError(file.string() +
+                     ": cannot open file (not a sweep output directory? run groundstar sweep "
+                     "SWEEP.yaml -o " +
+                     dir.string() + " first)");
+  }
+  const auto bad = [&](const std::string& why) { return InputError(file.string() + ": " + why); };
+  Json j;
+  try {
+    j = Json::parse(*text);
+  } catch (const Json::exception& e) {
+    throw bad(std::string("not valid JSON (") + e.what() + ")");
+  }
+  if (member(j, "format") != kSweepFormat || member(j, "version") != kFormatVersion) {
+    throw bad("field 'format' = " + member(j, "format").dump() +
+              ", 'version' = " + member(j, "version").dump() + ": expected \"" + kSweepFormat +
+              "\" version " + std::to_string(kFormatVersion));
+  }
+  SweepIndex index;
+  try {
+    index.name = j.at("name").get<std::string>();
+    index.sim = j.at("sim").get<bool>();
+    for (const Json& c : j.at("cases")) {
+      index.cases.push_back({c.at("index").get<std::size_t>(), c.at("id").get<std::string>(),
+                             c.at("label").get<std::string>(), c.at("inputs")});
+    }
+  } catch (const Json::exception& e) {
+    throw bad(std::string("malformed case list (") + e.what() + ")");
+  }
+  for (std::size_t i = 0; i < index.cases.size(); ++i) {
+    if (index.cases[i].index != i) {
+      throw bad("field 'cases[" + std::to_string(i) + "].index' = " +
+                std::to_string(index.cases[i].index) + ": expected " + std::to_string(i));
+    }
+  }
+  return index;
+}
+
+std::optional<Json> read_case_record(const fs::path& path, const IndexEntry& entry) {
+  const std::optional<std::string> text = read_text(path);
+  if (!text) return std::nullopt;
+  Json j;
+  try {
+    j = Json::parse(*text);
+  } catch (const Json::exception&) {
+    return std::nullopt;  // truncated or corrupt: rerun it
+  }
+  if (!j.is_object() || member(j, "format") != kCaseFormat ||
+      member(j, "version") != kFormatVersion || member(j, "id") != entry.id ||
+      member(j, "inputs") != entry.inputs || !member(j, "status").is_string()) {
+    return std::nullopt;
+  }
+  return j;
+}
+
+void write_results(const fs::path& dir, const std::vector<CollectedCase>& cases) {
+  std::string jsonl;
+  for (const CollectedCase& c : cases) jsonl += result_row(c).dump() + "\n";
+  std::string csv;
+  for (const CsvColumn& col : kColumns) csv += std::string(csv.empty() ? "" : ",") + col.name;
+  csv += "\n";
+  for (const CollectedCase& c : cases) {
+    bool first = true;
+    for (const CsvColumn& col : kColumns) {
+      if (!first) csv += ",";
+      first = false;
+      csv += csv_field(col.get(c));
+    }
+    csv += "\n";
+  }
+  write_file_atomic(dir / "results.jsonl", jsonl);
+  write_file_atomic(dir / "results.csv", csv);
+}
+
+void print_summary_table(const std::vector<CollectedCase>& cases) {
+  std::map<GroupKey, Group> groups;
+  bool any_sim = false;
+  for (const CollectedCase& c : cases) {
+    const Json& r = c.record;
+    const GroupKey key{opt_number(effective(r, "alpha")), opt_number(effective(r, "max_step_m"))};
+    Group& g = groups[key];
+    ++g.cases;
+    if (succeeded(r)) ++g.success;
+    if (member(r, "status") == "error") ++g.errors;
+    const Json& plan = member(r, "plan");
+    if (member(r, "status") == "ok") {
+      ++g.paths;
+      g.path_sum += number_or(member(plan, "path_length_m"), 0.0);
+    }
+    const Json& mission = member(r, "mission");
+    if (mission.is_object()) {
+      any_sim = true;
+      if (member(mission, "outcome") == "reached") {
+        ++g.reached;
+        g.time_sum += number_or(member(mission, "sim_time_s"), 0.0);
+      }
+      for (const auto& climb : member(mission, "climbs")) {
+        ++g.climbs;
+        if (member(climb, "outcome") == "failed") ++g.failed_climbs;
+      }
+    }
+  }
+  std::printf("%8s %11s %6s %8s %12s %13s %14s %7s\n", "alpha", "max_step_m", "cases", "success",
+              "mean path m", "mean time s", "failed climbs", "errors");
+  for (const auto& [key, g] : groups) {
+    const double rate = g.cases ? 100.0 * double(g.success) / double(g.cases) : 0.0;
+    const std::optional<double> path =
+        g.paths ? std::optional<double>(g.path_sum / double(g.paths)) : std::nullopt;
+    const std::optional<double> time =
+        g.reached ? std::optional<double>(g.time_sum / double(g.reached)) : std::nullopt;
+    const std::string failed =
+        any_sim ? std::to_string(g.failed_climbs) + " of " + std::to_string(g.climbs) : "-";
+    std::printf("%8s %11s %6zu %7.1f%% %12s %13s %14s %7zu\n", cell(key.alpha, "%g").c_str(),
+                cell(key.max_step_m, "%g").c_str(), g.cases, rate, cell(path, "%.2f").c_str(),
+                cell(time, "%.1f").c_str(), failed.c_str(), g.errors);
+  }
+  std::printf(
+      "         success: a path%s; mean path over cases with a path, mean time over missions "
+      "that reached the goal\n",
+      any_sim ? " and the goal reached" : "");
+  std::size_t shown = 0, errors = 0;
+  for (const CollectedCase& c : cases) {
+    if (member(c.record, "status") != "error") continue;
+    ++errors;
+    if (++shown > 10) continue;
+    std::printf("error    %s %s: %s\n", c.entry->id.c_str(), c.entry->label.c_str(),
+                member(c.record, "error").is_string()
+                    ? member(c.record, "error").get<std::string>().c_str()
+                    : "?");
+  }
+  if (errors > 10) std::printf("error    ... and %zu more (see results.csv)\n", errors - 10);
+}
+
+}  // namespace groundstar::cli::sweep_detail

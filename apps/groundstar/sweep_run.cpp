@@ -1,0 +1,411 @@
+// `groundstar sweep`: runs a sweep's cases on a pool of workers, one result file per case,
+// and `groundstar sweep merge`: shard outputs into one.
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+#include "groundstar/common/error.hpp"
+#include "groundstar/common/parallel.hpp"
+#include "groundstar/common/progress.hpp"
+#include "groundstar/common/resources.hpp"
+#include "groundstar/sim/simulation.hpp"
+#include "mission.hpp"
+#include "output.hpp"
+#include "report_json.hpp"
+#include "sweep.hpp"
+#include "sweep_internal.hpp"
+
+namespace groundstar::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace sweep_detail;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+void replace_all(std::string& s, const std::string& from, const std::string& to) {
+  if (from.empty()) return;
+  for (std::size_t pos = s.find(from); pos != std::string::npos; pos = s.find(from, pos)) {
+    s.replace(pos, from.size(), to);
+    pos += to.size();
+  }
+}
+
+// How a case runs, shared by every worker.
+struct RunContext {
+  int threads = 1;          // per case: voxelising, the octree, the footprint mask
+  std::string base_prefix;  // "dir/of/the/sweep/": stripped from messages (machine-specific)
+};
+
+// The record of one case. Never throws for the case's own failures (bad scene, no path, a
+// failed mission): they are its result. Deterministic except `timing`.
+Json run_case(const SweepCase& c, const RunContext& ctx) {
+  const Clock::time_point t0 = Clock::now();
+  const SweepCaseInputs& in = c.inputs;
+  Json record;
+  record["format"] = kCaseFormat;
+  record["version"] = kFormatVersion;
+  record["id"] = c.id;
+  record["label"] = c.label;
+  record["inputs"] = inputs_to_json(in);
+  record["status"] = "error";
+  record["error"] = nullptr;
+  record["error_stage"] = nullptr;
+  record["settings"] = nullptr;
+  record["plan"] = nullptr;
+  record["mission"] = nullptr;
+  Json timing;
+  timing["threads"] = ctx.threads;
+
+  std::string stage = "load";
+  try {
+    MissionArgs args;
+    args.scene = in.scene_path;
+    args.vehicle = in.vehicle_path;
+    if (in.planner) args.planner = std::string(planner::to_string(*in.planner));
+    if (in.heuristic) args.heuristic = std::string(planner::to_string(*in.heuristic));
+    if (in.neighbors) args.neighbors = std::string(planner::to_string(*in.neighbors));
+    args.alpha = in.alpha;
+    args.seed = in.seed.value_or(1);
+    args.threads = ctx.threads;
+    args.quiet = true;
+    Mission mission = load_mission(args);
+    if (in.max_step_m) mission.vehicle.limits.max_step_m = *in.max_step_m;
+    const planner::PlannerParams& p = mission.params;
+    record["settings"] = {
+        {"vehicle", mission.vehicle.name},
+        {"planner", std::string(planner::to_string(p.planner))},
+        {"alpha", p.alpha},
+        {"max_step_m", mission.vehicle.limits.max_step_m},
+        {"heuristic", std::string(planner::to_string(p.heuristic))},
+        {"neighbors", std::string(planner::to_string(p.neighbors))},
+        {"penalty", std::string(planner::to_string(p.penalty))},
+        {"heuristic_weight", p.heuristic_weight},
+    };
+    timing["load_s"] = seconds_since(t0);
+
+    stage = "plan";
+    sim::MissionPath path;
+    bool drive = false;
+    {
+      // The map lives only while planning: a worker holds one map or one simulation at a time.
+      const planner::PlanningMap map =
+          planner::PlanningMap::build(mission.world, map_options(mission, nullptr));
+      const planner::PlanResult r = planner::plan(map, mission.start_m, mission.goal_m,
+                                                  mission.vehicle.limits, mission.params);
+      const bool ok = r.status == planner::PlanStatus::kOk;
+      Json heights = Json::array();
+      for (const auto& climb : r.path.climbs) heights.push_back(climb.height_m);
+      record["status"] = std::string(planner::to_string(r.status));
+      record["plan"] = {
+          {"status", std::string(planner::to_string(r.status))},
+          {"planner", std::string(planner::to_string(r.planner))},
+          {"fell_back_to_grid", r.fell_back_to_grid},
+          {"path_length_m", ok ? Json(r.path.length_m) : Json()},
+          {"raw_length_m", ok ? Json(r.raw_length_m) : Json()},
+          {"climbs", ok ? Json(r.path.climbs.size()) : Json()},
+          {"max_climb_m", ok ? Json(r.path.max_step_m) : Json()},
+          {"climb_heights_m", ok ? heights : Json()},
+          {"cost", ok ? Json(r.cost) : Json()},
+          {"expanded", r.stats.expanded},
+          {"generated", r.stats.generated},
+          {"leaves", r.stats.leaves},
+          {"structure_bytes", r.stats.structure_bytes},
+          {"search_bytes", r.stats.search_bytes},
+          {"repaired_edges", r.stats.repaired_edges},
+          {"start_snapped_m", r.start.snapped_m},
+          {"goal_snapped_m", r.goal.snapped_m},
+      };
+      timing["voxelize_ms"] = map.voxelize_ms;
+      timing["octree_ms"] = map.octree_ms;
+      timing["footprint_ms"] = r.stats.footprint_ms;
+      timing["build_ms"] = r.stats.build_ms;
+      timing["search_ms"] = r.stats.search_ms;
+      timing["total_ms"] = r.stats.total_ms;
+      timing["drape_ms"] = r.stats.drape_ms;
+      if (ok && in.sim) {
+        path = sim::MissionPath::from_draped(r.path);
+        drive = true;
+      }
+    }
+
+    if (drive) {
+      stage = "sim";
+      sim::require_simulable(mission.vehicle);
+      const sim::SimParams params =
+          sim::parse_sim_params(mission.world.sim_yaml, mission.world.source);
+      const sim::MissionReport report =
+          sim::run_mission(mission.world, mission.vehicle, path, params);
+      Json m;
+      const nlohmann::json report_json = report_to_json(report);
+      for (const auto& [key, value] : report_json.items()) {
+        if (key == "wall_time_s" || key == "real_time_factor") continue;  // timing
+        m[key] = value;
+      }
+      std::size_t counts[4] = {0, 0, 0, 0};
+      for (const auto& v : report.climbs) ++counts[static_cast<int>(v.outcome)];
+      m["climbs_climbed"] = counts[static_cast<int>(sim::ClimbOutcome::kClimbed)];
+      m["climbs_failed"] = counts[static_cast<int>(sim::ClimbOutcome::kFailed)];
+      m["climbs_bypassed"] = counts[static_cast<int>(sim::ClimbOutcome::kBypassed)];
+      m["climbs_not_reached"] = counts[static_cast<int>(sim::ClimbOutcome::kNotReached)];
+      record["mission"] = m;
+      timing["sim_wall_s"] = report.wall_time_s;
+      timing["real_time_factor"] =
+          report.wall_time_s > 0 ? report.sim_time_s / report.wall_time_s : 0.0;
+    }
+  } catch (const std::exception& e) {  // InputError (a bad scene), bad_alloc, a library error
+    std::string msg = e.what();
+    // Paths as written in the sweep file, so the record is the same on every machine.
+    replace_all(msg, ctx.base_prefix, "");
+    if (dynamic_cast<const std::bad_alloc*>(&e)) msg = "out of memory";
+    record["status"] = "error";
+    record["error"] = msg;
+    record["error_stage"] = stage;
+  }
+  timing["case_wall_s"] = seconds_since(t0);
+  timing["peak_rss_bytes"] = std::max(peak_rss_bytes(), current_rss_bytes());
+  record["timing"] = timing;
+  return record;
+}
+
+fs::path case_path(const fs::path& dir, const std::string& id) {
+  return dir / "cases" / (id + ".json");
+}
+
+void check_out_dir(const fs::path& dir, const char* what) {
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
+    throw InputError(std::string(what) + " = '" + dir.string() +
+                     "': exists and is not a directory");
+  }
+}
+
+void make_dirs(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir / "cases", ec);
+  if (ec) throw InputError(dir.string() + ": cannot create directory (" + ec.message() + ")");
+}
+
+std::string rate_text(std::size_t cases, double seconds) {
+  char buf[64];
+  if (cases == 0 || !(seconds > 0.0)) return "-";
+  std::snprintf(buf, sizeof buf, "%.1f cases/min", 60.0 * double(cases) / seconds);
+  return buf;
+}
+
+Json without_timing(const Json& record) {
+  Json j = record;
+  j.erase("timing");
+  return j;
+}
+
+}  // namespace
+
+int run_sweep(const SweepRunArgs& args) {
+  const Clock::time_point t0 = Clock::now();
+  // Everything is checked before anything is written.
+  const SweepSpec spec = load_sweep_file(args.file);
+  const SweepShard shard = args.shard.empty() ? SweepShard{} : parse_shard(args.shard);
+  if (args.jobs < 0) throw InputError("--jobs = " + std::to_string(args.jobs) + ": must be >= 0");
+  const fs::path out(args.out);
+  check_out_dir(out, "-o");
+
+  const SweepIndex index = make_index(spec);
+  std::vector<const SweepCase*> selected;
+  for (const SweepCase& c : spec.cases) {
+    if (shard.contains(c.hash)) selected.push_back(&c);
+  }
+  make_dirs(out);
+  write_file_atomic(out / "sweep.json", index_to_json(index).dump(1) + "\n");
+
+  std::vector<const SweepCase*> pending;
+  std::size_t skipped = 0, corrupt = 0;
+  for (const SweepCase* c : selected) {
+    const fs::path p = case_path(out, c->id);
+    if (read_case_record(p, index.cases[c->index])) {
+      ++skipped;
+    } else {
+      std::error_code ec;
+      if (fs::exists(p, ec)) ++corrupt;
+      pending.push_back(c);
+    }
+  }
+
+  const int cores = resolve_threads(0);
+  const int workers = std::max(
+      1, std::min(resolve_threads(args.jobs), int(std::min<std::size_t>(pending.size(), 1024))));
+  RunContext ctx;
+  ctx.threads = std::max(1, cores / workers);
+  const std::string base = fs::path(spec.file).parent_path().string();
+  if (!base.empty()) ctx.base_prefix = base + "/";
+
+  std::printf("sweep    %s: %zu cases", spec.name.c_str(), spec.cases.size());
+  if (shard.n > 1) {
+    std::printf(", shard %llu/%llu holds %zu", static_cast<unsigned long long>(shard.k),
+                static_cast<unsigned long long>(shard.n), selected.size());
+  }
+  std::printf("; %zu done, %zu to run on %d worker%s%s\n", skipped, pending.size(), workers,
+              workers == 1 ? "" : "s", spec.sim ? " (plan + sim)" : " (plan only)");
+  std::fflush(stdout);
+
+  ProgressOptions po;
+  po.enabled = !args.quiet;
+  Progress progress(po);
+  const Clock::time_point run_t0 = Clock::now();
+  std::atomic<std::size_t> errors{0};
+  progress.begin("sweep", pending.size(), "cases");
+  parallel_for(pending.size(), workers, [&](std::size_t i) {
+    const SweepCase& c = *pending[i];
+    const Json record = run_case(c, ctx);
+    if (record.at("status") == "error") errors.fetch_add(1, std::memory_order_relaxed);
+    write_file_atomic(case_path(out, c.id), record.dump(1) + "\n");
+    progress.advance();
+  });
+  progress.end();
+  const double run_s = seconds_since(run_t0);
+
+  // Every case of the sweep with a result here (other shards' too, in a shared directory).
+  std::vector<CollectedCase> collected;
+  for (const IndexEntry& e : index.cases) {
+    if (auto r = read_case_record(case_path(out, e.id), e)) collected.push_back({&e, *r});
+  }
+  write_results(out, collected);
+
+  std::printf("ran      %zu, skipped %zu (already done)", pending.size(), skipped);
+  if (corrupt) std::printf(", %zu of them rerun (truncated or stale)", corrupt);
+  std::printf("; %zu error%s; %.1f s, %s\n", errors.load(), errors.load() == 1 ? "" : "s", run_s,
+              rate_text(pending.size(), run_s).c_str());
+  std::printf("results  %zu of %zu cases in %s (results.csv, results.jsonl)\n", collected.size(),
+              spec.cases.size(), out.string().c_str());
+  print_summary_table(collected);
+  std::printf("memory   peak RSS %s (the whole run, %d worker%s)\n",
+              format_bytes(double(std::max(peak_rss_bytes(), current_rss_bytes()))).c_str(),
+              workers, workers == 1 ? "" : "s");
+  std::printf("time     %.1f s wall\n", seconds_since(t0));
+  return kExitOk;
+}
+
+int merge_sweeps(const std::vector<std::string>& dirs, const std::string& out_text) {
+  if (dirs.empty()) throw InputError("sweep merge: give at least one sweep output directory");
+  const fs::path out(out_text);
+  check_out_dir(out, "-o");
+  std::vector<SweepIndex> indexes;
+  for (const std::string& d : dirs) indexes.push_back(read_index(d));
+  const Json first = index_to_json(indexes[0]);
+  for (std::size_t i = 1; i < dirs.size(); ++i) {
+    if (index_to_json(indexes[i]) != first) {
+      throw InputError(
+          (fs::path(dirs[i]) / "sweep.json").string() + ": sweep '" + indexes[i].name + "' (" +
+          std::to_string(indexes[i].cases.size()) + " cases) is not the sweep in " +
+          (fs::path(dirs[0]) / "sweep.json").string() + " ('" + indexes[0].name + "', " +
+          std::to_string(indexes[0].cases.size()) + " cases); merge only shards of one sweep");
+    }
+  }
+  const SweepIndex& index = indexes[0];
+
+  std::vector<CollectedCase> collected;
+  std::vector<fs::path> sources;
+  std::vector<const IndexEntry*> missing;
+  std::size_t conflicts = 0;
+  for (const IndexEntry& e : index.cases) {
+    std::optional<Json> found;
+    fs::path source;
+    for (const std::string& d : dirs) {
+      const fs::path p = case_path(d, e.id);
+      std::optional<Json> r = read_case_record(p, e);
+      if (!r) continue;
+      if (!found) {
+        found = std::move(r);
+        source = p;
+      } else if (without_timing(*r) != without_timing(*found)) {
+        std::error_code ec;
+        if (!fs::equivalent(p, source, ec)) {
+          std::fprintf(stderr, "warning: case %s (%s) differs between %s and %s; using the first\n",
+                       e.id.c_str(), e.label.c_str(), source.string().c_str(), p.string().c_str());
+          ++conflicts;
+        }
+      }
+    }
+    if (!found) {
+      missing.push_back(&e);
+      continue;
+    }
+    collected.push_back({&e, std::move(*found)});
+    sources.push_back(source);
+  }
+  if (!missing.empty()) {
+    std::string where;
+    for (const std::string& d : dirs) where += (where.empty() ? "" : ", ") + d;
+    throw InputError("sweep merge: " + std::to_string(missing.size()) + " of " +
+                     std::to_string(index.cases.size()) + " cases have no result in " + where +
+                     " (first: " + missing[0]->id + " " + missing[0]->label +
+                     "); run the shards that hold them first");
+  }
+
+  make_dirs(out);
+  write_file_atomic(out / "sweep.json", first.dump(1) + "\n");
+  std::size_t peak = 0;
+  for (std::size_t i = 0; i < collected.size(); ++i) {
+    const fs::path dest = case_path(out, collected[i].entry->id);
+    std::error_code ec;
+    if (!fs::equivalent(sources[i], dest, ec)) {
+      write_file_atomic(dest, collected[i].record.dump(1) + "\n");
+    }
+    const Json& t = collected[i].record["timing"];
+    if (t.is_object() && t.contains("peak_rss_bytes") && t["peak_rss_bytes"].is_number()) {
+      peak = std::max(peak, t["peak_rss_bytes"].get<std::size_t>());
+    }
+  }
+  write_results(out, collected);
+  std::printf("merge    %s: %zu cases from %zu director%s into %s (results.csv, results.jsonl)\n",
+              index.name.c_str(), collected.size(), dirs.size(), dirs.size() == 1 ? "y" : "ies",
+              out.string().c_str());
+  if (conflicts) std::printf("warning  %zu case(s) differ between directories\n", conflicts);
+  print_summary_table(collected);
+  std::printf("memory   peak RSS %s (the largest of the runs that made the cases)\n",
+              format_bytes(double(peak)).c_str());
+  return kExitOk;
+}
+
+Runner add_sweep_command(CLI::App& app) {
+  auto args = std::make_shared<SweepRunArgs>();
+  auto merge_dirs = std::make_shared<std::vector<std::string>>();
+  auto merge_out = std::make_shared<std::string>();
+  CLI::App* cmd = app.add_subcommand(
+      "sweep",
+      "Plan (and simulate) every combination of a sweep file's scenes, vehicles and planner "
+      "settings, in parallel and resumable; or merge shard outputs");
+  cmd->add_option("sweep_file", args->file, "Sweep file (YAML)");
+  cmd->add_option("-o,--out", args->out,
+                  "Output directory: cases/<id>.json, results.csv, results.jsonl, sweep.json");
+  cmd->add_option("--jobs", args->jobs, "Worker threads (default 0: all cores)")
+      ->check(CLI::Range(0, 1024));
+  cmd->add_option("--shard", args->shard,
+                  "K/N: run only the cases whose id hash % N == K (K from 0), for a cluster");
+  cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
+  CLI::App* merge = cmd->add_subcommand(
+      "merge", "Merge sweep output directories (shards of one sweep) into one, as a local run");
+  merge->add_option("dirs", *merge_dirs, "Sweep output directories")->required();
+  merge->add_option("-o,--out", *merge_out, "Output directory")->required();
+  cmd->require_subcommand(0, 1);
+  return [args, merge_dirs, merge_out, merge]() {
+    if (merge->parsed()) return merge_sweeps(*merge_dirs, *merge_out);
+    if (args->file.empty()) {
+      throw InputError(
+          "sweep: give a sweep file (groundstar sweep SWEEP.yaml -o DIR) or merge shard "
+          "outputs (groundstar sweep merge DIR... -o OUT)");
+    }
+    if (args->out.empty()) throw InputError("sweep " + args->file + ": -o DIR is required");
+    return run_sweep(*args);
+  };
+}
+
+}  // namespace groundstar::cli

@@ -1,0 +1,476 @@
+// The sweep file: parsing, checking, and expanding it into cases with stable ids.
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <set>
+#include <sstream>
+
+#include "groundstar/common/error.hpp"
+#include "groundstar/common/yaml_fields.hpp"
+#include "groundstar/sim/simulation.hpp"
+#include "groundstar/vehicles/vehicle.hpp"
+#include "groundstar/worlds/builtin_scenes.hpp"
+#include "sweep.hpp"
+#include "sweep_internal.hpp"
+
+namespace groundstar::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using sweep_detail::format_number;
+using yaml::Context;
+
+// Built-in scenes generated from the seed (worlds/builtin_scenes.hpp: "paper-s1, paper-s2 and
+// terrain-1km use options.seed; the others are fixed"). Only these are crossed with `seeds`.
+bool scene_uses_seed(const std::string& builtin) {
+  const std::string base = builtin.substr(0, builtin.find(':'));
+  return base == "paper-s1" || base == "paper-s2" || base == "terrain-1km";
+}
+
+std::string join(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& s : items) out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+
+std::string item_key(std::string_view key, std::size_t i) {
+  return std::string(key) + "[" + std::to_string(i) + "]";
+}
+
+// A list field: a sequence (or a single scalar, read as a list of one). Absent: nothing.
+std::optional<std::vector<YAML::Node>> get_list(const YAML::Node& node, const Context& ctx,
+                                                std::string_view key) {
+  const YAML::Node v = node[std::string(key)];
+  if (!v) return std::nullopt;
+  if (v.IsNull()) {
+    throw InputError(ctx.where(key) + " = (empty): expected a list of values (or leave it out)");
+  }
+  std::vector<YAML::Node> items;
+  if (v.IsScalar()) {
+    items.push_back(v);
+  } else if (v.IsSequence()) {
+    if (v.size() == 0) {
+      throw InputError(ctx.where(key) +
+                       " = []: empty list; give at least one value (or leave the field out)");
+    }
+    for (const auto& item : v) items.push_back(item);
+  } else {
+    throw InputError(ctx.where(key) + " = " + yaml::describe(v) + ": expected a list of values");
+  }
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (!items[i].IsScalar()) {
+      throw InputError(ctx.where(item_key(key, i)) + " = " + yaml::describe(items[i]) +
+                       ": expected a single value");
+    }
+  }
+  return items;
+}
+
+std::vector<YAML::Node> require_list(const YAML::Node& node, const Context& ctx,
+                                     std::string_view key) {
+  auto items = get_list(node, ctx, key);
+  if (!items) throw InputError(ctx.where(key) + ": missing required field");
+  return *items;
+}
+
+double get_number(const YAML::Node& item, const Context& ctx, const std::string& key) {
+  double d = 0.0;
+  if (!YAML::convert<double>::decode(item, d)) {
+    throw InputError(ctx.where(key) + " = " + yaml::describe(item) + ": expected a number");
+  }
+  if (!std::isfinite(d)) {
+    throw InputError(ctx.where(key) + " = " + yaml::describe(item) + ": not finite");
+  }
+  return d == 0.0 ? 0.0 : d;  // -0 is 0
+}
+
+// Throws for the second of two equal values: "field 'planner.alpha[2]' = '1.0': the same
+// value as planner.alpha[0]".
+template <class T>
+void check_unique(const std::vector<T>& values, const std::vector<YAML::Node>& items,
+                  const Context& ctx, std::string_view key) {
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (values[i] == values[j]) {
+        const std::string first =
+            ctx.path.empty() ? item_key(key, j) : ctx.path + "." + item_key(key, j);
+        throw InputError(ctx.where(item_key(key, i)) + " = " + yaml::describe(items[i]) +
+                         ": duplicate of " + first + "; each value may appear once");
+      }
+    }
+  }
+}
+
+fs::path relative_to(const fs::path& sweep_file, const std::string& p) {
+  const fs::path path(p);
+  return path.is_absolute() ? path : sweep_file.parent_path() / path;
+}
+
+std::string why_not_a_file(const fs::path& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) return "it is a directory";
+  if (fs::exists(path, ec)) return "not a regular file";
+  return "no such file";
+}
+
+struct SceneEntry {
+  std::string written, path;
+  bool seeded = false;
+};
+
+std::vector<SceneEntry> parse_scenes(const YAML::Node& root, const Context& ctx) {
+  const std::vector<YAML::Node> items = require_list(root, ctx, "scenes");
+  std::vector<SceneEntry> scenes;
+  std::vector<std::string> identity;  // the built-in name, or the file's canonical path
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const std::string key = item_key("scenes", i);
+    const std::string s = items[i].Scalar();
+    const std::string where = ctx.where(key) + " = '" + s + "'";
+    if (s.empty()) throw InputError(where + ": expected a scene name or file");
+    SceneEntry e;
+    e.written = s;
+    if (worlds::is_builtin_scene(s)) {
+      e.path = s;
+      e.seeded = scene_uses_seed(s);
+      // Checks a parameter ("step:abc", "yard:2"); parameterised built-ins are small.
+      if (s.find(':') != std::string::npos) {
+        try {
+          (void)worlds::builtin_scene(s);
+        } catch (const InputError& err) {
+          throw InputError(where + ": " + err.what());
+        }
+      }
+      identity.push_back(s);
+    } else {
+      const fs::path path = relative_to(ctx.file, s);
+      std::error_code ec;
+      if (!fs::is_regular_file(path, ec)) {
+        const bool bare = fs::path(s).extension().empty() && s.find('/') == std::string::npos;
+        throw InputError(
+            where + ": " +
+            (bare
+                 ? "unknown scene: not a built-in (" + join(worlds::builtin_scene_names()) +
+                       ") and no such file (" + path.string() + ")"
+                 : "cannot open scene file (" + why_not_a_file(path) + ": " + path.string() + ")"));
+      }
+      std::string ext = path.extension().string();
+      for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+      if (ext != ".yaml" && ext != ".yml") {
+        // A bare mesh has neither start nor goal, and a sweep has no --start/--goal.
+        throw InputError(where +
+                         ": a mesh file has no start and goal; wrap it in a scene file "
+                         "(meshes: [{file: " +
+                         fs::path(s).filename().string() + "}], start_m, goal_m)");
+      }
+      e.path = path.string();
+      identity.push_back(fs::weakly_canonical(path, ec).string());
+    }
+    scenes.push_back(e);
+  }
+  check_unique(identity, items, ctx, "scenes");
+  return scenes;
+}
+
+struct VehicleEntry {
+  std::string written, path;
+};
+
+std::vector<VehicleEntry> parse_vehicles(const YAML::Node& root, const Context& ctx, bool sim) {
+  const auto items = get_list(root, ctx, "vehicles");
+  if (!items) return {VehicleEntry{}};  // the scene's vehicle
+  const std::vector<std::string> builtins = vehicles::builtin_vehicle_names();
+  std::vector<VehicleEntry> out;
+  std::vector<std::string> identity;
+  for (std::size_t i = 0; i < items->size(); ++i) {
+    const std::string key = item_key("vehicles", i);
+    const std::string s = (*items)[i].Scalar();
+    const std::string where = ctx.where(key) + " = '" + s + "'";
+    VehicleEntry e;
+    e.written = s;
+    vehicles::VehicleSpec spec;
+    try {
+      if (std::find(builtins.begin(), builtins.end(), s) != builtins.end()) {
+        e.path = s;
+        spec = vehicles::builtin_vehicle(s);
+        identity.push_back(s);
+      } else {
+        const fs::path path = relative_to(ctx.file, s);
+        std::error_code ec;
+        if (s.empty() || !fs::is_regular_file(path, ec)) {
+          throw InputError("unknown vehicle: not a built-in (" + join(builtins) + ") and " +
+                           why_not_a_file(path) + " (" + path.string() + ")");
+        }
+        e.path = path.string();
+        spec = vehicles::load_vehicle_file(path);
+        identity.push_back(fs::weakly_canonical(path, ec).string());
+      }
+      if (sim) sim::require_simulable(spec);
+    } catch (const InputError& err) {
+      throw InputError(where + ": " + err.what());
+    }
+    out.push_back(e);
+  }
+  check_unique(identity, *items, ctx, "vehicles");
+  return out;
+}
+
+std::vector<std::uint64_t> parse_seeds(const YAML::Node& root, const Context& ctx) {
+  const auto items = get_list(root, ctx, "seeds");
+  if (!items) return {1};
+  std::vector<std::uint64_t> seeds;
+  for (std::size_t i = 0; i < items->size(); ++i) {
+    const std::string s = (*items)[i].Scalar();
+    // As --seed: a whole number from 0 to 10^19, no sign, no wrap-around.
+    if (s.empty() || s.size() > 19 || s.find_first_not_of("0123456789") != std::string::npos) {
+      throw InputError(ctx.where(item_key("seeds", i)) + " = '" + s +
+                       "': expected a whole number from 0 to 10^19");
+    }
+    seeds.push_back(std::stoull(s));
+  }
+  check_unique(seeds, *items, ctx, "seeds");
+  return seeds;
+}
+
+// An optional list of planner values; {nullopt} when the field is absent (the default).
+template <class T>
+std::vector<std::optional<T>> parse_planner_list(
+    const YAML::Node& node, const Context& ctx, std::string_view key,
+    const std::function<T(const YAML::Node&, const std::string& where_key)>& parse) {
+  if (!node) return {std::nullopt};
+  const auto items = get_list(node, ctx, key);
+  if (!items) return {std::nullopt};
+  std::vector<T> values;
+  for (std::size_t i = 0; i < items->size(); ++i) {
+    values.push_back(parse((*items)[i], item_key(key, i)));
+  }
+  check_unique(values, *items, ctx, key);
+  return std::vector<std::optional<T>>(values.begin(), values.end());
+}
+
+std::string canonical_string(const SweepCaseInputs& in) {
+  std::ostringstream os;
+  os << "groundstar.sweep.case v1\n";
+  os << "scene=" << in.scene << "\n";
+  os << "seed=" << (in.seed ? std::to_string(*in.seed) : "") << "\n";
+  os << "vehicle=" << in.vehicle << "\n";
+  os << "sim=" << (in.sim ? "true" : "false") << "\n";
+  os << "planner=" << (in.planner ? std::string(planner::to_string(*in.planner)) : "") << "\n";
+  os << "alpha=" << (in.alpha ? format_number(*in.alpha) : "") << "\n";
+  os << "max_step_m=" << (in.max_step_m ? format_number(*in.max_step_m) : "") << "\n";
+  os << "heuristic=" << (in.heuristic ? std::string(planner::to_string(*in.heuristic)) : "")
+     << "\n";
+  os << "neighbors=" << (in.neighbors ? std::string(planner::to_string(*in.neighbors)) : "")
+     << "\n";
+  return os.str();
+}
+
+std::string make_label(const SweepCaseInputs& in) {
+  std::string s = in.scene;
+  if (in.seed) s += " seed=" + std::to_string(*in.seed);
+  if (!in.vehicle.empty()) s += " " + in.vehicle;
+  if (in.planner) s += " " + std::string(planner::to_string(*in.planner));
+  if (in.alpha) s += " alpha=" + format_number(*in.alpha);
+  if (in.max_step_m) s += " max_step=" + format_number(*in.max_step_m);
+  if (in.heuristic) s += " " + std::string(planner::to_string(*in.heuristic));
+  if (in.neighbors) s += " " + std::string(planner::to_string(*in.neighbors));
+  return s;
+}
+
+// FNV-1a alone leaves the low bits poorly mixed for strings that differ in a few characters
+// near the end (the cases of one sweep), so shards by `hash % N` were uneven (14/26/32/18 of 90
+// for N = 4); MurmurHash3's 64-bit finaliser spreads every input bit over the whole word.
+std::uint64_t case_hash(std::string_view canonical) {
+  std::uint64_t h = fnv1a64(canonical);
+  h ^= h >> 33;
+  h *= 0xff51afd7ed558ccdull;
+  h ^= h >> 33;
+  h *= 0xc4ceb9fe1a85ec53ull;
+  h ^= h >> 33;
+  return h;
+}
+
+std::string hex16(std::uint64_t h) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+}  // namespace
+
+std::uint64_t fnv1a64(std::string_view text) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (const char c : text) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
+SweepShard parse_shard(const std::string& text) {
+  const auto bad = [&](const std::string& why) {
+    return InputError("--shard = '" + text + "': " + why);
+  };
+  const std::size_t slash = text.find('/');
+  const auto whole = [&](const std::string& s) {
+    if (s.empty() || s.size() > 7 || s.find_first_not_of("0123456789") != std::string::npos) {
+      throw bad("expected K/N with whole numbers 0 <= K < N <= 1000000");
+    }
+    return std::stoull(s);
+  };
+  if (slash == std::string::npos) throw bad("expected K/N, e.g. 0/4");
+  SweepShard s;
+  s.k = whole(text.substr(0, slash));
+  s.n = whole(text.substr(slash + 1));
+  if (s.n < 1 || s.n > 1'000'000) throw bad("N must be in 1..1000000");
+  if (s.k >= s.n) throw bad("K must be in 0..N-1 (shards are numbered from 0)");
+  return s;
+}
+
+SweepSpec load_sweep_file(const std::string& file) {
+  const YAML::Node root = yaml::load_file(file);
+  const Context ctx{file, ""};
+  yaml::require_keys(root, ctx, {"sweep", "scenes", "vehicles", "seeds", "planner", "sim"});
+  SweepSpec spec;
+  spec.file = file;
+  spec.name = yaml::get_string(root, ctx, "sweep", fs::path(file).stem().string());
+  if (spec.name.empty()) throw InputError(ctx.where("sweep") + " = '': expected a name");
+  spec.sim = yaml::get_bool(root, ctx, "sim", true);
+
+  const std::vector<SceneEntry> scenes = parse_scenes(root, ctx);
+  const std::vector<std::uint64_t> seeds = parse_seeds(root, ctx);
+  const std::vector<VehicleEntry> vehicle_list = parse_vehicles(root, ctx, spec.sim);
+
+  const YAML::Node pnode = root["planner"];
+  const Context pctx = ctx.child("planner");
+  if (pnode) {
+    if (pnode.IsNull()) {
+      throw InputError(ctx.where("planner") + " = (empty): expected a mapping (or leave it out)");
+    }
+    yaml::require_keys(pnode, pctx, {"planner", "alpha", "max_step_m", "heuristic", "neighbors"});
+  }
+  const auto text = [](const YAML::Node& n) { return n.Scalar(); };
+  const auto planners = parse_planner_list<planner::PlannerKind>(
+      pnode, pctx, "planner", [&](const YAML::Node& n, const std::string& k) {
+        return planner::parse_planner_kind(text(n), pctx.where(k));
+      });
+  const auto alphas = parse_planner_list<double>(
+      pnode, pctx, "alpha", [&](const YAML::Node& n, const std::string& k) {
+        const double a = get_number(n, pctx, k);
+        if (!(a >= 0.0)) {
+          throw InputError(pctx.where(k) + " = " + yaml::describe(n) + ": must be >= 0");
+        }
+        if (a > planner::kMaxAlpha) {
+          throw InputError(pctx.where(k) + " = " + yaml::describe(n) + ": must be at most " +
+                           format_number(planner::kMaxAlpha));
+        }
+        return a;
+      });
+  const auto steps = parse_planner_list<double>(
+      pnode, pctx, "max_step_m", [&](const YAML::Node& n, const std::string& k) {
+        const double m = get_number(n, pctx, k);
+        if (!(m > 0.0)) {
+          throw InputError(pctx.where(k) + " = " + yaml::describe(n) + ": must be > 0");
+        }
+        return m;
+      });
+  const auto heuristics = parse_planner_list<planner::Heuristic>(
+      pnode, pctx, "heuristic", [&](const YAML::Node& n, const std::string& k) {
+        return planner::parse_heuristic(text(n), pctx.where(k));
+      });
+  const auto neighbors = parse_planner_list<planner::NeighborMode>(
+      pnode, pctx, "neighbors", [&](const YAML::Node& n, const std::string& k) {
+        return planner::parse_neighbors(text(n), pctx.where(k));
+      });
+
+  // The cross product, in a fixed order: scene, seed, vehicle, planner, heuristic, neighbors,
+  // max_step_m, alpha (the last varies fastest).
+  double count = 0.0;
+  for (const auto& s : scenes) {
+    count += double(s.seeded ? seeds.size() : 1) * double(vehicle_list.size()) *
+             double(planners.size() * heuristics.size() * neighbors.size()) *
+             double(steps.size() * alphas.size());
+  }
+  if (count > double(kMaxSweepCases)) {
+    throw InputError(file + ": the sweep crosses to " + format_number(count) + " cases; at most " +
+                     std::to_string(kMaxSweepCases) + " are allowed");
+  }
+  std::set<std::uint64_t> hashes;
+  for (const auto& s : scenes) {
+    const std::vector<std::optional<std::uint64_t>> scene_seeds =
+        s.seeded ? std::vector<std::optional<std::uint64_t>>(seeds.begin(), seeds.end())
+                 : std::vector<std::optional<std::uint64_t>>{std::nullopt};
+    for (const auto& seed : scene_seeds) {
+      for (const auto& v : vehicle_list) {
+        for (const auto& pk : planners) {
+          for (const auto& h : heuristics) {
+            for (const auto& nb : neighbors) {
+              for (const auto& st : steps) {
+                for (const auto& a : alphas) {
+                  SweepCase c;
+                  c.index = spec.cases.size();
+                  SweepCaseInputs& in = c.inputs;
+                  in.scene = s.written;
+                  in.scene_path = s.path;
+                  in.seed = seed;
+                  in.vehicle = v.written;
+                  in.vehicle_path = v.path;
+                  in.planner = pk;
+                  in.alpha = a;
+                  in.max_step_m = st;
+                  in.heuristic = h;
+                  in.neighbors = nb;
+                  in.sim = spec.sim;
+                  c.canonical = canonical_string(in);
+                  c.hash = case_hash(c.canonical);
+                  c.id = hex16(c.hash);
+                  c.label = make_label(in);
+                  if (!hashes.insert(c.hash).second) {
+                    throw InputError(file + ": two cases hash to the same id " + c.id +
+                                     " (the second: " + c.label + ")");
+                  }
+                  spec.cases.push_back(std::move(c));
+                }
+              }
+            }
+          }
+        }
+      }
+    }
+  }
+  return spec;
+}
+
+namespace sweep_detail {
+
+std::string format_number(double v) {
+  if (v == 0.0) return "0";
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+Json inputs_to_json(const SweepCaseInputs& in) {
+  const auto opt = [](const auto& o, auto f) -> Json { return o ? Json(f(*o)) : Json(); };
+  const auto name = [](auto e) { return std::string(planner::to_string(e)); };
+  const auto same = [](auto x) { return x; };
+  Json j;
+  j["scene"] = in.scene;
+  j["seed"] = opt(in.seed, same);
+  j["vehicle"] = in.vehicle.empty() ? Json() : Json(in.vehicle);
+  j["sim"] = in.sim;
+  j["planner"] = opt(in.planner, name);
+  j["alpha"] = opt(in.alpha, same);
+  j["max_step_m"] = opt(in.max_step_m, same);
+  j["heuristic"] = opt(in.heuristic, name);
+  j["neighbors"] = opt(in.neighbors, name);
+  return j;
+}
+
+}  // namespace sweep_detail
+}  // namespace groundstar::cli

@@ -1,0 +1,326 @@
+// `groundstar sweep`: cases, results, sharding + merge, resume, bad sweep files, determinism.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "support/cli.hpp"
+#include "support/test_util.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+using Output = ::groundstar::testing::CliOutput;
+constexpr auto& run = ::groundstar::testing::run_cli;
+
+using Sweep = ::groundstar::testing::TempDirTest;
+
+const std::string kData = std::string(GS_TEST_DATA_DIR) + "/sweeps/";
+const std::string kTiny = kData + "tiny.yaml";  // 6 plan-only cases
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+std::vector<nlohmann::json> read_jsonl(const fs::path& p) {
+  std::vector<nlohmann::json> rows;
+  std::ifstream in(p);
+  for (std::string line; std::getline(in, line);) rows.push_back(nlohmann::json::parse(line));
+  return rows;
+}
+
+std::set<std::string> case_files(const fs::path& dir) {
+  std::set<std::string> names;
+  if (!fs::exists(dir / "cases")) return names;
+  for (const auto& e : fs::directory_iterator(dir / "cases")) {
+    names.insert(e.path().filename().string());
+  }
+  return names;
+}
+
+// "2of7" (a helper: GCC 12 warns falsely about `"literal" + std::string` in loops).
+std::string shard_name(int k, int n) {
+  return std::to_string(k).append("of").append(std::to_string(n));
+}
+
+TEST_F(Sweep, RunsEveryCaseAndWritesOneRowPerCaseInOrder) {
+  const fs::path out = dir_ / "out";
+  const Output r = run("sweep " + kTiny + " -o " + out.string() + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("ran      6, skipped 0"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("success"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("peak RSS"), std::string::npos) << r.out;
+  EXPECT_EQ(case_files(out).size(), 6u);
+
+  const auto rows = read_jsonl(out / "results.jsonl");
+  ASSERT_EQ(rows.size(), 6u);
+  std::set<std::string> ids;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& row = rows[i];
+    EXPECT_EQ(row["index"], i);
+    const std::string id = row["id"];
+    EXPECT_EQ(id.size(), 16u);
+    EXPECT_EQ(id.find_first_not_of("0123456789abcdef"), std::string::npos) << id;
+    ids.insert(id);
+    EXPECT_FALSE(row.contains("timing")) << "timing must stay out of the deterministic rows";
+    EXPECT_TRUE(fs::exists(out / "cases" / (id + ".json")));
+    for (const char* key : {"label", "inputs", "status", "settings", "plan", "mission"}) {
+      EXPECT_TRUE(row.contains(key)) << key;
+    }
+  }
+  EXPECT_EQ(ids.size(), 6u);
+  // The fixed order: scenes outer, alpha innermost.
+  EXPECT_EQ(rows[0]["inputs"]["scene"], "step:0.05");
+  EXPECT_EQ(rows[0]["inputs"]["alpha"], 0.0);
+  EXPECT_EQ(rows[2]["inputs"]["alpha"], 5.0);
+  EXPECT_EQ(rows[3]["inputs"]["scene"], "step:0.1");
+  // ugv-small climbs 5 cm, not 10 cm (its limit is 0.084 m).
+  EXPECT_EQ(rows[0]["status"], "ok");
+  EXPECT_GT(rows[0]["plan"]["path_length_m"].get<double>(), 3.0);
+  EXPECT_EQ(rows[0]["plan"]["climbs"], 1);
+  EXPECT_EQ(rows[3]["status"], "no_path");
+  EXPECT_TRUE(rows[0]["mission"].is_null());  // plan only
+
+  // Ids are a hash of the inputs alone, the same on every run and machine: FNV-1a 64 of
+  // "groundstar.sweep.case v1\nscene=step:0.05\nseed=\nvehicle=ugv-small\nsim=false\n
+  // planner=\nalpha=0\nmax_step_m=\nheuristic=\nneighbors=\n", then MurmurHash3's finaliser.
+  EXPECT_EQ(rows[0]["id"], "0212d11f1a1693f8") << rows[0].dump();
+  EXPECT_EQ(rows[0]["label"], "step:0.05 ugv-small alpha=0");
+
+  // The case file keeps the timings, apart.
+  std::ifstream in(out / "cases" / (rows[0]["id"].get<std::string>() + ".json"));
+  const auto rec = nlohmann::json::parse(in);
+  EXPECT_EQ(rec["format"], "groundstar.sweep.case");
+  for (const char* key : {"search_ms", "build_ms", "case_wall_s", "peak_rss_bytes"}) {
+    EXPECT_TRUE(rec["timing"].contains(key)) << key;
+  }
+
+  const std::string csv = read(out / "results.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 7);  // header + 6 rows
+  EXPECT_EQ(csv.rfind("index,id,label,scene,seed,vehicle,planner,alpha,max_step_m", 0), 0u) << csv;
+}
+
+TEST_F(Sweep, ShardsCoverEveryCaseExactlyOnceAndMergeEqualsTheLocalRun) {
+  const fs::path local = dir_ / "local";
+  ASSERT_EQ(run("sweep " + kTiny + " -o " + local.string() + " -q").code, 0);
+  const std::set<std::string> all = case_files(local);
+  ASSERT_EQ(all.size(), 6u);
+  const std::string jsonl = read(local / "results.jsonl");
+  const std::string csv = read(local / "results.csv");
+  for (int n = 1; n <= 7; ++n) {
+    std::string dirs;
+    std::multiset<std::string> seen;
+    for (int k = 0; k < n; ++k) {
+      const fs::path d = dir_ / ("shard" + shard_name(k, n));
+      const std::string shard = std::to_string(k).append("/").append(std::to_string(n));
+      const Output r = run("sweep " + kTiny + " -o " + d.string() + " --shard " + shard + " -q");
+      ASSERT_EQ(r.code, 0) << shard << "\n" << r.out;
+      for (const auto& f : case_files(d)) seen.insert(f);
+      dirs.append(" ").append(d.string());
+    }
+    // Every case ran in exactly one shard.
+    EXPECT_EQ(seen.size(), all.size()) << "N = " << n;
+    EXPECT_EQ(std::set<std::string>(seen.begin(), seen.end()), all) << "N = " << n;
+    const fs::path merged = dir_ / ("merged" + std::to_string(n));
+    const Output m = run("sweep merge" + dirs + " -o " + merged.string());
+    ASSERT_EQ(m.code, 0) << m.out;
+    EXPECT_EQ(read(merged / "results.jsonl"), jsonl) << "N = " << n;
+    EXPECT_EQ(read(merged / "results.csv"), csv) << "N = " << n;
+    EXPECT_EQ(case_files(merged), all);
+  }
+}
+
+TEST_F(Sweep, ResumeSkipsFinishedCasesAndRerunsATruncatedOne) {
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(run("sweep " + kTiny + " -o " + out.string() + " -q").code, 0);
+  const std::string jsonl = read(out / "results.jsonl");
+
+  const Output again = run("sweep " + kTiny + " -o " + out.string() + " -q");
+  ASSERT_EQ(again.code, 0) << again.out;
+  EXPECT_NE(again.out.find("ran      0, skipped 6"), std::string::npos) << again.out;
+  EXPECT_EQ(read(out / "results.jsonl"), jsonl);
+
+  // Cut one result in half and empty another: both run again, the rest are kept.
+  const auto rows = read_jsonl(out / "results.jsonl");
+  const fs::path cut = out / "cases" / (rows[1]["id"].get<std::string>() + ".json");
+  const fs::path empty = out / "cases" / (rows[4]["id"].get<std::string>() + ".json");
+  const std::string text = read(cut);
+  std::ofstream(cut, std::ios::binary | std::ios::trunc) << text.substr(0, text.size() / 2);
+  std::ofstream(empty, std::ios::binary | std::ios::trunc);
+  const Output fixed = run("sweep " + kTiny + " -o " + out.string() + " -q");
+  ASSERT_EQ(fixed.code, 0) << fixed.out;
+  EXPECT_NE(fixed.out.find("ran      2, skipped 4"), std::string::npos) << fixed.out;
+  EXPECT_NE(fixed.out.find("2 of them rerun"), std::string::npos) << fixed.out;
+  EXPECT_EQ(read(out / "results.jsonl"), jsonl);
+  EXPECT_TRUE(nlohmann::json::accept(read(cut)));
+
+  // A sweep with one more alpha reuses the six cases it shares (ids depend on inputs only).
+  const fs::path more = write("more.yaml", R"(
+sweep: tiny
+scenes: [step:0.05, step:0.1]
+vehicles: [ugv-small]
+planner:
+  alpha: [0, 1, 2, 5]
+sim: false
+)");
+  const Output grown = run("sweep " + more.string() + " -o " + out.string() + " -q");
+  ASSERT_EQ(grown.code, 0) << grown.out;
+  EXPECT_NE(grown.out.find("ran      2, skipped 6"), std::string::npos) << grown.out;
+  EXPECT_EQ(read_jsonl(out / "results.jsonl").size(), 8u);
+}
+
+TEST_F(Sweep, JobsNeverChangeTheResults) {
+  const std::string file = kData + "sim-tiny.yaml";  // plan + sim, 4 cases
+  const fs::path a = dir_ / "jobs1", b = dir_ / "jobs2";
+  const Output r1 = run("sweep " + file + " -o " + a.string() + " --jobs 1 -q");
+  const Output r2 = run("sweep " + file + " -o " + b.string() + " --jobs 2 -q");
+  ASSERT_EQ(r1.code, 0) << r1.out;
+  ASSERT_EQ(r2.code, 0) << r2.out;
+  EXPECT_NE(r2.out.find("2 workers"), std::string::npos) << r2.out;
+  const std::string jsonl = read(a / "results.jsonl");
+  EXPECT_EQ(read(b / "results.jsonl"), jsonl);
+  EXPECT_EQ(read(b / "results.csv"), read(a / "results.csv"));
+  const auto rows = read_jsonl(a / "results.jsonl");
+  ASSERT_EQ(rows.size(), 4u);
+  for (const auto& row : rows) {
+    ASSERT_EQ(row["status"], "ok") << row.dump();
+    ASSERT_TRUE(row["mission"].is_object()) << row.dump();
+    EXPECT_EQ(row["mission"]["outcome"], "reached") << row.dump();
+    EXPECT_EQ(row["mission"]["climbs_climbed"], 1) << row.dump();
+    EXPECT_EQ(row["mission"]["climbs_failed"], 0) << row.dump();
+    EXPECT_GT(row["mission"]["sim_time_s"].get<double>(), 1.0);
+    EXPECT_FALSE(row["mission"].contains("wall_time_s"));  // timing, kept in the case file
+    EXPECT_NEAR(row["settings"]["max_step_m"].get<double>(),
+                row["inputs"]["max_step_m"].get<double>(), 0.0);
+  }
+  // Per (alpha, max_step_m): four groups, each one case, all reached.
+  EXPECT_NE(r1.out.find("100.0%"), std::string::npos) << r1.out;
+  EXPECT_NE(r1.out.find("0 of 1"), std::string::npos) << r1.out;
+}
+
+TEST_F(Sweep, ASceneThatFailsAtRunTimeIsAnErrorRowNotAFailedSweep) {
+  const fs::path out = dir_ / "out";
+  const Output r = run("sweep " + kData + "with-errors.yaml -o " + out.string() + " -q");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("1 error"), std::string::npos) << r.out;
+  const auto rows = read_jsonl(out / "results.jsonl");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0]["status"], "ok");
+  EXPECT_EQ(rows[1]["status"], "error");
+  EXPECT_EQ(rows[1]["error_stage"], "load");
+  // The path as the sweep file gives it (no machine-specific directory), field and value.
+  EXPECT_EQ(rows[1]["error"], "broken-scene.yaml: field 'map.resolution_m' = -2: must be > 0")
+      << rows[1].dump();
+  EXPECT_NE(r.out.find("map.resolution_m"), std::string::npos) << r.out;
+}
+
+struct BadSweep {
+  const char* name;
+  const char* yaml;
+  const char* message;  // a piece of the one-line error
+};
+
+class SweepBadFile : public ::groundstar::testing::TempDirTest,
+                     public ::testing::WithParamInterface<BadSweep> {};
+
+TEST_P(SweepBadFile, ExitsOneNamingTheFieldBeforeAnyCaseRuns) {
+  const fs::path file = write("bad.yaml", GetParam().yaml);
+  const fs::path out = dir_ / "out";
+  const Output r = run("sweep " + file.string() + " -o " + out.string());
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find(GetParam().message), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("bad.yaml"), std::string::npos) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << "one line:\n" << r.out;
+  EXPECT_EQ(r.out.rfind("error: ", 0), 0u) << r.out;
+  EXPECT_FALSE(fs::exists(out)) << "wrote output for a bad sweep file";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Sweep, SweepBadFile,
+    ::testing::Values(
+        BadSweep{"UnknownScene", "scenes: [step:0.05, yrd]\n", "field 'scenes[1]' = 'yrd'"},
+        BadSweep{"MissingSceneFile", "scenes: [nowhere/scene.yaml]\n",
+                 "field 'scenes[0]' = 'nowhere/scene.yaml': cannot open scene file"},
+        BadSweep{"BadBuiltinParameter", "scenes: ['step:abc']\n", "field 'scenes[0]' = 'step:abc'"},
+        BadSweep{"EmptyScenes", "scenes: []\n", "field 'scenes' = []: empty list"},
+        BadSweep{"NoScenes", "sweep: x\n", "field 'scenes': missing required field"},
+        BadSweep{"EmptyAlphas", "scenes: [yard]\nplanner: {alpha: []}\n",
+                 "field 'planner.alpha' = []: empty list"},
+        BadSweep{"NegativeAlpha", "scenes: [yard]\nplanner: {alpha: [0, -1]}\n",
+                 "field 'planner.alpha[1]' = '-1': must be >= 0"},
+        BadSweep{"ZeroStep", "scenes: [yard]\nplanner: {max_step_m: [0.06, 0]}\n",
+                 "field 'planner.max_step_m[1]' = '0': must be > 0"},
+        BadSweep{"NotANumber", "scenes: [yard]\nplanner: {alpha: [one]}\n",
+                 "field 'planner.alpha[0]' = 'one': expected a number"},
+        BadSweep{"UnknownKey", "scenes: [yard]\nrepeats: 3\n", "field 'repeats': unknown field"},
+        BadSweep{"UnknownPlannerKey", "scenes: [yard]\nplanner: {alfa: [1]}\n",
+                 "field 'planner.alfa': unknown field"},
+        BadSweep{"UnknownVehicle", "scenes: [yard]\nvehicles: [ugv-small, ugv-huge]\n",
+                 "field 'vehicles[1]' = 'ugv-huge': unknown vehicle"},
+        BadSweep{"LeggedVehicleWithSim", "scenes: [yard]\nvehicles: [paper-robot]\n",
+                 "field 'vehicles[0]' = 'paper-robot'"},
+        BadSweep{"DuplicateAlpha", "scenes: [yard]\nplanner: {alpha: [1, 1.0]}\n",
+                 "field 'planner.alpha[1]' = '1.0': duplicate of planner.alpha[0]"},
+        BadSweep{"DuplicateScene", "scenes: [yard, step:0.05, yard]\n",
+                 "field 'scenes[2]' = 'yard': duplicate of scenes[0]"},
+        BadSweep{"BadHeuristic", "scenes: [yard]\nplanner: {heuristic: [euclid]}\n",
+                 "field 'planner.heuristic[0]' = 'euclid'"},
+        BadSweep{"BadPlanner", "scenes: [yard]\nplanner: {planner: [astar]}\n",
+                 "field 'planner.planner[0]' = 'astar'"},
+        BadSweep{"NegativeSeed", "scenes: [paper-s1]\nseeds: [-1]\n", "field 'seeds[0]' = '-1'"},
+        BadSweep{"BadSim", "scenes: [yard]\nsim: maybe\n", "field 'sim' = 'maybe'"},
+        BadSweep{"NestedList", "scenes: [[yard]]\n", "field 'scenes[0]'"},
+        BadSweep{"Syntax", "scenes: [yard\n", "YAML syntax error"}),
+    [](const ::testing::TestParamInfo<BadSweep>& p) { return std::string(p.param.name); });
+
+TEST_F(Sweep, RefusesABareMeshFileItHasNoStartOrGoal) {
+  const fs::path file = write(
+      "mesh.yaml", "scenes: [" + std::string(GS_EXAMPLES_DIR) + "/meshes/crate.obj]\nsim: false\n");
+  const Output r = run("sweep " + file.string() + " -o " + (dir_ / "out").string());
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("field 'scenes[0]'"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("wrap it in a scene file"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+TEST_F(Sweep, RefusesBadShardsAndIncompleteOrMixedMerges) {
+  for (const char* bad : {"2/2", "1/0", "a/b", "3", "-1/2"}) {
+    const fs::path out = dir_ / "never";
+    const Output r = run("sweep " + kTiny + " -o " + out.string() + " --shard " + bad);
+    EXPECT_EQ(r.code, 1) << bad << "\n" << r.out;
+    EXPECT_NE(r.out.find("--shard"), std::string::npos) << r.out;
+    EXPECT_FALSE(fs::exists(out)) << bad;
+  }
+  const fs::path half = dir_ / "half";
+  ASSERT_EQ(run("sweep " + kTiny + " -o " + half.string() + " --shard 0/2 -q").code, 0);
+  const Output partial = run("sweep merge " + half.string() + " -o " + (dir_ / "m").string());
+  EXPECT_EQ(partial.code, 1) << partial.out;
+  EXPECT_NE(partial.out.find("have no result"), std::string::npos) << partial.out;
+  EXPECT_FALSE(fs::exists(dir_ / "m"));
+
+  const fs::path other = dir_ / "other";
+  ASSERT_EQ(run("sweep " + kData + "with-errors.yaml -o " + other.string() + " -q").code, 0);
+  const Output mixed =
+      run("sweep merge " + half.string() + " " + other.string() + " -o " + (dir_ / "m").string());
+  EXPECT_EQ(mixed.code, 1) << mixed.out;
+  EXPECT_NE(mixed.out.find("merge only shards of one sweep"), std::string::npos) << mixed.out;
+
+  const Output none =
+      run("sweep merge " + (dir_ / "nothing").string() + " -o " + (dir_ / "m").string());
+  EXPECT_EQ(none.code, 1) << none.out;
+  EXPECT_NE(none.out.find("sweep.json"), std::string::npos) << none.out;
+}
+
+}  // namespace
