@@ -42,12 +42,6 @@ struct Record {
   bool fell_back = false;
 };
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 // Each repetition builds the map afresh, so the octree's build time is a median too (the
 // paper counts it in the total).
 Record run(const std::string& scene, const worlds::World& world,

@@ -51,13 +51,6 @@ struct ScaleRow {
   std::size_t map_bytes() const { return surface_bytes + octree_bytes; }
 };
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 // Hands freed memory back to the system, so the next size's RSS is its own.
 void release_free_memory() {
 #if defined(__GLIBC__)

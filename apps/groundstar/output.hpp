@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 namespace groundstar::cli {
 
@@ -38,5 +39,8 @@ class AtomicOutputFile {
 
 /// "12.3 KiB", "4.0 MiB".
 std::string format_bytes(double bytes);
+
+/// The median of `v` (the mean of the middle two for an even count); 0 when empty.
+double median(std::vector<double> v);
 
 }  // namespace groundstar::cli

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
-#include <sstream>
 
 #include "groundstar/planner/drape.hpp"
 #include "groundstar/planner/footprint.hpp"
@@ -13,13 +12,6 @@ namespace {
 
 void fail(CheckReport& r, const std::string& what) {
   if (r.violations.size() < CheckReport::kMaxViolations) r.violations.push_back(what);
-}
-
-std::string point(const Vec3& p) {
-  std::ostringstream os;
-  os.precision(6);
-  os << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
-  return os.str();
 }
 
 }  // namespace
@@ -134,7 +126,7 @@ CheckReport check_plan(const PlanningMap& map, const PlanResult& result,
   for (const Vec3& p : pts) {
     ++r.checked;
     if (!stands(p))
-      fail(r, "path point " + point(p) + " m is not on a surface the vehicle can stand on");
+      fail(r, "path point " + format_point(p) + " m is not on a surface the vehicle can stand on");
   }
   for (std::size_t i = 1; i < pts.size(); ++i) {
     const Vec3 &a = pts[i - 1], &b = pts[i];
@@ -143,7 +135,7 @@ CheckReport check_plan(const PlanningMap& map, const PlanResult& result,
     const std::int32_t la = level_of(a), lb = level_of(b);
     if ((qa - qb).norm() < 1e-9) {  // a climb or a descent in place
       if (std::abs(lb - la) > std::max(cl.max_step_cells, 1)) {
-        fail(r, "step of " + std::to_string(std::abs(lb - la)) + " cells at " + point(a) +
+        fail(r, "step of " + std::to_string(std::abs(lb - la)) + " cells at " + format_point(a) +
                     " m exceeds the step limit");
       }
       continue;
@@ -159,14 +151,15 @@ CheckReport check_plan(const PlanningMap& map, const PlanResult& result,
         if (end && std::abs(*end - lb) <= rise) drivable = true;
       }
     }
-    if (!drivable) fail(r, "path segment " + point(a) + " -> " + point(b) + " m is not drivable");
+    if (!drivable)
+      fail(r, "path segment " + format_point(a) + " -> " + format_point(b) + " m is not drivable");
   }
   ++r.checked;
   const double tol = 1e-6 + res;
   if ((pts.front() - result.start.used_m).head<2>().norm() > tol ||
       (pts.back() - result.goal.used_m).head<2>().norm() > tol) {
-    fail(r, "the path does not run from the start " + point(result.start.used_m) + " to the goal " +
-                point(result.goal.used_m));
+    fail(r, "the path does not run from the start " + format_point(result.start.used_m) +
+                " to the goal " + format_point(result.goal.used_m));
   }
   return r;
 }

@@ -81,13 +81,6 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-std::string format_point(const Vec3& p) {
-  std::ostringstream os;
-  os.precision(4);
-  os << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
-  return os.str();
-}
-
 }  // namespace
 
 PlannerKind parse_planner_kind(std::string_view s, std::string_view what) {
@@ -246,8 +239,9 @@ Endpoint resolve_endpoint(const PlanningMap& map, const CellLimits& limits, cons
   e.requested_m = p;
   const auto b = map.grid.bounds();
   if (!p.allFinite() || !b.contains(p)) {
-    throw InputError(map.source + ": " + name + " " + format_point(p) + " m is outside the map " +
-                     format_point(b.min) + " .. " + format_point(b.max));
+    throw InputError(map.source + ": " + name + " " + format_point(p, 4) +
+                     " m is outside the map " + format_point(b.min, 4) + " .. " +
+                     format_point(b.max, 4));
   }
   // A point given exactly on a surface (z = 0.3 on a 0.05 m grid is 5.999... cells) stands
   // on it, not in the cell below.
@@ -297,15 +291,15 @@ Endpoint resolve_endpoint(const PlanningMap& map, const CellLimits& limits, cons
         inside ? "lies inside an obstacle" : "is not on a surface the vehicle can stand on";
     if (!std::isfinite(best)) {
       std::ostringstream os;
-      os << map.source << ": " << name << " " << format_point(p) << " m " << why
+      os << map.source << ": " << name << " " << format_point(p, 4) << " m " << why
          << " and no valid cell lies within " << std::min(tolerance_m, kMaxSnapCells * res)
          << " m (snap_tolerance_m, at most " << kMaxSnapCells << " cells)";
       throw InputError(os.str());
     }
     e.snapped_m = best;
     std::ostringstream os;
-    os << name << " " << format_point(p) << " m " << why << "; snapped " << best << " m to "
-       << format_point(surface_point(c)) << " m";
+    os << name << " " << format_point(p, 4) << " m " << why << "; snapped " << best << " m to "
+       << format_point(surface_point(c), 4) << " m";
     e.note = os.str();
   }
   e.cell = c;

@@ -23,12 +23,6 @@ namespace {
 
 constexpr double kMaxCoordinate = 1e7;  // metres; beyond this doubles lose sub-mm precision
 
-std::string format_point(const Vec3& p) {
-  std::ostringstream os;
-  os << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
-  return os.str();
-}
-
 // Assimp messages sometimes span lines; ours must stay one line.
 std::string one_line(std::string s) {
   std::replace(s.begin(), s.end(), '\n', ' ');

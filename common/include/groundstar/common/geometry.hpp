@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cstdint>
 #include <limits>
+#include <sstream>
+#include <string>
 
 namespace groundstar {
 
@@ -39,5 +41,13 @@ struct CellIndex {
   std::int32_t z = 0;
   friend bool operator==(const CellIndex&, const CellIndex&) = default;
 };
+
+/// "(x, y, z)" for messages, with `precision` significant digits.
+inline std::string format_point(const Vec3& p, int precision = 6) {
+  std::ostringstream os;
+  os.precision(precision);
+  os << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+  return os.str();
+}
 
 }  // namespace groundstar
