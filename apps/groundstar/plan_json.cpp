@@ -131,6 +131,11 @@ std::string read_string(const json& obj, const char* key, const std::string& whe
   return obj[key].get<std::string>();
 }
 
+// An optional string field: "" when missing, an error naming it when not a string.
+std::string read_optional_string(const json& obj, const char* key, const std::string& where) {
+  return obj.contains(key) ? read_string(obj, key, where) : std::string();
+}
+
 }  // namespace
 
 PlanFile read_plan_json(const std::string& file) {
@@ -159,9 +164,9 @@ PlanFile read_plan_json(const std::string& file) {
   }
   PlanFile plan;
   plan.status = read_string(j, "status", file);
-  plan.planner = j.value("planner", "");
-  plan.scene = j.value("scene", "");
-  plan.vehicle = j.value("vehicle", "");
+  plan.planner = read_optional_string(j, "planner", file);
+  plan.scene = read_optional_string(j, "scene", file);
+  plan.vehicle = read_optional_string(j, "vehicle", file);
   if (j.contains("limits") && j["limits"].is_object() && j["limits"].contains("max_step_m")) {
     plan.max_step_m = read_number(j["limits"], "max_step_m", file + ": limits");
   }
