@@ -6,7 +6,7 @@ FUZZ_SECONDS ?= 30
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps build demo test test-asan fuzz bench clean format
+.PHONY: all deps build demo test test-asan test-slurm fuzz bench clean format
 
 all: build
 
@@ -44,6 +44,15 @@ demo: build
 
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+# scripts/slurm on a real, throwaway single-node Slurm (installed by install-deps.sh --slurm):
+# a 4-shard sweep as a job array, its merge job, the merge checked against a local run. Where
+# Slurm cannot run (not root, no apt, daemons refuse to start) it prints why and passes.
+test-slurm: build
+	@rcfile=$$(mktemp); log=$$(mktemp); \
+	{ bash scripts/slurm/test-local-slurm.sh $(GS); echo $$? >$$rcfile; } 2>&1 | tee $$log; \
+	rc=$$(cat $$rcfile); reason=$$(sed -n 's/^SKIP: //p' $$log | tail -n 1); rm -f $$rcfile $$log; \
+	if [ "$$rc" = 77 ]; then echo "Slurm test skipped: $$reason"; exit 0; fi; exit $$rc
 
 # ASan + UBSan build of the whole test suite. tests/lsan.supp ignores one leak inside assimp
 # (its ASCII STL reader on a truncated file), which the bad-input catalogue triggers.

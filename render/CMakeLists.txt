@@ -7,6 +7,7 @@ find_package(Threads REQUIRED)
 
 add_library(groundstar_render
   src/camera.cpp
+  src/chart.cpp
   src/font.cpp
   src/gl_loader.cpp
   src/image.cpp

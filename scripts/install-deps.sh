@@ -4,6 +4,8 @@
 set -euo pipefail
 
 # --fuzz: also clang and its libFuzzer runtime (for `make fuzz`).
+# --slurm: also a single-node Slurm (controller, node daemon, client tools, munge) for
+# `make test-slurm`, which runs daemons of its own (own config, ports, key) beside any system ones.
 packages=(
   build-essential cmake pkg-config
   libeigen3-dev libassimp-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev
@@ -11,9 +13,13 @@ packages=(
   libbullet-dev
   libosmesa6-dev libpng-dev ffmpeg
 )
-if [ "${1:-}" = "--fuzz" ]; then
-  packages+=(clang libclang-rt-14-dev)
-fi
+for opt in "$@"; do
+  case "$opt" in
+    --fuzz) packages+=(clang libclang-rt-14-dev) ;;
+    --slurm) packages+=(slurmctld slurmd slurm-client munge) ;;
+    *) echo "install-deps: unknown option '$opt' (known: --fuzz, --slurm)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do

@@ -35,6 +35,12 @@ gs_add_test(sim_tests
           sim/calibration_test.cpp
   LIBS groundstar::sim)
 gs_add_test(render_tests
-  SOURCES render/render_test.cpp render/render_cli_test.cpp
+  SOURCES render/render_test.cpp render/render_cli_test.cpp render/chart_test.cpp
   LIBS groundstar::render groundstar::worlds)
 add_dependencies(render_tests groundstar)
+# The sweep's plots: the apps' plot code compiled in, against synthetic records.
+gs_add_test(sweep_plots_tests
+  SOURCES apps/sweep_plots_test.cpp ${PROJECT_SOURCE_DIR}/apps/groundstar/sweep_plots.cpp
+          ${PROJECT_SOURCE_DIR}/apps/groundstar/output.cpp
+  LIBS groundstar::render nlohmann_json::nlohmann_json CLI11::CLI11)
+target_include_directories(sweep_plots_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/groundstar)

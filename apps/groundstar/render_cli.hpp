@@ -1,6 +1,8 @@
 #pragma once
 // Shared by `groundstar render` and `groundstar bench render`.
 
+#include <cstdint>
+#include <optional>
 #include <string>
 
 #include "groundstar/render/scene.hpp"
@@ -15,5 +17,19 @@ std::pair<int, int> parse_size(const std::string& text, const std::string& flag)
 /// ("builtin:yard" -> yard). Throws InputError naming the replay when it cannot be loaded.
 render::SceneDesc replay_scene(const sim::ReplayHeader& header, const std::string& scene,
                                const std::string& replay_file);
+
+/// `groundstar render replay`'s options.
+struct ReplayArgs {
+  std::string replay, scene, camera = "chase", size = "1280x720", output;
+  double fps = 0.0;
+  // Two hours at 30 fps: a limit, so a replay with a broken clock cannot render for days.
+  std::int64_t max_frames = 216000;
+  bool quiet = false;
+};
+
+/// Renders the replay file `a.replay` to `a.output` (a video by extension, or a directory of
+/// PNGs) and prints one line. `world`: the scene to draw; none: `a.scene`, else the one the
+/// replay names. Throws InputError for bad options or a bad replay.
+int run_replay(const ReplayArgs& a, std::optional<render::SceneDesc> world = std::nullopt);
 
 }  // namespace groundstar::cli

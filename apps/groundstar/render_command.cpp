@@ -63,7 +63,9 @@ render::SceneDesc replay_scene(const sim::ReplayHeader& header, const std::strin
     throw InputError(replay_file + ": the replay names no scene; pass --scene SCENE");
   }
   try {
-    return render::scene_from_world(worlds::load_world(name));
+    worlds::LoadOptions load;
+    if (scene.empty() && header.seed) load.seed = *header.seed;
+    return render::scene_from_world(worlds::load_world(name, load));
   } catch (const InputError& e) {
     if (!scene.empty()) throw;
     throw InputError(replay_file + ": its scene '" + header.scene + "' cannot be loaded (" +
@@ -221,14 +223,6 @@ int run_figure(const FigureArgs& a) {
 
 // ---- replay ----
 
-struct ReplayArgs {
-  std::string replay, scene, camera = "chase", size = "1280x720", output;
-  double fps = 0.0;
-  // Two hours at 30 fps: a limit, so a replay with a broken clock cannot render for days.
-  std::int64_t max_frames = 216000;
-  bool quiet = false;
-};
-
 std::unique_ptr<std::ifstream> open_replay(const std::string& file) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) {
@@ -239,7 +233,9 @@ std::unique_ptr<std::ifstream> open_replay(const std::string& file) {
   return in;
 }
 
-int run_replay(const ReplayArgs& a) {
+}  // namespace
+
+int run_replay(const ReplayArgs& a, std::optional<render::SceneDesc> world) {
   const auto mode = render::parse_camera_mode(a.camera);
   if (!mode || *mode == render::CameraMode::kSide) {
     throw InputError("--camera " + a.camera + ": expected chase, orbit, iso or top");
@@ -268,7 +264,7 @@ int run_replay(const ReplayArgs& a) {
   const render::ReplayInfo info = render::ReplayInfo::scan(scan_reader);
   if (info.frames == 0) throw InputError(a.replay + ": the replay has no frames");
 
-  render::SceneDesc scene = replay_scene(header, a.scene, a.replay);
+  render::SceneDesc scene = world ? std::move(*world) : replay_scene(header, a.scene, a.replay);
   render::VideoOptions vopt;
   vopt.width = w;
   vopt.height = h;
@@ -322,6 +318,8 @@ int run_replay(const ReplayArgs& a) {
               vopt.fps, w, h, a.camera.c_str(), a.output.c_str());
   return kExitOk;
 }
+
+namespace {
 
 // ---- profile ----
 

@@ -158,6 +158,7 @@ Runner add_sim_command(CLI::App& app) {
     if (!args->replay.empty()) {
       replay = std::make_unique<AtomicOutputFile>(args->replay);
       outputs.replay = &replay->stream();
+      outputs.scene_seed = mission.seed;
     }
     const sim::MissionReport report =
         sim::run_mission(mission.world, mission.vehicle, path, params, outputs);

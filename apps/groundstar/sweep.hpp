@@ -13,10 +13,15 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "commands.hpp"
 #include "groundstar/planner/planner.hpp"
+
+namespace YAML {
+class Node;
+}
 
 namespace groundstar::cli {
 
@@ -29,7 +34,8 @@ struct SweepCaseInputs {
   std::string vehicle_path;           // the built-in name or the resolved file path
   std::optional<planner::PlannerKind> planner;
   std::optional<double> alpha;
-  std::optional<double> max_step_m;  // overrides the vehicle's limit
+  std::optional<double> max_step_m;      // overrides the vehicle's limit
+  std::optional<double> max_step_scale;  // multiplies the vehicle's limit (exclusive with it)
   std::optional<planner::Heuristic> heuristic;
   std::optional<planner::NeighborMode> neighbors;
   bool sim = true;  // plan and simulate; false: plan only
@@ -54,10 +60,19 @@ struct SweepSpec {
 /// Most cases one sweep may have.
 inline constexpr std::size_t kMaxSweepCases = 1'000'000;
 
-/// Parses and checks a sweep file and expands its cases; resolves every scene and vehicle
-/// (built-in names, files relative to the sweep file) up front. Throws InputError naming the
-/// file, the field and the value for anything wrong, before any case runs.
+/// Parses and checks a sweep file (or, when no such file exists, the built-in sweep of that
+/// name) and expands its cases; resolves every scene and vehicle (built-in names, files
+/// relative to the sweep file) up front. Throws InputError naming the file, the field and
+/// the value for anything wrong, before any case runs.
 SweepSpec load_sweep_file(const std::string& file);
+
+/// The same for parsed YAML; `file` names it in messages ("builtin:penalty-study") and is
+/// the base of relative paths.
+SweepSpec load_sweep_yaml(const YAML::Node& root, const std::string& file);
+
+/// Built-in sweeps (apps/groundstar/sweeps/*.yaml, compiled in): name and YAML text.
+const std::vector<std::pair<std::string_view, std::string_view>>& builtin_sweep_yaml();
+std::vector<std::string> builtin_sweep_names();
 
 /// FNV-1a, 64 bits.
 std::uint64_t fnv1a64(std::string_view text);
@@ -75,8 +90,14 @@ struct SweepRunArgs {
   std::string out;
   int jobs = 0;  // 0: every core
   std::string shard;
+  std::string replays;  // "worst:N": replay videos of the N worst simulated cases
+  std::string replay_size = "1280x720";
+  bool list = false;  // print the cases (of the shard) and run nothing
   bool quiet = false;
 };
+
+/// --replays worst:N (1 <= N <= 100) -> N. Throws InputError naming --replays and the value.
+std::size_t parse_replays(const std::string& text);
 
 /// Runs the sweep's cases (those of the shard) not yet done in `out`, then writes
 /// results.csv / results.jsonl for every case with a result in `out` and prints the summary.

@@ -56,6 +56,14 @@ struct CollectedCase {
 /// Writes `dir/results.jsonl` and `dir/results.csv` (no timing: byte-identical between runs).
 void write_results(const std::filesystem::path& dir, const std::vector<CollectedCase>& cases);
 
+/// The `n` worst simulated cases (positions in `cases`), worst first: missions that did not
+/// reach the goal before those that did, then more failed climbs, then less of the path
+/// driven (progress / path length), then the longer mission, then case order; distinct
+/// missions (scene, seed, vehicle, step limit) first, so cases that differ only in alpha do
+/// not fill the list with one failure. Cases without a mission (errors, no path,
+/// plan-only) have nothing to replay and are left out.
+std::vector<std::size_t> worst_cases(const std::vector<CollectedCase>& cases, std::size_t n);
+
 /// Prints the per-(alpha, max_step_m) table and the error cases on stdout.
 void print_summary_table(const std::vector<CollectedCase>& cases);
 

@@ -7,7 +7,9 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
+#include <tuple>
 
 #include "groundstar/common/error.hpp"
 #include "output.hpp"
@@ -110,6 +112,8 @@ const CsvColumn kColumns[] = {
     GS_SETTING(planner),
     GS_SETTING(alpha),
     GS_SETTING(max_step_m),
+    {"max_step_scale",
+     [](const CollectedCase& c) { return member(member(c.record, "inputs"), "max_step_scale"); }},
     GS_SETTING(heuristic),
     GS_SETTING(neighbors),
     {"sim", [](const CollectedCase& c) { return member(member(c.record, "inputs"), "sim"); }},
@@ -143,15 +147,29 @@ const CsvColumn kColumns[] = {
 #undef GS_MISSION
 #undef GS_SETTING
 
+std::string cell(const std::optional<double>& v, const char* format) {
+  if (!v) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, *v);
+  return buf;
+}
+
 // Summary groups sort by number; a missing value ("-") last.
+// With max_step_scale the vehicles' limits differ, so cases group by the factor instead.
 struct GroupKey {
-  std::optional<double> alpha, max_step_m;
+  std::optional<double> alpha, max_step_m, max_step_scale;
   bool operator<(const GroupKey& o) const {
     const auto rank = [](const std::optional<double>& v) {
       return std::make_pair(v ? 0 : 1, v.value_or(0.0));
     };
-    return std::make_pair(rank(alpha), rank(max_step_m)) <
-           std::make_pair(rank(o.alpha), rank(o.max_step_m));
+    return std::make_tuple(rank(alpha), rank(max_step_scale), rank(max_step_m)) <
+           std::make_tuple(rank(o.alpha), rank(o.max_step_scale), rank(o.max_step_m));
+  }
+  std::string step_text() const {
+    if (!max_step_scale) return cell(max_step_m, "%g");
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "x%g", *max_step_scale);
+    return buf;
   }
 };
 
@@ -164,13 +182,6 @@ struct Group {
 std::optional<double> opt_number(const Json& j) {
   if (!j.is_number()) return std::nullopt;
   return j.get<double>();
-}
-
-std::string cell(const std::optional<double>& v, const char* format) {
-  if (!v) return "-";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, *v);
-  return buf;
 }
 
 }  // namespace
@@ -275,12 +286,59 @@ void write_results(const fs::path& dir, const std::vector<CollectedCase>& cases)
   write_file_atomic(dir / "results.csv", csv);
 }
 
+std::vector<std::size_t> worst_cases(const std::vector<CollectedCase>& cases, std::size_t n) {
+  struct Rank {
+    int reached;
+    double failed_climbs, progress, time_s;
+    std::size_t index, position;
+  };
+  std::vector<Rank> ranks;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const Json& r = cases[i].record;
+    const Json& m = member(r, "mission");
+    if (!m.is_object()) continue;
+    const double length = number_or(member(member(r, "plan"), "path_length_m"), 0.0);
+    const double progress = number_or(member(m, "progress_m"), 0.0);
+    ranks.push_back({member(m, "outcome") == "reached" ? 1 : 0,
+                     -number_or(member(m, "climbs_failed"), 0.0),
+                     length > 0.0 ? progress / length : 0.0,
+                     -number_or(member(m, "sim_time_s"), 0.0), cases[i].entry->index, i});
+  }
+  std::sort(ranks.begin(), ranks.end(), [](const Rank& a, const Rank& b) {
+    return std::tie(a.reached, a.failed_climbs, a.progress, a.time_s, a.index) <
+           std::tie(b.reached, b.failed_climbs, b.progress, b.time_s, b.index);
+  });
+  // Cases that differ only in alpha often drive the same route into the same wall: show
+  // distinct missions (scene, seed, vehicle, step limit) first, then fill up in rank order.
+  const auto mission_key = [&](std::size_t position) {
+    const Json& r = cases[position].record;
+    const Json& in = member(r, "inputs");
+    return member(in, "scene").dump() + member(in, "seed").dump() + effective(r, "vehicle").dump() +
+           effective(r, "max_step_m").dump();
+  };
+  std::vector<std::size_t> out;
+  std::vector<bool> taken(ranks.size(), false);
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < ranks.size() && out.size() < n; ++i) {
+    if (seen.insert(mission_key(ranks[i].position)).second) {
+      out.push_back(ranks[i].position);
+      taken[i] = true;
+    }
+  }
+  for (std::size_t i = 0; i < ranks.size() && out.size() < n; ++i) {
+    if (!taken[i]) out.push_back(ranks[i].position);
+  }
+  return out;
+}
+
 void print_summary_table(const std::vector<CollectedCase>& cases) {
   std::map<GroupKey, Group> groups;
   bool any_sim = false;
   for (const CollectedCase& c : cases) {
     const Json& r = c.record;
-    const GroupKey key{opt_number(effective(r, "alpha")), opt_number(effective(r, "max_step_m"))};
+    const std::optional<double> scale = opt_number(member(member(r, "inputs"), "max_step_scale"));
+    const GroupKey key{opt_number(effective(r, "alpha")),
+                       scale ? std::nullopt : opt_number(effective(r, "max_step_m")), scale};
     Group& g = groups[key];
     ++g.cases;
     if (succeeded(r)) ++g.success;
@@ -314,13 +372,17 @@ void print_summary_table(const std::vector<CollectedCase>& cases) {
     const std::string failed =
         any_sim ? std::to_string(g.failed_climbs) + " of " + std::to_string(g.climbs) : "-";
     std::printf("%8s %11s %6zu %7.1f%% %12s %13s %14s %7zu\n", cell(key.alpha, "%g").c_str(),
-                cell(key.max_step_m, "%g").c_str(), g.cases, rate, cell(path, "%.2f").c_str(),
+                key.step_text().c_str(), g.cases, rate, cell(path, "%.2f").c_str(),
                 cell(time, "%.1f").c_str(), failed.c_str(), g.errors);
   }
   std::printf(
       "         success: a path%s; mean path over cases with a path, mean time over missions "
       "that reached the goal\n",
       any_sim ? " and the goal reached" : "");
+  if (std::any_of(groups.begin(), groups.end(),
+                  [](const auto& g) { return g.first.max_step_scale.has_value(); })) {
+    std::printf("         max_step_m xF: F times each vehicle's own limit\n");
+  }
   std::size_t shown = 0, errors = 0;
   for (const CollectedCase& c : cases) {
     if (member(c.record, "status") != "error") continue;

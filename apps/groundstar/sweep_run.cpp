@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -13,12 +14,16 @@
 #include "groundstar/common/parallel.hpp"
 #include "groundstar/common/progress.hpp"
 #include "groundstar/common/resources.hpp"
+#include "groundstar/render/scene.hpp"
+#include "groundstar/render/video.hpp"
 #include "groundstar/sim/simulation.hpp"
 #include "mission.hpp"
 #include "output.hpp"
+#include "render_cli.hpp"
 #include "report_json.hpp"
 #include "sweep.hpp"
 #include "sweep_internal.hpp"
+#include "sweep_plots.hpp"
 
 namespace groundstar::cli {
 namespace {
@@ -29,6 +34,11 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+double round_to(double v, double step) {
+  const double r = std::round(v / step) * step;
+  return r == 0.0 ? 0.0 : r;  // no "-0"
 }
 
 void replace_all(std::string& s, const std::string& from, const std::string& to) {
@@ -45,9 +55,17 @@ struct RunContext {
   std::string base_prefix;  // "dir/of/the/sweep/": stripped from messages (machine-specific)
 };
 
+// What a replay of a case needs besides its record: where the replay log goes, and the
+// world it was driven in (for the renderer).
+struct CaseReplay {
+  std::ostream* log = nullptr;
+  std::optional<std::uint64_t> seed;
+  std::optional<render::SceneDesc> scene;
+};
+
 // The record of one case. Never throws for the case's own failures (bad scene, no path, a
 // failed mission): they are its result. Deterministic except `timing`.
-Json run_case(const SweepCase& c, const RunContext& ctx) {
+Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nullptr) {
   const Clock::time_point t0 = Clock::now();
   const SweepCaseInputs& in = c.inputs;
   Json record;
@@ -78,7 +96,12 @@ Json run_case(const SweepCase& c, const RunContext& ctx) {
     args.threads = ctx.threads;
     args.quiet = true;
     Mission mission = load_mission(args);
+    if (replay) {
+      replay->seed = mission.seed;
+      replay->scene = render::scene_from_world(mission.world);
+    }
     if (in.max_step_m) mission.vehicle.limits.max_step_m = *in.max_step_m;
+    if (in.max_step_scale) mission.vehicle.limits.max_step_m *= *in.max_step_scale;
     const planner::PlannerParams& p = mission.params;
     record["settings"] = {
         {"vehicle", mission.vehicle.name},
@@ -104,6 +127,11 @@ Json run_case(const SweepCase& c, const RunContext& ctx) {
       const bool ok = r.status == planner::PlanStatus::kOk;
       Json heights = Json::array();
       for (const auto& climb : r.path.climbs) heights.push_back(climb.height_m);
+      // The draped path, to 0.1 mm, for the sweep's elevation profiles and replays.
+      Json points = Json::array();
+      for (const Vec3& q : r.path.points) {
+        points.push_back({round_to(q.x(), 1e-4), round_to(q.y(), 1e-4), round_to(q.z(), 1e-4)});
+      }
       record["status"] = std::string(planner::to_string(r.status));
       record["plan"] = {
           {"status", std::string(planner::to_string(r.status))},
@@ -123,6 +151,7 @@ Json run_case(const SweepCase& c, const RunContext& ctx) {
           {"repaired_edges", r.stats.repaired_edges},
           {"start_snapped_m", r.start.snapped_m},
           {"goal_snapped_m", r.goal.snapped_m},
+          {"path", ok ? points : Json()},
       };
       timing["voxelize_ms"] = map.voxelize_ms;
       timing["octree_ms"] = map.octree_ms;
@@ -142,8 +171,13 @@ Json run_case(const SweepCase& c, const RunContext& ctx) {
       sim::require_simulable(mission.vehicle);
       const sim::SimParams params =
           sim::parse_sim_params(mission.world.sim_yaml, mission.world.source);
+      sim::SimOutputs outputs;
+      if (replay) {
+        outputs.replay = replay->log;
+        outputs.scene_seed = replay->seed;
+      }
       const sim::MissionReport report =
-          sim::run_mission(mission.world, mission.vehicle, path, params);
+          sim::run_mission(mission.world, mission.vehicle, path, params, outputs);
       Json m;
       const nlohmann::json report_json = report_to_json(report);
       for (const auto& [key, value] : report_json.items()) {
@@ -207,7 +241,63 @@ Json without_timing(const Json& record) {
   return j;
 }
 
+// Drives each of the worst cases again, recording a replay (deterministic: the same mission
+// as its record, which is checked), and renders it: DIR/replays/<id>.replay.jsonl and .mp4.
+void render_worst_replays(const fs::path& out, const std::vector<CollectedCase>& collected,
+                          const SweepSpec& spec, std::size_t n, const RunContext& ctx,
+                          const SweepRunArgs& args) {
+  const std::vector<std::size_t> worst = worst_cases(collected, n);
+  if (worst.empty()) {
+    std::printf("replays  none: no simulated case to replay\n");
+    return;
+  }
+  const fs::path dir = out / "replays";
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError(dir.string() + ": cannot create directory (" + ec.message() + ")");
+  for (std::size_t rank = 0; rank < worst.size(); ++rank) {
+    const CollectedCase& cc = collected[worst[rank]];
+    const SweepCase& c = spec.cases[cc.entry->index];
+    const fs::path log_file = dir / (c.id + ".replay.jsonl");
+    const fs::path video = dir / (c.id + ".mp4");
+    CaseReplay replay;
+    Json record;
+    {
+      AtomicOutputFile log(log_file.string());
+      replay.log = &log.stream();
+      record = run_case(c, ctx, &replay);
+      log.commit();
+    }
+    const Json& m = cc.record["mission"];
+    std::printf("replays  %zu/%zu %s %s: %s, %s\n", rank + 1, worst.size(), c.id.c_str(),
+                c.label.c_str(), m.value("outcome", std::string("?")).c_str(),
+                m.value("reason", std::string("?")).c_str());
+    if (without_timing(record) != without_timing(cc.record)) {
+      std::fprintf(stderr,
+                   "warning: case %s (%s) drove differently this time than its record says; "
+                   "the replay shows this run\n",
+                   c.id.c_str(), c.label.c_str());
+    }
+    ReplayArgs ra;
+    ra.replay = log_file.string();
+    ra.output = video.string();
+    ra.size = args.replay_size;
+    ra.quiet = args.quiet;
+    run_replay(ra, std::move(replay.scene));
+  }
+}
+
 }  // namespace
+
+std::size_t parse_replays(const std::string& text) {
+  const std::string prefix = "worst:";
+  const std::string n = text.rfind(prefix, 0) == 0 ? text.substr(prefix.size()) : "";
+  if (n.empty() || n.size() > 3 || n.find_first_not_of("0123456789") != std::string::npos ||
+      std::stoul(n) < 1 || std::stoul(n) > 100) {
+    throw InputError("--replays = '" + text + "': expected worst:N with N from 1 to 100");
+  }
+  return std::stoul(n);
+}
 
 int run_sweep(const SweepRunArgs& args) {
   const Clock::time_point t0 = Clock::now();
@@ -215,6 +305,30 @@ int run_sweep(const SweepRunArgs& args) {
   const SweepSpec spec = load_sweep_file(args.file);
   const SweepShard shard = args.shard.empty() ? SweepShard{} : parse_shard(args.shard);
   if (args.jobs < 0) throw InputError("--jobs = " + std::to_string(args.jobs) + ": must be >= 0");
+  const std::size_t replays = args.replays.empty() ? 0 : parse_replays(args.replays);
+  if (replays > 0) {
+    if (!spec.sim) {
+      throw InputError("--replays " + args.replays + ": sweep '" + spec.name +
+                       "' does not simulate (sim: false); nothing to replay");
+    }
+    (void)parse_size(args.replay_size, "--replay-size");
+    if (!render::program_available("ffmpeg")) {
+      throw InputError("--replays " + args.replays +
+                       ": ffmpeg not found on PATH (needed for the videos; apt-get install "
+                       "ffmpeg)");
+    }
+  }
+  if (args.list) {
+    std::size_t n = 0;
+    for (const SweepCase& c : spec.cases) {
+      if (!shard.contains(c.hash)) continue;
+      std::printf("%6zu %s %s\n", c.index, c.id.c_str(), c.label.c_str());
+      ++n;
+    }
+    std::printf("%zu of %zu cases in sweep %s%s\n", n, spec.cases.size(), spec.name.c_str(),
+                shard.n > 1 ? (" shard " + args.shard).c_str() : "");
+    return kExitOk;
+  }
   const fs::path out(args.out);
   check_out_dir(out, "-o");
 
@@ -239,11 +353,12 @@ int run_sweep(const SweepRunArgs& args) {
     }
   }
 
-  const int cores = resolve_threads(0);
-  const int workers = std::max(
-      1, std::min(resolve_threads(args.jobs), int(std::min<std::size_t>(pending.size(), 1024))));
+  // --jobs is the number of cores to use: one case per worker, and a worker's share of the
+  // cores for a case's own threads (voxelising, the octree) when cases are fewer than jobs.
+  const int jobs = resolve_threads(args.jobs);
+  const int workers = std::max(1, std::min(jobs, int(std::min<std::size_t>(pending.size(), 1024))));
   RunContext ctx;
-  ctx.threads = std::max(1, cores / workers);
+  ctx.threads = std::max(1, jobs / workers);
   const std::string base = fs::path(spec.file).parent_path().string();
   if (!base.empty()) ctx.base_prefix = base + "/";
 
@@ -286,6 +401,11 @@ int run_sweep(const SweepRunArgs& args) {
   std::printf("results  %zu of %zu cases in %s (results.csv, results.jsonl)\n", collected.size(),
               spec.cases.size(), out.string().c_str());
   print_summary_table(collected);
+  const std::vector<fs::path> plots = write_sweep_plots(out, collected);
+  if (!plots.empty()) {
+    std::printf("plots    %zu in %s\n", plots.size(), (out / "plots").string().c_str());
+  }
+  if (replays > 0) render_worst_replays(out, collected, spec, replays, ctx, args);
   std::printf("memory   peak RSS %s (the whole run, %d worker%s)\n",
               format_bytes(double(std::max(peak_rss_bytes(), current_rss_bytes()))).c_str(),
               workers, workers == 1 ? "" : "s");
@@ -370,6 +490,10 @@ int merge_sweeps(const std::vector<std::string>& dirs, const std::string& out_te
               out.string().c_str());
   if (conflicts) std::printf("warning  %zu case(s) differ between directories\n", conflicts);
   print_summary_table(collected);
+  const std::vector<fs::path> plots = write_sweep_plots(out, collected);
+  if (!plots.empty()) {
+    std::printf("plots    %zu in %s\n", plots.size(), (out / "plots").string().c_str());
+  }
   std::printf("memory   peak RSS %s (the largest of the runs that made the cases)\n",
               format_bytes(double(peak)).c_str());
   return kExitOk;
@@ -383,13 +507,21 @@ Runner add_sweep_command(CLI::App& app) {
       "sweep",
       "Plan (and simulate) every combination of a sweep file's scenes, vehicles and planner "
       "settings, in parallel and resumable; or merge shard outputs");
-  cmd->add_option("sweep_file", args->file, "Sweep file (YAML)");
+  cmd->add_option("sweep_file", args->file,
+                  "Sweep file (YAML), or a built-in sweep: penalty-study");
   cmd->add_option("-o,--out", args->out,
                   "Output directory: cases/<id>.json, results.csv, results.jsonl, sweep.json");
-  cmd->add_option("--jobs", args->jobs, "Worker threads (default 0: all cores)")
+  cmd->add_option("--jobs", args->jobs,
+                  "Cores to use: one case per core at a time (default 0: all cores)")
       ->check(CLI::Range(0, 1024));
   cmd->add_option("--shard", args->shard,
                   "K/N: run only the cases whose id hash % N == K (K from 0), for a cluster");
+  cmd->add_option("--replays", args->replays,
+                  "worst:N: drive the N worst simulated cases again and render their replays "
+                  "(DIR/replays/<id>.mp4)");
+  cmd->add_option("--replay-size", args->replay_size, "Replay video size (default 1280x720)");
+  cmd->add_flag("--list", args->list,
+                "Print the cases (index, id, label; of the shard with --shard) and run nothing");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
   CLI::App* merge = cmd->add_subcommand(
       "merge", "Merge sweep output directories (shards of one sweep) into one, as a local run");
@@ -403,7 +535,9 @@ Runner add_sweep_command(CLI::App& app) {
           "sweep: give a sweep file (groundstar sweep SWEEP.yaml -o DIR) or merge shard "
           "outputs (groundstar sweep merge DIR... -o OUT)");
     }
-    if (args->out.empty()) throw InputError("sweep " + args->file + ": -o DIR is required");
+    if (args->out.empty() && !args->list) {
+      throw InputError("sweep " + args->file + ": -o DIR is required");
+    }
     return run_sweep(*args);
   };
 }

@@ -263,6 +263,8 @@ std::string canonical_string(const SweepCaseInputs& in) {
   os << "planner=" << (in.planner ? std::string(planner::to_string(*in.planner)) : "") << "\n";
   os << "alpha=" << (in.alpha ? format_number(*in.alpha) : "") << "\n";
   os << "max_step_m=" << (in.max_step_m ? format_number(*in.max_step_m) : "") << "\n";
+  // Added after v1's first sweeps: only when set, so their cases keep their ids.
+  if (in.max_step_scale) os << "max_step_scale=" << format_number(*in.max_step_scale) << "\n";
   os << "heuristic=" << (in.heuristic ? std::string(planner::to_string(*in.heuristic)) : "")
      << "\n";
   os << "neighbors=" << (in.neighbors ? std::string(planner::to_string(*in.neighbors)) : "")
@@ -277,6 +279,7 @@ std::string make_label(const SweepCaseInputs& in) {
   if (in.planner) s += " " + std::string(planner::to_string(*in.planner));
   if (in.alpha) s += " alpha=" + format_number(*in.alpha);
   if (in.max_step_m) s += " max_step=" + format_number(*in.max_step_m);
+  if (in.max_step_scale) s += " max_step=x" + format_number(*in.max_step_scale);
   if (in.heuristic) s += " " + std::string(planner::to_string(*in.heuristic));
   if (in.neighbors) s += " " + std::string(planner::to_string(*in.neighbors));
   return s;
@@ -332,8 +335,28 @@ SweepShard parse_shard(const std::string& text) {
   return s;
 }
 
+std::vector<std::string> builtin_sweep_names() {
+  std::vector<std::string> names;
+  for (const auto& [name, text] : builtin_sweep_yaml()) names.emplace_back(name);
+  return names;
+}
+
 SweepSpec load_sweep_file(const std::string& file) {
-  const YAML::Node root = yaml::load_file(file);
+  std::error_code ec;
+  if (!fs::exists(file, ec)) {
+    for (const auto& [name, text] : builtin_sweep_yaml()) {
+      if (name == file) return load_sweep_yaml(YAML::Load(std::string(text)), "builtin:" + file);
+    }
+    const bool bare = fs::path(file).extension().empty() && file.find('/') == std::string::npos;
+    if (bare) {
+      throw InputError(file + ": no such sweep file, and not a built-in sweep (" +
+                       join(builtin_sweep_names()) + ")");
+    }
+  }
+  return load_sweep_yaml(yaml::load_file(file), file);
+}
+
+SweepSpec load_sweep_yaml(const YAML::Node& root, const std::string& file) {
   const Context ctx{file, ""};
   yaml::require_keys(root, ctx, {"sweep", "scenes", "vehicles", "seeds", "planner", "sim"});
   SweepSpec spec;
@@ -352,7 +375,9 @@ SweepSpec load_sweep_file(const std::string& file) {
     if (pnode.IsNull()) {
       throw InputError(ctx.where("planner") + " = (empty): expected a mapping (or leave it out)");
     }
-    yaml::require_keys(pnode, pctx, {"planner", "alpha", "max_step_m", "heuristic", "neighbors"});
+    yaml::require_keys(
+        pnode, pctx,
+        {"planner", "alpha", "max_step_m", "max_step_scale", "heuristic", "neighbors"});
   }
   const auto text = [](const YAML::Node& n) { return n.Scalar(); };
   const auto planners = parse_planner_list<planner::PlannerKind>(
@@ -379,6 +404,22 @@ SweepSpec load_sweep_file(const std::string& file) {
         }
         return m;
       });
+  // Relative to each vehicle's own (calibrated) limit: "the calibrated step +- 30 %" means
+  // a different height for each vehicle, which one list of max_step_m cannot say.
+  const auto step_scales = parse_planner_list<double>(
+      pnode, pctx, "max_step_scale", [&](const YAML::Node& n, const std::string& k) {
+        const double m = get_number(n, pctx, k);
+        if (!(m > 0.0 && m <= 100.0)) {
+          throw InputError(pctx.where(k) + " = " + yaml::describe(n) +
+                           ": must be > 0 and <= 100 (a factor on the vehicle's max_step_m)");
+        }
+        return m;
+      });
+  if (steps[0] && step_scales[0]) {
+    throw InputError(pctx.where("max_step_scale") +
+                     ": give either max_step_m (heights) or max_step_scale (factors on each "
+                     "vehicle's limit), not both");
+  }
   const auto heuristics = parse_planner_list<planner::Heuristic>(
       pnode, pctx, "heuristic", [&](const YAML::Node& n, const std::string& k) {
         return planner::parse_heuristic(text(n), pctx.where(k));
@@ -389,12 +430,12 @@ SweepSpec load_sweep_file(const std::string& file) {
       });
 
   // The cross product, in a fixed order: scene, seed, vehicle, planner, heuristic, neighbors,
-  // max_step_m, alpha (the last varies fastest).
+  // max_step_m or max_step_scale, alpha (the last varies fastest).
   double count = 0.0;
   for (const auto& s : scenes) {
     count += double(s.seeded ? seeds.size() : 1) * double(vehicle_list.size()) *
              double(planners.size() * heuristics.size() * neighbors.size()) *
-             double(steps.size() * alphas.size());
+             double(steps.size() * step_scales.size() * alphas.size());
   }
   if (count > double(kMaxSweepCases)) {
     throw InputError(file + ": the sweep crosses to " + format_number(count) + " cases; at most " +
@@ -410,7 +451,9 @@ SweepSpec load_sweep_file(const std::string& file) {
         for (const auto& pk : planners) {
           for (const auto& h : heuristics) {
             for (const auto& nb : neighbors) {
-              for (const auto& st : steps) {
+              for (std::size_t si = 0; si < steps.size() * step_scales.size(); ++si) {
+                const auto& st = steps[si % steps.size()];
+                const auto& sc = step_scales[si / steps.size()];
                 for (const auto& a : alphas) {
                   SweepCase c;
                   c.index = spec.cases.size();
@@ -423,6 +466,7 @@ SweepSpec load_sweep_file(const std::string& file) {
                   in.planner = pk;
                   in.alpha = a;
                   in.max_step_m = st;
+                  in.max_step_scale = sc;
                   in.heuristic = h;
                   in.neighbors = nb;
                   in.sim = spec.sim;
@@ -467,6 +511,7 @@ Json inputs_to_json(const SweepCaseInputs& in) {
   j["planner"] = opt(in.planner, name);
   j["alpha"] = opt(in.alpha, same);
   j["max_step_m"] = opt(in.max_step_m, same);
+  j["max_step_scale"] = opt(in.max_step_scale, same);
   j["heuristic"] = opt(in.heuristic, name);
   j["neighbors"] = opt(in.neighbors, name);
   return j;

@@ -67,6 +67,21 @@ Text format_duration(double s) {
   return t;
 }
 
+// "7.3 cases/s", "1.2 k rows/s", "12 cases/min": the rate so far, in whole-ish units.
+Text format_rate(double per_s, const std::string& unit) {
+  Text t{};
+  if (per_s >= 10'000.0) {
+    std::snprintf(t.s, sizeof t.s, "%.12s %.10s/s", format_count(std::uint64_t(per_s)).s,
+                  unit.c_str());
+  } else if (per_s >= 1.0) {
+    std::snprintf(t.s, sizeof t.s, per_s < 100.0 ? "%.1f %.10s/s" : "%.0f %.10s/s", per_s,
+                  unit.c_str());
+  } else {
+    std::snprintf(t.s, sizeof t.s, "%.1f %.10s/min", per_s * 60.0, unit.c_str());
+  }
+  return t;
+}
+
 }  // namespace
 
 Progress::Progress(Options options)
@@ -156,6 +171,10 @@ void Progress::print_update(std::int64_t now) noexcept {
                       static_cast<int>(fraction * 100.0), static_cast<unsigned long long>(units),
                       static_cast<unsigned long long>(total_), unit_.c_str(),
                       format_duration(elapsed_s).s);
+    if (units > 0 && elapsed_s > 0.0 && n >= 0 && static_cast<std::size_t>(n) < sizeof line) {
+      n += std::snprintf(line + n, sizeof line - static_cast<std::size_t>(n), ", %s",
+                         format_rate(static_cast<double>(units) / elapsed_s, unit_).s);
+    }
     if (units > 0 && units < total_ && n >= 0 && static_cast<std::size_t>(n) < sizeof line) {
       // Assumes the remaining units take as long as the finished ones did on average.
       const double left_s =

@@ -24,15 +24,8 @@ std::optional<double> surface_under(const planner::PlanningMap& map, const Vec3&
   return best;
 }
 
+using detail::format_tick;
 using detail::nice_step;
-
-std::string fmt(double v, double step) {
-  char buf[32];
-  const int decimals = step >= 1 ? 0 : std::min(3, int(std::ceil(-std::log10(step))));
-  if (std::abs(v) < step * 1e-6) v = 0.0;  // no "-0.0"
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
 
 }  // namespace
 
@@ -109,12 +102,12 @@ Image render_profile(const ProfileData& data, int width, int height) {
   const double sx = nice_step(s_max, 10), sz = nice_step(z_max - z_min, 5);
   for (double s = 0; s <= s_max + 1e-9; s += sx) {
     draw_line(img, X(s), top, X(s), mid, grid);
-    const std::string t = fmt(s, sx);
+    const std::string t = format_tick(s, sx);
     draw_text(img, int(X(s)) - text_width(t, scale) / 2, mid + 4 * scale, t, ink, scale);
   }
   for (double z = std::ceil(z_min / sz) * sz; z <= z_max + 1e-9; z += sz) {
     draw_line(img, left, Y(z), right, Y(z), grid);
-    const std::string t = fmt(z, sz);
+    const std::string t = format_tick(z, sz);
     draw_text(img, left - text_width(t, scale) - 4 * scale, int(Y(z)) - 3 * scale, t, ink, scale);
   }
   draw_text(img, right - text_width("distance along path [m]", scale), mid + 13 * scale,
@@ -184,7 +177,7 @@ Image render_profile(const ProfileData& data, int width, int height) {
   }
   draw_line(img, left, lower_top, left, bottom, ink, scale);
   draw_line(img, left, bottom, right, bottom, ink, scale);
-  const std::string ht = fmt(h_max / 1.25, nice_step(h_max, 4));
+  const std::string ht = format_tick(h_max / 1.25, nice_step(h_max, 4));
   draw_text(img, left - text_width(ht, scale) - 4 * scale, int(Yl(h_max / 1.25)) - 3 * scale, ht,
             ink, scale);
   draw_text(img, left - text_width("0", scale) - 4 * scale, bottom - 3 * scale, "0", ink, scale);

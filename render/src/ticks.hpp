@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 namespace groundstar::render::detail {
 
@@ -14,6 +16,16 @@ inline double nice_step(double span, int target) {
     if (m * p >= raw) return m * p;
   }
   return 10 * p;
+}
+
+/// A tick label for `v` on an axis of spacing `step`: as many decimals as the step needs
+/// (at most 3), and "0" rather than "-0" for a value within rounding of zero.
+inline std::string format_tick(double v, double step) {
+  char buf[32];
+  const int decimals = step >= 1 ? 0 : std::min(3, int(std::ceil(-std::log10(step))));
+  if (std::abs(v) < step * 1e-6) v = 0.0;  // no "-0.0"
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
 }
 
 }  // namespace groundstar::render::detail

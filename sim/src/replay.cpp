@@ -27,6 +27,7 @@ ReplayWriter::ReplayWriter(std::ostream& out, const ReplayHeader& header) : out_
   h["version"] = kReplayVersion;
   h["rate_hz"] = header.rate_hz;
   h["scene"] = header.scene;
+  if (header.seed) h["seed"] = *header.seed;
   h["vehicle"] = header.vehicle;
   json bodies = json::array();
   for (const ReplayBody& b : header.bodies) {
@@ -102,6 +103,7 @@ ReplayReader::ReplayReader(std::istream& in, std::string source)
   try {
     header_.rate_hz = h.at("rate_hz").get<double>();
     header_.scene = h.value("scene", "");
+    if (h.contains("seed")) header_.seed = h.at("seed").get<std::uint64_t>();
     header_.vehicle = h.value("vehicle", "");
     for (const json& b : h.at("bodies")) {
       ReplayBody body;

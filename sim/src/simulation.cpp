@@ -198,6 +198,7 @@ void Simulation::Impl::build() {
     ReplayHeader h;
     h.rate_hz = control_hz / double(replay_every_ticks);
     h.scene = world.source;
+    h.seed = outputs.scene_seed;
     h.vehicle = vehicle.name;
     h.bodies = model->describe_bodies();
     h.path = path.points;

@@ -75,6 +75,16 @@ TEST_F(Sweep, RunsEveryCaseAndWritesOneRowPerCaseInOrder) {
     EXPECT_EQ(id.find_first_not_of("0123456789abcdef"), std::string::npos) << id;
     ids.insert(id);
     EXPECT_FALSE(row.contains("timing")) << "timing must stay out of the deterministic rows";
+    // The draped path, for the profiles: from the scene's start (x 0.75 m) onto the step;
+    // none where there is no path (ugv-small cannot climb step:0.1).
+    const auto& path = row["plan"]["path"];
+    if (row["status"] == "ok") {
+      ASSERT_TRUE(path.is_array() && path.size() >= 2) << row.dump();
+      EXPECT_NEAR(path.front()[0].get<double>(), 0.75, 0.05);
+      EXPECT_GT(path.back()[0].get<double>(), 2.0);
+    } else {
+      EXPECT_TRUE(path.is_null()) << row.dump();
+    }
     EXPECT_TRUE(fs::exists(out / "cases" / (id + ".json")));
     for (const char* key : {"label", "inputs", "status", "settings", "plan", "mission"}) {
       EXPECT_TRUE(row.contains(key)) << key;
@@ -139,6 +149,12 @@ TEST_F(Sweep, ShardsCoverEveryCaseExactlyOnceAndMergeEqualsTheLocalRun) {
     EXPECT_EQ(read(merged / "results.jsonl"), jsonl) << "N = " << n;
     EXPECT_EQ(read(merged / "results.csv"), csv) << "N = " << n;
     EXPECT_EQ(case_files(merged), all);
+    for (const char* plot :
+         {"success-vs-alpha.png", "length-vs-alpha.png", "profile-step_0.05.png"}) {
+      ASSERT_TRUE(fs::exists(local / "plots" / plot)) << plot;
+      EXPECT_EQ(read(merged / "plots" / plot), read(local / "plots" / plot))
+          << plot << " N = " << n;
+    }
   }
 }
 
@@ -262,6 +278,11 @@ INSTANTIATE_TEST_SUITE_P(
                  "field 'planner.alpha[1]' = '-1': must be >= 0"},
         BadSweep{"ZeroStep", "scenes: [yard]\nplanner: {max_step_m: [0.06, 0]}\n",
                  "field 'planner.max_step_m[1]' = '0': must be > 0"},
+        BadSweep{"ZeroStepScale", "scenes: [yard]\nplanner: {max_step_scale: [1, 0]}\n",
+                 "field 'planner.max_step_scale[1]' = '0': must be > 0"},
+        BadSweep{"StepAndStepScale",
+                 "scenes: [yard]\nplanner: {max_step_m: [0.06], max_step_scale: [1.3]}\n",
+                 "field 'planner.max_step_scale': give either max_step_m"},
         BadSweep{"NotANumber", "scenes: [yard]\nplanner: {alpha: [one]}\n",
                  "field 'planner.alpha[0]' = 'one': expected a number"},
         BadSweep{"UnknownKey", "scenes: [yard]\nrepeats: 3\n", "field 'repeats': unknown field"},
@@ -321,6 +342,93 @@ TEST_F(Sweep, RefusesBadShardsAndIncompleteOrMixedMerges) {
       run("sweep merge " + (dir_ / "nothing").string() + " -o " + (dir_ / "m").string());
   EXPECT_EQ(none.code, 1) << none.out;
   EXPECT_NE(none.out.find("sweep.json"), std::string::npos) << none.out;
+}
+
+}  // namespace
+
+namespace {
+
+TEST_F(Sweep, StepScaleMultipliesEachVehiclesOwnLimit) {
+  const fs::path file = write("scale.yaml",
+                              "scenes: [step:0.05]\nvehicles: [ugv-small, ugv-large]\n"
+                              "planner: {max_step_scale: [0.5, 1]}\nsim: false\n");
+  const fs::path out = dir_ / "out";
+  const Output r = run("sweep " + file.string() + " -o " + out.string() + " -q");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto rows = read_jsonl(out / "results.jsonl");
+  ASSERT_EQ(rows.size(), 4u);
+  // ugv-small's file says 0.084 m, ugv-large's 0.16 m.
+  const double expected[] = {0.042, 0.084, 0.08, 0.16};
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_NEAR(rows[i]["settings"]["max_step_m"].get<double>(), expected[i], 1e-12) << i;
+    EXPECT_EQ(rows[i]["inputs"]["max_step_m"], nullptr);
+  }
+  EXPECT_EQ(rows[0]["label"], "step:0.05 ugv-small max_step=x0.5");
+  EXPECT_EQ(rows[0]["inputs"]["max_step_scale"], 0.5);
+  // Half of ugv-small's limit is under the 5 cm step: no path; the others climb it.
+  EXPECT_EQ(rows[0]["status"], "no_path");
+  EXPECT_EQ(rows[1]["status"], "ok");
+  // The summary groups by the factor, not by four different heights.
+  EXPECT_NE(r.out.find("x0.5"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("F times each vehicle's own limit"), std::string::npos) << r.out;
+}
+
+TEST_F(Sweep, TheBuiltInPenaltyStudyListsItsCasesWithoutRunning) {
+  const Output r = run("sweep penalty-study --list");
+  ASSERT_EQ(r.code, 0) << r.out;
+  // 3 scenes (two of them with 2 seeds) x 2 vehicles x 3 step factors x 6 alphas.
+  EXPECT_NE(r.out.find("180 of 180 cases in sweep penalty-study"), std::string::npos) << r.out;
+  for (const char* label : {"yard ugv-small alpha=0 max_step=x0.7",
+                            "paper-s2:small seed=2 ugv-large alpha=10 max_step=x1.3"}) {
+    EXPECT_NE(r.out.find(label), std::string::npos) << label;
+  }
+  // --list honours --shard: the shards' lists add up to the whole.
+  std::size_t total = 0;
+  for (int k = 0; k < 3; ++k) {
+    const Output s = run("sweep penalty-study --list --shard " + std::to_string(k) + "/3");
+    ASSERT_EQ(s.code, 0) << s.out;
+    total += std::count(s.out.begin(), s.out.end(), '\n') - 1;
+  }
+  EXPECT_EQ(total, 180u);
+  const Output bad = run("sweep penalty-stdy -o " + (dir_ / "out").string());
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.out.find("not a built-in sweep (penalty-study)"), std::string::npos) << bad.out;
+}
+
+TEST_F(Sweep, ReplaysRenderTheWorstCasesDrivenAgain) {
+  // ugv-small physically climbs about 0.09 m: with a 0.15 m limit it plans over the 0.12 m
+  // step and stalls at its face, while the 5 cm step goes fine.
+  const fs::path file = write("replays.yaml",
+                              "scenes: [step:0.05, step:0.12]\nvehicles: [ugv-small]\n"
+                              "planner: {max_step_m: [0.15]}\n");
+  const fs::path out = dir_ / "out";
+  const Output r = run("sweep " + file.string() + " -o " + out.string() +
+                       " -q --replays worst:1 --replay-size 160x90");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto rows = read_jsonl(out / "results.jsonl");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0]["mission"]["outcome"], "reached");
+  ASSERT_NE(rows[1]["mission"]["outcome"], "reached") << rows[1].dump();
+  const std::string worst = rows[1]["id"];
+  EXPECT_NE(r.out.find("replays  1/1 " + worst + " step:0.12"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("drove differently"), std::string::npos) << r.out;
+  EXPECT_GT(fs::file_size(out / "replays" / (worst + ".mp4")), 1000u);
+  EXPECT_TRUE(fs::exists(out / "replays" / (worst + ".replay.jsonl")));
+  EXPECT_FALSE(fs::exists(out / "replays" / (rows[0]["id"].get<std::string>() + ".mp4")));
+}
+
+TEST_F(Sweep, RefusesBadReplaysBeforeAnyCaseRuns) {
+  const fs::path out = dir_ / "never";
+  for (const char* bad : {"worst:0", "worst:101", "best:3", "worst:", "3"}) {
+    const Output r =
+        run("sweep " + kData + "sim-tiny.yaml -o " + out.string() + " --replays " + bad);
+    EXPECT_EQ(r.code, 1) << bad << "\n" << r.out;
+    EXPECT_NE(r.out.find("--replays = '" + std::string(bad) + "'"), std::string::npos) << r.out;
+  }
+  const Output plan_only = run("sweep " + kTiny + " -o " + out.string() + " --replays worst:1");
+  EXPECT_EQ(plan_only.code, 1);
+  EXPECT_NE(plan_only.out.find("does not simulate"), std::string::npos) << plan_only.out;
+  EXPECT_FALSE(fs::exists(out));
 }
 
 }  // namespace

@@ -58,6 +58,7 @@ TEST_F(ProgressOutput, NoDelayPrintsTheStageAndTheDoneLine) {
   const std::string s = text();
   EXPECT_NE(s.find("voxelise  45% (1800/4000 rows) "), std::string::npos) << s;
   EXPECT_NE(s.find(" s left\n"), std::string::npos) << s;
+  EXPECT_NE(s.find(" rows/s, ~"), std::string::npos) << "the rate so far: " << s;
   EXPECT_NE(s.find("voxelise: done in "), std::string::npos) << s;
   EXPECT_EQ(s.find('\r'), std::string::npos) << "no carriage returns off a terminal: " << s;
   EXPECT_EQ(lines(s), 2u) << s;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <set>
 #include <string>
 #include <utility>
 
@@ -58,6 +59,53 @@ int column_top(const World& w, const VoxelizedWorld& v, const Vec3& p) {
     if (v.occupancy.occupied({c.x, c.y, z})) top = z + 1;
   }
   return top;
+}
+
+// The small scale keeps the paper's layout box for box: x-y scaled by 0.15625 / 0.5, heights
+// by 0.03125 / 0.5, and every box face on a cell boundary (low boxes 2, 4 or 6 cells high).
+TEST(BuiltinScenes, SmallPaperScenesKeepTheLayoutScaledForUgvSmall) {
+  for (const char* base : {"paper-s1", "paper-s2"}) {
+    const World paper = builtin_scene(base, {3});
+    const World small = builtin_scene(std::string(base) + ":small", {3});
+    EXPECT_EQ(small.name, std::string(base) + ":small");
+    EXPECT_EQ(small.vehicle, "ugv-small");
+    EXPECT_EQ(small.grid.size_cells, (std::array<std::int32_t, 3>{1280, 1280, 160}));
+    EXPECT_DOUBLE_EQ(small.grid.resolution_m, 1.0 / 64);
+    ASSERT_EQ(small.boxes.size(), paper.boxes.size());
+    const double xy = 0.15625 / 0.5, z = 0.03125 / 0.5;
+    for (std::size_t i = 0; i < small.boxes.size(); ++i) {
+      const auto& p = paper.boxes[i];
+      const auto& s = small.boxes[i];
+      EXPECT_NEAR(s.center_m.x(), p.center_m.x() * xy, 1e-12) << base << " box " << i;
+      EXPECT_NEAR(s.center_m.y(), p.center_m.y() * xy, 1e-12);
+      EXPECT_NEAR((2 * s.half_extents_m.z()), (2 * p.half_extents_m.z()) * z, 1e-12);
+      const double cells_high = (2 * s.half_extents_m.z()) * 64;
+      EXPECT_DOUBLE_EQ(cells_high, std::round(cells_high));
+    }
+    ASSERT_TRUE(small.start_m && small.goal_m && paper.start_m && paper.goal_m);
+    EXPECT_NEAR(small.start_m->x(), paper.start_m->x() * xy, 1e-12);
+    EXPECT_NEAR(small.goal_m->y(), paper.goal_m->y() * xy, 1e-12);
+  }
+  // The barrier's plugs in paper-s2 are 2 or 3 layout cells: 0.0625 or 0.094 m, one under
+  // and one over ugv-small's 0.084 m limit.
+  const World s2 = builtin_scene("paper-s2:small", {3});
+  const VoxelizedWorld v = voxelize(s2);
+  std::set<int> low;
+  for (const auto& b : s2.boxes) {
+    // Scattered boxes may overlap: the column holds the tallest box over it.
+    int expected = 0;
+    for (const auto& o : s2.boxes) {
+      const Vec3 d = (b.center_m - o.center_m).cwiseAbs();
+      if (d.x() < o.half_extents_m.x() && d.y() < o.half_extents_m.y()) {
+        expected = std::max(expected, int(std::lround(2 * o.half_extents_m.z() * 64)));
+      }
+    }
+    const int top = column_top(s2, v, b.center_m);
+    EXPECT_EQ(top, expected);
+    if (top <= 6) low.insert(top);
+  }
+  EXPECT_FALSE(low.empty());
+  for (int h : low) EXPECT_TRUE(h == 2 || h == 4 || h == 6) << h;
 }
 
 // Start and goal inside the grid and in free cells resting on a surface (floor or solid).
@@ -226,7 +274,8 @@ TEST(BuiltinScenes, BadParametersAreInputErrorsNamingSceneAndValue) {
         Case{"ramp:89", "'89'", "< 60 degrees"}, Case{"stairs:1.5", "'1.5'", "<= 1 m"},
         Case{"stairs:-1", "'-1'", "rise '-1'"}, Case{"stairs:1e", "'1e'", "is not a number"},
         Case{"yard:1", "yard:1", "takes no parameter"},
-        Case{"paper-s1:2", "paper-s1:2", "takes no parameter"}}) {
+        Case{"paper-s1:2", "'2'", "takes none or 'small'"},
+        Case{"paper-s2:large", "'large'", "is not a scale"}}) {
     EXPECT_TRUE(FailsWith([&] { builtin_scene(c.name); },
                           {"builtin scene '" + std::string(c.name) + "'", c.value, c.why}))
         << c.name;

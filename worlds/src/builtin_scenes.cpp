@@ -44,20 +44,40 @@ CellBox random_box(Rng& rng, int x_lo, int x_hi, int height) {
   return {x0, y0, x0 + w, y0 + d, height};
 }
 
-World paper_world(const std::string& name, const std::vector<CellBox>& boxes) {
+// How a paper scene's cells become metres. The paper's own scale is 0.5 m cells in every
+// direction; `small` keeps the layout but shrinks it for ugv-small (see builtin_scenes.hpp).
+struct PaperScale {
+  double cell_xy_m = kPaperResolution;  // one layout cell across
+  double cell_z_m = kPaperResolution;   // one layout cell of box height
+  double resolution_m = kPaperResolution;
+  std::int32_t size_xy_cells = kPaperCells;
+  std::int32_t size_z_cells = kPaperCells;
+  const char* suffix = "";
+  const char* vehicle = "paper-robot";
+};
+
+// Binary-exact sizes (1/64 m cells), so box faces fall exactly on cell boundaries: a layout
+// cell is 10 cells across (0.15625 m: the map is 20 m, the barrier's gaps 0.94-1.56 m) and
+// 2 cells of height (0.03125 m: low boxes 0.031, 0.0625 and 0.094 m, tall ones 0.25-1.25 m).
+constexpr PaperScale kPaperSmall{0.15625, 0.03125,  0.015625,   kPaperCells * 10,
+                                 160,     ":small", "ugv-small"};
+
+World paper_world(const std::string& base, const std::vector<CellBox>& boxes,
+                  const PaperScale& scale) {
   World w;
-  w.name = name;
-  w.source = "builtin:" + name;
+  w.name = base + scale.suffix;
+  w.source = "builtin:" + w.name;
   w.grid.origin_m = Vec3::Zero();
-  w.grid.resolution_m = kPaperResolution;
-  w.grid.size_cells = {kPaperCells, kPaperCells, kPaperCells};
+  w.grid.resolution_m = scale.resolution_m;
+  w.grid.size_cells = {scale.size_xy_cells, scale.size_xy_cells, scale.size_z_cells};
   w.floor = true;
-  w.vehicle = "paper-robot";
-  const double r = kPaperResolution;
+  w.vehicle = scale.vehicle;
+  const double r = scale.cell_xy_m, rz = scale.cell_z_m;
   for (std::size_t i = 0; i < boxes.size(); ++i) {
     const CellBox& b = boxes[i];
-    w.add_box(Vec3(b.x0 + b.x1, b.y0 + b.y1, b.h) * (0.5 * r),
-              Vec3(b.x1 - b.x0, b.y1 - b.y0, b.h) * r, 0.0, w.source + " box " + std::to_string(i));
+    w.add_box(Vec3((b.x0 + b.x1) * 0.5 * r, (b.y0 + b.y1) * 0.5 * r, b.h * 0.5 * rz),
+              Vec3((b.x1 - b.x0) * r, (b.y1 - b.y0) * r, b.h * rz), 0.0,
+              w.source + " box " + std::to_string(i));
   }
   w.start_m = Vec3((kStartCell[0] + 0.5) * r, (kStartCell[1] + 0.5) * r, 0.0);
   w.goal_m = Vec3((kGoalCell[0] + 0.5) * r, (kGoalCell[1] + 0.5) * r, 0.0);
@@ -66,7 +86,7 @@ World paper_world(const std::string& name, const std::vector<CellBox>& boxes) {
 
 // Scenario 1: 47 tall boxes scattered over the map, none climbable, kept 6 cells clear of
 // start and goal. The best route weaves between them on the floor and never climbs.
-World paper_s1(std::uint64_t seed) {
+World paper_s1(std::uint64_t seed, const PaperScale& scale) {
   Rng rng(seed * 1000003u + 1u);
   std::vector<CellBox> boxes;
   while (boxes.size() < 47) {
@@ -74,14 +94,14 @@ World paper_s1(std::uint64_t seed) {
     if (near_xy(b, kStartCell, 6) || near_xy(b, kGoalCell, 6)) continue;
     boxes.push_back(b);
   }
-  return paper_world("paper-s1", boxes);
+  return paper_world("paper-s1", boxes, scale);
 }
 
 // Scenario 2: 78 boxes. A barrier six cells thick crosses the whole map at x in [60, 66):
 // tall boxes with three gaps, each gap plugged by a low box, so every route to the goal
 // climbs over one low box. The other boxes are scattered on both sides (tall and low),
 // outside the band x in [54, 72) so the plugs stay reachable, and clear of start and goal.
-World paper_s2(std::uint64_t seed) {
+World paper_s2(std::uint64_t seed, const PaperScale& scale) {
   Rng rng(seed * 1000003u + 2u);
   std::vector<CellBox> boxes;
   constexpr int kBarrierX0 = 60, kBarrierX1 = 66;
@@ -113,7 +133,7 @@ World paper_s2(std::uint64_t seed) {
     if (near_xy(b, kStartCell, 6) || near_xy(b, kGoalCell, 6)) continue;
     boxes.push_back(b);
   }
-  return paper_world("paper-s2", boxes);
+  return paper_world("paper-s2", boxes, scale);
 }
 
 // --- Calibration scenes -------------------------------------------------------------------
@@ -700,12 +720,21 @@ World builtin_scene(std::string_view name, const BuiltinOptions& options) {
     if (has_param) spec.rise_m = parse_param(name, param, {"rise", "m", kMaxStairRiseM, true});
     return make_stairs_scene(spec);
   }
+  if ((base == "paper-s1" || base == "paper-s2") && has_param) {
+    if (param != "small") {
+      throw InputError("builtin scene '" + std::string(name) + "': parameter '" +
+                       std::string(param) + "' is not a scale; '" + std::string(base) +
+                       "' takes none or 'small' (" + std::string(base) + ":small)");
+    }
+    return base == "paper-s1" ? paper_s1(options.seed, kPaperSmall)
+                              : paper_s2(options.seed, kPaperSmall);
+  }
   if (is_builtin_scene(base) && has_param) {
     throw InputError("builtin scene '" + std::string(name) + "': '" + std::string(base) +
                      "' takes no parameter");
   }
-  if (base == "paper-s1") return paper_s1(options.seed);
-  if (base == "paper-s2") return paper_s2(options.seed);
+  if (base == "paper-s1") return paper_s1(options.seed, PaperScale{});
+  if (base == "paper-s2") return paper_s2(options.seed, PaperScale{});
   if (base == "yard") return make_yard_scene();  // a fixed layout: the seed is not used
   if (base == "terrain-1km") {
     TerrainSceneSpec spec;

@@ -12,6 +12,7 @@
 //   last line: {"end":{"outcome":"reached","reason":"..."}}
 // World frame, metres, z up.
 
+#include <cstdint>
 #include <iosfwd>
 #include <optional>
 #include <string>
@@ -37,6 +38,7 @@ struct ReplayBody {
 struct ReplayHeader {
   double rate_hz = 30.0;
   std::string scene;
+  std::optional<std::uint64_t> seed;  // of a generated scene (paper-s2 seed 2), when known
   std::string vehicle;
   std::vector<ReplayBody> bodies;
   std::vector<Vec3> path;

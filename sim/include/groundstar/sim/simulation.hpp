@@ -5,8 +5,10 @@
 // advances it in fixed control ticks. The same inputs always give bit-identical results:
 // bodies are created in a fixed order, the time step never varies and nothing is random.
 
+#include <cstdint>
 #include <iosfwd>
 #include <memory>
+#include <optional>
 
 #include "groundstar/sim/mission.hpp"
 #include "groundstar/vehicles/vehicle.hpp"
@@ -43,6 +45,9 @@ struct SimState {
 struct SimOutputs {
   std::ostream* telemetry_csv = nullptr;  // one row per control tick
   std::ostream* replay = nullptr;         // groundstar.replay v1, JSON lines
+  /// The seed the world was generated with, recorded in the replay so a renderer loads the
+  /// same world (a generated scene's source names no seed).
+  std::optional<std::uint64_t> scene_seed;
 };
 
 class Simulation {

@@ -25,8 +25,12 @@ std::vector<std::string> builtin_scene_names();
 bool is_builtin_scene(std::string_view name);
 
 /// Builds a built-in scene. `step:H` (height, m), `ramp:DEG` (angle) and `stairs:R` (rise per
-/// step, m) take a parameter after a colon; the others take none. `paper-s1`, `paper-s2` and
-/// `terrain-1km` use `options.seed`; the others are fixed. Throws InputError for an
+/// step, m) take a parameter after a colon; `paper-s1:small` and `paper-s2:small` are the
+/// paper's layouts scaled for ugv-small (a layout cell 0.156 m across and 0.031 m of box
+/// height, so the low boxes are 0.031, 0.0625 and 0.094 m: under, at and over ugv-small's
+/// step limit; 20 m x 20 m x 2.5 m at 1/64 m cells; vehicle ugv-small); the others take
+/// none. `paper-s1`, `paper-s2` (either scale) and `terrain-1km` use `options.seed`; the
+/// others are fixed. Throws InputError for an
 /// unknown name, or a parameter that is not a number or out of range (naming scene and value).
 World builtin_scene(std::string_view name, const BuiltinOptions& options = {});
 
