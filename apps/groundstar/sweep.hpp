@@ -8,6 +8,7 @@
 // rerun (resume), by another shard, or by `sweep merge`.
 
 #include <CLI/CLI.hpp>
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -29,6 +30,9 @@ namespace groundstar::cli {
 struct SweepCaseInputs {
   std::string scene;       // as written in the sweep file: a built-in name or a relative path
   std::string scene_path;  // what load_world gets: the built-in name or the resolved path
+  // From a scene entry {scene, start_m, goal_m}: endpoints (metres) for a mesh, or
+  // overriding a scene's.
+  std::optional<std::array<double, 3>> start_m, goal_m;
   std::optional<std::uint64_t> seed;  // generated scenes only (paper-s1, paper-s2, terrain-1km)
   std::string vehicle;                // as written; empty: the scene's vehicle
   std::string vehicle_path;           // the built-in name or the resolved file path

@@ -1,6 +1,7 @@
 #pragma once
 // Shared between the sweep's parts (spec, run, results); not used elsewhere.
 
+#include <array>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -19,6 +20,9 @@ inline constexpr int kFormatVersion = 1;
 
 /// Shortest text that reads back as the same double ("0.06", "1", "1e-05"); -0 is "0".
 std::string format_number(double v);
+
+/// "x,y,z" with shortest round-trip numbers; "" for none.
+std::string point_text(const std::optional<std::array<double, 3>>& p);
 
 /// A case's inputs as written in the sweep (null where unset): the `inputs` of its record.
 Json inputs_to_json(const SweepCaseInputs& in);

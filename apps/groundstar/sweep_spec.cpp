@@ -72,13 +72,6 @@ std::optional<std::vector<YAML::Node>> get_list(const YAML::Node& node, const Co
   return items;
 }
 
-std::vector<YAML::Node> require_list(const YAML::Node& node, const Context& ctx,
-                                     std::string_view key) {
-  auto items = get_list(node, ctx, key);
-  if (!items) throw InputError(ctx.where(key) + ": missing required field");
-  return *items;
-}
-
 double get_number(const YAML::Node& item, const Context& ctx, const std::string& key) {
   double d = 0.0;
   if (!YAML::convert<double>::decode(item, d)) {
@@ -119,22 +112,82 @@ std::string why_not_a_file(const fs::path& path) {
   return "no such file";
 }
 
+struct SceneEntry;
+
+}  // namespace
+
+namespace sweep_detail {
+
+std::string point_text(const std::optional<std::array<double, 3>>& p) {
+  if (!p) return "";
+  std::string text;
+  for (const double v : *p) text += (text.empty() ? "" : ",") + format_number(v);
+  return text;
+}
+
+}  // namespace sweep_detail
+
+namespace {
+
+using sweep_detail::point_text;
+
 struct SceneEntry {
   std::string written, path;
+  std::optional<std::array<double, 3>> start_m, goal_m;
   bool seeded = false;
 };
 
+std::optional<std::array<double, 3>> entry_point(const YAML::Node& entry, const Context& ctx,
+                                                 std::string_view key) {
+  if (!entry[std::string(key)]) return std::nullopt;
+  return yaml::get_vec3(entry, ctx, key);
+}
+
+// A scene entry: a name or path, or a mapping {scene, start_m, goal_m} (a mesh file has
+// no endpoints of its own).
 std::vector<SceneEntry> parse_scenes(const YAML::Node& root, const Context& ctx) {
-  const std::vector<YAML::Node> items = require_list(root, ctx, "scenes");
+  const YAML::Node list = root["scenes"];
+  if (!list) throw InputError(ctx.where("scenes") + ": missing required field");
+  if (list.IsNull() || (list.IsSequence() && list.size() == 0)) {
+    throw InputError(ctx.where("scenes") + " = " + (list.IsNull() ? "(empty)" : "[]") +
+                     ": empty list; give at least one scene");
+  }
+  std::vector<YAML::Node> items;
+  if (list.IsScalar()) {
+    items.push_back(list);
+  } else if (list.IsSequence()) {
+    for (const auto& item : list) items.push_back(item);
+  } else {
+    throw InputError(ctx.where("scenes") + " = " + yaml::describe(list) +
+                     ": expected a list of scenes");
+  }
   std::vector<SceneEntry> scenes;
-  std::vector<std::string> identity;  // the built-in name, or the file's canonical path
+  std::vector<std::string> identity;  // the built-in name or file's canonical path, endpoints
   for (std::size_t i = 0; i < items.size(); ++i) {
     const std::string key = item_key("scenes", i);
-    const std::string s = items[i].Scalar();
-    const std::string where = ctx.where(key) + " = '" + s + "'";
-    if (s.empty()) throw InputError(where + ": expected a scene name or file");
     SceneEntry e;
+    // yaml-cpp's Node::operator= writes through to the node it refers to: reset() rebinds.
+    YAML::Node name_node;
+    name_node.reset(items[i]);
+    std::string name_key = key;
+    if (items[i].IsMap()) {
+      const Context ectx = ctx.child(key);
+      yaml::require_keys(items[i], ectx, {"scene", "start_m", "goal_m"});
+      name_node.reset(items[i]["scene"]);
+      name_key = key + ".scene";
+      if (!name_node) throw InputError(ectx.where("scene") + ": missing required field");
+      e.start_m = entry_point(items[i], ectx, "start_m");
+      e.goal_m = entry_point(items[i], ectx, "goal_m");
+    }
+    if (!name_node.IsScalar()) {
+      throw InputError(ctx.where(name_key) + " = " + yaml::describe(name_node) +
+                       ": expected a scene name or file (or {scene, start_m, goal_m})");
+    }
+    const std::string s = name_node.Scalar();
+    const std::string where = ctx.where(name_key) + " = '" + s + "'";
+    if (s.empty()) throw InputError(where + ": expected a scene name or file");
     e.written = s;
+    std::string id;
     if (worlds::is_builtin_scene(s)) {
       e.path = s;
       e.seeded = scene_uses_seed(s);
@@ -146,7 +199,7 @@ std::vector<SceneEntry> parse_scenes(const YAML::Node& root, const Context& ctx)
           throw InputError(where + ": " + err.what());
         }
       }
-      identity.push_back(s);
+      id = s;
     } else {
       const fs::path path = relative_to(ctx.file, s);
       std::error_code ec;
@@ -161,16 +214,15 @@ std::vector<SceneEntry> parse_scenes(const YAML::Node& root, const Context& ctx)
       }
       std::string ext = path.extension().string();
       for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-      if (ext != ".yaml" && ext != ".yml") {
+      if (ext != ".yaml" && ext != ".yml" && !(e.start_m && e.goal_m)) {
         // A bare mesh has neither start nor goal, and a sweep has no --start/--goal.
-        throw InputError(where +
-                         ": a mesh file has no start and goal; wrap it in a scene file "
-                         "(meshes: [{file: " +
-                         fs::path(s).filename().string() + "}], start_m, goal_m)");
+        throw InputError(where + ": a mesh file has no start and goal; give them: {scene: " + s +
+                         ", start_m: [x, y, z], goal_m: [x, y, z]}");
       }
       e.path = path.string();
-      identity.push_back(fs::weakly_canonical(path, ec).string());
+      id = fs::weakly_canonical(path, ec).string();
     }
+    identity.push_back(id + "|" + point_text(e.start_m) + "|" + point_text(e.goal_m));
     scenes.push_back(e);
   }
   check_unique(identity, items, ctx, "scenes");
@@ -265,6 +317,8 @@ std::string canonical_string(const SweepCaseInputs& in) {
   os << "max_step_m=" << (in.max_step_m ? format_number(*in.max_step_m) : "") << "\n";
   // Added after v1's first sweeps: only when set, so their cases keep their ids.
   if (in.max_step_scale) os << "max_step_scale=" << format_number(*in.max_step_scale) << "\n";
+  if (in.start_m) os << "start_m=" << point_text(in.start_m) << "\n";
+  if (in.goal_m) os << "goal_m=" << point_text(in.goal_m) << "\n";
   os << "heuristic=" << (in.heuristic ? std::string(planner::to_string(*in.heuristic)) : "")
      << "\n";
   os << "neighbors=" << (in.neighbors ? std::string(planner::to_string(*in.neighbors)) : "")
@@ -275,6 +329,8 @@ std::string canonical_string(const SweepCaseInputs& in) {
 std::string make_label(const SweepCaseInputs& in) {
   std::string s = in.scene;
   if (in.seed) s += " seed=" + std::to_string(*in.seed);
+  if (in.start_m) s += " start=" + point_text(in.start_m);
+  if (in.goal_m) s += " goal=" + point_text(in.goal_m);
   if (!in.vehicle.empty()) s += " " + in.vehicle;
   if (in.planner) s += " " + std::string(planner::to_string(*in.planner));
   if (in.alpha) s += " alpha=" + format_number(*in.alpha);
@@ -460,6 +516,8 @@ SweepSpec load_sweep_yaml(const YAML::Node& root, const std::string& file) {
                   SweepCaseInputs& in = c.inputs;
                   in.scene = s.written;
                   in.scene_path = s.path;
+                  in.start_m = s.start_m;
+                  in.goal_m = s.goal_m;
                   in.seed = seed;
                   in.vehicle = v.written;
                   in.vehicle_path = v.path;
@@ -505,6 +563,8 @@ Json inputs_to_json(const SweepCaseInputs& in) {
   const auto same = [](auto x) { return x; };
   Json j;
   j["scene"] = in.scene;
+  j["start_m"] = opt(in.start_m, same);
+  j["goal_m"] = opt(in.goal_m, same);
   j["seed"] = opt(in.seed, same);
   j["vehicle"] = in.vehicle.empty() ? Json() : Json(in.vehicle);
   j["sim"] = in.sim;

@@ -303,17 +303,45 @@ INSTANTIATE_TEST_SUITE_P(
         BadSweep{"NegativeSeed", "scenes: [paper-s1]\nseeds: [-1]\n", "field 'seeds[0]' = '-1'"},
         BadSweep{"BadSim", "scenes: [yard]\nsim: maybe\n", "field 'sim' = 'maybe'"},
         BadSweep{"NestedList", "scenes: [[yard]]\n", "field 'scenes[0]'"},
+        BadSweep{"EntryWithoutScene", "scenes: [{start_m: [1, 1, 0]}]\n",
+                 "field 'scenes[0].scene': missing required field"},
+        BadSweep{"EntryUnknownKey", "scenes: [{scene: yard, start: [1, 1, 0]}]\n",
+                 "field 'scenes[0].start': unknown field"},
+        BadSweep{"EntryBadPoint", "scenes: [{scene: yard, start_m: [1, 1]}]\n",
+                 "field 'scenes[0].start_m'"},
         BadSweep{"Syntax", "scenes: [yard\n", "YAML syntax error"}),
     [](const ::testing::TestParamInfo<BadSweep>& p) { return std::string(p.param.name); });
 
-TEST_F(Sweep, RefusesABareMeshFileItHasNoStartOrGoal) {
-  const fs::path file = write(
-      "mesh.yaml", "scenes: [" + std::string(GS_EXAMPLES_DIR) + "/meshes/crate.obj]\nsim: false\n");
-  const Output r = run("sweep " + file.string() + " -o " + (dir_ / "out").string());
+TEST_F(Sweep, AMeshFileNeedsAStartAndGoalInItsEntry) {
+  const std::string mesh = std::string(GS_EXAMPLES_DIR) + "/meshes/crate.obj";
+  const fs::path bare = write("mesh.yaml", "scenes: [" + mesh + "]\nsim: false\n");
+  const Output r = run("sweep " + bare.string() + " -o " + (dir_ / "out").string());
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("field 'scenes[0]'"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("wrap it in a scene file"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("a mesh file has no start and goal"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(dir_ / "out"));
+
+  // On top of the 1 m crate (the mesh's fitted map has no floor), and the same mesh again
+  // with other endpoints: a different case, not a duplicate.
+  const fs::path ok =
+      write("mesh-ok.yaml", "scenes:\n  - {scene: " + mesh +
+                                ", start_m: [0.2, 0.2, 1.05], goal_m: [0.8, 0.8, 1.05]}\n"
+                                "  - {scene: " +
+                                mesh +
+                                ", start_m: [0.8, 0.2, 1.05], goal_m: [0.2, 0.8, 1.05]}\n"
+                                "vehicles: [ugv-small]\nsim: false\n");
+  const fs::path out = dir_ / "ok";
+  const Output r2 = run("sweep " + ok.string() + " -o " + out.string() + " -q");
+  ASSERT_EQ(r2.code, 0) << r2.out;
+  const auto rows = read_jsonl(out / "results.jsonl");
+  ASSERT_EQ(rows.size(), 2u);
+  for (const auto& row : rows) {
+    EXPECT_EQ(row["status"], "ok") << row.dump();
+    EXPECT_NEAR(row["plan"]["path_length_m"].get<double>(), 0.85, 0.05) << row.dump();
+  }
+  EXPECT_EQ(rows[0]["inputs"]["start_m"], nlohmann::json::array({0.2, 0.2, 1.05}));
+  EXPECT_NE(rows[0]["id"], rows[1]["id"]);
+  EXPECT_NE(rows[0]["label"].get<std::string>().find("start=0.2,0.2,1.05"), std::string::npos);
 }
 
 TEST_F(Sweep, RefusesBadShardsAndIncompleteOrMixedMerges) {
