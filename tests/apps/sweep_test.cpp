@@ -50,6 +50,15 @@ std::set<std::string> case_files(const fs::path& dir) {
   return names;
 }
 
+// Runs `sweep FILE -o OUT -q ARGS`; its results.jsonl rows, none (and a failure) on a bad exit.
+std::vector<nlohmann::json> sweep_rows(const fs::path& file, const fs::path& out,
+                                       const std::string& args = "") {
+  const Output r = run("sweep " + file.string() + " -o " + out.string() + " -q " + args);
+  EXPECT_EQ(r.code, 0) << r.out;
+  if (r.code != 0) return {};
+  return read_jsonl(out / "results.jsonl");
+}
+
 // "2of7" (a helper: GCC 12 warns falsely about `"literal" + std::string` in loops).
 std::string shard_name(int k, int n) {
   return std::to_string(k).append("of").append(std::to_string(n));
@@ -330,10 +339,7 @@ TEST_F(Sweep, AMeshFileNeedsAStartAndGoalInItsEntry) {
                                 mesh +
                                 ", start_m: [0.8, 0.2, 1.05], goal_m: [0.2, 0.8, 1.05]}\n"
                                 "vehicles: [ugv-small]\nsim: false\n");
-  const fs::path out = dir_ / "ok";
-  const Output r2 = run("sweep " + ok.string() + " -o " + out.string() + " -q");
-  ASSERT_EQ(r2.code, 0) << r2.out;
-  const auto rows = read_jsonl(out / "results.jsonl");
+  const auto rows = sweep_rows(ok, dir_ / "ok");
   ASSERT_EQ(rows.size(), 2u);
   for (const auto& row : rows) {
     EXPECT_EQ(row["status"], "ok") << row.dump();
