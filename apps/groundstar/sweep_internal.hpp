@@ -18,6 +18,28 @@ inline constexpr const char* kCaseFormat = "groundstar.sweep.case";
 inline constexpr const char* kSweepFormat = "groundstar.sweep";
 inline constexpr int kFormatVersion = 1;
 
+/// A member of a (possibly null or absent) object, else null: records are read leniently,
+/// since old or partial records may lack fields.
+inline const Json& member(const Json& j, const char* key) {
+  static const Json null_json;
+  if (!j.is_object()) return null_json;
+  const auto it = j.find(key);
+  return it == j.end() ? null_json : *it;
+}
+
+inline std::optional<double> opt_number(const Json& j) {
+  if (!j.is_number()) return std::nullopt;
+  return j.get<double>();
+}
+
+/// Whether a case succeeded: a path and, when it simulated, the goal reached.
+inline bool succeeded(const Json& record) {
+  if (member(record, "status") != "ok") return false;
+  const Json& sim = member(member(record, "inputs"), "sim");
+  if (sim.is_boolean() && !sim.get<bool>()) return true;
+  return member(member(record, "mission"), "outcome") == "reached";
+}
+
 /// Shortest text that reads back as the same double ("0.06", "1", "1e-05"); -0 is "0".
 std::string format_number(double v);
 

@@ -25,19 +25,6 @@ using render::ChartSeries;
 constexpr int kWidth = 1000, kHeight = 600;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// A value of a (possibly null or absent) object member, else null.
-const Json& member(const Json& j, const char* key) {
-  static const Json null_json;
-  if (!j.is_object()) return null_json;
-  const auto it = j.find(key);
-  return it == j.end() ? null_json : *it;
-}
-
-std::optional<double> number(const Json& j) {
-  if (!j.is_number()) return std::nullopt;
-  return j.get<double>();
-}
-
 // "0.5", "10", "0.084": short and the same on every machine (the C locale).
 std::string num(double v) {
   char buf[32];
@@ -69,8 +56,8 @@ struct Case {
 // alpha, vehicle or step limit to be plotted against.
 std::optional<Case> read_case(const Json& r) {
   const Json& settings = member(r, "settings");
-  const std::optional<double> alpha = number(member(settings, "alpha"));
-  const std::optional<double> step = number(member(settings, "max_step_m"));
+  const std::optional<double> alpha = opt_number(member(settings, "alpha"));
+  const std::optional<double> step = opt_number(member(settings, "max_step_m"));
   const Json& vehicle = member(settings, "vehicle");
   if (!alpha || !step || !vehicle.is_string()) return std::nullopt;
   Case c;
@@ -82,16 +69,16 @@ std::optional<Case> read_case(const Json& r) {
   c.sim = member(inputs, "sim").is_boolean() ? member(inputs, "sim").get<bool>() : true;
   const bool ok = member(r, "status") == "ok";
   const Json& plan = member(r, "plan");
-  if (ok) c.length_m = number(member(plan, "path_length_m"));
+  if (ok) c.length_m = opt_number(member(plan, "path_length_m"));
   const Json& path = member(plan, "path");
   if (ok && path.is_array()) c.path = &path;
   const Json& m = member(r, "mission");
   c.mission = m.is_object();
   c.reached = member(m, "outcome") == "reached";
-  c.success = ok && (!c.sim || c.reached);
-  if (c.reached) c.reached_time_s = number(member(m, "sim_time_s"));
-  c.climbs_climbed = number(member(m, "climbs_climbed")).value_or(0.0);
-  c.climbs_failed = number(member(m, "climbs_failed")).value_or(0.0);
+  c.success = succeeded(r);
+  if (c.reached) c.reached_time_s = opt_number(member(m, "sim_time_s"));
+  c.climbs_climbed = opt_number(member(m, "climbs_climbed")).value_or(0.0);
+  c.climbs_failed = opt_number(member(m, "climbs_failed")).value_or(0.0);
   return c;
 }
 

@@ -29,14 +29,6 @@ std::optional<std::string> read_text(const fs::path& path) {
   return os.str();
 }
 
-// A value of a (possibly null or absent) object member, else null.
-const Json& member(const Json& j, const char* key) {
-  static const Json null_json;
-  if (!j.is_object()) return null_json;
-  const auto it = j.find(key);
-  return it == j.end() ? null_json : *it;
-}
-
 double number_or(const Json& j, double fallback) {
   return j.is_number() ? j.get<double>() : fallback;
 }
@@ -45,13 +37,6 @@ double number_or(const Json& j, double fallback) {
 const Json& effective(const Json& record, const char* key) {
   const Json& s = member(member(record, "settings"), key);
   return s.is_null() ? member(member(record, "inputs"), key) : s;
-}
-
-bool succeeded(const Json& record) {
-  if (member(record, "status") != "ok") return false;
-  const Json& mission = member(record, "mission");
-  if (!member(member(record, "inputs"), "sim").get<bool>()) return true;
-  return member(mission, "outcome") == "reached";
 }
 
 std::string csv_field(const Json& v) {
@@ -178,11 +163,6 @@ struct Group {
   std::size_t failed_climbs = 0, climbs = 0;
   double path_sum = 0.0, time_sum = 0.0;
 };
-
-std::optional<double> opt_number(const Json& j) {
-  if (!j.is_number()) return std::nullopt;
-  return j.get<double>();
-}
 
 }  // namespace
 

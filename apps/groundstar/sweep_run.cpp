@@ -243,6 +243,13 @@ Json without_timing(const Json& record) {
   return j;
 }
 
+void write_plots(const fs::path& out, const std::vector<CollectedCase>& collected) {
+  const std::vector<fs::path> plots = write_sweep_plots(out, collected);
+  if (!plots.empty()) {
+    std::printf("plots    %zu in %s\n", plots.size(), (out / "plots").string().c_str());
+  }
+}
+
 // Drives each of the worst cases again, recording a replay (deterministic: the same mission
 // as its record, which is checked), and renders it: DIR/replays/<id>.replay.jsonl and .mp4.
 void render_worst_replays(const fs::path& out, const std::vector<CollectedCase>& collected,
@@ -403,10 +410,7 @@ int run_sweep(const SweepRunArgs& args) {
   std::printf("results  %zu of %zu cases in %s (results.csv, results.jsonl)\n", collected.size(),
               spec.cases.size(), out.string().c_str());
   print_summary_table(collected);
-  const std::vector<fs::path> plots = write_sweep_plots(out, collected);
-  if (!plots.empty()) {
-    std::printf("plots    %zu in %s\n", plots.size(), (out / "plots").string().c_str());
-  }
+  write_plots(out, collected);
   if (replays > 0) render_worst_replays(out, collected, spec, replays, ctx, args);
   std::printf("memory   peak RSS %s (the whole run, %d worker%s)\n",
               format_bytes(double(std::max(peak_rss_bytes(), current_rss_bytes()))).c_str(),
@@ -492,10 +496,7 @@ int merge_sweeps(const std::vector<std::string>& dirs, const std::string& out_te
               out.string().c_str());
   if (conflicts) std::printf("warning  %zu case(s) differ between directories\n", conflicts);
   print_summary_table(collected);
-  const std::vector<fs::path> plots = write_sweep_plots(out, collected);
-  if (!plots.empty()) {
-    std::printf("plots    %zu in %s\n", plots.size(), (out / "plots").string().c_str());
-  }
+  write_plots(out, collected);
   std::printf("memory   peak RSS %s (the largest of the runs that made the cases)\n",
               format_bytes(double(peak)).c_str());
   return kExitOk;
