@@ -62,6 +62,22 @@ TEST(Replay, RoundTripsHeaderFramesAndEnd) {
   EXPECT_EQ(r.end()->outcome, "reached");
 }
 
+// A generated scene's source ("builtin:paper-s2") names no seed: the header carries it, so a
+// renderer can load the world the vehicle drove in. Older replays have none.
+TEST(Replay, TheSceneSeedRoundTripsAndIsOptional) {
+  for (const std::optional<std::uint64_t> seed :
+       {std::optional<std::uint64_t>(), std::optional<std::uint64_t>(12345678901234567890ull)}) {
+    ReplayHeader h = header();
+    h.seed = seed;
+    std::stringstream io;
+    ReplayWriter w(io, h);
+    w.finish({"reached", ""});
+    EXPECT_EQ(io.str().find("\"seed\"") != std::string::npos, seed.has_value()) << io.str();
+    ReplayReader r(io, "mem");
+    EXPECT_EQ(r.header().seed, seed);
+  }
+}
+
 TEST(Replay, BadFilesAreClearErrors) {
   auto read_all = [](const std::string& text) {
     std::istringstream in(text);
