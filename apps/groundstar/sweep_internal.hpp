@@ -79,7 +79,8 @@ struct CollectedCase {
   Json record;
 };
 
-/// Writes `dir/results.jsonl` and `dir/results.csv` (no timing: byte-identical between runs).
+/// Writes `dir/results.jsonl` and `dir/results.csv` (no timing: byte-identical between runs)
+/// and `dir/timing.csv` (each case's times, threads and peak RSS, as its record holds them).
 void write_results(const std::filesystem::path& dir, const std::vector<CollectedCase>& cases);
 
 /// The `n` worst simulated cases (positions in `cases`), worst first: missions that did not

@@ -110,6 +110,8 @@ const CsvColumn kColumns[] = {
     GS_PLAN(max_climb_m),
     GS_PLAN(expanded),
     GS_PLAN(leaves),
+    GS_PLAN(structure_bytes),
+    GS_PLAN(search_bytes),
     GS_PLAN(fell_back_to_grid),
     GS_MISSION(outcome),
     {"mission_time_s",
@@ -264,6 +266,22 @@ void write_results(const fs::path& dir, const std::vector<CollectedCase>& cases)
   }
   write_file_atomic(dir / "results.jsonl", jsonl);
   write_file_atomic(dir / "results.csv", csv);
+
+  // Wall-clock figures change from run to run, so they have a file of their own: the
+  // results above stay byte-identical between a local run and a merge of shards.
+  static constexpr const char* kTiming[] = {
+      "threads",  "voxelize_ms", "octree_ms",  "footprint_ms",     "build_ms",    "search_ms",
+      "total_ms", "drape_ms",    "sim_wall_s", "real_time_factor", "case_wall_s", "peak_rss_bytes"};
+  std::string timing = "index,id";
+  for (const char* key : kTiming) timing.append(",").append(key);
+  timing += "\n";
+  for (const CollectedCase& c : cases) {
+    timing.append(std::to_string(c.entry->index)).append(",").append(c.entry->id);
+    const Json& t = member(c.record, "timing");
+    for (const char* key : kTiming) timing.append(",").append(csv_field(member(t, key)));
+    timing += "\n";
+  }
+  write_file_atomic(dir / "timing.csv", timing);
 }
 
 std::vector<std::size_t> worst_cases(const std::vector<CollectedCase>& cases, std::size_t n) {

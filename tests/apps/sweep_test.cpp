@@ -75,6 +75,10 @@ TEST_F(Sweep, RunsEveryCaseAndWritesOneRowPerCaseInOrder) {
 
   const auto rows = read_jsonl(out / "results.jsonl");
   ASSERT_EQ(rows.size(), 6u);
+  // Times and memory of each case, apart from the deterministic rows.
+  const std::string timing = read(out / "timing.csv");
+  EXPECT_EQ(timing.rfind("index,id,threads,voxelize_ms,", 0), 0u) << timing;
+  EXPECT_EQ(std::count(timing.begin(), timing.end(), '\n'), 7) << timing;
   std::set<std::string> ids;
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const auto& row = rows[i];
