@@ -19,3 +19,10 @@ gs_add_fuzzer(fuzz_plan_json
   LIBS groundstar::sim groundstar::planner groundstar::worlds groundstar::vehicles
        nlohmann_json::nlohmann_json CLI11::CLI11)
 target_include_directories(fuzz_plan_json PRIVATE ${PROJECT_SOURCE_DIR}/apps/groundstar)
+# The sweep-file parser, also in the CLI (with the compiled-in built-in sweeps).
+gs_add_fuzzer(fuzz_sweep
+  SOURCES fuzz_sweep.cpp ${PROJECT_SOURCE_DIR}/apps/groundstar/sweep_spec.cpp
+          ${PROJECT_BINARY_DIR}/apps/builtin_sweeps.cpp
+  LIBS groundstar::sim groundstar::planner groundstar::worlds groundstar::vehicles
+       groundstar::yaml nlohmann_json::nlohmann_json CLI11::CLI11)
+target_include_directories(fuzz_sweep PRIVATE ${PROJECT_SOURCE_DIR}/apps/groundstar)
