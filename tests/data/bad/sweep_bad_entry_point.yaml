@@ -1,0 +1,2 @@
+scenes:
+  - {scene: yard, start_m: [1, 1]}

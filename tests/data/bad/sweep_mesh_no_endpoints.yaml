@@ -1,0 +1,2 @@
+scenes: [empty.obj]
+sim: false

@@ -1,0 +1,2 @@
+scenes: [yard]
+planner: {alpha: [0, -1]}
