@@ -293,6 +293,57 @@ TEST_F(BrokenFiles, HeadersClaimingMoreElementsThanBytesAreRefusedUpFront) {
   EXPECT_TRUE(FailsWith([&] { load_mesh_file(ply); }, {"huge.ply", "declares"}));
 }
 
+// assimp 5.2's PLY reader corrupts the heap on malformed headers (fuzz_mesh found a crash
+// in a later free), so a header must follow the PLY grammar before assimp reads it.
+TEST_F(BrokenFiles, MalformedPlyHeadersAreRefusedNamingTheLine) {
+  const std::string body =
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  const std::string vertex =
+      "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
+  // The grammar's variants load: comments, obj_info, CRLF lines, sized type names.
+  const auto ok = write("ok.ply",
+                        "ply\r\nformat ascii 1.0\r\ncomment c\nobj_info o\n"
+                        "element vertex 3\nproperty float32 x\nproperty float32 y\n"
+                        "property float32 z\nelement face 1\n"
+                        "property list uint8 int32 vertex_indices\nend_header\n"
+                        "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  EXPECT_EQ(load_mesh_file(ok).triangles.size(), 1u);
+  struct Case {
+    const char* name;
+    std::string text;
+    const char* message;
+  };
+  for (const Case& c : {
+           Case{"format.ply", "ply\nformat ascii\n" + vertex + body, "line 2 'format ascii'"},
+           Case{"keyword.ply", "ply\nformat ascii 1.0\ncommnit x\n" + vertex + body,
+                "line 3 'commnit x': not comment"},
+           Case{"type.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty flot x\n" + body,
+                "line 4 'property flot x'"},
+           Case{"list.ply",
+                "ply\nformat ascii 1.0\n" + vertex +
+                    "element face 1\nproperty list float int vertex_indices\nend_header\n",
+                "line 8 'property list float int vertex_indices'"},
+           Case{"orphan.ply", "ply\nformat ascii 1.0\nproperty float x\n" + vertex + body,
+                "a property before any element"},
+           Case{"count.ply", "ply\nformat ascii 1.0\nelement vertex 3.5\n" + body,
+                "'element vertex 3.5': expected 'element NAME COUNT'"},
+       }) {
+    const auto file = write(c.name, c.text);
+    EXPECT_TRUE(FailsWith([&] { load_mesh_file(file); }, {c.name, "PLY header", c.message}))
+        << c.name;
+  }
+}
+
+// assimp falls back to reading by content, so a PLY file named .gltf reaches its PLY reader,
+// which hangs on a header without end_header: the checks follow the content.
+TEST_F(BrokenFiles, PlyContentUnderAnotherExtensionIsCheckedAsPly) {
+  const auto hang = write("hang.gltf", "ply\nformat ascii 1.0");
+  EXPECT_TRUE(FailsWith([&] { load_mesh_file(hang); }, {"hang.gltf", "no end_header"}));
+  const auto off = write("huge.gltf", "OFF\n1000000000 1 0\n0 0 0\n");
+  EXPECT_TRUE(FailsWith([&] { load_mesh_file(off); }, {"huge.gltf", "declares"}));
+}
+
 TEST_F(BrokenFiles, BadIndicesAndTruncationAreErrorsNotCrashes) {
   const std::string header =
       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"

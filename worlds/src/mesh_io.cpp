@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>  // cross()
 #include <algorithm>
+#include <array>
 #include <assimp/Importer.hpp>
 #include <bit>
 #include <cctype>
@@ -12,9 +13,11 @@
 #include <fstream>
 #include <numbers>
 #include <sstream>
+#include <string_view>
 #include <system_error>
 #include <unordered_map>
 #include <unordered_set>
+#include <vector>
 
 #include "groundstar/common/error.hpp"
 
@@ -212,7 +215,26 @@ namespace {
 void check_declared_counts(const std::filesystem::path& file, const std::string& name) {
   std::string ext = file.extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  if (ext != ".off" && ext != ".ply") return;
+  // assimp picks a reader by content when the extension's reader declines, so a PLY or OFF
+  // file named .gltf reaches the same readers (found by fuzz_mesh: a PLY header without
+  // end_header, named .gltf, hung): the checks follow the content too.
+  {
+    std::ifstream head(file, std::ios::binary);
+    std::string first;
+    std::getline(head, first);
+    const std::string word = first.substr(0, first.find_first_of(" \t\r"));
+    std::string upper = word;
+    for (char& c : upper) c = char(std::toupper(static_cast<unsigned char>(c)));
+    if (ext != ".off" && ext != ".ply") {
+      if (word == "ply" || word == "PLY") {
+        ext = ".ply";
+      } else if (upper.size() >= 3 && upper.compare(upper.size() - 3, 3, "OFF") == 0) {
+        ext = ".off";
+      } else {
+        return;
+      }
+    }
+  }
   std::error_code ec;
   const auto size = std::filesystem::file_size(file, ec);
   if (ec) return;
@@ -270,23 +292,78 @@ void check_declared_counts(const std::filesystem::path& file, const std::string&
     bool ended = false;
     std::getline(in, line);
     const bool is_ply = line.rfind("ply", 0) == 0 || line.rfind("PLY", 0) == 0;
+    if (!is_ply) return;  // assimp names what is wrong with the magic number
+    // assimp 5.2's PLY reader writes out of bounds on malformed headers (found by fuzz_mesh:
+    // heap corruption, then a crash in a later free), so the header must follow the grammar
+    // exactly before assimp sees it.
+    int line_no = 1;
+    const auto bad = [&](const std::string& why) {
+      // The line as printable text, at most 60 characters: a corrupt file is binary.
+      std::string shown;
+      for (const char c : line.substr(0, 60)) {
+        shown += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
+      }
+      if (line.size() > 60) shown += "...";
+      return InputError(name + ": PLY header line " + std::to_string(line_no) + " '" + shown +
+                        "': " + why);
+    };
+    const auto scalar_type = [](const std::string& t) {
+      static constexpr std::array<std::string_view, 16> kTypes = {
+          "char", "uchar", "short", "ushort", "int",   "uint",   "float",   "double",
+          "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
+      return std::find(kTypes.begin(), kTypes.end(), t) != kTypes.end();
+    };
+    const auto integer_type = [&](const std::string& t) {
+      return scalar_type(t) && t.find("float") == std::string::npos && t != "double";
+    };
+    bool in_element = false;
     while (std::getline(in, line)) {
+      ++line_no;
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      std::istringstream words(line);
+      std::vector<std::string> w;
+      for (std::string t; words >> t;) w.push_back(t);
+      if (line_no == 2) {
+        if (w.size() != 3 || w[0] != "format" ||
+            (w[1] != "ascii" && w[1] != "binary_little_endian" && w[1] != "binary_big_endian")) {
+          throw bad("expected 'format ascii|binary_little_endian|binary_big_endian 1.0'");
+        }
+        continue;
+      }
+      if (w.empty()) throw bad("empty header line");
+      if (w[0] == "comment" || w[0] == "obj_info") continue;
       // The keyword alone on its line: "end_headerX" is no end either, and hangs assimp too.
-      std::istringstream first_word(line);
-      std::string word, rest;
-      first_word >> word;
-      if (word == "end_header" && !(first_word >> rest)) {
+      if (w[0] == "end_header" && w.size() == 1) {
         ended = true;
         break;
       }
-      std::istringstream words(line);
-      std::string kw, elem;
-      double count = 0;
-      if (words >> kw >> elem >> count && kw == "element") declared += count;
+      if (w[0] == "element") {
+        if (w.size() != 3 || w[2].find_first_not_of("0123456789") != std::string::npos ||
+            w[2].size() > 12) {
+          throw bad("expected 'element NAME COUNT' with a whole COUNT");
+        }
+        declared += std::stod(w[2]);
+        in_element = true;
+        continue;
+      }
+      if (w[0] == "property") {
+        if (!in_element) throw bad("a property before any element");
+        const bool scalar = w.size() == 3 && scalar_type(w[1]);
+        const bool list =
+            w.size() == 5 && w[1] == "list" && integer_type(w[2]) && scalar_type(w[3]);
+        if (!scalar && !list) {
+          throw bad("expected 'property TYPE NAME' or 'property list COUNT_TYPE TYPE NAME'");
+        }
+        continue;
+      }
+      const bool looks_like_data = w[0].find_first_not_of("0123456789+-.eE") == std::string::npos;
+      throw bad(
+          std::string("not comment, obj_info, element, property or end_header") +
+          (looks_like_data ? " (data before end_header: is the end_header line missing?)" : ""));
     }
     // assimp 5.2's PLY reader never returns on a header without end_header (found by
     // fuzz_mesh: it seeks and re-reads at the end of the file for ever), so that is refused.
-    if (is_ply && !ended) {
+    if (!ended) {
       throw InputError(name + ": PLY header has no end_header line (truncated or corrupt)");
     }
   }
