@@ -209,10 +209,12 @@ TriangleMesh load_mesh_file(const std::filesystem::path& file, const MeshTransfo
 
 namespace {
 
-// OFF and PLY headers declare element counts that assimp allocates for before reading them;
-// a 60-byte file declaring 10^9 vertices would take gigabytes. Every element needs at least
-// one byte of the file, so a count beyond the file size is refused up front.
-void check_declared_counts(const std::filesystem::path& file, const std::string& name) {
+// What assimp 5.2's OFF and PLY readers do not survive, refused before they see the file.
+// Their headers declare element counts that assimp allocates for before reading them; a
+// 60-byte file declaring 10^9 vertices would take gigabytes. Every element needs at least
+// one byte of the file, so a count beyond the file size is refused up front. PLY headers
+// must follow the grammar and end; ASCII OFF face indices must be in range.
+void check_off_and_ply(const std::filesystem::path& file, const std::string& name) {
   std::string ext = file.extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   // assimp picks a reader by content when the extension's reader declines, so a PLY or OFF
@@ -220,8 +222,10 @@ void check_declared_counts(const std::filesystem::path& file, const std::string&
   // end_header, named .gltf, hung): the checks follow the content too.
   {
     std::ifstream head(file, std::ios::binary);
-    std::string first;
-    std::getline(head, first);
+    char buf[64] = {};
+    head.read(buf, sizeof buf);  // not getline: a binary file may have no newline for GBs
+    std::string first(buf, static_cast<std::size_t>(head.gcount()));
+    first = first.substr(0, first.find('\n'));
     const std::string word = first.substr(0, first.find_first_of(" \t\r"));
     std::string upper = word;
     for (char& c : upper) c = char(std::toupper(static_cast<unsigned char>(c)));
@@ -382,7 +386,7 @@ TriangleMesh load_mesh_file(const std::filesystem::path& file, const MeshTransfo
     throw InputError(name + ": rotation/translation must be finite");
   }
   check_readable(file, name);
-  check_declared_counts(file, name);
+  check_off_and_ply(file, name);
 
   Assimp::Importer importer;
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
