@@ -26,13 +26,6 @@ namespace fs = std::filesystem;
 using sweep_detail::format_number;
 using yaml::Context;
 
-// Built-in scenes generated from the seed (worlds/builtin_scenes.hpp: "paper-s1, paper-s2 and
-// terrain-1km use options.seed; the others are fixed"). Only these are crossed with `seeds`.
-bool scene_uses_seed(const std::string& builtin) {
-  const std::string base = builtin.substr(0, builtin.find(':'));
-  return base == "paper-s1" || base == "paper-s2" || base == "terrain-1km";
-}
-
 std::string join(const std::vector<std::string>& items) {
   std::string out;
   for (const auto& s : items) out += (out.empty() ? "" : ", ") + s;
@@ -190,7 +183,7 @@ std::vector<SceneEntry> parse_scenes(const YAML::Node& root, const Context& ctx)
     std::string id;
     if (worlds::is_builtin_scene(s)) {
       e.path = s;
-      e.seeded = scene_uses_seed(s);
+      e.seeded = worlds::builtin_scene_uses_seed(s);
       // Checks a parameter ("step:abc", "yard:2"); parameterised built-ins are small.
       if (s.find(':') != std::string::npos) {
         try {

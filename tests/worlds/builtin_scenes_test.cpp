@@ -43,6 +43,18 @@ TEST(BuiltinScenes, SameSeedSameSceneOtherSeedOtherScene) {
   EXPECT_NE(a.mesh.vertices, c.mesh.vertices);
 }
 
+// builtin_scene_uses_seed says what the generators do: the seed changes exactly those scenes.
+TEST(BuiltinScenes, UsesSeedMatchesWhetherTheSeedChangesTheScene) {
+  for (const char* name :
+       {"paper-s1", "paper-s2", "paper-s2:small", "yard", "step:0.1", "ramp:10", "stairs:0.05"}) {
+    const bool differs =
+        builtin_scene(name, {1}).mesh.vertices != builtin_scene(name, {2}).mesh.vertices;
+    EXPECT_EQ(builtin_scene_uses_seed(name), differs) << name;
+  }
+  EXPECT_TRUE(builtin_scene_uses_seed("terrain-1km"));
+  EXPECT_FALSE(builtin_scene_uses_seed("scene.yaml"));
+}
+
 TEST(BuiltinScenes, UnknownNameIsAnInputError) {
   EXPECT_FALSE(is_builtin_scene("paper-s3"));
   EXPECT_TRUE(::groundstar::testing::FailsWith([] { builtin_scene("paper-s3"); },

@@ -698,6 +698,11 @@ bool is_builtin_scene(std::string_view name) {
   return std::find(names.begin(), names.end(), base) != names.end();
 }
 
+bool builtin_scene_uses_seed(std::string_view name) {
+  const std::string_view base = name.substr(0, name.find(':'));
+  return base == "paper-s1" || base == "paper-s2" || base == "terrain-1km";
+}
+
 World builtin_scene(std::string_view name, const BuiltinOptions& options) {
   const std::size_t colon = name.find(':');
   const std::string_view base = name.substr(0, colon);

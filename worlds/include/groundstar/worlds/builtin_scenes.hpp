@@ -24,6 +24,10 @@ std::vector<std::string> builtin_scene_names();
 /// built-in name whose parameter is wrong.
 bool is_builtin_scene(std::string_view name);
 
+/// Whether builtin_scene(name) uses `options.seed` (paper-s1, paper-s2 at either scale,
+/// terrain-1km); the others are fixed. False for a name that is not a built-in.
+bool builtin_scene_uses_seed(std::string_view name);
+
 /// Builds a built-in scene. `step:H` (height, m), `ramp:DEG` (angle) and `stairs:R` (rise per
 /// step, m) take a parameter after a colon; `paper-s1:small` and `paper-s2:small` are the
 /// paper's layouts scaled for ugv-small (a layout cell 0.156 m across and 0.031 m of box
