@@ -1,6 +1,7 @@
 #include "groundstar/planner/graphs.hpp"
 
 #include <limits>
+#include <stdexcept>
 #include <string>
 
 #include "groundstar/common/error.hpp"
@@ -72,9 +73,9 @@ OctreeGraph::OctreeGraph(const Octree& tree, const SurfaceIndex& surfaces, const
       limits_(limits),
       res_(float(resolution_m)),
       mode_(mode),
-      state_(tree.slot_count()),
-      info_(new Info[tree.slot_count()]),
-      anchor_(new Eigen::Vector3f[tree.slot_count()]) {}
+      slot_id_(tree.slot_count()) {
+  nodes_.reserve(1024);
+}
 
 Support OctreeGraph::evaluate(const OctreeKey& k, Eigen::Vector2f& column) const {
   const std::int32_t s = k.size();
@@ -91,6 +92,17 @@ Support OctreeGraph::evaluate(const OctreeKey& k, Eigen::Vector2f& column) const
   const std::int32_t cx = std::min(k.x + s / 2, x1 - 1), cy = std::min(k.y + s / 2, y1 - 1);
   const Support centre = support_at(cx, cy);
   if ((centre.valid && centre.gap == 0) || s == 1) return centre;
+  // A column supports the leaf only through an occupied cell at most max_gap below its
+  // bottom face (or the floor). The octree says at once whether that slab holds any: most
+  // leaves a search meets float over open ground, and scanning their s x s columns was
+  // most of its time.
+  const std::int32_t z0 = k.z - limits_.max_gap_cells - 1;
+  if (!(surfaces_.has_floor() && z0 < 0)) {
+    bool any = false;
+    tree_.for_each_leaf_in_box({k.x, k.y, std::max(z0, 0)}, {x1, y1, k.z},
+                               [&](const OctreeLeaf& leaf) { any = any || leaf.occupied; });
+    if (!any) return {};
+  }
   Support best = centre;
   if (!best.valid) best.gap = std::numeric_limits<std::int32_t>::max();
   for (std::int32_t y = k.y; y < y1 && best.gap > 0; ++y) {
@@ -105,28 +117,42 @@ Support OctreeGraph::evaluate(const OctreeKey& k, Eigen::Vector2f& column) const
   return best.valid ? best : Support{};
 }
 
-Support OctreeGraph::add(const OctreeLeaf& leaf, const CellIndex* anchor_cell) {
-  Info& in = info_[leaf.slot];
+std::uint32_t OctreeGraph::number(const OctreeLeaf& leaf) {
+  if (leaf.occupied) return kInvalid;
+  Eigen::Vector2f column(0.0f, 0.0f);
   const OctreeKey& k = leaf.key;
-  if (state_[leaf.slot] == 0) {
-    Eigen::Vector2f column(0.0f, 0.0f);
-    const Support s = leaf.occupied ? Support{} : evaluate(k, column);
-    state_[leaf.slot] = s.valid ? 2 : 1;
-    in = {std::uint16_t(k.x),
-          std::uint16_t(k.y),
-          std::uint16_t(k.z),
-          std::uint8_t(k.level),
-          s.sloped,
-          std::uint16_t(s.valid ? s.gap : 0),
-          s.level};
-    anchor_[leaf.slot] = Eigen::Vector3f(column.x(), column.y(), float(k.z) + 0.5f) * res_;
+  const Support s = evaluate(k, column);
+  if (!s.valid) return kInvalid;
+  if (nodes_.size() + kFirstId > std::numeric_limits<std::uint32_t>::max()) {
+    throw std::length_error("octree search reached more than 2^32 leaves");
   }
+  Node n;
+  n.anchor = Eigen::Vector3f(column.x(), column.y(), float(k.z) + 0.5f) * res_;
+  n.slot = leaf.slot;
+  n.level = s.level;
+  n.x = std::uint16_t(k.x);
+  n.y = std::uint16_t(k.y);
+  n.z = std::uint16_t(k.z);
+  n.gap = std::uint16_t(s.gap);
+  n.level_log2 = std::uint8_t(k.level);
+  n.sloped = s.sloped;
+  nodes_.push_back(n);
+  return std::uint32_t(nodes_.size() - 1) + kFirstId;
+}
+
+std::optional<OctreeGraph::NodeId> OctreeGraph::add(const OctreeLeaf& leaf,
+                                                    const CellIndex* anchor_cell) {
+  std::uint32_t& entry = slot_id_[leaf.slot];
+  if (entry == kUnseen) entry = number(leaf);
+  if (entry == kInvalid) return std::nullopt;
+  const NodeId id = entry - kFirstId;
   if (anchor_cell) {
-    anchor_[leaf.slot] = Eigen::Vector3f(float(anchor_cell->x) + 0.5f, float(anchor_cell->y) + 0.5f,
-                                         float(anchor_cell->z) + 0.5f) *
-                         res_;
+    nodes_[id].anchor = Eigen::Vector3f(float(anchor_cell->x) + 0.5f,
+                                        float(anchor_cell->y) + 0.5f,
+                                        float(anchor_cell->z) + 0.5f) *
+                        res_;
   }
-  return {state_[leaf.slot] == 2, in.gap, in.level, in.sloped};
+  return id;
 }
 
 }  // namespace groundstar::planner

@@ -212,18 +212,20 @@ Octree::Octree(const worlds::VoxelGrid& grid) {
   internal_mask_.resize(count);
   occupied_mask_.resize(count);
   first_child_.resize(count);
+  parent_.resize(count);  // written by the walk (the root's stays 0)
   // Raw pointers: byte stores may alias anything, so members would be reloaded after each.
   std::uint8_t* const internal_mask = internal_mask_.data();
   std::uint8_t* const occupied_mask = occupied_mask_.data();
   std::uint32_t* const first_child = first_child_.data();
+  std::uint32_t* const parent = parent_.data();
   const std::uint64_t* const pyramid = pyr.get();
 
   // A node of level l >= 2 at (x, y, z) in node units: its children are nodes 2x, 2x + 1
   // (one nibble, never split by a word) of four rows of level l - 1. Gathered, child c's
   // any / all bits land at 2c / 2c + 1. Stores the node at index i with its first internal
-  // child at `first`; returns the internal child mask.
+  // child at `first` and its parent `up`; returns the internal child mask.
   const auto visit = [&](std::int32_t l, std::uint32_t x, std::uint32_t y, std::uint32_t z,
-                         std::size_t i, std::size_t first) -> std::uint32_t {
+                         std::size_t i, std::size_t first, std::size_t up) -> std::uint32_t {
     const Level& c = lv[std::size_t(l) - 1];
     const std::size_t sy = std::size_t(c.words), sz = std::size_t(c.ry) * sy;
     const std::uint64_t* p = pyramid + c.row(std::int32_t(2 * y), std::int32_t(2 * z)) + (x >> 4);
@@ -238,6 +240,7 @@ Octree::Octree(const worlds::VoxelGrid& grid) {
     internal_mask[i] = std::uint8_t(t);
     occupied_mask[i] = std::uint8_t(t >> 32);
     first_child[i] = std::uint32_t(first);
+    parent[i] = std::uint32_t(up);
     return std::uint32_t(t & 0xFFu);
   };
 
@@ -265,9 +268,11 @@ Octree::Octree(const worlds::VoxelGrid& grid) {
   std::size_t next1 = next[1];
   // A level-2 node and its level-1 children, where most of the tree is: inside the grid the
   // children are bit pairs of a nibble of 16 rows, with no bounds checks.
-  const auto visit2 = [&](std::uint32_t x, std::uint32_t y, std::uint32_t z, std::size_t i) {
-    std::uint32_t m = visit(2, x, y, z, i, next1);
+  const auto visit2 = [&](std::uint32_t x, std::uint32_t y, std::uint32_t z, std::size_t i,
+                          std::size_t up) {
+    std::uint32_t m = visit(2, x, y, z, i, next1, up);
     std::size_t j = next1;
+    for (std::size_t k = 0, n = popcount8(m); k < n; ++k) parent[j + k] = std::uint32_t(i);
     const auto bx = std::int32_t(4 * x), by = std::int32_t(4 * y), bz = std::int32_t(4 * z);
     if (bx + 3 < nx && by + 3 < ny && bz + 3 < nz) {
       const std::uint64_t* block =
@@ -296,14 +301,16 @@ Octree::Octree(const worlds::VoxelGrid& grid) {
 
   struct Frame {
     std::uint32_t x, y, z, pending;  // node in node units; internal children not yet visited
+    std::uint32_t index;             // its index
   };
   std::array<Frame, 18> stack;
   // A level-2 root gets a virtual parent, so visit2 has one call site and is inlined.
   const std::int32_t top = std::max(depth_, 3);
   if (depth_ == 2) {
-    stack[3] = {0, 0, 0, 1u};
+    stack[3] = {0, 0, 0, 1u, 0};
   } else {
-    stack[std::size_t(top)] = {0, 0, 0, visit(top, 0, 0, 0, 0, next[std::size_t(top) - 1])};
+    stack[std::size_t(top)] = {0, 0, 0, visit(top, 0, 0, 0, 0, next[std::size_t(top) - 1], 0),
+                               0};
     ++next[std::size_t(top)];
   }
   std::int32_t l = top;
@@ -317,20 +324,20 @@ Octree::Octree(const worlds::VoxelGrid& grid) {
     f.pending &= f.pending - 1;
     const std::uint32_t x = 2 * f.x + (c & 1), y = 2 * f.y + ((c >> 1) & 1), z = 2 * f.z + (c >> 2);
     if (l == 3) {
-      visit2(x, y, z, next[2]++);
+      visit2(x, y, z, next[2]++, f.index);
     } else {
       --l;
       const std::size_t i = next[std::size_t(l)]++;
-      stack[std::size_t(l)] = {x, y, z, visit(l, x, y, z, i, next[std::size_t(l) - 1])};
+      stack[std::size_t(l)] = {x, y, z, visit(l, x, y, z, i, next[std::size_t(l) - 1], f.index),
+                               std::uint32_t(i)};
     }
   }
-  link_parents();
 }
 
 void Octree::link_parents() {
   parent_.assign(internal_count(), 0);
   for (std::uint32_t i = 0; i < internal_count(); ++i) {
-    const std::uint32_t n = std::uint32_t(std::popcount(unsigned(internal_mask_[i])));
+    const std::uint32_t n = popcount8(internal_mask_[i]);
     for (std::uint32_t k = 0; k < n; ++k) parent_[first_child_[i] + k] = i;
   }
 }

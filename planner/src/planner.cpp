@@ -464,17 +464,21 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
     OctreeGraph graph(tree, map.surfaces, cl, map.grid.resolution_m, params.neighbors);
     const OctreeLeaf start_leaf = tree.locate(r.start.cell);
     const OctreeLeaf goal_leaf = tree.locate(r.goal.cell);
-    graph.add(start_leaf, &r.start.cell);
-    graph.add(goal_leaf, &r.goal.cell);
+    // An endpoint rests on a surface inside a free leaf, so its leaf's bottom layer is the
+    // endpoint's and the leaf is supported; a failure here would be a bug, reported as no path.
+    const auto start_id = graph.add(start_leaf, &r.start.cell);
+    const auto goal_id = graph.add(goal_leaf, &r.goal.cell);
     std::vector<OctreeKey> keys;
-    if (start_leaf.slot == goal_leaf.slot) {
+    if (!start_id || !goal_id) {
+      r.status = PlanStatus::kNoPath;
+    } else if (start_leaf.slot == goal_leaf.slot) {
       // One leaf holds both: the straight move is the route, checked below like any edge.
       r.status = PlanStatus::kOk;
       raw.push_back({map.grid.cell_center(r.start.cell), r.start.level});
       raw.push_back({map.grid.cell_center(r.goal.cell), r.goal.level});
       keys = {start_leaf.key, start_leaf.key};
     } else {
-      const auto s = astar(graph, start_leaf.slot, goal_leaf.slot, sp);
+      const auto s = astar(graph, *start_id, *goal_id, sp);
       collect(r, graph, s, map, raw);
       for (auto id : s.nodes) keys.push_back(graph.key(id));
     }

@@ -152,19 +152,17 @@ TEST(AStar, OctreeCostEqualsDijkstraOnTheLeafGraph) {
     const Octree& tree = c.map.octree;
     const OctreeLeaf la = tree.locate(a), lb = tree.locate(b);
     if (la.slot == lb.slot) continue;
-    const auto make_graph = [&] {
-      OctreeGraph g(tree, c.map.surfaces, cl, 1.0, NeighborMode::kComplete);
-      g.add(la, &a);
-      g.add(lb, &b);
-      return g;
-    };
-    OctreeGraph ref = make_graph();
-    const double d = dijkstra(ref, la.slot, lb.slot, 1.0);
-    OctreeGraph graph = make_graph();
+    OctreeGraph ref(tree, c.map.surfaces, cl, 1.0, NeighborMode::kComplete);
+    OctreeGraph graph(tree, c.map.surfaces, cl, 1.0, NeighborMode::kComplete);
+    const auto ra = ref.add(la, &a), rb = ref.add(lb, &b);
+    const auto ga = graph.add(la, &a), gb = graph.add(lb, &b);
+    // Endpoints rest on surfaces, so their leaves are supported.
+    ASSERT_TRUE(ra && rb && ga && gb) << "seed " << seed;
+    const double d = dijkstra(ref, *ra, *rb, 1.0);
     SearchParams p;
     p.alpha = 1.0;
     p.penalty = PenaltyMode::kAccumulated;
-    const auto r = astar(graph, la.slot, lb.slot, p);
+    const auto r = astar(graph, *ga, *gb, p);
     if (std::isinf(d)) {
       EXPECT_EQ(r.status, SearchStatus::kNoPath);
     } else {

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "groundstar/planner/limits.hpp"
@@ -121,6 +122,9 @@ class GridGraph {
 
 class OctreeGraph {
  public:
+  /// Leaves are numbered densely in the order the search first reaches them, so per-node
+  /// search state is as large as the search, not as the tree: only a slot -> id table spans
+  /// the tree, and it is committed where the search goes.
   using NodeId = std::uint32_t;
 
   /// A leaf stands in for every cell of its bottom layer. Its support is the best of the
@@ -132,31 +136,37 @@ class OctreeGraph {
   OctreeGraph(const Octree& tree, const SurfaceIndex& surfaces, const CellLimits& limits,
               double resolution_m, NeighborMode mode);
 
-  std::size_t capacity() const { return tree_.slot_count(); }
-  Eigen::Vector3f point(NodeId id) const { return anchor_[id]; }
-  float penalty_r(NodeId id) const { return (float(info_[id].gap) + 0.5f) * res_; }
+  /// Ids handed out so far are below this; it grows as the search reaches new leaves.
+  std::size_t capacity() const { return nodes_.size(); }
+  Eigen::Vector3f point(NodeId id) const { return nodes_[id].anchor; }
+  float penalty_r(NodeId id) const { return (float(nodes_[id].gap) + 0.5f) * res_; }
+  /// The slot table and the nodes reached.
   std::size_t cache_bytes() const {
-    return capacity() * (1 + sizeof(Info) + sizeof(Eigen::Vector3f));
+    return tree_.slot_count() * sizeof(std::uint32_t) + nodes_.capacity() * sizeof(Node);
   }
 
-  /// Registers `leaf` (from Octree::locate) and evaluates its support; `anchor_cell`, if
-  /// given, replaces its point (start and goal).
-  Support add(const OctreeLeaf& leaf, const CellIndex* anchor_cell = nullptr);
-  OctreeKey key(NodeId id) const { return unpack(info_[id]); }
-  std::int32_t level(NodeId id) const { return info_[id].level; }
+  /// Evaluates `leaf` (from Octree::locate) and numbers it when a vehicle may occupy it;
+  /// `anchor_cell`, if given, replaces its point (start and goal). Returns its id, or
+  /// std::nullopt when it is occupied or unsupported.
+  std::optional<NodeId> add(const OctreeLeaf& leaf, const CellIndex* anchor_cell = nullptr);
+  OctreeKey key(NodeId id) const { return unpack(nodes_[id]); }
+  std::int32_t level(NodeId id) const { return nodes_[id].level; }
+  /// Number of leaves numbered so far.
+  std::size_t size() const { return nodes_.size(); }
 
   template <class F>
   void for_each_neighbor(NodeId u, F&& f) {
-    const OctreeLeaf leaf{u, key(u), false};
-    const std::int32_t level_u = info_[u].level;
-    const bool sloped_u = info_[u].sloped;
-    const Eigen::Vector3f pu = anchor_[u];
+    const Node nu = nodes_[u];
+    const OctreeLeaf leaf{nu.slot, unpack(nu), false};
     auto visit = [&](const OctreeLeaf& nb) {
       if (nb.occupied) return;
-      if (state_[nb.slot] == 0) add(nb);
-      if (state_[nb.slot] != 2) return;
-      if (!limits_.step_ok(level_u, sloped_u, info_[nb.slot].level, info_[nb.slot].sloped)) return;
-      f(nb.slot, (anchor_[nb.slot] - pu).norm());
+      std::uint32_t& entry = slot_id_[nb.slot];
+      if (entry == kUnseen) entry = number(nb);
+      if (entry == kInvalid) return;
+      const NodeId v = entry - kFirstId;
+      const Node& n = nodes_[v];
+      if (!limits_.step_ok(nu.level, nu.sloped, n.level, n.sloped)) return;
+      f(v, (n.anchor - nu.anchor).norm());
     };
     if (mode_ == NeighborMode::kComplete) {
       // Ground-aware: a neighbour a vehicle can move to rests within a step of this leaf's
@@ -170,7 +180,7 @@ class OctreeGraph {
           leaf, {k.x - 1, k.y - 1, std::max(k.z - 1, k.z - reach)},
           {k.x + s + 1, k.y + s + 1, std::min(k.z + s + 1, k.z + reach + 1)},
           [&](const OctreeLeaf& nb) {
-            if (nb.slot != u && std::abs(nb.key.z - k.z) <= reach) visit(nb);
+            if (nb.slot != leaf.slot && std::abs(nb.key.z - k.z) <= reach) visit(nb);
           });
     } else {
       tree_.for_each_neighbor_paper(leaf, visit);
@@ -178,25 +188,30 @@ class OctreeGraph {
   }
 
  private:
-  struct Info {
+  struct Node {
+    Eigen::Vector3f anchor;  // metres, map frame
+    std::uint32_t slot;
+    std::int32_t level;  // support surface z
     std::uint16_t x, y, z;
+    std::uint16_t gap;
     std::uint8_t level_log2;
     bool sloped;  // the support surface is a slope
-    std::uint16_t gap;
-    std::int32_t level;  // support surface z
   };
-  static OctreeKey unpack(const Info& in) { return {in.x, in.y, in.z, in.level_log2}; }
+  // slot_id_ entries: 0 not yet seen, 1 occupied or unsupported, else id + kFirstId.
+  static constexpr std::uint32_t kUnseen = 0, kInvalid = 1, kFirstId = 2;
+  static OctreeKey unpack(const Node& n) { return {n.x, n.y, n.z, n.level_log2}; }
   // Support of a leaf and the column (cells) its point stands over.
   Support evaluate(const OctreeKey& k, Eigen::Vector2f& column) const;
+  // Evaluates a leaf not seen before; returns its slot_id_ entry.
+  std::uint32_t number(const OctreeLeaf& leaf);
 
   const Octree& tree_;
   const SurfaceIndex& surfaces_;
   CellLimits limits_;
   float res_;
   NeighborMode mode_;
-  ZeroedArray<std::uint8_t> state_;            // 0 not yet seen, 1 invalid, 2 valid
-  std::unique_ptr<Info[]> info_;               // written when a slot is first seen
-  std::unique_ptr<Eigen::Vector3f[]> anchor_;  // likewise
+  ZeroedArray<std::uint32_t> slot_id_;
+  std::vector<Node> nodes_;
 };
 
 }  // namespace groundstar::planner

@@ -10,6 +10,8 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <new>
+#include <type_traits>
 #include <vector>
 
 #include "groundstar/worlds/columns.hpp"
@@ -106,8 +108,13 @@ class Octree {
     return (internal_mask_[node] >> child) & 1u;
   }
   std::uint32_t child_node(std::uint32_t node, int child) const {
-    const std::uint32_t below = internal_mask_[node] & ((1u << child) - 1u);
-    return first_child_[node] + std::uint32_t(std::popcount(below));
+    return first_child_[node] + popcount8(internal_mask_[node] & ((1u << child) - 1u));
+  }
+  // std::popcount is a libgcc call on baseline x86-64 (no -mpopcnt); this inlines.
+  static std::uint32_t popcount8(std::uint32_t x) {
+    x -= (x >> 1) & 0x55u;
+    x = (x & 0x33u) + ((x >> 2) & 0x33u);
+    return (x + (x >> 4)) & 0x0Fu;
   }
 
   std::int32_t depth_ = 0;
@@ -176,10 +183,14 @@ void Octree::walk_box(std::uint32_t node, const OctreeKey& key, const CellIndex&
     std::uint32_t node;
     OctreeKey key;
   };
-  // Depth-first with an explicit stack; at most 7 siblings wait per level.
-  std::array<Item, 8 * 24> stack;
+  // Depth-first with an explicit stack; at most 7 siblings wait per level. Raw storage:
+  // OctreeKey's member initialisers would zero all of it on every call (a neighbour query
+  // is a few dozen leaves, the stack 2.7 KiB).
+  static_assert(std::is_trivially_copyable_v<Item>);
+  alignas(Item) unsigned char storage[sizeof(Item) * 8 * 17];
+  Item* const stack = reinterpret_cast<Item*>(storage);
   int top = 0;
-  stack[top++] = {node, key};
+  new (&stack[top++]) Item{node, key};
   while (top > 0) {
     const Item it = stack[--top];
     const std::int32_t h = std::int32_t{1} << (it.key.level - 1);
@@ -199,7 +210,7 @@ void Octree::walk_box(std::uint32_t node, const OctreeKey& key, const CellIndex&
       const OctreeKey ck{it.key.x + ((c & 1) ? h : 0), it.key.y + ((c & 2) ? h : 0),
                          it.key.z + ((c & 4) ? h : 0), it.key.level - 1};
       if (internal_child(it.node, c)) {
-        stack[top++] = {child_node(it.node, c), ck};
+        new (&stack[top++]) Item{child_node(it.node, c), ck};
       } else {
         f(OctreeLeaf{it.node * 8u + std::uint32_t(c), ck,
                      bool((occupied_mask_[it.node] >> c) & 1u)});

@@ -75,9 +75,50 @@ inline float heuristic_distance(Heuristic h, const Eigen::Vector3f& a, const Eig
   return 0.0f;
 }
 
+/// Per-node A* state (g, parent, reached/closed flags) for ids below a bound that may grow
+/// during the search. g and parent are read only where the flags say a node was reached,
+/// so they need no initialisation: pages a search never touches are never faulted in.
+template <class NodeId>
+class NodeStates {
+ public:
+  static constexpr std::uint8_t kReached = 1, kClosed = 2;
+
+  explicit NodeStates(std::size_t n) { resize(std::max<std::size_t>(n, 1)); }
+
+  /// Makes room for id v (amortised doubling).
+  void reserve(std::size_t v) {
+    if (v >= n_) resize(std::max(v + 1, 2 * n_));
+  }
+  float& g(NodeId v) { return g_[v]; }
+  NodeId& parent(NodeId v) { return parent_[v]; }
+  std::uint8_t& flags(NodeId v) { return flags_[v]; }
+  std::size_t size() const { return n_; }
+  static constexpr std::size_t kBytesPerNode = sizeof(float) + sizeof(NodeId) + 1;
+
+ private:
+  void resize(std::size_t n) {
+    std::unique_ptr<float[]> g(new float[n]);
+    std::unique_ptr<NodeId[]> parent(new NodeId[n]);
+    ZeroedArray<std::uint8_t> flags(n);
+    if (n_ > 0) {
+      std::copy_n(g_.get(), n_, g.get());
+      std::copy_n(parent_.get(), n_, parent.get());
+      std::copy_n(&flags_[0], n_, &flags[0]);
+    }
+    g_ = std::move(g);
+    parent_ = std::move(parent);
+    flags_ = std::move(flags);
+    n_ = n;
+  }
+  std::size_t n_ = 0;
+  std::unique_ptr<float[]> g_;
+  std::unique_ptr<NodeId[]> parent_;
+  ZeroedArray<std::uint8_t> flags_;
+};
+
 /// A* over `graph`. A Graph provides:
 ///   using NodeId = <unsigned integer>;
-///   std::size_t capacity() const;                 // ids are < capacity()
+///   std::size_t capacity() const;                 // ids emitted so far are < capacity()
 ///   Eigen::Vector3f point(NodeId) const;          // metres, for h (ids it has emitted)
 ///   float penalty_r(NodeId) const;                // r(n), metres above the surface
 ///   void for_each_neighbor(NodeId u, F f);        // f(NodeId v, float edge_length_m)
@@ -92,13 +133,12 @@ SearchResult<typename Graph::NodeId> astar(Graph& graph, typename Graph::NodeId 
   const auto t0 = Clock::now();
   SearchResult<NodeId> result;
 
-  const std::size_t n = graph.capacity();
-  // g and parent are only read for nodes whose flag says they were reached, so they need no
-  // initialisation: pages the search never touches are never faulted in.
-  std::unique_ptr<float[]> g(new float[n]);
-  std::unique_ptr<NodeId[]> parent(new NodeId[n]);
-  ZeroedArray<std::uint8_t> flags(n);
-  constexpr std::uint8_t kReached = 1, kClosed = 2;
+  // A graph that numbers nodes as it meets them (the octree's) grows its capacity; the grid's
+  // is fixed. Either way the state arrays cover every id the graph has emitted.
+  NodeStates<NodeId> nodes(std::max<std::size_t>(graph.capacity(), 1024));
+  constexpr std::uint8_t kReached = NodeStates<NodeId>::kReached;
+  constexpr std::uint8_t kClosed = NodeStates<NodeId>::kClosed;
+  nodes.reserve(std::max(start, goal));
 
   struct Entry {
     float f, g;
@@ -122,9 +162,9 @@ SearchResult<typename Graph::NodeId> astar(Graph& graph, typename Graph::NodeId 
   };
 
   ProgressStage progress(params.progress, "search", 0, "expansions");
-  g[start] = 0.0f;
-  parent[start] = start;
-  flags[start] = kReached;
+  nodes.g(start) = 0.0f;
+  nodes.parent(start) = start;
+  nodes.flags(start) = kReached;
   heap.push_back({priority(start, 0.0f), 0.0f, start});
   result.status = SearchStatus::kNoPath;
 
@@ -132,8 +172,8 @@ SearchResult<typename Graph::NodeId> astar(Graph& graph, typename Graph::NodeId 
     std::pop_heap(heap.begin(), heap.end(), worse);
     const Entry e = heap.back();
     heap.pop_back();
-    if ((flags[e.id] & kClosed) || e.g > g[e.id]) continue;  // stale entry
-    flags[e.id] |= kClosed;
+    if ((nodes.flags(e.id) & kClosed) || e.g > nodes.g(e.id)) continue;  // stale entry
+    nodes.flags(e.id) |= kClosed;
     if (e.id == goal) {
       result.status = SearchStatus::kFound;
       break;
@@ -154,12 +194,14 @@ SearchResult<typename Graph::NodeId> astar(Graph& graph, typename Graph::NodeId 
     const NodeId u = e.id;
     const float gu = e.g;
     graph.for_each_neighbor(u, [&](NodeId v, float length) {
-      if (flags[v] & kClosed) return;
+      nodes.reserve(v);
+      const std::uint8_t fv = nodes.flags(v);
+      if (fv & kClosed) return;
       const float gv = gu + (accumulate ? length * (1.0f + alpha * graph.penalty_r(v)) : length);
-      if ((flags[v] & kReached) && gv >= g[v]) return;
-      g[v] = gv;
-      parent[v] = u;
-      flags[v] |= kReached;
+      if ((fv & kReached) && gv >= nodes.g(v)) return;
+      nodes.g(v) = gv;
+      nodes.parent(v) = u;
+      nodes.flags(v) = fv | kReached;
       heap.push_back({priority(v, gv), gv, v});
       std::push_heap(heap.begin(), heap.end(), worse);
       ++result.generated;
@@ -168,15 +210,15 @@ SearchResult<typename Graph::NodeId> astar(Graph& graph, typename Graph::NodeId 
   }
 
   if (result.status == SearchStatus::kFound) {
-    result.cost = g[goal];
-    for (NodeId v = goal;; v = parent[v]) {
+    result.cost = nodes.g(goal);
+    for (NodeId v = goal;; v = nodes.parent(v)) {
       result.nodes.push_back(v);
       if (v == start) break;
     }
     std::reverse(result.nodes.begin(), result.nodes.end());
   }
-  result.search_bytes =
-      n * (sizeof(float) + sizeof(NodeId) + 1) + peak_heap * sizeof(Entry) + graph.cache_bytes();
+  result.search_bytes = nodes.size() * NodeStates<NodeId>::kBytesPerNode +
+                        peak_heap * sizeof(Entry) + graph.cache_bytes();
   result.search_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   return result;
 }

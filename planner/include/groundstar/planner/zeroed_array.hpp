@@ -17,6 +17,7 @@ class ZeroedArray {
   static_assert(std::is_trivially_copyable_v<T>);
 
  public:
+  ZeroedArray() = default;  // empty; assign a sized one before use
   explicit ZeroedArray(std::size_t n)
       : data_(static_cast<T*>(std::calloc(n > 0 ? n : 1, sizeof(T)))) {
     if (!data_) throw std::bad_alloc();
