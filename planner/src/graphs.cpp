@@ -92,17 +92,6 @@ Support OctreeGraph::evaluate(const OctreeKey& k, Eigen::Vector2f& column) const
   const std::int32_t cx = std::min(k.x + s / 2, x1 - 1), cy = std::min(k.y + s / 2, y1 - 1);
   const Support centre = support_at(cx, cy);
   if ((centre.valid && centre.gap == 0) || s == 1) return centre;
-  // A column supports the leaf only through an occupied cell at most max_gap below its
-  // bottom face (or the floor). The octree says at once whether that slab holds any: most
-  // leaves a search meets float over open ground, and scanning their s x s columns was
-  // most of its time.
-  const std::int32_t z0 = k.z - limits_.max_gap_cells - 1;
-  if (!(surfaces_.has_floor() && z0 < 0)) {
-    bool any = false;
-    tree_.for_each_leaf_in_box({k.x, k.y, std::max(z0, 0)}, {x1, y1, k.z},
-                               [&](const OctreeLeaf& leaf) { any = any || leaf.occupied; });
-    if (!any) return {};
-  }
   Support best = centre;
   if (!best.valid) best.gap = std::numeric_limits<std::int32_t>::max();
   for (std::int32_t y = k.y; y < y1 && best.gap > 0; ++y) {

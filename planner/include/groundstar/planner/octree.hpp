@@ -10,8 +10,6 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
-#include <new>
-#include <type_traits>
 #include <vector>
 
 #include "groundstar/worlds/columns.hpp"
@@ -179,38 +177,36 @@ void Octree::for_each_leaf_in_box_near(const OctreeLeaf& near, const CellIndex& 
 template <class F>
 void Octree::walk_box(std::uint32_t node, const OctreeKey& key, const CellIndex& lo,
                       const CellIndex& hi, F&& f) const {
+  // Plain fields, not an OctreeKey: its member initialisers would zero the whole stack on
+  // every call (a neighbour query meets a few dozen leaves; the stack is 2.7 KiB).
   struct Item {
     std::uint32_t node;
-    OctreeKey key;
+    std::int32_t x, y, z, level;
   };
-  // Depth-first with an explicit stack; at most 7 siblings wait per level. Raw storage:
-  // OctreeKey's member initialisers would zero all of it on every call (a neighbour query
-  // is a few dozen leaves, the stack 2.7 KiB).
-  static_assert(std::is_trivially_copyable_v<Item>);
-  alignas(Item) unsigned char storage[sizeof(Item) * 8 * 17];
-  Item* const stack = reinterpret_cast<Item*>(storage);
+  // Depth-first with an explicit stack; at most 7 siblings wait per level.
+  Item stack[8 * 17];
   int top = 0;
-  new (&stack[top++]) Item{node, key};
+  stack[top++] = {node, key.x, key.y, key.z, key.level};
   while (top > 0) {
     const Item it = stack[--top];
-    const std::int32_t h = std::int32_t{1} << (it.key.level - 1);
+    const std::int32_t h = std::int32_t{1} << (it.level - 1);
     // Children meeting the box, from which halves of the node it covers on each axis (the
     // node itself meets it): one mask instead of eight box tests.
     const auto halves = [h](std::int32_t base, std::int32_t l, std::int32_t u, unsigned low,
                             unsigned high) {
       return (l < base + h ? low : 0u) | (u > base + h ? high : 0u);
     };
-    unsigned mask = halves(it.key.x, lo.x, hi.x, 0x55u, 0xAAu) &
-                    halves(it.key.y, lo.y, hi.y, 0x33u, 0xCCu) &
-                    halves(it.key.z, lo.z, hi.z, 0x0Fu, 0xF0u);
+    unsigned mask = halves(it.x, lo.x, hi.x, 0x55u, 0xAAu) &
+                    halves(it.y, lo.y, hi.y, 0x33u, 0xCCu) &
+                    halves(it.z, lo.z, hi.z, 0x0Fu, 0xF0u);
     // Children in reverse, so internal ones pop in Morton order.
     while (mask) {
       const int c = 31 - std::countl_zero(mask);
       mask &= ~(1u << c);
-      const OctreeKey ck{it.key.x + ((c & 1) ? h : 0), it.key.y + ((c & 2) ? h : 0),
-                         it.key.z + ((c & 4) ? h : 0), it.key.level - 1};
+      const OctreeKey ck{it.x + ((c & 1) ? h : 0), it.y + ((c & 2) ? h : 0),
+                         it.z + ((c & 4) ? h : 0), it.level - 1};
       if (internal_child(it.node, c)) {
-        new (&stack[top++]) Item{child_node(it.node, c), ck};
+        stack[top++] = {child_node(it.node, c), ck.x, ck.y, ck.z, ck.level};
       } else {
         f(OctreeLeaf{it.node * 8u + std::uint32_t(c), ck,
                      bool((occupied_mask_[it.node] >> c) & 1u)});
