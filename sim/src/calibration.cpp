@@ -49,9 +49,8 @@ Fit fit(const vehicles::VehicleSpec& v, double speed_m_s) {
   Fit f;
   f.wheel_end = v.wheelbase_m() / 2 + v.wheels.radius_m;
   f.front = std::max(v.body.length_m / 2, f.wheel_end);
-  // As the simulator sizes it: the wheels' half-diagonal plus a radius and 5 cm.
-  f.climb_window = std::hypot(v.wheelbase_m() / 2, v.track_m() / 2) + v.wheels.radius_m + 0.05;
-  f.goal_tol = std::max(defaults.goal_tolerance_m, v.body.length_m / 2);
+  f.climb_window = climb_window_m(v);
+  f.goal_tol = goal_tolerance_m(v, defaults);
   const double speed = std::min(speed_m_s, 0.8 * v.max_speed_m_s());
   f.run_up = std::max(0.5, speed * speed / (2 * defaults.accel_m_s2) + 0.3);
   const double footprint = v.limits.footprint_radius_m > 0 ? v.limits.footprint_radius_m

@@ -149,10 +149,7 @@ void Simulation::Impl::build() {
   model = detail::make_skid_steer(*physics, vehicle, path.points.front(), initial_yaw(path.points));
   tracker = std::make_unique<PathTracker>(path.points);
 
-  // The climb window spans from the first wheel touching the edge to the last one past it,
-  // for any crossing angle: the wheels' half-diagonal plus a radius either side.
-  climb_reach =
-      std::hypot(vehicle.wheelbase_m() / 2, vehicle.track_m() / 2) + vehicle.wheels.radius_m + 0.05;
+  climb_reach = climb_window_m(vehicle);
   PurePursuit::Config pc;
   pc.cruise_speed_m_s = cruise;
   pc.climb_speed_m_s = std::min(params.climb_speed_m_s, cruise);
@@ -457,7 +454,7 @@ Simulation::Simulation(const worlds::World& world, const vehicles::VehicleSpec& 
   m.outputs = outputs;
   m.bounds = world.grid.bounds();
   m.cruise = std::min(params.cruise_speed_m_s, 0.8 * vehicle.max_speed_m_s());
-  m.goal_tol = std::max(params.goal_tolerance_m, vehicle.body.length_m / 2);
+  m.goal_tol = goal_tolerance_m(vehicle, params);
   m.off_path = std::max(params.off_path_m, vehicle.track_m());
   m.build();
   m.timeout_s = params.timeout_s > 0
@@ -493,6 +490,15 @@ void Simulation::reset() {
 const SimState& Simulation::state() const { return impl_->state; }
 MissionReport Simulation::report() const { return impl_->report; }
 std::vector<Pose> Simulation::body_poses() const { return impl_->model->body_poses(); }
+
+double climb_window_m(const vehicles::VehicleSpec& vehicle) {
+  return std::hypot(vehicle.wheelbase_m() / 2, vehicle.track_m() / 2) + vehicle.wheels.radius_m +
+         0.05;
+}
+
+double goal_tolerance_m(const vehicles::VehicleSpec& vehicle, const SimParams& params) {
+  return std::max(params.goal_tolerance_m, vehicle.body.length_m / 2);
+}
 
 MissionReport run_mission(const worlds::World& world, const vehicles::VehicleSpec& vehicle,
                           const MissionPath& path, const SimParams& params,

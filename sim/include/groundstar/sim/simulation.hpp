@@ -85,6 +85,15 @@ class Simulation {
 /// skid_steer and tracked, not legged ones). Call it before expensive work.
 void require_simulable(const vehicles::VehicleSpec& vehicle);
 
+/// How far either side of a planned climb's arc length the simulator judges it (metres):
+/// from the first wheel touching the edge to the last one past it, for any crossing angle
+/// (the wheels' half-diagonal plus a wheel radius and 5 cm).
+double climb_window_m(const vehicles::VehicleSpec& vehicle);
+
+/// The distance to the goal at which the simulator counts it reached (metres):
+/// params.goal_tolerance_m, raised to half the vehicle's body length.
+double goal_tolerance_m(const vehicles::VehicleSpec& vehicle, const SimParams& params);
+
 /// Convenience: one run start to finish.
 MissionReport run_mission(const worlds::World& world, const vehicles::VehicleSpec& vehicle,
                           const MissionPath& path, const SimParams& params = {},
