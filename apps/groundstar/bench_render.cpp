@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "bench_sim.hpp"
 #include "commands.hpp"
 #include "groundstar/common/error.hpp"
 #include "groundstar/planner/planner.hpp"
@@ -35,17 +36,10 @@ double seconds_since(Clock::time_point t0) {
 int run_render_bench(const RenderBenchArgs& args) {
   if (!args.json.empty()) check_output_path(args.json);
   constexpr int kWidth = 1280, kHeight = 720;
-  const worlds::World world = worlds::load_world(args.scene);
-  const vehicles::VehicleSpec vehicle = vehicles::resolve_vehicle(
-      !args.vehicle.empty() ? args.vehicle : (world.vehicle.empty() ? "ugv-small" : world.vehicle));
-  if (!world.start_m || !world.goal_m) {
-    throw InputError(world.source + ": bench render needs a scene with start_m and goal_m");
-  }
-  const auto map = planner::PlanningMap::build(world);
-  const auto plan = planner::plan(map, *world.start_m, *world.goal_m, vehicle.limits, {});
-  if (plan.status != planner::PlanStatus::kOk) {
-    throw InputError(world.source + ": no path for " + vehicle.name + ": nothing to render");
-  }
+  const BenchMission mission = plan_bench_mission(args.scene, args.vehicle, "bench render");
+  const worlds::World& world = mission.world;
+  const vehicles::VehicleSpec& vehicle = mission.vehicle;
+  const planner::PlanResult& plan = mission.plan;
   std::stringstream replay_text;
   sim::SimOutputs outputs;
   outputs.replay = &replay_text;

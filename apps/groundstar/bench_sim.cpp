@@ -15,23 +15,33 @@
 
 namespace groundstar::cli {
 
+BenchMission plan_bench_mission(const std::string& scene, const std::string& vehicle,
+                                const std::string& bench) {
+  BenchMission m{worlds::load_world(scene), {}, {}};
+  m.vehicle = vehicles::resolve_vehicle(
+      !vehicle.empty() ? vehicle : (m.world.vehicle.empty() ? "ugv-small" : m.world.vehicle));
+  sim::require_simulable(m.vehicle);
+  if (!m.world.start_m || !m.world.goal_m) {
+    throw InputError(m.world.source + ": " + bench + " needs a scene with start_m and goal_m");
+  }
+  const auto map = planner::PlanningMap::build(m.world);
+  m.plan = planner::plan(map, *m.world.start_m, *m.world.goal_m, m.vehicle.limits, {});
+  if (m.plan.status != planner::PlanStatus::kOk) {
+    throw InputError(m.world.source + ": no path for " + m.vehicle.name + " (" +
+                     std::string(planner::to_string(m.plan.status)) + "): nothing for " + bench);
+  }
+  return m;
+}
+
 int run_sim_bench(const SimBenchArgs& args) {
   if (args.repeat < 1 || args.repeat > 1000) {
     throw InputError("--repeat = " + std::to_string(args.repeat) + ": must be in 1..1000");
   }
   if (!args.json.empty()) check_output_path(args.json);
-  const worlds::World world = worlds::load_world(args.scene);
-  const vehicles::VehicleSpec vehicle = vehicles::resolve_vehicle(
-      !args.vehicle.empty() ? args.vehicle : (world.vehicle.empty() ? "ugv-small" : world.vehicle));
-  if (!world.start_m || !world.goal_m) {
-    throw InputError(world.source + ": bench sim needs a scene with start_m and goal_m");
-  }
-  const auto map = planner::PlanningMap::build(world);
-  const auto plan = planner::plan(map, *world.start_m, *world.goal_m, vehicle.limits, {});
-  if (plan.status != planner::PlanStatus::kOk) {
-    throw InputError(world.source + ": no path for " + vehicle.name + " (" +
-                     std::string(planner::to_string(plan.status)) + "): nothing to simulate");
-  }
+  const BenchMission mission = plan_bench_mission(args.scene, args.vehicle, "bench sim");
+  const worlds::World& world = mission.world;
+  const vehicles::VehicleSpec& vehicle = mission.vehicle;
+  const planner::PlanResult& plan = mission.plan;
   const sim::MissionPath path = sim::MissionPath::from_draped(plan.path);
 
   nlohmann::json records = nlohmann::json::array();

@@ -148,12 +148,16 @@ TEST_F(Cli, BadInputExitsOneWithOneClearLine) {
       {"plan paper-s1 --resolution 0", "--resolution"},
       {"plan paper-s1 --vehicle nope.yaml", "nope.yaml"},
       {"bench nothing", "nothing"},
+      // Refused before any planning or output: the paper robot is legged.
+      {"bench sim --scene paper-s1 --repeat 1", "legged"},
+      {"bench render --scene paper-s1", "legged"},
   };
   for (const Case& c : cases) {
     const Output r = run(c.args);
     EXPECT_EQ(r.code, 1) << c.args << "\n" << r.out;
     EXPECT_NE(r.out.find(c.expect), std::string::npos) << c.args << "\n" << r.out;
     EXPECT_EQ(r.out.find("terminate"), std::string::npos) << "crashed: " << c.args;
+    EXPECT_EQ(r.out.find("groundstar bench"), std::string::npos) << "a table began: " << c.args;
   }
 }
 
