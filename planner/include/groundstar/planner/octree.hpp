@@ -43,11 +43,11 @@ class Octree {
   /// `threads` (0: all cores) does not change the result.
   explicit Octree(const worlds::ColumnOccupancy& columns, int threads = 1);
 
-  /// The same tree: same depth and nodes.
+  /// The same tree: same depth, nodes and parent links.
   friend bool operator==(const Octree& a, const Octree& b) {
     return a.depth_ == b.depth_ && a.root_occupied_ == b.root_occupied_ &&
            a.internal_mask_ == b.internal_mask_ && a.occupied_mask_ == b.occupied_mask_ &&
-           a.first_child_ == b.first_child_;
+           a.first_child_ == b.first_child_ && a.parent_ == b.parent_;
   }
 
   std::int32_t depth() const { return depth_; }
