@@ -13,12 +13,10 @@
 
 #include "bench_sim.hpp"
 #include "commands.hpp"
-#include "groundstar/common/error.hpp"
 #include "groundstar/planner/planner.hpp"
 #include "groundstar/render/replay_render.hpp"
 #include "groundstar/render/video.hpp"
 #include "groundstar/sim/simulation.hpp"
-#include "groundstar/worlds/scene.hpp"
 #include "output.hpp"
 #include "render_cli.hpp"
 
