@@ -3,6 +3,11 @@
 
 #include <benchmark/benchmark.h>
 
+#include <queue>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "groundstar/planner/graphs.hpp"
 #include "groundstar/planner/octree.hpp"
 #include "groundstar/planner/planner.hpp"
 #include "groundstar/vehicles/vehicle.hpp"
@@ -60,6 +65,98 @@ void BM_Plan(benchmark::State& state, const char* name, planner::PlannerKind kin
   }
 }
 
+// The uniform-grid baseline's engine against A* as public implementations usually write it
+// (std::priority_queue with lazy deletion, g and parent in std::unordered_map, a closed
+// std::unordered_set), on the same GridGraph and the same cost, so only the engine differs.
+// Both must find the same cost; the ratio of the two says whether the baseline is tuned.
+float textbook_astar(planner::GridGraph& graph, planner::GridGraph::NodeId start,
+                     planner::GridGraph::NodeId goal, const planner::SearchParams& p,
+                     std::size_t& expanded) {
+  using NodeId = planner::GridGraph::NodeId;
+  using Item = std::pair<float, NodeId>;  // f, node
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  std::unordered_map<NodeId, float> g;
+  std::unordered_map<NodeId, NodeId> parent;
+  std::unordered_set<NodeId> closed;
+  const Eigen::Vector3f goal_p = graph.point(goal);
+  const auto f = [&](NodeId v, float gv) {
+    return gv + planner::heuristic_distance(p.heuristic, graph.point(v), goal_p) +
+           float(p.alpha) * graph.penalty_r(v);
+  };
+  g[start] = 0.0f;
+  parent[start] = start;
+  open.push({f(start, 0.0f), start});
+  expanded = 0;
+  while (!open.empty()) {
+    const NodeId u = open.top().second;
+    open.pop();
+    if (!closed.insert(u).second) continue;
+    if (u == goal) return g[u];
+    ++expanded;
+    const float gu = g[u];
+    graph.for_each_neighbor(u, [&](NodeId v, float length) {
+      if (closed.count(v)) return;
+      const float gv = gu + length;
+      const auto it = g.find(v);
+      if (it != g.end() && gv >= it->second) return;
+      g[v] = gv;
+      parent[v] = u;
+      open.push({f(v, gv), v});
+    });
+  }
+  return -1.0f;
+}
+
+// The endpoints' cells as plan() resolves them, the vehicle's cell limits and search settings.
+struct GridProblem {
+  planner::CellLimits limits;
+  CellIndex start, goal;
+  planner::SearchParams search;
+};
+
+GridProblem grid_problem(const Scene& s) {
+  planner::PlannerParams p;
+  p.planner = planner::PlannerKind::kGrid;
+  const auto r = planner::plan(s.map, *s.world.start_m, *s.world.goal_m, s.vehicle.limits, p);
+  GridProblem g;
+  // paper-robot plans as a point (footprint_radius_m: 0), so no footprint mask.
+  g.limits = planner::CellLimits::from(s.vehicle.limits, s.map.grid.resolution_m);
+  g.start = r.start.cell;
+  g.goal = r.goal.cell;
+  g.search.alpha = p.alpha;
+  g.search.heuristic = p.heuristic;
+  return g;
+}
+
+void BM_GridEngine(benchmark::State& state, const char* name, bool textbook) {
+  const Scene& s = scene(name);
+  const GridProblem gp = grid_problem(s);
+  double ours_cost = 0.0;
+  {
+    planner::GridGraph graph(s.map.surfaces, gp.limits);
+    ours_cost = planner::astar(graph, graph.id(gp.start), graph.id(gp.goal), gp.search).cost;
+  }
+  for (auto _ : state) {
+    planner::GridGraph graph(s.map.surfaces, gp.limits);
+    graph.support(gp.start);
+    graph.support(gp.goal);
+    std::size_t expanded = 0;
+    double cost = 0.0;
+    if (textbook) {
+      cost = textbook_astar(graph, graph.id(gp.start), graph.id(gp.goal), gp.search, expanded);
+    } else {
+      const auto r = planner::astar(graph, graph.id(gp.start), graph.id(gp.goal), gp.search);
+      cost = r.cost;
+      expanded = r.expanded;
+    }
+    if (std::abs(cost - ours_cost) > 1e-3 * ours_cost) {
+      state.SkipWithError("the two engines found different costs");
+      break;
+    }
+    state.counters["expanded"] = double(expanded);
+  }
+}
+
 BENCHMARK_CAPTURE(BM_OctreeBuildDense, s1, "paper-s1")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_OctreeBuildDense, s2, "paper-s2")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_OctreeBuildSparse, s1, "paper-s1")->Unit(benchmark::kMicrosecond);
@@ -72,6 +169,11 @@ BENCHMARK_CAPTURE(BM_Plan, s2_grid, "paper-s2", planner::PlannerKind::kGrid)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Plan, s2_octree, "paper-s2", planner::PlannerKind::kOctree)
     ->Unit(benchmark::kMillisecond);
+
+BENCHMARK_CAPTURE(BM_GridEngine, s1_ours, "paper-s1", false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_GridEngine, s1_textbook, "paper-s1", true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_GridEngine, s2_ours, "paper-s2", false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_GridEngine, s2_textbook, "paper-s2", true)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
