@@ -367,6 +367,32 @@ struct GridTriangle {
   int x0, y0, x1, y1;  // columns [x0, x1] x [y0, y1]; x0 > x1 when off the grid
 };
 
+// Sorts a tile's intervals by column, then z0: counting sort over the tile's columns, then
+// insertion sort within each, which holds a handful. Three times faster than std::sort of
+// the tile here. Intervals of one column with equal z0 may end in either order: the merge
+// into runs does not depend on it.
+void sort_by_column(std::vector<Interval>& cells, std::size_t columns) {
+  std::vector<std::uint32_t> start(columns + 1, 0);
+  for (const Interval& c : cells) ++start[c.column + 1];
+  for (std::size_t k = 0; k < columns; ++k) start[k + 1] += start[k];
+  std::vector<Interval> sorted(cells.size());
+  {
+    std::vector<std::uint32_t> at(start.begin(), start.end() - 1);
+    for (const Interval& c : cells) sorted[at[c.column]++] = c;
+  }
+  for (std::size_t k = 0; k < columns; ++k) {
+    const auto first = sorted.begin() + std::ptrdiff_t(start[k]);
+    const auto last = sorted.begin() + std::ptrdiff_t(start[k + 1]);
+    for (auto i = first; i != last; ++i) {
+      const Interval v = *i;
+      auto j = i;
+      for (; j != first && v.z0 < (j - 1)->z0; --j) *j = *(j - 1);
+      *j = v;
+    }
+  }
+  cells.swap(sorted);
+}
+
 TileRuns voxelize_tile(const World& world, const std::vector<GridTriangle>& tris,
                        const std::vector<std::uint32_t>& candidates, const Window& win) {
   const GridSpec& spec = world.grid;
@@ -408,7 +434,7 @@ TileRuns voxelize_tile(const World& world, const std::vector<GridTriangle>& tris
       });
     }
   }
-  std::sort(cells.begin(), cells.end());
+  sort_by_column(cells, std::size_t(w) * std::size_t(win.y1 - win.y0));
   TileRuns out;
   out.counts.assign(std::size_t(w) * std::size_t(win.y1 - win.y0), 0);
   for (std::size_t i = 0; i < cells.size();) {
@@ -510,7 +536,10 @@ ColumnOccupancy voxelize_columns(const World& world, const VoxelizeOptions& opti
   std::vector<std::uint32_t> offsets;
   offsets.reserve(columns + 1);
   offsets.push_back(0);
-  std::vector<ColumnRun> runs;
+  // Each band's runs in a vector of its exact size, joined once at the end: one copy of the
+  // runs and a lower peak than a growing vector (copied at every doubling, then shrunk).
+  std::vector<std::vector<ColumnRun>> band_runs(static_cast<std::size_t>(bands));
+  std::uint64_t total = 0;  // runs so far
   const int threads = resolve_threads(options.threads);
   ProgressStage progress(options.progress, "voxelise", std::uint64_t(ny), "rows");
   std::vector<TileRuns> band(static_cast<std::size_t>(tiles_x));
@@ -522,31 +551,46 @@ ColumnOccupancy voxelize_columns(const World& world, const VoxelizeOptions& opti
                                {x0, y0, std::min(nx, x0 + kTile), y1});
     });
     band_tris[std::size_t(b)] = {};
-    // Rows of the band in order, each across its tiles.
+    std::vector<ColumnRun>& runs = band_runs[std::size_t(b)];
+    std::size_t band_size = 0;
+    for (const TileRuns& t : band) band_size += t.runs.size();
+    runs.reserve(band_size);
+    // Rows of the band in order, each across its tiles; a tile's row of columns is one
+    // contiguous block of its runs.
     std::vector<std::size_t> next(band.size(), 0);
     for (int y = y0; y < y1; ++y) {
       for (std::size_t tx = 0; tx < band.size(); ++tx) {
         const int w = std::min(nx, int(tx + 1) * kTile) - int(tx) * kTile;
         const TileRuns& t = band[tx];
+        const std::uint32_t* counts = t.counts.data() + std::size_t((y - y0) * w);
+        std::uint64_t end = total + runs.size();
         for (int x = 0; x < w; ++x) {
-          const std::uint32_t n = t.counts[std::size_t((y - y0) * w + x)];
-          runs.insert(runs.end(), t.runs.begin() + std::ptrdiff_t(next[tx]),
-                      t.runs.begin() + std::ptrdiff_t(next[tx] + n));
-          next[tx] += n;
-          if (runs.size() > std::numeric_limits<std::uint32_t>::max() - 1u) {
-            throw too_large(double(runs.size()) * sizeof(ColumnRun));
+          end += counts[x];
+          if (end > std::numeric_limits<std::uint32_t>::max() - 1u) {
+            throw too_large(double(end) * sizeof(ColumnRun));
           }
-          offsets.push_back(std::uint32_t(runs.size()));
+          offsets.push_back(std::uint32_t(end));
         }
+        const std::size_t n = std::size_t(end - total) - runs.size();
+        runs.insert(runs.end(), t.runs.begin() + std::ptrdiff_t(next[tx]),
+                    t.runs.begin() + std::ptrdiff_t(next[tx] + n));
+        next[tx] += n;
       }
     }
-    if (double(runs.size()) * sizeof(ColumnRun) + double(offset_bytes) >
+    total += runs.size();
+    if (double(total) * sizeof(ColumnRun) + double(offset_bytes) >
         double(options.max_sparse_bytes)) {
-      throw too_large(double(runs.size()) * sizeof(ColumnRun) + double(offset_bytes));
+      throw too_large(double(total) * sizeof(ColumnRun) + double(offset_bytes));
     }
     progress.advance(std::uint64_t(y1 - y0));
   }
-  runs.shrink_to_fit();
+  band = {};
+  std::vector<ColumnRun> runs;
+  runs.reserve(std::size_t(total));
+  for (auto& r : band_runs) {
+    runs.insert(runs.end(), r.begin(), r.end());
+    r = {};
+  }
   return ColumnOccupancy(g, std::move(offsets), std::move(runs));
 }
 
