@@ -9,6 +9,10 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# Release is -O2, as the benchmarks are measured (CMake's default is -O3, which compiles
+# slower and did not run the planners faster here).
+string(REPLACE "-O3" "-O2" CMAKE_CXX_FLAGS_RELEASE "${CMAKE_CXX_FLAGS_RELEASE}")
+
 option(GROUNDSTAR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GROUNDSTAR_SANITIZE "Build with ASan + UBSan" OFF)
 option(GROUNDSTAR_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; `make fuzz`)" OFF)
