@@ -69,9 +69,11 @@ void BM_Plan(benchmark::State& state, const char* name, planner::PlannerKind kin
 // (std::priority_queue with lazy deletion, g and parent in std::unordered_map, a closed
 // std::unordered_set), on the same GridGraph and the same cost, so only the engine differs.
 // Both must find the same cost; the ratio of the two says whether the baseline is tuned.
+// Priority penalty and w = 1 only (the bench's settings). Returns the cost (-1: no path) and
+// the path's node count through `nodes`, as a caller would rebuild the path.
 float textbook_astar(planner::GridGraph& graph, planner::GridGraph::NodeId start,
                      planner::GridGraph::NodeId goal, const planner::SearchParams& p,
-                     std::size_t& expanded) {
+                     std::size_t& expanded, std::size_t& nodes) {
   using NodeId = planner::GridGraph::NodeId;
   using Item = std::pair<float, NodeId>;  // f, node
   std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
@@ -91,7 +93,11 @@ float textbook_astar(planner::GridGraph& graph, planner::GridGraph::NodeId start
     const NodeId u = open.top().second;
     open.pop();
     if (!closed.insert(u).second) continue;
-    if (u == goal) return g[u];
+    if (u == goal) {
+      nodes = 1;
+      for (NodeId v = goal; v != start; v = parent[v]) ++nodes;
+      return g[u];
+    }
     ++expanded;
     const float gu = g[u];
     graph.for_each_neighbor(u, [&](NodeId v, float length) {
@@ -128,28 +134,31 @@ GridProblem grid_problem(const Scene& s) {
   return g;
 }
 
+// One search on a fresh graph (as plan() makes one per plan, endpoints evaluated first):
+// its cost and expansions.
+std::pair<double, std::size_t> grid_search(const Scene& s, const GridProblem& gp, bool textbook) {
+  planner::GridGraph graph(s.map.surfaces, gp.limits);
+  graph.support(gp.start);
+  graph.support(gp.goal);
+  const auto start = graph.id(gp.start), goal = graph.id(gp.goal);
+  if (textbook) {
+    std::size_t expanded = 0, nodes = 0;
+    const float cost = textbook_astar(graph, start, goal, gp.search, expanded, nodes);
+    benchmark::DoNotOptimize(nodes);
+    return {cost, expanded};
+  }
+  const auto r = planner::astar(graph, start, goal, gp.search);
+  benchmark::DoNotOptimize(r.nodes.size());
+  return {r.cost, r.expanded};
+}
+
 void BM_GridEngine(benchmark::State& state, const char* name, bool textbook) {
   const Scene& s = scene(name);
   const GridProblem gp = grid_problem(s);
-  double ours_cost = 0.0;
-  {
-    planner::GridGraph graph(s.map.surfaces, gp.limits);
-    ours_cost = planner::astar(graph, graph.id(gp.start), graph.id(gp.goal), gp.search).cost;
-  }
+  const double ours_cost = grid_search(s, gp, false).first;
   for (auto _ : state) {
-    planner::GridGraph graph(s.map.surfaces, gp.limits);
-    graph.support(gp.start);
-    graph.support(gp.goal);
-    std::size_t expanded = 0;
-    double cost = 0.0;
-    if (textbook) {
-      cost = textbook_astar(graph, graph.id(gp.start), graph.id(gp.goal), gp.search, expanded);
-    } else {
-      const auto r = planner::astar(graph, graph.id(gp.start), graph.id(gp.goal), gp.search);
-      cost = r.cost;
-      expanded = r.expanded;
-    }
-    if (std::abs(cost - ours_cost) > 1e-3 * ours_cost) {
+    const auto [cost, expanded] = grid_search(s, gp, textbook);
+    if (!(std::abs(cost - ours_cost) <= 1e-3 * ours_cost)) {
       state.SkipWithError("the two engines found different costs");
       break;
     }

@@ -368,9 +368,9 @@ struct GridTriangle {
 };
 
 // Sorts a tile's intervals by column, then z0: counting sort over the tile's columns, then
-// insertion sort within each, which holds a handful. Three times faster than std::sort of
-// the tile here. Intervals of one column with equal z0 may end in either order: the merge
-// into runs does not depend on it.
+// insertion sort within each, which holds a handful (std::sort of the tile took a tenth of
+// voxelising terrain-1km). Intervals of one column with equal z0 may end in either order:
+// the merge into runs does not depend on it.
 void sort_by_column(std::vector<Interval>& cells, std::size_t columns) {
   std::vector<std::uint32_t> start(columns + 1, 0);
   for (const Interval& c : cells) ++start[c.column + 1];
@@ -537,7 +537,7 @@ ColumnOccupancy voxelize_columns(const World& world, const VoxelizeOptions& opti
   offsets.reserve(columns + 1);
   offsets.push_back(0);
   // Each band's runs in a vector of its exact size, joined once at the end: one copy of the
-  // runs and a lower peak than a growing vector (copied at every doubling, then shrunk).
+  // runs, where a growing vector copied them at every doubling and again to shrink.
   std::vector<std::vector<ColumnRun>> band_runs(static_cast<std::size_t>(bands));
   std::uint64_t total = 0;  // runs so far
   const int threads = resolve_threads(options.threads);
