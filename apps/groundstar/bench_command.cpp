@@ -91,42 +91,62 @@ void print_table(const std::vector<Record>& recs, const std::string& setting) {
   std::printf("\nTable 1, settings '%s'\n", setting.c_str());
   std::printf("%-22s %10s %10s | %10s %10s | %8s %8s\n", "", "A* S1", "A* S2", "Oct S1", "Oct S2",
               "A*/Oct S1", "A*/Oct S2");
-  const auto row = [](const char* name, double a, double b, double c, double d, bool ratio) {
+  // Ratio columns: kSearch compares two searches, so only where both found a path (a failed
+  // search's time says nothing); kAlways compares what exists either way (the structures).
+  enum class Ratio { kNone, kSearch, kAlways };
+  const bool found1 =
+      g1.status == planner::PlanStatus::kOk && o1.status == planner::PlanStatus::kOk;
+  const bool found2 =
+      g2.status == planner::PlanStatus::kOk && o2.status == planner::PlanStatus::kOk;
+  const auto ratio_cell = [](bool shown, double num, double den) {
+    if (shown && den > 0) {
+      std::printf(" %8.1fx", num / den);
+    } else {
+      std::printf(" %9s", "n/a");
+    }
+  };
+  const auto row = [&](const char* name, double a, double b, double c, double d, Ratio ratio) {
     std::printf("%-22s %10.2f %10.2f | %10.2f %10.2f", name, a, b, c, d);
-    if (ratio) std::printf(" | %8.1fx %8.1fx", c > 0 ? a / c : 0.0, d > 0 ? b / d : 0.0);
+    if (ratio != Ratio::kNone) {
+      const bool always = ratio == Ratio::kAlways;
+      std::printf(" |");
+      ratio_cell(always || found1, a, c);
+      ratio_cell(always || found2, b, d);
+    }
     std::printf("\n");
   };
-  row("Path length [m]", g1.length_m, g2.length_m, o1.length_m, o2.length_m, false);
+  row("Path length [m]", g1.length_m, g2.length_m, o1.length_m, o2.length_m, Ratio::kNone);
   row("Path length [cells]", g1.length_m / g1.resolution_m, g2.length_m / g2.resolution_m,
-      o1.length_m / o1.resolution_m, o2.length_m / o2.resolution_m, false);
+      o1.length_m / o1.resolution_m, o2.length_m / o2.resolution_m, Ratio::kNone);
   row("Raw length [cells]", g1.raw_length_m / g1.resolution_m, g2.raw_length_m / g2.resolution_m,
-      o1.raw_length_m / o1.resolution_m, o2.raw_length_m / o2.resolution_m, false);
+      o1.raw_length_m / o1.resolution_m, o2.raw_length_m / o2.resolution_m, Ratio::kNone);
   row("Comp. time [ms]", g1.stats.total_ms, g2.stats.total_ms, o1.stats.total_ms, o2.stats.total_ms,
-      true);
+      Ratio::kSearch);
   row("  build [ms]", g1.stats.build_ms, g2.stats.build_ms, o1.stats.build_ms, o2.stats.build_ms,
-      false);
+      Ratio::kNone);
   row("  search [ms]", g1.stats.search_ms, g2.stats.search_ms, o1.stats.search_ms,
-      o2.stats.search_ms, true);
+      o2.stats.search_ms, Ratio::kSearch);
   row("Structure [KiB]", double(g1.stats.structure_bytes) / 1024.0,
       double(g2.stats.structure_bytes) / 1024.0, double(o1.stats.structure_bytes) / 1024.0,
-      double(o2.stats.structure_bytes) / 1024.0, true);
+      double(o2.stats.structure_bytes) / 1024.0, Ratio::kAlways);
   row("Search memory [KiB]", double(g1.stats.search_bytes) / 1024.0,
       double(g2.stats.search_bytes) / 1024.0, double(o1.stats.search_bytes) / 1024.0,
-      double(o2.stats.search_bytes) / 1024.0, true);
+      double(o2.stats.search_bytes) / 1024.0, Ratio::kSearch);
   row("Expanded", double(g1.stats.expanded), double(g2.stats.expanded), double(o1.stats.expanded),
-      double(o2.stats.expanded), true);
+      double(o2.stats.expanded), Ratio::kSearch);
   row("Expansions/s [M]", double(g1.stats.expanded) / g1.stats.search_ms / 1e3,
       double(g2.stats.expanded) / g2.stats.search_ms / 1e3,
       double(o1.stats.expanded) / o1.stats.search_ms / 1e3,
-      double(o2.stats.expanded) / o2.stats.search_ms / 1e3, false);
+      double(o2.stats.expanded) / o2.stats.search_ms / 1e3, Ratio::kNone);
   row("Nodes (cells/leaves)", double(g1.stats.leaves), double(g2.stats.leaves),
-      double(o1.stats.leaves), double(o2.stats.leaves), false);
-  row("Climbs", double(g1.climbs), double(g2.climbs), double(o1.climbs), double(o2.climbs), false);
-  row("Fell back to grid", 0, 0, o1.fell_back, o2.fell_back, false);
+      double(o1.stats.leaves), double(o2.stats.leaves), Ratio::kNone);
+  row("Climbs", double(g1.climbs), double(g2.climbs), double(o1.climbs), double(o2.climbs),
+      Ratio::kNone);
+  row("Fell back to grid", 0, 0, o1.fell_back, o2.fell_back, Ratio::kNone);
   row("Found a path", g1.status == planner::PlanStatus::kOk, g2.status == planner::PlanStatus::kOk,
-      o1.status == planner::PlanStatus::kOk, o2.status == planner::PlanStatus::kOk, false);
-  std::printf("%-22s %10.1f %10.1f | %10.1f %10.1f | %8.1fx %8.1fx\n", "Paper: length [m]", 121.5,
-              125.0, 122.0, 124.0, 0.0, 0.0);
+      o1.status == planner::PlanStatus::kOk, o2.status == planner::PlanStatus::kOk, Ratio::kNone);
+  std::printf("%-22s %10.1f %10.1f | %10.1f %10.1f\n", "Paper: length [m]", 121.5, 125.0, 122.0,
+              124.0);
   std::printf("%-22s %10.1f %10.1f | %10.1f %10.1f | %8.1fx %8.1fx\n", "Paper: time [ms]", 927.7,
               7495.0, 68.4, 661.0, 927.7 / 68.4, 7495.0 / 661.0);
   std::printf("%-22s %10.1f %10.1f | %10.1f %10.1f | %8.1fx %8.1fx\n", "Paper: memory [kB]", 8192.0,

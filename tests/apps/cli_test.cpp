@@ -174,6 +174,18 @@ TEST_F(Cli, BenchPaperWritesOneRecordPerSceneAndPlanner) {
       EXPECT_TRUE(rec.contains(key)) << key;
     }
   }
+  // A table shows "n/a" for the search ratios exactly where one of the two searches of a
+  // scene found no path (the paper's probe neighbours fail on paper-s1), never a number.
+  for (const std::string setting : {"ours", "paper"}) {
+    bool failed = false;
+    for (const auto& rec : j) {
+      failed |= rec["settings"] == setting && rec["status"] != "ok";
+    }
+    const std::size_t at = r.out.find("Table 1, settings '" + setting + "'");
+    ASSERT_NE(at, std::string::npos) << setting;
+    const std::string table = r.out.substr(at, r.out.find("Table 1", at + 1) - at);
+    EXPECT_EQ(table.find("n/a") != std::string::npos, failed) << table;
+  }
 }
 
 }  // namespace
