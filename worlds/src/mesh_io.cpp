@@ -230,7 +230,7 @@ void check_off_and_ply(const std::filesystem::path& file, const std::string& nam
     std::string upper = word;
     for (char& c : upper) c = char(std::toupper(static_cast<unsigned char>(c)));
     if (ext != ".off" && ext != ".ply") {
-      if (word == "ply" || word == "PLY") {
+      if (upper == "PLY") {
         ext = ".ply";
       } else if (upper.size() >= 3 && upper.compare(upper.size() - 3, 3, "OFF") == 0) {
         ext = ".off";
@@ -295,8 +295,11 @@ void check_off_and_ply(const std::filesystem::path& file, const std::string& nam
   } else {
     bool ended = false;
     std::getline(in, line);
-    const bool is_ply = line.rfind("ply", 0) == 0 || line.rfind("PLY", 0) == 0;
-    if (!is_ply) return;  // assimp names what is wrong with the magic number
+    // assimp takes the magic number in any case ("plY" too: found by fuzz_mesh, whose header
+    // then lacked end_header and hung), so this does.
+    std::string magic = line.substr(0, 3);
+    for (char& c : magic) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (magic != "ply") return;  // assimp names what is wrong with the magic number
     // assimp 5.2's PLY reader writes out of bounds on malformed headers (found by fuzz_mesh:
     // heap corruption, then a crash in a later free), so the header must follow the grammar
     // exactly before assimp sees it.
