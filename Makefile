@@ -3,6 +3,8 @@ BUILD_DIR ?= build
 ASAN_DIR ?= build-asan
 FUZZ_DIR ?= build-fuzz
 FUZZ_SECONDS ?= 30
+# libFuzzer's seed: fixed, so a run that fails in CI fails the same way here; 0 = a new one each run.
+FUZZ_SEED ?= 1
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
@@ -66,8 +68,8 @@ test-asan: deps
 # libFuzzer (clang) targets in tests/fuzz, each run for FUZZ_SECONDS from its seed corpus
 # (tests/fuzz/corpus/<target>; new inputs go to $(FUZZ_DIR)/corpus). A crash, sanitizer
 # report, leak, 10 s input or 2 GiB RSS fails the target and leaves the input as
-# $(FUZZ_DIR)/<target>-crash-* (full log: $(FUZZ_DIR)/<target>.log); every target runs, then
-# `make fuzz` fails if any did.
+# $(FUZZ_DIR)/<target>-crash-* (full log: $(FUZZ_DIR)/<target>.log), printed in base64 so a
+# CI log alone reproduces it; every target runs, then `make fuzz` fails if any did.
 FUZZ_TARGETS := fuzz_scene fuzz_mesh fuzz_plan_json fuzz_replay fuzz_sweep
 fuzz:
 	@bash scripts/install-deps.sh --fuzz
@@ -76,16 +78,18 @@ fuzz:
 	cmake --build $(FUZZ_DIR) -j $(JOBS) --target $(FUZZ_TARGETS)
 	@failed=""; for t in $(FUZZ_TARGETS); do \
 	  mkdir -p $(FUZZ_DIR)/corpus/$$t; \
-	  echo "== $$t: $(FUZZ_SECONDS) s"; \
+	  echo "== $$t: $(FUZZ_SECONDS) s, seed $(FUZZ_SEED)"; \
 	  if LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp UBSAN_OPTIONS=print_stacktrace=1 \
-	    $(FUZZ_DIR)/tests/fuzz/$$t -max_total_time=$(FUZZ_SECONDS) -timeout=10 \
+	    $(FUZZ_DIR)/tests/fuzz/$$t -max_total_time=$(FUZZ_SECONDS) -seed=$(FUZZ_SEED) -timeout=10 \
 	    -rss_limit_mb=2048 -max_len=16384 -print_final_stats=1 \
 	    -artifact_prefix=$(FUZZ_DIR)/$$t- $(FUZZ_DIR)/corpus/$$t \
 	    tests/fuzz/corpus/$${t#fuzz_} > $(FUZZ_DIR)/$$t.log 2>&1; then \
 	    grep -E '^#[0-9]+.*DONE|stat::number_of_executed_units|stat::average_exec_per_sec' \
 	      $(FUZZ_DIR)/$$t.log; \
 	  else \
-	    tail -n 40 $(FUZZ_DIR)/$$t.log; failed="$$failed $$t"; \
+	    grep -v -E '^(-*|Suppressions used:|  count +bytes template| +[0-9]+ +[0-9]+ libassimp.so)$$' \
+	      $(FUZZ_DIR)/$$t.log | tail -n 60; failed="$$failed $$t"; \
+	    for a in $(FUZZ_DIR)/$$t-*; do [ -f "$$a" ] && echo "input $$a (base64):" && base64 -w 0 "$$a" && echo; done; \
 	  fi; \
 	done; \
 	if [ -n "$$failed" ]; then echo "fuzz: findings in$$failed (see $(FUZZ_DIR)/)"; exit 1; fi

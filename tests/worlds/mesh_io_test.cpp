@@ -335,13 +335,33 @@ TEST_F(BrokenFiles, MalformedPlyHeadersAreRefusedNamingTheLine) {
   }
 }
 
-// assimp falls back to reading by content, so a PLY file named .gltf reaches its PLY reader,
-// which hangs on a header without end_header: the checks follow the content.
-TEST_F(BrokenFiles, PlyContentUnderAnotherExtensionIsCheckedAsPly) {
-  const auto hang = write("hang.gltf", "ply\nformat ascii 1.0");
-  EXPECT_TRUE(FailsWith([&] { load_mesh_file(hang); }, {"hang.gltf", "no end_header"}));
+// assimp offers a file whose own readers decline it to every other reader: a .gltf holding
+// PLY text reached the PLY reader and hung. A file is read as its extension says or not at all.
+TEST_F(BrokenFiles, ContentOfAnotherFormatIsNotReadUnderAnExtension) {
+  const auto ply = write("hang.gltf", "ply\nformat ascii 1.0");
+  EXPECT_TRUE(FailsWith([&] { load_mesh_file(ply); },
+                        {"hang.gltf", "assimp cannot read it: its content is not glTF"}));
+  // The fuzz_mesh input: magic "ply" then a control byte, which the PLY reader took.
+  const auto magic = write("magic.gltf", std::string("ply\x1a"
+                                                     "format ascii 1.0\nend_header\n"));
+  EXPECT_TRUE(FailsWith([&] { load_mesh_file(magic); }, {"magic.gltf", "content is not glTF"}));
   const auto off = write("huge.gltf", "OFF\n1000000000 1 0\n0 0 0\n");
-  EXPECT_TRUE(FailsWith([&] { load_mesh_file(off); }, {"huge.gltf", "declares"}));
+  EXPECT_TRUE(FailsWith([&] { load_mesh_file(off); }, {"huge.gltf", "content is not glTF"}));
+  const auto obj = write("obj.glb", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  EXPECT_TRUE(FailsWith([&] { load_mesh_file(obj); }, {"obj.glb", "content is not glTF"}));
+  // The same OBJ text under its own extension loads, and a real glTF file still does.
+  EXPECT_EQ(
+      load_mesh_file(write("obj.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")).triangles.size(),
+      1u);
+  EXPECT_EQ(load_mesh_file(kMeshes / "cube.gltf").triangles.size(), 12u);
+}
+
+TEST_F(BrokenFiles, UnknownExtensionNamesTheFormatsAssimpReads) {
+  const auto f = write("tri.mymesh", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  EXPECT_TRUE(FailsWith([&] { load_mesh_file(f); },
+                        {"tri.mymesh", "unknown mesh format '.mymesh'", "*.obj", "*.gltf"}));
+  const auto none = write("noextension", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  EXPECT_TRUE(FailsWith([&] { load_mesh_file(none); }, {"noextension", "unknown mesh format ''"}));
 }
 
 TEST_F(BrokenFiles, BadIndicesAndTruncationAreErrorsNotCrashes) {

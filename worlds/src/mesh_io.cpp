@@ -1,5 +1,6 @@
 #include "groundstar/worlds/mesh_io.hpp"
 
+#include <assimp/BaseImporter.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
@@ -12,6 +13,7 @@
 #include <cmath>
 #include <fstream>
 #include <numbers>
+#include <set>
 #include <sstream>
 #include <string_view>
 #include <system_error>
@@ -209,6 +211,47 @@ TriangleMesh load_mesh_file(const std::filesystem::path& file, const MeshTransfo
 
 namespace {
 
+// assimp 5.2 picks the reader of a file's extension, but when every reader of that extension
+// declines the content (both glTF readers, for a .gltf that is not glTF) or no reader has the
+// extension, it offers the file to all ~40 readers in turn, and any of them may take it: a
+// .gltf holding PLY text reached the PLY reader and hung (found by fuzz_mesh, twice). A file
+// is read only by the readers of its own extension, so the checks below cover what is read.
+void check_format_gate(const std::filesystem::path& file, const std::string& name,
+                       const Assimp::Importer& importer) {
+  std::string lower = file.filename().string();
+  for (char& c : lower) c = char(std::tolower(static_cast<unsigned char>(c)));
+  std::vector<const Assimp::BaseImporter*> readers;
+  std::string formats;
+  for (std::size_t i = 0; i < importer.GetImporterCount(); ++i) {
+    Assimp::BaseImporter* reader = importer.GetImporter(i);
+    std::set<std::string> extensions;
+    reader->GetExtensionList(extensions);
+    // Whole suffixes, as assimp compares them: "mesh.xml" is an extension too.
+    for (const std::string& e : extensions) {
+      if (lower.size() > e.size() && lower.ends_with(e) &&
+          lower[lower.size() - e.size() - 1] == '.') {
+        readers.push_back(reader);
+        break;
+      }
+    }
+  }
+  if (readers.empty()) {
+    std::string known;
+    importer.GetExtensionList(known);  // "*.3ds;*.obj;..."
+    std::replace(known.begin(), known.end(), ';', ' ');
+    throw InputError(name + ": unknown mesh format '" + file.extension().string() +
+                     "' (assimp reads " + known + ")");
+  }
+  if (readers.size() == 1) return;  // assimp takes it without asking, as the format's own
+  for (const Assimp::BaseImporter* reader : readers) {
+    if (reader->CanRead(file.string(), importer.GetIOHandler(), true)) return;
+  }
+  std::string format = readers.front()->GetInfo()->mName;  // "glTF Importer"
+  if (format.ends_with(" Importer")) format.resize(format.size() - 9);
+  throw InputError(name + ": assimp cannot read it: its content is not " + format +
+                   " (no reader of '" + file.extension().string() + "' files accepts it)");
+}
+
 // What assimp 5.2's OFF and PLY readers do not survive, refused before they see the file.
 // Their headers declare element counts that assimp allocates for before reading them; a
 // 60-byte file declaring 10^9 vertices would take gigabytes. Every element needs at least
@@ -217,28 +260,7 @@ namespace {
 void check_off_and_ply(const std::filesystem::path& file, const std::string& name) {
   std::string ext = file.extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  // assimp picks a reader by content when the extension's reader declines, so a PLY or OFF
-  // file named .gltf reaches the same readers (found by fuzz_mesh: a PLY header without
-  // end_header, named .gltf, hung): the checks follow the content too.
-  {
-    std::ifstream head(file, std::ios::binary);
-    char buf[64] = {};
-    head.read(buf, sizeof buf);  // not getline: a binary file may have no newline for GBs
-    std::string first(buf, static_cast<std::size_t>(head.gcount()));
-    first = first.substr(0, first.find('\n'));
-    const std::string word = first.substr(0, first.find_first_of(" \t\r"));
-    std::string upper = word;
-    for (char& c : upper) c = char(std::toupper(static_cast<unsigned char>(c)));
-    if (ext != ".off" && ext != ".ply") {
-      if (upper == "PLY") {
-        ext = ".ply";
-      } else if (upper.size() >= 3 && upper.compare(upper.size() - 3, 3, "OFF") == 0) {
-        ext = ".off";
-      } else {
-        return;
-      }
-    }
-  }
+  if (ext != ".off" && ext != ".ply") return;  // check_format_gate keeps other files from them
   std::error_code ec;
   const auto size = std::filesystem::file_size(file, ec);
   if (ec) return;
@@ -389,9 +411,9 @@ TriangleMesh load_mesh_file(const std::filesystem::path& file, const MeshTransfo
     throw InputError(name + ": rotation/translation must be finite");
   }
   check_readable(file, name);
-  check_off_and_ply(file, name);
-
   Assimp::Importer importer;
+  check_format_gate(file, name, importer);
+  check_off_and_ply(file, name);
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
                               aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   // Two phases. Reading with ValidateDataStructure rejects out-of-range indices (a PLY face
