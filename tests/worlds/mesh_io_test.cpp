@@ -381,5 +381,26 @@ TEST_F(BrokenFiles, BadIndicesAndTruncationAreErrorsNotCrashes) {
   EXPECT_TRUE(FailsWith([&] { load_mesh_file(off); }, {"bad.off", "face 0", "vertex 7 of 3"}));
 }
 
+// assimp clamps out-of-range OFF indices in every header variant (colours, normals, a
+// dimension line, no keyword at all): each is checked, so none loads as silently wrong
+// geometry, and the same files with good indices still load.
+TEST_F(BrokenFiles, OffHeaderVariantsAreCheckedForFaceIndices) {
+  struct Variant {
+    const char* name;
+    std::string head, vertex;
+  };
+  for (const Variant& v : {Variant{"colour.off", "COFF\n3 1 0\n", " 255 0 0 255"},
+                           Variant{"normal.off", "NOFF\n3 1 0\n", " 0 0 1"},
+                           Variant{"dimension.off", "nOFF\n3\n3 1 0\n", ""},
+                           Variant{"bare.off", "# no keyword\n3 1 0\n", ""}}) {
+    SCOPED_TRACE(v.name);
+    std::string body = v.head;
+    for (const char* p : {"0 0 0", "1 0 0", "0 1 0"}) body += p + v.vertex + "\n";
+    const auto bad = write(v.name, body + "3 0 1 7\n");
+    EXPECT_TRUE(FailsWith([&] { load_mesh_file(bad); }, {v.name, "face 0 uses vertex 7 of 3"}));
+    EXPECT_EQ(load_mesh_file(write(v.name, body + "3 0 1 2\n")).triangles.size(), 1u);
+  }
+}
+
 }  // namespace
 }  // namespace groundstar::worlds

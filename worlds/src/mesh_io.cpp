@@ -274,22 +274,39 @@ void check_off_and_ply(const std::filesystem::path& file, const std::string& nam
     throw InputError(os.str());
   };
   if (ext == ".off") {
-    std::getline(in, line);  // "OFF" (the counts may follow on the same line)
+    // The header keyword with its optional prefixes (ST texture, C colour, N normal, 4
+    // homogeneous, n dimension: assimp reads them all), or none: the counts come first.
+    std::getline(in, line);
     std::istringstream first(line);
     std::string tag;
     first >> tag;
-    double nv = 0, nf = 0;
-    if (!(first >> nv >> nf)) {
-      while (std::getline(in, line) && (line.empty() || line[0] == '#')) {
-      }
-      std::istringstream counts(line);
-      counts >> nv >> nf;
+    const bool keyword = tag.size() >= 3 && tag.ends_with("OFF") &&
+                         tag.find_first_not_of("STCN4n") == tag.size() - 3;
+    // [dimension,] vertices, faces: on the keyword's line or the next non-comment lines.
+    const std::size_t wanted = keyword && tag.find('n') != std::string::npos ? 3 : 2;
+    std::vector<double> counts;
+    const auto take = [&](std::istringstream& words) {
+      for (double x; counts.size() < wanted && words >> x;) counts.push_back(x);
+    };
+    if (keyword) {
+      take(first);
+    } else {
+      std::istringstream whole(line);
+      take(whole);
     }
+    while (counts.size() < wanted && std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream words(line);
+      const std::size_t before = counts.size();
+      take(words);
+      if (counts.size() == before) break;  // not a counts line: assimp names the problem
+    }
+    if (counts.size() < wanted) return;
+    const double nv = counts[wanted - 2], nf = counts[wanted - 1];
     declared = nv + nf;
     if (declared > double(size)) refuse();
     // assimp's OFF reader clamps out-of-range face indices (wrong geometry, no error), so
-    // plain ASCII OFF faces are checked here.
-    if (tag != "OFF") return;
+    // ASCII OFF faces are checked here, whatever the header's variant.
     const auto next_line = [&](std::string& out) {
       while (std::getline(in, out)) {
         const auto first_char = out.find_first_not_of(" \t\r");
