@@ -221,7 +221,6 @@ void check_format_gate(const std::filesystem::path& file, const std::string& nam
   std::string lower = file.filename().string();
   for (char& c : lower) c = char(std::tolower(static_cast<unsigned char>(c)));
   std::vector<const Assimp::BaseImporter*> readers;
-  std::string formats;
   for (std::size_t i = 0; i < importer.GetImporterCount(); ++i) {
     Assimp::BaseImporter* reader = importer.GetImporter(i);
     std::set<std::string> extensions;

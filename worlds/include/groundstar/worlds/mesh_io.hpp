@@ -23,9 +23,11 @@ struct MeshTransform {
 
 /// Loads every triangle of a mesh file: triangulated, identical vertices joined, node
 /// transforms baked in, points and lines dropped.
-/// Throws InputError (naming the file) when the file is missing or unreadable, assimp
-/// cannot parse it (with assimp's message), it has no triangles, a vertex is NaN/Inf or
-/// beyond 1e7 m, or a face index is out of range.
+/// The format is the one the file's extension names (a file is never read as another).
+/// Throws InputError (naming the file) when the file is missing or unreadable, no format
+/// has its extension, its content is not that format, assimp cannot parse it (with
+/// assimp's message), it has no triangles, a vertex is NaN/Inf or beyond 1e7 m, or a face
+/// index is out of range.
 TriangleMesh load_mesh_file(const std::filesystem::path& file, const MeshTransform& transform = {});
 
 /// What load_mesh_file repaired silently; none of it is an error.
