@@ -7,8 +7,11 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <list>
 #include <memory>
+#include <mutex>
 #include <sstream>
+#include <utility>
 
 #include "groundstar/common/error.hpp"
 #include "groundstar/common/parallel.hpp"
@@ -49,10 +52,48 @@ void replace_all(std::string& s, const std::string& from, const std::string& to)
   }
 }
 
+// Planning maps shared by the cases that plan on the same world: a sweep's α and step
+// variants (α varies fastest) would otherwise voxelise the same scene again each. A map is
+// immutable once built, so workers share it. The most recently used `capacity` (one per
+// worker) are kept, also while cases simulate: memory holds at most one map per worker, as
+// when each case built its own, plus the simulations beside them.
+class MapCache {
+ public:
+  explicit MapCache(std::size_t capacity) : capacity_(std::max<std::size_t>(capacity, 1)) {}
+
+  /// The map of `key`, from the cache (`reused`) or from `build()`. Two workers that miss
+  /// the same key at once both build it (the maps are equal); the cache keeps one.
+  template <class Build>
+  std::shared_ptr<const planner::PlanningMap> get(const std::string& key, Build&& build,
+                                                  bool& reused) {
+    {
+      const std::lock_guard lock(mutex_);
+      for (auto it = entries_.begin(); it != entries_.end(); ++it) {
+        if (it->first != key) continue;
+        entries_.splice(entries_.begin(), entries_, it);
+        reused = true;
+        return entries_.front().second;
+      }
+    }
+    reused = false;
+    auto map = std::make_shared<const planner::PlanningMap>(build());
+    const std::lock_guard lock(mutex_);
+    entries_.emplace_front(key, map);
+    if (entries_.size() > capacity_) entries_.pop_back();
+    return map;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::size_t capacity_;
+  std::list<std::pair<std::string, std::shared_ptr<const planner::PlanningMap>>> entries_;
+};
+
 // How a case runs, shared by every worker.
 struct RunContext {
-  int threads = 1;          // per case: voxelising, the octree, the footprint mask
-  std::string base_prefix;  // "dir/of/the/sweep/": stripped from messages (machine-specific)
+  int threads = 1;           // per case: voxelising, the octree, the footprint mask
+  std::string base_prefix;   // "dir/of/the/sweep/": stripped from messages (machine-specific)
+  MapCache* maps = nullptr;  // null: every case builds its own map
 };
 
 // What a replay of a case needs besides its record: where the replay log goes, and the
@@ -121,9 +162,17 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
     sim::MissionPath path;
     bool drive = false;
     {
-      // The map lives only while planning: a worker holds one map or one simulation at a time.
-      const planner::PlanningMap map =
-          planner::PlanningMap::build(mission.world, map_options(mission, nullptr));
+      // The world is fixed by the scene and its seed (the vehicle and planner settings do
+      // not enter the map), so that is the cache key.
+      const auto build = [&] {
+        return planner::PlanningMap::build(mission.world, map_options(mission, nullptr));
+      };
+      bool reused = false;
+      const std::shared_ptr<const planner::PlanningMap> shared =
+          ctx.maps
+              ? ctx.maps->get(in.scene_path + '\n' + std::to_string(mission.seed), build, reused)
+              : std::make_shared<const planner::PlanningMap>(build());
+      const planner::PlanningMap& map = *shared;
       const planner::PlanResult r = planner::plan(map, mission.start_m, mission.goal_m,
                                                   mission.vehicle.limits, mission.params);
       const bool ok = r.status == planner::PlanStatus::kOk;
@@ -155,8 +204,10 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
           {"goal_snapped_m", r.goal.snapped_m},
           {"path", ok ? points : Json()},
       };
-      timing["voxelize_ms"] = map.voxelize_ms;
-      timing["octree_ms"] = map.octree_ms;
+      // A reused map cost this case nothing to build.
+      timing["map_reused"] = reused;
+      timing["voxelize_ms"] = reused ? 0.0 : map.voxelize_ms;
+      timing["octree_ms"] = reused ? 0.0 : map.octree_ms;
       timing["footprint_ms"] = r.stats.footprint_ms;
       timing["build_ms"] = r.stats.build_ms;
       timing["search_ms"] = r.stats.search_ms;
@@ -366,8 +417,10 @@ int run_sweep(const SweepRunArgs& args) {
   // cores for a case's own threads (voxelising, the octree) when cases are fewer than jobs.
   const int jobs = resolve_threads(args.jobs);
   const int workers = std::max(1, std::min(jobs, int(std::min<std::size_t>(pending.size(), 1024))));
+  MapCache maps{std::size_t(workers)};
   RunContext ctx;
   ctx.threads = std::max(1, jobs / workers);
+  ctx.maps = &maps;
   const std::string base = fs::path(spec.file).parent_path().string();
   if (!base.empty()) ctx.base_prefix = base + "/";
 

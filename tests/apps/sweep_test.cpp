@@ -64,6 +64,32 @@ std::string shard_name(int k, int n) {
   return std::to_string(k).append("of").append(std::to_string(n));
 }
 
+// The three α of a scene plan on one map: with one worker, the first case of each scene
+// builds it and the next two reuse it, with the same results as maps built per case.
+TEST_F(Sweep, CasesOnTheSameSceneShareItsMap) {
+  const fs::path one = dir_ / "one", two = dir_ / "two";
+  const auto rows = sweep_rows(kTiny, one, "--jobs 1");
+  ASSERT_EQ(rows.size(), 6u);
+  std::map<std::string, std::vector<bool>> reused;  // per scene, in case order
+  for (const auto& row : rows) {
+    const auto record =
+        nlohmann::json::parse(read(one / "cases" / (row["id"].get<std::string>() + ".json")));
+    reused[row["inputs"]["scene"].get<std::string>()].push_back(
+        record["timing"]["map_reused"].get<bool>());
+    if (record["timing"]["map_reused"].get<bool>()) {
+      EXPECT_EQ(record["timing"]["voxelize_ms"].get<double>(), 0.0);
+    }
+  }
+  ASSERT_EQ(reused.size(), 2u);
+  for (const auto& [scene, flags] : reused) {
+    EXPECT_EQ(flags, (std::vector<bool>{false, true, true})) << scene;
+  }
+  // Two workers share maps across threads; the results are the same bytes.
+  sweep_rows(kTiny, two, "--jobs 2");
+  EXPECT_EQ(read(one / "results.csv"), read(two / "results.csv"));
+  EXPECT_EQ(read(one / "results.jsonl"), read(two / "results.jsonl"));
+}
+
 TEST_F(Sweep, RunsEveryCaseAndWritesOneRowPerCaseInOrder) {
   const fs::path out = dir_ / "out";
   const Output r = run("sweep " + kTiny + " -o " + out.string() + " --quiet");
@@ -77,7 +103,7 @@ TEST_F(Sweep, RunsEveryCaseAndWritesOneRowPerCaseInOrder) {
   ASSERT_EQ(rows.size(), 6u);
   // Times and memory of each case, apart from the deterministic rows.
   const std::string timing = read(out / "timing.csv");
-  EXPECT_EQ(timing.rfind("index,id,threads,voxelize_ms,", 0), 0u) << timing;
+  EXPECT_EQ(timing.rfind("index,id,threads,map_reused,voxelize_ms,", 0), 0u) << timing;
   EXPECT_EQ(std::count(timing.begin(), timing.end(), '\n'), 7) << timing;
   std::set<std::string> ids;
   for (std::size_t i = 0; i < rows.size(); ++i) {
