@@ -52,20 +52,20 @@ void replace_all(std::string& s, const std::string& from, const std::string& to)
   }
 }
 
-// Planning maps shared by the cases that plan on the same world: a sweep's α and step
-// variants (α varies fastest) would otherwise voxelise the same scene again each. A map is
-// immutable once built, so workers share it. The most recently used `capacity` (one per
-// worker) are kept, also while cases simulate: memory holds at most one map per worker, as
-// when each case built its own, plus the simulations beside them.
-class MapCache {
+// What the cases that plan on the same world share: its planning map (a sweep's α and step
+// variants, α fastest, would otherwise voxelise the same scene again each), and a vehicle's
+// footprint mask on it (the same for every α). Both are immutable once built, so workers
+// share them. The most recently used `capacity` (one per worker) are kept, also while cases
+// simulate: memory holds at most one map per worker, as when each case built its own.
+template <class T>
+class SharedCache {
  public:
-  explicit MapCache(std::size_t capacity) : capacity_(std::max<std::size_t>(capacity, 1)) {}
+  explicit SharedCache(std::size_t capacity) : capacity_(std::max<std::size_t>(capacity, 1)) {}
 
-  /// The map of `key`, from the cache (`reused`) or from `build()`. Two workers that miss
-  /// the same key at once both build it (the maps are equal); the cache keeps one.
+  /// The value of `key`, from the cache (`reused`) or from `build()`. Two workers that miss
+  /// the same key at once both build it (the values are equal); the cache keeps one.
   template <class Build>
-  std::shared_ptr<const planner::PlanningMap> get(const std::string& key, Build&& build,
-                                                  bool& reused) {
+  std::shared_ptr<const T> get(const std::string& key, Build&& build, bool& reused) {
     {
       const std::lock_guard lock(mutex_);
       for (auto it = entries_.begin(); it != entries_.end(); ++it) {
@@ -76,24 +76,37 @@ class MapCache {
       }
     }
     reused = false;
-    auto map = std::make_shared<const planner::PlanningMap>(build());
+    std::shared_ptr<const T> value = build();
     const std::lock_guard lock(mutex_);
-    entries_.emplace_front(key, map);
+    entries_.emplace_front(key, value);
     if (entries_.size() > capacity_) entries_.pop_back();
-    return map;
+    return value;
   }
 
  private:
   std::mutex mutex_;
   std::size_t capacity_;
-  std::list<std::pair<std::string, std::shared_ptr<const planner::PlanningMap>>> entries_;
+  std::list<std::pair<std::string, std::shared_ptr<const T>>> entries_;
 };
+
+struct SharedWork {
+  explicit SharedWork(std::size_t workers) : maps(workers), footprints(workers) {}
+  SharedCache<planner::PlanningMap> maps;
+  SharedCache<planner::FootprintMask> footprints;  // null values: vehicles planned as points
+};
+
+// Exact text of a double, for cache keys.
+std::string key_of(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%a", v);
+  return buf;
+}
 
 // How a case runs, shared by every worker.
 struct RunContext {
-  int threads = 1;           // per case: voxelising, the octree, the footprint mask
-  std::string base_prefix;   // "dir/of/the/sweep/": stripped from messages (machine-specific)
-  MapCache* maps = nullptr;  // null: every case builds its own map
+  int threads = 1;               // per case: voxelising, the octree, the footprint mask
+  std::string base_prefix;       // "dir/of/the/sweep/": stripped from messages (machine-specific)
+  SharedWork* shared = nullptr;  // null: every case builds its own map and footprint
 };
 
 // What a replay of a case needs besides its record: where the replay log goes, and the
@@ -163,18 +176,32 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
     bool drive = false;
     {
       // The world is fixed by the scene and its seed (the vehicle and planner settings do
-      // not enter the map), so that is the cache key.
-      const auto build = [&] {
-        return planner::PlanningMap::build(mission.world, map_options(mission, nullptr));
+      // not enter the map), so that is the map's key; a footprint's adds the vehicle's
+      // width and step limit, all it depends on.
+      const vehicles::PlannerLimits& limits = mission.vehicle.limits;
+      const auto build_map = [&] {
+        return std::make_shared<const planner::PlanningMap>(
+            planner::PlanningMap::build(mission.world, map_options(mission, nullptr)));
       };
-      bool reused = false;
-      const std::shared_ptr<const planner::PlanningMap> shared =
-          ctx.maps
-              ? ctx.maps->get(in.scene_path + '\n' + std::to_string(mission.seed), build, reused)
-              : std::make_shared<const planner::PlanningMap>(build());
-      const planner::PlanningMap& map = *shared;
-      const planner::PlanResult r = planner::plan(map, mission.start_m, mission.goal_m,
-                                                  mission.vehicle.limits, mission.params);
+      const std::string map_key = in.scene_path + '\n' + std::to_string(mission.seed);
+      bool map_reused = false, footprint_reused = false;
+      const std::shared_ptr<const planner::PlanningMap> shared_map =
+          ctx.shared ? ctx.shared->maps.get(map_key, build_map, map_reused) : build_map();
+      const planner::PlanningMap& map = *shared_map;
+      const Clock::time_point tf = Clock::now();
+      const auto build_footprint = [&]() -> std::shared_ptr<const planner::FootprintMask> {
+        auto f = planner::make_footprint(map, limits, ctx.threads);
+        if (!f) return nullptr;
+        return std::make_shared<const planner::FootprintMask>(std::move(*f));
+      };
+      const std::shared_ptr<const planner::FootprintMask> footprint =
+          ctx.shared ? ctx.shared->footprints.get(map_key + '\n' + key_of(limits.max_step_m) +
+                                                      '\n' + key_of(limits.footprint_radius_m),
+                                                  build_footprint, footprint_reused)
+                     : build_footprint();
+      const double footprint_ms = footprint_reused ? 0.0 : 1e3 * seconds_since(tf);
+      const planner::PlanResult r = planner::plan(map, mission.start_m, mission.goal_m, limits,
+                                                  mission.params, footprint.get());
       const bool ok = r.status == planner::PlanStatus::kOk;
       Json heights = Json::array();
       for (const auto& climb : r.path.climbs) heights.push_back(climb.height_m);
@@ -204,11 +231,12 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
           {"goal_snapped_m", r.goal.snapped_m},
           {"path", ok ? points : Json()},
       };
-      // A reused map cost this case nothing to build.
-      timing["map_reused"] = reused;
-      timing["voxelize_ms"] = reused ? 0.0 : map.voxelize_ms;
-      timing["octree_ms"] = reused ? 0.0 : map.octree_ms;
-      timing["footprint_ms"] = r.stats.footprint_ms;
+      // A reused map or footprint cost this case nothing to build.
+      timing["map_reused"] = map_reused;
+      timing["voxelize_ms"] = map_reused ? 0.0 : map.voxelize_ms;
+      timing["octree_ms"] = map_reused ? 0.0 : map.octree_ms;
+      timing["footprint_reused"] = footprint_reused;
+      timing["footprint_ms"] = footprint_ms;
       timing["build_ms"] = r.stats.build_ms;
       timing["search_ms"] = r.stats.search_ms;
       timing["total_ms"] = r.stats.total_ms;
@@ -417,10 +445,10 @@ int run_sweep(const SweepRunArgs& args) {
   // cores for a case's own threads (voxelising, the octree) when cases are fewer than jobs.
   const int jobs = resolve_threads(args.jobs);
   const int workers = std::max(1, std::min(jobs, int(std::min<std::size_t>(pending.size(), 1024))));
-  MapCache maps{std::size_t(workers)};
+  SharedWork shared{std::size_t(workers)};
   RunContext ctx;
   ctx.threads = std::max(1, jobs / workers);
-  ctx.maps = &maps;
+  ctx.shared = &shared;
   const std::string base = fs::path(spec.file).parent_path().string();
   if (!base.empty()) ctx.base_prefix = base + "/";
 

@@ -90,7 +90,10 @@ void row_walls(const SurfaceIndex& s, std::int32_t y, std::int32_t max_step,
 
 FootprintMask::FootprintMask(const SurfaceIndex& surfaces, std::int32_t max_step_cells,
                              double radius_cells, int threads)
-    : nx_(surfaces.nx()), ny_(surfaces.ny()) {
+    : nx_(surfaces.nx()),
+      ny_(surfaces.ny()),
+      max_step_cells_(max_step_cells),
+      radius_cells_(radius_cells) {
   threads = resolve_threads(threads);
   const std::size_t columns = std::size_t(nx_) * std::size_t(ny_);
   // Half-widths of the disc per row offset: column (dx, dy) counts when its nearest point,

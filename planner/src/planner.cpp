@@ -415,23 +415,41 @@ void check_grid_memory(const PlanningMap& map, std::size_t limit_bytes) {
 
 }  // namespace
 
+std::optional<FootprintMask> make_footprint(const PlanningMap& map,
+                                            const vehicles::PlannerLimits& limits, int threads) {
+  // The vehicle's width as a dilated copy of the occupancy: it depends on the vehicle, the
+  // map does not. Under half a cell it covers only the node's own column, which the
+  // clearance check already keeps free.
+  const double radius_cells = limits.footprint_radius_m / map.grid.resolution_m;
+  if (!(radius_cells >= 0.5)) return std::nullopt;
+  const CellLimits point = CellLimits::from(limits, map.grid.resolution_m);
+  return FootprintMask(map.surfaces, point.max_step_cells, radius_cells, threads);
+}
+
 PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
                 const vehicles::PlannerLimits& limits, const PlannerParams& params) {
+  const auto tf = std::chrono::steady_clock::now();
+  const std::optional<FootprintMask> footprint = make_footprint(map, limits, params.threads);
+  const double footprint_ms = ms_since(tf);
+  PlanResult r = plan(map, start_m, goal_m, limits, params, footprint ? &*footprint : nullptr);
+  r.stats.footprint_ms = footprint_ms;
+  return r;
+}
+
+PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
+                const vehicles::PlannerLimits& limits, const PlannerParams& params,
+                const FootprintMask* footprint) {
   PlanResult r;
   r.planner = params.planner;
-  // The vehicle's width as a dilated copy of the occupancy, built per plan: it depends on
-  // the vehicle, the map does not. Under half a cell it covers only the node's own column,
-  // which the clearance check already keeps free.
-  const auto tf = std::chrono::steady_clock::now();
+  const CellLimits cl = CellLimits::from(limits, map.grid.resolution_m, footprint);
   const double radius_cells = limits.footprint_radius_m / map.grid.resolution_m;
-  const CellLimits point = CellLimits::from(limits, map.grid.resolution_m);
-  std::optional<FootprintMask> footprint;
-  if (radius_cells >= 0.5) {
-    footprint.emplace(map.surfaces, point.max_step_cells, radius_cells, params.threads);
+  if ((footprint == nullptr) == (radius_cells >= 0.5) ||
+      (footprint &&
+       (footprint->max_step_cells() != cl.max_step_cells ||
+        footprint->radius_cells() != radius_cells || footprint->nx() != map.surfaces.nx() ||
+        footprint->ny() != map.surfaces.ny()))) {
+    throw std::logic_error("plan: the footprint mask was not made for these limits");
   }
-  r.stats.footprint_ms = ms_since(tf);
-  const CellLimits cl =
-      CellLimits::from(limits, map.grid.resolution_m, footprint ? &*footprint : nullptr);
   r.start = resolve_endpoint(map, cl, start_m, params.snap_tolerance_m, "start");
   r.goal = resolve_endpoint(map, cl, goal_m, params.snap_tolerance_m, "goal");
   r.stats.voxelize_ms = map.voxelize_ms;

@@ -64,27 +64,34 @@ std::string shard_name(int k, int n) {
   return std::to_string(k).append("of").append(std::to_string(n));
 }
 
-// The three α of a scene plan on one map: with one worker, the first case of each scene
-// builds it and the next two reuse it, with the same results as maps built per case.
-TEST_F(Sweep, CasesOnTheSameSceneShareItsMap) {
+// The three α of a scene plan on one map and one footprint mask: with one worker, the
+// first case of each scene builds them and the next two reuse them, with the same results as
+// when each case built its own.
+TEST_F(Sweep, CasesOnTheSameSceneShareItsMapAndFootprint) {
   const fs::path one = dir_ / "one", two = dir_ / "two";
   const auto rows = sweep_rows(kTiny, one, "--jobs 1");
   ASSERT_EQ(rows.size(), 6u);
-  std::map<std::string, std::vector<bool>> reused;  // per scene, in case order
+  std::map<std::string, std::vector<bool>> maps, footprints;  // per scene, in case order
   for (const auto& row : rows) {
     const auto record =
         nlohmann::json::parse(read(one / "cases" / (row["id"].get<std::string>() + ".json")));
-    reused[row["inputs"]["scene"].get<std::string>()].push_back(
-        record["timing"]["map_reused"].get<bool>());
-    if (record["timing"]["map_reused"].get<bool>()) {
-      EXPECT_EQ(record["timing"]["voxelize_ms"].get<double>(), 0.0);
+    const auto& timing = record["timing"];
+    const std::string scene = row["inputs"]["scene"].get<std::string>();
+    maps[scene].push_back(timing["map_reused"].get<bool>());
+    footprints[scene].push_back(timing["footprint_reused"].get<bool>());
+    if (timing["map_reused"].get<bool>()) {
+      EXPECT_EQ(timing["voxelize_ms"].get<double>(), 0.0);
+    }
+    if (timing["footprint_reused"].get<bool>()) {
+      EXPECT_EQ(timing["footprint_ms"].get<double>(), 0.0);
     }
   }
-  ASSERT_EQ(reused.size(), 2u);
-  for (const auto& [scene, flags] : reused) {
+  ASSERT_EQ(maps.size(), 2u);
+  for (const auto& [scene, flags] : maps) {
     EXPECT_EQ(flags, (std::vector<bool>{false, true, true})) << scene;
+    EXPECT_EQ(footprints[scene], (std::vector<bool>{false, true, true})) << scene;
   }
-  // Two workers share maps across threads; the results are the same bytes.
+  // Two workers share them across threads; the results are the same bytes.
   sweep_rows(kTiny, two, "--jobs 2");
   EXPECT_EQ(read(one / "results.csv"), read(two / "results.csv"));
   EXPECT_EQ(read(one / "results.jsonl"), read(two / "results.jsonl"));

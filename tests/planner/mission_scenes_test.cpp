@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "groundstar/planner/planner.hpp"
@@ -174,13 +176,46 @@ TEST_F(Yard, RoutesKeepTheVehiclesFootprintOffObstacles) {
             const Vec3 d = ((p - box.center_m).cwiseAbs() - box.half_extents_m).cwiseMax(0.0);
             ASSERT_GE(std::hypot(d.x(), d.y()), keep)
                 << name << " " << to_string(kind) << ": path point (" << p.transpose()
-                << ") within " << keep << " m of the box at (" << box.center_m.transpose()
-                << ")";
+                << ") within " << keep << " m of the box at (" << box.center_m.transpose() << ")";
           }
         }
       }
     }
   }
+}
+
+// A footprint mask depends on the map and the vehicle's width and step only: one built
+// ahead serves plans with other settings and gives the plans plan() gives on its own; a
+// mask made for other limits is refused.
+TEST_F(Yard, AFootprintBuiltOnceServesEveryPlanOfTheVehicle) {
+  const vehicles::PlannerLimits limits = vehicles::builtin_vehicle("ugv-small").limits;
+  const std::optional<FootprintMask> footprint = make_footprint(*map_, limits);
+  ASSERT_TRUE(footprint);
+  for (const double alpha : {0.0, 5.0}) {
+    PlannerParams p;
+    p.alpha = alpha;
+    const PlanResult own = plan(*map_, *world_->start_m, *world_->goal_m, limits, p);
+    const PlanResult shared =
+        plan(*map_, *world_->start_m, *world_->goal_m, limits, p, &*footprint);
+    ASSERT_EQ(own.status, PlanStatus::kOk);
+    EXPECT_EQ(shared.status, own.status);
+    EXPECT_EQ(shared.cost, own.cost);
+    EXPECT_EQ(shared.path.points, own.path.points);
+    EXPECT_GT(own.stats.footprint_ms, 0.0);
+    EXPECT_EQ(shared.stats.footprint_ms, 0.0);
+  }
+  const PlannerParams p;
+  vehicles::PlannerLimits steeper = limits, wider = limits, point = limits;
+  steeper.max_step_m *= 3;
+  wider.footprint_radius_m += 0.1;
+  point.footprint_radius_m = 0.0;
+  const Vec3 &s = *world_->start_m, &g = *world_->goal_m;
+  EXPECT_THROW(plan(*map_, s, g, steeper, p, &*footprint), std::logic_error);
+  EXPECT_THROW(plan(*map_, s, g, wider, p, &*footprint), std::logic_error);
+  EXPECT_THROW(plan(*map_, s, g, limits, p, nullptr), std::logic_error);
+  EXPECT_THROW(plan(*map_, s, g, point, p, &*footprint), std::logic_error);
+  EXPECT_FALSE(make_footprint(*map_, point));
+  EXPECT_EQ(plan(*map_, s, g, point, p, nullptr).status, PlanStatus::kOk);
 }
 
 }  // namespace

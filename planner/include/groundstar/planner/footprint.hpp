@@ -33,6 +33,11 @@ class FootprintMask {
   }
 
   std::size_t wall_runs() const { return walls_.size(); }
+  /// What it was built for.
+  std::int32_t nx() const { return nx_; }
+  std::int32_t ny() const { return ny_; }
+  std::int32_t max_step_cells() const { return max_step_cells_; }
+  double radius_cells() const { return radius_cells_; }
   std::size_t memory_bytes() const {
     return offsets_.size() * sizeof(std::uint32_t) + walls_.size() * sizeof(Run);
   }
@@ -42,6 +47,8 @@ class FootprintMask {
     std::uint16_t z_begin, z_end;
   };
   std::int32_t nx_ = 0, ny_ = 0;
+  std::int32_t max_step_cells_ = 0;
+  double radius_cells_ = 0.0;
   std::vector<std::uint32_t> offsets_;  // per column, row-major, + 1
   std::vector<Run> walls_;              // dilated wall cells, sorted and merged per column
 };

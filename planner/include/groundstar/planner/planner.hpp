@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "groundstar/planner/drape.hpp"
+#include "groundstar/planner/footprint.hpp"
 #include "groundstar/planner/graphs.hpp"
 #include "groundstar/planner/octree.hpp"
 #include "groundstar/planner/search.hpp"
@@ -133,5 +134,17 @@ struct PlanResult {
 /// unreachable goal is PlanStatus::kNoPath, never an exception.
 PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
                 const vehicles::PlannerLimits& limits, const PlannerParams& params);
+
+/// The vehicle's width on `map` as plan() uses it (walls dilated by footprint_radius_m);
+/// empty when the vehicle plans as a point (a radius under half a cell). It depends on the
+/// map, max_step_m and footprint_radius_m only, so many plans can share one.
+std::optional<FootprintMask> make_footprint(const PlanningMap& map,
+                                            const vehicles::PlannerLimits& limits, int threads = 0);
+
+/// As above with the footprint given: `footprint` is make_footprint(map, limits)'s (null
+/// when that is empty), else std::logic_error. Its build time is not in the stats.
+PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
+                const vehicles::PlannerLimits& limits, const PlannerParams& params,
+                const FootprintMask* footprint);
 
 }  // namespace groundstar::planner
