@@ -55,8 +55,9 @@ void replace_all(std::string& s, const std::string& from, const std::string& to)
 // What the cases that plan on the same world share: its planning map (a sweep's α and step
 // variants, α fastest, would otherwise voxelise the same scene again each), and a vehicle's
 // footprint mask on it (the same for every α). Both are immutable once built, so workers
-// share them. The most recently used `capacity` (one per worker) are kept, also while cases
-// simulate: memory holds at most one map per worker, as when each case built its own.
+// share them. The most recently used `capacity` of each (one per worker) are kept, also
+// while cases simulate: at most one map and one footprint per worker, where each case used
+// to hold its own only while it planned.
 template <class T>
 class SharedCache {
  public:
