@@ -415,15 +415,27 @@ void check_grid_memory(const PlanningMap& map, std::size_t limit_bytes) {
 
 }  // namespace
 
+namespace {
+
+// The footprint radius in cells when the vehicle needs a mask: under half a cell it covers
+// only the node's own column, which the clearance check already keeps free.
+std::optional<double> footprint_radius_cells(const PlanningMap& map,
+                                             const vehicles::PlannerLimits& limits) {
+  const double radius_cells = limits.footprint_radius_m / map.grid.resolution_m;
+  if (!(radius_cells >= 0.5)) return std::nullopt;
+  return radius_cells;
+}
+
+}  // namespace
+
 std::optional<FootprintMask> make_footprint(const PlanningMap& map,
                                             const vehicles::PlannerLimits& limits, int threads) {
   // The vehicle's width as a dilated copy of the occupancy: it depends on the vehicle, the
-  // map does not. Under half a cell it covers only the node's own column, which the
-  // clearance check already keeps free.
-  const double radius_cells = limits.footprint_radius_m / map.grid.resolution_m;
-  if (!(radius_cells >= 0.5)) return std::nullopt;
+  // map does not.
+  const std::optional<double> radius_cells = footprint_radius_cells(map, limits);
+  if (!radius_cells) return std::nullopt;
   const CellLimits point = CellLimits::from(limits, map.grid.resolution_m);
-  return FootprintMask(map.surfaces, point.max_step_cells, radius_cells, threads);
+  return FootprintMask(map.surfaces, point.max_step_cells, *radius_cells, threads);
 }
 
 PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
@@ -442,11 +454,11 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
   PlanResult r;
   r.planner = params.planner;
   const CellLimits cl = CellLimits::from(limits, map.grid.resolution_m, footprint);
-  const double radius_cells = limits.footprint_radius_m / map.grid.resolution_m;
-  if ((footprint == nullptr) == (radius_cells >= 0.5) ||
+  const std::optional<double> radius_cells = footprint_radius_cells(map, limits);
+  if ((footprint != nullptr) != radius_cells.has_value() ||
       (footprint &&
        (footprint->max_step_cells() != cl.max_step_cells ||
-        footprint->radius_cells() != radius_cells || footprint->nx() != map.surfaces.nx() ||
+        footprint->radius_cells() != *radius_cells || footprint->nx() != map.surfaces.nx() ||
         footprint->ny() != map.surfaces.ny()))) {
     throw std::logic_error("plan: the footprint mask was not made for these limits");
   }

@@ -176,7 +176,8 @@ TEST_F(Yard, RoutesKeepTheVehiclesFootprintOffObstacles) {
             const Vec3 d = ((p - box.center_m).cwiseAbs() - box.half_extents_m).cwiseMax(0.0);
             ASSERT_GE(std::hypot(d.x(), d.y()), keep)
                 << name << " " << to_string(kind) << ": path point (" << p.transpose()
-                << ") within " << keep << " m of the box at (" << box.center_m.transpose() << ")";
+                << ") within " << keep << " m of the box at (" << box.center_m.transpose()
+                << ")";
           }
         }
       }

@@ -197,7 +197,8 @@ void Octree::walk_box(std::uint32_t node, const OctreeKey& key, const CellIndex&
       return (l < base + h ? low : 0u) | (u > base + h ? high : 0u);
     };
     unsigned mask = halves(it.x, lo.x, hi.x, 0x55u, 0xAAu) &
-                    halves(it.y, lo.y, hi.y, 0x33u, 0xCCu) & halves(it.z, lo.z, hi.z, 0x0Fu, 0xF0u);
+                    halves(it.y, lo.y, hi.y, 0x33u, 0xCCu) &
+                    halves(it.z, lo.z, hi.z, 0x0Fu, 0xF0u);
     // Children in reverse, so internal ones pop in Morton order.
     while (mask) {
       const int c = 31 - std::countl_zero(mask);
