@@ -7,6 +7,7 @@ add_library(groundstar_sim
   src/skid_steer.cpp
   src/controller.cpp
   src/simulation.cpp
+  src/turn_trial.cpp
   src/replay.cpp
   src/sim_params.cpp
   src/calibration.cpp

@@ -53,12 +53,20 @@ void print_result(const sim::CalibrationResult& r, const vehicles::VehicleSpec& 
   std::printf("physical  max step %.3f m", r.max_step_m);
   if (o.ramps) std::printf(", max slope %.1f deg", r.max_slope_deg);
   std::printf(" (the smallest over the speeds)\n");
+  std::printf("steering  effective track %.3f m (%s; geometric track %.3f m)\n",
+              r.effective_track_m,
+              r.effective_track_measured ? "measured on a 1.5 m circle" : "from the vehicle file",
+              v.track_m());
   std::printf("runs      %d simulations, %.0f s simulated in %.1f s wall\n\n", r.runs, r.sim_time_s,
               r.wall_time_s);
   std::printf("suggested limits (safety margin %.2f), for the vehicle file's `limits:`\n",
               r.safety_margin);
   std::printf("limits:\n  max_step_m: %g\n", r.suggested.max_step_m);
   if (o.ramps) std::printf("  max_slope_deg: %g\n", r.suggested.max_slope_deg);
+  if (r.effective_track_measured) {
+    std::printf("and for `wheels:` (optional: the simulator measures it when absent)\n");
+    std::printf("  effective_track_m: %.3f\n", r.effective_track_m);
+  }
 }
 
 nlohmann::json bisection_json(const sim::BisectionResult& b, const char* passed,
@@ -80,6 +88,8 @@ nlohmann::json result_json(const sim::CalibrationResult& r, const sim::Calibrati
   j["suggested"] = {{"max_step_m", r.suggested.max_step_m},
                     {"max_slope_deg", r.suggested.max_slope_deg}};
   j["safety_margin"] = r.safety_margin;
+  j["effective_track_m"] = r.effective_track_m;
+  j["effective_track_measured"] = r.effective_track_measured;
   j["options"] = {
       {"step_tolerance_m", o.step_tolerance_m},     {"slope_tolerance_deg", o.slope_tolerance_deg},
       {"step_bracket_radii", o.step_bracket_radii}, {"min_slope_deg", o.min_slope_deg},

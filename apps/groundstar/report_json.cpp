@@ -23,6 +23,7 @@ nlohmann::json report_to_json(const sim::MissionReport& r) {
           {"real_time_factor", r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0},
           {"steps", r.steps},
           {"path_length_m", r.path_length_m},
+          {"effective_track_m", r.effective_track_m},
           {"progress_m", r.progress_m},
           {"distance_m", r.distance_m},
           {"cross_track_rms_m", r.cross_track_rms_m},

@@ -29,9 +29,11 @@ void print_report(const sim::MissionReport& r) {
   std::printf("sim      %s after %.1f s simulated (%.2f s wall, %.0fx real time): %s\n",
               std::string(sim::to_string(r.outcome)).c_str(), r.sim_time_s, r.wall_time_s,
               r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0, r.reason.c_str());
-  std::printf("track    %.2f of %.2f m, odometry %.2f m; cross-track rms %.3f m, max %.3f m\n",
-              r.progress_m, r.path_length_m, r.distance_m, r.cross_track_rms_m,
-              r.cross_track_max_m);
+  std::printf(
+      "track    %.2f of %.2f m, odometry %.2f m; cross-track rms %.3f m, max %.3f m; "
+      "steering track %.3f m\n",
+      r.progress_m, r.path_length_m, r.distance_m, r.cross_track_rms_m, r.cross_track_max_m,
+      r.effective_track_m);
   std::printf(
       "attitude max roll %.1f deg, max pitch %.1f deg; %.1f s at the torque cap; "
       "%d chassis strike(s)\n",

@@ -223,6 +223,10 @@ CalibrationResult calibrate(const vehicles::VehicleSpec& vehicle,
   CalibrationResult res;
   res.vehicle = vehicle.name;
   res.safety_margin = o.safety_margin;
+  // Measured once (every trial would otherwise measure it again); as given when the file has it.
+  const vehicles::VehicleSpec steered = with_effective_track(vehicle, o.sim);
+  res.effective_track_m = steered.wheels.effective_track_m;
+  res.effective_track_measured = vehicle.wheels.effective_track_m <= 0;
   const double r = vehicle.wheels.radius_m;
   double min_step = std::numeric_limits<double>::infinity();
   double min_slope = std::numeric_limits<double>::infinity();
@@ -231,7 +235,7 @@ CalibrationResult calibrate(const vehicles::VehicleSpec& vehicle,
     SpeedCalibration sc;
     sc.speed_m_s = speed;
     const auto step_pass = [&](double h) {
-      const TrialResult t = run_step_trial(vehicle, h, speed, o.sim);
+      const TrialResult t = run_step_trial(steered, h, speed, o.sim);
       res.sim_time_s += t.report.sim_time_s;
       return t.passed;
     };
@@ -240,7 +244,7 @@ CalibrationResult calibrate(const vehicles::VehicleSpec& vehicle,
     res.runs += sc.step.runs;
     if (o.ramps) {
       const auto slope_pass = [&](double deg) {
-        const TrialResult t = run_ramp_trial(vehicle, deg, speed, o.sim);
+        const TrialResult t = run_ramp_trial(steered, deg, speed, o.sim);
         res.sim_time_s += t.report.sim_time_s;
         return t.passed;
       };
@@ -289,6 +293,7 @@ ValidationResult validate(const vehicles::VehicleSpec& vehicle, const Validation
   res.resolution_m = o.resolution_m > 0 ? o.resolution_m : default_validation_resolution(limit);
   res.speed_m_s = o.speed_m_s > 0 ? o.speed_m_s : default_calibration_speeds(vehicle).front();
   const SimParams params = trial_params(o.sim, res.speed_m_s);
+  const vehicles::VehicleSpec steered = with_effective_track(vehicle, o.sim);  // measured once
 
   int agree = 0;
   for (int i = 0; i < o.cases; ++i) {
@@ -309,7 +314,7 @@ ValidationResult validate(const vehicles::VehicleSpec& vehicle, const Validation
       }
       c.planner_climbs = plan.status == planner::PlanStatus::kOk;
     }
-    const TrialResult t = run_step_trial(world, spec, vehicle, params);
+    const TrialResult t = run_step_trial(world, spec, steered, params);
     c.physics_climbed = t.passed;
     c.outcome = t.report.outcome;
     c.reason = t.report.reason;

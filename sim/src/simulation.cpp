@@ -157,7 +157,7 @@ void Simulation::Impl::build() {
   pc.climb_pass_m = climb_reach;
   pc.accel_m_s2 = params.accel_m_s2;
   pc.lookahead_time_s = params.lookahead_time_s;
-  pc.lookahead_min_m = std::max(params.lookahead_min_m, vehicle.wheelbase_m());
+  pc.lookahead_min_m = params.lookahead_min_m;
   pc.lookahead_max_m = std::max(params.lookahead_max_m, pc.lookahead_min_m);
   pc.min_turn_radius_m = params.min_turn_radius_m;
   pc.turn_in_place_rad = params.turn_in_place_deg / kRadToDeg;
@@ -167,6 +167,7 @@ void Simulation::Impl::build() {
   state = SimState{};
   report = MissionReport{};
   report.path_length_m = tracker->length_m();
+  report.effective_track_m = vehicle.steering_track_m();
   climbs.assign(path.climbs.size(), ClimbTrack{});
   for (std::size_t i = 0; i < climbs.size(); ++i) {
     climbs[i].verdict.at_m = path.climbs[i].at_m;
@@ -343,7 +344,7 @@ void Simulation::Impl::tick() {
     ps.speed_m_s = state.speed_m_s;
     const DriveCommand cmd = pursuit->update(ps, state.progress_m, *tracker, dt_control);
     model->command(cmd);
-    const WheelSpeeds ws = skid_steer_wheel_speeds(cmd, vehicle.track_m(), vehicle.wheels.radius_m,
+    const WheelSpeeds ws = skid_steer_wheel_speeds(cmd, vehicle.steering_track_m(), vehicle.wheels.radius_m,
                                                    vehicle.motors.max_speed_rad_s);
     state.cmd_speed_m_s = cmd.speed_m_s;
     state.cmd_curvature_1_m = cmd.turn_in_place ? 0.0 : cmd.curvature_1_m;
@@ -449,6 +450,7 @@ Simulation::Simulation(const worlds::World& world, const vehicles::VehicleSpec& 
   Impl& m = *impl_;
   m.world = world;
   m.vehicle = vehicle;
+  m.vehicle = with_effective_track(vehicle, params);
   m.path = std::move(path);
   m.params = params;
   m.outputs = outputs;
@@ -494,6 +496,13 @@ std::vector<Pose> Simulation::body_poses() const { return impl_->model->body_pos
 double climb_window_m(const vehicles::VehicleSpec& vehicle) {
   return std::hypot(vehicle.wheelbase_m() / 2, vehicle.track_m() / 2) + vehicle.wheels.radius_m +
          0.05;
+}
+
+vehicles::VehicleSpec with_effective_track(const vehicles::VehicleSpec& vehicle,
+                                           const SimParams& params) {
+  vehicles::VehicleSpec v = vehicle;
+  if (v.wheels.effective_track_m <= 0) v.wheels.effective_track_m = measure_effective_track_m(v, params);
+  return v;
 }
 
 double goal_tolerance_m(const vehicles::VehicleSpec& vehicle, const SimParams& params) {

@@ -143,7 +143,7 @@ VehicleSpec parse_vehicle_yaml(const std::string& text, const std::string& sourc
   }
   if (const auto sec = section(root, ctx, "wheels",
                                {"count", "radius_m", "width_m", "mass_kg", "friction",
-                                "rolling_friction", "wheelbase_m", "track_m"})) {
+                                "rolling_friction", "wheelbase_m", "track_m", "effective_track_m"})) {
     const YAML::Node& n = *sec;
     const Context c = ctx.child("wheels");
     WheelSpec& w = v.wheels;
@@ -162,6 +162,7 @@ VehicleSpec parse_vehicle_yaml(const std::string& text, const std::string& sourc
     // Absent: 0, resolved by VehicleSpec::wheelbase_m() / track_m(). Given: a real length.
     w.wheelbase_m = optional_positive(n, c, "wheelbase_m");
     w.track_m = optional_positive(n, c, "track_m");
+    w.effective_track_m = optional_positive(n, c, "effective_track_m");
   }
   if (const auto sec =
           section(root, ctx, "suspension", {"stiffness_n_m", "damping_ratio", "travel_m"})) {

@@ -114,6 +114,10 @@ struct CalibrationResult {
   /// tilt guard (40 deg) sets it: the pitch overshoots the slope at the ramp's foot.
   double max_slope_deg = 0.0;
   vehicles::PlannerLimits suggested;  // the vehicle's limits with max_step and slope replaced
+  /// The track the controller steers through (measure_effective_track_m), and whether it was
+  /// measured here (the vehicle file leaves wheels.effective_track_m at 0) or given.
+  double effective_track_m = 0.0;
+  bool effective_track_measured = false;
   double safety_margin = 0.0;
   int runs = 0;
   double sim_time_s = 0.0;

@@ -59,7 +59,7 @@ class PurePursuit {
     double climb_slowdown_m = 0.8;  // before a climb
     double climb_pass_m = 0.6;      // after a climb starts (the vehicle's length over it)
     double accel_m_s2 = 1.0;
-    double lookahead_time_s = 0.8;
+    double lookahead_time_s = 0.6;
     double lookahead_min_m = 0.5;
     double lookahead_max_m = 2.0;
     double min_turn_radius_m = 1.0;

@@ -50,8 +50,8 @@ struct SimParams {
   double climb_speed_m_s = 0.35;  // near a planned climb
   double climb_slowdown_m = 0.8;  // slow down this far before a climb
   double accel_m_s2 = 1.0;
-  double lookahead_time_s = 0.8;
-  double lookahead_min_m = 0.5;  // raised to the wheelbase for large vehicles
+  double lookahead_time_s = 0.6;
+  double lookahead_min_m = 0.5;
   double lookahead_max_m = 2.0;
   double min_turn_radius_m = 1.0;   // tighter curves slow down proportionally
   double turn_in_place_deg = 60.0;  // heading error above which it turns on the spot
@@ -96,6 +96,9 @@ struct MissionReport {
   double wall_time_s = 0.0;
   std::uint64_t steps = 0;
   double path_length_m = 0.0;
+  /// The track the controller turned wheel speeds through (WheelSpec::effective_track_m,
+  /// measured when the vehicle file leaves it 0).
+  double effective_track_m = 0.0;
   double progress_m = 0.0;  // furthest arc length reached along the path
   double distance_m = 0.0;  // odometry of the chassis
   double cross_track_rms_m = 0.0;

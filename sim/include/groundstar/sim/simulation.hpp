@@ -94,6 +94,20 @@ double climb_window_m(const vehicles::VehicleSpec& vehicle);
 /// params.goal_tolerance_m, raised to half the vehicle's body length.
 double goal_tolerance_m(const vehicles::VehicleSpec& vehicle, const SimParams& params);
 
+/// The track the vehicle's yaw rate follows (WheelSpec::effective_track_m), measured: on a
+/// flat floor it drives a circle of `turn_radius_m` at `speed_m_s` with wheel speeds set
+/// through the geometric track, and returns (v_right - v_left) / the yaw rate it reached.
+/// Skid-steer wheels slip sideways in a turn, so this exceeds the track (about 1.8x for the
+/// shipped UGVs). Deterministic. Throws InputError for a vehicle require_simulable refuses.
+double measure_effective_track_m(const vehicles::VehicleSpec& vehicle, const SimParams& params = {},
+                                 double speed_m_s = 0.5, double turn_radius_m = 1.5);
+
+/// `vehicle` with wheels.effective_track_m measured (measure_effective_track_m) when it is
+/// 0; as given otherwise. Simulation does this itself; callers that run many missions of
+/// one vehicle measure once with it.
+vehicles::VehicleSpec with_effective_track(const vehicles::VehicleSpec& vehicle,
+                                           const SimParams& params = {});
+
 /// Convenience: one run start to finish.
 MissionReport run_mission(const worlds::World& world, const vehicles::VehicleSpec& vehicle,
                           const MissionPath& path, const SimParams& params = {},

@@ -39,6 +39,11 @@ struct WheelSpec {
   /// Left-to-right wheel-centre distance; 0 means body width + wheel width (wheels
   /// outside the body).
   double track_m = 0.0;
+  /// Skid-steer wheels slip sideways in a turn, so the vehicle yaws slower than
+  /// (v_right - v_left) / track: at (v_right - v_left) / effective_track_m. The controller
+  /// turns its commands into wheel speeds with it. 0: the simulator measures it on a flat
+  /// floor (`groundstar calibrate` prints it for the vehicle file).
+  double effective_track_m = 0.0;
 };
 
 /// Per-wheel spring-damper between the chassis and the wheel hub, along the chassis' z.
@@ -72,6 +77,11 @@ struct VehicleSpec {
   double wheelbase_m() const { return wheels.wheelbase_m > 0 ? wheels.wheelbase_m : body.length_m; }
   double track_m() const {
     return wheels.track_m > 0 ? wheels.track_m : body.width_m + wheels.width_m;
+  }
+  /// The track wheel speeds are commanded through: effective_track_m, or the geometric
+  /// track while it is unknown.
+  double steering_track_m() const {
+    return wheels.effective_track_m > 0 ? wheels.effective_track_m : track_m();
   }
   double max_speed_m_s() const { return motors.max_speed_rad_s * wheels.radius_m; }
   double total_mass_kg() const { return body.mass_kg + wheels.count * wheels.mass_kg; }
