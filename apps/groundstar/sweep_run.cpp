@@ -91,9 +91,11 @@ class SharedCache {
 };
 
 struct SharedWork {
-  explicit SharedWork(std::size_t workers) : maps(workers), footprints(workers) {}
+  explicit SharedWork(std::size_t workers)
+      : maps(workers), footprints(workers), steering(std::max<std::size_t>(workers, 8)) {}
   SharedCache<planner::PlanningMap> maps;
   SharedCache<planner::FootprintMask> footprints;  // null values: vehicles planned as points
+  SharedCache<double> steering;  // a vehicle's effective track (measured once, not per case)
 };
 
 // Exact text of a double, for cache keys.
@@ -253,6 +255,18 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
       sim::require_simulable(mission.vehicle);
       const sim::SimParams params =
           sim::parse_sim_params(mission.world.sim_yaml, mission.world.source);
+      // The measurement depends on the vehicle and the physics settings only.
+      const auto measure = [&] {
+        return std::make_shared<const double>(
+            sim::with_effective_track(mission.vehicle, params).wheels.effective_track_m);
+      };
+      bool track_reused = false;
+      mission.vehicle.wheels.effective_track_m =
+          ctx.shared ? *ctx.shared->steering.get(mission.vehicle.source + '\n' +
+                                                     mission.vehicle.name + '\n' +
+                                                     mission.world.sim_yaml,
+                                                 measure, track_reused)
+                     : *measure();
       sim::SimOutputs outputs;
       if (replay) {
         outputs.replay = replay->log;

@@ -39,9 +39,12 @@ TEST_F(SimCli, YardMissionWritesReportTelemetryAndReplay) {
   EXPECT_EQ(j["outcome"], "reached");
   for (const char* key : {"sim_time_s", "wall_time_s", "distance_m", "cross_track_rms_m",
                           "max_roll_deg", "max_pitch_deg", "time_at_torque_cap_s",
-                          "chassis_strikes"}) {
+                          "chassis_strikes", "effective_track_m"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
+  // ugv-small's file leaves it to the simulator, which measures it wider than the track.
+  EXPECT_GT(j["effective_track_m"].get<double>(), 0.53);
+  EXPECT_NE(r.out.find("steering track"), std::string::npos) << r.out;
   ASSERT_FALSE(j["climbs"].empty());  // the yard's route climbs a curb and a low step
   for (const auto& c : j["climbs"]) {
     for (const char* key : {"at_m", "planned_height_m", "outcome", "time_s"}) {

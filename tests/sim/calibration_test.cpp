@@ -2,6 +2,7 @@
 // step decisions against physics), on ugv-small at its slowest calibration speed.
 
 #include "groundstar/sim/calibration.hpp"
+#include "groundstar/sim/simulation.hpp"
 
 #include <gtest/gtest.h>
 
@@ -57,6 +58,9 @@ TEST_F(Calibration, FindsABracketBelowTheWheelRadius) {
   // Only the step limit changes.
   EXPECT_EQ(r.suggested.clearance_m, vehicle_->limits.clearance_m);
   EXPECT_EQ(r.suggested.max_slope_deg, vehicle_->limits.max_slope_deg);
+  // The vehicle file leaves the effective track to the simulator: measured once, reported.
+  EXPECT_TRUE(r.effective_track_measured);
+  EXPECT_EQ(r.effective_track_m, measure_effective_track_m(*vehicle_));
 }
 
 TEST_F(Calibration, HalfTheLimitIsClimbedAndOneAndAHalfIsNot) {

@@ -3,8 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <sstream>
 
+#include "groundstar/common/error.hpp"
 #include "groundstar/sim/replay.hpp"
 #include "groundstar/vehicles/vehicle.hpp"
 #include "groundstar/worlds/world.hpp"
@@ -47,6 +50,47 @@ TEST(Simulation, VehicleAtRestStaysAtRest) {
       << "drifted from " << p0.transpose() << " to " << p1.transpose();
   EXPECT_NEAR(sim.state().roll_rad, 0.0, 0.01);
   EXPECT_NEAR(sim.state().pitch_rad, 0.0, 0.01);
+}
+
+TEST(Simulation, EffectiveTrackIsMeasuredWiderThanTheTrackAndRepeatably) {
+  for (const char* name : {"ugv-small", "ugv-large"}) {
+    const auto vehicle = vehicles::builtin_vehicle(name);
+    const double a = measure_effective_track_m(vehicle);
+    EXPECT_EQ(a, measure_effective_track_m(vehicle)) << name;
+    // Skid-steer wheels slip sideways in a turn: the vehicle yaws slower than its wheel
+    // speeds say (for these, about 1.6-1.7x the track), never faster.
+    EXPECT_GT(a, 1.3 * vehicle.track_m()) << name;
+    EXPECT_LT(a, 2.5 * vehicle.track_m()) << name;
+    // A value in the vehicle file is used as given.
+    auto given = vehicle;
+    given.wheels.effective_track_m = 0.9;
+    EXPECT_EQ(with_effective_track(given).wheels.effective_track_m, 0.9) << name;
+    EXPECT_EQ(with_effective_track(vehicle).wheels.effective_track_m, a) << name;
+  }
+  vehicles::VehicleSpec legged = vehicles::builtin_vehicle("paper-robot");
+  EXPECT_THROW(measure_effective_track_m(legged), InputError);
+}
+
+TEST(Simulation, ACircleIsFollowedCloserThroughTheEffectiveTrack) {
+  // A circle of radius 2 m around (6, 3), counter-clockwise from its bottom.
+  MissionPath circle;
+  for (int i = 0; i <= 120; ++i) {
+    const double a = -std::numbers::pi / 2 + 2 * std::numbers::pi * 0.9 * i / 120;
+    circle.points.push_back({6 + 2 * std::cos(a), 3 + 2 * std::sin(a), 0});
+  }
+  for (const char* name : {"ugv-small", "ugv-large"}) {
+    const auto measured = vehicles::builtin_vehicle(name);
+    auto geometric = measured;
+    geometric.wheels.effective_track_m = geometric.track_m();
+    const MissionReport a = run_mission(flat_world(), geometric, circle);
+    const MissionReport b = run_mission(flat_world(), measured, circle);
+    ASSERT_EQ(a.outcome, MissionOutcome::kReached) << name << ": " << a.reason;
+    ASSERT_EQ(b.outcome, MissionOutcome::kReached) << name << ": " << b.reason;
+    EXPECT_EQ(a.effective_track_m, geometric.track_m()) << name;
+    EXPECT_EQ(b.effective_track_m, measure_effective_track_m(measured)) << name;
+    EXPECT_LT(b.cross_track_rms_m, 0.5 * a.cross_track_rms_m) << name;
+    EXPECT_LT(b.cross_track_max_m, a.cross_track_max_m) << name;
+  }
 }
 
 TEST(Simulation, FlatStraightDriveReachesTheGoal) {

@@ -154,7 +154,7 @@ description: "a test rover"
 drive: tracked
 body: {length_m: 1.2, width_m: 0.7, height_m: 0.5, mass_kg: 80, ground_clearance_m: 0}
 wheels: {count: 6, radius_m: 0.2, width_m: 0.1, mass_kg: 2, friction: 0.8, rolling_friction: 0,
-         wheelbase_m: 1.1, track_m: 0.75}
+         wheelbase_m: 1.1, track_m: 0.75, effective_track_m: 1.3}
 suspension: {stiffness_n_m: 12000, damping_ratio: 0.5, travel_m: 0.05}
 motors: {max_torque_nm: 30, max_speed_rad_s: 6}
 limits: {max_step_m: 0.2, max_slope_deg: 30, clearance_m: 0.6}
@@ -176,6 +176,8 @@ limits: {max_step_m: 0.2, max_slope_deg: 30, clearance_m: 0.6}
   EXPECT_DOUBLE_EQ(v.wheels.track_m, 0.75);
   EXPECT_DOUBLE_EQ(v.wheelbase_m(), 1.1);
   EXPECT_DOUBLE_EQ(v.track_m(), 0.75);
+  EXPECT_DOUBLE_EQ(v.wheels.effective_track_m, 1.3);
+  EXPECT_DOUBLE_EQ(v.steering_track_m(), 1.3);
   EXPECT_DOUBLE_EQ(v.total_mass_kg(), 92.0);
   EXPECT_DOUBLE_EQ(v.suspension.stiffness_n_m, 12000.0);
   EXPECT_DOUBLE_EQ(v.suspension.damping_ratio, 0.5);
@@ -200,6 +202,8 @@ TEST(ParseVehicle, OnlyNameAndLimitsKeepDefaults) {
   EXPECT_DOUBLE_EQ(v.wheels.track_m, 0.0);
   EXPECT_DOUBLE_EQ(v.wheelbase_m(), v.body.length_m);
   EXPECT_DOUBLE_EQ(v.track_m(), v.body.width_m + v.wheels.width_m);
+  EXPECT_DOUBLE_EQ(v.wheels.effective_track_m, 0.0);  // measured by the simulator
+  EXPECT_DOUBLE_EQ(v.steering_track_m(), v.track_m());
   EXPECT_DOUBLE_EQ(v.suspension.stiffness_n_m, d.suspension.stiffness_n_m);
   EXPECT_DOUBLE_EQ(v.suspension.damping_ratio, d.suspension.damping_ratio);
   EXPECT_DOUBLE_EQ(v.suspension.travel_m, d.suspension.travel_m);
@@ -226,7 +230,7 @@ TEST(ParseVehicle, UnknownFields) {
                          "damping_ratio", "travel_m"}));
   EXPECT_TRUE(FailsWith([] { parse("wheels: {diameter_m: 0.3}\n"); },
                         {"bot.yaml: field 'wheels.diameter_m': unknown field", "rolling_friction",
-                         "wheelbase_m", "track_m"}));
+                         "wheelbase_m", "track_m", "effective_track_m"}));
   EXPECT_TRUE(FailsWith([] { parse("suspension: 0.03\n"); },
                         {"bot.yaml: field 'suspension' must be a mapping, got '0.03'"}));
 }
@@ -240,6 +244,8 @@ TEST(ParseVehicle, BadDynamicsValues) {
                         {"bot.yaml: field 'wheels.wheelbase_m' = 0: must be > 0"}));
   EXPECT_TRUE(FailsWith([] { parse("wheels: {track_m: -0.5}\n"); },
                         {"bot.yaml: field 'wheels.track_m' = -0.5: must be > 0"}));
+  EXPECT_TRUE(FailsWith([] { parse("wheels: {effective_track_m: -1}\n"); },
+                        {"bot.yaml: field 'wheels.effective_track_m' = -1: must be > 0"}));
   EXPECT_TRUE(
       FailsWith([] { parse("wheels: {width_m: 0.2, track_m: 0.15}\n"); },
                 {"bot.yaml: field 'wheels.track_m' = 0.15: must be > wheels.width_m = 0.2"}));
