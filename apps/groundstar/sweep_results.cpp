@@ -269,10 +269,12 @@ void write_results(const fs::path& dir, const std::vector<CollectedCase>& cases)
 
   // Wall-clock figures change from run to run, so they have a file of their own: the
   // results above stay byte-identical between a local run and a merge of shards.
+  // clang-format off
   static constexpr const char* kTiming[] = {
-      "threads",      "map_reused",       "voxelize_ms", "octree_ms",     "footprint_reused",
-      "footprint_ms", "build_ms",         "search_ms",   "total_ms",      "drape_ms",
-      "sim_wall_s",   "real_time_factor", "case_wall_s", "peak_rss_bytes"};
+      "threads", "map_reused", "voxelize_ms", "octree_ms", "footprint_reused", "footprint_ms",
+      "build_ms", "search_ms", "total_ms", "drape_ms", "effective_track_reused", "sim_wall_s",
+      "real_time_factor", "case_wall_s", "peak_rss_bytes"};
+  // clang-format on
   std::string timing = "index,id";
   for (const char* key : kTiming) timing.append(",").append(key);
   timing += "\n";

@@ -262,11 +262,12 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
       };
       bool track_reused = false;
       mission.vehicle.wheels.effective_track_m =
-          ctx.shared ? *ctx.shared->steering.get(mission.vehicle.source + '\n' +
-                                                     mission.vehicle.name + '\n' +
-                                                     mission.world.sim_yaml,
-                                                 measure, track_reused)
-                     : *measure();
+          ctx.shared
+              ? *ctx.shared->steering.get(mission.vehicle.source + '\n' + mission.vehicle.name +
+                                              '\n' + mission.world.sim_yaml,
+                                          measure, track_reused)
+              : *measure();
+      timing["effective_track_reused"] = track_reused;
       sim::SimOutputs outputs;
       if (replay) {
         outputs.replay = replay->log;

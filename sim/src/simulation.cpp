@@ -344,8 +344,8 @@ void Simulation::Impl::tick() {
     ps.speed_m_s = state.speed_m_s;
     const DriveCommand cmd = pursuit->update(ps, state.progress_m, *tracker, dt_control);
     model->command(cmd);
-    const WheelSpeeds ws = skid_steer_wheel_speeds(cmd, vehicle.steering_track_m(), vehicle.wheels.radius_m,
-                                                   vehicle.motors.max_speed_rad_s);
+    const WheelSpeeds ws = skid_steer_wheel_speeds(
+        cmd, vehicle.steering_track_m(), vehicle.wheels.radius_m, vehicle.motors.max_speed_rad_s);
     state.cmd_speed_m_s = cmd.speed_m_s;
     state.cmd_curvature_1_m = cmd.turn_in_place ? 0.0 : cmd.curvature_1_m;
     state.left_wheel_cmd_rad_s = ws.left_rad_s;
@@ -501,7 +501,8 @@ double climb_window_m(const vehicles::VehicleSpec& vehicle) {
 vehicles::VehicleSpec with_effective_track(const vehicles::VehicleSpec& vehicle,
                                            const SimParams& params) {
   vehicles::VehicleSpec v = vehicle;
-  if (v.wheels.effective_track_m <= 0) v.wheels.effective_track_m = measure_effective_track_m(v, params);
+  if (v.wheels.effective_track_m <= 0)
+    v.wheels.effective_track_m = measure_effective_track_m(v, params);
   return v;
 }
 

@@ -94,8 +94,8 @@ class SkidSteer final : public VehicleModel {
   }
 
   void command(const DriveCommand& cmd) override {
-    const WheelSpeeds ws = skid_steer_wheel_speeds(cmd, spec_.steering_track_m(), spec_.wheels.radius_m,
-                                                   spec_.motors.max_speed_rad_s);
+    const WheelSpeeds ws = skid_steer_wheel_speeds(
+        cmd, spec_.steering_track_m(), spec_.wheels.radius_m, spec_.motors.max_speed_rad_s);
     for (Wheel& wh : wheels_) {
       wh.joint->setTargetVelocity(3, kMotorSign * (wh.left ? ws.left_rad_s : ws.right_rad_s));
     }

@@ -1,6 +1,8 @@
 // The turning trial behind measure_effective_track_m.
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 #include "groundstar/sim/simulation.hpp"
@@ -30,8 +32,8 @@ double measure_effective_track_m(const vehicles::VehicleSpec& vehicle, const Sim
   DriveCommand cmd;
   cmd.speed_m_s = speed;
   cmd.curvature_1_m = 1.0 / turn_radius_m;
-  const WheelSpeeds w = skid_steer_wheel_speeds(cmd, v.track_m(), v.wheels.radius_m,
-                                                v.motors.max_speed_rad_s);
+  const WheelSpeeds w =
+      skid_steer_wheel_speeds(cmd, v.track_m(), v.wheels.radius_m, v.motors.max_speed_rad_s);
   const double wheel_difference = (w.right_rad_s - w.left_rad_s) * v.wheels.radius_m;
 
   // Settle braked, reach the steady turn (1.5 s), then average the yaw rate over 2 s.

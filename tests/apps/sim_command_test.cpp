@@ -37,9 +37,9 @@ TEST_F(SimCli, YardMissionWritesReportTelemetryAndReplay) {
   const auto j = read_json(report);
   EXPECT_EQ(j["format"], "groundstar.report");
   EXPECT_EQ(j["outcome"], "reached");
-  for (const char* key : {"sim_time_s", "wall_time_s", "distance_m", "cross_track_rms_m",
-                          "max_roll_deg", "max_pitch_deg", "time_at_torque_cap_s",
-                          "chassis_strikes", "effective_track_m"}) {
+  for (const char* key :
+       {"sim_time_s", "wall_time_s", "distance_m", "cross_track_rms_m", "max_roll_deg",
+        "max_pitch_deg", "time_at_torque_cap_s", "chassis_strikes", "effective_track_m"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   // ugv-small's file leaves it to the simulator, which measures it wider than the track.

@@ -267,6 +267,16 @@ TEST_F(Sweep, JobsNeverChangeTheResults) {
     EXPECT_NEAR(row["settings"]["max_step_m"].get<double>(),
                 row["inputs"]["max_step_m"].get<double>(), 0.0);
   }
+  // The vehicle's effective track is measured by the first case and reused by the rest
+  // (one worker: in case order), and every mission steered through the same one.
+  std::vector<bool> reused;
+  for (const auto& row : rows) {
+    const auto record =
+        nlohmann::json::parse(read(a / "cases" / (row["id"].get<std::string>() + ".json")));
+    reused.push_back(record["timing"]["effective_track_reused"].get<bool>());
+    EXPECT_EQ(row["mission"]["effective_track_m"], rows[0]["mission"]["effective_track_m"]);
+  }
+  EXPECT_EQ(reused, (std::vector<bool>{false, true, true, true}));
   // Per (alpha, max_step_m): four groups, each one case, all reached.
   EXPECT_NE(r1.out.find("100.0%"), std::string::npos) << r1.out;
   EXPECT_NE(r1.out.find("0 of 1"), std::string::npos) << r1.out;

@@ -2,7 +2,6 @@
 // step decisions against physics), on ugv-small at its slowest calibration speed.
 
 #include "groundstar/sim/calibration.hpp"
-#include "groundstar/sim/simulation.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,6 +11,7 @@
 #include <vector>
 
 #include "groundstar/common/error.hpp"
+#include "groundstar/sim/simulation.hpp"
 #include "groundstar/vehicles/vehicle.hpp"
 #include "groundstar/worlds/builtin_scenes.hpp"
 #include "support/test_util.hpp"

@@ -141,9 +141,10 @@ VehicleSpec parse_vehicle_yaml(const std::string& text, const std::string& sourc
     b.ground_clearance_m = yaml::get_double(n, c, "ground_clearance_m", b.ground_clearance_m);
     yaml::require_non_negative(b.ground_clearance_m, c, "ground_clearance_m");
   }
-  if (const auto sec = section(root, ctx, "wheels",
-                               {"count", "radius_m", "width_m", "mass_kg", "friction",
-                                "rolling_friction", "wheelbase_m", "track_m", "effective_track_m"})) {
+  if (const auto sec =
+          section(root, ctx, "wheels",
+                  {"count", "radius_m", "width_m", "mass_kg", "friction", "rolling_friction",
+                   "wheelbase_m", "track_m", "effective_track_m"})) {
     const YAML::Node& n = *sec;
     const Context c = ctx.child("wheels");
     WheelSpec& w = v.wheels;
