@@ -449,7 +449,6 @@ Simulation::Simulation(const worlds::World& world, const vehicles::VehicleSpec& 
   }
   Impl& m = *impl_;
   m.world = world;
-  m.vehicle = vehicle;
   m.vehicle = with_effective_track(vehicle, params);
   m.path = std::move(path);
   m.params = params;

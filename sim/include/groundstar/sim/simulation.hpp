@@ -97,8 +97,9 @@ double goal_tolerance_m(const vehicles::VehicleSpec& vehicle, const SimParams& p
 /// The track the vehicle's yaw rate follows (WheelSpec::effective_track_m), measured: on a
 /// flat floor it drives a circle of `turn_radius_m` at `speed_m_s` with wheel speeds set
 /// through the geometric track, and returns (v_right - v_left) / the yaw rate it reached.
-/// Skid-steer wheels slip sideways in a turn, so this exceeds the track (about 1.8x for the
-/// shipped UGVs). Deterministic. Throws InputError for a vehicle require_simulable refuses.
+/// Skid-steer wheels slip sideways in a turn, so this exceeds the track (1.6x and 1.7x for
+/// the shipped UGVs). Deterministic; about 20 ms. Throws InputError for a vehicle
+/// require_simulable refuses.
 double measure_effective_track_m(const vehicles::VehicleSpec& vehicle, const SimParams& params = {},
                                  double speed_m_s = 0.5, double turn_radius_m = 1.5);
 
