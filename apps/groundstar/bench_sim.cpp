@@ -40,7 +40,8 @@ int run_sim_bench(const SimBenchArgs& args) {
   if (!args.json.empty()) check_output_path(args.json);
   const BenchMission mission = plan_bench_mission(args.scene, args.vehicle, "bench sim");
   const worlds::World& world = mission.world;
-  const vehicles::VehicleSpec& vehicle = mission.vehicle;
+  // Measured once here, not in every run (the runs' wall times never included it).
+  const vehicles::VehicleSpec vehicle = sim::with_effective_track(mission.vehicle);
   const planner::PlanResult& plan = mission.plan;
   const sim::MissionPath path = sim::MissionPath::from_draped(plan.path);
 
