@@ -23,10 +23,11 @@ SimParams parse_sim_params(const std::string& yaml_text, const std::string& sour
   const YAML::Node node = yaml::load_section(yaml_text, source, "sim");
   if (node.IsNull()) return p;
   const yaml::Context ctx{source, "sim"};
-  yaml::require_keys(node, ctx,
-                     {"cruise_speed_m_s", "climb_speed_m_s", "solver_iterations", "box_primitives",
-                      "world_friction", "timeout_s", "goal_tolerance_m", "stuck_time_s",
-                      "tip_angle_deg", "off_path_m", "tilt_guard_deg", "replay_rate_hz"});
+  yaml::require_keys(
+      node, ctx,
+      {"cruise_speed_m_s", "climb_speed_m_s", "solver_iterations", "box_primitives",
+       "world_friction", "timeout_s", "goal_tolerance_m", "stuck_time_s", "tip_angle_deg",
+       "off_path_m", "tilt_guard_deg", "replay_rate_hz", "lookahead_time_s", "lookahead_min_m"});
   const auto number = [&](const char* key, double& field, double lo, double hi) {
     field = yaml::get_double(node, ctx, key, field);
     require_range(field, lo, hi, ctx, key);
@@ -40,6 +41,8 @@ SimParams parse_sim_params(const std::string& yaml_text, const std::string& sour
   number("off_path_m", p.off_path_m, 0.0, 1e4);
   number("tilt_guard_deg", p.tilt_guard_deg, 0.0, 180.0);
   number("replay_rate_hz", p.replay_rate_hz, 0.0, 240.0);
+  number("lookahead_time_s", p.lookahead_time_s, 0.0, 10.0);
+  number("lookahead_min_m", p.lookahead_min_m, 0.0, 100.0);
   if (node["timeout_s"]) number("timeout_s", p.timeout_s, 0.0, 1e6);
   const int iterations = yaml::get_int(node, ctx, "solver_iterations", p.solver_iterations);
   if (iterations < 1 || iterations > 1000) {

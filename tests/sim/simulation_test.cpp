@@ -288,8 +288,12 @@ TEST(Simulation, ResetDetachesTheOutputs) {
 TEST(SimParams, ParsedFromASceneSectionStrictly) {
   using ::groundstar::testing::FailsWith;
   const SimParams p = parse_sim_params(
-      "{cruise_speed_m_s: 0.6, solver_iterations: 30, box_primitives: false}", "s.yaml");
+      "{cruise_speed_m_s: 0.6, solver_iterations: 30, box_primitives: false, "
+      "lookahead_time_s: 0.9, lookahead_min_m: 0.8}",
+      "s.yaml");
   EXPECT_DOUBLE_EQ(p.cruise_speed_m_s, 0.6);
+  EXPECT_DOUBLE_EQ(p.lookahead_time_s, 0.9);
+  EXPECT_DOUBLE_EQ(p.lookahead_min_m, 0.8);
   EXPECT_EQ(p.solver_iterations, 30);
   EXPECT_FALSE(p.box_primitives);
   EXPECT_DOUBLE_EQ(p.climb_speed_m_s, SimParams{}.climb_speed_m_s);
@@ -297,6 +301,8 @@ TEST(SimParams, ParsedFromASceneSectionStrictly) {
                         {"s.yaml", "cruise_speed"}));
   EXPECT_TRUE(FailsWith([] { parse_sim_params("{cruise_speed_m_s: -1}", "s.yaml"); },
                         {"s.yaml", "sim.cruise_speed_m_s", "-1"}));
+  EXPECT_TRUE(FailsWith([] { parse_sim_params("{lookahead_time_s: 0}", "s.yaml"); },
+                        {"sim.lookahead_time_s", "0"}));
   EXPECT_TRUE(FailsWith([] { parse_sim_params("{solver_iterations: 0}", "s.yaml"); },
                         {"sim.solver_iterations", "0"}));
   EXPECT_TRUE(FailsWith([] { parse_sim_params("{box_primitives: maybe}", "s.yaml"); },

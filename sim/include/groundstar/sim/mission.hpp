@@ -75,7 +75,8 @@ struct SimParams {
 /// Parses a `sim:` mapping (YAML text, e.g. World::sim_yaml) over `defaults`. Keys:
 /// cruise_speed_m_s, climb_speed_m_s, solver_iterations, box_primitives, world_friction,
 /// timeout_s, goal_tolerance_m, stuck_time_s, tip_angle_deg, off_path_m, tilt_guard_deg,
-/// replay_rate_hz. Throws InputError naming `source`, the field and the value.
+/// replay_rate_hz, lookahead_time_s, lookahead_min_m. Throws InputError naming `source`,
+/// the field and the value.
 SimParams parse_sim_params(const std::string& yaml_text, const std::string& source,
                            SimParams defaults = {});
 
