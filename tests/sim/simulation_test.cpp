@@ -8,8 +8,10 @@
 #include <sstream>
 
 #include "groundstar/common/error.hpp"
+#include "groundstar/planner/planner.hpp"
 #include "groundstar/sim/replay.hpp"
 #include "groundstar/vehicles/vehicle.hpp"
+#include "groundstar/worlds/builtin_scenes.hpp"
 #include "groundstar/worlds/world.hpp"
 #include "support/test_util.hpp"
 
@@ -91,6 +93,35 @@ TEST(Simulation, ACircleIsFollowedCloserThroughTheEffectiveTrack) {
     EXPECT_LT(b.cross_track_rms_m, 0.5 * a.cross_track_rms_m) << name;
     EXPECT_LT(b.cross_track_max_m, a.cross_track_max_m) << name;
   }
+}
+
+// paper-s2:small, seed 1, ugv-small: the planned route passes the corner of a 1.2 m box at
+// 0.37 m (its footprint radius is 0.355 m). Steering through the geometric track (and the
+// old 0.8 s look-ahead), the vehicle yawed at ~0.55x the commanded rate, lagged out of the
+// turn before the box and climbed its corner with the front-left wheel until stuck.
+TEST(Simulation, ABoxCornerTheGeometricSteeringStalledOnIsPassed) {
+  worlds::BuiltinOptions options;
+  options.seed = 1;
+  const worlds::World world = worlds::builtin_scene("paper-s2:small", options);
+  const auto vehicle = vehicles::builtin_vehicle("ugv-small");
+  const planner::PlanningMap map = planner::PlanningMap::build(world);
+  const planner::PlanResult plan =
+      planner::plan(map, *world.start_m, *world.goal_m, vehicle.limits, {});
+  ASSERT_EQ(plan.status, planner::PlanStatus::kOk);
+  const MissionPath path = MissionPath::from_draped(plan.path);
+
+  auto geometric = vehicle;
+  geometric.wheels.effective_track_m = geometric.track_m();
+  SimParams old_controller;
+  old_controller.lookahead_time_s = 0.8;
+  const MissionReport before = run_mission(world, geometric, path, old_controller);
+  EXPECT_EQ(before.outcome, MissionOutcome::kStuck) << before.reason;
+  EXPECT_GT(before.max_pitch_deg, 30.0);  // up the box's corner
+
+  const MissionReport after = run_mission(world, vehicle, path);
+  EXPECT_EQ(after.outcome, MissionOutcome::kReached) << after.reason;
+  EXPECT_LT(after.max_pitch_deg, 20.0);
+  for (const ClimbVerdict& c : after.climbs) EXPECT_EQ(c.outcome, ClimbOutcome::kClimbed);
 }
 
 TEST(Simulation, FlatStraightDriveReachesTheGoal) {
