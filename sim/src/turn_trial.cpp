@@ -44,9 +44,8 @@ double measure_effective_track_m(const vehicles::VehicleSpec& vehicle, const Sim
     return std::atan2(m[1][0], m[0][0]);
   };
   double turned = 0.0, last_yaw = 0.0;
-  for (std::int64_t step = 0;; ++step) {
+  for (std::int64_t step = 0; double(step) * dt < t_to; ++step) {
     const double t = double(step) * dt;
-    if (t >= t_to) break;
     if (step % params.control_every_steps == 0) {
       if (t < t_settle) {
         model->brake();

@@ -98,7 +98,8 @@ double goal_tolerance_m(const vehicles::VehicleSpec& vehicle, const SimParams& p
 /// flat floor it drives a circle of `turn_radius_m` at `speed_m_s` with wheel speeds set
 /// through the geometric track, and returns (v_right - v_left) / the yaw rate it reached.
 /// Skid-steer wheels slip sideways in a turn, so this exceeds the track (1.6x and 1.7x for
-/// the shipped UGVs). Deterministic; about 20 ms. Throws InputError for a vehicle
+/// the shipped UGVs). A vehicle that does not turn at all in the trial gets its geometric
+/// track back. Deterministic; about 20 ms. Throws InputError for a vehicle
 /// require_simulable refuses.
 double measure_effective_track_m(const vehicles::VehicleSpec& vehicle, const SimParams& params = {},
                                  double speed_m_s = 0.5, double turn_radius_m = 1.5);
