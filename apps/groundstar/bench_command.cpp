@@ -94,10 +94,9 @@ void print_table(const std::vector<Record>& recs, const std::string& setting) {
   // Ratio columns: kSearch compares two searches, so only where both found a path (a failed
   // search's time says nothing); kAlways compares what exists either way (the structures).
   enum class Ratio { kNone, kSearch, kAlways };
-  const bool found1 =
-      g1.status == planner::PlanStatus::kOk && o1.status == planner::PlanStatus::kOk;
-  const bool found2 =
-      g2.status == planner::PlanStatus::kOk && o2.status == planner::PlanStatus::kOk;
+  const auto ok = [](const Record& x) { return x.status == planner::PlanStatus::kOk; };
+  const bool has[4] = {ok(g1), ok(g2), ok(o1), ok(o2)};
+  const bool found1 = has[0] && has[2], found2 = has[1] && has[3];
   const auto ratio_cell = [](bool shown, double num, double den) {
     if (shown && den > 0) {
       std::printf(" %8.1fx", num / den);
@@ -105,8 +104,19 @@ void print_table(const std::vector<Record>& recs, const std::string& setting) {
       std::printf(" %9s", "n/a");
     }
   };
-  const auto row = [&](const char* name, double a, double b, double c, double d, Ratio ratio) {
-    std::printf("%-22s %10.2f %10.2f | %10.2f %10.2f", name, a, b, c, d);
+  // Figures of a path print as "-" for a planner that found none (not as a length of 0).
+  const auto row = [&](const char* name, double a, double b, double c, double d, Ratio ratio,
+                       bool of_path = false) {
+    std::printf("%-22s", name);
+    const double v[4] = {a, b, c, d};
+    for (int i = 0; i < 4; ++i) {
+      if (i == 2) std::printf(" |");
+      if (of_path && !has[i]) {
+        std::printf(" %10s", "-");
+      } else {
+        std::printf(" %10.2f", v[i]);
+      }
+    }
     if (ratio != Ratio::kNone) {
       const bool always = ratio == Ratio::kAlways;
       std::printf(" |");
@@ -115,11 +125,11 @@ void print_table(const std::vector<Record>& recs, const std::string& setting) {
     }
     std::printf("\n");
   };
-  row("Path length [m]", g1.length_m, g2.length_m, o1.length_m, o2.length_m, Ratio::kNone);
+  row("Path length [m]", g1.length_m, g2.length_m, o1.length_m, o2.length_m, Ratio::kNone, true);
   row("Path length [cells]", g1.length_m / g1.resolution_m, g2.length_m / g2.resolution_m,
-      o1.length_m / o1.resolution_m, o2.length_m / o2.resolution_m, Ratio::kNone);
+      o1.length_m / o1.resolution_m, o2.length_m / o2.resolution_m, Ratio::kNone, true);
   row("Raw length [cells]", g1.raw_length_m / g1.resolution_m, g2.raw_length_m / g2.resolution_m,
-      o1.raw_length_m / o1.resolution_m, o2.raw_length_m / o2.resolution_m, Ratio::kNone);
+      o1.raw_length_m / o1.resolution_m, o2.raw_length_m / o2.resolution_m, Ratio::kNone, true);
   row("Comp. time [ms]", g1.stats.total_ms, g2.stats.total_ms, o1.stats.total_ms, o2.stats.total_ms,
       Ratio::kSearch);
   row("  build [ms]", g1.stats.build_ms, g2.stats.build_ms, o1.stats.build_ms, o2.stats.build_ms,
@@ -141,10 +151,9 @@ void print_table(const std::vector<Record>& recs, const std::string& setting) {
   row("Nodes (cells/leaves)", double(g1.stats.leaves), double(g2.stats.leaves),
       double(o1.stats.leaves), double(o2.stats.leaves), Ratio::kNone);
   row("Climbs", double(g1.climbs), double(g2.climbs), double(o1.climbs), double(o2.climbs),
-      Ratio::kNone);
+      Ratio::kNone, true);
   row("Fell back to grid", 0, 0, o1.fell_back, o2.fell_back, Ratio::kNone);
-  row("Found a path", g1.status == planner::PlanStatus::kOk, g2.status == planner::PlanStatus::kOk,
-      o1.status == planner::PlanStatus::kOk, o2.status == planner::PlanStatus::kOk, Ratio::kNone);
+  row("Found a path", has[0], has[1], has[2], has[3], Ratio::kNone);
   std::printf("%-22s %10.1f %10.1f | %10.1f %10.1f\n", "Paper: length [m]", 121.5, 125.0, 122.0,
               124.0);
   std::printf("%-22s %10.1f %10.1f | %10.1f %10.1f | %8.1fx %8.1fx\n", "Paper: time [ms]", 927.7,
@@ -169,9 +178,13 @@ int run_paper(const BenchArgs& args) {
       for (auto kind : {planner::PlannerKind::kGrid, planner::PlannerKind::kOctree}) {
         recs.push_back(run(scene, world, vehicle, setting, kind, args.repeat));
         const Record& r = recs.back();
-        std::fprintf(stderr, "bench %s %s %-6s: %s, %.2f m, total %.3f ms\n", setting.name, scene,
+        char length[32] = "";
+        if (r.status == planner::PlanStatus::kOk) {
+          std::snprintf(length, sizeof length, "%.2f m, ", r.length_m);
+        }
+        std::fprintf(stderr, "bench %s %s %-6s: %s, %stotal %.3f ms\n", setting.name, scene,
                      std::string(planner::to_string(kind)).c_str(),
-                     std::string(planner::to_string(r.status)).c_str(), r.length_m,
+                     std::string(planner::to_string(r.status)).c_str(), length,
                      r.stats.total_ms);
       }
     }

@@ -185,6 +185,12 @@ TEST_F(Cli, BenchPaperWritesOneRecordPerSceneAndPlanner) {
     ASSERT_NE(at, std::string::npos) << setting;
     const std::string table = r.out.substr(at, r.out.find("Table 1", at + 1) - at);
     EXPECT_EQ(table.find("n/a") != std::string::npos, failed) << table;
+    // A planner without a path has no length: "-", not 0.00.
+    const std::size_t length_row = table.find("Path length [m]");
+    ASSERT_NE(length_row, std::string::npos) << table;
+    const std::string row = table.substr(length_row, table.find('\n', length_row) - length_row);
+    EXPECT_EQ(row.find(" -") != std::string::npos, failed) << row;
+    EXPECT_EQ(row.find(" 0.00"), std::string::npos) << row;
   }
 }
 
