@@ -57,6 +57,11 @@ void print_summary(const Mission& m, const planner::PlanResult& r) {
     if (!e->note.empty()) std::printf("note     %s\n", e->note.c_str());
   }
   std::printf("status   %s\n", std::string(planner::to_string(r.status)).c_str());
+  if (r.stats.blocked_edges > 0) {
+    std::printf("note     %zu octree edge(s) were not drivable at full resolution; searched around "
+                "them\n",
+                r.stats.blocked_edges);
+  }
   if (r.fell_back_to_grid) {
     std::printf(
         "note     the octree route could not be made drivable; the grid planner answered\n");

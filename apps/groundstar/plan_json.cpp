@@ -40,6 +40,7 @@ nlohmann::json stats_to_json(const planner::PlanStats& s) {
           {"structure_bytes", s.structure_bytes},
           {"search_bytes", s.search_bytes},
           {"repaired_edges", s.repaired_edges},
+          {"blocked_edges", s.blocked_edges},
           {"peak_rss_bytes", s.peak_rss_bytes}};
 }
 

@@ -84,14 +84,23 @@ class Walker {
     for (int i = 0; i < max_steps && std::min(tx, ty) < 1.0 - 1e-9; ++i) {
       double t;
       bool step_x = tx < ty;
+      std::optional<Surface> next;
       if (std::abs(tx - ty) < 1e-9) {
-        // Through a corner exactly: pass by whichever side column keeps the level best,
-        // as a diagonal grid move between two cells does.
+        // Through a corner exactly: as a diagonal grid move, straight into the diagonal
+        // column when one of the two side columns is passable (no squeezing between two
+        // obstacles that meet at the corner); else by whichever side keeps the level best.
         const auto via_x = choose(cx + sx, cy, level, sloped),
                    via_y = choose(cx, cy + sy, level, sloped);
+        if (via_x || via_y) next = choose(cx + sx, cy + sy, level, sloped);
         step_x = via_x && (!via_y || std::abs(via_x->z - level) <= std::abs(via_y->z - level));
       }
-      if (step_x) {
+      if (next) {
+        t = tx;
+        cx += sx;
+        cy += sy;
+        tx += tdx;
+        ty += tdy;
+      } else if (step_x) {
         t = tx;
         cx += sx;
         tx += tdx;
@@ -100,7 +109,7 @@ class Walker {
         cy += sy;
         ty += tdy;
       }
-      s = choose(cx, cy, level, sloped);
+      s = next ? next : choose(cx, cy, level, sloped);
       if (!s) return r;
       sloped = s->sloped;
       if (s->z != level || s->ground != ground) {

@@ -125,8 +125,17 @@ std::uint32_t OctreeGraph::number(const OctreeLeaf& leaf) {
   n.gap = std::uint16_t(s.gap);
   n.level_log2 = std::uint8_t(k.level);
   n.sloped = s.sloped;
+  n.blocked = false;
   nodes_.push_back(n);
   return std::uint32_t(nodes_.size() - 1) + kFirstId;
+}
+
+void OctreeGraph::block_edge(NodeId a, NodeId b) {
+  if (a == b || blocked(a, b)) return;
+  for (const auto& e : {std::pair{a, b}, std::pair{b, a}}) {
+    blocked_.insert(std::upper_bound(blocked_.begin(), blocked_.end(), e), e);
+  }
+  nodes_[a].blocked = nodes_[b].blocked = true;
 }
 
 std::optional<OctreeGraph::NodeId> OctreeGraph::add(const OctreeLeaf& leaf,

@@ -344,9 +344,13 @@ constexpr double kMaxRepairCells = double(std::uint64_t{1} << 27);
 // A leaf's point can stand where the straight drive to the next leaf's point meets a drop
 // or a wall the leaves' boxes do not show (a big leaf over a box edge). Such edges are
 // re-planned on the fine grid inside the two leaves' boxes, so the path stays drivable.
+// Returns the repaired path; `unrepaired` gets the indices i of the edges (raw[i - 1],
+// raw[i]) no detour joined.
 std::vector<RawNode> repair_leaf_edges(const PlanningMap& map, const CellLimits& cl,
                                        const SearchParams& sp, const std::vector<RawNode>& raw,
-                                       const std::vector<OctreeKey>& keys, std::size_t& repaired) {
+                                       const std::vector<OctreeKey>& keys, std::size_t& repaired,
+                                       std::vector<std::size_t>& unrepaired) {
+  unrepaired.clear();
   // The same cell coordinates the drape walks, so repair and drape agree on every edge.
   const auto xy = [&](const RawNode& n) { return node_xy_cells(n.point_m, map.grid); };
   const auto cell_of = [&](const RawNode& n) {
@@ -382,17 +386,73 @@ std::vector<RawNode> repair_leaf_edges(const PlanningMap& map, const CellLimits&
       }
       const auto local = astar(g, g.id(ca), g.id(cb), sp);
       if (local.status != SearchStatus::kFound) continue;
-      for (std::size_t k = 1; k + 1 < local.nodes.size(); ++k) {
-        const auto id = local.nodes[k];
-        out.push_back({map.grid.origin_m + g.point(id).cast<double>(), g.level(id)});
+      // The detour runs through cell centres, from ca's to cb's; a leaf's point can sit on a
+      // cell corner, so the joins to a and b must be drivable too, or the detour is not one.
+      std::vector<RawNode> detour{a};
+      for (const auto id : local.nodes) {
+        const RawNode n{map.grid.origin_m + g.point(id).cast<double>(), g.level(id)};
+        if (n.point_m != detour.back().point_m) detour.push_back(n);
       }
+      if (b.point_m != detour.back().point_m) detour.push_back(b);
+      const auto joins = [&](std::size_t k) {
+        return walkable(map.surfaces, cl, xy(detour[k - 1]), xy(detour[k]), detour[k - 1].level,
+                        detour[k].level);
+      };
+      if (!joins(1) || !joins(detour.size() - 1)) continue;
+      out.insert(out.end(), detour.begin() + 1, detour.end() - 1);
       found = true;
       break;
     }
     repaired += found;
+    if (!found) unrepaired.push_back(i);
     out.push_back(b);  // unrepaired edges are left for the drape to report
   }
   return out;
+}
+
+// The octree graph is optimistic: two adjacent leaves can hold drivable columns that no
+// fine path joins (a gap narrower than the vehicle between them). An edge of the route that
+// no detour repairs is blocked and the octree searched again, up to this many searches in
+// all, before the drape reports the edge (and the grid planner decides, where it can).
+constexpr int kMaxOctreeSearches = 16;
+
+// Searches, repairs the route's leaf edges, and searches again around the edges it could not
+// repair. Fills r (status, cost, search stats summed over the searches), raw and keys.
+void search_octree(PlanResult& r, OctreeGraph& graph, OctreeGraph::NodeId start,
+                   OctreeGraph::NodeId goal, const PlanningMap& map, const CellLimits& cl,
+                   const SearchParams& sp, std::vector<RawNode>& raw,
+                   std::vector<OctreeKey>& keys) {
+  const auto t0 = std::chrono::steady_clock::now();
+  SearchParams round = sp;
+  PlanStats sum;
+  std::vector<std::size_t> unrepaired;
+  for (int n = 1;; ++n) {
+    const auto s = astar(graph, start, goal, round);
+    raw.clear();
+    keys.clear();
+    collect(r, graph, s, map, raw);
+    sum.expanded += s.expanded;
+    sum.generated += s.generated;
+    sum.search_bytes = std::max(sum.search_bytes, s.search_bytes);
+    if (r.status != PlanStatus::kOk) break;
+    for (auto id : s.nodes) keys.push_back(graph.key(id));
+    r.stats.repaired_edges = 0;  // of the route returned
+    raw = repair_leaf_edges(map, cl, sp, raw, keys, r.stats.repaired_edges, unrepaired);
+    if (unrepaired.empty() || n == kMaxOctreeSearches) break;
+    // Remaining budgets: the searches together keep the caller's limits.
+    const double elapsed_ms = ms_since(t0);
+    if (s.expanded >= round.max_expansions || elapsed_ms >= sp.timeout_ms) break;
+    round.max_expansions -= s.expanded;
+    round.timeout_ms = sp.timeout_ms - elapsed_ms;
+    // The route's edge i joins s.nodes[i - 1] and s.nodes[i] (collect keeps one raw node per
+    // id, and raw was numbered before the repair inserted detours).
+    for (std::size_t i : unrepaired) graph.block_edge(s.nodes[i - 1], s.nodes[i]);
+  }
+  r.stats.search_ms = ms_since(t0);
+  r.stats.expanded = sum.expanded;
+  r.stats.generated = sum.generated;
+  r.stats.search_bytes = sum.search_bytes;
+  r.stats.blocked_edges = graph.blocked_edges();
 }
 
 // Dense search state of the grid planner over the whole map.
@@ -507,16 +567,14 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
       raw.push_back({map.grid.cell_center(r.start.cell), r.start.level});
       raw.push_back({map.grid.cell_center(r.goal.cell), r.goal.level});
       keys = {start_leaf.key, start_leaf.key};
-    } else {
-      const auto s = astar(graph, *start_id, *goal_id, sp);
-      collect(r, graph, s, map, raw);
-      for (auto id : s.nodes) keys.push_back(graph.key(id));
-    }
-    if (r.status == PlanStatus::kOk) {
+      std::vector<std::size_t> unrepaired;
       const auto t1 = std::chrono::steady_clock::now();
-      raw = repair_leaf_edges(map, cl, sp, raw, keys, r.stats.repaired_edges);
+      raw = repair_leaf_edges(map, cl, sp, raw, keys, r.stats.repaired_edges, unrepaired);
       r.stats.search_ms += ms_since(t1);
+    } else {
+      search_octree(r, graph, *start_id, *goal_id, map, cl, sp, raw, keys);
     }
+
     r.stats.leaves = tree.leaf_count();
     r.stats.structure_bytes = tree.memory_bytes() + map.surfaces.memory_bytes();
   }
@@ -532,28 +590,31 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
     dopt.shortcut = params.shortcut;
     r.path = drape(raw, map.surfaces, map.grid, cl, dopt);
     r.stats.drape_ms = ms_since(t0);
-    if (r.path.limit_violations > 0) {
-      // Never hand out a path the vehicle cannot drive: the octree's coarse route crossed
-      // something no nearby detour fixes (a narrow trench under a big leaf), so the fine
-      // grid decides, when its search state fits; otherwise say so.
-      r.status = PlanStatus::kUnsoundPath;
-      if (params.planner == PlannerKind::kOctree &&
-          grid_search_bytes(map) <= double(params.max_search_bytes)) {
-        PlannerParams grid_params = params;
-        grid_params.planner = PlannerKind::kGrid;
-        PlanResult g = plan(map, start_m, goal_m, limits, grid_params);
-        g.planner = PlannerKind::kOctree;
-        g.fell_back_to_grid = true;
-        g.stats.build_ms += r.stats.build_ms;
-        g.stats.search_ms += r.stats.search_ms;
-        g.stats.total_ms = g.stats.build_ms + g.stats.search_ms;
-        g.stats.expanded += r.stats.expanded;
-        g.stats.generated += r.stats.generated;
-        g.stats.repaired_edges = r.stats.repaired_edges;
-        g.stats.leaves = r.stats.leaves;  // the octree's; the grid's structure was used too
-        return g;
-      }
-    }
+    // Never hand out a path the vehicle cannot drive: the octree's coarse route crossed
+    // something no nearby detour fixes (a narrow trench under a big leaf).
+    if (r.path.limit_violations > 0) r.status = PlanStatus::kUnsoundPath;
+  }
+  // The fine grid decides, when its search state fits, where the octree's answer cannot be
+  // trusted: an unsound route, or no route once edges were blocked (a repair window is
+  // local, so a blocked move may have been drivable by a wider detour).
+  const bool doubtful = r.status == PlanStatus::kUnsoundPath ||
+                        (r.status == PlanStatus::kNoPath && r.stats.blocked_edges > 0);
+  if (doubtful && params.planner == PlannerKind::kOctree &&
+      grid_search_bytes(map) <= double(params.max_search_bytes)) {
+    PlannerParams grid_params = params;
+    grid_params.planner = PlannerKind::kGrid;
+    PlanResult g = plan(map, start_m, goal_m, limits, grid_params);
+    g.planner = PlannerKind::kOctree;
+    g.fell_back_to_grid = true;
+    g.stats.build_ms += r.stats.build_ms;
+    g.stats.search_ms += r.stats.search_ms;
+    g.stats.total_ms = g.stats.build_ms + g.stats.search_ms;
+    g.stats.expanded += r.stats.expanded;
+    g.stats.generated += r.stats.generated;
+    g.stats.repaired_edges = r.stats.repaired_edges;
+    g.stats.blocked_edges = r.stats.blocked_edges;
+    g.stats.leaves = r.stats.leaves;  // the octree's; the grid's structure was used too
+    return g;
   }
   r.stats.peak_rss_bytes = peak_rss_bytes();
   return r;

@@ -35,7 +35,7 @@ TEST_F(Cli, PlanWritesTheDocumentedJson) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   for (const char* key : {"voxelize_ms", "build_ms", "search_ms", "total_ms", "expanded", "leaves",
-                          "structure_bytes", "search_bytes"}) {
+                          "structure_bytes", "search_bytes", "repaired_edges", "blocked_edges"}) {
     EXPECT_TRUE(j["stats"].contains(key)) << key;
   }
   EXPECT_DOUBLE_EQ(j["stats"]["total_ms"].get<double>(),

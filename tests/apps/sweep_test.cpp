@@ -473,7 +473,8 @@ TEST_F(Sweep, TheBuiltInPenaltyStudyListsItsCasesWithoutRunning) {
   EXPECT_EQ(total, 180u);
   const Output bad = run("sweep penalty-stdy -o " + (dir_ / "out").string());
   EXPECT_EQ(bad.code, 1);
-  EXPECT_NE(bad.out.find("not a built-in sweep (penalty-study)"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("not a built-in sweep (penalty-study, held-out)"), std::string::npos)
+      << bad.out;
 }
 
 TEST_F(Sweep, ReplaysRenderTheWorstCasesDrivenAgain) {

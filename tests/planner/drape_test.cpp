@@ -79,6 +79,28 @@ TEST(Drape, ShortcutsDoNotSqueezeThroughACorner) {
   }
 }
 
+TEST(Drape, ACornerIsPassedAsTheGridsDiagonalMovePassesIt) {
+  // Off a 1-cell box (x < 3) down to the floor, diagonally past the corner (3, 3) of a
+  // 2-cell box (x >= 3, y >= 3). Either side column is within a step of the start, but only
+  // the floor's (2, 2) leads on to (3, 2): the grid planner takes this diagonal move, so the
+  // walk must too, or every grid route that takes it would be reported undrivable.
+  const auto world = testing::box_world({6, 6, 4}, {{0, 3, 3, 6, 1}, {3, 3, 6, 6, 2}});
+  const auto map = PlanningMap::build(world);
+  EXPECT_TRUE(walkable(map.surfaces, cells(1), {2.5, 3.5}, {3.5, 2.5}, 1, 0));
+  GridGraph grid(map.surfaces, cells(1));
+  const auto from = grid.id({2, 3, 1});
+  ASSERT_TRUE(grid.support({2, 3, 1}).valid);
+  bool diagonal = false;
+  grid.for_each_neighbor(from, [&](GridGraph::NodeId v, float) {
+    diagonal |= grid.cell(v) == CellIndex{3, 2, 0};
+  });
+  EXPECT_TRUE(diagonal);
+  // Through the corner straight between two boxes too tall to pass by: still refused.
+  const auto walls = testing::box_world({6, 6, 4}, {{0, 3, 3, 6, 3}, {3, 0, 6, 3, 3}});
+  const auto walled = PlanningMap::build(walls);
+  EXPECT_FALSE(walkable(walled.surfaces, cells(1), {2.5, 2.5}, {3.5, 3.5}, 0, 0));
+}
+
 TEST(Drape, LongStraightRouteBecomesOneSegment) {
   // 20000 collinear raw nodes (the case that was quadratic before the shortcut search
   // doubled and bisected; its cost is a benchmark matter, not asserted here).

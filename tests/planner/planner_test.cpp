@@ -247,7 +247,9 @@ TEST_P(BothPlanners, BridgeOverARoadIsPlannedOnBothLevels) {
 
 TEST(Planner, OctreeRoutesOverANarrowTrenchFallBackToTheGrid) {
   // A 2-cell trench (floor removed: the map has no floor, a slab is the ground) splits the
-  // map; one bridge crosses it far away. A big leaf spans the trench, but the vehicle cannot.
+  // map; one bridge crosses it far away. Leaves on either side meet across it, but the
+  // vehicle cannot cross: each crossing is blocked and searched around, and after as many
+  // searches as the planner allows (the trench is long) the grid decides.
   worlds::World w;
   w.name = w.source = "trench";
   w.grid.resolution_m = 1.0;
@@ -270,13 +272,53 @@ TEST(Planner, OctreeRoutesOverANarrowTrenchFallBackToTheGrid) {
   EXPECT_EQ(oct.path.limit_violations, 0);
   EXPECT_GT(oct.path.length_m, 90.0);  // around by the bridge, not across the trench
   EXPECT_NEAR(oct.path.length_m, grid.path.length_m, 0.02 * grid.path.length_m);
-  // Start and goal in one leaf across the trench from each other, no bridge: no path.
+  EXPECT_GE(oct.stats.blocked_edges, 1u);
+  EXPECT_TRUE(oct.fell_back_to_grid);
+  // Without the bridge the octree finds nothing once the edges over the trench are blocked,
+  // and a blocked edge might have been drivable by a wider detour, so the grid confirms.
   worlds::World cut = w;
   cut.parts.pop_back();
   cut.mesh.triangles.resize(cut.parts.back().first_triangle + cut.parts.back().triangle_count);
   const auto cut_map = PlanningMap::build(cut);
+  const auto none = plan(cut_map, {20.5, 10.5, 2}, {44.5, 10.5, 2}, l, params(PlannerKind::kOctree));
+  EXPECT_EQ(none.status, PlanStatus::kNoPath);
+  EXPECT_GE(none.stats.blocked_edges, 1u);
+  EXPECT_TRUE(none.fell_back_to_grid);
+  // Start and goal in one leaf across the trench from each other: no path.
   EXPECT_EQ(plan(cut_map, {29.5, 40.5, 2}, {34.5, 40.5, 2}, l, params(PlannerKind::kOctree)).status,
             PlanStatus::kNoPath);
+}
+
+TEST(Planner, OctreeEdgesThroughAGapNarrowerThanTheVehicleAreSearchedAround) {
+  // Random boxes (random_world seed 2127) and a vehicle 3.2 cells wide. Leaves meet across
+  // gaps it cannot pass, the fine grid finds no detour near them, and the octree searches
+  // again without those edges: a sound route close to the grid's, and no grid search.
+  const auto world = testing::box_world({32, 32, 8}, {{8, 18, 12, 23, 4},
+                                                      {4, 2, 6, 3, 3},
+                                                      {9, 21, 15, 26, 1},
+                                                      {26, 22, 29, 24, 5},
+                                                      {10, 24, 16, 28, 2},
+                                                      {29, 23, 32, 25, 2},
+                                                      {11, 0, 13, 2, 1},
+                                                      {17, 4, 18, 12, 3},
+                                                      {14, 12, 20, 20, 5},
+                                                      {15, 23, 23, 24, 1}});
+  const auto map = PlanningMap::build(world);
+  auto l = limits(1.0);
+  l.footprint_radius_m = 1.6;
+  const Vec3 start(1.5, 30.5, 0), goal(30.5, 1.5, 0);
+  const auto grid = plan(map, start, goal, l, params(PlannerKind::kGrid));
+  const auto oct = plan(map, start, goal, l, params(PlannerKind::kOctree));
+  ASSERT_EQ(grid.status, PlanStatus::kOk);
+  ASSERT_EQ(oct.status, PlanStatus::kOk);
+  EXPECT_GE(oct.stats.blocked_edges, 1u);
+  EXPECT_FALSE(oct.fell_back_to_grid);
+  EXPECT_EQ(oct.path.limit_violations, 0);
+  EXPECT_NEAR(oct.path.length_m, grid.path.length_m, 0.03 * grid.path.length_m);
+  // The same searches give the same route.
+  const auto again = plan(map, start, goal, l, params(PlannerKind::kOctree));
+  EXPECT_EQ(again.path.points, oct.path.points);
+  EXPECT_EQ(again.stats.blocked_edges, oct.stats.blocked_edges);
 }
 
 TEST(Planner, GridPlannerRefusesMapsItsSearchStateCannotFit) {

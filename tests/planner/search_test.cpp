@@ -174,6 +174,59 @@ TEST(AStar, OctreeCostEqualsDijkstraOnTheLeafGraph) {
   EXPECT_GT(found, 15);
 }
 
+TEST(OctreeGraph, ABlockedEdgeIsGoneBothWaysAndTheSearchGoesAroundIt) {
+  int blocked = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    const Case c = make_case(seed);
+    CellIndex a, b;
+    if (!pick_endpoints(c, seed, a, b)) continue;
+    const CellLimits cl = CellLimits::from(c.limits, 1.0);
+    const Octree& tree = c.map.octree;
+    const OctreeLeaf la = tree.locate(a), lb = tree.locate(b);
+    if (la.slot == lb.slot) continue;
+    OctreeGraph graph(tree, c.map.surfaces, cl, 1.0, NeighborMode::kComplete);
+    const auto ga = graph.add(la, &a), gb = graph.add(lb, &b);
+    ASSERT_TRUE(ga && gb) << "seed " << seed;
+    SearchParams p;
+    p.alpha = 1.0;
+    p.penalty = PenaltyMode::kAccumulated;
+    const auto first = astar(graph, *ga, *gb, p);
+    if (first.status != SearchStatus::kFound) continue;
+    const auto u = first.nodes[0], v = first.nodes[1];
+    const auto neighbours = [&](OctreeGraph::NodeId n) {
+      std::vector<OctreeGraph::NodeId> out;
+      graph.for_each_neighbor(n, [&](OctreeGraph::NodeId m, float) { out.push_back(m); });
+      return out;
+    };
+    auto from_u = neighbours(u), from_v = neighbours(v);
+    graph.block_edge(u, v);
+    graph.block_edge(v, u);  // the same edge
+    EXPECT_EQ(graph.blocked_edges(), 1u);
+    std::erase(from_u, v);
+    std::erase(from_v, u);
+    EXPECT_EQ(neighbours(u), from_u) << "seed " << seed;
+    EXPECT_EQ(neighbours(v), from_v) << "seed " << seed;
+    // Without the edge: Dijkstra's cost on the same graph, never below the first, and a
+    // route that does not use the edge.
+    const auto second = astar(graph, *ga, *gb, p);
+    const double d = dijkstra(graph, *ga, *gb, 1.0);
+    if (std::isinf(d)) {
+      EXPECT_EQ(second.status, SearchStatus::kNoPath);
+    } else {
+      ASSERT_EQ(second.status, SearchStatus::kFound);
+      EXPECT_NEAR(second.cost, d, 1e-4 * d) << "seed " << seed;
+      EXPECT_GE(second.cost, first.cost * (1 - 1e-6));
+      for (std::size_t i = 1; i < second.nodes.size(); ++i) {
+        const auto x = second.nodes[i - 1], y = second.nodes[i];
+        EXPECT_FALSE((x == u && y == v) || (x == v && y == u)) << "seed " << seed;
+      }
+    }
+    ++blocked;
+    if (blocked == 12) break;
+  }
+  EXPECT_GE(blocked, 10);
+}
+
 TEST(AStar, ExpansionLimitStopsTheSearch) {
   const Case c = make_case(3);
   CellIndex a, b;

@@ -4,11 +4,13 @@
 // cache it for that search, so nothing is precomputed per cell.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "groundstar/planner/limits.hpp"
@@ -154,6 +156,12 @@ class OctreeGraph {
   /// Number of leaves numbered so far.
   std::size_t size() const { return nodes_.size(); }
 
+  /// Removes the move between leaves a and b, both ways, from later searches on this graph
+  /// (ids stay valid): for a route's edge the fine grid found undrivable, e.g. two leaves
+  /// whose drivable columns a gap narrower than the vehicle separates.
+  void block_edge(NodeId a, NodeId b);
+  std::size_t blocked_edges() const { return blocked_.size() / 2; }
+
   template <class F>
   void for_each_neighbor(NodeId u, F&& f) {
     const Node nu = nodes_[u];
@@ -166,6 +174,7 @@ class OctreeGraph {
       const NodeId v = entry - kFirstId;
       const Node& n = nodes_[v];
       if (!limits_.step_ok(nu.level, nu.sloped, n.level, n.sloped)) return;
+      if (nu.blocked && blocked(u, v)) return;
       f(v, (n.anchor - nu.anchor).norm());
     };
     if (mode_ == NeighborMode::kComplete) {
@@ -195,7 +204,8 @@ class OctreeGraph {
     std::uint16_t x, y, z;
     std::uint16_t gap;
     std::uint8_t level_log2;
-    bool sloped;  // the support surface is a slope
+    bool sloped;   // the support surface is a slope
+    bool blocked;  // some edge from it is blocked
   };
   // slot_id_ entries: 0 not yet seen, 1 occupied or unsupported, else id + kFirstId.
   static constexpr std::uint32_t kUnseen = 0, kInvalid = 1, kFirstId = 2;
@@ -204,6 +214,9 @@ class OctreeGraph {
   Support evaluate(const OctreeKey& k, Eigen::Vector2f& column) const;
   // Evaluates a leaf not seen before; returns its slot_id_ entry.
   std::uint32_t number(const OctreeLeaf& leaf);
+  bool blocked(NodeId a, NodeId b) const {
+    return std::binary_search(blocked_.begin(), blocked_.end(), std::pair{a, b});
+  }
 
   const Octree& tree_;
   const SurfaceIndex& surfaces_;
@@ -212,6 +225,7 @@ class OctreeGraph {
   NeighborMode mode_;
   ZeroedArray<std::uint32_t> slot_id_;
   std::vector<Node> nodes_;
+  std::vector<std::pair<NodeId, NodeId>> blocked_;  // both directions, sorted
 };
 
 }  // namespace groundstar::planner
