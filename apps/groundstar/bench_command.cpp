@@ -184,8 +184,7 @@ int run_paper(const BenchArgs& args) {
         }
         std::fprintf(stderr, "bench %s %s %-6s: %s, %stotal %.3f ms\n", setting.name, scene,
                      std::string(planner::to_string(kind)).c_str(),
-                     std::string(planner::to_string(r.status)).c_str(), length,
-                     r.stats.total_ms);
+                     std::string(planner::to_string(r.status)).c_str(), length, r.stats.total_ms);
       }
     }
   }

@@ -57,10 +57,11 @@ void print_summary(const Mission& m, const planner::PlanResult& r) {
     if (!e->note.empty()) std::printf("note     %s\n", e->note.c_str());
   }
   std::printf("status   %s\n", std::string(planner::to_string(r.status)).c_str());
-  if (r.stats.blocked_edges > 0) {
-    std::printf("note     %zu octree edge(s) were not drivable at full resolution; searched around "
-                "them\n",
-                r.stats.blocked_edges);
+  if (r.stats.blocked_edges + r.stats.measured_edges > 0) {
+    std::printf(
+        "note     the fine grid found %zu octree edge(s) undrivable and %zu longer than "
+        "priced; the octree was searched again with those lengths\n",
+        r.stats.blocked_edges, r.stats.measured_edges);
   }
   if (r.fell_back_to_grid) {
     std::printf(

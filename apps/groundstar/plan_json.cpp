@@ -41,6 +41,7 @@ nlohmann::json stats_to_json(const planner::PlanStats& s) {
           {"search_bytes", s.search_bytes},
           {"repaired_edges", s.repaired_edges},
           {"blocked_edges", s.blocked_edges},
+          {"measured_edges", s.measured_edges},
           {"peak_rss_bytes", s.peak_rss_bytes}};
 }
 

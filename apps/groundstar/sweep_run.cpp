@@ -230,6 +230,8 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
           {"structure_bytes", r.stats.structure_bytes},
           {"search_bytes", r.stats.search_bytes},
           {"repaired_edges", r.stats.repaired_edges},
+          {"blocked_edges", r.stats.blocked_edges},
+          {"measured_edges", r.stats.measured_edges},
           {"start_snapped_m", r.start.snapped_m},
           {"goal_snapped_m", r.goal.snapped_m},
           {"path", ok ? points : Json()},

@@ -125,17 +125,28 @@ std::uint32_t OctreeGraph::number(const OctreeLeaf& leaf) {
   n.gap = std::uint16_t(s.gap);
   n.level_log2 = std::uint8_t(k.level);
   n.sloped = s.sloped;
-  n.blocked = false;
+  n.measured = false;
   nodes_.push_back(n);
   return std::uint32_t(nodes_.size() - 1) + kFirstId;
 }
 
-void OctreeGraph::block_edge(NodeId a, NodeId b) {
-  if (a == b || blocked(a, b)) return;
-  for (const auto& e : {std::pair{a, b}, std::pair{b, a}}) {
-    blocked_.insert(std::upper_bound(blocked_.begin(), blocked_.end(), e), e);
+void OctreeGraph::set_edge_length(NodeId a, NodeId b, float length_m) {
+  if (a == b) return;
+  for (const Measured e : {Measured{a, b, length_m}, Measured{b, a, length_m}}) {
+    const auto it = std::lower_bound(measured_.begin(), measured_.end(), e);
+    if (it != measured_.end() && it->a == e.a && it->b == e.b) {
+      it->length_m = length_m;
+    } else {
+      measured_.insert(it, e);
+    }
   }
-  nodes_[a].blocked = nodes_[b].blocked = true;
+  nodes_[a].measured = nodes_[b].measured = true;
+}
+
+std::size_t OctreeGraph::blocked_edges() const {
+  return std::size_t(std::count_if(measured_.begin(), measured_.end(),
+                                   [](const Measured& e) { return std::isinf(e.length_m); })) /
+         2;
 }
 
 std::optional<OctreeGraph::NodeId> OctreeGraph::add(const OctreeLeaf& leaf,

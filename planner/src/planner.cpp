@@ -1,7 +1,10 @@
 #include "groundstar/planner/planner.hpp"
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -344,26 +347,31 @@ constexpr double kMaxRepairCells = double(std::uint64_t{1} << 27);
 // A leaf's point can stand where the straight drive to the next leaf's point meets a drop
 // or a wall the leaves' boxes do not show (a big leaf over a box edge). Such edges are
 // re-planned on the fine grid inside the two leaves' boxes, so the path stays drivable.
-// Returns the repaired path; `unrepaired` gets the indices i of the edges (raw[i - 1],
-// raw[i]) no detour joined.
+// Returns the repaired path; drive_m[i] gets the length (metres) of the drive along edge
+// (raw[i - 1], raw[i]): its own length, its detour's, or +infinity when no detour joined it.
 std::vector<RawNode> repair_leaf_edges(const PlanningMap& map, const CellLimits& cl,
                                        const SearchParams& sp, const std::vector<RawNode>& raw,
                                        const std::vector<OctreeKey>& keys, std::size_t& repaired,
-                                       std::vector<std::size_t>& unrepaired) {
-  unrepaired.clear();
+                                       std::vector<double>& drive_m) {
+  drive_m.assign(raw.size(), 0.0);
   // The same cell coordinates the drape walks, so repair and drape agree on every edge.
   const auto xy = [&](const RawNode& n) { return node_xy_cells(n.point_m, map.grid); };
+  // The column a node stands over, from the same snapped coordinates: a leaf's point on a
+  // cell corner belongs to the cell above and right of it (the column its support was
+  // found in), which rounding in metres can miss by one.
   const auto cell_of = [&](const RawNode& n) {
-    const CellIndex c = map.grid.cell_of(n.point_m);
-    return CellIndex{c.x, c.y, n.level};
+    const Eigen::Vector2d q = xy(n);
+    return CellIndex{std::int32_t(std::floor(q.x())), std::int32_t(std::floor(q.y())), n.level};
   };
   std::vector<RawNode> out{raw.front()};
   for (std::size_t i = 1; i < raw.size(); ++i) {
     const RawNode &a = raw[i - 1], &b = raw[i];
     if (walkable(map.surfaces, cl, xy(a), xy(b), a.level, b.level)) {
+      drive_m[i] = (b.point_m - a.point_m).norm();
       out.push_back(b);
       continue;
     }
+    drive_m[i] = std::numeric_limits<double>::infinity();
     const OctreeKey &ka = keys[i - 1], &kb = keys[i];
     const CellIndex ca = cell_of(a), cb = cell_of(b);
     // The two boxes' footprints plus a margin, wider only if the detour needs it. In z only
@@ -400,24 +408,37 @@ std::vector<RawNode> repair_leaf_edges(const PlanningMap& map, const CellLimits&
       };
       if (!joins(1) || !joins(detour.size() - 1)) continue;
       out.insert(out.end(), detour.begin() + 1, detour.end() - 1);
+      drive_m[i] = 0.0;
+      for (std::size_t k = 1; k < detour.size(); ++k) {
+        drive_m[i] += (detour[k].point_m - detour[k - 1].point_m).norm();
+      }
       found = true;
       break;
     }
     repaired += found;
-    if (!found) unrepaired.push_back(i);
     out.push_back(b);  // unrepaired edges are left for the drape to report
   }
   return out;
 }
 
-// The octree graph is optimistic: two adjacent leaves can hold drivable columns that no
-// fine path joins (a gap narrower than the vehicle between them). An edge of the route that
-// no detour repairs is blocked and the octree searched again, up to this many searches in
-// all, before the drape reports the edge (and the grid planner decides, where it can).
+// The octree graph is optimistic: it prices a move between two leaves as the distance
+// between their points, but the drive may need a detour around what lies between them (a
+// leaf over a box edge), or be impossible (a gap narrower than the vehicle). The repair
+// measures each edge of a found route on the fine grid; the measured lengths replace the
+// optimistic ones (infinity: blocked) and the octree is searched again, as lazy edge
+// evaluation does, up to this many searches in all. Then the drape reports what is left
+// (and the grid planner decides, where it can).
 constexpr int kMaxOctreeSearches = 16;
 
-// Searches, repairs the route's leaf edges, and searches again around the edges it could not
-// repair. Fills r (status, cost, search stats summed over the searches), raw and keys.
+// The length of the shortest 26-connected lattice walk along d (metres, any cell size).
+double lattice_length(const Vec3& d) {
+  std::array<double, 3> a{std::abs(d.x()), std::abs(d.y()), std::abs(d.z())};
+  std::sort(a.begin(), a.end());  // a[0] <= a[1] <= a[2]
+  return (std::sqrt(3.0) - std::sqrt(2.0)) * a[0] + (std::sqrt(2.0) - 1.0) * a[1] + a[2];
+}
+
+// Searches, repairs the route's leaf edges, and searches again with the lengths measured.
+// Fills r (status, cost, search stats summed over the searches), raw and keys.
 void search_octree(PlanResult& r, OctreeGraph& graph, OctreeGraph::NodeId start,
                    OctreeGraph::NodeId goal, const PlanningMap& map, const CellLimits& cl,
                    const SearchParams& sp, std::vector<RawNode>& raw,
@@ -425,7 +446,7 @@ void search_octree(PlanResult& r, OctreeGraph& graph, OctreeGraph::NodeId start,
   const auto t0 = std::chrono::steady_clock::now();
   SearchParams round = sp;
   PlanStats sum;
-  std::vector<std::size_t> unrepaired;
+  std::vector<double> drive_m;
   for (int n = 1;; ++n) {
     const auto s = astar(graph, start, goal, round);
     raw.clear();
@@ -437,22 +458,48 @@ void search_octree(PlanResult& r, OctreeGraph& graph, OctreeGraph::NodeId start,
     if (r.status != PlanStatus::kOk) break;
     for (auto id : s.nodes) keys.push_back(graph.key(id));
     r.stats.repaired_edges = 0;  // of the route returned
-    raw = repair_leaf_edges(map, cl, sp, raw, keys, r.stats.repaired_edges, unrepaired);
-    if (unrepaired.empty() || n == kMaxOctreeSearches) break;
+    const std::vector<RawNode> route = raw;
+    raw = repair_leaf_edges(map, cl, sp, route, keys, r.stats.repaired_edges, drive_m);
+    // Search again when a move is impossible, or when the detours make the route more than
+    // 5 % (at least 4 cells) longer than the search priced it: a few cells are the fine
+    // grid's zigzag around a corner, not a reason to look for another way.
+    // A detour's excess is over the fine grid's own length for the move (its 26-connected
+    // steps zigzag along any line that is not axial or diagonal).
+    bool blocked = false;
+    double extra_m = 0.0, length_m = 0.0;
+    for (std::size_t i = 1; i < route.size(); ++i) {
+      const Vec3 d = route[i].point_m - route[i - 1].point_m;
+      length_m += d.norm();
+      if (std::isinf(drive_m[i])) {
+        blocked = true;
+      } else {
+        drive_m[i] = std::max(0.0, drive_m[i] - lattice_length(d));
+        extra_m += drive_m[i];
+      }
+    }
+    const double res = map.grid.resolution_m;
+    if (!blocked && extra_m <= std::max(4.0 * res, 0.05 * length_m)) break;
+    if (n == kMaxOctreeSearches) break;
     // Remaining budgets: the searches together keep the caller's limits.
     const double elapsed_ms = ms_since(t0);
     if (s.expanded >= round.max_expansions || elapsed_ms >= sp.timeout_ms) break;
     round.max_expansions -= s.expanded;
     round.timeout_ms = sp.timeout_ms - elapsed_ms;
     // The route's edge i joins s.nodes[i - 1] and s.nodes[i] (collect keeps one raw node per
-    // id, and raw was numbered before the repair inserted detours).
-    for (std::size_t i : unrepaired) graph.block_edge(s.nodes[i - 1], s.nodes[i]);
+    // id); a detoured move costs its priced length plus the detour's excess.
+    for (std::size_t i = 1; i < route.size(); ++i) {
+      if (drive_m[i] > 0.0) {
+        const double priced_m = (route[i].point_m - route[i - 1].point_m).norm();
+        graph.set_edge_length(s.nodes[i - 1], s.nodes[i], float(priced_m + drive_m[i]));
+      }
+    }
   }
   r.stats.search_ms = ms_since(t0);
   r.stats.expanded = sum.expanded;
   r.stats.generated = sum.generated;
   r.stats.search_bytes = sum.search_bytes;
   r.stats.blocked_edges = graph.blocked_edges();
+  r.stats.measured_edges = graph.measured_edges();
 }
 
 // Dense search state of the grid planner over the whole map.
@@ -567,9 +614,9 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
       raw.push_back({map.grid.cell_center(r.start.cell), r.start.level});
       raw.push_back({map.grid.cell_center(r.goal.cell), r.goal.level});
       keys = {start_leaf.key, start_leaf.key};
-      std::vector<std::size_t> unrepaired;
+      std::vector<double> drive_m;
       const auto t1 = std::chrono::steady_clock::now();
-      raw = repair_leaf_edges(map, cl, sp, raw, keys, r.stats.repaired_edges, unrepaired);
+      raw = repair_leaf_edges(map, cl, sp, raw, keys, r.stats.repaired_edges, drive_m);
       r.stats.search_ms += ms_since(t1);
     } else {
       search_octree(r, graph, *start_id, *goal_id, map, cl, sp, raw, keys);
@@ -613,6 +660,7 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
     g.stats.generated += r.stats.generated;
     g.stats.repaired_edges = r.stats.repaired_edges;
     g.stats.blocked_edges = r.stats.blocked_edges;
+    g.stats.measured_edges = r.stats.measured_edges;
     g.stats.leaves = r.stats.leaves;  // the octree's; the grid's structure was used too
     return g;
   }

@@ -34,8 +34,9 @@ TEST_F(Cli, PlanWritesTheDocumentedJson) {
        {"path_length_m", "path_length_cells", "path", "raw_path", "segments", "climbs", "stats"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
-  for (const char* key : {"voxelize_ms", "build_ms", "search_ms", "total_ms", "expanded", "leaves",
-                          "structure_bytes", "search_bytes", "repaired_edges", "blocked_edges"}) {
+  for (const char* key :
+       {"voxelize_ms", "build_ms", "search_ms", "total_ms", "expanded", "leaves", "structure_bytes",
+        "search_bytes", "repaired_edges", "blocked_edges", "measured_edges"}) {
     EXPECT_TRUE(j["stats"].contains(key)) << key;
   }
   EXPECT_DOUBLE_EQ(j["stats"]["total_ms"].get<double>(),

@@ -280,7 +280,8 @@ TEST(Planner, OctreeRoutesOverANarrowTrenchFallBackToTheGrid) {
   cut.parts.pop_back();
   cut.mesh.triangles.resize(cut.parts.back().first_triangle + cut.parts.back().triangle_count);
   const auto cut_map = PlanningMap::build(cut);
-  const auto none = plan(cut_map, {20.5, 10.5, 2}, {44.5, 10.5, 2}, l, params(PlannerKind::kOctree));
+  const auto none =
+      plan(cut_map, {20.5, 10.5, 2}, {44.5, 10.5, 2}, l, params(PlannerKind::kOctree));
   EXPECT_EQ(none.status, PlanStatus::kNoPath);
   EXPECT_GE(none.stats.blocked_edges, 1u);
   EXPECT_TRUE(none.fell_back_to_grid);
@@ -319,6 +320,34 @@ TEST(Planner, OctreeEdgesThroughAGapNarrowerThanTheVehicleAreSearchedAround) {
   const auto again = plan(map, start, goal, l, params(PlannerKind::kOctree));
   EXPECT_EQ(again.path.points, oct.path.points);
   EXPECT_EQ(again.stats.blocked_edges, oct.stats.blocked_edges);
+}
+
+TEST(Planner, OctreeRoutesWhoseMovesNeedLongDetoursAreSearchedAgainWithTheirLengths) {
+  // Random boxes (random_world seed 1032), a point vehicle. Priced by their points'
+  // distance, the octree's cheapest route has moves between leaves that only long fine-grid
+  // detours drive (the route came out 38 % longer than the grid's); searched again with the
+  // detours' lengths it takes another way.
+  const auto world = testing::box_world({32, 32, 8}, {{8, 7, 13, 11, 2},
+                                                      {16, 22, 18, 24, 2},
+                                                      {10, 6, 16, 9, 2},
+                                                      {19, 28, 27, 31, 5},
+                                                      {0, 26, 3, 27, 1},
+                                                      {9, 6, 13, 12, 2},
+                                                      {4, 12, 6, 18, 6},
+                                                      {13, 12, 21, 20, 5},
+                                                      {6, 20, 13, 24, 3},
+                                                      {3, 3, 8, 11, 6}});
+  const auto map = PlanningMap::build(world);
+  const auto l = limits(1.0);
+  const Vec3 start(1.5, 30.5, 0), goal(30.5, 1.5, 0);
+  const auto grid = plan(map, start, goal, l, params(PlannerKind::kGrid));
+  const auto oct = plan(map, start, goal, l, params(PlannerKind::kOctree));
+  ASSERT_EQ(grid.status, PlanStatus::kOk);
+  ASSERT_EQ(oct.status, PlanStatus::kOk);
+  EXPECT_GE(oct.stats.measured_edges, 1u);
+  EXPECT_FALSE(oct.fell_back_to_grid);
+  EXPECT_EQ(oct.path.limit_violations, 0);
+  EXPECT_NEAR(oct.path.length_m, grid.path.length_m, 0.03 * grid.path.length_m);
 }
 
 TEST(Planner, GridPlannerRefusesMapsItsSearchStateCannotFit) {

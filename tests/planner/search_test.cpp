@@ -174,7 +174,7 @@ TEST(AStar, OctreeCostEqualsDijkstraOnTheLeafGraph) {
   EXPECT_GT(found, 15);
 }
 
-TEST(OctreeGraph, ABlockedEdgeIsGoneBothWaysAndTheSearchGoesAroundIt) {
+TEST(OctreeGraph, MeasuredEdgeLengthsHoldBothWaysAndABlockedEdgeIsGone) {
   int blocked = 0;
   for (std::uint64_t seed = 1; seed <= 40; ++seed) {
     const Case c = make_case(seed);
@@ -199,9 +199,26 @@ TEST(OctreeGraph, ABlockedEdgeIsGoneBothWaysAndTheSearchGoesAroundIt) {
       return out;
     };
     auto from_u = neighbours(u), from_v = neighbours(v);
+    // A measured length replaces the priced one, both ways, and the last one set holds.
+    const auto length = [&](OctreeGraph::NodeId x, OctreeGraph::NodeId y) {
+      float out = -1.0f;
+      graph.for_each_neighbor(x, [&](OctreeGraph::NodeId m, float l) {
+        if (m == y) out = l;
+      });
+      return out;
+    };
+    const float priced = length(u, v);
+    ASSERT_GT(priced, 0.0f);
+    graph.set_edge_length(u, v, 2.0f * priced);
+    graph.set_edge_length(v, u, 3.0f * priced);
+    EXPECT_FLOAT_EQ(length(u, v), 3.0f * priced);
+    EXPECT_FLOAT_EQ(length(v, u), 3.0f * priced);
+    EXPECT_EQ(graph.measured_edges(), 1u);
+    EXPECT_EQ(graph.blocked_edges(), 0u);
     graph.block_edge(u, v);
     graph.block_edge(v, u);  // the same edge
     EXPECT_EQ(graph.blocked_edges(), 1u);
+    EXPECT_EQ(graph.measured_edges(), 0u);
     std::erase(from_u, v);
     std::erase(from_v, u);
     EXPECT_EQ(neighbours(u), from_u) << "seed " << seed;

@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <utility>
@@ -156,11 +157,18 @@ class OctreeGraph {
   /// Number of leaves numbered so far.
   std::size_t size() const { return nodes_.size(); }
 
-  /// Removes the move between leaves a and b, both ways, from later searches on this graph
-  /// (ids stay valid): for a route's edge the fine grid found undrivable, e.g. two leaves
-  /// whose drivable columns a gap narrower than the vehicle separates.
-  void block_edge(NodeId a, NodeId b);
-  std::size_t blocked_edges() const { return blocked_.size() / 2; }
+  /// Sets the length of the move between leaves a and b, both ways, for later searches on
+  /// this graph (ids stay valid), metres: what the fine grid found the drive takes, a detour
+  /// around what lies between their points. Never below their distance (the heuristic stays
+  /// admissible). +infinity removes the move: two leaves whose drivable columns a gap
+  /// narrower than the vehicle separates. The last length set for a pair holds.
+  void set_edge_length(NodeId a, NodeId b, float length_m);
+  void block_edge(NodeId a, NodeId b) {
+    set_edge_length(a, b, std::numeric_limits<float>::infinity());
+  }
+  /// Moves removed (+infinity), and moves given a finite measured length.
+  std::size_t blocked_edges() const;
+  std::size_t measured_edges() const { return measured_.size() / 2 - blocked_edges(); }
 
   template <class F>
   void for_each_neighbor(NodeId u, F&& f) {
@@ -174,8 +182,14 @@ class OctreeGraph {
       const NodeId v = entry - kFirstId;
       const Node& n = nodes_[v];
       if (!limits_.step_ok(nu.level, nu.sloped, n.level, n.sloped)) return;
-      if (nu.blocked && blocked(u, v)) return;
-      f(v, (n.anchor - nu.anchor).norm());
+      float length = (n.anchor - nu.anchor).norm();
+      if (nu.measured) {
+        if (const float* m = measured_length(u, v)) {
+          if (std::isinf(*m)) return;
+          length = *m;
+        }
+      }
+      f(v, length);
     };
     if (mode_ == NeighborMode::kComplete) {
       // Ground-aware: a neighbour a vehicle can move to rests within a step of this leaf's
@@ -204,8 +218,8 @@ class OctreeGraph {
     std::uint16_t x, y, z;
     std::uint16_t gap;
     std::uint8_t level_log2;
-    bool sloped;   // the support surface is a slope
-    bool blocked;  // some edge from it is blocked
+    bool sloped;    // the support surface is a slope
+    bool measured;  // some move from it has a measured length
   };
   // slot_id_ entries: 0 not yet seen, 1 occupied or unsupported, else id + kFirstId.
   static constexpr std::uint32_t kUnseen = 0, kInvalid = 1, kFirstId = 2;
@@ -214,8 +228,14 @@ class OctreeGraph {
   Support evaluate(const OctreeKey& k, Eigen::Vector2f& column) const;
   // Evaluates a leaf not seen before; returns its slot_id_ entry.
   std::uint32_t number(const OctreeLeaf& leaf);
-  bool blocked(NodeId a, NodeId b) const {
-    return std::binary_search(blocked_.begin(), blocked_.end(), std::pair{a, b});
+  struct Measured {
+    NodeId a, b;
+    float length_m;
+    bool operator<(const Measured& o) const { return a != o.a ? a < o.a : b < o.b; }
+  };
+  const float* measured_length(NodeId a, NodeId b) const {
+    const auto it = std::lower_bound(measured_.begin(), measured_.end(), Measured{a, b, 0.0f});
+    return it != measured_.end() && it->a == a && it->b == b ? &it->length_m : nullptr;
   }
 
   const Octree& tree_;
@@ -225,7 +245,7 @@ class OctreeGraph {
   NeighborMode mode_;
   ZeroedArray<std::uint32_t> slot_id_;
   std::vector<Node> nodes_;
-  std::vector<std::pair<NodeId, NodeId>> blocked_;  // both directions, sorted
+  std::vector<Measured> measured_;  // both directions, sorted by (a, b); few
 };
 
 }  // namespace groundstar::planner

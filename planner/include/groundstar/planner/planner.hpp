@@ -102,8 +102,10 @@ struct PlanStats {
   std::size_t structure_bytes = 0;  // occupancy structure + surface index
   std::size_t search_bytes = 0;
   std::size_t repaired_edges = 0;  // octree edges re-planned on the fine grid
-  /// Octree edges no fine-grid detour joined, searched around by searching again.
+  /// Octree edges the fine grid found impossible (no detour near them), and those it found
+  /// longer than priced (a detour): the octree searched again with what it measured.
   std::size_t blocked_edges = 0;
+  std::size_t measured_edges = 0;
   std::size_t peak_rss_bytes = 0;  // of the whole process when the plan finished
 };
 
