@@ -117,6 +117,41 @@ TEST_P(BothPlanners, NoStepAboveTheLimitOnRandomWorlds) {
   }
 }
 
+TEST(Planner, OctreeAndGridAgreeOnRandomWorlds) {
+  // Both planners on the same random worlds, a point and a wide vehicle, two routes each:
+  // they agree on whether a route exists, the octree's is sound, and not much longer.
+  int compared = 0;
+  double worst = 1.0;
+  for (std::uint64_t seed = 1; seed <= 150; ++seed) {
+    const auto world = testing::random_world(seed, {32, 32, 8}, 10, 6);
+    const auto map = PlanningMap::build(world);
+    for (const double radius_m : {0.0, 1.6}) {
+      auto l = limits(1.0);
+      l.footprint_radius_m = radius_m;
+      for (const auto& [a, b] : {std::pair{Vec3(1.5, 1.5, 0), Vec3(30.5, 30.5, 0)},
+                                 std::pair{Vec3(1.5, 30.5, 0), Vec3(30.5, 1.5, 0)}}) {
+        PlanResult grid, oct;
+        try {
+          grid = plan(map, a, b, l, params(PlannerKind::kGrid));
+        } catch (const InputError&) {
+          continue;  // a box covers an endpoint
+        }
+        oct = plan(map, a, b, l, params(PlannerKind::kOctree));
+        const std::string where = "seed " + std::to_string(seed) + " radius " +
+                                  std::to_string(radius_m) + " from " + std::to_string(a.y());
+        ASSERT_EQ(oct.status, grid.status) << where;
+        if (oct.status != PlanStatus::kOk) continue;
+        EXPECT_EQ(oct.path.limit_violations, 0) << where;
+        worst = std::max(worst, oct.path.length_m / grid.path.length_m);
+        EXPECT_LT(oct.path.length_m, 1.2 * grid.path.length_m) << where;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 500);
+  RecordProperty("worst_length_ratio", std::to_string(worst));
+}
+
 TEST(Planner, AccumulatedPenaltyTradesClimbsForDetours) {
   // A climbable 2 m wall with a gap at its end; over it is shorter, around it stays low.
   // (r is measured from node centres, so even ground nodes pay alpha * res / 2 per metre.)
