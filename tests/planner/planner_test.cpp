@@ -325,32 +325,29 @@ TEST(Planner, OctreeRoutesOverANarrowTrenchFallBackToTheGrid) {
             PlanStatus::kNoPath);
 }
 
-TEST(Planner, OctreeEdgesThroughAGapNarrowerThanTheVehicleAreSearchedAround) {
-  // Random boxes (random_world seed 2127) and a vehicle 3.2 cells wide. Leaves meet across
-  // gaps it cannot pass, the fine grid finds no detour near them, and the octree searches
-  // again without those edges: a sound route close to the grid's, and no grid search.
-  const auto world = testing::box_world({32, 32, 8}, {{8, 18, 12, 23, 4},
-                                                      {4, 2, 6, 3, 3},
-                                                      {9, 21, 15, 26, 1},
-                                                      {26, 22, 29, 24, 5},
-                                                      {10, 24, 16, 28, 2},
-                                                      {29, 23, 32, 25, 2},
-                                                      {11, 0, 13, 2, 1},
-                                                      {17, 4, 18, 12, 3},
-                                                      {14, 12, 20, 20, 5},
-                                                      {15, 23, 23, 24, 1}});
-  const auto map = PlanningMap::build(world);
-  auto l = limits(1.0);
-  l.footprint_radius_m = 1.6;
-  const Vec3 start(1.5, 30.5, 0), goal(30.5, 1.5, 0);
-  const auto grid = plan(map, start, goal, l, params(PlannerKind::kGrid));
-  const auto oct = plan(map, start, goal, l, params(PlannerKind::kOctree));
-  ASSERT_EQ(grid.status, PlanStatus::kOk);
-  ASSERT_EQ(oct.status, PlanStatus::kOk);
-  EXPECT_GE(oct.stats.blocked_edges, 1u);
+// Both planners from a to b: both find a route, and the octree's is sound, found without
+// the grid planner and within 3 % of the grid's length. Returns the octree's.
+PlanResult octree_near_grid(const PlanningMap& map, const vehicles::PlannerLimits& l, const Vec3& a,
+                            const Vec3& b) {
+  const auto grid = plan(map, a, b, l, params(PlannerKind::kGrid));
+  auto oct = plan(map, a, b, l, params(PlannerKind::kOctree));
+  EXPECT_EQ(grid.status, PlanStatus::kOk);
+  EXPECT_EQ(oct.status, PlanStatus::kOk);
   EXPECT_FALSE(oct.fell_back_to_grid);
   EXPECT_EQ(oct.path.limit_violations, 0);
   EXPECT_NEAR(oct.path.length_m, grid.path.length_m, 0.03 * grid.path.length_m);
+  return oct;
+}
+
+TEST(Planner, OctreeEdgesThroughAGapNarrowerThanTheVehicleAreSearchedAround) {
+  // Random boxes and a vehicle 3.2 cells wide. Leaves meet across gaps it cannot pass, the
+  // fine grid finds no detour near them, and the octree searches again without those edges.
+  const auto map = PlanningMap::build(testing::random_world(2127, {32, 32, 8}, 10, 6));
+  auto l = limits(1.0);
+  l.footprint_radius_m = 1.6;
+  const Vec3 start(1.5, 30.5, 0), goal(30.5, 1.5, 0);
+  const auto oct = octree_near_grid(map, l, start, goal);
+  EXPECT_GE(oct.stats.blocked_edges, 1u);
   // The same searches give the same route.
   const auto again = plan(map, start, goal, l, params(PlannerKind::kOctree));
   EXPECT_EQ(again.path.points, oct.path.points);
@@ -358,31 +355,13 @@ TEST(Planner, OctreeEdgesThroughAGapNarrowerThanTheVehicleAreSearchedAround) {
 }
 
 TEST(Planner, OctreeRoutesWhoseMovesNeedLongDetoursAreSearchedAgainWithTheirLengths) {
-  // Random boxes (random_world seed 1032), a point vehicle. Priced by their points'
-  // distance, the octree's cheapest route has moves between leaves that only long fine-grid
-  // detours drive (the route came out 38 % longer than the grid's); searched again with the
-  // detours' lengths it takes another way.
-  const auto world = testing::box_world({32, 32, 8}, {{8, 7, 13, 11, 2},
-                                                      {16, 22, 18, 24, 2},
-                                                      {10, 6, 16, 9, 2},
-                                                      {19, 28, 27, 31, 5},
-                                                      {0, 26, 3, 27, 1},
-                                                      {9, 6, 13, 12, 2},
-                                                      {4, 12, 6, 18, 6},
-                                                      {13, 12, 21, 20, 5},
-                                                      {6, 20, 13, 24, 3},
-                                                      {3, 3, 8, 11, 6}});
-  const auto map = PlanningMap::build(world);
-  const auto l = limits(1.0);
-  const Vec3 start(1.5, 30.5, 0), goal(30.5, 1.5, 0);
-  const auto grid = plan(map, start, goal, l, params(PlannerKind::kGrid));
-  const auto oct = plan(map, start, goal, l, params(PlannerKind::kOctree));
-  ASSERT_EQ(grid.status, PlanStatus::kOk);
-  ASSERT_EQ(oct.status, PlanStatus::kOk);
+  // Random boxes, a point vehicle. Priced by their points' distance, the octree's cheapest
+  // route has moves between leaves that only long fine-grid detours drive (the route came
+  // out 38 % longer than the grid's); searched again with the detours' lengths it takes
+  // another way.
+  const auto map = PlanningMap::build(testing::random_world(1032, {32, 32, 8}, 10, 6));
+  const auto oct = octree_near_grid(map, limits(1.0), {1.5, 30.5, 0}, {30.5, 1.5, 0});
   EXPECT_GE(oct.stats.measured_edges, 1u);
-  EXPECT_FALSE(oct.fell_back_to_grid);
-  EXPECT_EQ(oct.path.limit_violations, 0);
-  EXPECT_NEAR(oct.path.length_m, grid.path.length_m, 0.03 * grid.path.length_m);
 }
 
 TEST(Planner, GridPlannerRefusesMapsItsSearchStateCannotFit) {

@@ -4,6 +4,7 @@
 
 #include <limits>
 #include <map>
+#include <memory>
 #include <queue>
 
 #include "groundstar/planner/graphs.hpp"
@@ -142,27 +143,43 @@ TEST(AStar, WeightedHeuristicStaysWithinItsBound) {
   EXPECT_GT(checked, 60);
 }
 
+// An octree graph over a case's map, with the case's endpoints numbered in it.
+struct OctreeCase {
+  OctreeGraph graph;
+  OctreeGraph::NodeId a, b;
+};
+
+// Null when the case has no two endpoints or both lie in one leaf. The endpoints rest on
+// surfaces, so their leaves are supported: a failure to number them is a test failure.
+std::unique_ptr<OctreeCase> octree_case(const Case& c, std::uint64_t seed) {
+  CellIndex a, b;
+  if (!pick_endpoints(c, seed, a, b)) return nullptr;
+  const Octree& tree = c.map.octree;
+  const OctreeLeaf la = tree.locate(a), lb = tree.locate(b);
+  if (la.slot == lb.slot) return nullptr;
+  OctreeGraph graph(tree, c.map.surfaces, CellLimits::from(c.limits, 1.0), 1.0,
+                    NeighborMode::kComplete);
+  const auto ga = graph.add(la, &a), gb = graph.add(lb, &b);
+  EXPECT_TRUE(ga && gb) << "seed " << seed;
+  if (!ga || !gb) return nullptr;
+  return std::make_unique<OctreeCase>(OctreeCase{std::move(graph), *ga, *gb});
+}
+
+SearchParams accumulated_penalty() {
+  SearchParams p;
+  p.alpha = 1.0;
+  p.penalty = PenaltyMode::kAccumulated;
+  return p;
+}
+
 TEST(AStar, OctreeCostEqualsDijkstraOnTheLeafGraph) {
   int found = 0;
   for (std::uint64_t seed = 1; seed <= 40; ++seed) {
     const Case c = make_case(seed);
-    CellIndex a, b;
-    if (!pick_endpoints(c, seed, a, b)) continue;
-    const CellLimits cl = CellLimits::from(c.limits, 1.0);
-    const Octree& tree = c.map.octree;
-    const OctreeLeaf la = tree.locate(a), lb = tree.locate(b);
-    if (la.slot == lb.slot) continue;
-    OctreeGraph ref(tree, c.map.surfaces, cl, 1.0, NeighborMode::kComplete);
-    OctreeGraph graph(tree, c.map.surfaces, cl, 1.0, NeighborMode::kComplete);
-    const auto ra = ref.add(la, &a), rb = ref.add(lb, &b);
-    const auto ga = graph.add(la, &a), gb = graph.add(lb, &b);
-    // Endpoints rest on surfaces, so their leaves are supported.
-    ASSERT_TRUE(ra && rb && ga && gb) << "seed " << seed;
-    const double d = dijkstra(ref, *ra, *rb, 1.0);
-    SearchParams p;
-    p.alpha = 1.0;
-    p.penalty = PenaltyMode::kAccumulated;
-    const auto r = astar(graph, *ga, *gb, p);
+    const auto ref = octree_case(c, seed), oc = octree_case(c, seed);
+    if (!ref || !oc) continue;
+    const double d = dijkstra(ref->graph, ref->a, ref->b, 1.0);
+    const auto r = astar(oc->graph, oc->a, oc->b, accumulated_penalty());
     if (std::isinf(d)) {
       EXPECT_EQ(r.status, SearchStatus::kNoPath);
     } else {
@@ -178,19 +195,11 @@ TEST(OctreeGraph, MeasuredEdgeLengthsHoldBothWaysAndABlockedEdgeIsGone) {
   int blocked = 0;
   for (std::uint64_t seed = 1; seed <= 40; ++seed) {
     const Case c = make_case(seed);
-    CellIndex a, b;
-    if (!pick_endpoints(c, seed, a, b)) continue;
-    const CellLimits cl = CellLimits::from(c.limits, 1.0);
-    const Octree& tree = c.map.octree;
-    const OctreeLeaf la = tree.locate(a), lb = tree.locate(b);
-    if (la.slot == lb.slot) continue;
-    OctreeGraph graph(tree, c.map.surfaces, cl, 1.0, NeighborMode::kComplete);
-    const auto ga = graph.add(la, &a), gb = graph.add(lb, &b);
-    ASSERT_TRUE(ga && gb) << "seed " << seed;
-    SearchParams p;
-    p.alpha = 1.0;
-    p.penalty = PenaltyMode::kAccumulated;
-    const auto first = astar(graph, *ga, *gb, p);
+    const auto oc = octree_case(c, seed);
+    if (!oc) continue;
+    OctreeGraph& graph = oc->graph;
+    const SearchParams p = accumulated_penalty();
+    const auto first = astar(graph, oc->a, oc->b, p);
     if (first.status != SearchStatus::kFound) continue;
     const auto u = first.nodes[0], v = first.nodes[1];
     const auto neighbours = [&](OctreeGraph::NodeId n) {
@@ -225,8 +234,8 @@ TEST(OctreeGraph, MeasuredEdgeLengthsHoldBothWaysAndABlockedEdgeIsGone) {
     EXPECT_EQ(neighbours(v), from_v) << "seed " << seed;
     // Without the edge: Dijkstra's cost on the same graph, never below the first, and a
     // route that does not use the edge.
-    const auto second = astar(graph, *ga, *gb, p);
-    const double d = dijkstra(graph, *ga, *gb, 1.0);
+    const auto second = astar(graph, oc->a, oc->b, p);
+    const double d = dijkstra(graph, oc->a, oc->b, 1.0);
     if (std::isinf(d)) {
       EXPECT_EQ(second.status, SearchStatus::kNoPath);
     } else {
