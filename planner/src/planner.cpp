@@ -460,21 +460,21 @@ void search_octree(PlanResult& r, OctreeGraph& graph, OctreeGraph::NodeId start,
     r.stats.repaired_edges = 0;  // of the route returned
     const std::vector<RawNode> route = raw;
     raw = repair_leaf_edges(map, cl, sp, route, keys, r.stats.repaired_edges, drive_m);
-    // Search again when a move is impossible, or when the detours make the route more than
-    // 5 % (at least 4 cells) longer than the search priced it: a few cells are the fine
-    // grid's zigzag around a corner, not a reason to look for another way.
-    // A detour's excess is over the fine grid's own length for the move (its 26-connected
-    // steps zigzag along any line that is not axial or diagonal).
+    // A detour's excess is what it drives beyond the fine grid's own length for the move
+    // (26-connected steps zigzag along any line that is not axial or diagonal). Search again
+    // when a move is impossible, or when the excesses make the route more than 5 % (at least
+    // 4 cells) longer than priced: a few cells are a corner's zigzag, not another way.
     bool blocked = false;
     double extra_m = 0.0, length_m = 0.0;
+    std::vector<double> excess_m(route.size(), 0.0);
     for (std::size_t i = 1; i < route.size(); ++i) {
       const Vec3 d = route[i].point_m - route[i - 1].point_m;
       length_m += d.norm();
       if (std::isinf(drive_m[i])) {
         blocked = true;
       } else {
-        drive_m[i] = std::max(0.0, drive_m[i] - lattice_length(d));
-        extra_m += drive_m[i];
+        excess_m[i] = std::max(0.0, drive_m[i] - lattice_length(d));
+        extra_m += excess_m[i];
       }
     }
     const double res = map.grid.resolution_m;
@@ -488,9 +488,11 @@ void search_octree(PlanResult& r, OctreeGraph& graph, OctreeGraph::NodeId start,
     // The route's edge i joins s.nodes[i - 1] and s.nodes[i] (collect keeps one raw node per
     // id); a detoured move costs its priced length plus the detour's excess.
     for (std::size_t i = 1; i < route.size(); ++i) {
-      if (drive_m[i] > 0.0) {
+      if (std::isinf(drive_m[i])) {
+        graph.block_edge(s.nodes[i - 1], s.nodes[i]);
+      } else if (excess_m[i] > 0.0) {
         const double priced_m = (route[i].point_m - route[i - 1].point_m).norm();
-        graph.set_edge_length(s.nodes[i - 1], s.nodes[i], float(priced_m + drive_m[i]));
+        graph.set_edge_length(s.nodes[i - 1], s.nodes[i], float(priced_m + excess_m[i]));
       }
     }
   }
