@@ -159,9 +159,10 @@ class OctreeGraph {
 
   /// Sets the length of the move between leaves a and b, both ways, for later searches on
   /// this graph (ids stay valid), metres: what the fine grid found the drive takes, a detour
-  /// around what lies between their points. Never below their distance (the heuristic stays
-  /// admissible). +infinity removes the move: two leaves whose drivable columns a gap
-  /// narrower than the vehicle separates. The last length set for a pair holds.
+  /// around what lies between their points. +infinity removes the move: two leaves whose
+  /// drivable columns a gap narrower than the vehicle separates. The last length set for a
+  /// pair holds. Preconditions: a and b are ids of this graph; length_m is at least their
+  /// points' distance (so the search's heuristic stays admissible).
   void set_edge_length(NodeId a, NodeId b, float length_m);
   void block_edge(NodeId a, NodeId b) {
     set_edge_length(a, b, std::numeric_limits<float>::infinity());
