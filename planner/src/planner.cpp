@@ -430,13 +430,6 @@ std::vector<RawNode> repair_leaf_edges(const PlanningMap& map, const CellLimits&
 // (and the grid planner decides, where it can).
 constexpr int kMaxOctreeSearches = 16;
 
-// The length of the shortest 26-connected lattice walk along d (metres, any cell size).
-double lattice_length(const Vec3& d) {
-  std::array<double, 3> a{std::abs(d.x()), std::abs(d.y()), std::abs(d.z())};
-  std::sort(a.begin(), a.end());  // a[0] <= a[1] <= a[2]
-  return (std::sqrt(3.0) - std::sqrt(2.0)) * a[0] + (std::sqrt(2.0) - 1.0) * a[1] + a[2];
-}
-
 // Searches, repairs the route's leaf edges, and searches again with the lengths measured.
 // Fills r (status, cost, search stats summed over the searches), raw and keys.
 void search_octree(PlanResult& r, OctreeGraph& graph, OctreeGraph::NodeId start,
@@ -466,14 +459,17 @@ void search_octree(PlanResult& r, OctreeGraph& graph, OctreeGraph::NodeId start,
     // 4 cells) longer than priced: a few cells are a corner's zigzag, not another way.
     bool blocked = false;
     double extra_m = 0.0, length_m = 0.0;
-    std::vector<double> excess_m(route.size(), 0.0);
+    std::vector<double> priced_m(route.size(), 0.0), excess_m(route.size(), 0.0);
     for (std::size_t i = 1; i < route.size(); ++i) {
-      const Vec3 d = route[i].point_m - route[i - 1].point_m;
-      length_m += d.norm();
+      const Eigen::Vector3f a = route[i - 1].point_m.cast<float>(),
+                            b = route[i].point_m.cast<float>();
+      priced_m[i] = (b - a).norm();
+      length_m += priced_m[i];
       if (std::isinf(drive_m[i])) {
         blocked = true;
       } else {
-        excess_m[i] = std::max(0.0, drive_m[i] - lattice_length(d));
+        // The octile distance is the lattice walk's length.
+        excess_m[i] = std::max(0.0, drive_m[i] - heuristic_distance(Heuristic::kOctile, a, b));
         extra_m += excess_m[i];
       }
     }
@@ -491,8 +487,7 @@ void search_octree(PlanResult& r, OctreeGraph& graph, OctreeGraph::NodeId start,
       if (std::isinf(drive_m[i])) {
         graph.block_edge(s.nodes[i - 1], s.nodes[i]);
       } else if (excess_m[i] > 0.0) {
-        const double priced_m = (route[i].point_m - route[i - 1].point_m).norm();
-        graph.set_edge_length(s.nodes[i - 1], s.nodes[i], float(priced_m + excess_m[i]));
+        graph.set_edge_length(s.nodes[i - 1], s.nodes[i], float(priced_m[i] + excess_m[i]));
       }
     }
   }
