@@ -54,10 +54,23 @@ void BM_OctreeBuildSparse(benchmark::State& state, const char* name) {
   }
 }
 
-void BM_Plan(benchmark::State& state, const char* name, planner::PlannerKind kind) {
-  const Scene& s = scene(name);
+// `bench paper`'s two settings: ours (hard constraints, euclidean, complete neighbours) and
+// the paper's (soft constraints, manhattan, its 26 probes).
+planner::PlannerParams settings(planner::PlannerKind kind, bool paper) {
   planner::PlannerParams p;
   p.planner = kind;
+  if (paper) {
+    p.constraints = planner::Constraints::kSoft;
+    p.heuristic = planner::Heuristic::kManhattan;
+    p.neighbors = planner::NeighborMode::kPaper;
+  }
+  return p;
+}
+
+void BM_Plan(benchmark::State& state, const char* name, planner::PlannerKind kind,
+             bool paper = false) {
+  const Scene& s = scene(name);
+  const planner::PlannerParams p = settings(kind, paper);
   for (auto _ : state) {
     auto r = planner::plan(s.map, *s.world.start_m, *s.world.goal_m, s.vehicle.limits, p);
     benchmark::DoNotOptimize(r.cost);
@@ -177,6 +190,14 @@ BENCHMARK_CAPTURE(BM_Plan, s1_octree, "paper-s1", planner::PlannerKind::kOctree)
 BENCHMARK_CAPTURE(BM_Plan, s2_grid, "paper-s2", planner::PlannerKind::kGrid)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Plan, s2_octree, "paper-s2", planner::PlannerKind::kOctree)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Plan, s1_grid_paper, "paper-s1", planner::PlannerKind::kGrid, true)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Plan, s1_octree_paper, "paper-s1", planner::PlannerKind::kOctree, true)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Plan, s2_grid_paper, "paper-s2", planner::PlannerKind::kGrid, true)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Plan, s2_octree_paper, "paper-s2", planner::PlannerKind::kOctree, true)
     ->Unit(benchmark::kMillisecond);
 
 BENCHMARK_CAPTURE(BM_GridEngine, s1_ours, "paper-s1", false)->Unit(benchmark::kMillisecond);

@@ -28,12 +28,21 @@ struct BenchArgs {
 
 struct Setting {
   const char* name;
+  planner::Constraints constraints;
   planner::Heuristic heuristic;
   planner::NeighborMode neighbors;
+  double alpha;
 };
+
+// The paper's alpha: the sweep `paper-alpha` (docs/penalty-study.md) finds every route of
+// both planners on both layouts (seeds 1-12) off the tall boxes for alpha in [0.5, 2], and
+// S2's through a low box; below 0.5 the octree's routes float over tall boxes' corners.
+constexpr double kPaperAlpha = 1.0;
 
 struct Record {
   std::string scene, setting;
+  planner::Constraints constraints = planner::Constraints::kHard;
+  double alpha = 0.0;
   planner::PlannerKind planner;
   planner::PlanStats stats;  // medians of the timings
   double length_m = 0, raw_length_m = 0, resolution_m = 0;
@@ -49,6 +58,8 @@ Record run(const std::string& scene, const worlds::World& world,
            int repeat) {
   planner::PlannerParams p;
   p.planner = kind;
+  p.constraints = setting.constraints;
+  p.alpha = setting.alpha;
   p.heuristic = setting.heuristic;
   p.neighbors = setting.neighbors;
   std::vector<double> build, search, total;
@@ -66,6 +77,8 @@ Record run(const std::string& scene, const worlds::World& world,
   Record r;
   r.scene = scene;
   r.setting = setting.name;
+  r.constraints = setting.constraints;
+  r.alpha = setting.alpha;
   r.planner = kind;
   r.stats = last.stats;
   r.stats.build_ms = median(build);
@@ -167,8 +180,10 @@ int run_paper(const BenchArgs& args) {
     throw InputError("--repeat = " + std::to_string(args.repeat) + ": must be >= 1");
   if (!args.json.empty()) check_output_path(args.json);
   const Setting settings[] = {
-      {"ours", planner::Heuristic::kEuclidean, planner::NeighborMode::kComplete},
-      {"paper", planner::Heuristic::kManhattan, planner::NeighborMode::kPaper},
+      {"ours", planner::Constraints::kHard, planner::Heuristic::kEuclidean,
+       planner::NeighborMode::kComplete, 1.0},
+      {"paper", planner::Constraints::kSoft, planner::Heuristic::kManhattan,
+       planner::NeighborMode::kPaper, kPaperAlpha},
   };
   std::vector<Record> recs;
   for (const Setting& setting : settings) {
@@ -189,10 +204,11 @@ int run_paper(const BenchArgs& args) {
     }
   }
   std::printf(
-      "groundstar bench paper: medians of %d runs; settings 'ours' = euclidean heuristic,"
-      " complete neighbours; 'paper' = manhattan, 26-probe neighbours; alpha 1,"
-      " priority penalty, vehicle paper-robot\n",
-      args.repeat);
+      "groundstar bench paper: medians of %d runs; settings 'ours' = hard constraints, euclidean"
+      " heuristic, complete neighbours, alpha 1; 'paper' = soft constraints (the height penalty"
+      " alone), manhattan, 26-probe neighbours, alpha %g; priority penalty, vehicle"
+      " paper-robot\n",
+      args.repeat, kPaperAlpha);
   for (const Setting& s : settings) print_table(recs, s.name);
   if (!args.json.empty()) {
     nlohmann::json out = nlohmann::json::array();
@@ -200,6 +216,8 @@ int run_paper(const BenchArgs& args) {
       nlohmann::json j = {{"scene", r.scene},
                           {"planner", std::string(planner::to_string(r.planner))},
                           {"settings", r.setting},
+                          {"constraints", std::string(planner::to_string(r.constraints))},
+                          {"alpha", r.alpha},
                           {"status", std::string(planner::to_string(r.status))},
                           {"path_length_m", r.length_m},
                           {"path_length_cells", r.length_m / r.resolution_m},

@@ -41,6 +41,9 @@ void add_mission_options(CLI::App& cmd, MissionArgs& args) {
   cmd.add_option("scene", args.scene, "Built-in scene name, scene file (.yaml) or mesh file")
       ->required();
   cmd.add_option("--planner", args.planner, "grid | octree (default: octree)");
+  cmd.add_option("--constraints", args.constraints,
+                 "hard | soft | soft+hard: the vehicle's limits, the paper's height penalty "
+                 "alone, or both (default hard)");
   cmd.add_option("--alpha", args.alpha, "Height penalty weight (default 1)");
   cmd.add_option("--heuristic", args.heuristic, "manhattan | euclidean | octile");
   cmd.add_option("--heuristic-weight", args.heuristic_weight,
@@ -109,6 +112,9 @@ Mission load_mission(const MissionArgs& args, Progress* progress) {
 
   m.params = planner::parse_planner_params(m.world.planner_yaml, m.world.source);
   if (args.planner) m.params.planner = planner::parse_planner_kind(*args.planner, "--planner");
+  if (args.constraints) {
+    m.params.constraints = planner::parse_constraints(*args.constraints, "--constraints");
+  }
   if (args.heuristic) m.params.heuristic = planner::parse_heuristic(*args.heuristic, "--heuristic");
   if (args.heuristic_weight) {
     m.params.heuristic_weight =

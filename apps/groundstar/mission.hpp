@@ -16,7 +16,7 @@ namespace groundstar::cli {
 struct MissionArgs {
   std::string scene;
   std::string vehicle;  // empty: the scene's, else paper-robot
-  std::optional<std::string> planner, heuristic, penalty, neighbors, up;
+  std::optional<std::string> planner, constraints, heuristic, penalty, neighbors, up;
   std::optional<double> alpha, resolution_m, heuristic_weight;
   std::optional<std::string> start, goal;  // "X,Y,Z"
   std::uint64_t seed = 1;                  // built-in scenes

@@ -48,8 +48,9 @@ void print_summary(const Mission& m, const planner::PlanResult& r) {
               m.vehicle.name.c_str(), m.vehicle.limits.max_step_m, m.vehicle.limits.max_slope_deg);
   const std::string weight =
       m.params.heuristic_weight != 1.0 ? " x" + format_number(m.params.heuristic_weight) : "";
-  std::printf("planner  %s, alpha %g, %s%s heuristic, %s penalty, %s neighbours\n",
-              std::string(planner::to_string(m.params.planner)).c_str(), m.params.alpha,
+  std::printf("planner  %s, %s constraints, alpha %g, %s%s heuristic, %s penalty, %s neighbours\n",
+              std::string(planner::to_string(m.params.planner)).c_str(),
+              std::string(planner::to_string(m.params.constraints)).c_str(), m.params.alpha,
               std::string(planner::to_string(m.params.heuristic)).c_str(), weight.c_str(),
               std::string(planner::to_string(m.params.penalty)).c_str(),
               std::string(planner::to_string(m.params.neighbors)).c_str());
@@ -71,11 +72,21 @@ void print_summary(const Mission& m, const planner::PlanResult& r) {
     std::printf("path     %.2f m (%.1f cells) draped, %.2f m (%.1f cells) raw; %zu climbs",
                 r.path.length_m, r.path.length_m / res, r.raw_length_m, r.raw_length_m / res,
                 r.path.climbs.size());
-    if (!r.path.climbs.empty()) std::printf(", highest %.2f m", r.path.max_step_m);
+    if (const std::size_t over = r.path.climbs_over_limit(); over > 0) {
+      std::printf(" (%zu above the step limit)", over);
+    }
+    if (!r.path.drops.empty()) std::printf(", %zu drops", r.path.drops.size());
+    if (!r.path.climbs.empty() || !r.path.drops.empty()) {
+      std::printf(", highest %.2f m", r.path.max_step_m);
+    }
     std::printf("\n");
     for (const auto& c : r.path.climbs) {
-      std::printf("climb    at %.1f m: %.2f m up at (%.2f, %.2f)\n", c.at_m, c.height_m, c.from.x(),
-                  c.from.y());
+      std::printf("climb    at %.1f m: %.2f m up at (%.2f, %.2f)%s\n", c.at_m, c.height_m,
+                  c.from.x(), c.from.y(), c.exceeds_limit ? ", exceeds the step limit" : "");
+    }
+    for (const auto& d : r.path.drops) {
+      std::printf("drop     at %.1f m: %.2f m down at (%.2f, %.2f), beyond the step limit\n",
+                  d.at_m, d.height_m, d.from.x(), d.from.y());
     }
   }
   const auto& s = r.stats;

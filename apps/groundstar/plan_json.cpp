@@ -55,7 +55,8 @@ nlohmann::json plan_to_json(const Mission& m, const planner::PlanResult& r) {
   j["scene"] = m.world.source;
   j["seed"] = m.seed;
   j["vehicle"] = m.vehicle.name;
-  j["params"] = {{"alpha", m.params.alpha},
+  j["params"] = {{"constraints", std::string(planner::to_string(m.params.constraints))},
+                 {"alpha", m.params.alpha},
                  {"heuristic", std::string(planner::to_string(m.params.heuristic))},
                  {"heuristic_weight", m.params.heuristic_weight},
                  {"penalty", std::string(planner::to_string(m.params.penalty))},
@@ -87,10 +88,20 @@ nlohmann::json plan_to_json(const Mission& m, const planner::PlanResult& r) {
   j["segments"] = segs;
   nlohmann::json climbs = nlohmann::json::array();
   for (const auto& c : r.path.climbs) {
-    climbs.push_back(
-        {{"at_m", c.at_m}, {"from", point(c.from)}, {"to", point(c.to)}, {"height_m", c.height_m}});
+    climbs.push_back({{"at_m", c.at_m},
+                      {"from", point(c.from)},
+                      {"to", point(c.to)},
+                      {"height_m", c.height_m},
+                      {"exceeds_limit", c.exceeds_limit}});
   }
   j["climbs"] = climbs;
+  j["climbs_over_limit"] = r.path.climbs_over_limit();
+  nlohmann::json drops = nlohmann::json::array();
+  for (const auto& d : r.path.drops) {
+    drops.push_back(
+        {{"at_m", d.at_m}, {"from", point(d.from)}, {"to", point(d.to)}, {"height_m", d.height_m}});
+  }
+  j["drops"] = drops;
   j["max_step_m"] = r.path.max_step_m;
   j["limit_violations"] = r.path.limit_violations;
   j["fell_back_to_grid"] = r.fell_back_to_grid;
@@ -202,6 +213,26 @@ PlanFile read_plan_json(const std::string& file) {
         throw InputError(os.str());
       }
       plan.path.climbs.push_back(climb);
+    }
+  }
+  if (j.contains("drops")) {
+    if (!j["drops"].is_array()) throw InputError(file + ": drops: expected a list");
+    for (std::size_t i = 0; i < j["drops"].size(); ++i) {
+      const std::string w = file + ": drops[" + std::to_string(i) + "]";
+      const json& d = j["drops"][i];
+      if (!d.is_object()) throw InputError(w + " = " + d.dump() + ": expected an object");
+      sim::PlannedDrop drop{read_number(d, "at_m", w), read_number(d, "height_m", w)};
+      if (drop.at_m < 0 || drop.at_m > length + 1e-6) {
+        std::ostringstream os;
+        os << w << ".at_m = " << drop.at_m << ": outside the path (0 to " << length << " m)";
+        throw InputError(os.str());
+      }
+      if (!(drop.height_m > 0)) {
+        std::ostringstream os;
+        os << w << ".height_m = " << drop.height_m << ": must be > 0";
+        throw InputError(os.str());
+      }
+      plan.path.drops.push_back(drop);
     }
   }
   return plan;

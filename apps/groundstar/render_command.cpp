@@ -132,9 +132,11 @@ PlanForFigure read_plan_for_figure(const std::string& file) {
         k = render::PathKind::kClimb;
       } else if (kind == "descent") {
         k = render::PathKind::kDescent;
+      } else if (kind == "drop") {
+        k = render::PathKind::kDrop;
       } else {
         throw InputError(where + ".kind' = \"" + kind +
-                         "\": expected ground, obstacle, climb or descent");
+                         "\": expected ground, obstacle, climb, descent or drop");
       }
       out.segments.push_back(
           {point_of(s["from"], where + ".from'"), point_of(s["to"], where + ".to'"), k});

@@ -12,9 +12,21 @@ nlohmann::json climb_to_json(const sim::ClimbVerdict& c) {
           {"max_slip", c.max_slip}};
 }
 
+nlohmann::json drop_to_json(const sim::DropVerdict& d) {
+  return {{"at_m", d.at_m},
+          {"planned_height_m", d.planned_height_m},
+          {"outcome", std::string(sim::to_string(d.outcome))},
+          {"time_s", d.time_s},
+          {"achieved_m", d.achieved_m},
+          {"max_tilt_deg", d.max_tilt_deg},
+          {"peak_fall_speed_m_s", d.peak_fall_speed_m_s}};
+}
+
 nlohmann::json report_to_json(const sim::MissionReport& r) {
   nlohmann::json climbs = nlohmann::json::array();
   for (const auto& c : r.climbs) climbs.push_back(climb_to_json(c));
+  nlohmann::json drops = nlohmann::json::array();
+  for (const auto& d : r.drops) drops.push_back(drop_to_json(d));
   const auto& p = r.final_position_m;
   return {{"outcome", std::string(sim::to_string(r.outcome))},
           {"reason", r.reason},
@@ -33,7 +45,8 @@ nlohmann::json report_to_json(const sim::MissionReport& r) {
           {"time_at_torque_cap_s", r.time_at_torque_cap_s},
           {"chassis_strikes", r.chassis_strikes},
           {"final_position_m", {p.x(), p.y(), p.z()}},
-          {"climbs", climbs}};
+          {"climbs", climbs},
+          {"drops", drops}};
 }
 
 }  // namespace groundstar::cli

@@ -8,6 +8,7 @@
 namespace groundstar::cli {
 
 nlohmann::json climb_to_json(const sim::ClimbVerdict& c);
+nlohmann::json drop_to_json(const sim::DropVerdict& d);
 /// Every MissionReport field. `wall_time_s` and `real_time_factor` are the only fields that
 /// differ between two runs of the same mission.
 nlohmann::json report_to_json(const sim::MissionReport& r);

@@ -45,6 +45,13 @@ void print_report(const sim::MissionReport& r) {
         c.at_m, c.planned_height_m, std::string(sim::to_string(c.outcome)).c_str(),
         c.achieved_height_m, c.time_s, c.peak_torque_nm, c.max_slip);
   }
+  for (const auto& d : r.drops) {
+    std::printf(
+        "drop     at %.1f m, %.3f m planned: %s (went down %.3f m in %.1f s, tilt up to %.1f "
+        "deg, falling at up to %.2f m/s)\n",
+        d.at_m, d.planned_height_m, std::string(sim::to_string(d.outcome)).c_str(), d.achieved_m,
+        d.time_s, d.max_tilt_deg, d.peak_fall_speed_m_s);
+  }
 }
 
 }  // namespace
@@ -125,8 +132,8 @@ Runner add_sim_command(CLI::App& app) {
       path = plan.path;
       plan_info = {
           {"source", args->plan}, {"planner", plan.planner}, {"path_length_m", plan.path_length_m}};
-      std::printf("plan     %s: %s, %.2f m, %zu climbs\n", args->plan.c_str(), plan.planner.c_str(),
-                  plan.path_length_m, path.climbs.size());
+      std::printf("plan     %s: %s, %.2f m, %zu climbs, %zu drops\n", args->plan.c_str(),
+                  plan.planner.c_str(), plan.path_length_m, path.climbs.size(), path.drops.size());
     } else {
       Progress progress = make_progress(args->mission);
       const auto map = planner::PlanningMap::build(mission.world, map_options(mission, &progress));
@@ -146,9 +153,11 @@ Runner add_sim_command(CLI::App& app) {
                    {"planner", planner_name},
                    {"path_length_m", result.path.length_m},
                    {"search_ms", result.stats.search_ms}};
-      std::printf("plan     %s on %s for %s: %.2f m, %zu climbs (%.0f ms)\n", planner_name.c_str(),
-                  mission.world.source.c_str(), mission.vehicle.name.c_str(), result.path.length_m,
-                  path.climbs.size(), result.stats.voxelize_ms + result.stats.total_ms);
+      std::printf(
+          "plan     %s (%s constraints) on %s for %s: %.2f m, %zu climbs, %zu drops (%.0f ms)\n",
+          planner_name.c_str(), std::string(planner::to_string(result.constraints)).c_str(),
+          mission.world.source.c_str(), mission.vehicle.name.c_str(), result.path.length_m,
+          path.climbs.size(), path.drops.size(), result.stats.voxelize_ms + result.stats.total_ms);
     }
 
     std::unique_ptr<AtomicOutputFile> telemetry, replay;

@@ -1,5 +1,6 @@
 #include "groundstar/planner/drape.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -16,8 +17,15 @@ std::string_view to_string(SegmentKind k) {
       return "climb";
     case SegmentKind::kDescent:
       return "descent";
+    case SegmentKind::kDrop:
+      return "drop";
   }
   return "?";
+}
+
+std::size_t DrapedPath::climbs_over_limit() const {
+  return std::size_t(
+      std::count_if(climbs.begin(), climbs.end(), [](const Climb& c) { return c.exceeds_limit; }));
 }
 
 namespace {
@@ -58,6 +66,87 @@ class Walker {
 
   // Walks the straight line a -> b (cells, xy) from `level`, column by column (2D DDA).
   // Appends samples at every surface change when `out` is given.
+  // The surface a point at height z (cells) in column (x, y) drops onto: the nearest one
+  // below it, or the top of the obstacle it is in. Empty when the column has none (no
+  // floor, nothing below) or the map is outside.
+  std::optional<Surface> drop(std::int32_t x, std::int32_t y, double z) const {
+    if (x < 0 || y < 0 || x >= surfaces_.nx() || y >= surfaces_.ny()) return std::nullopt;
+    const std::int32_t zc =
+        std::clamp(std::int32_t(std::floor(z)), std::int32_t{0}, surfaces_.nz() - 1);
+    for (const SurfaceRun& run : surfaces_.column(x, y)) {
+      if (run.z_begin <= zc && zc < run.z_end) {
+        if (run.z_end >= surfaces_.nz()) return std::nullopt;  // solid to the map top
+        return surfaces_.below(x, y, run.z_end);
+      }
+    }
+    return surfaces_.below(x, y, zc);
+  }
+
+  // Soft constraints: walks the straight line a -> b (cells, xy) of a route floating from
+  // height za to zb (cells), column by column, each column's surface the one the route
+  // drops onto there (at the height it has in the middle of that column; the last column at
+  // zb). The first column keeps `level` when it has that surface. No limit applies.
+  WalkResult drop_walk(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double za, double zb,
+                       std::int32_t level, std::vector<Sample>* out) const {
+    WalkResult r;
+    const Eigen::Vector2d d = b - a;
+    const double len = d.norm();
+    const Eigen::Vector2d a0 = len > 0 ? Eigen::Vector2d(a + d * (1e-9 / len)) : a;
+    std::int32_t cx = std::int32_t(std::floor(a0.x())), cy = std::int32_t(std::floor(a0.y()));
+    const int sx = d.x() > 0 ? 1 : -1, sy = d.y() > 0 ? 1 : -1;
+    const double inf = std::numeric_limits<double>::infinity();
+    const double tdx = d.x() != 0 ? std::abs(1.0 / d.x()) : inf;
+    const double tdy = d.y() != 0 ? std::abs(1.0 / d.y()) : inf;
+    double tx = d.x() != 0 ? ((sx > 0 ? (cx + 1 - a.x()) : (a.x() - cx)) * tdx) : inf;
+    double ty = d.y() != 0 ? ((sy > 0 ? (cy + 1 - a.y()) : (a.y() - cy)) * tdy) : inf;
+    const auto height = [&](double t) { return za + std::clamp(t, 0.0, 1.0) * (zb - za); };
+    std::optional<Surface> s;
+    if (cx >= 0 && cy >= 0 && cx < surfaces_.nx() && cy < surfaces_.ny()) {
+      surfaces_.for_each_surface(cx, cy, [&](const Surface& q) {
+        if (q.z == level) s = q;
+      });
+    }
+    double t_in = 0.0;
+    const bool last_first = std::min(tx, ty) >= 1.0 - 1e-9;
+    if (!s) s = drop(cx, cy, last_first ? zb : height(0.5 * std::min(std::min(tx, ty), 1.0)));
+    if (!s) return r;
+    if (out) out->push_back({a, s->z, s->ground, s->slope_rad, s->sloped});
+    accumulate(r, level, s->z);
+    level = s->z;
+    bool ground = s->ground;
+    const int max_steps = int(std::abs(d.x()) + std::abs(d.y())) + 3;
+    for (int i = 0; i < max_steps && std::min(tx, ty) < 1.0 - 1e-9; ++i) {
+      // Through a corner exactly: straight into the diagonal column.
+      const bool corner = std::abs(tx - ty) < 1e-9;
+      t_in = std::min(tx, ty);
+      if (corner) {
+        cx += sx;
+        cy += sy;
+        tx += tdx;
+        ty += tdy;
+      } else if (tx < ty) {
+        cx += sx;
+        tx += tdx;
+      } else {
+        cy += sy;
+        ty += tdy;
+      }
+      const double t_out = std::min(std::min(tx, ty), 1.0);
+      s = drop(cx, cy, t_out >= 1.0 - 1e-9 ? zb : height(0.5 * (t_in + t_out)));
+      if (!s) return r;
+      if (s->z != level || s->ground != ground) {
+        if (out)
+          out->push_back({a + std::min(t_in, 1.0) * d, s->z, s->ground, s->slope_rad, s->sloped});
+        accumulate(r, level, s->z);
+        level = s->z;
+        ground = s->ground;
+      }
+    }
+    r.ok = true;
+    r.end_level = level;
+    return r;
+  }
+
   WalkResult walk(const Eigen::Vector2d& a, const Eigen::Vector2d& b, std::int32_t level,
                   std::vector<Sample>* out) const {
     WalkResult r;
@@ -135,20 +224,32 @@ class Walker {
 };
 
 // A route to drape: points (cells, xy), the level the vehicle stands on at each, and the
-// climb and descent done up to each (cells).
+// climb and descent done up to each (cells). With soft constraints also the route's own
+// height at each point (cells; empty otherwise) and, per edge k (from point k - 1 to k),
+// whether it is the route's own floating edge, dropped onto the surface (true), or a
+// shortcut the surface walk drives within the limits.
 struct Route {
   std::vector<Eigen::Vector2d> xy;
   std::vector<std::int32_t> level;
   std::vector<std::int64_t> up, down;
+  std::vector<double> height;
+  std::vector<bool> dropped;
+
+  void push(const Eigen::Vector2d& p, std::int32_t lv, double h, bool drop) {
+    xy.push_back(p);
+    level.push_back(lv);
+    height.push_back(h);
+    dropped.push_back(drop);
+  }
 };
 
 // Inserts points so that consecutive ones are at most one cell apart, giving the shortcut
 // search candidates along long edges (octree leaves are far apart). An inserted point
-// takes its edge's end level until follow() walks it.
-Route densify(const std::vector<Eigen::Vector2d>& xy, const std::vector<std::int32_t>& level) {
+// takes its edge's end level until follow() walks it, and (soft) a height on its edge.
+Route densify(const std::vector<Eigen::Vector2d>& xy, const std::vector<std::int32_t>& level,
+              const std::vector<double>& height, bool dropped) {
   Route r;
-  r.xy.push_back(xy[0]);
-  r.level.push_back(level[0]);
+  r.push(xy[0], level[0], height.empty() ? 0.0 : height[0], false);
   for (std::size_t i = 1; i < xy.size(); ++i) {
     // floor: a diagonal grid move is not split, so no point lands on a cell corner.
     const int pieces = std::max(1, int(std::floor((xy[i] - xy[i - 1]).norm() + 1e-9)));
@@ -161,27 +262,40 @@ Route densify(const std::vector<Eigen::Vector2d>& xy, const std::vector<std::int
         t -= 1e-3 / pieces;
         p = xy[i - 1] + (xy[i] - xy[i - 1]) * t;
       }
-      r.xy.push_back(p);
-      r.level.push_back(level[i]);
+      const double h = height.empty() ? 0.0 : height[i - 1] + (height[i] - height[i - 1]) * t;
+      r.push(p, level[i], h, dropped);
     }
   }
+  if (height.empty()) r.height.clear();
   r.up.assign(r.xy.size(), 0);
   r.down.assign(r.xy.size(), 0);
   return r;
+}
+
+// Drives edge k of the route from the level at its start: dropped onto the surface under
+// the floating route, or walked within the limits.
+WalkResult walk_edge(const Route& r, std::size_t k, const Walker& walker,
+                     std::vector<Sample>* out) {
+  if (r.dropped[k]) {
+    return walker.drop_walk(r.xy[k - 1], r.xy[k], r.height[k - 1], r.height[k], r.level[k - 1],
+                            out);
+  }
+  return walker.walk(r.xy[k - 1], r.xy[k], r.level[k - 1], out);
 }
 
 // Walks the route edge by edge from its first level; returns the edges it could not follow.
 int follow(Route& r, const Walker& walker) {
   int failures = 0;
   for (std::size_t i = 1; i < r.xy.size(); ++i) {
-    const WalkResult w = walker.walk(r.xy[i - 1], r.xy[i], r.level[i - 1], nullptr);
+    const WalkResult w = walk_edge(r, i, walker, nullptr);
     if (w.ok) {
       r.level[i] = w.end_level;
       r.up[i] = r.up[i - 1] + w.up;
       r.down[i] = r.down[i - 1] + w.down;
     } else {
-      // The surface walk cannot follow this edge (a coarse leaf spanning a drop): keep the
-      // node's own level and report it instead of hiding it.
+      // The surface walk cannot follow this edge (a coarse leaf spanning a drop, or a
+      // floating route over a column with nothing below): keep the node's own level and
+      // report it instead of hiding it.
       ++failures;
       const std::int32_t dl = r.level[i] - r.level[i - 1];
       r.up[i] = r.up[i - 1] + std::max(0, dl);
@@ -194,7 +308,8 @@ int follow(Route& r, const Walker& walker) {
 // Greedy line of sight: from each kept point, a far point reached by a straight walk that
 // ends on the same level and climbs and descends no more than the route did. Reach is
 // searched by doubling then bisection, so a long straight route costs O(n log n) walks
-// of total length, not O(n^2).
+// of total length, not O(n^2). The walk keeps to the limits, so a shortcut never crosses
+// a climb or a drop beyond them: those stay as the route has them.
 std::vector<std::size_t> shortcut(const Route& r, const Walker& walker) {
   const std::size_t n = r.xy.size();
   const auto sees = [&](std::size_t i, std::size_t j) {
@@ -224,14 +339,18 @@ std::vector<std::size_t> shortcut(const Route& r, const Walker& walker) {
   return keep;
 }
 
+// The kept points; an edge between two points that were not neighbours is a shortcut, so
+// it is walked within the limits.
 Route select(const Route& r, const std::vector<std::size_t>& keep) {
   Route out;
-  for (std::size_t k : keep) {
-    out.xy.push_back(r.xy[k]);
-    out.level.push_back(r.level[k]);
+  for (std::size_t i = 0; i < keep.size(); ++i) {
+    const std::size_t k = keep[i];
+    out.push(r.xy[k], r.level[k], r.height.empty() ? 0.0 : r.height[k],
+             i > 0 && k == keep[i - 1] + 1 && r.dropped[k]);
     out.up.push_back(r.up[k]);
     out.down.push_back(r.down[k]);
   }
+  if (r.height.empty()) out.height.clear();
   return out;
 }
 
@@ -266,29 +385,37 @@ DrapedPath drape(const std::vector<RawNode>& raw, const SurfaceIndex& surfaces,
   if (raw.empty()) return out;
   const double res = grid.resolution_m;
   const Walker walker(surfaces, limits);
+  const bool soft = options.follow_route_height;
   std::vector<Eigen::Vector2d> raw_xy(raw.size());
   std::vector<std::int32_t> raw_level(raw.size());
+  std::vector<double> raw_height;  // soft: the route's own height, cells
   for (std::size_t i = 0; i < raw.size(); ++i) {
     raw_xy[i] = node_xy_cells(raw[i].point_m, grid);
     raw_level[i] = raw[i].level;
+    if (soft) raw_height.push_back((raw[i].point_m.z() - grid.origin_m.z()) / res);
   }
   Route route;
   if (options.shortcut) {
-    route = densify(raw_xy, raw_level);
+    route = densify(raw_xy, raw_level, raw_height, soft);
     out.limit_violations = follow(route, walker);
-    // Two rounds: the second pulls the first's corners tighter.
-    for (int round = 0; round < 2; ++round) {
+    // Two rounds: the second pulls the first's corners tighter. A soft route takes one: its
+    // kept floating edges have no walk within the limits to densify along.
+    for (int round = 0; round < (soft ? 1 : 2); ++round) {
       route = select(route, shortcut(route, walker));
-      if (round == 0) {
+      if (round == 0 && !soft) {
         // The second round's allowances are the first round's climbs, which are no more
         // than the search chose.
-        route = densify(route.xy, route.level);
+        route = densify(route.xy, route.level, {}, false);
         follow(route, walker);
       }
     }
   } else {
-    route = {raw_xy, raw_level, std::vector<std::int64_t>(raw.size(), 0),
-             std::vector<std::int64_t>(raw.size(), 0)};
+    for (std::size_t i = 0; i < raw.size(); ++i) {
+      route.push(raw_xy[i], raw_level[i], soft ? raw_height[i] : 0.0, soft && i > 0);
+    }
+    if (!soft) route.height.clear();
+    route.up.assign(raw.size(), 0);
+    route.down.assign(raw.size(), 0);
     out.limit_violations = follow(route, walker);
   }
   const auto& xy = route.xy;
@@ -298,7 +425,7 @@ DrapedPath drape(const std::vector<RawNode>& raw, const SurfaceIndex& surfaces,
   std::vector<Sample> samples;
   for (std::size_t i = 0, j = 1; j < xy.size(); ++i, ++j) {
     const std::size_t before = samples.size();
-    const WalkResult w = walker.walk(xy[i], xy[j], level[i], &samples);
+    const WalkResult w = walk_edge(route, j, walker, &samples);
     if (!w.ok) {
       // Only unsound raw edges get here: step straight to the node's level.
       samples.resize(before);
@@ -322,12 +449,23 @@ DrapedPath drape(const std::vector<RawNode>& raw, const SurfaceIndex& surfaces,
   const auto flat_kind = [](bool ground) {
     return ground ? SegmentKind::kGround : SegmentKind::kObstacle;
   };
+  // A vertical change of more cells than the step limit: a climb that exceeds it, or a
+  // drop (only soft routes, and unsound edges, have them).
+  const auto beyond_limit = [&](double dz) {
+    return std::lround(std::abs(dz) / res) > std::max(limits.max_step_cells, 0);
+  };
   const auto add_segment = [&](SegmentKind kind, const Vec3& a, const Vec3& b) {
     if ((b - a).norm() < 1e-12) return;
     const double dz = b.z() - a.z();
+    if (kind == SegmentKind::kDescent && beyond_limit(dz)) kind = SegmentKind::kDrop;
     out.segments.push_back({kind, a, b, dz});
-    if (kind == SegmentKind::kClimb) out.climbs.push_back({out.length_m, a, b, dz});
-    if (kind == SegmentKind::kClimb || kind == SegmentKind::kDescent) {
+    if (kind == SegmentKind::kClimb) {
+      out.climbs.push_back({out.length_m, a, b, dz, beyond_limit(dz)});
+    } else if (kind == SegmentKind::kDrop) {
+      out.drops.push_back({out.length_m, a, b, -dz});
+    }
+    if (kind == SegmentKind::kClimb || kind == SegmentKind::kDescent ||
+        kind == SegmentKind::kDrop) {
       out.max_step_m = std::max(out.max_step_m, std::abs(dz));
     }
     out.length_m += (b - a).norm();

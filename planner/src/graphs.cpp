@@ -12,6 +12,18 @@ std::string_view to_string(NeighborMode m) {
   return m == NeighborMode::kPaper ? "paper" : "complete";
 }
 
+std::string_view to_string(Constraints c) {
+  switch (c) {
+    case Constraints::kHard:
+      return "hard";
+    case Constraints::kSoft:
+      return "soft";
+    case Constraints::kSoftHard:
+      return "soft+hard";
+  }
+  return "?";
+}
+
 namespace {
 
 std::size_t checked_cells(std::size_t n) {
@@ -67,14 +79,36 @@ void GridGraph::evaluate(NodeId v, const CellIndex& c) {
 }
 
 OctreeGraph::OctreeGraph(const Octree& tree, const SurfaceIndex& surfaces, const CellLimits& limits,
-                         double resolution_m, NeighborMode mode)
+                         double resolution_m, NeighborMode mode, Constraints constraints)
     : tree_(tree),
       surfaces_(surfaces),
       limits_(limits),
       res_(float(resolution_m)),
       mode_(mode),
+      constraints_(constraints),
       slot_id_(tree.slot_count()) {
+  for (std::size_t l = 0; l < centre_offset_.size(); ++l) {
+    centre_offset_[l] = constraints == Constraints::kHard ? 0.5f : 0.5f * float(1u << l);
+  }
   nodes_.reserve(1024);
+}
+
+Support OctreeGraph::evaluate_centre(const OctreeKey& k) const {
+  if (k.z >= surfaces_.nz() || k.x >= surfaces_.nx() || k.y >= surfaces_.ny()) return {};
+  // A single cell's centre is over its own column; a larger leaf's lies on the corner of
+  // four, and the nearest surface below that point is the highest of theirs.
+  const std::int32_t h = k.size() / 2;
+  const std::int32_t x0 = h > 0 ? k.x + h - 1 : k.x, y0 = h > 0 ? k.y + h - 1 : k.y;
+  const std::int32_t x1 = std::min(k.x + h, surfaces_.nx() - 1);
+  const std::int32_t y1 = std::min(k.y + h, surfaces_.ny() - 1);
+  Support best;
+  for (std::int32_t y = y0; y <= y1; ++y) {
+    for (std::int32_t x = x0; x <= x1; ++x) {
+      const auto s = surfaces_.below(x, y, k.z);
+      if (s && (!best.valid || s->z > best.level)) best = {true, k.z - s->z, s->z, s->sloped};
+    }
+  }
+  return best;
 }
 
 Support OctreeGraph::evaluate(const OctreeKey& k, Eigen::Vector2f& column) const {
@@ -110,13 +144,21 @@ std::uint32_t OctreeGraph::number(const OctreeLeaf& leaf) {
   if (leaf.occupied) return kInvalid;
   Eigen::Vector2f column(0.0f, 0.0f);
   const OctreeKey& k = leaf.key;
-  const Support s = evaluate(k, column);
+  const float half = 0.5f * float(k.size());
+  Support s;
+  if (constraints_ == Constraints::kSoft) {
+    s = evaluate_centre(k);
+    column = {float(k.x) + half, float(k.y) + half};
+  } else {
+    s = evaluate(k, column);
+  }
   if (!s.valid) return kInvalid;
   if (nodes_.size() + kFirstId > std::numeric_limits<std::uint32_t>::max()) {
     throw std::length_error("octree search reached more than 2^32 leaves");
   }
   Node n;
-  n.anchor = Eigen::Vector3f(column.x(), column.y(), float(k.z) + 0.5f) * res_;
+  const float z = constraints_ == Constraints::kHard ? float(k.z) + 0.5f : float(k.z) + half;
+  n.anchor = Eigen::Vector3f(column.x(), column.y(), z) * res_;
   n.slot = leaf.slot;
   n.level = s.level;
   n.x = std::uint16_t(k.x);
@@ -126,6 +168,7 @@ std::uint32_t OctreeGraph::number(const OctreeLeaf& leaf) {
   n.level_log2 = std::uint8_t(k.level);
   n.sloped = s.sloped;
   n.measured = false;
+  n.anchored = false;
   nodes_.push_back(n);
   return std::uint32_t(nodes_.size() - 1) + kFirstId;
 }
@@ -156,10 +199,19 @@ std::optional<OctreeGraph::NodeId> OctreeGraph::add(const OctreeLeaf& leaf,
   if (entry == kInvalid) return std::nullopt;
   const NodeId id = entry - kFirstId;
   if (anchor_cell) {
-    nodes_[id].anchor = Eigen::Vector3f(float(anchor_cell->x) + 0.5f,
-                                        float(anchor_cell->y) + 0.5f,
-                                        float(anchor_cell->z) + 0.5f) *
-                        res_;
+    Node& n = nodes_[id];
+    n.anchor = Eigen::Vector3f(float(anchor_cell->x) + 0.5f, float(anchor_cell->y) + 0.5f,
+                               float(anchor_cell->z) + 0.5f) *
+               res_;
+    n.anchored = true;
+    // An endpoint rests on a surface in its leaf's bottom layer (hard limits already chose
+    // that level); the soft leaf's centre may stand over another one.
+    if (constraints_ == Constraints::kSoft) {
+      const auto s = surfaces_.below(anchor_cell->x, anchor_cell->y, anchor_cell->z);
+      n.level = s ? s->z : anchor_cell->z;
+      n.gap = std::uint16_t(anchor_cell->z - n.level);
+      n.sloped = s && s->sloped;
+    }
   }
   return id;
 }

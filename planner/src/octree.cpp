@@ -309,8 +309,7 @@ Octree::Octree(const worlds::VoxelGrid& grid) {
   if (depth_ == 2) {
     stack[3] = {0, 0, 0, 1u, 0};
   } else {
-    stack[std::size_t(top)] = {0, 0, 0, visit(top, 0, 0, 0, 0, next[std::size_t(top) - 1], 0),
-                               0};
+    stack[std::size_t(top)] = {0, 0, 0, visit(top, 0, 0, 0, 0, next[std::size_t(top) - 1], 0), 0};
     ++next[std::size_t(top)];
   }
   std::int32_t l = top;
@@ -345,7 +344,26 @@ void Octree::link_parents() {
 OctreeLeaf Octree::locate(const CellIndex& c) const {
   OctreeKey key{0, 0, 0, depth_};
   if (root_is_leaf()) return {0, key, root_occupied_};
-  std::uint32_t node = 0;
+  return descend(0, key, c);
+}
+
+OctreeLeaf Octree::locate_near(const OctreeLeaf& near, const CellIndex& c) const {
+  if (root_is_leaf()) return locate(c);
+  // The leaf's parent is slot / 8; climb until the node's box holds c.
+  std::uint32_t node = near.slot / 8u;
+  std::int32_t level = near.key.level + 1;
+  for (;;) {
+    const std::int32_t mask = ~((std::int32_t{1} << level) - 1);
+    const OctreeKey key{near.key.x & mask, near.key.y & mask, near.key.z & mask, level};
+    if (node == 0 || ((c.x & mask) == key.x && (c.y & mask) == key.y && (c.z & mask) == key.z)) {
+      return descend(node, key, c);
+    }
+    node = parent_[node];
+    ++level;
+  }
+}
+
+OctreeLeaf Octree::descend(std::uint32_t node, OctreeKey key, const CellIndex& c) const {
   for (;;) {
     const std::int32_t b = key.level - 1;  // ComputeChildIndex: one bit per coordinate
     const int child = ((c.x >> b) & 1) | (((c.y >> b) & 1) << 1) | (((c.z >> b) & 1) << 2);

@@ -99,6 +99,10 @@ PenaltyMode parse_penalty(std::string_view s, std::string_view what) {
 NeighborMode parse_neighbors(std::string_view s, std::string_view what) {
   return parse_enum(s, what, std::array{NeighborMode::kPaper, NeighborMode::kComplete});
 }
+Constraints parse_constraints(std::string_view s, std::string_view what) {
+  return parse_enum(s, what,
+                    std::array{Constraints::kHard, Constraints::kSoft, Constraints::kSoftHard});
+}
 
 double check_heuristic_weight(double w, std::string_view what) {
   if (!(w >= 1.0 && w <= kMaxHeuristicWeight)) {
@@ -115,11 +119,15 @@ PlannerParams parse_planner_params(const std::string& yaml_text, const std::stri
   if (node.IsNull()) return p;
   const yaml::Context ctx{source, "planner"};
   yaml::require_keys(node, ctx,
-                     {"planner", "alpha", "heuristic", "heuristic_weight", "penalty", "neighbors",
-                      "max_expansions", "timeout_ms", "snap_tolerance_m", "shortcut"});
+                     {"planner", "constraints", "alpha", "heuristic", "heuristic_weight", "penalty",
+                      "neighbors", "max_expansions", "timeout_ms", "snap_tolerance_m", "shortcut"});
   const auto field = [&](std::string_view key) { return ctx.where(key); };
   if (node["planner"]) {
     p.planner = parse_planner_kind(yaml::get_string(node, ctx, "planner"), field("planner"));
+  }
+  if (node["constraints"]) {
+    p.constraints =
+        parse_constraints(yaml::get_string(node, ctx, "constraints"), field("constraints"));
   }
   p.alpha = yaml::get_double(node, ctx, "alpha", p.alpha);
   yaml::require_non_negative(p.alpha, ctx, "alpha");
@@ -545,7 +553,9 @@ std::optional<FootprintMask> make_footprint(const PlanningMap& map,
 PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
                 const vehicles::PlannerLimits& limits, const PlannerParams& params) {
   const auto tf = std::chrono::steady_clock::now();
-  const std::optional<FootprintMask> footprint = make_footprint(map, limits, params.threads);
+  const std::optional<FootprintMask> footprint = uses_footprint(params.constraints)
+                                                     ? make_footprint(map, limits, params.threads)
+                                                     : std::nullopt;
   const double footprint_ms = ms_since(tf);
   PlanResult r = plan(map, start_m, goal_m, limits, params, footprint ? &*footprint : nullptr);
   r.stats.footprint_ms = footprint_ms;
@@ -557,17 +567,27 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
                 const FootprintMask* footprint) {
   PlanResult r;
   r.planner = params.planner;
+  r.constraints = params.constraints;
+  const bool soft = params.constraints == Constraints::kSoft;
+  if (soft) footprint = nullptr;  // the paper's planner has no width
+  // The vehicle's limits: what the repairs and the drape keep to (with soft constraints,
+  // what the drape's shortcuts keep to and what labels a climb or a drop).
   const CellLimits cl = CellLimits::from(limits, map.grid.resolution_m, footprint);
   const std::optional<double> radius_cells = footprint_radius_cells(map, limits);
-  if ((footprint != nullptr) != radius_cells.has_value() ||
-      (footprint &&
-       (footprint->max_step_cells() != cl.max_step_cells ||
-        footprint->radius_cells() != *radius_cells || footprint->nx() != map.surfaces.nx() ||
-        footprint->ny() != map.surfaces.ny()))) {
+  if (!soft && ((footprint != nullptr) != radius_cells.has_value() ||
+                (footprint &&
+                 (footprint->max_step_cells() != cl.max_step_cells ||
+                  footprint->radius_cells() != *radius_cells ||
+                  footprint->nx() != map.surfaces.nx() || footprint->ny() != map.surfaces.ny())))) {
     throw std::logic_error("plan: the footprint mask was not made for these limits");
   }
-  r.start = resolve_endpoint(map, cl, start_m, params.snap_tolerance_m, "start");
-  r.goal = resolve_endpoint(map, cl, goal_m, params.snap_tolerance_m, "goal");
+  // What the search enforces.
+  const CellLimits search_cl = soft ? CellLimits::unlimited()
+                               : params.constraints == Constraints::kSoftHard
+                                   ? cl.with_unlimited_gap()
+                                   : cl;
+  r.start = resolve_endpoint(map, search_cl, start_m, params.snap_tolerance_m, "start");
+  r.goal = resolve_endpoint(map, search_cl, goal_m, params.snap_tolerance_m, "goal");
   r.stats.voxelize_ms = map.voxelize_ms;
 
   SearchParams sp;
@@ -582,7 +602,7 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
   std::vector<RawNode> raw;
   if (params.planner == PlannerKind::kGrid) {
     check_grid_memory(map, params.max_search_bytes);
-    GridGraph graph(map.surfaces, cl);
+    GridGraph graph(map.surfaces, search_cl);
     graph.support(r.start.cell);
     graph.support(r.goal.cell);
     const auto s = astar(graph, graph.id(r.start.cell), graph.id(r.goal.cell), sp);
@@ -595,7 +615,8 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
     }
     const Octree& tree = map.octree;
     r.stats.build_ms = map.octree_ms;
-    OctreeGraph graph(tree, map.surfaces, cl, map.grid.resolution_m, params.neighbors);
+    OctreeGraph graph(tree, map.surfaces, search_cl, map.grid.resolution_m, params.neighbors,
+                      params.constraints);
     const OctreeLeaf start_leaf = tree.locate(r.start.cell);
     const OctreeLeaf goal_leaf = tree.locate(r.goal.cell);
     // An endpoint rests on a surface inside a free leaf, so its leaf's bottom layer is the
@@ -611,10 +632,16 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
       raw.push_back({map.grid.cell_center(r.start.cell), r.start.level});
       raw.push_back({map.grid.cell_center(r.goal.cell), r.goal.level});
       keys = {start_leaf.key, start_leaf.key};
-      std::vector<double> drive_m;
-      const auto t1 = std::chrono::steady_clock::now();
-      raw = repair_leaf_edges(map, cl, sp, raw, keys, r.stats.repaired_edges, drive_m);
-      r.stats.search_ms += ms_since(t1);
+      if (!soft) {
+        std::vector<double> drive_m;
+        const auto t1 = std::chrono::steady_clock::now();
+        raw = repair_leaf_edges(map, cl, sp, raw, keys, r.stats.repaired_edges, drive_m);
+        r.stats.search_ms += ms_since(t1);
+      }
+    } else if (soft) {
+      // Nothing to repair: no limit holds the route, and the drape drops it as it is.
+      const auto s = astar(graph, *start_id, *goal_id, sp);
+      collect(r, graph, s, map, raw);
     } else {
       search_octree(r, graph, *start_id, *goal_id, map, cl, sp, raw, keys);
     }
@@ -632,10 +659,12 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
     const auto t0 = std::chrono::steady_clock::now();
     DrapeOptions dopt;
     dopt.shortcut = params.shortcut;
+    dopt.follow_route_height = soft;
     r.path = drape(raw, map.surfaces, map.grid, cl, dopt);
     r.stats.drape_ms = ms_since(t0);
     // Never hand out a path the vehicle cannot drive: the octree's coarse route crossed
-    // something no nearby detour fixes (a narrow trench under a big leaf).
+    // something no nearby detour fixes (a narrow trench under a big leaf), or a soft route
+    // floats over a column with nothing under it.
     if (r.path.limit_violations > 0) r.status = PlanStatus::kUnsoundPath;
   }
   // The fine grid decides, when its search state fits, where the octree's answer cannot be
@@ -643,7 +672,7 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
   // local, so a blocked move may have been drivable by a wider detour).
   const bool doubtful = r.status == PlanStatus::kUnsoundPath ||
                         (r.status == PlanStatus::kNoPath && r.stats.blocked_edges > 0);
-  if (doubtful && params.planner == PlannerKind::kOctree &&
+  if (doubtful && !soft && params.planner == PlannerKind::kOctree &&
       grid_search_bytes(map) <= double(params.max_search_bytes)) {
     PlannerParams grid_params = params;
     grid_params.planner = PlannerKind::kGrid;

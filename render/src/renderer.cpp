@@ -400,21 +400,32 @@ struct Renderer::Impl {
     }
     if (layers.path) {
       const double w = half_width_m;
+      const auto vertical = [](const PathSegment& s) {
+        return s.kind == PathKind::kClimb || s.kind == PathKind::kDescent ||
+               s.kind == PathKind::kDrop;
+      };
+      const auto colour = [](const PathSegment& s) {
+        switch (s.kind) {
+          case PathKind::kClimb:
+          case PathKind::kDescent:
+            return kPathClimb;
+          case PathKind::kDrop:
+            return kPathDrop;
+          case PathKind::kObstacle:
+            return kPathObstacle;
+          case PathKind::kGround:
+            break;
+        }
+        return kPathGround;
+      };
       for (const PathSegment& s : scene.path) {
-        const bool vertical = s.kind == PathKind::kClimb || s.kind == PathKind::kDescent;
-        const Rgb c = vertical                        ? kPathClimb
-                      : s.kind == PathKind::kObstacle ? kPathObstacle
-                                                      : kPathGround;
-        push_tube(v, s.from, s.to, vertical ? 1.4 * w : w, to_color(c));
+        push_tube(v, s.from, s.to, vertical(s) ? 1.4 * w : w, to_color(colour(s)));
       }
       // Joints: a small box at every vertex fills the gaps between tubes.
       for (std::size_t i = 0; i < scene.path.size(); ++i) {
         const PathSegment& s = scene.path[i];
-        const bool vertical = s.kind == PathKind::kClimb || s.kind == PathKind::kDescent;
-        const Rgb c = vertical                        ? kPathClimb
-                      : s.kind == PathKind::kObstacle ? kPathObstacle
-                                                      : kPathGround;
-        const double jw = vertical ? 1.4 * w : w;
+        const Rgb c = colour(s);
+        const double jw = vertical(s) ? 1.4 * w : w;
         for (const Vec3& p : {s.from, s.to}) {
           push_box(v, p + Vec3(-jw, -jw, w - jw), p + Vec3(jw, jw, w + jw), to_color(c));
         }

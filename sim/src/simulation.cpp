@@ -35,6 +35,24 @@ double initial_yaw(const std::vector<Vec3>& pts) {
 // real step may be up to a cell lower than planned.
 constexpr double kClimbedShare = 0.4;
 
+// A drop counts as made when every wheel went down at least this share of its height.
+constexpr double kDroppedShare = 0.4;
+
+struct DropTrack {
+  bool entered = false, exited = false;
+  double t_enter = 0.0;
+  double top_z = 0.0;           // surface height where the drop starts (from the path)
+  std::vector<double> hub_low;  // per wheel: lowest hub z in the window
+  DropVerdict verdict;
+
+  // Wheels' smallest descent below the top surface (hubs rest a radius above it).
+  double descent(double wheel_radius) const {
+    if (hub_low.empty()) return 0.0;
+    return std::max(0.0, top_z + wheel_radius - *std::max_element(hub_low.begin(), hub_low.end()));
+  }
+  bool made() const { return verdict.achieved_m >= kDroppedShare * verdict.planned_height_m; }
+};
+
 struct ClimbTrack {
   bool entered = false, exited = false;
   double t_enter = 0.0;
@@ -93,10 +111,29 @@ std::string_view to_string(ClimbOutcome o) {
   return "unknown";
 }
 
+std::string_view to_string(DropOutcome o) {
+  switch (o) {
+    case DropOutcome::kSurvived:
+      return "survived";
+    case DropOutcome::kTipped:
+      return "tipped";
+    case DropOutcome::kFell:
+      return "fell";
+    case DropOutcome::kFailed:
+      return "failed";
+    case DropOutcome::kBypassed:
+      return "bypassed";
+    case DropOutcome::kNotReached:
+      return "not_reached";
+  }
+  return "unknown";
+}
+
 MissionPath MissionPath::from_draped(const planner::DrapedPath& path) {
   MissionPath m;
   m.points = path.points;
   for (const planner::Climb& c : path.climbs) m.climbs.push_back({c.at_m, c.height_m});
+  for (const planner::Drop& d : path.drops) m.drops.push_back({d.at_m, d.height_m});
   return m;
 }
 
@@ -121,6 +158,7 @@ struct Simulation::Impl {
   SimState state;
   MissionReport report;
   std::vector<ClimbTrack> climbs;
+  std::vector<DropTrack> drops;
   double best_progress = 0.0, best_progress_time = 0.0;
   double cross_track_sq_sum = 0.0;
   std::uint64_t ticks = 0;
@@ -135,6 +173,7 @@ struct Simulation::Impl {
   void measure();
   void finish(MissionOutcome outcome, std::string reason);
   void update_climbs();
+  void update_drops();
   void write_telemetry();
   void write_frame();
   bool chassis_touches_world() const;
@@ -162,7 +201,10 @@ void Simulation::Impl::build() {
   pc.min_turn_radius_m = params.min_turn_radius_m;
   pc.turn_in_place_rad = params.turn_in_place_deg / kRadToDeg;
   pc.turn_rate_rad_s = params.turn_rate_rad_s;
-  pursuit = std::make_unique<PurePursuit>(pc, path.climbs);
+  // Slow down for a drop as for a climb: a vehicle comes to an edge at walking pace.
+  std::vector<PlannedClimb> slow_at = path.climbs;
+  for (const PlannedDrop& d : path.drops) slow_at.push_back({d.at_m, d.height_m});
+  pursuit = std::make_unique<PurePursuit>(pc, std::move(slow_at));
 
   state = SimState{};
   report = MissionReport{};
@@ -179,6 +221,17 @@ void Simulation::Impl::build() {
       base = std::min(base, tracker->point_at(path.climbs[i].at_m - 0.05 * k).z());
     }
     climbs[i].base_z = base;
+  }
+  drops.assign(path.drops.size(), DropTrack{});
+  for (std::size_t i = 0; i < drops.size(); ++i) {
+    drops[i].verdict.at_m = path.drops[i].at_m;
+    drops[i].verdict.planned_height_m = path.drops[i].height_m;
+    // The highest path point within half a metre before the edge.
+    double top = -std::numeric_limits<double>::infinity();
+    for (int k = 0; k <= 10; ++k) {
+      top = std::max(top, tracker->point_at(path.drops[i].at_m - 0.05 * k).z());
+    }
+    drops[i].top_z = top;
   }
   // Progress is expected from the end of settling on.
   best_progress = cross_track_sq_sum = 0.0;
@@ -263,6 +316,27 @@ void Simulation::Impl::finish(MissionOutcome outcome, std::string reason) {
   }
   report.climbs.clear();
   for (const ClimbTrack& c : climbs) report.climbs.push_back(c.verdict);
+  for (DropTrack& d : drops) {
+    if (!d.entered || d.exited) continue;
+    // Still on it when the mission ended: it is where the mission ended, unless that was
+    // the goal.
+    switch (outcome) {
+      case MissionOutcome::kReached:
+        d.verdict.outcome = d.made() ? DropOutcome::kSurvived : DropOutcome::kBypassed;
+        break;
+      case MissionOutcome::kTipped:
+        d.verdict.outcome = DropOutcome::kTipped;
+        break;
+      case MissionOutcome::kFell:
+        d.verdict.outcome = DropOutcome::kFell;
+        break;
+      default:
+        d.verdict.outcome = DropOutcome::kFailed;
+    }
+    d.verdict.time_s = state.time_s - d.t_enter;
+  }
+  report.drops.clear();
+  for (const DropTrack& d : drops) report.drops.push_back(d.verdict);
   if (replay) {
     // The last poses, unless this tick's frame already has them or they are not finite.
     if (outcome != MissionOutcome::kUnstable && ticks % replay_every_ticks != 0) write_frame();
@@ -300,6 +374,37 @@ void Simulation::Impl::update_climbs() {
       v.outcome = c.made() ? ClimbOutcome::kClimbed : ClimbOutcome::kBypassed;
     } else if (state.active_climb < 0) {
       state.active_climb = static_cast<int>(i);
+    }
+  }
+}
+
+void Simulation::Impl::update_drops() {
+  if (std::all_of(drops.begin(), drops.end(), [](const DropTrack& d) { return d.exited; })) {
+    return;
+  }
+  const std::vector<Pose> poses = model->body_poses();
+  const double fall_speed = -model->chassis().getLinearVelocity().z();
+  for (DropTrack& d : drops) {
+    if (d.exited) continue;
+    const double at = d.verdict.at_m;
+    if (!d.entered) {
+      if (state.progress_m < at - climb_reach) continue;
+      d.entered = true;
+      d.t_enter = state.time_s;
+      d.hub_low.assign(poses.size() - 1, std::numeric_limits<double>::infinity());
+    }
+    for (std::size_t w = 0; w < d.hub_low.size(); ++w) {
+      d.hub_low[w] = std::min(d.hub_low[w], poses[w + 1].position_m.z());
+    }
+    DropVerdict& v = d.verdict;
+    v.max_tilt_deg = std::max({v.max_tilt_deg, std::abs(state.roll_rad) * kRadToDeg,
+                               std::abs(state.pitch_rad) * kRadToDeg});
+    v.peak_fall_speed_m_s = std::max(v.peak_fall_speed_m_s, fall_speed);
+    v.achieved_m = d.descent(vehicle.wheels.radius_m);
+    if (state.progress_m >= at + climb_reach) {
+      d.exited = true;
+      v.time_s = state.time_s - d.t_enter;
+      v.outcome = d.made() ? DropOutcome::kSurvived : DropOutcome::kBypassed;
     }
   }
 }
@@ -379,6 +484,7 @@ void Simulation::Impl::tick() {
   if (state.chassis_contact && !was_in_contact && !settling) ++report.chassis_strikes;
   was_in_contact = state.chassis_contact;
   update_climbs();
+  update_drops();
 
   if (!settling) {
     report.max_roll_deg = std::max(report.max_roll_deg, std::abs(state.roll_rad) * kRadToDeg);

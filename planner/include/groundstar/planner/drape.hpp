@@ -14,7 +14,9 @@
 
 namespace groundstar::planner {
 
-enum class SegmentKind { kGround, kObstacle, kClimb, kDescent };
+/// kDrop: a descent taller than the vehicle's step limit (a fall off an edge), which only a
+/// route planned with soft constraints takes.
+enum class SegmentKind { kGround, kObstacle, kClimb, kDescent, kDrop };
 std::string_view to_string(SegmentKind k);
 
 struct PathSegment {
@@ -29,15 +31,29 @@ struct Climb {
   Vec3 from = Vec3::Zero();
   Vec3 to = Vec3::Zero();
   double height_m = 0.0;
+  /// Taller than the vehicle's step limit: only soft constraints plan such a climb.
+  bool exceeds_limit = false;
+};
+
+/// A fall off an edge taller than the step limit (a kDrop segment); height_m > 0.
+struct Drop {
+  double at_m = 0.0;
+  Vec3 from = Vec3::Zero();
+  Vec3 to = Vec3::Zero();
+  double height_m = 0.0;
 };
 
 struct DrapedPath {
   std::vector<Vec3> points;  // on the surface, metres
   std::vector<PathSegment> segments;
   std::vector<Climb> climbs;
+  std::vector<Drop> drops;
   double length_m = 0.0;
-  double max_step_m = 0.0;   // tallest vertical change along the path
-  int limit_violations = 0;  // raw edges the surface walk could not follow (0 when sound)
+  double max_step_m = 0.0;  // tallest vertical change along the path
+  /// Raw edges the surface walk could not follow (0 when sound); with soft constraints,
+  /// stretches of the route with no surface under them.
+  int limit_violations = 0;
+  std::size_t climbs_over_limit() const;
 };
 
 /// A raw path node: where it is (metres) and the surface level it stands on (cell z).
@@ -47,6 +63,11 @@ struct RawNode {
 };
 
 struct DrapeOptions {
+  /// Soft constraints: the route floats, so it is dropped onto the surface under its own
+  /// height (each raw node's z; a point inside an obstacle lands on its top) instead of
+  /// walked within the limits. Only stretches the limits allow are shortened (one round);
+  /// the rest keeps the route's own climbs and drops.
+  bool follow_route_height = false;
   bool shortcut = true;
   /// A level change of one cell onto or off a surface at least this steep is a slope
   /// (a voxelised ramp), not a climb.
@@ -69,7 +90,9 @@ std::optional<std::int32_t> walk_end_level(const SurfaceIndex& surfaces, const C
 bool walkable(const SurfaceIndex& surfaces, const CellLimits& limits, const Eigen::Vector2d& a,
               const Eigen::Vector2d& b, std::int32_t level_a, std::int32_t level_b);
 
-/// Drapes `raw` (at least one node). Preconditions: every node lies inside the grid.
+/// Drapes `raw` (at least one node). `limits` are the vehicle's: what the surface walk keeps
+/// to, and what labels a vertical change (a climb taller than its step exceeds the limit, a
+/// descent taller than it is a drop). Preconditions: every node lies inside the grid.
 DrapedPath drape(const std::vector<RawNode>& raw, const SurfaceIndex& surfaces,
                  const worlds::GridSpec& grid, const CellLimits& limits,
                  const DrapeOptions& options = {});

@@ -24,6 +24,19 @@ namespace groundstar::planner {
 enum class NeighborMode { kPaper, kComplete };
 std::string_view to_string(NeighborMode m);
 
+/// What a search enforces (README, "Constraints").
+///  - kHard: the vehicle's limits decide which nodes and moves exist (valid nodes rest on a
+///    surface it may stand on, at most a step's height above it; moves join surfaces within a
+///    step); alpha r(n) only ranks what is left.
+///  - kSoft: the paper's. Every free node with a surface somewhere below it is a node, every
+///    move between free neighbours is allowed, and only alpha r(n), r from the node's centre,
+///    keeps the route on surfaces and off obstacles too tall to climb.
+///  - kSoftHard: the paper's nodes (any height above the surface, r from the centre) with the
+///    hard limits on the surfaces beneath them: the route may float, the ground it is draped
+///    onto obeys every limit.
+enum class Constraints { kHard, kSoft, kSoftHard };
+std::string_view to_string(Constraints c);
+
 /// What a vehicle at a node stands on: valid nodes are free, supported within the limits.
 struct Support {
   bool valid = false;
@@ -80,7 +93,7 @@ class GridGraph {
 
   /// The 26 neighbours a vehicle can move to: valid, within a step of u's surface, and for
   /// a diagonal in x-y, passing by at least one of the two side cells (no squeezing between
-  /// two obstacles that meet at a corner).
+  /// two obstacles that meet at a corner, unless the limits allow it).
   template <class F>
   void for_each_neighbor(NodeId u, F&& f) {
     const CellIndex c = cell(u);
@@ -91,7 +104,7 @@ class GridGraph {
       if (!contains(nb)) continue;
       const NodeId v = NodeId(std::int64_t(u) + offsets_[d]);
       if (!reachable(v, nb, level_u, sloped_u)) continue;
-      if (dirs_[d][0] != 0 && dirs_[d][1] != 0 &&
+      if (dirs_[d][0] != 0 && dirs_[d][1] != 0 && !limits_.squeeze_corners &&
           !reachable(NodeId(std::int64_t(v) - dirs_[d][1] * std::int64_t(wx_)), {nb.x, c.y, nb.z},
                      level_u, sloped_u) &&
           !reachable(NodeId(std::int64_t(v) - dirs_[d][0]), {c.x, nb.y, nb.z}, level_u, sloped_u)) {
@@ -130,19 +143,30 @@ class OctreeGraph {
   /// the tree, and it is committed where the search goes.
   using NodeId = std::uint32_t;
 
-  /// A leaf stands in for every cell of its bottom layer. Its support is the best of the
-  /// surfaces under its footprint: the nearest one below its bottom face among those the
-  /// limits accept, so a leaf resting partly on a box top counts as on that box, and
-  /// r(leaf) = (gap + 1/2) res. Its point is the centre of its bottom layer when the centre
-  /// column has that support, else the centre of the first column (in x-y order) that has;
-  /// start and goal leaves use the start and goal cells. See README ("Leaves and the ground").
+  /// Hard constraints: a leaf stands in for every cell of its bottom layer. Its support is
+  /// the best of the surfaces under its footprint: the nearest one below its bottom face
+  /// among those the limits accept, so a leaf resting partly on a box top counts as on that
+  /// box, and r(leaf) = (gap + 1/2) res. Its point is the centre of its bottom layer when the
+  /// centre column has that support, else the centre of the first column (in x-y order) that
+  /// has. See README ("Leaves and the ground").
+  /// Soft+hard: the same support, but the point is raised to the leaf's centre height and r
+  /// is measured from there, as the paper defines it: r = (gap + size/2) res.
+  /// Soft: the paper's leaf. Its point is its centre, its surface the nearest one below the
+  /// centre (of the up to four columns that meet there, the highest: a leaf spanning several
+  /// surfaces gets the one its centre stands over), r = the centre's height above it.
+  /// In every mode start and goal leaves use the start and goal cells (r = res/2: they
+  /// rest on their surface). `limits` are what the search enforces (CellLimits::unlimited()
+  /// for kSoft).
   OctreeGraph(const Octree& tree, const SurfaceIndex& surfaces, const CellLimits& limits,
-              double resolution_m, NeighborMode mode);
+              double resolution_m, NeighborMode mode, Constraints constraints = Constraints::kHard);
 
   /// Ids handed out so far are below this; it grows as the search reaches new leaves.
   std::size_t capacity() const { return nodes_.size(); }
   Eigen::Vector3f point(NodeId id) const { return nodes_[id].anchor; }
-  float penalty_r(NodeId id) const { return (float(nodes_[id].gap) + 0.5f) * res_; }
+  float penalty_r(NodeId id) const {
+    const Node& n = nodes_[id];
+    return (float(n.gap) + centre_offset_[n.anchored ? 0 : n.level_log2]) * res_;
+  }
   /// The slot table and the nodes reached.
   std::size_t cache_bytes() const {
     return tree_.slot_count() * sizeof(std::uint32_t) + nodes_.capacity() * sizeof(Node);
@@ -221,12 +245,15 @@ class OctreeGraph {
     std::uint8_t level_log2;
     bool sloped;    // the support surface is a slope
     bool measured;  // some move from it has a measured length
+    bool anchored;  // a start or goal: its point is the endpoint's cell
   };
   // slot_id_ entries: 0 not yet seen, 1 occupied or unsupported, else id + kFirstId.
   static constexpr std::uint32_t kUnseen = 0, kInvalid = 1, kFirstId = 2;
   static OctreeKey unpack(const Node& n) { return {n.x, n.y, n.z, n.level_log2}; }
   // Support of a leaf and the column (cells) its point stands over.
   Support evaluate(const OctreeKey& k, Eigen::Vector2f& column) const;
+  // Soft constraints: the surface below the leaf's centre.
+  Support evaluate_centre(const OctreeKey& k) const;
   // Evaluates a leaf not seen before; returns its slot_id_ entry.
   std::uint32_t number(const OctreeLeaf& leaf);
   struct Measured {
@@ -244,6 +271,10 @@ class OctreeGraph {
   CellLimits limits_;
   float res_;
   NeighborMode mode_;
+  Constraints constraints_;
+  // r(n) = (gap + centre_offset_[level]) res: the node's point above its leaf's bottom face,
+  // in cells (1/2 for hard constraints, size/2 for the paper's centres; [0] also anchors).
+  std::array<float, 32> centre_offset_{};
   ZeroedArray<std::uint32_t> slot_id_;
   std::vector<Node> nodes_;
   std::vector<Measured> measured_;  // both directions, sorted by (a, b); few

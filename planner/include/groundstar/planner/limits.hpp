@@ -12,6 +12,10 @@
 namespace groundstar::planner {
 
 struct CellLimits {
+  /// A count of cells larger than any map (65535 cells high): "no limit" that still adds up
+  /// without overflowing (reach = max_gap + max_step in the octree's neighbour search).
+  static constexpr std::int32_t kUnlimitedCells = std::int32_t{1} << 24;
+
   /// Adjacent support surfaces may differ by at most this many cells (floor(max_step / res)).
   std::int32_t max_step_cells = 0;
   /// A node may float at most this many free cells above its surface: max_step_cells - 1, so
@@ -21,6 +25,9 @@ struct CellLimits {
   /// Free cells the body needs above the surface (ceil(clearance / res), at least 1).
   std::int32_t clearance_cells = 1;
   float max_slope_rad = 0.35f;
+  /// A diagonal move may pass between two obstacles that meet at a corner (no vehicle can;
+  /// the paper's A* moves to any free neighbour, and so does the octree's).
+  bool squeeze_corners = false;
   /// The vehicle's width: occupancy dilated by its footprint radius; null plans for a point.
   /// Not owned; outlives the limits.
   const FootprintMask* footprint = nullptr;
@@ -39,6 +46,26 @@ struct CellLimits {
                std::ceil(std::clamp(limits.clearance_m / resolution_m - 1e-9, 0.0, kMaxCells))));
     c.max_slope_rad = float(limits.max_slope_deg * 3.14159265358979 / 180.0);
     c.footprint = footprint;
+    return c;
+  }
+
+  /// No limit at all: any step, any height above the surface, any slope, no clearance and no
+  /// width. What the paper's soft constraint searches with (only alpha r(n) keeps a route
+  /// low). A node still needs a free cell and a surface somewhere below it.
+  static CellLimits unlimited() {
+    CellLimits c;
+    c.max_step_cells = c.max_gap_cells = kUnlimitedCells;
+    c.clearance_cells = 1;
+    c.max_slope_rad = 4.0f;  // above any slope (at most pi/2)
+    c.squeeze_corners = true;
+    return c;
+  }
+
+  /// These limits with nodes allowed at any height above their surface (soft+hard): the
+  /// surfaces under a route keep every limit, the route itself may float.
+  CellLimits with_unlimited_gap() const {
+    CellLimits c = *this;
+    c.max_gap_cells = kUnlimitedCells;
     return c;
   }
 

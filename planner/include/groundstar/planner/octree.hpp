@@ -65,6 +65,10 @@ class Octree {
   /// the child that holds the cell from one bit of each coordinate per level.
   /// Precondition: 0 <= c < side() on every axis.
   OctreeLeaf locate(const CellIndex& c) const;
+  /// locate(c) starting from `near`'s lowest ancestor that holds c instead of the root:
+  /// the same leaf, in fewer steps when c lies close to `near` (a neighbour probe).
+  /// Preconditions: `near` is a leaf of this tree; 0 <= c < side() on every axis.
+  OctreeLeaf locate_near(const OctreeLeaf& near, const CellIndex& c) const;
 
   /// Calls f(const OctreeLeaf&) for every leaf that intersects the cell box [lo, hi), depth
   /// first: a node's leaf children (highest child number first), then its internal ones in
@@ -123,6 +127,8 @@ class Octree {
   std::vector<std::uint32_t> parent_;        // of each internal node (the root: 0)
 
   void link_parents();
+  // From internal node `node` (with key `key`) down to the leaf that holds c.
+  OctreeLeaf descend(std::uint32_t node, OctreeKey key, const CellIndex& c) const;
   void set_depth(std::int32_t nx, std::int32_t ny, std::int32_t nz);
   // Clips [lo, hi) to the cube; false when nothing is left.
   bool clip(CellIndex& lo, CellIndex& hi) const {
@@ -197,8 +203,7 @@ void Octree::walk_box(std::uint32_t node, const OctreeKey& key, const CellIndex&
       return (l < base + h ? low : 0u) | (u > base + h ? high : 0u);
     };
     unsigned mask = halves(it.x, lo.x, hi.x, 0x55u, 0xAAu) &
-                    halves(it.y, lo.y, hi.y, 0x33u, 0xCCu) &
-                    halves(it.z, lo.z, hi.z, 0x0Fu, 0xF0u);
+                    halves(it.y, lo.y, hi.y, 0x33u, 0xCCu) & halves(it.z, lo.z, hi.z, 0x0Fu, 0xF0u);
     // Children in reverse, so internal ones pop in Morton order.
     while (mask) {
       const int c = 31 - std::countl_zero(mask);
@@ -218,29 +223,38 @@ void Octree::walk_box(std::uint32_t node, const OctreeKey& key, const CellIndex&
 template <class F>
 void Octree::for_each_neighbor_paper(const OctreeLeaf& leaf, F&& f) const {
   const OctreeKey& k = leaf.key;
-  const double half = 0.5 * k.size();
-  const double cx = k.x + half, cy = k.y + half, cz = k.z + half;
-  std::array<std::uint32_t, 26> seen{};
-  int n_seen = 0;
+  const std::int32_t s = k.size();
+  // ComputeAdjacents: centre + direction * (half size + half a cell). In cells the centre
+  // is k + s/2, so the probe lands in cell k - 1 (direction -1), k + s/2 (0; k for a single
+  // cell) or k + s (+1): whole cells, no rounding.
+  const std::int32_t at[3][3] = {{k.x - 1, k.x + s / 2, k.x + s},
+                                 {k.y - 1, k.y + s / 2, k.y + s},
+                                 {k.z - 1, k.z + s / 2, k.z + s}};
+  // Faces, then edges, then corners (0, 1, 2 per axis: -1, 0, +1): an edge or corner probe
+  // often lands in a face neighbour already found, which needs no second locate.
+  static constexpr std::uint8_t kProbes[26][3] = {
+      {0, 1, 1}, {2, 1, 1}, {1, 0, 1}, {1, 2, 1}, {1, 1, 0}, {1, 1, 2}, {0, 0, 1},
+      {2, 0, 1}, {0, 2, 1}, {2, 2, 1}, {0, 1, 0}, {2, 1, 0}, {0, 1, 2}, {2, 1, 2},
+      {1, 0, 0}, {1, 2, 0}, {1, 0, 2}, {1, 2, 2}, {0, 0, 0}, {2, 0, 0}, {0, 2, 0},
+      {2, 2, 0}, {0, 0, 2}, {2, 0, 2}, {0, 2, 2}, {2, 2, 2}};
+  std::array<OctreeKey, 26> found;
+  int n_found = 0;
   const std::int32_t n = side();
-  for (int dz = -1; dz <= 1; ++dz) {
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx) {
-        if (dx == 0 && dy == 0 && dz == 0) continue;
-        // ComputeAdjacents: centre + direction * (half size + half a cell).
-        const double px = cx + dx * (half + 0.5), py = cy + dy * (half + 0.5),
-                     pz = cz + dz * (half + 0.5);
-        const CellIndex c{std::int32_t(std::floor(px)), std::int32_t(std::floor(py)),
-                          std::int32_t(std::floor(pz))};
-        if (c.x < 0 || c.y < 0 || c.z < 0 || c.x >= n || c.y >= n || c.z >= n) continue;
-        const OctreeLeaf nb = locate(c);
-        bool dup = false;
-        for (int i = 0; i < n_seen && !dup; ++i) dup = seen[std::size_t(i)] == nb.slot;
-        if (dup) continue;
-        seen[std::size_t(n_seen++)] = nb.slot;
-        f(nb);
-      }
+  for (const auto& d : kProbes) {
+    const CellIndex c{at[0][d[0]], at[1][d[1]], at[2][d[2]]};
+    if (c.x < 0 || c.y < 0 || c.z < 0 || c.x >= n || c.y >= n || c.z >= n) continue;
+    // In a leaf found already: that leaf again (each is reported once).
+    bool seen = false;
+    for (int i = 0; i < n_found && !seen; ++i) {
+      const OctreeKey& q = found[std::size_t(i)];
+      const std::int32_t qs = q.size();
+      seen = c.x >= q.x && c.y >= q.y && c.z >= q.z && c.x < q.x + qs && c.y < q.y + qs &&
+             c.z < q.z + qs;
     }
+    if (seen) continue;
+    const OctreeLeaf nb = locate_near(leaf, c);
+    found[std::size_t(n_found++)] = nb.key;
+    f(nb);
   }
 }
 

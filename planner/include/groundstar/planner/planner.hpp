@@ -36,6 +36,9 @@ double check_heuristic_weight(double w, std::string_view what);
 /// Every planner setting, with its default. Loaded from YAML by parse_planner_params only.
 struct PlannerParams {
   PlannerKind planner = PlannerKind::kOctree;
+  /// What the search enforces: the vehicle's limits (hard, the default), only the height
+  /// penalty (soft, the paper's), or the penalty over limited ground (soft+hard).
+  Constraints constraints = Constraints::kHard;
   double alpha = 1.0;  // weight of r(n), metres per metre of height above the surface
   Heuristic heuristic = Heuristic::kEuclidean;
   /// Weighted A*: >= 1; above 1 the search is faster and its cost at most this many times
@@ -56,8 +59,9 @@ struct PlannerParams {
   Progress* progress = nullptr;
 };
 
-/// Parses a `planner:` mapping (YAML text) over `defaults`. Keys: planner, alpha, heuristic,
-/// heuristic_weight, penalty, neighbors, max_expansions, timeout_ms, snap_tolerance_m, shortcut.
+/// Parses a `planner:` mapping (YAML text) over `defaults`. Keys: planner, constraints, alpha,
+/// heuristic, heuristic_weight, penalty, neighbors, max_expansions, timeout_ms,
+/// snap_tolerance_m, shortcut.
 /// Throws InputError naming `source`, field and value.
 PlannerParams parse_planner_params(const std::string& yaml_text, const std::string& source,
                                    PlannerParams defaults = {});
@@ -66,6 +70,7 @@ PlannerKind parse_planner_kind(std::string_view s, std::string_view what);
 Heuristic parse_heuristic(std::string_view s, std::string_view what);
 PenaltyMode parse_penalty(std::string_view s, std::string_view what);
 NeighborMode parse_neighbors(std::string_view s, std::string_view what);
+Constraints parse_constraints(std::string_view s, std::string_view what);
 
 struct MapOptions {
   /// Threads, progress and memory limits of the voxelisation; threads also build the octree.
@@ -122,6 +127,7 @@ struct Endpoint {
 struct PlanResult {
   PlanStatus status = PlanStatus::kNoPath;
   PlannerKind planner = PlannerKind::kOctree;
+  Constraints constraints = Constraints::kHard;
   Endpoint start, goal;
   std::vector<Vec3> raw_path;  // node points, metres
   double raw_length_m = 0.0;
@@ -145,8 +151,12 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
 std::optional<FootprintMask> make_footprint(const PlanningMap& map,
                                             const vehicles::PlannerLimits& limits, int threads = 0);
 
+/// Whether plans with these constraints check the vehicle's width (soft ones do not).
+inline bool uses_footprint(Constraints c) { return c != Constraints::kSoft; }
+
 /// As above with the footprint given: `footprint` is make_footprint(map, limits)'s (null
-/// when that is empty), else std::logic_error. Its build time is not in the stats.
+/// when that is empty), else std::logic_error; soft constraints ignore it. Its build time is
+/// not in the stats.
 PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
                 const vehicles::PlannerLimits& limits, const PlannerParams& params,
                 const FootprintMask* footprint);

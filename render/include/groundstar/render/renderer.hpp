@@ -21,6 +21,7 @@ inline constexpr Rgb kObstacleGrey{158, 158, 158};  // before lighting
 inline constexpr Rgb kPathGround{214, 28, 28};
 inline constexpr Rgb kPathObstacle{20, 20, 20};
 inline constexpr Rgb kPathClimb{255, 150, 0};
+inline constexpr Rgb kPathDrop{200, 0, 200};
 inline constexpr Rgb kStartYellow{250, 210, 0};
 inline constexpr Rgb kGoalGreen{20, 180, 40};
 

@@ -20,8 +20,9 @@ struct GridSpec;
 
 namespace groundstar::render {
 
-/// The paper's colours: red on the ground, black on obstacles; climbs and descents stand out.
-enum class PathKind { kGround, kObstacle, kClimb, kDescent };
+/// The paper's colours: red on the ground, black on obstacles; climbs and descents stand out,
+/// and drops (falls taller than the step limit) stand out from them.
+enum class PathKind { kGround, kObstacle, kClimb, kDescent, kDrop };
 
 struct PathSegment {
   Vec3 from = Vec3::Zero();

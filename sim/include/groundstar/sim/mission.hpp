@@ -16,8 +16,14 @@ enum class MissionOutcome { kReached, kStuck, kTipped, kFell, kOffPath, kTimeout
 /// What physics made of one climb the planner chose. kNotReached: the mission ended before
 /// the vehicle got there.
 enum class ClimbOutcome { kClimbed, kFailed, kBypassed, kNotReached };
+/// What physics made of a drop (a fall off an edge taller than the step limit) the planner
+/// chose: the vehicle went down and drove on (kSurvived), tipped over or left the map there,
+/// the mission ended there for another reason (kFailed: stuck on the edge), it passed
+/// without going down (kBypassed), or it never got there (kNotReached).
+enum class DropOutcome { kSurvived, kTipped, kFell, kFailed, kBypassed, kNotReached };
 std::string_view to_string(MissionOutcome o);
 std::string_view to_string(ClimbOutcome o);
+std::string_view to_string(DropOutcome o);
 
 /// A climb the planner chose, located by arc length along the path.
 struct PlannedClimb {
@@ -25,12 +31,19 @@ struct PlannedClimb {
   double height_m = 0.0;
 };
 
-/// The route to drive: a draped path (on the surface, metres) and its planned climbs.
+/// A drop the planner chose (only soft constraints plan them); height_m > 0.
+struct PlannedDrop {
+  double at_m = 0.0;  // arc length where the fall starts
+  double height_m = 0.0;
+};
+
+/// The route to drive: a draped path (on the surface, metres), its planned climbs and drops.
 struct MissionPath {
   std::vector<Vec3> points;
   std::vector<PlannedClimb> climbs;
+  std::vector<PlannedDrop> drops;
 
-  /// From the planner's draped path (same points and climbs).
+  /// From the planner's draped path (same points, climbs and drops).
   static MissionPath from_draped(const planner::DrapedPath& path);
 };
 
@@ -90,6 +103,16 @@ struct ClimbVerdict {
   double max_slip = 0.0;           // largest wheel slip ratio during the climb
 };
 
+struct DropVerdict {
+  double at_m = 0.0;
+  double planned_height_m = 0.0;
+  DropOutcome outcome = DropOutcome::kNotReached;
+  double time_s = 0.0;               // from the front wheels reaching the edge to the rear passing
+  double achieved_m = 0.0;           // how far every wheel went down below the edge's top
+  double max_tilt_deg = 0.0;         // the largest roll or pitch while on it
+  double peak_fall_speed_m_s = 0.0;  // the chassis's fastest downward speed while on it
+};
+
 struct MissionReport {
   MissionOutcome outcome = MissionOutcome::kTimeout;
   std::string reason;  // one line: why it ended
@@ -110,6 +133,7 @@ struct MissionReport {
   int chassis_strikes = 0;            // times the chassis body touched the world
   Vec3 final_position_m = Vec3::Zero();
   std::vector<ClimbVerdict> climbs;
+  std::vector<DropVerdict> drops;
 };
 
 }  // namespace groundstar::sim
