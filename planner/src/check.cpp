@@ -90,14 +90,21 @@ CheckReport check_plan(const PlanningMap& map, const PlanResult& result,
   if (result.status != PlanStatus::kOk) return r;
   const worlds::GridSpec& g = map.grid;
   const double res = g.resolution_m;
-  // The same limits the planner used, footprint included.
+  const bool soft = result.constraints == Constraints::kSoft;
+  // The same limits the planner used, footprint included. A soft plan keeps none but the
+  // ground: its points rest on surfaces, level stretches join them, and every change of
+  // level is a labelled vertical segment.
   const CellLimits point_limits = CellLimits::from(limits, res);
   const double radius_cells = limits.footprint_radius_m / res;
   std::optional<FootprintMask> footprint;
-  if (radius_cells >= 0.5) {
+  if (radius_cells >= 0.5 && !soft) {
     footprint.emplace(map.surfaces, point_limits.max_step_cells, radius_cells, 0);
   }
-  const CellLimits cl = CellLimits::from(limits, res, footprint ? &*footprint : nullptr);
+  CellLimits cl = CellLimits::from(limits, res, footprint ? &*footprint : nullptr);
+  if (soft) {
+    cl.clearance_cells = 1;
+    cl.max_slope_rad = CellLimits::unlimited().max_slope_rad;
+  }
   const auto& pts = result.path.points;
   if (pts.empty()) {
     fail(r, "an ok plan has no path points");
@@ -134,7 +141,7 @@ CheckReport check_plan(const PlanningMap& map, const PlanResult& result,
     const Eigen::Vector2d qa = node_xy_cells(a, g), qb = node_xy_cells(b, g);
     const std::int32_t la = level_of(a), lb = level_of(b);
     if ((qa - qb).norm() < 1e-9) {  // a climb or a descent in place
-      if (std::abs(lb - la) > std::max(cl.max_step_cells, 1)) {
+      if (!soft && std::abs(lb - la) > std::max(cl.max_step_cells, 1)) {
         fail(r, "step of " + std::to_string(std::abs(lb - la)) + " cells at " + format_point(a) +
                     " m exceeds the step limit");
       }
@@ -153,6 +160,46 @@ CheckReport check_plan(const PlanningMap& map, const PlanResult& result,
     }
     if (!drivable)
       fail(r, "path segment " + format_point(a) + " -> " + format_point(b) + " m is not drivable");
+  }
+  // Every vertical change is labelled by its height against the step limit, and listed.
+  std::size_t climbs = 0, drops = 0;
+  for (const PathSegment& seg : result.path.segments) {
+    const double dz = seg.to.z() - seg.from.z();
+    const bool beyond = std::lround(std::abs(dz) / res) > std::max(point_limits.max_step_cells, 0);
+    const auto mislabelled = [&](const char* why) {
+      fail(r, std::string(to_string(seg.kind)) + " segment " + format_point(seg.from) + " -> " +
+                  format_point(seg.to) + " m " + why);
+    };
+    ++r.checked;
+    switch (seg.kind) {
+      case SegmentKind::kClimb:
+        if (!(dz > 0)) mislabelled("does not rise");
+        if (climbs >= result.path.climbs.size() ||
+            result.path.climbs[climbs].exceeds_limit != beyond) {
+          mislabelled("is not listed as a climb with its limit flag");
+        }
+        ++climbs;
+        break;
+      case SegmentKind::kDescent:
+        if (!(dz < 0) || beyond) mislabelled("is not a descent within the step limit");
+        break;
+      case SegmentKind::kDrop:
+        if (!(dz < 0) || !beyond) mislabelled("is not a fall beyond the step limit");
+        if (drops >= result.path.drops.size()) mislabelled("is not listed as a drop");
+        ++drops;
+        break;
+      default:
+        break;
+    }
+    if (!soft && (seg.kind == SegmentKind::kDrop || (seg.kind == SegmentKind::kClimb && beyond))) {
+      mislabelled("exceeds the step limit of a plan with hard limits");
+    }
+  }
+  ++r.checked;
+  if (climbs != result.path.climbs.size() || drops != result.path.drops.size()) {
+    fail(r, "the plan lists " + std::to_string(result.path.climbs.size()) + " climbs and " +
+                std::to_string(result.path.drops.size()) + " drops, its segments " +
+                std::to_string(climbs) + " and " + std::to_string(drops));
   }
   ++r.checked;
   const double tol = 1e-6 + res;

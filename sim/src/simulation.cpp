@@ -401,7 +401,9 @@ void Simulation::Impl::update_drops() {
                                std::abs(state.pitch_rad) * kRadToDeg});
     v.peak_fall_speed_m_s = std::max(v.peak_fall_speed_m_s, fall_speed);
     v.achieved_m = d.descent(vehicle.wheels.radius_m);
-    if (state.progress_m >= at + climb_reach) {
+    // Nose down over the edge, the chassis centre (where progress is measured) runs ahead
+    // of the rear wheels: the window ends a wheelbase later than a climb's.
+    if (state.progress_m >= at + climb_reach + vehicle.wheelbase_m()) {
       d.exited = true;
       v.time_s = state.time_s - d.t_enter;
       v.outcome = d.made() ? DropOutcome::kSurvived : DropOutcome::kBypassed;

@@ -49,10 +49,13 @@ TEST_F(Cli, PlanWritesTheDocumentedJson) {
 TEST_F(Cli, CheckVerifiesEveryBuiltinSceneWithBothPlanners) {
   for (const char* scene : {"paper-s1", "paper-s2", "yard", "ramp", "stairs:0.05"}) {
     for (const char* planner : {"grid", "octree"}) {
-      const Output r = run(std::string("plan ") + scene + " --planner " + planner + " --check -q");
-      ASSERT_EQ(r.code, 0) << scene << " " << planner << "\n" << r.out;
-      EXPECT_NE(r.out.find("check    path:"), std::string::npos) << r.out;
-      EXPECT_EQ(r.out.find("VIOLATED"), std::string::npos) << r.out;
+      for (const char* constraints : {"hard", "soft", "soft+hard"}) {
+        const Output r = run(std::string("plan ") + scene + " --planner " + planner +
+                             " --constraints " + constraints + " --check -q");
+        ASSERT_EQ(r.code, 0) << scene << " " << planner << " " << constraints << "\n" << r.out;
+        EXPECT_NE(r.out.find("check    path:"), std::string::npos) << r.out;
+        EXPECT_EQ(r.out.find("VIOLATED"), std::string::npos) << r.out;
+      }
     }
   }
 }

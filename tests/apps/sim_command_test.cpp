@@ -28,6 +28,56 @@ nlohmann::json read_json(const fs::path& p) { return nlohmann::json::parse(slurp
 
 void write_text(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
 
+// A ledge 0.3 m high: ugv-small (0.084 m step) has no way down with hard limits; the
+// paper's soft constraint drops off it, and physics says what came of that.
+constexpr const char* kLedge =
+    "name: ledge\n"
+    "map: {resolution_m: 0.02, size_cells: [300, 100, 60]}\n"
+    "floor: true\n"
+    "primitives:\n"
+    "  - box: {min_m: [0, 0, 0], max_m: [2.5, 2, 0.3]}\n"
+    "start_m: [0.8, 1, 0.3]\n"
+    "goal_m: [5, 1, 0]\n"
+    "vehicle: ugv-small\n";
+
+TEST_F(SimCli, ASoftPlanDropsOffALedgeAndPhysicsJudgesTheDrop) {
+  const fs::path scene = dir_ / "ledge.yaml", plan = dir_ / "plan.json",
+                 report = dir_ / "report.json";
+  write_text(scene, kLedge);
+  EXPECT_EQ(run_cli("plan " + scene.string() + " -q").code, 2);  // hard: no path
+  const auto p = run_cli("plan " + scene.string() + " --constraints soft --json " + plan.string());
+  ASSERT_EQ(p.code, 0) << p.out;
+  EXPECT_NE(p.out.find("soft constraints"), std::string::npos) << p.out;
+  EXPECT_NE(p.out.find("drop     at"), std::string::npos) << p.out;
+  const auto j = read_json(plan);
+  EXPECT_EQ(j["params"]["constraints"], "soft");
+  ASSERT_EQ(j["drops"].size(), 1u);
+  EXPECT_NEAR(j["drops"][0]["height_m"].get<double>(), 0.3, 1e-9);
+  EXPECT_EQ(j["climbs_over_limit"], 0);
+  bool drop_segment = false;
+  for (const auto& s : j["segments"]) drop_segment |= s["kind"] == "drop";
+  EXPECT_TRUE(drop_segment);
+  // Driven from the file, as planned in the run: the same verdict.
+  const auto from_file =
+      run_cli("sim " + scene.string() + " --plan " + plan.string() + " --json " + report.string());
+  EXPECT_EQ(from_file.code, 3) << from_file.out;
+  const auto rep = read_json(report);
+  EXPECT_EQ(rep["outcome"], "tipped");
+  ASSERT_EQ(rep["drops"].size(), 1u);
+  EXPECT_EQ(rep["drops"][0]["outcome"], "tipped");
+  EXPECT_NE(from_file.out.find("drop     at"), std::string::npos) << from_file.out;
+  const auto planned = run_cli("sim " + scene.string() + " --constraints soft -q");
+  EXPECT_EQ(planned.code, 3);
+  EXPECT_NE(planned.out.find("tipped"), std::string::npos) << planned.out;
+}
+
+TEST_F(SimCli, ConstraintsFlagIsCheckedAndNamed) {
+  const auto r = run_cli("plan yard --constraints loose");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("--constraints = 'loose': expected hard|soft|soft+hard"), std::string::npos)
+      << r.out;
+}
+
 TEST_F(SimCli, YardMissionWritesReportTelemetryAndReplay) {
   const fs::path report = dir_ / "report.json", tel = dir_ / "tel.csv", rep = dir_ / "r.jsonl";
   const auto r = run_cli("sim yard --vehicle ugv-small --json " + report.string() +
@@ -69,9 +119,9 @@ TEST_F(SimCli, TwoRunsGiveIdenticalOutputs) {
   nlohmann::json report[2];
   for (int i = 0; i < 2; ++i) {
     const fs::path base = dir_ / std::to_string(i);
-    const auto r = run_cli("sim step:0.05 --vehicle ugv-small --json " + base.string() +
-                           ".json --telemetry " + base.string() + ".csv --replay " +
-                           base.string() + ".jsonl");
+    const auto r =
+        run_cli("sim step:0.05 --vehicle ugv-small --json " + base.string() + ".json --telemetry " +
+                base.string() + ".csv --replay " + base.string() + ".jsonl");
     ASSERT_EQ(r.code, 0) << r.out;
     tel[i] = slurp(base.string() + ".csv");
     rep[i] = slurp(base.string() + ".jsonl");

@@ -41,15 +41,27 @@ TEST(Check, EveryBuiltinSceneAndBothPlannersPass) {
     EXPECT_GT(tree.checked, 1u);
     const auto vehicle = vehicles::resolve_vehicle(w.vehicle);
     for (auto kind : {PlannerKind::kGrid, PlannerKind::kOctree}) {
-      PlannerParams p;
-      p.planner = kind;
-      const auto r = plan(map, *w.start_m, *w.goal_m, vehicle.limits, p);
-      // The default step (0.1 m) is above ugv-small's limit: a calibration case, no path.
-      if (w.name.rfind("step", 0) == 0) continue;
-      ASSERT_EQ(r.status, PlanStatus::kOk) << w.name << " " << to_string(kind);
-      const CheckReport c = check_plan(map, r, vehicle.limits);
-      EXPECT_TRUE(c.ok()) << w.name << " " << to_string(kind) << "\n" << joined(c);
-      EXPECT_GE(c.checked, r.path.points.size());
+      for (auto constraints : {Constraints::kHard, Constraints::kSoft, Constraints::kSoftHard}) {
+        // The default step (0.1 m) is above ugv-small's limit: a calibration case with no
+        // path but with soft constraints (which climb it). Soft+hard nodes float at any
+        // height, so the grid proves that by searching the whole air (17 s): left out.
+        const bool step = w.name.rfind("step", 0) == 0;
+        if (step && constraints == Constraints::kSoftHard) continue;
+        PlannerParams p;
+        p.planner = kind;
+        p.constraints = constraints;
+        const auto r = plan(map, *w.start_m, *w.goal_m, vehicle.limits, p);
+        const std::string what =
+            w.name + " " + std::string(to_string(kind)) + " " + std::string(to_string(constraints));
+        if (step && constraints == Constraints::kHard) {
+          EXPECT_EQ(r.status, PlanStatus::kNoPath) << what;
+          continue;
+        }
+        ASSERT_EQ(r.status, PlanStatus::kOk) << what;
+        const CheckReport c = check_plan(map, r, vehicle.limits);
+        EXPECT_TRUE(c.ok()) << what << "\n" << joined(c);
+        EXPECT_GE(c.checked, r.path.points.size());
+      }
     }
   }
 }
@@ -73,6 +85,41 @@ TEST(Check, CatchesAPathThroughAWallAndAPointInTheAir) {
   air.path.points[1].z() += 2.0;
   const CheckReport c2 = check_plan(map, air, limits);
   EXPECT_NE(joined(c2).find("not on a surface"), std::string::npos) << joined(c2);
+}
+
+TEST(Check, HoldsASoftPlanToTheGroundAndItsLabels) {
+  // A 3 m wall across the map; the vehicle steps 1 m, so the soft route climbs beyond it.
+  const worlds::World w = testing::box_world({24, 6, 8}, {{10, 0, 12, 6, 3}});
+  const auto map = PlanningMap::build(w);
+  auto limits = vehicles::builtin_vehicle("paper-robot").limits;
+  limits.max_step_m = 1.0;
+  PlannerParams p;
+  p.constraints = Constraints::kSoft;
+  p.alpha = 0.0;
+  const auto r = plan(map, {2.5, 2.5, 0}, {21.5, 2.5, 0}, limits, p);
+  ASSERT_EQ(r.status, PlanStatus::kOk);
+  ASSERT_EQ(r.path.climbs_over_limit(), 1u);
+  ASSERT_EQ(r.path.drops.size(), 1u);
+  EXPECT_TRUE(check_plan(map, r, limits).ok()) << joined(check_plan(map, r, limits));
+  // The same path claimed by hard limits breaks them.
+  PlanResult hard = r;
+  hard.constraints = Constraints::kHard;
+  EXPECT_NE(joined(check_plan(map, hard, limits)).find("exceeds the step limit"),
+            std::string::npos);
+  // A climb above the limit that does not say so, and a drop listed as a descent.
+  PlanResult hidden = r;
+  hidden.path.climbs[0].exceeds_limit = false;
+  EXPECT_NE(joined(check_plan(map, hidden, limits)).find("limit flag"), std::string::npos);
+  PlanResult descent = r;
+  for (PathSegment& seg : descent.path.segments) {
+    if (seg.kind == SegmentKind::kDrop) seg.kind = SegmentKind::kDescent;
+  }
+  EXPECT_NE(joined(check_plan(map, descent, limits)).find("not a descent within the step"),
+            std::string::npos);
+  // A point in the air is still off the ground.
+  PlanResult air = r;
+  air.path.points[1].z() += 2.0;
+  EXPECT_NE(joined(check_plan(map, air, limits)).find("not on a surface"), std::string::npos);
 }
 
 TEST(Check, CatchesAnOctreeThatDoesNotMatchTheMap) {

@@ -6,6 +6,7 @@
 #include <map>
 #include <memory>
 #include <queue>
+#include <set>
 
 #include "groundstar/planner/graphs.hpp"
 #include "groundstar/planner/octree.hpp"
@@ -251,6 +252,152 @@ TEST(OctreeGraph, MeasuredEdgeLengthsHoldBothWaysAndABlockedEdgeIsGone) {
     if (blocked == 12) break;
   }
   EXPECT_GE(blocked, 10);
+}
+
+// Soft constraints: every free cell with a surface below is a node, any free neighbour a
+// move. A* with the accumulated (true-cost) penalty equals Dijkstra on that graph.
+TEST(AStar, SoftGridCostEqualsDijkstra) {
+  int found = 0;
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    const Case c = make_case(seed);
+    CellIndex a, b;
+    if (!pick_endpoints(c, seed, a, b)) continue;
+    const double alpha = double(seed % 3);
+    GridGraph ref(c.map.surfaces, CellLimits::unlimited());
+    ref.support(a);
+    const double d = dijkstra(ref, ref.id(a), ref.id(b), alpha);
+    ASSERT_TRUE(std::isfinite(d)) << "seed " << seed << ": a floor joins every free cell";
+    for (Heuristic h : {Heuristic::kEuclidean, Heuristic::kOctile}) {
+      GridGraph graph(c.map.surfaces, CellLimits::unlimited());
+      graph.support(a);
+      SearchParams p;
+      p.alpha = alpha;
+      p.heuristic = h;
+      p.penalty = PenaltyMode::kAccumulated;
+      const auto r = astar(graph, graph.id(a), graph.id(b), p);
+      ASSERT_EQ(r.status, SearchStatus::kFound) << "seed " << seed;
+      EXPECT_NEAR(r.cost, d, 1e-4 * d) << "seed " << seed << " " << to_string(h);
+      ++found;
+    }
+  }
+  EXPECT_GT(found, 40);
+}
+
+TEST(AStar, SoftOctreeCostEqualsDijkstraOnTheLeafGraph) {
+  int found = 0;
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    const Case c = make_case(seed);
+    CellIndex a, b;
+    if (!pick_endpoints(c, seed, a, b)) continue;
+    const Octree& tree = c.map.octree;
+    if (tree.locate(a).slot == tree.locate(b).slot) continue;
+    const auto graph_of = [&] {
+      return OctreeGraph(tree, c.map.surfaces, CellLimits::unlimited(), 1.0,
+                         NeighborMode::kComplete, Constraints::kSoft);
+    };
+    OctreeGraph ref = graph_of(), graph = graph_of();
+    const auto ra = ref.add(tree.locate(a), &a), rb = ref.add(tree.locate(b), &b);
+    const auto ga = graph.add(tree.locate(a), &a), gb = graph.add(tree.locate(b), &b);
+    ASSERT_TRUE(ra && rb && ga && gb) << "seed " << seed;
+    const double d = dijkstra(ref, *ra, *rb, 1.0);
+    ASSERT_TRUE(std::isfinite(d)) << "seed " << seed;
+    const auto r = astar(graph, *ga, *gb, accumulated_penalty());
+    ASSERT_EQ(r.status, SearchStatus::kFound);
+    EXPECT_NEAR(r.cost, d, 1e-4 * d) << "seed " << seed;
+    ++found;
+  }
+  EXPECT_GT(found, 15);
+}
+
+// Brute force over the columns: the nearest surface below cell (x, y, z), or -1.
+std::int32_t level_below(const SurfaceIndex& s, std::int32_t x, std::int32_t y, std::int32_t z) {
+  for (std::int32_t k = z - 1; k >= 0; --k) {
+    if (s.occupied(x, y, k)) return k + 1;
+  }
+  return s.has_floor() ? 0 : -1;
+}
+
+TEST(SoftGraphs, NodesAndPenaltiesAreThePapersOnBothGraphs) {
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    const Case c = make_case(seed);
+    const SurfaceIndex& s = c.map.surfaces;
+    GridGraph grid(s, CellLimits::unlimited());
+    for (std::int32_t z = 0; z < s.nz(); ++z) {
+      for (std::int32_t y = 0; y < s.ny(); ++y) {
+        for (std::int32_t x = 0; x < s.nx(); ++x) {
+          const Support sup = grid.support({x, y, z});
+          EXPECT_EQ(sup.valid, !s.occupied(x, y, z) && level_below(s, x, y, z) >= 0);
+          if (!sup.valid) continue;
+          // r: the cell centre's height above the nearest surface below it.
+          EXPECT_FLOAT_EQ(grid.penalty_r(grid.id({x, y, z})),
+                          float(z) + 0.5f - float(level_below(s, x, y, z)));
+        }
+      }
+    }
+    // Every free leaf is a node, its point is its centre and r is the centre's height above
+    // the highest surface under the (up to four) columns that meet there.
+    OctreeGraph graph(c.map.octree, s, CellLimits::unlimited(), 1.0, NeighborMode::kComplete,
+                      Constraints::kSoft);
+    int leaves = 0;
+    c.map.octree.for_each_leaf([&](const OctreeLeaf& leaf) {
+      const OctreeKey& k = leaf.key;
+      if (leaf.occupied) {
+        EXPECT_FALSE(graph.add(leaf));
+        return;
+      }
+      const auto id = graph.add(leaf);
+      ASSERT_TRUE(id) << "a free leaf on a floor is a node";
+      const float h = 0.5f * float(k.size());
+      EXPECT_EQ(graph.point(*id), Eigen::Vector3f(float(k.x) + h, float(k.y) + h, float(k.z) + h));
+      std::int32_t level = -1;
+      const std::int32_t lo = k.size() > 1 ? -1 : 0;
+      for (std::int32_t dy = lo; dy <= 0; ++dy) {
+        for (std::int32_t dx = lo; dx <= 0; ++dx) {
+          const std::int32_t x = k.x + k.size() / 2 + dx, y = k.y + k.size() / 2 + dy;
+          if (x < s.nx() && y < s.ny()) level = std::max(level, level_below(s, x, y, k.z));
+        }
+      }
+      EXPECT_FLOAT_EQ(graph.penalty_r(*id), float(k.z) + h - float(level));
+      ++leaves;
+    });
+    EXPECT_GT(leaves, 10);
+  }
+}
+
+// Soft octree neighbours are every free leaf that meets the leaf's one-cell shell.
+TEST(SoftGraphs, OctreeNeighboursAreEveryFreeLeafTouching) {
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const Case c = make_case(seed);
+    const Octree& tree = c.map.octree;
+    OctreeGraph graph(tree, c.map.surfaces, CellLimits::unlimited(), 1.0, NeighborMode::kComplete,
+                      Constraints::kSoft);
+    std::vector<OctreeLeaf> free_leaves;
+    tree.for_each_leaf([&](const OctreeLeaf& l) {
+      if (!l.occupied) free_leaves.push_back(l);
+    });
+    const auto touches = [](const OctreeKey& a, const OctreeKey& b) {
+      const auto overlap = [](std::int32_t a0, std::int32_t as, std::int32_t b0, std::int32_t bs) {
+        return a0 - 1 < b0 + bs && b0 < a0 + as + 1;
+      };
+      return overlap(a.x, a.size(), b.x, b.size()) && overlap(a.y, a.size(), b.y, b.size()) &&
+             overlap(a.z, a.size(), b.z, b.size());
+    };
+    for (std::size_t i = 0; i < free_leaves.size(); i += 7) {
+      const auto u = graph.add(free_leaves[i]);
+      ASSERT_TRUE(u);
+      std::set<std::pair<std::int32_t, std::int32_t>> got, want;
+      graph.for_each_neighbor(*u, [&](OctreeGraph::NodeId v, float) {
+        got.insert(
+            {graph.key(v).x * 4096 + graph.key(v).y, graph.key(v).z * 64 + graph.key(v).level});
+      });
+      for (const OctreeLeaf& l : free_leaves) {
+        if (l.slot != free_leaves[i].slot && touches(free_leaves[i].key, l.key)) {
+          want.insert({l.key.x * 4096 + l.key.y, l.key.z * 64 + l.key.level});
+        }
+      }
+      EXPECT_EQ(got, want) << "seed " << seed << " leaf " << i;
+    }
+  }
 }
 
 TEST(AStar, ExpansionLimitStopsTheSearch) {

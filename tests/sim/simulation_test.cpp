@@ -226,6 +226,44 @@ TEST(Simulation, AStepTallerThanTheWheelsIsAFailedClimb) {
   EXPECT_LT(r.climbs[0].achieved_height_m, 0.15);
 }
 
+// A ledge `height_m` high from x = 0 to 4 m, the floor beyond; the path runs off its edge
+// and plans the fall as a drop, as a soft plan does.
+MissionReport drive_off_a_ledge(double height_m) {
+  worlds::World w = flat_world();
+  w.add_box(Vec3(2, 3, height_m / 2), Vec3(4, 6, height_m), 0.0, "ledge");
+  MissionPath path = straight({2, 3, height_m}, {4, 3, height_m});
+  const MissionPath below = straight({4, 3, 0}, {9, 3, 0});
+  path.points.insert(path.points.end(), below.points.begin(), below.points.end());
+  path.drops.push_back({2.0, height_m});
+  return run_mission(w, vehicles::builtin_vehicle("ugv-small"), path);
+}
+
+TEST(Simulation, DropsAreJudged) {
+  // ugv-small (0.084 m step limit, 0.15 m wheels) rolls off 0.14 m and drives on; off 0.3 m
+  // it high-centres on the edge nose down and tips over.
+  const MissionReport low = drive_off_a_ledge(0.14);
+  EXPECT_EQ(low.outcome, MissionOutcome::kReached) << low.reason;
+  ASSERT_EQ(low.drops.size(), 1u);
+  EXPECT_EQ(low.drops[0].outcome, DropOutcome::kSurvived);
+  EXPECT_NEAR(low.drops[0].achieved_m, 0.14, 0.01);
+  EXPECT_GT(low.drops[0].max_tilt_deg, 5.0);
+  EXPECT_GT(low.drops[0].peak_fall_speed_m_s, 0.1);
+  const MissionReport high = drive_off_a_ledge(0.3);
+  EXPECT_EQ(high.outcome, MissionOutcome::kTipped) << high.reason;
+  ASSERT_EQ(high.drops.size(), 1u);
+  EXPECT_EQ(high.drops[0].outcome, DropOutcome::kTipped);
+  EXPECT_GT(high.drops[0].max_tilt_deg, 60.0);
+}
+
+TEST(Simulation, ADropDrivenAroundIsBypassed) {
+  MissionPath path = straight({2, 3, 0}, {8, 3, 0});
+  path.drops.push_back({3.0, 0.2});
+  const MissionReport r = run_mission(flat_world(), vehicles::builtin_vehicle("ugv-small"), path);
+  EXPECT_EQ(r.outcome, MissionOutcome::kReached);
+  ASSERT_EQ(r.drops.size(), 1u);
+  EXPECT_EQ(r.drops[0].outcome, DropOutcome::kBypassed);
+}
+
 TEST(Simulation, APlanThroughAWallEndsStuckOrOffPathNeverACrash) {
   const auto vehicle = vehicles::builtin_vehicle("ugv-small");
   worlds::World w = flat_world();

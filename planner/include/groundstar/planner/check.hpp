@@ -26,7 +26,11 @@ CheckReport check_octree(const Octree& tree, const worlds::ColumnOccupancy& colu
 /// on (free, supported, within the slope and clearance limits, no wall in its footprint);
 /// consecutive points are joined by a drivable straight line (the surface walk from one
 /// reaches the other's level, with no step above the limit); vertical segments are within a
-/// step; the path starts and ends at the resolved endpoints.
+/// step; every vertical segment is labelled by its height (a climb above the step limit
+/// exceeds it, a descent beyond it is a drop) and listed; the path starts and ends at the
+/// resolved endpoints. A soft plan (Constraints::kSoft) is held to the ground only: its
+/// points rest on surfaces (any slope, clearance or width) and its climbs and drops may
+/// exceed the step, labelled.
 CheckReport check_plan(const PlanningMap& map, const PlanResult& result,
                        const vehicles::PlannerLimits& limits);
 
