@@ -102,6 +102,7 @@ nlohmann::json plan_to_json(const Mission& m, const planner::PlanResult& r) {
         {{"at_m", d.at_m}, {"from", point(d.from)}, {"to", point(d.to)}, {"height_m", d.height_m}});
   }
   j["drops"] = drops;
+  j["face_lead_m"] = r.path.face_lead_m;
   j["max_step_m"] = r.path.max_step_m;
   j["limit_violations"] = r.path.limit_violations;
   j["fell_back_to_grid"] = r.fell_back_to_grid;
@@ -213,6 +214,15 @@ PlanFile read_plan_json(const std::string& file) {
         throw InputError(os.str());
       }
       plan.path.climbs.push_back(climb);
+    }
+  }
+  if (j.contains("face_lead_m")) {
+    plan.path.face_lead_m = read_number(j, "face_lead_m", file);
+    if (!(plan.path.face_lead_m >= 0.0 && plan.path.face_lead_m <= length)) {
+      std::ostringstream os;
+      os << file << ".face_lead_m = " << plan.path.face_lead_m << ": must be in [0, " << length
+         << "] m (the path's length)";
+      throw InputError(os.str());
     }
   }
   if (j.contains("drops")) {

@@ -37,12 +37,17 @@ struct SweepCaseInputs {
   std::string vehicle;                // as written; empty: the scene's vehicle
   std::string vehicle_path;           // the built-in name or the resolved file path
   std::optional<planner::PlannerKind> planner;
+  std::optional<planner::Constraints> constraints;
+  std::optional<planner::PenaltyMode> penalty;
   std::optional<double> alpha;
   std::optional<double> max_step_m;      // overrides the vehicle's limit
   std::optional<double> max_step_scale;  // multiplies the vehicle's limit (exclusive with it)
   std::optional<planner::Heuristic> heuristic;
   std::optional<planner::NeighborMode> neighbors;
   bool sim = true;  // plan and simulate; false: plan only
+  /// Measure the vehicle's physical step limit (groundstar calibrate, steps only; once per
+  /// vehicle) and count the planned climbs above it.
+  bool calibrate = false;
 };
 
 struct SweepCase {
@@ -58,6 +63,7 @@ struct SweepSpec {
   std::string file;
   std::string name;
   bool sim = true;
+  bool calibrate = false;
   std::vector<SweepCase> cases;
 };
 

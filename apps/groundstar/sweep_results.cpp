@@ -128,6 +128,18 @@ const CsvColumn kColumns[] = {
     GS_MISSION(cross_track_rms_m),
     GS_MISSION(reason),
     {"error", [](const CollectedCase& c) { return member(c.record, "error"); }},
+    // Added with the constraint modes; at the end, so the columns before keep their places.
+    GS_SETTING(constraints),
+    GS_SETTING(penalty),
+    GS_SETTING(physical_max_step_m),
+    GS_PLAN(climbs_over_limit),
+    GS_PLAN(climbs_over_physical),
+    GS_PLAN(drops),
+    GS_PLAN(max_drop_m),
+    GS_MISSION(drops_survived),
+    GS_MISSION(drops_tipped),
+    GS_MISSION(drops_fell),
+    GS_MISSION(drops_failed),
 };
 
 #undef GS_PLAN
@@ -141,16 +153,20 @@ std::string cell(const std::optional<double>& v, const char* format) {
   return buf;
 }
 
-// Summary groups sort by number; a missing value ("-") last.
-// With max_step_scale the vehicles' limits differ, so cases group by the factor instead.
+// Summary groups: per constraint mode and vehicle when a sweep has several, then by number;
+// a missing value ("-") last. With max_step_scale the vehicles' limits differ, so cases
+// group by the factor instead.
 struct GroupKey {
+  std::string constraints, vehicle;  // empty when the sweep does not vary them
   std::optional<double> alpha, max_step_m, max_step_scale;
   bool operator<(const GroupKey& o) const {
     const auto rank = [](const std::optional<double>& v) {
       return std::make_pair(v ? 0 : 1, v.value_or(0.0));
     };
-    return std::make_tuple(rank(alpha), rank(max_step_scale), rank(max_step_m)) <
-           std::make_tuple(rank(o.alpha), rank(o.max_step_scale), rank(o.max_step_m));
+    return std::make_tuple(constraints, vehicle, rank(alpha), rank(max_step_scale),
+                           rank(max_step_m)) <
+           std::make_tuple(o.constraints, o.vehicle, rank(o.alpha), rank(o.max_step_scale),
+                           rank(o.max_step_m));
   }
   std::string step_text() const {
     if (!max_step_scale) return cell(max_step_m, "%g");
@@ -161,10 +177,14 @@ struct GroupKey {
 };
 
 struct Group {
-  std::size_t cases = 0, success = 0, errors = 0, paths = 0, reached = 0;
+  std::size_t cases = 0, success = 0, errors = 0, paths = 0, reached = 0, missions = 0;
   std::size_t failed_climbs = 0, climbs = 0;
-  double path_sum = 0.0, time_sum = 0.0;
+  std::size_t over_physical = 0, over_known = 0;  // routes with a climb above it; known for
+  std::size_t drops = 0, drops_bad = 0;           // planned drops; tipped, fell or failed
+  double path_sum = 0.0, time_sum = 0.0, expanded_sum = 0.0;
 };
+
+std::string text_of(const Json& j) { return j.is_string() ? j.get<std::string>() : "-"; }
 
 }  // namespace
 
@@ -273,7 +293,7 @@ void write_results(const fs::path& dir, const std::vector<CollectedCase>& cases)
   static constexpr const char* kTiming[] = {
       "threads", "map_reused", "voxelize_ms", "octree_ms", "footprint_reused", "footprint_ms",
       "build_ms", "search_ms", "total_ms", "drape_ms", "effective_track_reused", "sim_wall_s",
-      "real_time_factor", "case_wall_s", "peak_rss_bytes"};
+      "real_time_factor", "case_wall_s", "peak_rss_bytes", "calibration_reused"};
   // clang-format on
   std::string timing = "index,id";
   for (const char* key : kTiming) timing.append(",").append(key);
@@ -333,12 +353,21 @@ std::vector<std::size_t> worst_cases(const std::vector<CollectedCase>& cases, st
 }
 
 void print_summary_table(const std::vector<CollectedCase>& cases) {
+  // Constraint modes and vehicles get columns of their own when the sweep has several.
+  std::set<std::string> modes, vehicles;
+  for (const CollectedCase& c : cases) {
+    modes.insert(text_of(effective(c.record, "constraints")));
+    vehicles.insert(text_of(effective(c.record, "vehicle")));
+  }
+  const bool by_mode = modes.size() > 1, by_vehicle = vehicles.size() > 1;
   std::map<GroupKey, Group> groups;
-  bool any_sim = false;
+  bool any_sim = false, any_physical = false, any_drops = false;
   for (const CollectedCase& c : cases) {
     const Json& r = c.record;
     const std::optional<double> scale = opt_number(member(member(r, "inputs"), "max_step_scale"));
-    const GroupKey key{opt_number(effective(r, "alpha")),
+    const GroupKey key{by_mode ? text_of(effective(r, "constraints")) : "",
+                       by_vehicle ? text_of(effective(r, "vehicle")) : "",
+                       opt_number(effective(r, "alpha")),
                        scale ? std::nullopt : opt_number(effective(r, "max_step_m")), scale};
     Group& g = groups[key];
     ++g.cases;
@@ -348,10 +377,18 @@ void print_summary_table(const std::vector<CollectedCase>& cases) {
     if (member(r, "status") == "ok") {
       ++g.paths;
       g.path_sum += number_or(member(plan, "path_length_m"), 0.0);
+      g.expanded_sum += number_or(member(plan, "expanded"), 0.0);
+      if (const auto over = opt_number(member(plan, "climbs_over_physical"))) {
+        any_physical = true;
+        ++g.over_known;
+        g.over_physical += *over > 0;
+      }
+      g.drops += std::size_t(number_or(member(plan, "drops"), 0.0));
     }
     const Json& mission = member(r, "mission");
     if (mission.is_object()) {
       any_sim = true;
+      ++g.missions;
       if (member(mission, "outcome") == "reached") {
         ++g.reached;
         g.time_sum += number_or(member(mission, "sim_time_s"), 0.0);
@@ -360,26 +397,62 @@ void print_summary_table(const std::vector<CollectedCase>& cases) {
         ++g.climbs;
         if (member(climb, "outcome") == "failed") ++g.failed_climbs;
       }
+      for (const auto& drop : member(mission, "drops")) {
+        const Json& o = member(drop, "outcome");
+        g.drops_bad += o == "tipped" || o == "fell" || o == "failed";
+      }
     }
+    any_drops = any_drops || g.drops > 0;
   }
-  std::printf("%8s %11s %6s %8s %12s %13s %14s %7s\n", "alpha", "max_step_m", "cases", "success",
-              "mean path m", "mean time s", "failed climbs", "errors");
+  std::printf("%s%s%8s %11s %6s %8s %12s %13s %14s", by_mode ? "constraints " : "",
+              by_vehicle ? "vehicle     " : "", "alpha", "max_step_m", "cases", "success",
+              "mean path m", "mean time s", "failed climbs");
+  if (any_physical) std::printf(" %12s", "over phys.");
+  if (any_drops) std::printf(" %13s", "drops failed");
+  std::printf(" %13s %7s\n", "mean expanded", "errors");
   for (const auto& [key, g] : groups) {
     const double rate = g.cases ? 100.0 * double(g.success) / double(g.cases) : 0.0;
-    const std::optional<double> path =
-        g.paths ? std::optional<double>(g.path_sum / double(g.paths)) : std::nullopt;
-    const std::optional<double> time =
-        g.reached ? std::optional<double>(g.time_sum / double(g.reached)) : std::nullopt;
+    // The mean of n values summing to `sum`, or "-" (no optional: GCC 12 warns on it here).
+    const auto mean = [](double sum, std::size_t n, const char* format) {
+      if (n == 0) return std::string("-");
+      char buf[64];
+      std::snprintf(buf, sizeof buf, format, sum / double(n));
+      return std::string(buf);
+    };
+    const std::string path = mean(g.path_sum, g.paths, "%.2f");
+    const std::string time = mean(g.time_sum, g.reached, "%.1f");
+    const std::string expanded = mean(g.expanded_sum, g.paths, "%.0f");
     const std::string failed =
         any_sim ? std::to_string(g.failed_climbs) + " of " + std::to_string(g.climbs) : "-";
-    std::printf("%8s %11s %6zu %7.1f%% %12s %13s %14s %7zu\n", cell(key.alpha, "%g").c_str(),
-                key.step_text().c_str(), g.cases, rate, cell(path, "%.2f").c_str(),
-                cell(time, "%.1f").c_str(), failed.c_str(), g.errors);
+    if (by_mode) std::printf("%-11s ", key.constraints.c_str());
+    if (by_vehicle) std::printf("%-11s ", key.vehicle.c_str());
+    std::printf("%8s %11s %6zu %7.1f%% %12s %13s %14s", cell(key.alpha, "%g").c_str(),
+                key.step_text().c_str(), g.cases, rate, path.c_str(), time.c_str(), failed.c_str());
+    if (any_physical) {
+      std::printf(
+          " %12s",
+          (std::to_string(g.over_physical) + " of " + std::to_string(g.over_known)).c_str());
+    }
+    if (any_drops) {
+      std::printf(" %13s",
+                  (std::to_string(g.drops_bad) + " of " + std::to_string(g.drops)).c_str());
+    }
+    std::printf(" %13s %7zu\n", expanded.c_str(), g.errors);
   }
   std::printf(
       "         success: a path%s; mean path over cases with a path, mean time over missions "
       "that reached the goal\n",
       any_sim ? " and the goal reached" : "");
+  if (any_physical) {
+    std::printf(
+        "         over phys.: routes with a planned climb above the vehicle's calibrated "
+        "physical step, of the routes\n");
+  }
+  if (any_drops) {
+    std::printf(
+        "         drops failed: planned drops (falls beyond the step limit) the mission tipped, "
+        "fell or ended on, of those planned\n");
+  }
   if (std::any_of(groups.begin(), groups.end(),
                   [](const auto& g) { return g.first.max_step_scale.has_value(); })) {
     std::printf("         max_step_m xF: F times each vehicle's own limit\n");

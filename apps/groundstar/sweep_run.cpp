@@ -19,6 +19,7 @@
 #include "groundstar/common/resources.hpp"
 #include "groundstar/render/scene.hpp"
 #include "groundstar/render/video.hpp"
+#include "groundstar/sim/calibration.hpp"
 #include "groundstar/sim/simulation.hpp"
 #include "mission.hpp"
 #include "output.hpp"
@@ -92,10 +93,16 @@ class SharedCache {
 
 struct SharedWork {
   explicit SharedWork(std::size_t workers)
-      : maps(workers), footprints(workers), steering(std::max<std::size_t>(workers, 8)) {}
+      : maps(workers),
+        footprints(workers),
+        bodies(workers),
+        steering(std::max<std::size_t>(workers, 8)),
+        physical(std::max<std::size_t>(workers, 8)) {}
   SharedCache<planner::PlanningMap> maps;
   SharedCache<planner::FootprintMask> footprints;  // null values: vehicles planned as points
+  SharedCache<planner::PlanningMap> bodies;        // soft constraints: a vehicle's body space
   SharedCache<double> steering;  // a vehicle's effective track (measured once, not per case)
+  SharedCache<double> physical;  // a vehicle's calibrated physical step limit (once)
 };
 
 // Exact text of a double, for cache keys.
@@ -146,6 +153,8 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
     args.scene = in.scene_path;
     args.vehicle = in.vehicle_path;
     if (in.planner) args.planner = std::string(planner::to_string(*in.planner));
+    if (in.constraints) args.constraints = std::string(planner::to_string(*in.constraints));
+    if (in.penalty) args.penalty = std::string(planner::to_string(*in.penalty));
     if (in.heuristic) args.heuristic = std::string(planner::to_string(*in.heuristic));
     if (in.neighbors) args.neighbors = std::string(planner::to_string(*in.neighbors));
     args.alpha = in.alpha;
@@ -162,9 +171,29 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
     if (in.max_step_m) mission.vehicle.limits.max_step_m = *in.max_step_m;
     if (in.max_step_scale) mission.vehicle.limits.max_step_m *= *in.max_step_scale;
     const planner::PlannerParams& p = mission.params;
+    // The vehicle's physical step limit: the tallest step the simulated vehicle climbs at
+    // its slowest calibration speed (steps only; its limits do not change it).
+    std::optional<double> physical_step_m;
+    if (in.calibrate) {
+      stage = "calibrate";
+      const auto measure = [&] {
+        sim::CalibrationOptions co;
+        co.ramps = false;
+        co.sim = sim::parse_sim_params(mission.world.sim_yaml, mission.world.source);
+        return std::make_shared<const double>(sim::calibrate(mission.vehicle, co).max_step_m);
+      };
+      bool reused = false;
+      physical_step_m = ctx.shared ? *ctx.shared->physical.get(mission.vehicle.source + '\n' +
+                                                                   mission.vehicle.name + '\n' +
+                                                                   mission.world.sim_yaml,
+                                                               measure, reused)
+                                   : *measure();
+      timing["calibration_reused"] = reused;
+    }
     record["settings"] = {
         {"vehicle", mission.vehicle.name},
         {"planner", std::string(planner::to_string(p.planner))},
+        {"constraints", std::string(planner::to_string(p.constraints))},
         {"alpha", p.alpha},
         {"max_step_m", mission.vehicle.limits.max_step_m},
         {"heuristic", std::string(planner::to_string(p.heuristic))},
@@ -172,6 +201,7 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
         {"penalty", std::string(planner::to_string(p.penalty))},
         {"heuristic_weight", p.heuristic_weight},
     };
+    if (physical_step_m) record["settings"]["physical_max_step_m"] = *physical_step_m;
     timing["load_s"] = seconds_since(t0);
 
     stage = "plan";
@@ -192,22 +222,48 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
           ctx.shared ? ctx.shared->maps.get(map_key, build_map, map_reused) : build_map();
       const planner::PlanningMap& map = *shared_map;
       const Clock::time_point tf = Clock::now();
+      const bool soft = mission.params.constraints == planner::Constraints::kSoft;
+      // Hard limits and soft+hard plan with the walls (faces above the step) dilated by the
+      // footprint; soft constraints on the body space (every obstacle grown by it).
       const auto build_footprint = [&]() -> std::shared_ptr<const planner::FootprintMask> {
         auto f = planner::make_footprint(map, limits, ctx.threads);
         if (!f) return nullptr;
         return std::make_shared<const planner::FootprintMask>(std::move(*f));
       };
-      const std::shared_ptr<const planner::FootprintMask> footprint =
-          ctx.shared ? ctx.shared->footprints.get(map_key + '\n' + key_of(limits.max_step_m) +
-                                                      '\n' + key_of(limits.footprint_radius_m),
-                                                  build_footprint, footprint_reused)
-                     : build_footprint();
+      const auto build_body = [&]() -> std::shared_ptr<const planner::PlanningMap> {
+        auto b = planner::body_space(map, limits, ctx.threads);
+        if (!b) return nullptr;
+        return std::make_shared<const planner::PlanningMap>(std::move(*b));
+      };
+      std::shared_ptr<const planner::FootprintMask> footprint;
+      std::shared_ptr<const planner::PlanningMap> body;
+      if (soft) {
+        const std::string key = map_key + "\nbody\n" + key_of(limits.footprint_radius_m);
+        body =
+            ctx.shared ? ctx.shared->bodies.get(key, build_body, footprint_reused) : build_body();
+      } else {
+        const std::string key =
+            map_key + '\n' + key_of(limits.max_step_m) + '\n' + key_of(limits.footprint_radius_m);
+        footprint = ctx.shared ? ctx.shared->footprints.get(key, build_footprint, footprint_reused)
+                               : build_footprint();
+      }
       const double footprint_ms = footprint_reused ? 0.0 : 1e3 * seconds_since(tf);
-      const planner::PlanResult r = planner::plan(map, mission.start_m, mission.goal_m, limits,
-                                                  mission.params, footprint.get());
+      const planner::PlanResult r =
+          planner::plan(body ? *body : map, mission.start_m, mission.goal_m, limits, mission.params,
+                        footprint.get());
       const bool ok = r.status == planner::PlanStatus::kOk;
-      Json heights = Json::array();
+      Json heights = Json::array(), drop_heights = Json::array();
       for (const auto& climb : r.path.climbs) heights.push_back(climb.height_m);
+      double max_drop_m = 0.0;
+      for (const auto& drop : r.path.drops) {
+        drop_heights.push_back(drop.height_m);
+        max_drop_m = std::max(max_drop_m, drop.height_m);
+      }
+      // Planned climbs the vehicle physically cannot make (a planned height is whole cells).
+      std::size_t over_physical = 0;
+      if (physical_step_m) {
+        for (const auto& climb : r.path.climbs) over_physical += climb.height_m > *physical_step_m;
+      }
       // The draped path, to 0.1 mm, for the sweep's elevation profiles and replays.
       Json points = Json::array();
       for (const Vec3& q : r.path.points) {
@@ -223,6 +279,11 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
           {"climbs", ok ? Json(r.path.climbs.size()) : Json()},
           {"max_climb_m", ok ? Json(r.path.max_step_m) : Json()},
           {"climb_heights_m", ok ? heights : Json()},
+          {"climbs_over_limit", ok ? Json(r.path.climbs_over_limit()) : Json()},
+          {"climbs_over_physical", ok && physical_step_m ? Json(over_physical) : Json()},
+          {"drops", ok ? Json(r.path.drops.size()) : Json()},
+          {"drop_heights_m", ok ? drop_heights : Json()},
+          {"max_drop_m", ok ? Json(max_drop_m) : Json()},
           {"cost", ok ? Json(r.cost) : Json()},
           {"expanded", r.stats.expanded},
           {"generated", r.stats.generated},
@@ -289,6 +350,14 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
       m["climbs_failed"] = counts[static_cast<int>(sim::ClimbOutcome::kFailed)];
       m["climbs_bypassed"] = counts[static_cast<int>(sim::ClimbOutcome::kBypassed)];
       m["climbs_not_reached"] = counts[static_cast<int>(sim::ClimbOutcome::kNotReached)];
+      std::size_t drops[6] = {0, 0, 0, 0, 0, 0};
+      for (const auto& v : report.drops) ++drops[static_cast<int>(v.outcome)];
+      for (const sim::DropOutcome o :
+           {sim::DropOutcome::kSurvived, sim::DropOutcome::kTipped, sim::DropOutcome::kFell,
+            sim::DropOutcome::kFailed, sim::DropOutcome::kBypassed,
+            sim::DropOutcome::kNotReached}) {
+        m["drops_" + std::string(sim::to_string(o))] = drops[static_cast<int>(o)];
+      }
       record["mission"] = m;
       timing["sim_wall_s"] = report.wall_time_s;
       timing["real_time_factor"] =

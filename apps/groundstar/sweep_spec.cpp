@@ -128,6 +128,7 @@ struct SceneEntry {
   std::string written, path;
   std::optional<std::array<double, 3>> start_m, goal_m;
   bool seeded = false;
+  std::vector<std::string> vehicles;  // only these of the sweep's vehicles; empty: all
 };
 
 std::optional<std::array<double, 3>> entry_point(const YAML::Node& entry, const Context& ctx,
@@ -136,8 +137,8 @@ std::optional<std::array<double, 3>> entry_point(const YAML::Node& entry, const 
   return yaml::get_vec3(entry, ctx, key);
 }
 
-// A scene entry: a name or path, or a mapping {scene, start_m, goal_m} (a mesh file has
-// no endpoints of its own).
+// A scene entry: a name or path, or a mapping {scene, start_m, goal_m, vehicles} (a mesh file
+// has no endpoints of its own; `vehicles` names which of the sweep's vehicles drive it).
 std::vector<SceneEntry> parse_scenes(const YAML::Node& root, const Context& ctx) {
   const YAML::Node list = root["scenes"];
   if (!list) throw InputError(ctx.where("scenes") + ": missing required field");
@@ -165,12 +166,16 @@ std::vector<SceneEntry> parse_scenes(const YAML::Node& root, const Context& ctx)
     std::string name_key = key;
     if (items[i].IsMap()) {
       const Context ectx = ctx.child(key);
-      yaml::require_keys(items[i], ectx, {"scene", "start_m", "goal_m"});
+      yaml::require_keys(items[i], ectx, {"scene", "start_m", "goal_m", "vehicles"});
       name_node.reset(items[i]["scene"]);
       name_key = key + ".scene";
       if (!name_node) throw InputError(ectx.where("scene") + ": missing required field");
       e.start_m = entry_point(items[i], ectx, "start_m");
       e.goal_m = entry_point(items[i], ectx, "goal_m");
+      if (const auto vs = get_list(items[i], ectx, "vehicles")) {
+        for (const YAML::Node& v : *vs) e.vehicles.push_back(v.Scalar());
+        check_unique(e.vehicles, *vs, ectx, "vehicles");
+      }
     }
     if (!name_node.IsScalar()) {
       throw InputError(ctx.where(name_key) + " = " + yaml::describe(name_node) +
@@ -215,6 +220,7 @@ std::vector<SceneEntry> parse_scenes(const YAML::Node& root, const Context& ctx)
       e.path = path.string();
       id = fs::weakly_canonical(path, ec).string();
     }
+    // The vehicles are not part of its identity: one scene, one entry.
     identity.push_back(id + "|" + point_text(e.start_m) + "|" + point_text(e.goal_m));
     scenes.push_back(e);
   }
@@ -306,6 +312,10 @@ std::string canonical_string(const SweepCaseInputs& in) {
   os << "vehicle=" << in.vehicle << "\n";
   os << "sim=" << (in.sim ? "true" : "false") << "\n";
   os << "planner=" << (in.planner ? std::string(planner::to_string(*in.planner)) : "") << "\n";
+  // Added after v1's first sweeps: only when set, so their cases keep their ids.
+  if (in.constraints) os << "constraints=" << planner::to_string(*in.constraints) << "\n";
+  if (in.penalty) os << "penalty=" << planner::to_string(*in.penalty) << "\n";
+  if (in.calibrate) os << "calibrate=true\n";
   os << "alpha=" << (in.alpha ? format_number(*in.alpha) : "") << "\n";
   os << "max_step_m=" << (in.max_step_m ? format_number(*in.max_step_m) : "") << "\n";
   // Added after v1's first sweeps: only when set, so their cases keep their ids.
@@ -326,6 +336,8 @@ std::string make_label(const SweepCaseInputs& in) {
   if (in.goal_m) s += " goal=" + point_text(in.goal_m);
   if (!in.vehicle.empty()) s += " " + in.vehicle;
   if (in.planner) s += " " + std::string(planner::to_string(*in.planner));
+  if (in.constraints) s += " " + std::string(planner::to_string(*in.constraints));
+  if (in.penalty) s += " " + std::string(planner::to_string(*in.penalty)) + "-penalty";
   if (in.alpha) s += " alpha=" + format_number(*in.alpha);
   if (in.max_step_m) s += " max_step=" + format_number(*in.max_step_m);
   if (in.max_step_scale) s += " max_step=x" + format_number(*in.max_step_scale);
@@ -407,16 +419,35 @@ SweepSpec load_sweep_file(const std::string& file) {
 
 SweepSpec load_sweep_yaml(const YAML::Node& root, const std::string& file) {
   const Context ctx{file, ""};
-  yaml::require_keys(root, ctx, {"sweep", "scenes", "vehicles", "seeds", "planner", "sim"});
+  yaml::require_keys(root, ctx,
+                     {"sweep", "scenes", "vehicles", "seeds", "planner", "sim", "calibrate"});
   SweepSpec spec;
   spec.file = file;
   spec.name = yaml::get_string(root, ctx, "sweep", fs::path(file).stem().string());
   if (spec.name.empty()) throw InputError(ctx.where("sweep") + " = '': expected a name");
   spec.sim = yaml::get_bool(root, ctx, "sim", true);
+  spec.calibrate = yaml::get_bool(root, ctx, "calibrate", false);
 
   const std::vector<SceneEntry> scenes = parse_scenes(root, ctx);
   const std::vector<std::uint64_t> seeds = parse_seeds(root, ctx);
-  const std::vector<VehicleEntry> vehicle_list = parse_vehicles(root, ctx, spec.sim);
+  const std::vector<VehicleEntry> vehicle_list =
+      parse_vehicles(root, ctx, spec.sim || spec.calibrate);
+  // A scene's own vehicle list names vehicles of the sweep's.
+  for (std::size_t i = 0; i < scenes.size(); ++i) {
+    for (std::size_t k = 0; k < scenes[i].vehicles.size(); ++k) {
+      const std::string& v = scenes[i].vehicles[k];
+      const bool known = std::any_of(vehicle_list.begin(), vehicle_list.end(),
+                                     [&](const VehicleEntry& e) { return e.written == v; });
+      if (!known) {
+        std::vector<std::string> names;
+        for (const VehicleEntry& e : vehicle_list) names.push_back(e.written);
+        throw InputError(
+            ctx.where(item_key("scenes", i) + "." + item_key("vehicles", k)) + " = '" + v +
+            "': not one of the sweep's vehicles" +
+            (names.front().empty() ? std::string(" (it lists none)") : " (" + join(names) + ")"));
+      }
+    }
+  }
 
   const YAML::Node pnode = root["planner"];
   const Context pctx = ctx.child("planner");
@@ -424,14 +455,22 @@ SweepSpec load_sweep_yaml(const YAML::Node& root, const std::string& file) {
     if (pnode.IsNull()) {
       throw InputError(ctx.where("planner") + " = (empty): expected a mapping (or leave it out)");
     }
-    yaml::require_keys(
-        pnode, pctx,
-        {"planner", "alpha", "max_step_m", "max_step_scale", "heuristic", "neighbors"});
+    yaml::require_keys(pnode, pctx,
+                       {"planner", "constraints", "penalty", "alpha", "max_step_m",
+                        "max_step_scale", "heuristic", "neighbors"});
   }
   const auto text = [](const YAML::Node& n) { return n.Scalar(); };
   const auto planners = parse_planner_list<planner::PlannerKind>(
       pnode, pctx, "planner", [&](const YAML::Node& n, const std::string& k) {
         return planner::parse_planner_kind(text(n), pctx.where(k));
+      });
+  const auto constraint_list = parse_planner_list<planner::Constraints>(
+      pnode, pctx, "constraints", [&](const YAML::Node& n, const std::string& k) {
+        return planner::parse_constraints(text(n), pctx.where(k));
+      });
+  const auto penalties = parse_planner_list<planner::PenaltyMode>(
+      pnode, pctx, "penalty", [&](const YAML::Node& n, const std::string& k) {
+        return planner::parse_penalty(text(n), pctx.where(k));
       });
   const auto alphas = parse_planner_list<double>(
       pnode, pctx, "alpha", [&](const YAML::Node& n, const std::string& k) {
@@ -478,12 +517,16 @@ SweepSpec load_sweep_yaml(const YAML::Node& root, const std::string& file) {
         return planner::parse_neighbors(text(n), pctx.where(k));
       });
 
-  // The cross product, in a fixed order: scene, seed, vehicle, planner, heuristic, neighbors,
-  // max_step_m or max_step_scale, alpha (the last varies fastest).
+  // The cross product, in a fixed order: scene, seed, vehicle, planner, constraints,
+  // heuristic, neighbors, penalty, max_step_m or max_step_scale, alpha (the last varies
+  // fastest).
   double count = 0.0;
   for (const auto& s : scenes) {
-    count += double(s.seeded ? seeds.size() : 1) * double(vehicle_list.size()) *
-             double(planners.size() * heuristics.size() * neighbors.size()) *
+    const double vehicles_here =
+        double(s.vehicles.empty() ? vehicle_list.size() : s.vehicles.size());
+    count += double(s.seeded ? seeds.size() : 1) * vehicles_here *
+             double(planners.size() * constraint_list.size() * heuristics.size()) *
+             double(neighbors.size() * penalties.size()) *
              double(steps.size() * step_scales.size() * alphas.size());
   }
   if (count > double(kMaxSweepCases)) {
@@ -495,45 +538,68 @@ SweepSpec load_sweep_yaml(const YAML::Node& root, const std::string& file) {
     const std::vector<std::optional<std::uint64_t>> scene_seeds =
         s.seeded ? std::vector<std::optional<std::uint64_t>>(seeds.begin(), seeds.end())
                  : std::vector<std::optional<std::uint64_t>>{std::nullopt};
-    for (const auto& seed : scene_seeds) {
-      for (const auto& v : vehicle_list) {
-        for (const auto& pk : planners) {
-          for (const auto& h : heuristics) {
-            for (const auto& nb : neighbors) {
+    // Every combination of the planner axes, in order, the last fastest.
+    struct Combo {
+      std::optional<planner::PlannerKind> planner;
+      std::optional<planner::Constraints> constraints;
+      std::optional<planner::Heuristic> heuristic;
+      std::optional<planner::NeighborMode> neighbors;
+      std::optional<planner::PenaltyMode> penalty;
+      std::optional<double> step, scale, alpha;
+    };
+    std::vector<Combo> combos;
+    for (const auto& pk : planners) {
+      for (const auto& ck : constraint_list) {
+        for (const auto& h : heuristics) {
+          for (const auto& nb : neighbors) {
+            for (const auto& pe : penalties) {
               for (std::size_t si = 0; si < steps.size() * step_scales.size(); ++si) {
-                const auto& st = steps[si % steps.size()];
-                const auto& sc = step_scales[si / steps.size()];
                 for (const auto& a : alphas) {
-                  SweepCase c;
-                  c.index = spec.cases.size();
-                  SweepCaseInputs& in = c.inputs;
-                  in.scene = s.written;
-                  in.scene_path = s.path;
-                  in.start_m = s.start_m;
-                  in.goal_m = s.goal_m;
-                  in.seed = seed;
-                  in.vehicle = v.written;
-                  in.vehicle_path = v.path;
-                  in.planner = pk;
-                  in.alpha = a;
-                  in.max_step_m = st;
-                  in.max_step_scale = sc;
-                  in.heuristic = h;
-                  in.neighbors = nb;
-                  in.sim = spec.sim;
-                  c.canonical = canonical_string(in);
-                  c.hash = case_hash(c.canonical);
-                  c.id = hex16(c.hash);
-                  c.label = make_label(in);
-                  if (!hashes.insert(c.hash).second) {
-                    throw InputError(file + ": two cases hash to the same id " + c.id +
-                                     " (the second: " + c.label + ")");
-                  }
-                  spec.cases.push_back(std::move(c));
+                  combos.push_back({pk, ck, h, nb, pe, steps[si % steps.size()],
+                                    step_scales[si / steps.size()], a});
                 }
               }
             }
           }
+        }
+      }
+    }
+    for (const auto& seed : scene_seeds) {
+      for (const auto& v : vehicle_list) {
+        if (!s.vehicles.empty() &&
+            std::find(s.vehicles.begin(), s.vehicles.end(), v.written) == s.vehicles.end()) {
+          continue;
+        }
+        for (const Combo& k : combos) {
+          SweepCase c;
+          c.index = spec.cases.size();
+          SweepCaseInputs& in = c.inputs;
+          in.scene = s.written;
+          in.scene_path = s.path;
+          in.start_m = s.start_m;
+          in.goal_m = s.goal_m;
+          in.seed = seed;
+          in.vehicle = v.written;
+          in.vehicle_path = v.path;
+          in.planner = k.planner;
+          in.constraints = k.constraints;
+          in.penalty = k.penalty;
+          in.alpha = k.alpha;
+          in.max_step_m = k.step;
+          in.max_step_scale = k.scale;
+          in.heuristic = k.heuristic;
+          in.neighbors = k.neighbors;
+          in.sim = spec.sim;
+          in.calibrate = spec.calibrate;
+          c.canonical = canonical_string(in);
+          c.hash = case_hash(c.canonical);
+          c.id = hex16(c.hash);
+          c.label = make_label(in);
+          if (!hashes.insert(c.hash).second) {
+            throw InputError(file + ": two cases hash to the same id " + c.id +
+                             " (the second: " + c.label + ")");
+          }
+          spec.cases.push_back(std::move(c));
         }
       }
     }
@@ -562,6 +628,10 @@ Json inputs_to_json(const SweepCaseInputs& in) {
   j["vehicle"] = in.vehicle.empty() ? Json() : Json(in.vehicle);
   j["sim"] = in.sim;
   j["planner"] = opt(in.planner, name);
+  // Only when set: the inputs of sweeps written before these existed stay the same.
+  if (in.constraints) j["constraints"] = name(*in.constraints);
+  if (in.penalty) j["penalty"] = name(*in.penalty);
+  if (in.calibrate) j["calibrate"] = true;
   j["alpha"] = opt(in.alpha, same);
   j["max_step_m"] = opt(in.max_step_m, same);
   j["max_step_scale"] = opt(in.max_step_scale, same);

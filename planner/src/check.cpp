@@ -84,10 +84,16 @@ CheckReport check_octree(const Octree& tree, const worlds::ColumnOccupancy& cols
   return r;
 }
 
-CheckReport check_plan(const PlanningMap& map, const PlanResult& result,
+CheckReport check_plan(const PlanningMap& world_map, const PlanResult& result,
                        const vehicles::PlannerLimits& limits) {
   CheckReport r;
   if (result.status != PlanStatus::kOk) return r;
+  // A soft plan rests on the vehicle's body space (its obstacles grown by the footprint).
+  std::optional<PlanningMap> body;
+  if (result.constraints == Constraints::kSoft && world_map.body_radius_cells == 0.0) {
+    body = body_space(world_map, limits);
+  }
+  const PlanningMap& map = body ? *body : world_map;
   const worlds::GridSpec& g = map.grid;
   const double res = g.resolution_m;
   const bool soft = result.constraints == Constraints::kSoft;

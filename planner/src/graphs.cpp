@@ -140,7 +140,7 @@ Support OctreeGraph::evaluate(const OctreeKey& k, Eigen::Vector2f& column) const
   return best.valid ? best : Support{};
 }
 
-std::uint32_t OctreeGraph::number(const OctreeLeaf& leaf) {
+std::uint32_t OctreeGraph::number(const OctreeLeaf& leaf, const CellIndex* anchor_cell) {
   if (leaf.occupied) return kInvalid;
   Eigen::Vector2f column(0.0f, 0.0f);
   const OctreeKey& k = leaf.key;
@@ -149,6 +149,10 @@ std::uint32_t OctreeGraph::number(const OctreeLeaf& leaf) {
   if (constraints_ == Constraints::kSoft) {
     s = evaluate_centre(k);
     column = {float(k.x) + half, float(k.y) + half};
+    // An endpoint's leaf is its node even where its centre stands over no surface (a hole
+    // through a map without a floor): the endpoint's own cell rests on one, and add() moves
+    // the point there.
+    if (!s.valid && anchor_cell) s = {true, 0, anchor_cell->z, false};
   } else {
     s = evaluate(k, column);
   }
@@ -195,7 +199,7 @@ std::size_t OctreeGraph::blocked_edges() const {
 std::optional<OctreeGraph::NodeId> OctreeGraph::add(const OctreeLeaf& leaf,
                                                     const CellIndex* anchor_cell) {
   std::uint32_t& entry = slot_id_[leaf.slot];
-  if (entry == kUnseen) entry = number(leaf);
+  if (entry == kUnseen) entry = number(leaf, anchor_cell);
   if (entry == kInvalid) return std::nullopt;
   const NodeId id = entry - kFirstId;
   if (anchor_cell) {

@@ -550,12 +550,77 @@ std::optional<FootprintMask> make_footprint(const PlanningMap& map,
   return FootprintMask(map.surfaces, point.max_step_cells, *radius_cells, threads);
 }
 
+std::optional<PlanningMap> body_space(const PlanningMap& map, const vehicles::PlannerLimits& limits,
+                                      int threads) {
+  const std::optional<double> radius_cells = footprint_radius_cells(map, limits);
+  if (!radius_cells) return std::nullopt;
+  const auto t0 = std::chrono::steady_clock::now();
+  // Every face dilated by the disc, joined with the occupancy itself: the cells the disc
+  // of a vehicle centred there would touch something in.
+  const FootprintMask grown(map.surfaces, FootprintMask::kEveryFace, *radius_cells, threads);
+  const worlds::ColumnOccupancy& cols = map.surfaces.columns();
+  const std::int32_t nx = cols.nx(), ny = cols.ny();
+  std::vector<std::uint32_t> offsets(std::size_t(nx) * std::size_t(ny) + 1, 0);
+  std::vector<worlds::ColumnRun> runs;
+  runs.reserve(cols.run_count());
+  std::vector<worlds::ColumnRun> column;
+  for (std::int32_t y = 0; y < ny; ++y) {
+    for (std::int32_t x = 0; x < nx; ++x) {
+      column.assign(cols.column(x, y).begin(), cols.column(x, y).end());
+      // A grown margin is a flat, steep-sided top: no slope to drive onto it by.
+      for (const FootprintMask::Run& w : grown.column(x, y)) {
+        column.push_back({w.z_begin, w.z_end, 0, 9000});
+      }
+      std::sort(column.begin(), column.end(),
+                [](const auto& a, const auto& b) { return a.z_begin < b.z_begin; });
+      // Merge overlapping or touching runs; the top keeps the slopes of the run it is from.
+      std::size_t first = runs.size();
+      for (const worlds::ColumnRun& r : column) {
+        if (runs.size() > first && r.z_begin <= runs.back().z_end) {
+          worlds::ColumnRun& last = runs.back();
+          if (r.z_end > last.z_end || (r.z_end == last.z_end && r.top_steepest_cdeg < 9000)) {
+            last.top_slope_cdeg = r.top_slope_cdeg;
+            last.top_steepest_cdeg = r.top_steepest_cdeg;
+          }
+          last.z_end = std::max(last.z_end, r.z_end);
+        } else {
+          runs.push_back(r);
+        }
+      }
+      offsets[std::size_t(y) * std::size_t(nx) + std::size_t(x) + 1] = std::uint32_t(runs.size());
+    }
+  }
+  PlanningMap b;
+  b.grid = map.grid;
+  b.source = map.source;
+  b.surfaces =
+      SurfaceIndex(worlds::ColumnOccupancy(cols.spec(), std::move(offsets), std::move(runs)),
+                   map.surfaces.has_floor());
+  b.voxelize_ms = ms_since(t0);
+  b.body_radius_cells = *radius_cells;
+  if (map.has_octree) {
+    const auto t1 = std::chrono::steady_clock::now();
+    b.octree = b.grid.cell_count() / 8 <= kDenseOctreeBytes
+                   ? Octree(worlds::to_dense(b.surfaces.columns()))
+                   : Octree(b.surfaces.columns(), threads);
+    b.has_octree = true;
+    b.octree_ms = ms_since(t1);
+  }
+  return b;
+}
+
 PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
                 const vehicles::PlannerLimits& limits, const PlannerParams& params) {
   const auto tf = std::chrono::steady_clock::now();
-  const std::optional<FootprintMask> footprint = uses_footprint(params.constraints)
-                                                     ? make_footprint(map, limits, params.threads)
-                                                     : std::nullopt;
+  if (params.constraints == Constraints::kSoft) {
+    const std::optional<PlanningMap> body = body_space(map, limits, params.threads);
+    const double body_ms = ms_since(tf);
+    PlanResult r = plan(body ? *body : map, start_m, goal_m, limits, params, nullptr);
+    r.stats.footprint_ms = body_ms;
+    r.stats.voxelize_ms = map.voxelize_ms;
+    return r;
+  }
+  const std::optional<FootprintMask> footprint = make_footprint(map, limits, params.threads);
   const double footprint_ms = ms_since(tf);
   PlanResult r = plan(map, start_m, goal_m, limits, params, footprint ? &*footprint : nullptr);
   r.stats.footprint_ms = footprint_ms;
@@ -569,18 +634,25 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
   r.planner = params.planner;
   r.constraints = params.constraints;
   const bool soft = params.constraints == Constraints::kSoft;
-  if (soft) footprint = nullptr;  // the paper's planner has no width
-  // The vehicle's limits: what the repairs and the drape keep to (with soft constraints,
-  // what the drape's shortcuts keep to and what labels a climb or a drop).
-  const CellLimits cl = CellLimits::from(limits, map.grid.resolution_m, footprint);
+  const CellLimits point = CellLimits::from(limits, map.grid.resolution_m);
   const std::optional<double> radius_cells = footprint_radius_cells(map, limits);
-  if (!soft && ((footprint != nullptr) != radius_cells.has_value() ||
-                (footprint &&
-                 (footprint->max_step_cells() != cl.max_step_cells ||
-                  footprint->radius_cells() != *radius_cells ||
-                  footprint->nx() != map.surfaces.nx() || footprint->ny() != map.surfaces.ny())))) {
+  if (soft) {
+    // The width is in the map: the vehicle's body space, planned for a point.
+    if (footprint != nullptr || map.body_radius_cells != radius_cells.value_or(0.0)) {
+      throw std::logic_error(
+          "plan: soft constraints plan on the vehicle's body_space() map, without a footprint "
+          "mask");
+    }
+  } else if (map.body_radius_cells != 0.0 || (footprint != nullptr) != radius_cells.has_value() ||
+             (footprint &&
+              (footprint->max_step_cells() != point.max_step_cells ||
+               footprint->radius_cells() != *radius_cells || footprint->nx() != map.surfaces.nx() ||
+               footprint->ny() != map.surfaces.ny()))) {
     throw std::logic_error("plan: the footprint mask was not made for these limits");
   }
+  // The vehicle's limits: what the repairs and the drape keep to (with soft constraints, the
+  // step and slope its shortcuts keep to and the step it labels climbs and drops by).
+  const CellLimits cl = CellLimits::from(limits, map.grid.resolution_m, footprint);
   // What the search enforces.
   const CellLimits search_cl = soft ? CellLimits::unlimited()
                                : params.constraints == Constraints::kSoftHard
@@ -661,6 +733,7 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
     dopt.shortcut = params.shortcut;
     dopt.follow_route_height = soft;
     r.path = drape(raw, map.surfaces, map.grid, cl, dopt);
+    r.path.face_lead_m = map.body_radius_cells * map.grid.resolution_m;
     r.stats.drape_ms = ms_since(t0);
     // Never hand out a path the vehicle cannot drive: the octree's coarse route crossed
     // something no nearby detour fixes (a narrow trench under a big leaf), or a soft route

@@ -134,6 +134,7 @@ MissionPath MissionPath::from_draped(const planner::DrapedPath& path) {
   m.points = path.points;
   for (const planner::Climb& c : path.climbs) m.climbs.push_back({c.at_m, c.height_m});
   for (const planner::Drop& d : path.drops) m.drops.push_back({d.at_m, d.height_m});
+  m.face_lead_m = path.face_lead_m;
   return m;
 }
 
@@ -193,7 +194,7 @@ void Simulation::Impl::build() {
   pc.cruise_speed_m_s = cruise;
   pc.climb_speed_m_s = std::min(params.climb_speed_m_s, cruise);
   pc.climb_slowdown_m = params.climb_slowdown_m + climb_reach;
-  pc.climb_pass_m = climb_reach;
+  pc.climb_pass_m = climb_reach + path.face_lead_m;
   pc.accel_m_s2 = params.accel_m_s2;
   pc.lookahead_time_s = params.lookahead_time_s;
   pc.lookahead_min_m = params.lookahead_min_m;
@@ -367,7 +368,7 @@ void Simulation::Impl::update_climbs() {
     v.peak_torque_nm = std::max(v.peak_torque_nm, state.max_motor_torque_nm);
     v.max_slip = std::max(v.max_slip, state.max_wheel_slip);
     v.achieved_height_m = c.rise(vehicle.wheels.radius_m);
-    if (state.progress_m >= at + climb_reach) {
+    if (state.progress_m >= at + path.face_lead_m + climb_reach) {
       // Past it: every wheel went up and over, or the vehicle went round.
       c.exited = true;
       v.time_s = state.time_s - c.t_enter;
@@ -403,7 +404,7 @@ void Simulation::Impl::update_drops() {
     v.achieved_m = d.descent(vehicle.wheels.radius_m);
     // Nose down over the edge, the chassis centre (where progress is measured) runs ahead
     // of the rear wheels: the window ends a wheelbase later than a climb's.
-    if (state.progress_m >= at + climb_reach + vehicle.wheelbase_m()) {
+    if (state.progress_m >= at + path.face_lead_m + climb_reach + vehicle.wheelbase_m()) {
       d.exited = true;
       v.time_s = state.time_s - d.t_enter;
       v.outcome = d.made() ? DropOutcome::kSurvived : DropOutcome::kBypassed;

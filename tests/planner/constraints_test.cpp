@@ -168,8 +168,9 @@ TEST_P(EachPlanner, EveryVerticalChangeOfAFloatingPathIsLabelled) {
   expect_labels_consistent(tall.path, 3.0);
 }
 
-// The paper's planner has no width: a gap narrower than the vehicle is a gap.
-TEST_P(EachPlanner, SoftConstraintsIgnoreTheVehicleWidth) {
+// Soft constraints plan for the vehicle's body on its configuration space: every obstacle
+// grown by the footprint radius. A gap narrower than the body is no way through.
+TEST_P(EachPlanner, SoftConstraintsPlanTheBodyOnItsConfigurationSpace) {
   // A 4 m wall across the map with a 2 m gap; the vehicle's footprint is 1.6 m in radius
   // and it needs 3 m of clearance (the wall stands within its footprint below that).
   const auto map =
@@ -178,16 +179,55 @@ TEST_P(EachPlanner, SoftConstraintsIgnoreTheVehicleWidth) {
   const auto hard =
       plan(map, start, goal, limits(1.0, 1.6, 3.0), params(GetParam(), Constraints::kHard, 1));
   EXPECT_EQ(hard.status, PlanStatus::kNoPath);
-  const auto soft =
+  // A point passes the gap on the floor; the body cannot, and climbs the wall.
+  const auto point =
+      plan(map, start, goal, limits(1.0, 0.0, 3.0), params(GetParam(), Constraints::kSoft, 1));
+  ASSERT_EQ(point.status, PlanStatus::kOk);
+  EXPECT_TRUE(point.path.climbs.empty());
+  const auto body =
       plan(map, start, goal, limits(1.0, 1.6, 3.0), params(GetParam(), Constraints::kSoft, 1));
-  ASSERT_EQ(soft.status, PlanStatus::kOk);
-  EXPECT_TRUE(soft.path.climbs.empty());
-  // A mask made for other limits is not used, so it is no error either.
-  const auto mask = make_footprint(map, limits(2.0, 3.0));
-  ASSERT_TRUE(mask);
-  const auto given = plan(map, start, goal, limits(1.0, 1.6, 3.0),
-                          params(GetParam(), Constraints::kSoft, 1), &*mask);
-  EXPECT_EQ(given.path.points, soft.path.points);
+  ASSERT_EQ(body.status, PlanStatus::kOk);
+  ASSERT_EQ(body.path.climbs_over_limit(), 1u);
+  EXPECT_DOUBLE_EQ(body.path.climbs[0].height_m, 4.0);
+  // The body space: each obstacle grown by every column whose nearest point lies within
+  // 1.6 cells, at every height the obstacle has, and nothing else.
+  const auto space = body_space(map, limits(1.0, 1.6, 3.0));
+  ASSERT_TRUE(space);
+  EXPECT_DOUBLE_EQ(space->body_radius_cells, 1.6);
+  EXPECT_FALSE(body_space(map, limits(1.0, 0.4, 3.0))) << "a radius under half a cell";
+  for (std::int32_t y = 0; y < 20; ++y) {
+    for (std::int32_t x = 0; x < 30; ++x) {
+      for (std::int32_t z = 0; z < 8; ++z) {
+        bool near = false;
+        for (std::int32_t oy = 0; oy < 20; ++oy) {
+          for (std::int32_t ox = 0; ox < 30; ++ox) {
+            if (!map.surfaces.occupied(ox, oy, z)) continue;
+            const double dx = std::max(0.0, std::abs(ox - x) - 0.5),
+                         dy = std::max(0.0, std::abs(oy - y) - 0.5);
+            near |= ox == x && oy == y ? true : std::hypot(dx, dy) < 1.6;
+          }
+        }
+        ASSERT_EQ(space->surfaces.occupied(x, y, z), near) << x << " " << y << " " << z;
+      }
+    }
+  }
+  // The route keeps the body's distance from every face it passes: its nodes are free in
+  // the body space.
+  for (const Vec3& p : body.raw_path) {
+    const CellIndex c = space->grid.cell_of(p);
+    EXPECT_FALSE(space->surfaces.occupied(c.x, c.y, c.z)) << p.transpose();
+  }
+  // plan() takes the body space for soft constraints, and refuses the world map or a mask.
+  const auto given = plan(*space, start, goal, limits(1.0, 1.6, 3.0),
+                          params(GetParam(), Constraints::kSoft, 1), nullptr);
+  EXPECT_EQ(given.path.points, body.path.points);
+  EXPECT_THROW(plan(map, start, goal, limits(1.0, 1.6, 3.0),
+                    params(GetParam(), Constraints::kSoft, 1), nullptr),
+               std::logic_error);
+  const auto walls = make_footprint(map, limits(1.0, 1.6, 3.0));
+  EXPECT_THROW(plan(*space, start, goal, limits(1.0, 1.6, 3.0),
+                    params(GetParam(), Constraints::kHard, 1), &*walls),
+               std::logic_error);
 }
 
 // Soft octree and soft grid search the same free space (every free node on a floor is one),

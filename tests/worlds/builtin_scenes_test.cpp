@@ -45,8 +45,8 @@ TEST(BuiltinScenes, SameSeedSameSceneOtherSeedOtherScene) {
 
 // builtin_scene_uses_seed says what the generators do: the seed changes exactly those scenes.
 TEST(BuiltinScenes, UsesSeedMatchesWhetherTheSeedChangesTheScene) {
-  for (const char* name :
-       {"paper-s1", "paper-s2", "paper-s2:small", "yard", "step:0.1", "ramp:10", "stairs:0.05"}) {
+  for (const char* name : {"paper-s1", "paper-s2", "paper-s2:small", "paper-s1:large", "yard",
+                           "step:0.1", "ramp:10", "stairs:0.05"}) {
     const bool differs =
         builtin_scene(name, {1}).mesh.vertices != builtin_scene(name, {2}).mesh.vertices;
     EXPECT_EQ(builtin_scene_uses_seed(name), differs) << name;
@@ -73,30 +73,39 @@ int column_top(const World& w, const VoxelizedWorld& v, const Vec3& p) {
   return top;
 }
 
-// The small scale keeps the paper's layout box for box: x-y scaled by 0.15625 / 0.5, heights
-// by 0.03125 / 0.5, and every box face on a cell boundary (low boxes 2, 4 or 6 cells high).
-TEST(BuiltinScenes, SmallPaperScenesKeepTheLayoutScaledForUgvSmall) {
-  for (const char* base : {"paper-s1", "paper-s2"}) {
-    const World paper = builtin_scene(base, {3});
-    const World small = builtin_scene(std::string(base) + ":small", {3});
-    EXPECT_EQ(small.name, std::string(base) + ":small");
-    EXPECT_EQ(small.vehicle, "ugv-small");
-    EXPECT_EQ(small.grid.size_cells, (std::array<std::int32_t, 3>{1280, 1280, 160}));
-    EXPECT_DOUBLE_EQ(small.grid.resolution_m, 1.0 / 64);
-    ASSERT_EQ(small.boxes.size(), paper.boxes.size());
-    const double xy = 0.15625 / 0.5, z = 0.03125 / 0.5;
-    for (std::size_t i = 0; i < small.boxes.size(); ++i) {
-      const auto& p = paper.boxes[i];
-      const auto& s = small.boxes[i];
-      EXPECT_NEAR(s.center_m.x(), p.center_m.x() * xy, 1e-12) << base << " box " << i;
-      EXPECT_NEAR(s.center_m.y(), p.center_m.y() * xy, 1e-12);
-      EXPECT_NEAR((2 * s.half_extents_m.z()), (2 * p.half_extents_m.z()) * z, 1e-12);
-      const double cells_high = (2 * s.half_extents_m.z()) * 64;
-      EXPECT_DOUBLE_EQ(cells_high, std::round(cells_high));
+// The small and large scales keep the paper's layout box for box: x-y scaled by 0.15625 /
+// 0.5 (large: 0.3125 / 0.5), heights by 0.03125 / 0.5 (large: 0.0625 / 0.5), and every box
+// face on a cell boundary (low boxes 2, 4 or 6 cells high at both scales).
+TEST(BuiltinScenes, ScaledPaperScenesKeepTheLayoutScaledForEachUgv) {
+  struct Scale {
+    const char* suffix;
+    const char* vehicle;
+    double xy, z, res;
+  };
+  for (const Scale& sc : {Scale{":small", "ugv-small", 0.15625, 0.03125, 1.0 / 64},
+                          Scale{":large", "ugv-large", 0.3125, 0.0625, 1.0 / 32}}) {
+    for (const char* base : {"paper-s1", "paper-s2"}) {
+      const World paper = builtin_scene(base, {3});
+      const World small = builtin_scene(std::string(base) + sc.suffix, {3});
+      EXPECT_EQ(small.name, std::string(base) + sc.suffix);
+      EXPECT_EQ(small.vehicle, sc.vehicle);
+      EXPECT_EQ(small.grid.size_cells, (std::array<std::int32_t, 3>{1280, 1280, 160}));
+      EXPECT_DOUBLE_EQ(small.grid.resolution_m, sc.res);
+      ASSERT_EQ(small.boxes.size(), paper.boxes.size());
+      const double xy = sc.xy / 0.5, z = sc.z / 0.5;
+      for (std::size_t i = 0; i < small.boxes.size(); ++i) {
+        const auto& p = paper.boxes[i];
+        const auto& s = small.boxes[i];
+        EXPECT_NEAR(s.center_m.x(), p.center_m.x() * xy, 1e-12) << base << " box " << i;
+        EXPECT_NEAR(s.center_m.y(), p.center_m.y() * xy, 1e-12);
+        EXPECT_NEAR((2 * s.half_extents_m.z()), (2 * p.half_extents_m.z()) * z, 1e-12);
+        const double cells_high = (2 * s.half_extents_m.z()) / sc.res;
+        EXPECT_DOUBLE_EQ(cells_high, std::round(cells_high));
+      }
+      ASSERT_TRUE(small.start_m && small.goal_m && paper.start_m && paper.goal_m);
+      EXPECT_NEAR(small.start_m->x(), paper.start_m->x() * xy, 1e-12);
+      EXPECT_NEAR(small.goal_m->y(), paper.goal_m->y() * xy, 1e-12);
     }
-    ASSERT_TRUE(small.start_m && small.goal_m && paper.start_m && paper.goal_m);
-    EXPECT_NEAR(small.start_m->x(), paper.start_m->x() * xy, 1e-12);
-    EXPECT_NEAR(small.goal_m->y(), paper.goal_m->y() * xy, 1e-12);
   }
   // The barrier's plugs in paper-s2 are 2 or 3 layout cells: 0.0625 or 0.094 m, one under
   // and one over ugv-small's 0.084 m limit.
@@ -286,8 +295,8 @@ TEST(BuiltinScenes, BadParametersAreInputErrorsNamingSceneAndValue) {
         Case{"ramp:89", "'89'", "< 60 degrees"}, Case{"stairs:1.5", "'1.5'", "<= 1 m"},
         Case{"stairs:-1", "'-1'", "rise '-1'"}, Case{"stairs:1e", "'1e'", "is not a number"},
         Case{"yard:1", "yard:1", "takes no parameter"},
-        Case{"paper-s1:2", "'2'", "takes none or 'small'"},
-        Case{"paper-s2:large", "'large'", "is not a scale"}}) {
+        Case{"paper-s1:2", "'2'", "takes none, 'small' or 'large'"},
+        Case{"paper-s2:huge", "'huge'", "is not a scale"}}) {
     EXPECT_TRUE(FailsWith([&] { builtin_scene(c.name); },
                           {"builtin scene '" + std::string(c.name) + "'", c.value, c.why}))
         << c.name;

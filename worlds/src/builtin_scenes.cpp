@@ -61,6 +61,12 @@ struct PaperScale {
 // 2 cells of height (0.03125 m: low boxes 0.031, 0.0625 and 0.094 m, tall ones 0.25-1.25 m).
 constexpr PaperScale kPaperSmall{0.15625, 0.03125,  0.015625,   kPaperCells * 10,
                                  160,     ":small", "ugv-small"};
+// Twice that for ugv-large (1/32 m cells, step limit 0.16 m = 5 cells): a layout cell is
+// 0.3125 m across (the map is 40 m, the barrier's gaps 1.9-3.1 m, wider than its 1.3 m
+// footprint) and 0.0625 m of height (low boxes 0.0625, 0.125 and 0.1875 m: two under its
+// limit, one over it; tall ones 0.5-2.5 m).
+constexpr PaperScale kPaperLarge{0.3125, 0.0625,   0.03125,    kPaperCells * 10,
+                                 160,    ":large", "ugv-large"};
 
 World paper_world(const std::string& base, const std::vector<CellBox>& boxes,
                   const PaperScale& scale) {
@@ -726,13 +732,13 @@ World builtin_scene(std::string_view name, const BuiltinOptions& options) {
     return make_stairs_scene(spec);
   }
   if ((base == "paper-s1" || base == "paper-s2") && has_param) {
-    if (param != "small") {
+    if (param != "small" && param != "large") {
       throw InputError("builtin scene '" + std::string(name) + "': parameter '" +
                        std::string(param) + "' is not a scale; '" + std::string(base) +
-                       "' takes none or 'small' (" + std::string(base) + ":small)");
+                       "' takes none, 'small' or 'large' (" + std::string(base) + ":small)");
     }
-    return base == "paper-s1" ? paper_s1(options.seed, kPaperSmall)
-                              : paper_s2(options.seed, kPaperSmall);
+    const PaperScale& scale = param == "small" ? kPaperSmall : kPaperLarge;
+    return base == "paper-s1" ? paper_s1(options.seed, scale) : paper_s2(options.seed, scale);
   }
   if (is_builtin_scene(base) && has_param) {
     throw InputError("builtin scene '" + std::string(name) + "': '" + std::string(base) +

@@ -29,8 +29,9 @@ CheckReport check_octree(const Octree& tree, const worlds::ColumnOccupancy& colu
 /// step; every vertical segment is labelled by its height (a climb above the step limit
 /// exceeds it, a descent beyond it is a drop) and listed; the path starts and ends at the
 /// resolved endpoints. A soft plan (Constraints::kSoft) is held to the ground only: its
-/// points rest on surfaces (any slope, clearance or width) and its climbs and drops may
-/// exceed the step, labelled.
+/// points rest on surfaces of the vehicle's body space (body_space(map, limits), built here
+/// unless `map` is one; any slope or clearance) and its climbs and drops may exceed the
+/// step, labelled.
 CheckReport check_plan(const PlanningMap& map, const PlanResult& result,
                        const vehicles::PlannerLimits& limits);
 

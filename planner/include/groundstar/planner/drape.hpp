@@ -53,6 +53,10 @@ struct DrapedPath {
   /// Raw edges the surface walk could not follow (0 when sound); with soft constraints,
   /// stretches of the route with no surface under them.
   int limit_violations = 0;
+  /// How far before the obstacle's face its climbs and drops lie, metres: 0, or for a soft
+  /// plan made on the vehicle's body space the footprint radius (where the vehicle's centre
+  /// is when its front meets the face).
+  double face_lead_m = 0.0;
   std::size_t climbs_over_limit() const;
 };
 

@@ -4,6 +4,7 @@
 // z intervals instead of a disc scan. Stored as runs per column, like the map.
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "groundstar/planner/surface_index.hpp"
@@ -20,6 +21,21 @@ class FootprintMask {
   /// `threads` (0: all cores) does not change the result. Precondition: radius_cells >= 0.
   FootprintMask(const SurfaceIndex& surfaces, std::int32_t max_step_cells, double radius_cells,
                 int threads = 1);
+
+  /// A step limit below every face: with it the mask marks every occupied cell beside a free
+  /// one (but a ramp's one-cell risers), so the mask is the occupancy grown by the disc in
+  /// x-y (with the occupied cells themselves): the vehicle's configuration space.
+  static constexpr std::int32_t kEveryFace = -(std::int32_t{1} << 24);
+
+  /// A column's dilated wall cells, as sorted, disjoint runs.
+  struct Run {
+    std::uint16_t z_begin, z_end;
+  };
+  /// Precondition: (x, y) inside the grid.
+  std::span<const Run> column(std::int32_t x, std::int32_t y) const {
+    const std::size_t c = std::size_t(y) * std::size_t(nx_) + std::size_t(x);
+    return {walls_.data() + offsets_[c], walls_.data() + offsets_[c + 1]};
+  }
 
   /// Whether a wall cell lies within the footprint of column (x, y) at any z in
   /// [z_begin, z_end). Preconditions: (x, y) inside the grid.
@@ -43,9 +59,6 @@ class FootprintMask {
   }
 
  private:
-  struct Run {
-    std::uint16_t z_begin, z_end;
-  };
   std::int32_t nx_ = 0, ny_ = 0;
   std::int32_t max_step_cells_ = 0;
   double radius_cells_ = 0.0;

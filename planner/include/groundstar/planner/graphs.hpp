@@ -254,8 +254,9 @@ class OctreeGraph {
   Support evaluate(const OctreeKey& k, Eigen::Vector2f& column) const;
   // Soft constraints: the surface below the leaf's centre.
   Support evaluate_centre(const OctreeKey& k) const;
-  // Evaluates a leaf not seen before; returns its slot_id_ entry.
-  std::uint32_t number(const OctreeLeaf& leaf);
+  // Evaluates a leaf not seen before; returns its slot_id_ entry. `anchor_cell`: the
+  // endpoint it holds (add()).
+  std::uint32_t number(const OctreeLeaf& leaf, const CellIndex* anchor_cell = nullptr);
   struct Measured {
     NodeId a, b;
     float length_m;

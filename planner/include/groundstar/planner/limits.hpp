@@ -51,7 +51,8 @@ struct CellLimits {
 
   /// No limit at all: any step, any height above the surface, any slope, no clearance and no
   /// width. What the paper's soft constraint searches with (only alpha r(n) keeps a route
-  /// low). A node still needs a free cell and a surface somewhere below it.
+  /// low; the vehicle's width is in the map it searches, see body_space()). A node still
+  /// needs a free cell and a surface somewhere below it.
   static CellLimits unlimited() {
     CellLimits c;
     c.max_step_cells = c.max_gap_cells = kUnlimitedCells;

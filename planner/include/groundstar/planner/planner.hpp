@@ -89,6 +89,9 @@ struct PlanningMap {
   std::string source;
   double voxelize_ms = 0.0;  // voxelisation into column runs
   double octree_ms = 0.0;    // building the octree from them
+  /// 0 for the world as it is; a body_space() map: the footprint radius (cells) its
+  /// occupancy was grown by.
+  double body_radius_cells = 0.0;
 
   /// Throws InputError for a map the planner cannot hold (naming the limit and the value).
   static PlanningMap build(const worlds::World& world, const MapOptions& options = {});
@@ -145,18 +148,25 @@ struct PlanResult {
 PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
                 const vehicles::PlannerLimits& limits, const PlannerParams& params);
 
-/// The vehicle's width on `map` as plan() uses it (walls dilated by footprint_radius_m);
-/// empty when the vehicle plans as a point (a radius under half a cell). It depends on the
-/// map, max_step_m and footprint_radius_m only, so many plans can share one.
+/// The vehicle's width on `map` as plan() uses it with hard limits (walls dilated by
+/// footprint_radius_m); empty when the vehicle plans as a point (a radius under half a
+/// cell). It depends on the map, max_step_m and footprint_radius_m only, so many plans can
+/// share one.
 std::optional<FootprintMask> make_footprint(const PlanningMap& map,
                                             const vehicles::PlannerLimits& limits, int threads = 0);
 
-/// Whether plans with these constraints check the vehicle's width (soft ones do not).
-inline bool uses_footprint(Constraints c) { return c != Constraints::kSoft; }
+/// The vehicle's configuration space for soft constraints: `map` with every obstacle grown
+/// in x-y by footprint_radius_m (a ramp's one-cell risers excepted), its octree too when
+/// `map` has one. The paper plans for a point; on this map a point keeps the vehicle's width
+/// from everything it passes, and meets what it climbs where the vehicle's front meets it.
+/// Empty when the vehicle plans as a point. Depends on the map and footprint_radius_m only.
+std::optional<PlanningMap> body_space(const PlanningMap& map, const vehicles::PlannerLimits& limits,
+                                      int threads = 0);
 
 /// As above with the footprint given: `footprint` is make_footprint(map, limits)'s (null
-/// when that is empty), else std::logic_error; soft constraints ignore it. Its build time is
-/// not in the stats.
+/// when that is empty), else std::logic_error. With soft constraints `map` is instead
+/// body_space(world map, limits)'s (the world map itself for a point vehicle) and
+/// `footprint` null. Their build times are not in the stats.
 PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
                 const vehicles::PlannerLimits& limits, const PlannerParams& params,
                 const FootprintMask* footprint);

@@ -42,6 +42,9 @@ struct MissionPath {
   std::vector<Vec3> points;
   std::vector<PlannedClimb> climbs;
   std::vector<PlannedDrop> drops;
+  /// How far past a climb's or drop's arc length the obstacle's face may lie, metres
+  /// (DrapedPath::face_lead_m): the simulator judges it that much longer.
+  double face_lead_m = 0.0;
 
   /// From the planner's draped path (same points, climbs and drops).
   static MissionPath from_draped(const planner::DrapedPath& path);

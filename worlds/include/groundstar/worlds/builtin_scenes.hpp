@@ -32,10 +32,12 @@ bool builtin_scene_uses_seed(std::string_view name);
 /// step, m) take a parameter after a colon; `paper-s1:small` and `paper-s2:small` are the
 /// paper's layouts scaled for ugv-small (a layout cell 0.156 m across and 0.031 m of box
 /// height, so the low boxes are 0.031, 0.0625 and 0.094 m: under, at and over ugv-small's
-/// step limit; 20 m x 20 m x 2.5 m at 1/64 m cells; vehicle ugv-small); the others take
-/// none. `paper-s1`, `paper-s2` (either scale) and `terrain-1km` use `options.seed`; the
-/// others are fixed. Throws InputError for an
-/// unknown name, or a parameter that is not a number or out of range (naming scene and value).
+/// step limit; 20 m x 20 m x 2.5 m at 1/64 m cells; vehicle ugv-small), and `:large` the
+/// same layouts for ugv-large (twice the size: a layout cell 0.3125 m across and 0.0625 m of
+/// height, low boxes 0.0625, 0.125 and 0.1875 m; 40 m x 40 m x 5 m at 1/32 m cells); the
+/// others take none. `paper-s1`, `paper-s2` (either scale) and `terrain-1km` use `options.seed`;
+/// the others are fixed. Throws InputError for an unknown name, or a parameter that is not a number
+/// or out of range (naming scene and value).
 World builtin_scene(std::string_view name, const BuiltinOptions& options = {});
 
 // --- Calibration scenes -----------------------------------------------------------------
