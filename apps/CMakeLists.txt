@@ -25,7 +25,7 @@ target_link_libraries(groundstar PRIVATE groundstar::render groundstar::sim grou
 groundstar_warnings(groundstar)
 
 # Built-in sweeps are the YAML files in groundstar/sweeps/, compiled in (as the vehicles are).
-set(GS_SWEEP_FILES penalty-study held-out)
+set(GS_SWEEP_FILES penalty-study held-out penalty-soft paper-alpha)
 set(GS_EMBED "")
 foreach(name ${GS_SWEEP_FILES})
   file(READ ${CMAKE_CURRENT_SOURCE_DIR}/groundstar/sweeps/${name}.yaml content)

@@ -184,6 +184,8 @@ int run_paper(const BenchArgs& args) {
        planner::NeighborMode::kComplete, 1.0},
       {"paper", planner::Constraints::kSoft, planner::Heuristic::kManhattan,
        planner::NeighborMode::kPaper, kPaperAlpha},
+      {"soft", planner::Constraints::kSoft, planner::Heuristic::kEuclidean,
+       planner::NeighborMode::kComplete, kPaperAlpha},
   };
   std::vector<Record> recs;
   for (const Setting& setting : settings) {
@@ -206,8 +208,8 @@ int run_paper(const BenchArgs& args) {
   std::printf(
       "groundstar bench paper: medians of %d runs; settings 'ours' = hard constraints, euclidean"
       " heuristic, complete neighbours, alpha 1; 'paper' = soft constraints (the height penalty"
-      " alone), manhattan, 26-probe neighbours, alpha %g; priority penalty, vehicle"
-      " paper-robot\n",
+      " alone), manhattan, 26-probe neighbours, alpha %g; 'soft' = soft constraints with ours'"
+      " heuristic and neighbours; priority penalty, vehicle paper-robot\n",
       args.repeat, kPaperAlpha);
   for (const Setting& s : settings) print_table(recs, s.name);
   if (!args.json.empty()) {

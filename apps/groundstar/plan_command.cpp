@@ -68,6 +68,11 @@ void print_summary(const Mission& m, const planner::PlanResult& r) {
     std::printf(
         "note     the octree route could not be made drivable; the grid planner answered\n");
   }
+  if (r.fell_back_to_hard) {
+    std::printf(
+        "note     the floating route could not be made drivable; the hard-limit route (the same "
+        "ground) answered\n");
+  }
   if (r.status == planner::PlanStatus::kOk) {
     std::printf("path     %.2f m (%.1f cells) draped, %.2f m (%.1f cells) raw; %zu climbs",
                 r.path.length_m, r.path.length_m / res, r.raw_length_m, r.raw_length_m / res,

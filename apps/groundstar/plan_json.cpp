@@ -42,6 +42,7 @@ nlohmann::json stats_to_json(const planner::PlanStats& s) {
           {"repaired_edges", s.repaired_edges},
           {"blocked_edges", s.blocked_edges},
           {"measured_edges", s.measured_edges},
+          {"hard_check_expanded", s.hard_check_expanded},
           {"peak_rss_bytes", s.peak_rss_bytes}};
 }
 
@@ -106,6 +107,7 @@ nlohmann::json plan_to_json(const Mission& m, const planner::PlanResult& r) {
   j["max_step_m"] = r.path.max_step_m;
   j["limit_violations"] = r.path.limit_violations;
   j["fell_back_to_grid"] = r.fell_back_to_grid;
+  j["fell_back_to_hard"] = r.fell_back_to_hard;
   j["stats"] = stats_to_json(r.stats);
   return j;
 }

@@ -10,6 +10,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <tuple>
 
 #include "groundstar/render/chart.hpp"
 #include "groundstar/render/profile.hpp"
@@ -41,6 +42,7 @@ std::string percent(std::size_t part, std::size_t whole) {
 // What the plots need of one record.
 struct Case {
   std::string scene, vehicle;
+  std::string constraints;  // "hard", "soft", "soft+hard" ("hard" for records before them)
   double alpha = 0.0, step_m = 0.0;
   bool sim = true;  // the case asked for a mission (a plan-only sweep: false)
   bool success = false;
@@ -49,7 +51,9 @@ struct Case {
   bool reached = false;                  // ... and reached the goal
   std::optional<double> reached_time_s;  // the mission time, when it reached the goal
   double climbs_climbed = 0.0, climbs_failed = 0.0;
-  const Json* path = nullptr;  // plan.path, when present and not null
+  bool drop_failed = false;           // a planned drop tipped, fell or ended the mission
+  std::optional<bool> over_physical;  // a planned climb above the physical step (calibrate)
+  const Json* path = nullptr;         // plan.path, when present and not null
 };
 
 // Nothing for a case that did not get as far as its settings (it failed to load): it has no
@@ -64,6 +68,8 @@ std::optional<Case> read_case(const Json& r) {
   c.alpha = *alpha;
   c.step_m = *step;
   c.vehicle = vehicle.get<std::string>();
+  const Json& constraints = member(settings, "constraints");
+  c.constraints = constraints.is_string() ? constraints.get<std::string>() : "hard";
   const Json& inputs = member(r, "inputs");
   c.scene = member(inputs, "scene").is_string() ? member(inputs, "scene").get<std::string>() : "?";
   c.sim = member(inputs, "sim").is_boolean() ? member(inputs, "sim").get<bool>() : true;
@@ -79,6 +85,14 @@ std::optional<Case> read_case(const Json& r) {
   if (c.reached) c.reached_time_s = opt_number(member(m, "sim_time_s"));
   c.climbs_climbed = opt_number(member(m, "climbs_climbed")).value_or(0.0);
   c.climbs_failed = opt_number(member(m, "climbs_failed")).value_or(0.0);
+  for (const char* bad : {"drops_tipped", "drops_fell", "drops_failed"}) {
+    c.drop_failed = c.drop_failed || opt_number(member(m, bad)).value_or(0.0) > 0;
+  }
+  if (ok) {
+    if (const auto over = opt_number(member(plan, "climbs_over_physical"))) {
+      c.over_physical = *over > 0;
+    }
+  }
   return c;
 }
 
@@ -101,39 +115,64 @@ void write_chart(const fs::path& file, const Chart& chart, std::vector<fs::path>
   written.push_back(file);
 }
 
-// A series of the alpha plots: one vehicle at one step limit.
-using SeriesKey = std::pair<std::string, double>;
+// A series of the alpha plots: one vehicle with one constraint mode at one step limit.
+struct SeriesKey {
+  std::string vehicle, constraints;
+  double step_m = 0.0;
+  bool operator<(const SeriesKey& o) const {
+    return std::tie(vehicle, constraints, step_m) < std::tie(o.vehicle, o.constraints, o.step_m);
+  }
+};
 
 struct AlphaCell {
   std::size_t cases = 0, successes = 0, paths = 0;
   double length_sum = 0.0;
+  std::size_t missions = 0, reached = 0, failing = 0;  // failing: a failed climb or drop
+  std::size_t judged = 0, over = 0;                    // routes with a climb over physical
 };
 
 void write_alpha_plots(const fs::path& plots, const std::vector<Case>& cases, bool any_sim,
                        std::size_t left_out, std::vector<fs::path>& written) {
   std::set<double> alpha_set;
   std::map<std::string, std::set<double>> steps_of;
+  std::set<std::string> modes;
   std::map<SeriesKey, std::map<double, AlphaCell>> cells;
+  bool any_physical = false;
   for (const Case& c : cases) {
     alpha_set.insert(c.alpha);
     steps_of[c.vehicle].insert(c.step_m);
-    AlphaCell& cell = cells[{c.vehicle, c.step_m}][c.alpha];
+    modes.insert(c.constraints);
+    AlphaCell& cell = cells[{c.vehicle, c.constraints, c.step_m}][c.alpha];
     ++cell.cases;
     cell.successes += c.success;
     if (c.length_m) {
       ++cell.paths;
       cell.length_sum += *c.length_m;
     }
+    if (c.mission) {
+      ++cell.missions;
+      cell.reached += c.reached;
+      cell.failing += c.climbs_failed > 0 || c.drop_failed;
+    }
+    if (c.over_physical) {
+      any_physical = true;
+      ++cell.judged;
+      cell.over += *c.over_physical;
+    }
   }
   const std::vector<double> alphas(alpha_set.begin(), alpha_set.end());
   std::vector<std::string> categories;
   for (const double a : alphas) categories.push_back(num(a));
 
-  Chart success, length;
-  success.x_categories = length.x_categories = categories;
-  success.x_label = length.x_label = "alpha (weight of the height above the surface)";
-  success.y_min = 0.0;
-  success.y_max = 100.0;
+  Chart success, length, reached, failing, over;
+  for (Chart* c : {&success, &length, &reached, &failing, &over}) {
+    c->x_categories = categories;
+    c->x_label = "alpha (weight of the height above the surface)";
+  }
+  for (Chart* c : {&success, &reached, &failing, &over}) {
+    c->y_min = 0.0;
+    c->y_max = 100.0;
+  }
   std::string n =
       std::to_string(cases.size()) + (cases.size() == 1 ? " case" : " cases") + ", all scenes";
   if (left_out) n += "; " + std::to_string(left_out) + " not loaded";
@@ -146,33 +185,55 @@ void write_alpha_plots(const fs::path& plots, const std::vector<Case>& cases, bo
   }
   length.title = "mean path length against alpha (" + n + ")";
   length.y_label = "mean draped path length [m], over the cases with a path";
+  reached.title = "missions reached against alpha (" + n + ")";
+  reached.y_label = "missions that reached the goal [%], of those run";
+  failing.title = "missions with a failed climb or drop against alpha (" + n + ")";
+  failing.y_label = "missions where a planned climb failed or a drop tipped [%]";
+  over.title = "routes over the physical step limit against alpha (" + n + ")";
+  over.y_label = "routes with a climb above the calibrated physical step [%]";
   // Series side by side within a category, so equal values (common: 100 %) stay visible.
   const double n_series = double(cells.size());
   const double dodge = n_series > 1 ? std::min(0.08, 0.5 / n_series) : 0.0;
   double k = 0.0;
+  const auto percent_of = [](std::size_t part, std::size_t whole) {
+    return whole ? 100.0 * double(part) / double(whole) : kNaN;
+  };
   for (const auto& [key, by_alpha] : cells) {
-    const auto& [vehicle, step] = key;
     const double offset = (k++ - (n_series - 1) / 2) * dodge;
-    ChartSeries s, l;
-    s.label = steps_of[vehicle].size() > 1 ? vehicle + ", step " + num(step) + " m" : vehicle;
-    l.label = s.label;
+    ChartSeries s, l, re, fa, ov;
+    s.label = key.vehicle;
+    if (modes.size() > 1) s.label += ", " + key.constraints;
+    if (steps_of[key.vehicle].size() > 1) s.label += ", step " + num(key.step_m) + " m";
+    // Soft+hard dashed beside soft: the same vehicle's two modes read as a pair.
+    s.dashed = key.constraints == "soft+hard";
+    l = re = fa = ov = s;
     for (std::size_t i = 0; i < alphas.size(); ++i) {
       const auto it = by_alpha.find(alphas[i]);
       const double x = double(i) + offset;
-      if (it == by_alpha.end()) {  // this vehicle never ran this alpha: a gap
-        s.points.emplace_back(x, kNaN);
-        l.points.emplace_back(x, kNaN);
+      if (it == by_alpha.end()) {  // this series never ran this alpha: a gap
+        for (ChartSeries* c : {&s, &l, &re, &fa, &ov}) c->points.emplace_back(x, kNaN);
         continue;
       }
       const AlphaCell& cell = it->second;
-      s.points.emplace_back(x, 100.0 * double(cell.successes) / double(cell.cases));
+      s.points.emplace_back(x, percent_of(cell.successes, cell.cases));
       l.points.emplace_back(x, cell.paths ? cell.length_sum / double(cell.paths) : kNaN);
+      re.points.emplace_back(x, percent_of(cell.reached, cell.missions));
+      fa.points.emplace_back(x, percent_of(cell.failing, cell.missions));
+      ov.points.emplace_back(x, percent_of(cell.over, cell.judged));
     }
     success.series.push_back(std::move(s));
     length.series.push_back(std::move(l));
+    reached.series.push_back(std::move(re));
+    failing.series.push_back(std::move(fa));
+    over.series.push_back(std::move(ov));
   }
   write_chart(plots / "success-vs-alpha.png", success, written);
   write_chart(plots / "length-vs-alpha.png", length, written);
+  if (any_sim) {
+    write_chart(plots / "reached-vs-alpha.png", reached, written);
+    write_chart(plots / "failed-climbs-vs-alpha.png", failing, written);
+  }
+  if (any_physical) write_chart(plots / "over-physical-vs-alpha.png", over, written);
 }
 
 struct StepCell {

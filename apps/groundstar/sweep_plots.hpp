@@ -41,6 +41,14 @@ std::string sanitize_file_name(const std::string& name);
 ///                         and step limit where a vehicle ran several); success: status "ok"
 ///                         and the goal reached, or for plan-only cases a path found
 ///   length-vs-alpha.png   mean draped path length over the cases with a path, same series
+///                         (series per vehicle, constraint mode where a sweep has several,
+///                         and step limit where a vehicle ran several)
+///   reached-vs-alpha.png  missions that reached the goal, of those run; only when a
+///                         mission ran
+///   failed-climbs-vs-alpha.png  missions where a planned climb failed or a planned drop
+///                         tipped, fell or ended the mission; only when a mission ran
+///   over-physical-vs-alpha.png  routes with a planned climb above the vehicle's calibrated
+///                         physical step (sweeps with `calibrate: true`)
 ///   step-vs-success.png   climbs climbed / attempted (solid) and missions reached (dashed)
 ///                         against the planned step limit, per vehicle; only when a mission
 ///                         ran

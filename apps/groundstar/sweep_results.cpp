@@ -157,16 +157,16 @@ std::string cell(const std::optional<double>& v, const char* format) {
 // a missing value ("-") last. With max_step_scale the vehicles' limits differ, so cases
 // group by the factor instead.
 struct GroupKey {
-  std::string constraints, vehicle;  // empty when the sweep does not vary them
+  std::string planner, constraints, vehicle;  // empty when the sweep does not vary them
   std::optional<double> alpha, max_step_m, max_step_scale;
   bool operator<(const GroupKey& o) const {
     const auto rank = [](const std::optional<double>& v) {
       return std::make_pair(v ? 0 : 1, v.value_or(0.0));
     };
-    return std::make_tuple(constraints, vehicle, rank(alpha), rank(max_step_scale),
+    return std::make_tuple(planner, constraints, vehicle, rank(alpha), rank(max_step_scale),
                            rank(max_step_m)) <
-           std::make_tuple(o.constraints, o.vehicle, rank(o.alpha), rank(o.max_step_scale),
-                           rank(o.max_step_m));
+           std::make_tuple(o.planner, o.constraints, o.vehicle, rank(o.alpha),
+                           rank(o.max_step_scale), rank(o.max_step_m));
   }
   std::string step_text() const {
     if (!max_step_scale) return cell(max_step_m, "%g");
@@ -179,6 +179,7 @@ struct GroupKey {
 struct Group {
   std::size_t cases = 0, success = 0, errors = 0, paths = 0, reached = 0, missions = 0;
   std::size_t failed_climbs = 0, climbs = 0;
+  std::size_t over_limit = 0;                     // routes with a climb above the step limit
   std::size_t over_physical = 0, over_known = 0;  // routes with a climb above it; known for
   std::size_t drops = 0, drops_bad = 0;           // planned drops; tipped, fell or failed
   double path_sum = 0.0, time_sum = 0.0, expanded_sum = 0.0;
@@ -353,22 +354,28 @@ std::vector<std::size_t> worst_cases(const std::vector<CollectedCase>& cases, st
 }
 
 void print_summary_table(const std::vector<CollectedCase>& cases) {
-  // Constraint modes and vehicles get columns of their own when the sweep has several.
-  std::set<std::string> modes, vehicles;
+  // Planners, constraint modes and vehicles get columns of their own when the sweep has
+  // several.
+  std::set<std::string> planners, modes, vehicles;
   for (const CollectedCase& c : cases) {
+    planners.insert(text_of(effective(c.record, "planner")));
     modes.insert(text_of(effective(c.record, "constraints")));
     vehicles.insert(text_of(effective(c.record, "vehicle")));
   }
-  const bool by_mode = modes.size() > 1, by_vehicle = vehicles.size() > 1;
+  const bool by_planner = planners.size() > 1, by_mode = modes.size() > 1,
+             by_vehicle = vehicles.size() > 1;
+  const bool any_soft = modes.count("soft") > 0;
   std::map<GroupKey, Group> groups;
   bool any_sim = false, any_physical = false, any_drops = false;
   for (const CollectedCase& c : cases) {
     const Json& r = c.record;
     const std::optional<double> scale = opt_number(member(member(r, "inputs"), "max_step_scale"));
-    const GroupKey key{by_mode ? text_of(effective(r, "constraints")) : "",
+    const GroupKey key{by_planner ? text_of(effective(r, "planner")) : "",
+                       by_mode ? text_of(effective(r, "constraints")) : "",
                        by_vehicle ? text_of(effective(r, "vehicle")) : "",
                        opt_number(effective(r, "alpha")),
-                       scale ? std::nullopt : opt_number(effective(r, "max_step_m")), scale};
+                       scale ? std::nullopt : opt_number(effective(r, "max_step_m")),
+                       scale};
     Group& g = groups[key];
     ++g.cases;
     if (succeeded(r)) ++g.success;
@@ -378,6 +385,7 @@ void print_summary_table(const std::vector<CollectedCase>& cases) {
       ++g.paths;
       g.path_sum += number_or(member(plan, "path_length_m"), 0.0);
       g.expanded_sum += number_or(member(plan, "expanded"), 0.0);
+      g.over_limit += number_or(member(plan, "climbs_over_limit"), 0.0) > 0;
       if (const auto over = opt_number(member(plan, "climbs_over_physical"))) {
         any_physical = true;
         ++g.over_known;
@@ -402,11 +410,15 @@ void print_summary_table(const std::vector<CollectedCase>& cases) {
         g.drops_bad += o == "tipped" || o == "fell" || o == "failed";
       }
     }
-    any_drops = any_drops || g.drops > 0;
+    any_drops = any_drops || (g.drops > 0 && mission.is_object());
   }
-  std::printf("%s%s%8s %11s %6s %8s %12s %13s %14s", by_mode ? "constraints " : "",
-              by_vehicle ? "vehicle     " : "", "alpha", "max_step_m", "cases", "success",
-              "mean path m", "mean time s", "failed climbs");
+  const auto of = [](std::size_t part, std::size_t whole) {
+    return std::to_string(part) + " of " + std::to_string(whole);
+  };
+  std::printf("%s%s%s%8s %11s %6s %8s %12s %13s %14s", by_planner ? "planner " : "",
+              by_mode ? "constraints " : "", by_vehicle ? "vehicle     " : "", "alpha",
+              "max_step_m", "cases", "success", "mean path m", "mean time s", "failed climbs");
+  if (any_soft) std::printf(" %11s", "over limit");
   if (any_physical) std::printf(" %12s", "over phys.");
   if (any_drops) std::printf(" %13s", "drops failed");
   std::printf(" %13s %7s\n", "mean expanded", "errors");
@@ -422,27 +434,26 @@ void print_summary_table(const std::vector<CollectedCase>& cases) {
     const std::string path = mean(g.path_sum, g.paths, "%.2f");
     const std::string time = mean(g.time_sum, g.reached, "%.1f");
     const std::string expanded = mean(g.expanded_sum, g.paths, "%.0f");
-    const std::string failed =
-        any_sim ? std::to_string(g.failed_climbs) + " of " + std::to_string(g.climbs) : "-";
+    const std::string failed = any_sim ? of(g.failed_climbs, g.climbs) : "-";
+    if (by_planner) std::printf("%-7s ", key.planner.c_str());
     if (by_mode) std::printf("%-11s ", key.constraints.c_str());
     if (by_vehicle) std::printf("%-11s ", key.vehicle.c_str());
     std::printf("%8s %11s %6zu %7.1f%% %12s %13s %14s", cell(key.alpha, "%g").c_str(),
                 key.step_text().c_str(), g.cases, rate, path.c_str(), time.c_str(), failed.c_str());
-    if (any_physical) {
-      std::printf(
-          " %12s",
-          (std::to_string(g.over_physical) + " of " + std::to_string(g.over_known)).c_str());
-    }
-    if (any_drops) {
-      std::printf(" %13s",
-                  (std::to_string(g.drops_bad) + " of " + std::to_string(g.drops)).c_str());
-    }
+    if (any_soft) std::printf(" %11s", of(g.over_limit, g.paths).c_str());
+    if (any_physical) std::printf(" %12s", of(g.over_physical, g.over_known).c_str());
+    if (any_drops) std::printf(" %13s", of(g.drops_bad, g.drops).c_str());
     std::printf(" %13s %7zu\n", expanded.c_str(), g.errors);
   }
   std::printf(
       "         success: a path%s; mean path over cases with a path, mean time over missions "
       "that reached the goal\n",
       any_sim ? " and the goal reached" : "");
+  if (any_soft) {
+    std::printf(
+        "         over limit: routes with a planned climb above the vehicle's step limit, of "
+        "the routes\n");
+  }
   if (any_physical) {
     std::printf(
         "         over phys.: routes with a planned climb above the vehicle's calibrated "

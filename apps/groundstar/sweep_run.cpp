@@ -274,6 +274,8 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
           {"status", std::string(planner::to_string(r.status))},
           {"planner", std::string(planner::to_string(r.planner))},
           {"fell_back_to_grid", r.fell_back_to_grid},
+          {"fell_back_to_hard", r.fell_back_to_hard},
+          {"hard_check_expanded", r.stats.hard_check_expanded},
           {"path_length_m", ok ? Json(r.path.length_m) : Json()},
           {"raw_length_m", ok ? Json(r.raw_length_m) : Json()},
           {"climbs", ok ? Json(r.path.climbs.size()) : Json()},

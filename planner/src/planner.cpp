@@ -650,6 +650,20 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
                footprint->ny() != map.surfaces.ny()))) {
     throw std::logic_error("plan: the footprint mask was not made for these limits");
   }
+  // Soft+hard keeps the ground the hard limits keep, so a route exists exactly where one
+  // with hard limits does. Those ask first: to prove there is none, soft+hard would search
+  // all the air above the map (10-14 M leaves and a timeout on a 20 m map at 1/64 m cells).
+  PlanStats check;
+  std::optional<PlanResult> hard_answer;
+  if (params.constraints == Constraints::kSoftHard) {
+    PlannerParams hard = params;
+    hard.constraints = Constraints::kHard;
+    hard_answer = plan(map, start_m, goal_m, limits, hard, footprint);
+    hard_answer->constraints = Constraints::kSoftHard;
+    hard_answer->stats.hard_check_expanded = hard_answer->stats.expanded;
+    if (hard_answer->status != PlanStatus::kOk) return *hard_answer;
+    check = hard_answer->stats;
+  }
   // The vehicle's limits: what the repairs and the drape keep to (with soft constraints, the
   // step and slope its shortcuts keep to and the step it labels climbs and drops by).
   const CellLimits cl = CellLimits::from(limits, map.grid.resolution_m, footprint);
@@ -721,6 +735,11 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
     r.stats.leaves = tree.leaf_count();
     r.stats.structure_bytes = tree.memory_bytes() + map.surfaces.memory_bytes();
   }
+  // The hard limits' search counts in soft+hard's.
+  r.stats.search_ms += check.search_ms;
+  r.stats.expanded += check.expanded;
+  r.stats.generated += check.generated;
+  r.stats.hard_check_expanded = check.expanded;
   r.stats.total_ms = r.stats.build_ms + r.stats.search_ms;
 
   if (r.status == PlanStatus::kOk) {
@@ -745,6 +764,19 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
   // local, so a blocked move may have been drivable by a wider detour).
   const bool doubtful = r.status == PlanStatus::kUnsoundPath ||
                         (r.status == PlanStatus::kNoPath && r.stats.blocked_edges > 0);
+  // Soft+hard: the hard limits' route is a route on the same ground. (A floating octree
+  // route jumps between big leaves of air whose straight lines the ground cannot follow;
+  // the grid would have to search all the air instead.)
+  if (hard_answer && r.status != PlanStatus::kOk) {
+    PlanResult h = std::move(*hard_answer);
+    h.fell_back_to_hard = true;
+    h.stats.search_ms = r.stats.search_ms;  // both searches
+    h.stats.total_ms = h.stats.build_ms + h.stats.search_ms;
+    h.stats.expanded = r.stats.expanded;
+    h.stats.generated = r.stats.generated;
+    h.stats.peak_rss_bytes = peak_rss_bytes();
+    return h;
+  }
   if (doubtful && !soft && params.planner == PlannerKind::kOctree &&
       grid_search_bytes(map) <= double(params.max_search_bytes)) {
     PlannerParams grid_params = params;

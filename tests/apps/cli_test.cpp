@@ -172,15 +172,22 @@ TEST_F(Cli, BenchPaperWritesOneRecordPerSceneAndPlanner) {
   EXPECT_NE(r.out.find("Table 1"), std::string::npos);
   std::ifstream in(json);
   const auto j = nlohmann::json::parse(in);
-  ASSERT_EQ(j.size(), 8u);  // 2 settings x 2 scenes x 2 planners
+  ASSERT_EQ(j.size(), 12u);  // 3 settings x 2 scenes x 2 planners
   for (const auto& rec : j) {
-    for (const char* key : {"scene", "planner", "path_length_m", "total_ms", "structure_bytes"}) {
+    for (const char* key : {"scene", "planner", "path_length_m", "total_ms", "structure_bytes",
+                            "constraints", "alpha"}) {
       EXPECT_TRUE(rec.contains(key)) << key;
+    }
+    // The paper's settings are its soft constraint, and with it both planners find a path
+    // on both scenarios, never climbing above the robot's 3-cell step.
+    if (rec["settings"] == "paper") {
+      EXPECT_EQ(rec["constraints"], "soft");
+      EXPECT_EQ(rec["status"], "ok") << rec.dump();
     }
   }
   // A table shows "n/a" for the search ratios exactly where one of the two searches of a
-  // scene found no path (the paper's probe neighbours fail on paper-s1), never a number.
-  for (const std::string setting : {"ours", "paper"}) {
+  // scene found no path, never a number.
+  for (const std::string setting : {"ours", "paper", "soft"}) {
     bool failed = false;
     for (const auto& rec : j) {
       failed |= rec["settings"] == setting && rec["status"] != "ok";

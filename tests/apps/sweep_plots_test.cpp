@@ -5,9 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -51,6 +53,9 @@ struct Spec {
   bool sim = true;
   bool settings = true;  // false: failed to load
   bool path_field = true;
+  const char* constraints = nullptr;  // settings.constraints; null: a record before them
+  std::optional<int> over_physical;   // plan.climbs_over_physical (calibrate sweeps)
+  int drops_tipped = 0;
 };
 
 // A record shaped as run_case writes it.
@@ -66,6 +71,7 @@ Json record(const Spec& s) {
   r["mission"] = nullptr;
   if (s.settings) {
     r["settings"] = {{"vehicle", s.vehicle}, {"alpha", s.alpha}, {"max_step_m", s.step_m}};
+    if (s.constraints) r["settings"]["constraints"] = s.constraints;
   }
   if (s.settings && s.status != "error") {
     const bool ok = s.status == "ok";
@@ -78,11 +84,13 @@ Json record(const Spec& s) {
                    {{0.5, 0.5, 0.0}, {10.0, 0.5, 0.0}, {10.0, 0.5, h}, {20.0 + s.alpha, 0.5, h}})
              : Json();
     }
+    if (s.over_physical) plan["climbs_over_physical"] = *s.over_physical;
     r["plan"] = plan;
     if (ok && s.sim && s.outcome) {
-      r["mission"] = {{"outcome", s.outcome},        {"sim_time_s", s.time_s},
-                      {"climbs_climbed", s.climbed}, {"climbs_failed", s.failed},
-                      {"climbs_bypassed", 0},        {"climbs_not_reached", 0}};
+      r["mission"] = {{"outcome", s.outcome},          {"sim_time_s", s.time_s},
+                      {"climbs_climbed", s.climbed},   {"climbs_failed", s.failed},
+                      {"climbs_bypassed", 0},          {"climbs_not_reached", 0},
+                      {"drops_tipped", s.drops_tipped}};
     }
   }
   return r;
@@ -147,9 +155,11 @@ std::vector<std::string> names(const std::vector<fs::path>& files) {
 TEST_F(SweepPlots, WritesEveryPlotAsAPngOfTheChartSize) {
   const Cases cases(mixed_sweep());
   const std::vector<fs::path> files = write_sweep_plots(dir_, cases.collected);
-  EXPECT_EQ(names(files), (std::vector<std::string>{
-                              "length-vs-alpha.png", "profile-scenes_my_yard.yaml.png",
-                              "profile-yard.png", "step-vs-success.png", "success-vs-alpha.png"}));
+  EXPECT_EQ(names(files),
+            (std::vector<std::string>{"failed-climbs-vs-alpha.png", "length-vs-alpha.png",
+                                      "profile-scenes_my_yard.yaml.png", "profile-yard.png",
+                                      "reached-vs-alpha.png", "step-vs-success.png",
+                                      "success-vs-alpha.png"}));
   for (const fs::path& f : files) {
     EXPECT_EQ(f.parent_path(), dir_ / "plots");
     ASSERT_TRUE(fs::is_regular_file(f)) << f;
@@ -207,7 +217,7 @@ TEST_F(SweepPlots, RecordsWithoutPathsOrSettingsAreHandled) {
   std::vector<Spec> specs = mixed_sweep();
   for (Spec& s : specs) s.path_field = false;
   const Cases old(specs);
-  EXPECT_EQ(write_sweep_plots(dir_ / "old", old.collected).size(), 5u);
+  EXPECT_EQ(write_sweep_plots(dir_ / "old", old.collected).size(), 7u);
   // Only load errors: nothing to plot, nothing written.
   Spec error;
   error.status = "error";
@@ -216,6 +226,44 @@ TEST_F(SweepPlots, RecordsWithoutPathsOrSettingsAreHandled) {
   EXPECT_TRUE(write_sweep_plots(dir_ / "errors", errors.collected).empty());
   EXPECT_FALSE(fs::exists(dir_ / "errors" / "plots"));
   EXPECT_TRUE(write_sweep_plots(dir_ / "none", {}).empty());
+}
+
+// A soft and a soft+hard series per vehicle; the routes over the physical step get a plot.
+TEST_F(SweepPlots, ConstraintModesAreSeriesAndTheirFailuresArePlotted) {
+  std::vector<Spec> specs;
+  for (const char* mode : {"soft", "soft+hard"}) {
+    for (const double alpha : {0.0, 10.0}) {
+      Spec s;
+      s.constraints = mode;
+      s.alpha = alpha;
+      // Soft at alpha 0 climbs a box too tall and fails on it; soft+hard never does.
+      const bool fails = std::string(mode) == "soft" && alpha == 0.0;
+      s.over_physical = fails ? 1 : 0;
+      s.outcome = fails ? "stuck" : "reached";
+      s.failed = fails ? 1 : 0;
+      specs.push_back(s);
+    }
+  }
+  const Cases cases(specs);
+  const auto files = names(write_sweep_plots(dir_ / "a", cases.collected));
+  EXPECT_NE(std::find(files.begin(), files.end(), "over-physical-vs-alpha.png"), files.end());
+  EXPECT_NE(std::find(files.begin(), files.end(), "failed-climbs-vs-alpha.png"), files.end());
+  // The failure moves from soft to soft+hard: another picture.
+  specs[0].constraints = "soft+hard";
+  specs[2].constraints = "soft";
+  const Cases swapped(specs);
+  write_sweep_plots(dir_ / "b", swapped.collected);
+  for (const char* plot :
+       {"failed-climbs-vs-alpha.png", "over-physical-vs-alpha.png", "reached-vs-alpha.png"}) {
+    EXPECT_NE(read(dir_ / "a" / "plots" / plot), read(dir_ / "b" / "plots" / plot)) << plot;
+  }
+  // A tipped drop is a failure too.
+  std::vector<Spec> drops = specs;
+  drops[1].drops_tipped = 1;
+  const Cases tipped(drops);
+  write_sweep_plots(dir_ / "c", tipped.collected);
+  EXPECT_NE(read(dir_ / "b" / "plots" / "failed-climbs-vs-alpha.png"),
+            read(dir_ / "c" / "plots" / "failed-climbs-vs-alpha.png"));
 }
 
 TEST(BestAndWorstAlpha, HighestAndLowestSuccessRate) {

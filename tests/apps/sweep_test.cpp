@@ -365,8 +365,101 @@ INSTANTIATE_TEST_SUITE_P(
                  "field 'scenes[0].start': unknown field"},
         BadSweep{"EntryBadPoint", "scenes: [{scene: yard, start_m: [1, 1]}]\n",
                  "field 'scenes[0].start_m'"},
+        BadSweep{"BadConstraints", "scenes: [yard]\nplanner: {constraints: [soft, loose]}\n",
+                 "field 'planner.constraints[1]' = 'loose': expected hard|soft|soft+hard"},
+        BadSweep{"BadPenalty", "scenes: [yard]\nplanner: {penalty: [additive]}\n",
+                 "field 'planner.penalty[0]' = 'additive'"},
+        BadSweep{"SceneVehicleNotInTheSweep",
+                 "scenes: [{scene: yard, vehicles: [ugv-large]}]\nvehicles: [ugv-small]\n",
+                 "field 'scenes[0].vehicles[0]' = 'ugv-large': not one of the sweep's vehicles "
+                 "(ugv-small)"},
+        BadSweep{"SceneVehiclesWithoutSweepVehicles",
+                 "scenes: [{scene: yard, vehicles: [ugv-large]}]\n",
+                 "not one of the sweep's vehicles (it lists none)"},
+        BadSweep{"BadCalibrate", "scenes: [yard]\ncalibrate: often\n",
+                 "field 'calibrate' = 'often'"},
         BadSweep{"Syntax", "scenes: [yard\n", "YAML syntax error"}),
     [](const ::testing::TestParamInfo<BadSweep>& p) { return std::string(p.param.name); });
+
+TEST_F(Sweep, SoftAndSoftHardOnAStepTooTallAreJudgedAgainstThePhysicalStep) {
+  const fs::path out = dir_ / "out";
+  const Output r = run("sweep " + kData + "soft-tiny.yaml -o " + out.string() + " --jobs 1 -q");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto rows = read_jsonl(out / "results.jsonl");
+  // Two modes x two alphas for ugv-small; ugv-large does not drive this scene.
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[0]["label"], "step:0.15 ugv-small soft alpha=0");
+  EXPECT_EQ(rows[2]["label"], "step:0.15 ugv-small soft+hard alpha=0");
+  std::vector<bool> reused;
+  for (const auto& row : rows) {
+    EXPECT_EQ(row["settings"]["vehicle"], "ugv-small");
+    const double physical = row["settings"]["physical_max_step_m"].get<double>();
+    EXPECT_GT(physical, 0.084);  // the file's limit is 95 % of it
+    EXPECT_LT(physical, 0.11);
+    EXPECT_EQ(row["settings"]["physical_max_step_m"], rows[0]["settings"]["physical_max_step_m"]);
+    const auto record =
+        nlohmann::json::parse(read(out / "cases" / (row["id"].get<std::string>() + ".json")));
+    reused.push_back(record["timing"]["calibration_reused"].get<bool>());
+    if (row["settings"]["constraints"] == "soft") {
+      // Over the step at any alpha: there is no way around it.
+      ASSERT_EQ(row["status"], "ok") << row.dump();
+      EXPECT_EQ(row["plan"]["climbs_over_limit"], 1);
+      EXPECT_EQ(row["plan"]["climbs_over_physical"], 1);
+      EXPECT_EQ(row["mission"]["climbs_failed"], 1) << row["mission"].dump();
+      EXPECT_NE(row["mission"]["outcome"], "reached");
+    } else {
+      EXPECT_EQ(row["settings"]["constraints"], "soft+hard");
+      EXPECT_EQ(row["status"], "no_path");
+    }
+  }
+  EXPECT_EQ(reused, (std::vector<bool>{false, true, true, true}));
+  // The summary has a row per mode and alpha, and the routes over the physical step.
+  EXPECT_NE(r.out.find("constraints"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("over phys."), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("soft+hard"), std::string::npos) << r.out;
+  const std::string csv = read(out / "results.csv");
+  EXPECT_NE(csv.find(",constraints,penalty,physical_max_step_m,climbs_over_limit,"),
+            std::string::npos);
+  for (const char* plot :
+       {"failed-climbs-vs-alpha.png", "reached-vs-alpha.png", "over-physical-vs-alpha.png"}) {
+    EXPECT_TRUE(fs::exists(out / "plots" / plot)) << plot;
+  }
+}
+
+TEST_F(Sweep, ConstraintsAndPenaltiesAreAxesWhoseIdsLeaveOldSweepsAlone) {
+  const fs::path file = write("axes.yaml",
+                              "scenes: [yard]\nvehicles: [ugv-small]\nsim: false\n"
+                              "planner: {constraints: [hard, soft], penalty: [priority, "
+                              "accumulated], alpha: [1]}\n");
+  const Output r = run("sweep " + file.string() + " --list");
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* label : {"yard ugv-small hard priority-penalty alpha=1",
+                            "yard ugv-small hard accumulated-penalty alpha=1",
+                            "yard ugv-small soft priority-penalty alpha=1",
+                            "yard ugv-small soft accumulated-penalty alpha=1"}) {
+    EXPECT_NE(r.out.find(label), std::string::npos) << label << "\n" << r.out;
+  }
+  // A sweep that does not name them keeps the ids it always had.
+  const fs::path plain = write("plain.yaml",
+                               "scenes: [yard]\nvehicles: [ugv-small]\nsim: false\n"
+                               "planner: {alpha: [1]}\n");
+  const fs::path hard = write("hard.yaml",
+                              "scenes: [yard]\nvehicles: [ugv-small]\nsim: false\n"
+                              "planner: {alpha: [1], constraints: [hard]}\n");
+  const Output a = run("sweep " + plain.string() + " --list"),
+               b = run("sweep " + hard.string() + " --list");
+  // "     0 f25394c97b491ec9 yard ugv-small alpha=1": the first case's id.
+  const auto id = [](const std::string& out) {
+    std::istringstream in(out);
+    std::string index, first;
+    in >> index >> first;
+    return first;
+  };
+  ASSERT_EQ(id(a.out).size(), 16u) << a.out;
+  EXPECT_NE(id(a.out), id(b.out)) << "naming a mode is another case";
+  // The plain sweep's id is what its inputs always hashed to (no constraints line).
+  EXPECT_EQ(id(a.out), id(run("sweep " + plain.string() + " --list").out));
+}
 
 TEST_F(Sweep, AMeshFileNeedsAStartAndGoalInItsEntry) {
   const std::string mesh = std::string(GS_EXAMPLES_DIR) + "/meshes/crate.obj";
@@ -454,6 +547,28 @@ TEST_F(Sweep, StepScaleMultipliesEachVehiclesOwnLimit) {
   EXPECT_NE(r.out.find("F times each vehicle's own limit"), std::string::npos) << r.out;
 }
 
+TEST_F(Sweep, TheBuiltInSoftStudiesListTheirCases) {
+  const Output soft = run("sweep penalty-soft --list");
+  ASSERT_EQ(soft.code, 0) << soft.out;
+  // (2 layouts x 5 seeds x 2 scales, one vehicle each, + yard and 5 steps x 2 vehicles)
+  // x 2 modes x 11 alphas.
+  EXPECT_NE(soft.out.find("704 of 704 cases in sweep penalty-soft"), std::string::npos);
+  for (const char* label :
+       {"paper-s2:large seed=5 ugv-large soft alpha=0.05", "yard ugv-small soft+hard alpha=50",
+        "stairs:0.15 ugv-large soft alpha=1"}) {
+    EXPECT_NE(soft.out.find(label), std::string::npos) << label;
+  }
+  // Each layout scale is driven by its own vehicle only.
+  EXPECT_EQ(soft.out.find("paper-s2:large seed=1 ugv-small"), std::string::npos);
+  EXPECT_EQ(soft.out.find("paper-s1:small seed=1 ugv-large"), std::string::npos);
+  const Output alpha = run("sweep paper-alpha --list");
+  ASSERT_EQ(alpha.code, 0) << alpha.out;
+  EXPECT_NE(alpha.out.find("480 of 480 cases in sweep paper-alpha"), std::string::npos);
+  EXPECT_NE(alpha.out.find("paper-s2 seed=12 octree soft alpha=50 manhattan paper"),
+            std::string::npos)
+      << alpha.out.substr(0, 400);
+}
+
 TEST_F(Sweep, TheBuiltInPenaltyStudyListsItsCasesWithoutRunning) {
   const Output r = run("sweep penalty-study --list");
   ASSERT_EQ(r.code, 0) << r.out;
@@ -473,7 +588,9 @@ TEST_F(Sweep, TheBuiltInPenaltyStudyListsItsCasesWithoutRunning) {
   EXPECT_EQ(total, 180u);
   const Output bad = run("sweep penalty-stdy -o " + (dir_ / "out").string());
   EXPECT_EQ(bad.code, 1);
-  EXPECT_NE(bad.out.find("not a built-in sweep (penalty-study, held-out)"), std::string::npos)
+  EXPECT_NE(
+      bad.out.find("not a built-in sweep (penalty-study, held-out, penalty-soft, paper-alpha)"),
+      std::string::npos)
       << bad.out;
 }
 

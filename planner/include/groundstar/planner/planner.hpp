@@ -114,6 +114,9 @@ struct PlanStats {
   /// longer than priced (a detour): the octree searched again with what it measured.
   std::size_t blocked_edges = 0;
   std::size_t measured_edges = 0;
+  /// Soft+hard: the hard limits' search that decides whether a route exists (its time and
+  /// expansions are in search_ms and expanded).
+  std::uint64_t hard_check_expanded = 0;
   std::size_t peak_rss_bytes = 0;  // of the whole process when the plan finished
 };
 
@@ -140,6 +143,9 @@ struct PlanResult {
   /// The octree's route could not be made drivable, so the grid planner answered (its path,
   /// status and cost; the stats add both searches).
   bool fell_back_to_grid = false;
+  /// Soft+hard: the floating route could not be made drivable, so the hard limits' route
+  /// (the same ground) answered; the stats add both searches.
+  bool fell_back_to_hard = false;
 };
 
 /// Plans from start to goal. Throws InputError when start or goal lies outside the map, or
