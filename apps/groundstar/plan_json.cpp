@@ -203,21 +203,29 @@ PlanFile read_plan_json(const std::string& file) {
   for (std::size_t i = 1; i < plan.path.points.size(); ++i) {
     length += (plan.path.points[i] - plan.path.points[i - 1]).norm();
   }
-  if (j.contains("climbs")) {
-    if (!j["climbs"].is_array()) throw InputError(file + ": climbs: expected a list");
-    for (std::size_t i = 0; i < j["climbs"].size(); ++i) {
-      const std::string w = file + ": climbs[" + std::to_string(i) + "]";
-      const json& c = j["climbs"][i];
-      if (!c.is_object()) throw InputError(w + " = " + c.dump() + ": expected an object");
-      sim::PlannedClimb climb{read_number(c, "at_m", w), read_number(c, "height_m", w)};
-      if (climb.at_m < 0 || climb.at_m > length + 1e-6) {
-        std::ostringstream os;
-        os << w << ".at_m = " << climb.at_m << ": outside the path (0 to " << length << " m)";
+  // Climbs and drops: {at_m, height_m} on the path; a drop's height is > 0.
+  const auto events = [&](const char* key, bool positive, auto add) {
+    if (!j.contains(key)) return;
+    if (!j[key].is_array()) throw InputError(file + ": " + key + ": expected a list");
+    for (std::size_t i = 0; i < j[key].size(); ++i) {
+      const std::string w = file + ": " + key + "[" + std::to_string(i) + "]";
+      const json& e = j[key][i];
+      if (!e.is_object()) throw InputError(w + " = " + e.dump() + ": expected an object");
+      const double at = read_number(e, "at_m", w), height = read_number(e, "height_m", w);
+      std::ostringstream os;
+      if (at < 0 || at > length + 1e-6) {
+        os << w << ".at_m = " << at << ": outside the path (0 to " << length << " m)";
         throw InputError(os.str());
       }
-      plan.path.climbs.push_back(climb);
+      if (positive && !(height > 0)) {
+        os << w << ".height_m = " << height << ": must be > 0";
+        throw InputError(os.str());
+      }
+      add(at, height);
     }
-  }
+  };
+  events("climbs", false, [&](double at, double h) { plan.path.climbs.push_back({at, h}); });
+  events("drops", true, [&](double at, double h) { plan.path.drops.push_back({at, h}); });
   if (j.contains("face_lead_m")) {
     plan.path.face_lead_m = read_number(j, "face_lead_m", file);
     if (!(plan.path.face_lead_m >= 0.0 && plan.path.face_lead_m <= length)) {
@@ -225,26 +233,6 @@ PlanFile read_plan_json(const std::string& file) {
       os << file << ".face_lead_m = " << plan.path.face_lead_m << ": must be in [0, " << length
          << "] m (the path's length)";
       throw InputError(os.str());
-    }
-  }
-  if (j.contains("drops")) {
-    if (!j["drops"].is_array()) throw InputError(file + ": drops: expected a list");
-    for (std::size_t i = 0; i < j["drops"].size(); ++i) {
-      const std::string w = file + ": drops[" + std::to_string(i) + "]";
-      const json& d = j["drops"][i];
-      if (!d.is_object()) throw InputError(w + " = " + d.dump() + ": expected an object");
-      sim::PlannedDrop drop{read_number(d, "at_m", w), read_number(d, "height_m", w)};
-      if (drop.at_m < 0 || drop.at_m > length + 1e-6) {
-        std::ostringstream os;
-        os << w << ".at_m = " << drop.at_m << ": outside the path (0 to " << length << " m)";
-        throw InputError(os.str());
-      }
-      if (!(drop.height_m > 0)) {
-        std::ostringstream os;
-        os << w << ".height_m = " << drop.height_m << ": must be > 0";
-        throw InputError(os.str());
-      }
-      plan.path.drops.push_back(drop);
     }
   }
   return plan;

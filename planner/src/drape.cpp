@@ -45,6 +45,59 @@ struct WalkResult {
   std::int32_t up = 0, down = 0;  // total climb and descent, cells
 };
 
+// The columns the straight line a -> b (cells, x-y) crosses, in order (2D DDA): the column
+// it is in (cx, cy), and the line parameter t at which it leaves it for the next in x, in y
+// or, through a corner exactly, diagonally. A start on a cell boundary belongs to the
+// column the line leaves into.
+struct LineCells {
+  LineCells(const Eigen::Vector2d& a, const Eigen::Vector2d& b) : d(b - a) {
+    const double len = d.norm();
+    const Eigen::Vector2d a0 = len > 0 ? Eigen::Vector2d(a + d * (1e-9 / len)) : a;
+    cx = std::int32_t(std::floor(a0.x()));
+    cy = std::int32_t(std::floor(a0.y()));
+    sx = d.x() > 0 ? 1 : -1;
+    sy = d.y() > 0 ? 1 : -1;
+    const double inf = std::numeric_limits<double>::infinity();
+    tdx = d.x() != 0 ? std::abs(1.0 / d.x()) : inf;
+    tdy = d.y() != 0 ? std::abs(1.0 / d.y()) : inf;
+    tx = d.x() != 0 ? ((sx > 0 ? (cx + 1 - a.x()) : (a.x() - cx)) * tdx) : inf;
+    ty = d.y() != 0 ? ((sy > 0 ? (cy + 1 - a.y()) : (a.y() - cy)) * tdy) : inf;
+    max_steps = int(std::abs(d.x()) + std::abs(d.y())) + 3;
+  }
+  // The end point lies in the current column.
+  bool done() const { return std::min(tx, ty) >= 1.0 - 1e-9; }
+  bool at_corner() const { return std::abs(tx - ty) < 1e-9; }
+  bool x_first() const { return tx < ty; }
+  // Where the current column ends (1 at most).
+  double next_t() const { return std::min(std::min(tx, ty), 1.0); }
+  // Into the next column; each returns the t it entered it at.
+  double step_x() {
+    const double t = tx;
+    cx += sx;
+    tx += tdx;
+    return t;
+  }
+  double step_y() {
+    const double t = ty;
+    cy += sy;
+    ty += tdy;
+    return t;
+  }
+  double step_diagonal() {
+    const double t = tx;
+    cx += sx;
+    cy += sy;
+    tx += tdx;
+    ty += tdy;
+    return t;
+  }
+
+  Eigen::Vector2d d;
+  std::int32_t cx = 0, cy = 0;
+  int sx = 1, sy = 1, max_steps = 0;
+  double tdx = 0, tdy = 0, tx = 0, ty = 0;
+};
+
 class Walker {
  public:
   Walker(const SurfaceIndex& s, const CellLimits& l) : surfaces_(s), limits_(l) {}
@@ -89,125 +142,72 @@ class Walker {
   WalkResult drop_walk(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double za, double zb,
                        std::int32_t level, std::vector<Sample>* out) const {
     WalkResult r;
-    const Eigen::Vector2d d = b - a;
-    const double len = d.norm();
-    const Eigen::Vector2d a0 = len > 0 ? Eigen::Vector2d(a + d * (1e-9 / len)) : a;
-    std::int32_t cx = std::int32_t(std::floor(a0.x())), cy = std::int32_t(std::floor(a0.y()));
-    const int sx = d.x() > 0 ? 1 : -1, sy = d.y() > 0 ? 1 : -1;
-    const double inf = std::numeric_limits<double>::infinity();
-    const double tdx = d.x() != 0 ? std::abs(1.0 / d.x()) : inf;
-    const double tdy = d.y() != 0 ? std::abs(1.0 / d.y()) : inf;
-    double tx = d.x() != 0 ? ((sx > 0 ? (cx + 1 - a.x()) : (a.x() - cx)) * tdx) : inf;
-    double ty = d.y() != 0 ? ((sy > 0 ? (cy + 1 - a.y()) : (a.y() - cy)) * tdy) : inf;
+    LineCells line(a, b);
     const auto height = [&](double t) { return za + std::clamp(t, 0.0, 1.0) * (zb - za); };
     std::optional<Surface> s;
-    if (cx >= 0 && cy >= 0 && cx < surfaces_.nx() && cy < surfaces_.ny()) {
-      surfaces_.for_each_surface(cx, cy, [&](const Surface& q) {
+    if (line.cx >= 0 && line.cy >= 0 && line.cx < surfaces_.nx() && line.cy < surfaces_.ny()) {
+      surfaces_.for_each_surface(line.cx, line.cy, [&](const Surface& q) {
         if (q.z == level) s = q;
       });
     }
-    double t_in = 0.0;
-    const bool last_first = std::min(tx, ty) >= 1.0 - 1e-9;
-    if (!s) s = drop(cx, cy, last_first ? zb : height(0.5 * std::min(std::min(tx, ty), 1.0)));
+    if (!s) s = drop(line.cx, line.cy, line.done() ? zb : height(0.5 * line.next_t()));
     if (!s) return r;
     if (out) out->push_back({a, s->z, s->ground, s->slope_rad, s->sloped});
     accumulate(r, level, s->z);
     level = s->z;
     bool ground = s->ground;
-    const int max_steps = int(std::abs(d.x()) + std::abs(d.y())) + 3;
-    for (int i = 0; i < max_steps && std::min(tx, ty) < 1.0 - 1e-9; ++i) {
+    for (int i = 0; i < line.max_steps && !line.done(); ++i) {
       // Through a corner exactly: straight into the diagonal column.
-      const bool corner = std::abs(tx - ty) < 1e-9;
-      t_in = std::min(tx, ty);
-      if (corner) {
-        cx += sx;
-        cy += sy;
-        tx += tdx;
-        ty += tdy;
-      } else if (tx < ty) {
-        cx += sx;
-        tx += tdx;
-      } else {
-        cy += sy;
-        ty += tdy;
-      }
-      const double t_out = std::min(std::min(tx, ty), 1.0);
-      s = drop(cx, cy, t_out >= 1.0 - 1e-9 ? zb : height(0.5 * (t_in + t_out)));
+      const double t_in = line.at_corner() ? line.step_diagonal()
+                          : line.x_first() ? line.step_x()
+                                           : line.step_y();
+      s = drop(line.cx, line.cy, line.done() ? zb : height(0.5 * (t_in + line.next_t())));
       if (!s) return r;
-      if (s->z != level || s->ground != ground) {
-        if (out)
-          out->push_back({a + std::min(t_in, 1.0) * d, s->z, s->ground, s->slope_rad, s->sloped});
-        accumulate(r, level, s->z);
-        level = s->z;
-        ground = s->ground;
-      }
+      arrive(r, out, a + std::min(t_in, 1.0) * line.d, *s, level, ground);
     }
     r.ok = true;
     r.end_level = level;
     return r;
   }
 
+  // Walks the straight line a -> b (cells, xy) from `level`, column by column (2D DDA).
+  // Appends samples at every surface change when `out` is given.
   WalkResult walk(const Eigen::Vector2d& a, const Eigen::Vector2d& b, std::int32_t level,
                   std::vector<Sample>* out) const {
     WalkResult r;
-    const Eigen::Vector2d d = b - a;
-    // A start on a cell boundary belongs to the column the line leaves into.
-    const double len = d.norm();
-    const Eigen::Vector2d a0 = len > 0 ? Eigen::Vector2d(a + d * (1e-9 / len)) : a;
-    std::int32_t cx = std::int32_t(std::floor(a0.x())), cy = std::int32_t(std::floor(a0.y()));
-    auto s = choose(cx, cy, level, false);
+    LineCells line(a, b);
+    auto s = choose(line.cx, line.cy, level, false);
     if (!s) return r;
     if (out) out->push_back({a, s->z, s->ground, s->slope_rad, s->sloped});
     accumulate(r, level, s->z);
     level = s->z;
     bool ground = s->ground, sloped = s->sloped;
-    const int sx = d.x() > 0 ? 1 : -1, sy = d.y() > 0 ? 1 : -1;
-    const double inf = std::numeric_limits<double>::infinity();
-    const double tdx = d.x() != 0 ? std::abs(1.0 / d.x()) : inf;
-    const double tdy = d.y() != 0 ? std::abs(1.0 / d.y()) : inf;
-    double tx = d.x() != 0 ? ((sx > 0 ? (cx + 1 - a.x()) : (a.x() - cx)) * tdx) : inf;
-    double ty = d.y() != 0 ? ((sy > 0 ? (cy + 1 - a.y()) : (a.y() - cy)) * tdy) : inf;
     // Column by column until the end point; one that lies on a cell boundary is reached
     // from whichever column the line arrives in. Each step passes at least one boundary.
-    const int max_steps = int(std::abs(d.x()) + std::abs(d.y())) + 3;
-    for (int i = 0; i < max_steps && std::min(tx, ty) < 1.0 - 1e-9; ++i) {
+    for (int i = 0; i < line.max_steps && !line.done(); ++i) {
       double t;
-      bool step_x = tx < ty;
+      bool step_x = line.x_first();
       std::optional<Surface> next;
-      if (std::abs(tx - ty) < 1e-9) {
+      if (line.at_corner()) {
         // Through a corner exactly: as a diagonal grid move, straight into the diagonal
         // column when one of the two side columns is passable (no squeezing between two
         // obstacles that meet at the corner); else by whichever side keeps the level best.
-        const auto via_x = choose(cx + sx, cy, level, sloped),
-                   via_y = choose(cx, cy + sy, level, sloped);
-        if (via_x || via_y) next = choose(cx + sx, cy + sy, level, sloped);
+        const auto via_x = choose(line.cx + line.sx, line.cy, level, sloped),
+                   via_y = choose(line.cx, line.cy + line.sy, level, sloped);
+        if (via_x || via_y) next = choose(line.cx + line.sx, line.cy + line.sy, level, sloped);
         step_x = via_x && (!via_y || std::abs(via_x->z - level) <= std::abs(via_y->z - level));
       }
       if (next) {
-        t = tx;
-        cx += sx;
-        cy += sy;
-        tx += tdx;
-        ty += tdy;
+        t = line.step_diagonal();
       } else if (step_x) {
-        t = tx;
-        cx += sx;
-        tx += tdx;
+        t = line.step_x();
       } else {
-        t = ty;
-        cy += sy;
-        ty += tdy;
+        t = line.step_y();
       }
-      s = next ? next : choose(cx, cy, level, sloped);
+      s = next ? next : choose(line.cx, line.cy, level, sloped);
       if (!s) return r;
       sloped = s->sloped;
-      if (s->z != level || s->ground != ground) {
-        if (out)
-          out->push_back({a + std::min(t, 1.0) * d, s->z, s->ground, s->slope_rad, s->sloped});
-        accumulate(r, level, s->z);
-        level = s->z;
-        ground = s->ground;
-      }
+      arrive(r, out, a + std::min(t, 1.0) * line.d, *s, level, ground);
     }
     r.ok = true;
     r.end_level = level;
@@ -215,6 +215,16 @@ class Walker {
   }
 
  private:
+  // The walk reaches surface s at `at`: where it changes the level or the kind of ground, a
+  // sample (when `out`) and its climb or descent.
+  static void arrive(WalkResult& r, std::vector<Sample>* out, const Eigen::Vector2d& at,
+                     const Surface& s, std::int32_t& level, bool& ground) {
+    if (s.z == level && s.ground == ground) return;
+    if (out) out->push_back({at, s.z, s.ground, s.slope_rad, s.sloped});
+    accumulate(r, level, s.z);
+    level = s.z;
+    ground = s.ground;
+  }
   static void accumulate(WalkResult& r, std::int32_t from, std::int32_t to) {
     if (to > from) r.up += to - from;
     if (to < from) r.down += from - to;

@@ -298,8 +298,14 @@ Endpoint resolve_endpoint(const PlanningMap& map, const CellLimits& limits, cons
       }
     }
     const bool inside = map.surfaces.occupied(orig.x, orig.y, orig.z);
-    const std::string why =
+    std::string why =
         inside ? "lies inside an obstacle" : "is not on a surface the vehicle can stand on";
+    if (inside && map.body_radius_cells > 0.0) {
+      std::ostringstream os;
+      os << "lies inside an obstacle grown by the vehicle's footprint ("
+         << map.body_radius_cells * res << " m: soft constraints plan its body)";
+      why = os.str();
+    }
     if (!std::isfinite(best)) {
       std::ostringstream os;
       os << map.source << ": " << name << " " << format_point(p, 4) << " m " << why

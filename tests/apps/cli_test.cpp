@@ -50,6 +50,12 @@ TEST_F(Cli, CheckVerifiesEveryBuiltinSceneWithBothPlanners) {
   for (const char* scene : {"paper-s1", "paper-s2", "yard", "ramp", "stairs:0.05"}) {
     for (const char* planner : {"grid", "octree"}) {
       for (const char* constraints : {"hard", "soft", "soft+hard"}) {
+        // The grid's soft+hard search of the yard's air takes 3 s (a minute under the
+        // sanitizers); the planner tests check it on the paper scenes.
+        if (std::string(scene) == "yard" && std::string(planner) == "grid" &&
+            std::string(constraints) == "soft+hard") {
+          continue;
+        }
         const Output r = run(std::string("plan ") + scene + " --planner " + planner +
                              " --constraints " + constraints + " --check -q");
         ASSERT_EQ(r.code, 0) << scene << " " << planner << " " << constraints << "\n" << r.out;

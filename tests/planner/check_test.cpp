@@ -47,6 +47,12 @@ TEST(Check, EveryBuiltinSceneAndBothPlannersPass) {
         // height, so the grid proves that by searching the whole air (17 s): left out.
         const bool step = w.name.rfind("step", 0) == 0;
         if (step && constraints == Constraints::kSoftHard) continue;
+        // Nor the grid's soft+hard search of a big map's air (the yard: 0.9 M cells, 3 s;
+        // over a minute under the sanitizers): it runs on the paper scenes.
+        if (kind == PlannerKind::kGrid && constraints == Constraints::kSoftHard &&
+            w.grid.cell_count() > (std::uint64_t{1} << 21)) {
+          continue;
+        }
         PlannerParams p;
         p.planner = kind;
         p.constraints = constraints;

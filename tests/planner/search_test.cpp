@@ -79,13 +79,26 @@ bool pick_endpoints(const Case& c, std::uint64_t seed, CellIndex& a, CellIndex& 
   return !(a == b);
 }
 
-TEST(AStar, GridCostEqualsDijkstraWithAdmissibleHeuristics) {
+// The search's limits for a case: the vehicle's (hard), or none (the paper's soft
+// constraint: every free cell with a surface below is a node, any free neighbour a move).
+CellLimits limits_of(const Case& c, Constraints mode) {
+  return mode == Constraints::kSoft ? CellLimits::unlimited() : CellLimits::from(c.limits, 1.0);
+}
+
+class BothModes : public ::testing::TestWithParam<Constraints> {};
+INSTANTIATE_TEST_SUITE_P(Search, BothModes,
+                         ::testing::Values(Constraints::kHard, Constraints::kSoft),
+                         [](const auto& param_info) {
+                           return std::string(to_string(param_info.param));
+                         });
+
+TEST_P(BothModes, GridCostEqualsDijkstraWithAdmissibleHeuristics) {
   int found = 0, none = 0;
   for (std::uint64_t seed = 1; seed <= 40; ++seed) {
     const Case c = make_case(seed);
     CellIndex a, b;
     if (!pick_endpoints(c, seed, a, b)) continue;
-    const CellLimits cl = CellLimits::from(c.limits, 1.0);
+    const CellLimits cl = limits_of(c, GetParam());
     const double alpha = double(seed % 3);
     GridGraph ref(c.map.surfaces, cl);
     ref.support(a);
@@ -111,7 +124,11 @@ TEST(AStar, GridCostEqualsDijkstraWithAdmissibleHeuristics) {
     }
   }
   EXPECT_GT(found, 30);
-  EXPECT_GT(none, 0);  // some random worlds wall the goal off
+  if (GetParam() == Constraints::kHard) {
+    EXPECT_GT(none, 0);  // some random worlds wall the goal off
+  } else {
+    EXPECT_EQ(none, 0);  // the air above the boxes joins every free cell on the floor
+  }
 }
 
 // Weighted A* (f = g + w h) is bounded-suboptimal: its cost is at most w times Dijkstra's.
@@ -152,14 +169,14 @@ struct OctreeCase {
 
 // Null when the case has no two endpoints or both lie in one leaf. The endpoints rest on
 // surfaces, so their leaves are supported: a failure to number them is a test failure.
-std::unique_ptr<OctreeCase> octree_case(const Case& c, std::uint64_t seed) {
+std::unique_ptr<OctreeCase> octree_case(const Case& c, std::uint64_t seed,
+                                        Constraints mode = Constraints::kHard) {
   CellIndex a, b;
   if (!pick_endpoints(c, seed, a, b)) return nullptr;
   const Octree& tree = c.map.octree;
   const OctreeLeaf la = tree.locate(a), lb = tree.locate(b);
   if (la.slot == lb.slot) return nullptr;
-  OctreeGraph graph(tree, c.map.surfaces, CellLimits::from(c.limits, 1.0), 1.0,
-                    NeighborMode::kComplete);
+  OctreeGraph graph(tree, c.map.surfaces, limits_of(c, mode), 1.0, NeighborMode::kComplete, mode);
   const auto ga = graph.add(la, &a), gb = graph.add(lb, &b);
   EXPECT_TRUE(ga && gb) << "seed " << seed;
   if (!ga || !gb) return nullptr;
@@ -173,11 +190,11 @@ SearchParams accumulated_penalty() {
   return p;
 }
 
-TEST(AStar, OctreeCostEqualsDijkstraOnTheLeafGraph) {
+TEST_P(BothModes, OctreeCostEqualsDijkstraOnTheLeafGraph) {
   int found = 0;
   for (std::uint64_t seed = 1; seed <= 40; ++seed) {
     const Case c = make_case(seed);
-    const auto ref = octree_case(c, seed), oc = octree_case(c, seed);
+    const auto ref = octree_case(c, seed, GetParam()), oc = octree_case(c, seed, GetParam());
     if (!ref || !oc) continue;
     const double d = dijkstra(ref->graph, ref->a, ref->b, 1.0);
     const auto r = astar(oc->graph, oc->a, oc->b, accumulated_penalty());
@@ -252,61 +269,6 @@ TEST(OctreeGraph, MeasuredEdgeLengthsHoldBothWaysAndABlockedEdgeIsGone) {
     if (blocked == 12) break;
   }
   EXPECT_GE(blocked, 10);
-}
-
-// Soft constraints: every free cell with a surface below is a node, any free neighbour a
-// move. A* with the accumulated (true-cost) penalty equals Dijkstra on that graph.
-TEST(AStar, SoftGridCostEqualsDijkstra) {
-  int found = 0;
-  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
-    const Case c = make_case(seed);
-    CellIndex a, b;
-    if (!pick_endpoints(c, seed, a, b)) continue;
-    const double alpha = double(seed % 3);
-    GridGraph ref(c.map.surfaces, CellLimits::unlimited());
-    ref.support(a);
-    const double d = dijkstra(ref, ref.id(a), ref.id(b), alpha);
-    ASSERT_TRUE(std::isfinite(d)) << "seed " << seed << ": a floor joins every free cell";
-    for (Heuristic h : {Heuristic::kEuclidean, Heuristic::kOctile}) {
-      GridGraph graph(c.map.surfaces, CellLimits::unlimited());
-      graph.support(a);
-      SearchParams p;
-      p.alpha = alpha;
-      p.heuristic = h;
-      p.penalty = PenaltyMode::kAccumulated;
-      const auto r = astar(graph, graph.id(a), graph.id(b), p);
-      ASSERT_EQ(r.status, SearchStatus::kFound) << "seed " << seed;
-      EXPECT_NEAR(r.cost, d, 1e-4 * d) << "seed " << seed << " " << to_string(h);
-      ++found;
-    }
-  }
-  EXPECT_GT(found, 40);
-}
-
-TEST(AStar, SoftOctreeCostEqualsDijkstraOnTheLeafGraph) {
-  int found = 0;
-  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
-    const Case c = make_case(seed);
-    CellIndex a, b;
-    if (!pick_endpoints(c, seed, a, b)) continue;
-    const Octree& tree = c.map.octree;
-    if (tree.locate(a).slot == tree.locate(b).slot) continue;
-    const auto graph_of = [&] {
-      return OctreeGraph(tree, c.map.surfaces, CellLimits::unlimited(), 1.0,
-                         NeighborMode::kComplete, Constraints::kSoft);
-    };
-    OctreeGraph ref = graph_of(), graph = graph_of();
-    const auto ra = ref.add(tree.locate(a), &a), rb = ref.add(tree.locate(b), &b);
-    const auto ga = graph.add(tree.locate(a), &a), gb = graph.add(tree.locate(b), &b);
-    ASSERT_TRUE(ra && rb && ga && gb) << "seed " << seed;
-    const double d = dijkstra(ref, *ra, *rb, 1.0);
-    ASSERT_TRUE(std::isfinite(d)) << "seed " << seed;
-    const auto r = astar(graph, *ga, *gb, accumulated_penalty());
-    ASSERT_EQ(r.status, SearchStatus::kFound);
-    EXPECT_NEAR(r.cost, d, 1e-4 * d) << "seed " << seed;
-    ++found;
-  }
-  EXPECT_GT(found, 15);
 }
 
 // Brute force over the columns: the nearest surface below cell (x, y, z), or -1.
