@@ -49,7 +49,7 @@ if(GROUNDSTAR_SANITIZE)
   # The tests spend their time in the subsystem libraries, the compiler in the CLI and the
   # tests (JSON, CLI11): the libraries get ASan's recommended -O1, the rest stays at -O0.
   # Measured on 2 cores: suite 264 s (392 s all at -O0), build 8.8 min (13.2 all at -O1).
-  foreach(lib groundstar_runtime groundstar_yaml groundstar_worlds groundstar_vehicles
+  foreach(lib groundstar_runtime groundstar_files groundstar_yaml groundstar_worlds groundstar_vehicles
               groundstar_planner groundstar_sim groundstar_render)
     target_compile_options(${lib} PRIVATE $<$<CONFIG:Debug>:-O1>)
   endforeach()

@@ -11,6 +11,6 @@ add_library(groundstar_worlds
 )
 add_library(groundstar::worlds ALIAS groundstar_worlds)
 target_include_directories(groundstar_worlds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(groundstar_worlds PUBLIC groundstar::common
+target_link_libraries(groundstar_worlds PUBLIC groundstar::common groundstar::files
                                         PRIVATE groundstar::yaml groundstar::runtime assimp::assimp)
 groundstar_warnings(groundstar_worlds)

@@ -19,11 +19,15 @@
 namespace groundstar::cli {
 namespace {
 
+// Medians of more runs than this change nothing; a typo (1e9) would run for ever.
+constexpr int kMaxBenchRepeat = 1000;
+
 struct BenchArgs {
   std::string suite;
   int repeat = 5;
   std::string json;
   std::string scene = "yard", vehicle;  // bench sim
+  bool mkdir = false;
 };
 
 struct Setting {
@@ -248,8 +252,10 @@ Runner add_bench_command(CLI::App& app) {
   cmd->add_option("suite", args->suite, "Benchmark suite: paper | sim | render | scale")
       ->required();
   CLI::Option* repeat = cmd->add_option("--repeat", args->repeat,
-                                        "Runs per case; the median is reported (scale: default 1)");
+                                        "Runs per case; the median is reported (scale: default 1)")
+                            ->check(CLI::Range(1, kMaxBenchRepeat));
   cmd->add_option("--json", args->json, "Write one record per case to FILE");
+  add_mkdir_flag(*cmd, args->mkdir);
   cmd->add_option("--scene", args->scene, "bench sim/render: the mission's scene (default yard)");
   cmd->add_option("--vehicle", args->vehicle,
                   "bench sim/render: the vehicle (default: the scene's)");
@@ -261,6 +267,12 @@ Runner add_bench_command(CLI::App& app) {
   cmd->add_option("--seed", scale->seed, "bench scale: seed of the terrain (default 1)")
       ->check(seed_validator());
   return [args, scale, repeat]() {
+    if (!args->json.empty()) {
+      OutputPlan outputs(args->mkdir);
+      outputs.add_input(args->scene);
+      if (!args->vehicle.empty()) outputs.add_input(args->vehicle);
+      outputs.add_output(args->json, "--json");
+    }
     if (args->suite == "paper") return run_paper(*args);
     if (args->suite == "sim") {
       return run_sim_bench({args->scene, args->vehicle, args->repeat, args->json});

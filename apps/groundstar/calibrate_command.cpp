@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "groundstar/common/error.hpp"
 #include "groundstar/sim/calibration.hpp"
+#include "mission.hpp"
 #include "output.hpp"
 
 namespace groundstar::cli {
@@ -19,6 +20,7 @@ namespace {
 
 struct CalibrateArgs {
   std::string vehicle, json;
+  bool mkdir = false;
   std::vector<double> speeds;
   std::optional<double> margin, step_tolerance, slope_tolerance;
   bool no_ramps = false;
@@ -125,6 +127,7 @@ Runner add_calibrate_command(CLI::App& app) {
       "Find the tallest step and steepest ramp the simulated vehicle drives over, and suggest "
       "planner limits");
   cmd->add_option("--vehicle", args->vehicle, "Built-in vehicle name or vehicle file")->required();
+  add_mkdir_flag(*cmd, args->mkdir);
   cmd->add_option("--json", args->json, "Write the calibration as JSON to FILE");
   cmd->add_option("--speeds", args->speeds,
                   "Approach speeds in m/s (default 10, 20 and 40 % of the top speed)")
@@ -137,7 +140,9 @@ Runner add_calibrate_command(CLI::App& app) {
                   "Stop bisecting ramps at this bracket width in degrees (default 0.5)");
   cmd->add_flag("--no-ramps", args->no_ramps, "Calibrate steps only");
   return [args]() {
-    if (!args->json.empty()) check_output_path(args->json);
+    OutputPlan outputs(args->mkdir);
+    outputs.add_input(args->vehicle);
+    if (!args->json.empty()) outputs.add_output(args->json, "--json");
     const vehicles::VehicleSpec vehicle = vehicles::resolve_vehicle(args->vehicle);
     sim::CalibrationOptions options;
     for (double s : args->speeds) {

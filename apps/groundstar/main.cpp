@@ -6,10 +6,15 @@
 
 #include "commands.hpp"
 #include "groundstar/common/error.hpp"
+#include "groundstar/common/files.hpp"
+#include "groundstar/common/temp_files.hpp"
 #include "sweep.hpp"
 
 int main(int argc, char** argv) {
   using namespace groundstar::cli;
+  groundstar::install_temp_file_cleanup();
+  // Errors are one line whatever a library put in them.
+  const auto line = [](const char* what) { return groundstar::files::echo(what, 4000); };
   CLI::App app{"groundstar: 3D path planning for ground vehicles, checked by physics"};
   app.require_subcommand(1);
   bool verbose = false;
@@ -39,14 +44,15 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("render")) return render();
     if (app.got_subcommand("sweep")) return sweep();
   } catch (const groundstar::InputError& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    std::cerr << "error: " << line(e.what()) << "\n";
     return kExitBadInput;
   } catch (const std::bad_alloc&) {
-    std::cerr << "error: out of memory (try a coarser --resolution)\n";
+    std::cerr << "error: out of memory (the map, the search or the sweep is too large for this "
+                 "machine; a coarser map resolution shrinks the first two)\n";
     return kExitBadInput;
   } catch (const std::exception& e) {
     // Backstop: a library error we did not turn into an InputError is still one clear line.
-    std::cerr << "error: " << e.what() << "\n";
+    std::cerr << "error: " << line(e.what()) << "\n";
     return kExitBadInput;
   }
   return kExitBadInput;

@@ -61,6 +61,31 @@ void add_mission_options(CLI::App& cmd, MissionArgs& args) {
                  "Threads for voxelising and building the map (default 0: all cores)")
       ->check(CLI::Range(0, 1024));
   cmd.add_flag("-q,--quiet", args.quiet, "No progress on stderr for long work");
+  add_allow_dir_option(cmd, args.allow_dirs);
+  add_mkdir_flag(cmd, args.mkdir);
+}
+
+void add_mkdir_flag(CLI::App& cmd, bool& mkdir) {
+  cmd.add_flag("--mkdir", mkdir, "Create missing folders of output files (else refused)");
+}
+
+void add_allow_dir_option(CLI::App& cmd, std::vector<std::string>& dirs) {
+  cmd.add_option("--allow-dir", dirs,
+                 "A folder the scene's files (meshes, materials, vehicle) may also lie in; "
+                 "repeatable. Without it they must lie in the scene's own folder")
+      ->check(CLI::ExistingDirectory)
+      ->take_all();
+}
+
+OutputPlan mission_outputs(const MissionArgs& args) {
+  OutputPlan outputs(args.mkdir);
+  outputs.add_input(args.scene);
+  if (!args.vehicle.empty()) outputs.add_input(args.vehicle);
+  return outputs;
+}
+
+void add_world_inputs(OutputPlan& outputs, const worlds::World& world) {
+  for (const auto& f : world.input_files) outputs.add_input(f);
 }
 
 Progress make_progress(const MissionArgs& args) {
@@ -98,6 +123,7 @@ Mission load_mission(const MissionArgs& args, Progress* progress) {
     }
   }
   lo.seed = args.seed;
+  lo.allowed_dirs.assign(args.allow_dirs.begin(), args.allow_dirs.end());
   m.seed = args.seed;
   {
     ProgressStage stage(progress, "load", 0);

@@ -4,11 +4,13 @@
 #include <CLI/CLI.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "groundstar/common/progress.hpp"
 #include "groundstar/planner/planner.hpp"
 #include "groundstar/vehicles/vehicle.hpp"
 #include "groundstar/worlds/scene.hpp"
+#include "output.hpp"
 
 namespace groundstar::cli {
 
@@ -22,6 +24,8 @@ struct MissionArgs {
   std::uint64_t seed = 1;                  // built-in scenes
   int threads = 0;                         // 0: all cores
   bool quiet = false;                      // no progress on stderr
+  std::vector<std::string> allow_dirs;     // --allow-dir: more folders a scene may read
+  bool mkdir = false;                      // --mkdir: create the folders of outputs
 };
 
 struct Mission {
@@ -39,6 +43,18 @@ CLI::Validator seed_validator();
 
 /// Registers SCENE and the planning flags shared by every command that plans.
 void add_mission_options(CLI::App& cmd, MissionArgs& args);
+
+/// --mkdir, for a command that writes files.
+void add_mkdir_flag(CLI::App& cmd, bool& mkdir);
+
+/// --allow-dir DIR (repeatable): a folder a scene's (or sweep's) files may lie in besides
+/// its own.
+void add_allow_dir_option(CLI::App& cmd, std::vector<std::string>& dirs);
+
+/// The outputs of a mission command, with the files its arguments name as inputs (the
+/// scene, a vehicle file); the world's own files are added by add_world_inputs().
+OutputPlan mission_outputs(const MissionArgs& args);
+void add_world_inputs(OutputPlan& outputs, const worlds::World& world);
 
 /// Loads and checks everything; throws InputError for bad input. `progress` (may be null)
 /// reports a slow load.

@@ -3,45 +3,97 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
 #include "groundstar/common/error.hpp"
+#include "groundstar/common/files.hpp"
 
 namespace groundstar::cli {
 
-namespace {
-// Through a symlink to its target, so the link survives.
-std::filesystem::path resolve_target(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_symlink(path, ec)) return path;
-  const std::filesystem::path target = std::filesystem::read_symlink(path, ec);
-  if (ec) return path;
-  return target.is_absolute() ? target : path.parent_path() / target;
-}
+namespace fs = std::filesystem;
 
-// The file a write lands in, refused unless it is absent or a regular file.
-std::filesystem::path checked_target(const std::filesystem::path& path) {
+void check_output_path(const fs::path& path, bool make_parents) {
+  const std::string name = files::echo(path.string());
   std::error_code ec;
-  const std::filesystem::path target = resolve_target(path);
-  if (std::filesystem::exists(target, ec) && !std::filesystem::is_regular_file(target, ec)) {
-    throw InputError(path.string() + ": exists and is not a regular file; not replacing it");
+  const fs::file_status st = fs::symlink_status(path, ec);
+  if (fs::exists(st) && !fs::is_regular_file(st) && !fs::is_symlink(st)) {
+    throw InputError(name + ": exists and is not a regular file (" + files::why_unreadable(path) +
+                     "); not replacing it");
   }
-  return target;
+  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  const fs::file_status ds = fs::status(dir, ec);
+  if (!fs::exists(ds)) {
+    if (!make_parents) {
+      throw InputError(name + ": folder '" + files::echo(dir.string()) +
+                       "' does not exist (--mkdir creates it)");
+    }
+    fs::create_directories(dir, ec);
+    if (ec) {
+      throw InputError(name + ": cannot create folder '" + files::echo(dir.string()) + "' (" +
+                       ec.message() + ")");
+    }
+  } else if (!fs::is_directory(ds)) {
+    throw InputError(name + ": '" + files::echo(dir.string()) + "' is not a folder");
+  }
+  // The temporary file and the rename need the folder writable (and searchable).
+  if (::access(dir.c_str(), W_OK | X_OK) != 0) {
+    throw InputError(name + ": cannot write in folder '" + files::echo(dir.string()) + "' (" +
+                     std::strerror(errno) + ")");
+  }
 }
-}  // namespace
 
-void check_output_path(const std::filesystem::path& path) { checked_target(path); }
-
-AtomicOutputFile::AtomicOutputFile(const std::filesystem::path& path_in) {
+void OutputPlan::check(const fs::path& output, const std::string& flag,
+                       const fs::path& input) const {
   std::error_code ec;
-  // Never over a device, directory or other special file; through a link to its target.
-  path_ = checked_target(path_in);
-  if (path_.has_parent_path()) std::filesystem::create_directories(path_.parent_path(), ec);
-  tmp_ = path_.string() + ".tmp." + std::to_string(static_cast<long>(::getpid()));
+  // A symlink output is replaced, so only the output's own name can clobber the input.
+  if (fs::is_symlink(fs::symlink_status(output, ec))) return;
+  if (fs::equivalent(output, input, ec)) {
+    throw InputError(flag + " = '" + files::echo(output.string()) + "': is an input of this run (" +
+                     files::echo(input.string()) + "); not writing over it");
+  }
+}
+
+void OutputPlan::add_input(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return;
+  for (const auto& [output, flag] : outputs_) check(output, flag, path);
+  inputs_.push_back(path);
+}
+
+void OutputPlan::add_output(const fs::path& path, const std::string& flag) {
+  try {
+    check_output_path(path, make_parents_);
+  } catch (const InputError& e) {
+    throw InputError(flag + " = " + e.what());
+  }
+  for (const fs::path& input : inputs_) check(path, flag, input);
+  for (const auto& [other, other_flag] : outputs_) {
+    std::error_code ec;
+    if (fs::weakly_canonical(other, ec) == fs::weakly_canonical(path, ec)) {
+      throw InputError(flag + " = '" + files::echo(path.string()) + "': also given to " +
+                       other_flag);
+    }
+  }
+  outputs_.emplace_back(path, flag);
+}
+
+AtomicOutputFile::AtomicOutputFile(const fs::path& path) : path_(path) {
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(path_, ec);
+  if (fs::exists(st) && !fs::is_regular_file(st) && !fs::is_symlink(st)) {
+    throw InputError(path_.string() + ": exists and is not a regular file; not replacing it");
+  }
+  remove_stale_temp_files(path_);
+  tmp_ = temp_path_for(path_);
+  guard_ = std::make_unique<TempFileGuard>(tmp_);
   out_.open(tmp_, std::ios::binary | std::ios::trunc);
-  if (!out_) throw InputError(path_.string() + ": cannot write file");
+  if (!out_) {
+    throw InputError(path_.string() + ": cannot write file (" + std::strerror(errno) + ")");
+  }
 }
 
 AtomicOutputFile::~AtomicOutputFile() {
@@ -59,13 +111,15 @@ void AtomicOutputFile::commit() {
   if (!ok) {
     std::filesystem::remove(tmp_, ec);
     committed_ = true;
-    throw InputError(path_.string() + ": write failed");
+    throw InputError(path_.string() + ": write failed (disk full?)");
   }
+  // rename() replaces a symlink at path_ itself, never its target.
   std::filesystem::rename(tmp_, path_, ec);
   committed_ = true;
   if (ec) {
     std::filesystem::remove(tmp_, ec);
-    throw InputError(path_.string() + ": cannot rename temporary file into place");
+    throw InputError(path_.string() + ": cannot rename temporary file into place (" + ec.message() +
+                     ")");
   }
 }
 

@@ -3,19 +3,44 @@
 
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include "groundstar/common/temp_files.hpp"
 
 namespace groundstar::cli {
 
 /// Writes `content` to `path` atomically: a temporary file beside it, then a rename, so an
-/// interrupted run never leaves a half-written file under the final name. Creates parent
-/// directories. Throws InputError naming the path on failure.
+/// interrupted run never leaves a half-written file under the final name. A symlink at
+/// `path` is replaced, never written through. The folder must exist. Throws InputError
+/// naming the path on failure.
 void write_file_atomic(const std::filesystem::path& path, const std::string& content);
 
-/// Throws InputError if `path` exists and is not a regular file (or a link to one), so a
-/// command can refuse before doing its work.
-void check_output_path(const std::filesystem::path& path);
+/// Throws InputError naming `path` and the reason unless it can be written as an output:
+/// absent, a regular file or a symlink (replaced, not followed) is there, and its folder
+/// exists and may be written. With `make_parents` (--mkdir) a missing folder is created.
+void check_output_path(const std::filesystem::path& path, bool make_parents = false);
+
+/// The files one command reads and writes. Every output is checked when it is added, before
+/// any work, and against every input added before or after it: a run never writes over a
+/// file it reads (`plan s.yaml --json s.yaml`), under any name.
+class OutputPlan {
+ public:
+  explicit OutputPlan(bool make_parents = false) : make_parents_(make_parents) {}
+  /// A file the command reads; names that are no file (built-in scenes) are ignored.
+  void add_input(const std::filesystem::path& path);
+  /// Throws InputError naming `flag` ("--json") when `path` cannot be written.
+  void add_output(const std::filesystem::path& path, const std::string& flag);
+
+ private:
+  void check(const std::filesystem::path& output, const std::string& flag,
+             const std::filesystem::path& input) const;
+  bool make_parents_;
+  std::vector<std::filesystem::path> inputs_;
+  std::vector<std::pair<std::filesystem::path, std::string>> outputs_;
+};
 
 /// A file written as a stream (telemetry, replays) that appears under its final name only
 /// on commit(); destroyed uncommitted (an error, an interrupted run) it leaves nothing.
@@ -33,6 +58,7 @@ class AtomicOutputFile {
 
  private:
   std::filesystem::path path_, tmp_;
+  std::unique_ptr<TempFileGuard> guard_;
   std::ofstream out_;
   bool committed_ = false;
 };

@@ -117,9 +117,11 @@ Runner add_plan_command(CLI::App& app) {
                 "Verify invariants: octree leaves tile the map, every path point is on a valid "
                 "surface, every segment is drivable (exit 4 if one fails)");
   return [args]() {
-    if (!args->json.empty()) check_output_path(args->json);
+    OutputPlan outputs = mission_outputs(args->mission);
+    if (!args->json.empty()) outputs.add_output(args->json, "--json");
     Progress progress = make_progress(args->mission);
     Mission mission = load_mission(args->mission, &progress);
+    add_world_inputs(outputs, mission.world);
     const auto map = planner::PlanningMap::build(mission.world, map_options(mission, &progress));
     mission.params.progress = &progress;
     const auto result =

@@ -21,10 +21,11 @@ render::SceneDesc replay_scene(const sim::ReplayHeader& header, const std::strin
 /// `groundstar render replay`'s options.
 struct ReplayArgs {
   std::string replay, scene, camera = "chase", size = "1280x720", output;
-  double fps = 0.0;
+  std::optional<double> fps;  // none: the replay's rate
   // Two hours at 30 fps: a limit, so a replay with a broken clock cannot render for days.
   std::int64_t max_frames = 216000;
   bool quiet = false;
+  bool mkdir = false;  // create the output's folder
 };
 
 /// Renders the replay file `a.replay` to `a.output` (a video by extension, or a directory of

@@ -2,6 +2,7 @@
 // elevation profiles, rendered off-screen (no display needed).
 
 #include <CLI/CLI.hpp>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -12,6 +13,7 @@
 
 #include "commands.hpp"
 #include "groundstar/common/error.hpp"
+#include "groundstar/common/files.hpp"
 #include "groundstar/common/progress.hpp"
 #include "groundstar/planner/octree.hpp"
 #include "groundstar/planner/planner.hpp"
@@ -22,6 +24,7 @@
 #include "groundstar/render/video.hpp"
 #include "groundstar/vehicles/vehicle.hpp"
 #include "groundstar/worlds/scene.hpp"
+#include "mission.hpp"
 #include "output.hpp"
 #include "plan_json.hpp"
 #include "render_cli.hpp"
@@ -152,7 +155,17 @@ PlanForFigure read_plan_for_figure(const std::string& file) {
 struct FigureArgs {
   std::string scene, plan, show = "mesh,path,grid", camera = "iso", size = "1600x1200", output;
   std::optional<std::uint64_t> seed;
+  bool mkdir = false;
 };
+
+// Figures and profiles are PNG; another name would hold PNG bytes under a lying extension.
+void check_png_name(const std::string& output) {
+  std::string ext = std::filesystem::path(output).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (ext != ".png") {
+    throw InputError("-o = '" + files::echo(output) + "': writes a PNG image; name it FILE.png");
+  }
+}
 
 render::Layers parse_layers(const std::string& text) {
   render::Layers l;
@@ -183,7 +196,11 @@ int run_figure(const FigureArgs& a) {
     throw InputError("--camera " + a.camera + ": expected iso, top or side");
   }
   const auto [w, h] = parse_size(a.size, "--size");
-  check_output_path(a.output);
+  check_png_name(a.output);
+  OutputPlan outputs(a.mkdir);
+  outputs.add_input(a.scene);
+  if (!a.plan.empty()) outputs.add_input(a.plan);
+  outputs.add_output(a.output, "-o");
   std::optional<PlanForFigure> plan;
   if (!a.plan.empty()) plan = read_plan_for_figure(a.plan);
 
@@ -243,8 +260,10 @@ int run_replay(const ReplayArgs& a, std::optional<render::SceneDesc> world) {
     throw InputError("--camera " + a.camera + ": expected chase, orbit, iso or top");
   }
   const auto [w, h] = parse_size(a.size, "--size");
-  if (a.fps < 0 || a.fps > 240 || std::isnan(a.fps)) {
-    throw InputError("--fps " + std::to_string(a.fps) + ": must be in (0, 240]");
+  if (a.fps && !(*a.fps > 0 && *a.fps <= 240)) {
+    std::ostringstream os;
+    os << "--fps = " << *a.fps << ": must be in (0, 240]";
+    throw InputError(os.str());
   }
   // Output: a video by extension, or a directory of PNGs (a trailing '/' or an existing dir).
   const std::filesystem::path out(a.output);
@@ -256,7 +275,16 @@ int run_replay(const ReplayArgs& a, std::optional<render::SceneDesc> world) {
     if (!format) {
       throw InputError("-o " + a.output + ": expected FILE.mp4, FILE.webm or a directory DIR/");
     }
-    check_output_path(out);
+    OutputPlan outputs(a.mkdir);
+    outputs.add_input(a.replay);
+    outputs.add_output(out, "-o");
+  } else {
+    // The folder is the output, made below when absent; its own folder must exist.
+    const std::filesystem::path folder = a.output.ends_with('/') ? out.parent_path() : out;
+    OutputPlan outputs(a.mkdir);
+    outputs.add_input(a.replay);
+    outputs.add_output(
+        std::filesystem::is_directory(folder, ec) ? folder / "frame_000000.png" : folder, "-o");
   }
 
   // First pass: check the whole file and learn its length and outcome before encoding.
@@ -270,7 +298,7 @@ int run_replay(const ReplayArgs& a, std::optional<render::SceneDesc> world) {
   render::VideoOptions vopt;
   vopt.width = w;
   vopt.height = h;
-  vopt.fps = a.fps > 0 ? a.fps : header.rate_hz;
+  vopt.fps = a.fps.value_or(header.rate_hz);
   const double span_s = info.last_time_s - info.first_time_s;
   const double expected_frames = std::floor(span_s * vopt.fps) + 1.0;
   if (!(expected_frames <= double(a.max_frames))) {
@@ -327,11 +355,15 @@ namespace {
 
 struct ProfileArgs {
   std::string plan, vehicle, size = "1200x600", output;
+  bool mkdir = false;
 };
 
 int run_profile(const ProfileArgs& a) {
   const auto [w, h] = parse_size(a.size, "--size");
-  check_output_path(a.output);
+  check_png_name(a.output);
+  OutputPlan outputs(a.mkdir);
+  outputs.add_input(a.plan);
+  outputs.add_output(a.output, "-o");
   const PlanFile plan = read_plan_json(a.plan);
   if (plan.status != "ok") {
     throw InputError(a.plan + ": field 'status' = \"" + plan.status + "\": no path to plot");
@@ -382,6 +414,7 @@ Runner add_render_command(CLI::App& app) {
   f->add_option("--size", fig->size, "WIDTHxHEIGHT in pixels, even (default 1600x1200)");
   f->add_option("--seed", fig->seed, "Seed of a generated built-in scene (default: the plan's)");
   f->add_option("-o,--output", fig->output, "PNG file to write")->required();
+  add_mkdir_flag(*f, fig->mkdir);
 
   auto rep = std::make_shared<ReplayArgs>();
   CLI::App* r = cmd->add_subcommand("replay", "A video (or PNG sequence) of a replay log");
@@ -393,6 +426,7 @@ Runner add_render_command(CLI::App& app) {
                 "Refuse replays that would render more frames (default 216000: 2 h at 30 fps)")
       ->check(CLI::Range(std::int64_t{1}, std::int64_t{100'000'000}));
   r->add_flag("-q,--quiet", rep->quiet, "No progress on stderr");
+  add_mkdir_flag(*r, rep->mkdir);
   r->add_option("--size", rep->size, "WIDTHxHEIGHT in pixels, even (default 1280x720)");
   r->add_option("-o,--output", rep->output, "FILE.mp4, FILE.webm or DIR/ (PNG sequence)")
       ->required();
@@ -404,6 +438,7 @@ Runner add_render_command(CLI::App& app) {
                 "Vehicle whose step limit is drawn (default: the plan's)");
   p->add_option("--size", prof->size, "WIDTHxHEIGHT in pixels, even (default 1200x600)");
   p->add_option("-o,--output", prof->output, "PNG file to write")->required();
+  add_mkdir_flag(*p, prof->mkdir);
 
   return [cmd, f, r, p, fig, rep, prof]() {
     if (cmd->got_subcommand(f)) return run_figure(*fig);

@@ -70,10 +70,13 @@ Runner add_sim_command(CLI::App& app) {
   cmd->add_flag("--mesh-collision", args->mesh_collision,
                 "Collide with the voxelised triangles even where exact boxes exist");
   return [args]() {
-    for (const std::string* f : {&args->json, &args->telemetry, &args->replay}) {
-      if (!f->empty()) check_output_path(*f);
-    }
+    OutputPlan files = mission_outputs(args->mission);
+    if (!args->plan.empty()) files.add_input(args->plan);
+    if (!args->json.empty()) files.add_output(args->json, "--json");
+    if (!args->telemetry.empty()) files.add_output(args->telemetry, "--telemetry");
+    if (!args->replay.empty()) files.add_output(args->replay, "--replay");
     const Mission mission = load_mission(args->mission);
+    add_world_inputs(files, mission.world);
     sim::require_simulable(mission.vehicle);
     sim::SimParams params = sim::parse_sim_params(mission.world.sim_yaml, mission.world.source);
     if (args->speed) {

@@ -74,11 +74,13 @@ inline constexpr std::size_t kMaxSweepCases = 1'000'000;
 /// name) and expands its cases; resolves every scene and vehicle (built-in names, files
 /// relative to the sweep file) up front. Throws InputError naming the file, the field and
 /// the value for anything wrong, before any case runs.
-SweepSpec load_sweep_file(const std::string& file);
+/// Files the sweep names must lie in its folder or one of `allow_dirs`.
+SweepSpec load_sweep_file(const std::string& file, const std::vector<std::string>& allow_dirs = {});
 
 /// The same for parsed YAML; `file` names it in messages ("builtin:penalty-study") and is
 /// the base of relative paths.
-SweepSpec load_sweep_yaml(const YAML::Node& root, const std::string& file);
+SweepSpec load_sweep_yaml(const YAML::Node& root, const std::string& file,
+                          const std::vector<std::string>& allow_dirs = {});
 
 /// Built-in sweeps (apps/groundstar/sweeps/*.yaml, compiled in): name and YAML text.
 const std::vector<std::pair<std::string_view, std::string_view>>& builtin_sweep_yaml();
@@ -104,6 +106,8 @@ struct SweepRunArgs {
   std::string replay_size = "1280x720";
   bool list = false;  // print the cases (of the shard) and run nothing
   bool quiet = false;
+  std::vector<std::string> allow_dirs;  // --allow-dir: more folders its files may lie in
+  bool mkdir = false;                   // --mkdir: create -o's parent folders
 };
 
 /// --replays worst:N (1 <= N <= 100) -> N. Throws InputError naming --replays and the value.
@@ -115,7 +119,8 @@ int run_sweep(const SweepRunArgs& args);
 
 /// Merges sweep output directories (shards) into `out`: the cases, results and summary,
 /// identical to one local run of the same sweep.
-int merge_sweeps(const std::vector<std::string>& dirs, const std::string& out);
+int merge_sweeps(const std::vector<std::string>& dirs, const std::string& out,
+                 bool make_parents = false);
 
 Runner add_sweep_command(CLI::App& app);
 

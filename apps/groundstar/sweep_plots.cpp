@@ -416,6 +416,8 @@ std::vector<fs::path> write_sweep_plots(const fs::path& dir,
   bool any_sim = false;
   for (const Case& c : usable) any_sim = any_sim || c.sim;
   const fs::path plots = dir / "plots";
+  std::error_code ec;
+  fs::create_directories(plots, ec);  // the sweep's own folder
   write_alpha_plots(plots, usable, any_sim, cases.size() - usable.size(), written);
   write_step_plot(plots, usable, written);
   write_profile_plots(plots, usable, written);

@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "groundstar/common/error.hpp"
+#include "groundstar/common/files.hpp"
 #include "groundstar/common/parallel.hpp"
 #include "groundstar/common/progress.hpp"
 #include "groundstar/common/resources.hpp"
@@ -117,6 +118,7 @@ struct RunContext {
   int threads = 1;               // per case: voxelising, the octree, the footprint mask
   std::string base_prefix;       // "dir/of/the/sweep/": stripped from messages (machine-specific)
   SharedWork* shared = nullptr;  // null: every case builds its own map and footprint
+  std::vector<std::string> allow_dirs;  // --allow-dir, for the scenes' files
 };
 
 // What a replay of a case needs besides its record: where the replay log goes, and the
@@ -163,6 +165,7 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
     args.seed = in.seed.value_or(1);
     args.threads = ctx.threads;
     args.quiet = true;
+    args.allow_dirs = ctx.allow_dirs;
     Mission mission = load_mission(args);
     if (replay) {
       replay->seed = mission.seed;
@@ -384,11 +387,41 @@ fs::path case_path(const fs::path& dir, const std::string& id) {
   return dir / "cases" / (id + ".json");
 }
 
-void check_out_dir(const fs::path& dir, const char* what) {
+// A sweep writes only into a folder of its own: a new one (its parent must exist, or
+// --mkdir), an empty one, or one holding a sweep of the same name (a resumed or extended
+// run). Never into a folder holding other files (a home, the file system's root).
+void check_out_dir(const fs::path& dir, const char* what, const std::string& sweep_name,
+                   bool make_parents) {
+  const std::string where = std::string(what) + " = '" + files::echo(dir.string()) + "'";
   std::error_code ec;
-  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
-    throw InputError(std::string(what) + " = '" + dir.string() +
-                     "': exists and is not a directory");
+  if (!fs::exists(dir, ec)) {
+    const fs::path clean = dir.filename().empty() ? dir.parent_path() : dir;  // "out/"
+    const fs::path parent = clean.has_parent_path() ? clean.parent_path() : fs::path(".");
+    if (!fs::is_directory(parent, ec) && !make_parents) {
+      throw InputError(where + ": folder '" + files::echo(parent.string()) +
+                       "' does not exist (--mkdir creates it)");
+    }
+    return;
+  }
+  if (!fs::is_directory(dir, ec)) throw InputError(where + ": exists and is not a directory");
+  fs::directory_iterator it(dir, ec);
+  if (ec) throw InputError(where + ": cannot read the folder (" + ec.message() + ")");
+  if (it == fs::directory_iterator()) return;  // empty
+  const fs::path index = dir / "sweep.json";
+  if (!fs::is_regular_file(index, ec)) {
+    throw InputError(where + ": holds other files (e.g. '" +
+                     files::echo(it->path().filename().string()) +
+                     "') and no sweep; write a sweep into a new or empty folder");
+  }
+  SweepIndex held;
+  try {
+    held = read_index(dir);
+  } catch (const InputError& e) {
+    throw InputError(where + ": holds a sweep.json that is not a sweep index (" + e.what() + ")");
+  }
+  if (held.name != sweep_name) {
+    throw InputError(where + ": holds sweep '" + files::echo(held.name) + "', not '" +
+                     files::echo(sweep_name) + "'; write this one into a new or empty folder");
   }
 }
 
@@ -479,7 +512,7 @@ std::size_t parse_replays(const std::string& text) {
 int run_sweep(const SweepRunArgs& args) {
   const Clock::time_point t0 = Clock::now();
   // Everything is checked before anything is written.
-  const SweepSpec spec = load_sweep_file(args.file);
+  const SweepSpec spec = load_sweep_file(args.file, args.allow_dirs);
   const SweepShard shard = args.shard.empty() ? SweepShard{} : parse_shard(args.shard);
   if (args.jobs < 0) throw InputError("--jobs = " + std::to_string(args.jobs) + ": must be >= 0");
   const std::size_t replays = args.replays.empty() ? 0 : parse_replays(args.replays);
@@ -507,7 +540,7 @@ int run_sweep(const SweepRunArgs& args) {
     return kExitOk;
   }
   const fs::path out(args.out);
-  check_out_dir(out, "-o");
+  check_out_dir(out, "-o", spec.name, args.mkdir);
 
   const SweepIndex index = make_index(spec);
   std::vector<const SweepCase*> selected;
@@ -536,6 +569,7 @@ int run_sweep(const SweepRunArgs& args) {
   const int workers = std::max(1, std::min(jobs, int(std::min<std::size_t>(pending.size(), 1024))));
   SharedWork shared{std::size_t(workers)};
   RunContext ctx;
+  ctx.allow_dirs = args.allow_dirs;
   ctx.threads = std::max(1, jobs / workers);
   ctx.shared = &shared;
   const std::string base = fs::path(spec.file).parent_path().string();
@@ -589,12 +623,13 @@ int run_sweep(const SweepRunArgs& args) {
   return kExitOk;
 }
 
-int merge_sweeps(const std::vector<std::string>& dirs, const std::string& out_text) {
+int merge_sweeps(const std::vector<std::string>& dirs, const std::string& out_text,
+                 bool make_parents) {
   if (dirs.empty()) throw InputError("sweep merge: give at least one sweep output directory");
   const fs::path out(out_text);
-  check_out_dir(out, "-o");
   std::vector<SweepIndex> indexes;
   for (const std::string& d : dirs) indexes.push_back(read_index(d));
+  check_out_dir(out, "-o", indexes[0].name, make_parents);
   const Json first = index_to_json(indexes[0]);
   for (std::size_t i = 1; i < dirs.size(); ++i) {
     if (index_to_json(indexes[i]) != first) {
@@ -696,13 +731,17 @@ Runner add_sweep_command(CLI::App& app) {
   cmd->add_flag("--list", args->list,
                 "Print the cases (index, id, label; of the shard with --shard) and run nothing");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
+  add_allow_dir_option(*cmd, args->allow_dirs);
+  add_mkdir_flag(*cmd, args->mkdir);
   CLI::App* merge = cmd->add_subcommand(
       "merge", "Merge sweep output directories (shards of one sweep) into one, as a local run");
   merge->add_option("dirs", *merge_dirs, "Sweep output directories")->required();
   merge->add_option("-o,--out", *merge_out, "Output directory")->required();
+  auto merge_mkdir = std::make_shared<bool>(false);
+  add_mkdir_flag(*merge, *merge_mkdir);
   cmd->require_subcommand(0, 1);
-  return [args, merge_dirs, merge_out, merge]() {
-    if (merge->parsed()) return merge_sweeps(*merge_dirs, *merge_out);
+  return [args, merge_dirs, merge_out, merge, merge_mkdir]() {
+    if (merge->parsed()) return merge_sweeps(*merge_dirs, *merge_out, *merge_mkdir);
     if (args->file.empty()) {
       throw InputError(
           "sweep: give a sweep file (groundstar sweep SWEEP.yaml -o DIR) or merge shard "

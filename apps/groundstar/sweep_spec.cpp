@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "groundstar/common/error.hpp"
+#include "groundstar/common/files.hpp"
 #include "groundstar/common/yaml_fields.hpp"
 #include "groundstar/sim/simulation.hpp"
 #include "groundstar/vehicles/vehicle.hpp"
@@ -93,18 +94,6 @@ void check_unique(const std::vector<T>& values, const std::vector<YAML::Node>& i
   }
 }
 
-fs::path relative_to(const fs::path& sweep_file, const std::string& p) {
-  const fs::path path(p);
-  return path.is_absolute() ? path : sweep_file.parent_path() / path;
-}
-
-std::string why_not_a_file(const fs::path& path) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) return "it is a directory";
-  if (fs::exists(path, ec)) return "not a regular file";
-  return "no such file";
-}
-
 struct SceneEntry;
 
 }  // namespace
@@ -139,7 +128,8 @@ std::optional<std::array<double, 3>> entry_point(const YAML::Node& entry, const 
 
 // A scene entry: a name or path, or a mapping {scene, start_m, goal_m, vehicles} (a mesh file
 // has no endpoints of its own; `vehicles` names which of the sweep's vehicles drive it).
-std::vector<SceneEntry> parse_scenes(const YAML::Node& root, const Context& ctx) {
+std::vector<SceneEntry> parse_scenes(const YAML::Node& root, const Context& ctx,
+                                     const files::Reach& reach) {
   const YAML::Node list = root["scenes"];
   if (!list) throw InputError(ctx.where("scenes") + ": missing required field");
   if (list.IsNull() || (list.IsSequence() && list.size() == 0)) {
@@ -182,7 +172,7 @@ std::vector<SceneEntry> parse_scenes(const YAML::Node& root, const Context& ctx)
                        ": expected a scene name or file (or {scene, start_m, goal_m})");
     }
     const std::string s = name_node.Scalar();
-    const std::string where = ctx.where(name_key) + " = '" + s + "'";
+    const std::string where = ctx.where(name_key) + " = '" + files::echo(s) + "'";
     if (s.empty()) throw InputError(where + ": expected a scene name or file");
     e.written = s;
     std::string id;
@@ -199,17 +189,20 @@ std::vector<SceneEntry> parse_scenes(const YAML::Node& root, const Context& ctx)
       }
       id = s;
     } else {
-      const fs::path path = relative_to(ctx.file, s);
-      std::error_code ec;
-      if (!fs::is_regular_file(path, ec)) {
-        const bool bare = fs::path(s).extension().empty() && s.find('/') == std::string::npos;
-        throw InputError(
-            where + ": " +
-            (bare
-                 ? "unknown scene: not a built-in (" + join(worlds::builtin_scene_names()) +
-                       ") and no such file (" + path.string() + ")"
-                 : "cannot open scene file (" + why_not_a_file(path) + ": " + path.string() + ")"));
+      const bool bare = fs::path(s).extension().empty() && s.find('/') == std::string::npos;
+      const fs::path near = fs::path(ctx.file).parent_path() / s;
+      if (bare && files::why_unreadable(near) == "no such file") {
+        throw InputError(where + ": unknown scene: not a built-in (" +
+                         join(worlds::builtin_scene_names()) + ") and no such file (" +
+                         files::echo(near.string()) + ")");
       }
+      const fs::path path = reach.resolve(ctx.file, s, ctx.where(name_key));
+      const std::string why = files::why_unreadable(path);
+      if (!why.empty()) {
+        throw InputError(where + ": cannot open scene file (" + why + ": " +
+                         files::echo(path.string()) + ")");
+      }
+      std::error_code ec;
       std::string ext = path.extension().string();
       for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
       if (ext != ".yaml" && ext != ".yml" && !(e.start_m && e.goal_m)) {
@@ -232,7 +225,8 @@ struct VehicleEntry {
   std::string written, path;
 };
 
-std::vector<VehicleEntry> parse_vehicles(const YAML::Node& root, const Context& ctx, bool sim) {
+std::vector<VehicleEntry> parse_vehicles(const YAML::Node& root, const Context& ctx, bool sim,
+                                         const files::Reach& reach) {
   const auto items = get_list(root, ctx, "vehicles");
   if (!items) return {VehicleEntry{}};  // the scene's vehicle
   const std::vector<std::string> builtins = vehicles::builtin_vehicle_names();
@@ -241,7 +235,7 @@ std::vector<VehicleEntry> parse_vehicles(const YAML::Node& root, const Context& 
   for (std::size_t i = 0; i < items->size(); ++i) {
     const std::string key = item_key("vehicles", i);
     const std::string s = (*items)[i].Scalar();
-    const std::string where = ctx.where(key) + " = '" + s + "'";
+    const std::string where = ctx.where(key) + " = '" + files::echo(s) + "'";
     VehicleEntry e;
     e.written = s;
     vehicles::VehicleSpec spec;
@@ -251,11 +245,13 @@ std::vector<VehicleEntry> parse_vehicles(const YAML::Node& root, const Context& 
         spec = vehicles::builtin_vehicle(s);
         identity.push_back(s);
       } else {
-        const fs::path path = relative_to(ctx.file, s);
+        if (s.empty()) throw InputError("unknown vehicle: not a built-in (" + join(builtins) + ")");
+        const fs::path path = reach.resolve(ctx.file, s, "the file");
         std::error_code ec;
-        if (s.empty() || !fs::is_regular_file(path, ec)) {
-          throw InputError("unknown vehicle: not a built-in (" + join(builtins) + ") and " +
-                           why_not_a_file(path) + " (" + path.string() + ")");
+        const std::string why = files::why_unreadable(path);
+        if (!why.empty()) {
+          throw InputError("unknown vehicle: not a built-in (" + join(builtins) + ") and " + why +
+                           " (" + files::echo(path.string()) + ")");
         }
         e.path = path.string();
         spec = vehicles::load_vehicle_file(path);
@@ -402,9 +398,8 @@ std::vector<std::string> builtin_sweep_names() {
   return names;
 }
 
-SweepSpec load_sweep_file(const std::string& file) {
-  std::error_code ec;
-  if (!fs::exists(file, ec)) {
+SweepSpec load_sweep_file(const std::string& file, const std::vector<std::string>& allow_dirs) {
+  if (files::why_unreadable(file) == "no such file") {
     for (const auto& [name, text] : builtin_sweep_yaml()) {
       if (name == file) return load_sweep_yaml(YAML::Load(std::string(text)), "builtin:" + file);
     }
@@ -414,11 +409,16 @@ SweepSpec load_sweep_file(const std::string& file) {
                        join(builtin_sweep_names()) + ")");
     }
   }
-  return load_sweep_yaml(yaml::load_file(file), file);
+  return load_sweep_yaml(yaml::load_file(file), file, allow_dirs);
 }
 
-SweepSpec load_sweep_yaml(const YAML::Node& root, const std::string& file) {
+SweepSpec load_sweep_yaml(const YAML::Node& root, const std::string& file,
+                          const std::vector<std::string>& allow_dirs) {
   const Context ctx{file, ""};
+  // A built-in sweep names built-in scenes and vehicles only: it reaches no folder.
+  const std::vector<fs::path> allowed(allow_dirs.begin(), allow_dirs.end());
+  const files::Reach reach =
+      file.rfind("builtin:", 0) == 0 ? files::Reach() : files::Reach::of_file(file, allowed);
   yaml::require_keys(root, ctx,
                      {"sweep", "scenes", "vehicles", "seeds", "planner", "sim", "calibrate"});
   SweepSpec spec;
@@ -428,10 +428,10 @@ SweepSpec load_sweep_yaml(const YAML::Node& root, const std::string& file) {
   spec.sim = yaml::get_bool(root, ctx, "sim", true);
   spec.calibrate = yaml::get_bool(root, ctx, "calibrate", false);
 
-  const std::vector<SceneEntry> scenes = parse_scenes(root, ctx);
+  const std::vector<SceneEntry> scenes = parse_scenes(root, ctx, reach);
   const std::vector<std::uint64_t> seeds = parse_seeds(root, ctx);
   const std::vector<VehicleEntry> vehicle_list =
-      parse_vehicles(root, ctx, spec.sim || spec.calibrate);
+      parse_vehicles(root, ctx, spec.sim || spec.calibrate, reach);
   // A scene's own vehicle list names vehicles of the sweep's.
   for (std::size_t i = 0; i < scenes.size(); ++i) {
     for (std::size_t k = 0; k < scenes[i].vehicles.size(); ++k) {

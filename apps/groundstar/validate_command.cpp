@@ -10,6 +10,7 @@
 #include "commands.hpp"
 #include "groundstar/common/error.hpp"
 #include "groundstar/sim/calibration.hpp"
+#include "mission.hpp"
 #include "output.hpp"
 
 namespace groundstar::cli {
@@ -19,6 +20,7 @@ namespace {
 
 struct ValidateArgs {
   std::string vehicle, json;
+  bool mkdir = false;
   std::optional<double> max_step, resolution, speed;
   int cases = 36;
 };
@@ -101,6 +103,7 @@ Runner add_validate_command(CLI::App& app) {
       "validate",
       "Check the planner's step decisions against physics over a sweep of step heights");
   cmd->add_option("--vehicle", args->vehicle, "Built-in vehicle name or vehicle file")->required();
+  add_mkdir_flag(*cmd, args->mkdir);
   cmd->add_option("--json", args->json, "Write the validation as JSON to FILE");
   cmd->add_option("--max-step", args->max_step,
                   "Validate a candidate limit (m) instead of the vehicle's max_step_m");
@@ -112,7 +115,9 @@ Runner add_validate_command(CLI::App& app) {
   cmd->add_option("--speed", args->speed,
                   "Approach speed in m/s (default 10 % of the top speed, calibrate's slowest)");
   return [args]() {
-    if (!args->json.empty()) check_output_path(args->json);
+    OutputPlan outputs(args->mkdir);
+    outputs.add_input(args->vehicle);
+    if (!args->json.empty()) outputs.add_output(args->json, "--json");
     const vehicles::VehicleSpec vehicle = vehicles::resolve_vehicle(args->vehicle);
     sim::ValidationOptions options;
     if (args->max_step) {

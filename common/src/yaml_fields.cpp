@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "groundstar/common/error.hpp"
+#include "groundstar/common/files.hpp"
 
 namespace groundstar::yaml {
 
@@ -24,13 +25,12 @@ std::string Context::where(std::string_view key) const {
 
 std::string describe(const YAML::Node& node) {
   if (!node || node.IsNull()) return "(empty)";
-  if (node.IsScalar()) return "'" + node.Scalar() + "'";
-  std::ostringstream os;
-  os << YAML::Dump(node);
-  std::string s = os.str();
+  // A value may be a whole file parsed as YAML (a vehicle: naming a text file): at most a
+  // line of it is shown.
+  if (node.IsScalar()) return "'" + files::echo(node.Scalar()) + "'";
+  std::string s = YAML::Dump(node);
   std::replace(s.begin(), s.end(), '\n', ' ');
-  if (s.size() > 60) s = s.substr(0, 57) + "...";
-  return "'" + s + "'";
+  return "'" + files::echo(s) + "'";
 }
 
 YAML::Node load_section(const std::string& text, const std::string& file,
@@ -44,10 +44,9 @@ YAML::Node load_section(const std::string& text, const std::string& file,
 }
 
 YAML::Node load_file(const std::string& file) {
+  const std::string text = files::read_input_file(file, files::kMaxYamlFileBytes, file);
   try {
-    return YAML::LoadFile(file);
-  } catch (const YAML::BadFile&) {
-    throw InputError(file + ": cannot open file");
+    return YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw InputError(file + ": YAML syntax error at line " + std::to_string(e.mark.line + 1) +
                      ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);

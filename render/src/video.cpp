@@ -83,12 +83,15 @@ VideoEncoder::VideoEncoder(const std::filesystem::path& output, const VideoOptio
   const std::filesystem::path dir = output.has_parent_path() ? output.parent_path() : ".";
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  std::string stem = output.filename().string();
-  stem.insert(stem.begin(), '.');
-  stem += ".tmp-";
-  stem += std::to_string(::getpid());
-  tmp_ = dir / (stem + output.extension().string());
-  log_ = dir / (stem + ".log");
+  // The format is given to ffmpeg (-f), so the temporary names need no extension. Both are
+  // removed if the run is killed, and those of a crashed run by the next one.
+  const std::filesystem::path log_name = output.string() + ".log";
+  remove_stale_temp_files(output);
+  remove_stale_temp_files(log_name);
+  tmp_ = temp_path_for(output);
+  log_ = temp_path_for(log_name);
+  tmp_guard_ = std::make_unique<TempFileGuard>(tmp_);
+  log_guard_ = std::make_unique<TempFileGuard>(log_);
 
   const int log_fd = ::open(log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (log_fd < 0) {

@@ -106,11 +106,15 @@ TEST_F(Cli, ExampleCourtyardClimbsTheCurbAndTakesTheRamp) {
   EXPECT_LE(j["max_step_m"].get<double>(), 0.084);
 }
 
-TEST_F(Cli, JsonGoesThroughLinksAndNeverOverSpecialFiles) {
+TEST_F(Cli, JsonReplacesALinkAndNeverWritesOverSpecialFiles) {
+  // A link is replaced by the output; what it pointed at (another's file) is never written.
+  { std::ofstream(dir_ / "target.json") << "keep"; }
   fs::create_symlink(dir_ / "target.json", dir_ / "link.json");
   EXPECT_EQ(run("plan paper-s1 --json " + (dir_ / "link.json").string()).code, 0);
-  EXPECT_TRUE(fs::is_symlink(dir_ / "link.json"));
-  EXPECT_TRUE(fs::is_regular_file(dir_ / "target.json"));
+  EXPECT_FALSE(fs::is_symlink(dir_ / "link.json"));
+  EXPECT_TRUE(fs::is_regular_file(dir_ / "link.json"));
+  std::ifstream target(dir_ / "target.json");
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(target), {}), "keep");
   const Output r = run("plan paper-s1 --json " + dir_.string());
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("not a regular file"), std::string::npos) << r.out;

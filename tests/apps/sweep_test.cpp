@@ -462,7 +462,9 @@ TEST_F(Sweep, ConstraintsAndPenaltiesAreAxesWhoseIdsLeaveOldSweepsAlone) {
 }
 
 TEST_F(Sweep, AMeshFileNeedsAStartAndGoalInItsEntry) {
-  const std::string mesh = std::string(GS_EXAMPLES_DIR) + "/meshes/crate.obj";
+  // In the sweep's folder: a sweep reads only files there (or in an --allow-dir).
+  fs::copy_file(std::string(GS_EXAMPLES_DIR) + "/meshes/crate.obj", dir_ / "crate.obj");
+  const std::string mesh = "crate.obj";
   const fs::path bare = write("mesh.yaml", "scenes: [" + mesh + "]\nsim: false\n");
   const Output r = run("sweep " + bare.string() + " -o " + (dir_ / "out").string());
   EXPECT_EQ(r.code, 1) << r.out;

@@ -7,6 +7,7 @@
 
 #include "builtin_vehicles.hpp"
 #include "groundstar/common/error.hpp"
+#include "groundstar/common/files.hpp"
 #include "groundstar/common/yaml_fields.hpp"
 
 namespace groundstar::vehicles {
@@ -35,21 +36,48 @@ std::string known_names() {
   return out;
 }
 
-// Reads an optional number that must be > 0, keeping `fallback` when absent.
-double positive(const YAML::Node& node, const Context& ctx, const char* key, double fallback) {
+// Values beyond what any ground vehicle has are refused, not simulated: past them the
+// rigid bodies and motors model nothing (a 1e9 m wheel ended as an "unstable" mission).
+[[noreturn]] void beyond(const Context& ctx, const char* key, double value, double max) {
+  fail(ctx, key, value, "must be <= " + num(max) + " (beyond any ground vehicle)");
+}
+
+// Reads an optional number in (0, max], keeping `fallback` when absent.
+double positive(const YAML::Node& node, const Context& ctx, const char* key, double fallback,
+                double max) {
   const double v = yaml::get_double(node, ctx, key, fallback);
   yaml::require_positive(v, ctx, key);
+  if (v > max) beyond(ctx, key, v, max);
   return v;
 }
 
-// Reads an optional number that must be > 0 when given; absent, it stays 0 ("derived").
-double optional_positive(const YAML::Node& node, const Context& ctx, const char* key) {
+// Reads an optional number in [0, max], keeping `fallback` when absent.
+double non_negative(const YAML::Node& node, const Context& ctx, const char* key, double fallback,
+                    double max) {
+  const double v = yaml::get_double(node, ctx, key, fallback);
+  yaml::require_non_negative(v, ctx, key);
+  if (v > max) beyond(ctx, key, v, max);
+  return v;
+}
+
+// Reads an optional number in (0, max] when given; absent, it stays 0 ("derived").
+double optional_positive(const YAML::Node& node, const Context& ctx, const char* key, double max) {
   const YAML::Node v = node[key];
   if (!v || v.IsNull()) return 0.0;
-  const double d = yaml::get_double(node, ctx, key);
-  yaml::require_positive(d, ctx, key);
-  return d;
+  return positive(node, ctx, key, 0.0, max);
 }
+
+// Physical ranges (SI units). The largest ground vehicles (mining trucks: 15 m long, 4 m
+// wheels, 600 t) sit inside every one of them.
+constexpr double kMaxLengthM = 30.0;
+constexpr double kMaxBodyMassKg = 1e6;
+constexpr double kMaxWheelRadiusM = 5.0;
+constexpr double kMaxWheelMassKg = 1e4;
+constexpr double kMaxFriction = 10.0;
+constexpr double kMaxStiffnessNM = 1e9;
+constexpr double kMaxTorqueNm = 1e7;
+constexpr double kMaxWheelSpeedRadS = 1000.0;
+constexpr int kMaxWheels = 16;  // an 8x8 has 8; the simulator mounts each as a body
 
 // Whether the file sets root[sec][key]; a value it leaves out is a default, said so in errors.
 bool given(const YAML::Node& root, const char* sec, const char* key) {
@@ -133,13 +161,13 @@ VehicleSpec parse_vehicle_yaml(const std::string& text, const std::string& sourc
     const YAML::Node& n = *sec;
     const Context c = ctx.child("body");
     BodySpec& b = v.body;
-    b.length_m = positive(n, c, "length_m", b.length_m);
-    b.width_m = positive(n, c, "width_m", b.width_m);
-    b.height_m = positive(n, c, "height_m", b.height_m);
-    b.mass_kg = positive(n, c, "mass_kg", b.mass_kg);
+    b.length_m = positive(n, c, "length_m", b.length_m, kMaxLengthM);
+    b.width_m = positive(n, c, "width_m", b.width_m, kMaxLengthM);
+    b.height_m = positive(n, c, "height_m", b.height_m, kMaxLengthM);
+    b.mass_kg = positive(n, c, "mass_kg", b.mass_kg, kMaxBodyMassKg);
     // Zero is a real design (a sled, a belly-crawler); only negative is nonsense.
-    b.ground_clearance_m = yaml::get_double(n, c, "ground_clearance_m", b.ground_clearance_m);
-    yaml::require_non_negative(b.ground_clearance_m, c, "ground_clearance_m");
+    b.ground_clearance_m =
+        non_negative(n, c, "ground_clearance_m", b.ground_clearance_m, kMaxLengthM);
   }
   if (const auto sec =
           section(root, ctx, "wheels",
@@ -149,40 +177,41 @@ VehicleSpec parse_vehicle_yaml(const std::string& text, const std::string& sourc
     const Context c = ctx.child("wheels");
     WheelSpec& w = v.wheels;
     w.count = yaml::get_int(n, c, "count", w.count);
-    if (w.count < 2 || w.count % 2 != 0) {
+    if (w.count < 2 || w.count % 2 != 0 || w.count > kMaxWheels) {
       throw InputError(c.where("count") + " = " + std::to_string(w.count) +
-                       ": must be even and >= 2 (split left and right)");
+                       ": must be even, from 2 to " + std::to_string(kMaxWheels) +
+                       " (split left and right)");
     }
-    w.radius_m = positive(n, c, "radius_m", w.radius_m);
-    w.width_m = positive(n, c, "width_m", w.width_m);
-    w.mass_kg = positive(n, c, "mass_kg", w.mass_kg);
-    w.friction = positive(n, c, "friction", w.friction);
+    w.radius_m = positive(n, c, "radius_m", w.radius_m, kMaxWheelRadiusM);
+    w.width_m = positive(n, c, "width_m", w.width_m, kMaxWheelRadiusM);
+    w.mass_kg = positive(n, c, "mass_kg", w.mass_kg, kMaxWheelMassKg);
+    w.friction = positive(n, c, "friction", w.friction, kMaxFriction);
     // Zero rolling friction is a legal (ideal) wheel; negative would push it along.
-    w.rolling_friction = yaml::get_double(n, c, "rolling_friction", w.rolling_friction);
-    yaml::require_non_negative(w.rolling_friction, c, "rolling_friction");
+    w.rolling_friction = non_negative(n, c, "rolling_friction", w.rolling_friction, 1.0);
     // Absent: 0, resolved by VehicleSpec::wheelbase_m() / track_m(). Given: a real length.
-    w.wheelbase_m = optional_positive(n, c, "wheelbase_m");
-    w.track_m = optional_positive(n, c, "track_m");
-    w.effective_track_m = optional_positive(n, c, "effective_track_m");
+    w.wheelbase_m = optional_positive(n, c, "wheelbase_m", kMaxLengthM);
+    w.track_m = optional_positive(n, c, "track_m", kMaxLengthM);
+    w.effective_track_m = optional_positive(n, c, "effective_track_m", kMaxLengthM);
   }
   if (const auto sec =
           section(root, ctx, "suspension", {"stiffness_n_m", "damping_ratio", "travel_m"})) {
     const YAML::Node& n = *sec;
     const Context c = ctx.child("suspension");
     SuspensionSpec& s = v.suspension;
-    s.stiffness_n_m = yaml::get_double(n, c, "stiffness_n_m", s.stiffness_n_m);
-    yaml::require_non_negative(s.stiffness_n_m, c, "stiffness_n_m");  // 0: derived
+    s.stiffness_n_m =
+        non_negative(n, c, "stiffness_n_m", s.stiffness_n_m, kMaxStiffnessNM);  // 0: derived
     s.damping_ratio = yaml::get_double(n, c, "damping_ratio", s.damping_ratio);
     if (!(s.damping_ratio > 0.0 && s.damping_ratio <= 10.0)) {
       fail(c, "damping_ratio", s.damping_ratio, "must be > 0 and <= 10 (1 = critical damping)");
     }
-    s.travel_m = positive(n, c, "travel_m", s.travel_m);
+    s.travel_m = positive(n, c, "travel_m", s.travel_m, kMaxWheelRadiusM);
   }
   if (const auto sec = section(root, ctx, "motors", {"max_torque_nm", "max_speed_rad_s"})) {
     const YAML::Node& n = *sec;
     const Context c = ctx.child("motors");
-    v.motors.max_torque_nm = positive(n, c, "max_torque_nm", v.motors.max_torque_nm);
-    v.motors.max_speed_rad_s = positive(n, c, "max_speed_rad_s", v.motors.max_speed_rad_s);
+    v.motors.max_torque_nm = positive(n, c, "max_torque_nm", v.motors.max_torque_nm, kMaxTorqueNm);
+    v.motors.max_speed_rad_s =
+        positive(n, c, "max_speed_rad_s", v.motors.max_speed_rad_s, kMaxWheelSpeedRadS);
   }
 
   // Cross-field checks of the running gear. They apply to wheeled and tracked drives only,
@@ -216,8 +245,7 @@ VehicleSpec parse_vehicle_yaml(const std::string& text, const std::string& sourc
   const Context c = ctx.child("limits");
   yaml::require_keys(n, c, {"max_step_m", "max_slope_deg", "clearance_m", "footprint_radius_m"});
   PlannerLimits& l = v.limits;
-  l.max_step_m = yaml::get_double(n, c, "max_step_m");
-  yaml::require_positive(l.max_step_m, c, "max_step_m");
+  l.max_step_m = positive(n, c, "max_step_m", yaml::get_double(n, c, "max_step_m"), kMaxLengthM);
   l.max_slope_deg = yaml::get_double(n, c, "max_slope_deg");
   if (!(l.max_slope_deg > 0.0 && l.max_slope_deg < 90.0)) {
     std::ostringstream os;
@@ -225,26 +253,17 @@ VehicleSpec parse_vehicle_yaml(const std::string& text, const std::string& sourc
        << ": must be between 0 and 90 (exclusive)";
     throw InputError(os.str());
   }
-  l.clearance_m = yaml::get_double(n, c, "clearance_m");
-  yaml::require_positive(l.clearance_m, c, "clearance_m");
+  l.clearance_m = positive(n, c, "clearance_m", yaml::get_double(n, c, "clearance_m"), kMaxLengthM);
   // Optional: 0 plans for a point (the paper's robot); absent, half the widest part of the
   // vehicle plus a margin, so paths keep its wheels and body off walls.
-  l.footprint_radius_m = yaml::get_double(n, c, "footprint_radius_m", v.default_footprint_radius_m());
-  yaml::require_non_negative(l.footprint_radius_m, c, "footprint_radius_m");
+  l.footprint_radius_m =
+      non_negative(n, c, "footprint_radius_m", v.default_footprint_radius_m(), kMaxLengthM);
   return v;
 }
 
 VehicleSpec load_vehicle_file(const std::filesystem::path& file) {
   const std::string name = file.string();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) {
-    throw InputError(name + ": cannot open file (no such file)");
-  }
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(name + ": cannot open file (permission denied or unreadable)");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_vehicle_yaml(text.str(), name);
+  return parse_vehicle_yaml(files::read_input_file(file, files::kMaxYamlFileBytes, name), name);
 }
 
 std::vector<std::string> builtin_vehicle_names() {
@@ -264,10 +283,11 @@ VehicleSpec resolve_vehicle(const std::string& name_or_path) {
   for (const auto& [n, text] : detail::builtin_vehicle_yaml()) {
     if (n == name_or_path) return builtin_vehicle(n);
   }
-  std::error_code ec;
-  if (std::filesystem::exists(name_or_path, ec)) return load_vehicle_file(name_or_path);
-  throw InputError("unknown vehicle '" + name_or_path + "': not a built-in (" + known_names() +
-                   ") and no such file");
+  if (files::why_unreadable(name_or_path) != "no such file") {
+    return load_vehicle_file(name_or_path);  // says what is wrong with what is there
+  }
+  throw InputError("unknown vehicle '" + files::echo(name_or_path) + "': not a built-in (" +
+                   known_names() + ") and no such file");
 }
 
 }  // namespace groundstar::vehicles

@@ -1,6 +1,7 @@
 #include "groundstar/worlds/mesh_io.hpp"
 
 #include <assimp/BaseImporter.h>
+#include <assimp/DefaultIOSystem.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
@@ -22,9 +23,12 @@
 #include <vector>
 
 #include "groundstar/common/error.hpp"
+#include "groundstar/common/files.hpp"
 
 namespace groundstar::worlds {
 namespace {
+
+namespace fs = std::filesystem;
 
 constexpr double kMaxCoordinate = 1e7;  // metres; beyond this doubles lose sub-mm precision
 
@@ -36,22 +40,62 @@ std::string one_line(std::string s) {
   return s;
 }
 
-// Fails early with a message users understand; assimp only says "Unable to open file".
-void check_readable(const std::filesystem::path& file, const std::string& name) {
-  std::error_code ec;
-  const auto status = std::filesystem::status(file, ec);
-  if (!std::filesystem::exists(status)) {
-    throw InputError(name + ": cannot open file (no such file)");
-  }
-  if (std::filesystem::is_directory(status)) {
-    throw InputError(name + ": cannot open file (it is a directory)");
-  }
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(name + ": cannot open file (permission denied or unreadable)");
-  if (in.peek() == std::ifstream::traits_type::eof()) {
+// Fails early with a message users understand; assimp only says "Unable to open file", and
+// opening a FIFO would block.
+void check_readable(const fs::path& file, const std::string& name) {
+  if (files::check_input_file(file, files::kMaxMeshFileBytes, name) == 0) {
     throw InputError(name + ": file is empty");
   }
 }
+
+// Every file assimp opens passes here: the mesh and what it names (an OBJ's mtllib, a
+// glTF's buffers and images). assimp's own system opens any path it composes, `../..` and
+// FIFOs included (a FIFO blocks the run for ever). The first refusal is kept for the error.
+class ConfinedIOSystem final : public Assimp::DefaultIOSystem {
+ public:
+  explicit ConfinedIOSystem(files::Reach reach) : reach_(std::move(reach)) {}
+
+  bool Exists(const char* file) const override { return admit(file); }
+
+  Assimp::IOStream* Open(const char* file, const char* mode) override {
+    if (std::string_view(mode).find_first_of("wa+") != std::string_view::npos) {
+      note(file, "opened for writing");
+      return nullptr;
+    }
+    return admit(file) ? Assimp::DefaultIOSystem::Open(file, mode) : nullptr;
+  }
+
+  const std::string& refusal() const { return refusal_; }
+
+ private:
+  bool admit(const char* file) const {
+    const fs::path path(file);
+    if (!reach_.contains(path)) {
+      note(file, "outside the folders the world may read (" + reach_.describe() + ")");
+      return false;
+    }
+    const std::string why = files::why_unreadable(path);
+    // A missing sidecar is assimp's to handle: an OBJ's missing materials are no error.
+    if (why == "no such file") return false;
+    if (!why.empty()) {
+      note(file, why);
+      return false;
+    }
+    std::error_code ec;
+    if (fs::file_size(path, ec) > files::kMaxMeshFileBytes) {
+      note(file, "over the limit of " + std::to_string(files::kMaxMeshFileBytes) + " bytes");
+      return false;
+    }
+    return true;
+  }
+
+  void note(const char* file, const std::string& why) const {
+    if (refusal_.empty()) refusal_ = "refused to open '" + files::echo(file) + "': " + why;
+  }
+
+  files::Reach reach_;
+  mutable std::string refusal_;  // Exists() is const in assimp's interface
+};
 
 Eigen::Matrix3d axis_rotation(int axis, double deg) {
   const double r = deg * std::numbers::pi / 180.0;
@@ -417,17 +461,18 @@ void check_off_and_ply(const std::filesystem::path& file, const std::string& nam
 
 }  // namespace
 
-TriangleMesh load_mesh_file(const std::filesystem::path& file, const MeshTransform& transform,
-                            MeshLoadStats& stats) {
-  const std::string name = file.string();
-  if (!transform.scale.allFinite() || (transform.scale.array() <= 0.0).any()) {
-    throw InputError(name + ": scale " + format_point(transform.scale) + " must be > 0");
-  }
-  if (!transform.rotation_deg.allFinite() || !transform.translation_m.allFinite()) {
-    throw InputError(name + ": rotation/translation must be finite");
+TriangleMesh read_mesh_triangles(const fs::path& file, const files::Reach& reach,
+                                 const std::string& name) {
+  if (!reach.contains(file)) {
+    throw InputError(name + ": outside the folders the world may read (" + reach.describe() + ")");
   }
   check_readable(file, name);
   Assimp::Importer importer;
+  auto* io = new ConfinedIOSystem(reach);
+  importer.SetIOHandler(io);  // the importer owns it
+  const auto check_io = [&] {
+    if (!io->refusal().empty()) throw InputError(name + ": " + io->refusal());
+  };
   check_format_gate(file, name, importer);
   check_off_and_ply(file, name);
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
@@ -435,12 +480,15 @@ TriangleMesh load_mesh_file(const std::filesystem::path& file, const MeshTransfo
   // Two phases. Reading with ValidateDataStructure rejects out-of-range indices (a PLY face
   // `3 0 1 -1` crashes Triangulate otherwise); then the primitive types of every mesh are
   // recounted from its faces, since a truncated file can claim polygons it lacks and trip
-  // an assertion (an abort) in Triangulate; only then does post-processing run.
+  // an assertion (an abort) in Triangulate; and every vertex is checked finite, since the
+  // join of identical vertices drops a triangle with a NaN corner; only then does
+  // post-processing run.
   const unsigned post = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                         aiProcess_PreTransformVertices | aiProcess_SortByPType;
   const aiScene* scene = nullptr;
   try {
     scene = importer.ReadFile(name, aiProcess_ValidateDataStructure);
+    check_io();
     if (scene != nullptr) {
       // The importer owns the scene and post-processes it in place; fixing the counts the
       // steps rely on first is the supported way to hand it a consistent one.
@@ -461,12 +509,23 @@ TriangleMesh load_mesh_file(const std::filesystem::path& file, const MeshTransfo
                             : aiPrimitiveType_POLYGON;
         }
         am->mPrimitiveTypes = types;
+        for (unsigned v = 0; v < am->mNumVertices; ++v) {
+          const aiVector3D& p = am->mVertices[v];
+          const Vec3 q(p.x, p.y, p.z);
+          if (!q.allFinite()) {
+            throw InputError(
+                name + ": vertex " + std::to_string(v) +
+                (mutable_scene->mNumMeshes > 1 ? " of mesh " + std::to_string(m) : std::string()) +
+                " is not finite " + format_point(q));
+          }
+        }
       }
       scene = importer.ApplyPostProcessing(post);
     }
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {  // assimp normally reports by return value
+    check_io();
     throw InputError(name + ": assimp cannot read it: " + one_line(e.what()));
   }
   if (scene == nullptr) {
@@ -476,6 +535,7 @@ TriangleMesh load_mesh_file(const std::filesystem::path& file, const MeshTransfo
     // The re-read validates too: without it assimp's scene preprocessing dereferences the
     // out-of-range indices of a broken OFF file (a SEGV found by fuzz_mesh).
     Assimp::Importer raw_importer;
+    raw_importer.SetIOHandler(new ConfinedIOSystem(reach));
     const aiScene* raw = raw_importer.ReadFile(name, aiProcess_ValidateDataStructure);
     // Validation itself refuses a scene without meshes or faces; that is "no triangles" too.
     const std::string raw_why = raw_importer.GetErrorString();
@@ -503,10 +563,26 @@ TriangleMesh load_mesh_file(const std::filesystem::path& file, const MeshTransfo
           {base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
     }
   }
-  stats.input_triangles = raw.triangles.size();
-
   // Indices are checked before any vertex is looked up through them.
   validate_mesh(raw, name);
+  return raw;
+}
+
+namespace {
+void check_transform(const MeshTransform& transform, const std::string& name) {
+  if (!transform.scale.allFinite() || (transform.scale.array() <= 0.0).any()) {
+    throw InputError(name + ": scale " + format_point(transform.scale) + " must be > 0");
+  }
+  if (!transform.rotation_deg.allFinite() || !transform.translation_m.allFinite()) {
+    throw InputError(name + ": rotation/translation must be finite");
+  }
+}
+}  // namespace
+
+TriangleMesh prepare_mesh(TriangleMesh raw, const MeshTransform& transform, const std::string& name,
+                          MeshLoadStats& stats) {
+  check_transform(transform, name);
+  stats.input_triangles = raw.triangles.size();
   raw.transform(mesh_transform_matrix(transform), transform.translation_m);
   validate_mesh(raw, name);  // scale or translation may push vertices out of range
 
@@ -516,6 +592,14 @@ TriangleMesh load_mesh_file(const std::filesystem::path& file, const MeshTransfo
                      std::to_string(stats.degenerate_dropped) + " degenerate ones dropped)");
   }
   return mesh;
+}
+
+TriangleMesh load_mesh_file(const fs::path& file, const MeshTransform& transform,
+                            MeshLoadStats& stats) {
+  const std::string name = file.string();
+  check_transform(transform, name);  // before the file is read
+  return prepare_mesh(read_mesh_triangles(file, files::Reach::of_file(file), name), transform, name,
+                      stats);
 }
 
 }  // namespace groundstar::worlds

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "groundstar/common/error.hpp"
+#include "groundstar/common/files.hpp"
 #include "groundstar/common/yaml_fields.hpp"
 #include "groundstar/worlds/builtin_scenes.hpp"
 #include "groundstar/worlds/primitives.hpp"
@@ -164,26 +165,58 @@ bool looks_like_path(const std::string& s) {
   return s.find('/') != std::string::npos || ext == ".yaml" || ext == ".yml";
 }
 
-fs::path relative_to(const fs::path& scene_file, const std::string& p) {
-  const fs::path path(p);
-  return path.is_absolute() ? path : scene_file.parent_path() / path;
+// The files one scene file reads: what it may reach, and each mesh file once however often it
+// is named (YAML aliases repeat an item: 20 aliases of one 35 MB mesh parsed it 20 times).
+class SceneFiles {
+ public:
+  explicit SceneFiles(files::Reach reach) : reach_(std::move(reach)) {}
+  const files::Reach& reach() const { return reach_; }
+
+  // The file's triangles as the file holds them; counts them against kMaxWorldTriangles.
+  const TriangleMesh& mesh(const fs::path& path, const std::string& where) {
+    std::error_code ec;
+    const fs::path key = fs::canonical(path, ec);
+    auto it = std::find_if(meshes_.begin(), meshes_.end(),
+                           [&](const auto& m) { return !ec && m.first == key; });
+    if (it == meshes_.end()) {
+      meshes_.emplace_back(key, read_mesh_triangles(path, reach_, path.string()));
+      it = std::prev(meshes_.end());
+    }
+    triangles_ += it->second.triangles.size();
+    if (triangles_ > kMaxWorldTriangles) {
+      throw InputError(where + ": the scene's meshes hold " + std::to_string(triangles_) +
+                       " triangles with this one, over the limit of " +
+                       std::to_string(kMaxWorldTriangles));
+    }
+    return it->second;
+  }
+
+ private:
+  files::Reach reach_;
+  std::vector<std::pair<fs::path, TriangleMesh>> meshes_;
+  std::size_t triangles_ = 0;
+};
+
+// `written` in field `where` of `scene_file`: inside the scene's reach and a readable
+// regular file, or an InputError saying what is there instead.
+fs::path scene_input(const SceneFiles& sf, const fs::path& scene_file, const std::string& written,
+                     const std::string& where) {
+  const fs::path path = sf.reach().resolve(scene_file, written, where);
+  const std::string why = files::why_unreadable(path);
+  if (!why.empty()) {
+    throw InputError(where + " = '" + files::echo(written) + "': cannot open file (" + why + ": " +
+                     files::echo(path.string()) + ")");
+  }
+  return path;
 }
 
 void parse_mesh_item(const YAML::Node& item, const Context& ctx, const fs::path& scene_file,
-                     World& world) {
+                     SceneFiles& sf, World& world) {
   yaml::require_keys(item, ctx,
                      {"file", "scale", "up_axis", "translation_m", "rotation_deg", "solid"});
   const std::string file = yaml::get_string(item, ctx, "file");
-  const fs::path path = relative_to(scene_file, file);
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) {
-    // Say what is there instead: "no such file" for a directory sends users looking for typos.
-    const char* why = fs::is_directory(path, ec) ? "it is a directory"
-                      : fs::exists(path, ec)     ? "not a regular file"
-                                                 : "no such file";
-    throw InputError(ctx.where("file") + " = '" + file + "': cannot open file (" + why + ": " +
-                     path.string() + ")");
-  }
+  const fs::path path = scene_input(sf, scene_file, file, ctx.where("file"));
+  world.input_files.push_back(path);
 
   MeshTransform t;
   const YAML::Node scale = item["scale"];
@@ -212,9 +245,10 @@ void parse_mesh_item(const YAML::Node& item, const Context& ctx, const fs::path&
 
   TriangleMesh mesh;
   try {
-    mesh = load_mesh_file(path, t);
+    MeshLoadStats stats;
+    mesh = prepare_mesh(sf.mesh(path, ctx.where("file")), t, path.string(), stats);
   } catch (const InputError& e) {
-    throw InputError(ctx.where("file") + " = '" + file + "': " + e.what());
+    throw InputError(ctx.where("file") + " = '" + files::echo(file) + "': " + e.what());
   }
   world.add_part(mesh, ctx.file + ": " + ctx.path + " (" + path.filename().string() + ")", solid);
 }
@@ -308,8 +342,10 @@ YAML::Node optional_list(const YAML::Node& root, const Context& ctx, const char*
   return v;
 }
 
-World parse_scene(const fs::path& file, std::uint64_t max_cells) {
+World parse_scene(const fs::path& file, std::uint64_t max_cells,
+                  const std::vector<fs::path>& allowed_dirs) {
   const std::string name = file.string();
+  SceneFiles sf(files::Reach::of_file(file, allowed_dirs));
   const YAML::Node root = yaml::load_file(name);
   const Context ctx{name, ""};
   // A future top-level section (e.g. dynamics/physics) is added to this list and parsed below.
@@ -318,6 +354,7 @@ World parse_scene(const fs::path& file, std::uint64_t max_cells) {
                       "vehicle", "planner", "sim"});
   World world;
   world.source = name;
+  world.input_files.push_back(file);
   world.name = yaml::get_string(root, ctx, "name", file.stem().string());
 
   const YAML::Node map = yaml::require(root, ctx, "map");
@@ -340,7 +377,7 @@ World parse_scene(const fs::path& file, std::uint64_t max_cells) {
 
   const YAML::Node meshes = optional_list(root, ctx, "meshes");
   for (std::size_t i = 0; i < meshes.size(); ++i) {
-    parse_mesh_item(meshes[i], ctx.child("meshes[" + std::to_string(i) + "]"), file, world);
+    parse_mesh_item(meshes[i], ctx.child("meshes[" + std::to_string(i) + "]"), file, sf, world);
   }
   const YAML::Node prims = optional_list(root, ctx, "primitives");
   for (std::size_t i = 0; i < prims.size(); ++i) {
@@ -355,16 +392,8 @@ World parse_scene(const fs::path& file, std::uint64_t max_cells) {
 
   const std::string vehicle = yaml::get_string(root, ctx, "vehicle", "");
   if (looks_like_path(vehicle)) {
-    const fs::path vp = relative_to(file, vehicle);
-    std::error_code ec;
-    if (!fs::is_regular_file(vp, ec)) {
-      const char* why = fs::is_directory(vp, ec) ? "it is a directory"
-                        : fs::exists(vp, ec)     ? "not a regular file"
-                                                 : "no such file";
-      throw InputError(ctx.where("vehicle") + " = '" + vehicle + "': cannot open file (" + why +
-                       ": " + vp.string() + ")");
-    }
-    world.vehicle = vp.string();
+    world.vehicle = scene_input(sf, file, vehicle, ctx.where("vehicle")).string();
+    world.input_files.emplace_back(world.vehicle);
   } else {
     world.vehicle = vehicle;  // a built-in name, checked by the vehicles module
   }
@@ -431,8 +460,14 @@ World load_bare_mesh(const fs::path& file, const LoadOptions& options) {
   World world;
   world.name = file.stem().string();
   world.source = file.string();
+  world.input_files.push_back(file);
   world.floor = false;
-  world.add_part(load_mesh_file(file, t), file.string(), true);
+  MeshLoadStats stats;
+  world.add_part(
+      prepare_mesh(read_mesh_triangles(file, files::Reach::of_file(file, options.allowed_dirs),
+                                       file.string()),
+                   t, file.string(), stats),
+      file.string(), true);
   const Aabb b = world.mesh.bounds();
   const double res = options.resolution_m.value_or(default_mesh_resolution(b));
   world.grid = fit_grid(b, res, options.margin_m, file.string());
@@ -460,7 +495,9 @@ double default_mesh_resolution(const Aabb& bounds) {
   return std::max(0.01, nice_ceil(longest / 256.0));
 }
 
-World load_scene_file(const fs::path& file) { return parse_scene(file, LoadOptions{}.max_cells); }
+World load_scene_file(const fs::path& file, const std::vector<fs::path>& allowed_dirs) {
+  return parse_scene(file, LoadOptions{}.max_cells, allowed_dirs);
+}
 
 World load_world(const std::string& scene, const LoadOptions& options) {
   if (options.resolution_m &&
@@ -475,17 +512,15 @@ World load_world(const std::string& scene, const LoadOptions& options) {
   } else {
     const fs::path path(scene);
     const std::string ext = lower(path.extension().string());
-    std::error_code ec;
-    if (!fs::exists(path, ec)) {
-      if (ext.empty() && scene.find('/') == std::string::npos) {
-        throw InputError("unknown scene '" + scene + "': not a built-in (" +
-                         join(builtin_scene_names()) + ") and no such file");
-      }
-      throw InputError(scene + ": cannot open file (no such file)");
+    const std::string why = files::why_unreadable(path);
+    if (why == "no such file" && ext.empty() && scene.find('/') == std::string::npos) {
+      throw InputError("unknown scene '" + files::echo(scene) + "': not a built-in (" +
+                       join(builtin_scene_names()) + ") and no such file");
     }
+    if (!why.empty()) throw InputError(scene + ": cannot open file (" + why + ")");
     if (ext == ".yaml" || ext == ".yml") {
       // No size limit yet: a resolution override may shrink the grid first.
-      world = parse_scene(path, UINT64_MAX);
+      world = parse_scene(path, UINT64_MAX, options.allowed_dirs);
       if (!options.resolution_m) hint = "use a coarser map.resolution_m";
     } else {
       world = load_bare_mesh(path, options);

@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "groundstar/common/temp_files.hpp"
 #include "groundstar/render/image.hpp"
 
 namespace groundstar::render {
@@ -62,6 +63,7 @@ class VideoEncoder {
   [[noreturn]] void fail_stopped();
 
   std::filesystem::path output_, tmp_, log_;
+  std::unique_ptr<TempFileGuard> tmp_guard_, log_guard_;
   VideoOptions options_;
   int pipe_fd_ = -1;
   int pid_ = -1;

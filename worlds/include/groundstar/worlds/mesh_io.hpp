@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 
+#include "groundstar/common/files.hpp"
 #include "groundstar/worlds/mesh.hpp"
 
 namespace groundstar::worlds {
@@ -37,13 +38,28 @@ struct MeshLoadStats {
   std::size_t vertices_welded = 0;     // duplicate positions joined (e.g. per-face normals)
   std::size_t duplicates_dropped = 0;  // copies of a triangle with the same corners and winding
 };
-/// As above, and reports the repairs in `stats`. Vertices at exactly the same position are
+/// As above, and reports the repairs in `stats`. The files assimp opens for it must lie in
+/// the mesh's own folder (see read_mesh_triangles). Vertices at exactly the same position are
 /// always joined, so a closed solid stays closed even if the file split it by normals or UVs.
 TriangleMesh load_mesh_file(const std::filesystem::path& file, const MeshTransform& transform,
                             MeshLoadStats& stats);
 
 /// The matrix M in p -> M p + t that `transform` applies (up-axis turn, scale, rotation).
 Eigen::Matrix3d mesh_transform_matrix(const MeshTransform& transform);
+
+/// The triangles of a mesh file as the file holds them: triangulated, node transforms baked
+/// in, points and lines dropped, every vertex finite (checked before any join), nothing
+/// else joined or moved. The file and every file assimp opens for it (an OBJ's materials, a
+/// glTF's buffers and textures) must lie inside `reach`, be regular files (never a FIFO
+/// or a device) of at most files::kMaxMeshFileBytes; `name` names the mesh in errors.
+/// Throws InputError as load_mesh_file does.
+TriangleMesh read_mesh_triangles(const std::filesystem::path& file, const files::Reach& reach,
+                                 const std::string& name);
+
+/// What load_mesh_file does after reading: `transform`, then the checks of validate_mesh,
+/// then equal positions joined and degenerate or repeated triangles dropped (in `stats`).
+TriangleMesh prepare_mesh(TriangleMesh raw, const MeshTransform& transform, const std::string& name,
+                          MeshLoadStats& stats);
 
 /// Checks a mesh built in memory the same way; `source` names it in errors.
 void validate_mesh(const TriangleMesh& mesh, const std::string& source);

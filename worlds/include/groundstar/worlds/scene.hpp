@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "groundstar/worlds/builtin_scenes.hpp"
 #include "groundstar/worlds/mesh_io.hpp"
@@ -21,21 +22,32 @@ namespace groundstar::worlds {
 /// A `vehicle:` that contains '/' or ends in .yaml/.yml is a file relative to the scene
 /// (stored resolved in World::vehicle); anything else is kept as a built-in vehicle name.
 /// Refuses grids above LoadOptions{}.max_cells.
-World load_scene_file(const std::filesystem::path& file);
+/// Every file the scene names (meshes, the files assimp opens for them, a vehicle file) must
+/// lie in the scene's folder or one of `allowed_dirs`, be a regular file and stay below
+/// the size caps of files.hpp; each mesh file is read once however often it is named.
+World load_scene_file(const std::filesystem::path& file,
+                      const std::vector<std::filesystem::path>& allowed_dirs = {});
 
 /// Grids with more (x, y) columns than this are refused: each costs at least 4 bytes in the
 /// sparse map (2^28: 1 GiB), before any surface.
 inline constexpr std::uint64_t kMaxColumns = std::uint64_t{1} << 28;
 
+/// Scenes whose meshes hold more triangles than this in all (a file named twice counts
+/// twice) are refused: a real city block is a few million.
+inline constexpr std::size_t kMaxWorldTriangles = 50'000'000;
+
 /// Overrides that apply to whatever `load_world` loads.
 struct LoadOptions {
-  std::optional<double> resolution_m;    // re-fit the grid at this cell size
-  std::optional<UpAxis> up_axis;         // for a bare mesh file
-  double margin_m = 1.0;                 // around a bare mesh when the grid is fitted
+  std::optional<double> resolution_m;  // re-fit the grid at this cell size
+  std::optional<UpAxis> up_axis;       // for a bare mesh file
+  double margin_m = 1.0;               // around a bare mesh when the grid is fitted
   /// Refuse grids with more cells than this. Maps are sparse, so the default only guards
   /// against absurd sizes; the real limit is kMaxColumns.
   std::uint64_t max_cells = 1ull << 50;
-  std::uint64_t seed = 1;                // for built-in (generated) scenes
+  std::uint64_t seed = 1;  // for built-in (generated) scenes
+  /// Folders a scene file's meshes and vehicle may lie in besides the scene's own folder
+  /// (and a bare mesh's sidecars besides the mesh's folder): --allow-dir.
+  std::vector<std::filesystem::path> allowed_dirs;
 };
 
 /// SCENE may be a built-in name (see builtin_scene_names()), a scene file (.yaml/.yml),

@@ -1,6 +1,7 @@
 #pragma once
 // A World is built once and never changes: geometry, the planning grid, and the mission.
 
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -43,6 +44,9 @@ struct World {
   std::string vehicle;       // built-in vehicle name or a vehicle file path; empty: default
   std::string planner_yaml;  // the scene's `planner:` section as YAML text; empty: defaults
   std::string sim_yaml;      // the scene's `sim:` section (simulation settings); empty: defaults
+  /// Every file the world was read from (the scene, its meshes, its vehicle file), as
+  /// opened, so a command can refuse to write over one of them.
+  std::vector<std::filesystem::path> input_files;
 
   /// Appends a part to `mesh` and `parts`.
   void add_part(const TriangleMesh& part, std::string part_source, bool solid = true);
