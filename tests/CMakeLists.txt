@@ -16,7 +16,8 @@ endfunction()
 
 gs_add_test(common_tests
   SOURCES common/progress_test.cpp common/parallel_test.cpp common/resources_test.cpp
-  LIBS groundstar::runtime)
+          common/files_test.cpp
+  LIBS groundstar::runtime groundstar::files)
 gs_add_test(worlds_tests
   SOURCES worlds/mesh_io_test.cpp worlds/primitives_test.cpp worlds/scene_test.cpp
           worlds/voxelizer_test.cpp worlds/builtin_scenes_test.cpp

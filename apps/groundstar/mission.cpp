@@ -1,9 +1,11 @@
 #include "mission.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <sstream>
 
 #include "groundstar/common/error.hpp"
+#include "groundstar/common/files.hpp"
 
 namespace groundstar::cli {
 
@@ -63,6 +65,37 @@ void add_mission_options(CLI::App& cmd, MissionArgs& args) {
   cmd.add_flag("-q,--quiet", args.quiet, "No progress on stderr for long work");
   add_allow_dir_option(cmd, args.allow_dirs);
   add_mkdir_flag(cmd, args.mkdir);
+  cmd.add_option("--memory-limit", args.memory_limit,
+                 "Refuse maps estimated above this size, before building them: 4G (default), "
+                 "512M, ...");
+}
+
+std::uint64_t parse_bytes(const std::string& text, const std::string& flag) {
+  const auto bad = [&] {
+    return InputError(flag + " = '" + files::echo(text) +
+                      "': expected a size such as 4G, 512M or 65536 (bytes), from 1M to 1024G");
+  };
+  if (text.empty() || text.size() > 16) throw bad();
+  std::uint64_t unit = 1;
+  std::string digits = text;
+  switch (std::toupper(static_cast<unsigned char>(text.back()))) {
+    case 'K':
+      unit = 1ull << 10;
+      break;
+    case 'M':
+      unit = 1ull << 20;
+      break;
+    case 'G':
+      unit = 1ull << 30;
+      break;
+    default:
+      break;
+  }
+  if (unit > 1) digits.pop_back();
+  if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos) throw bad();
+  const double bytes = std::stod(digits) * double(unit);
+  if (bytes < double(1ull << 20) || bytes > double(1ull << 40)) throw bad();
+  return static_cast<std::uint64_t>(bytes);
 }
 
 void add_mkdir_flag(CLI::App& cmd, bool& mkdir) {
@@ -96,6 +129,7 @@ Progress make_progress(const MissionArgs& args) {
 
 planner::MapOptions map_options(const Mission& mission, Progress* progress) {
   planner::MapOptions o;
+  o.memory_limit_bytes = mission.memory_limit_bytes;
   o.voxelize.threads = mission.threads;
   o.voxelize.progress = progress;
   return o;
@@ -104,6 +138,9 @@ planner::MapOptions map_options(const Mission& mission, Progress* progress) {
 Mission load_mission(const MissionArgs& args, Progress* progress) {
   Mission m;
   m.threads = args.threads;
+  if (!args.memory_limit.empty()) {
+    m.memory_limit_bytes = parse_bytes(args.memory_limit, "--memory-limit");
+  }
   worlds::LoadOptions lo;
   if (args.resolution_m) {
     if (!(*args.resolution_m > 0.0) || !std::isfinite(*args.resolution_m)) {

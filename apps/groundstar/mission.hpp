@@ -26,7 +26,11 @@ struct MissionArgs {
   bool quiet = false;                      // no progress on stderr
   std::vector<std::string> allow_dirs;     // --allow-dir: more folders a scene may read
   bool mkdir = false;                      // --mkdir: create the folders of outputs
+  std::string memory_limit;                // --memory-limit: "4G" (default), "512M"
 };
+
+/// "4G", "512M", "2048K" or plain bytes -> bytes. Throws InputError naming `flag`.
+std::uint64_t parse_bytes(const std::string& text, const std::string& flag);
 
 struct Mission {
   worlds::World world;
@@ -36,6 +40,7 @@ struct Mission {
   Vec3 goal_m = Vec3::Zero();
   std::uint64_t seed = 1;
   int threads = 0;
+  std::uint64_t memory_limit_bytes = planner::MapOptions{}.memory_limit_bytes;
 };
 
 /// Accepts a seed: a whole number from 0 to 10^19 (no wrap-around of larger ones).

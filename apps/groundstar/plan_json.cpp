@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "groundstar/common/error.hpp"
+#include "groundstar/common/files.hpp"
 
 namespace groundstar::cli {
 namespace {
@@ -155,16 +156,15 @@ std::string read_optional_string(const json& obj, const char* key, const std::st
 }  // namespace
 
 PlanFile read_plan_json(const std::string& file) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) {
-    throw InputError(file + ": cannot open plan file (no such file)");
+  const std::string text = files::read_input_file(file, files::kMaxJsonFileBytes, file);
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::exception& e) {
+    throw InputError(file + ": not valid JSON: " + files::json_parse_error(e.what()) +
+                     " (expected a plan from groundstar plan --json)");
   }
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file + ": cannot open plan file (unreadable)");
-  std::ostringstream text;
-  text << in.rdbuf();
-  const json j = json::parse(text.str(), nullptr, false);
-  if (j.is_discarded() || !j.is_object()) {
+  if (!j.is_object()) {
     throw InputError(file + ": not a JSON object (expected a plan from groundstar plan --json)");
   }
   const std::string where = file + ": field";

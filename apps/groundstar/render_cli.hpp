@@ -22,7 +22,7 @@ render::SceneDesc replay_scene(const sim::ReplayHeader& header, const std::strin
 struct ReplayArgs {
   std::string replay, scene, camera = "chase", size = "1280x720", output;
   std::optional<double> fps;  // none: the replay's rate
-  // Two hours at 30 fps: a limit, so a replay with a broken clock cannot render for days.
+  // An hour (sim::kMaxSimTimeS) at 60 fps: a replay with a broken clock cannot render for days.
   std::int64_t max_frames = 216000;
   bool quiet = false;
   bool mkdir = false;  // create the output's folder

@@ -57,22 +57,36 @@ std::string scene_name(const std::string& source) {
   return source.rfind(prefix, 0) == 0 ? source.substr(prefix.size()) : source;
 }
 
+// The scene a plan or replay file names (as its run was given it: relative to the working
+// directory then) may lie there or beside the file, never elsewhere: a file from another
+// machine must not make this one read what it likes.
+std::string scene_named_by(const std::string& file, const std::string& source) {
+  const std::string name = scene_name(source);
+  if (worlds::is_builtin_scene(name)) return name;
+  const files::Reach reach = files::Reach::of_file(file, {std::filesystem::current_path()});
+  if (!reach.contains(name)) {
+    throw InputError("'" + files::echo(name, 200) + "' lies outside the folder of " +
+                     files::echo(file, 200) + " and the working directory");
+  }
+  return name;
+}
+
 }  // namespace
 
 render::SceneDesc replay_scene(const sim::ReplayHeader& header, const std::string& scene,
                                const std::string& replay_file) {
-  const std::string name = scene.empty() ? scene_name(header.scene) : scene;
-  if (name.empty()) {
+  if (scene.empty() && header.scene.empty()) {
     throw InputError(replay_file + ": the replay names no scene; pass --scene SCENE");
   }
   try {
+    const std::string name = scene.empty() ? scene_named_by(replay_file, header.scene) : scene;
     worlds::LoadOptions load;
     if (scene.empty() && header.seed) load.seed = *header.seed;
     return render::scene_from_world(worlds::load_world(name, load));
   } catch (const InputError& e) {
     if (!scene.empty()) throw;
-    throw InputError(replay_file + ": its scene '" + header.scene + "' cannot be loaded (" +
-                     e.what() + "); pass --scene SCENE");
+    throw InputError(replay_file + ": its scene '" + files::echo(header.scene) +
+                     "' cannot be loaded (" + e.what() + "); pass --scene SCENE");
   }
 }
 
@@ -100,10 +114,8 @@ PlanForFigure read_plan_for_figure(const std::string& file) {
   if (plan.status != "ok") {
     throw InputError(file + ": field 'status' = \"" + plan.status + "\": no path to draw");
   }
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  const json j = json::parse(text.str(), nullptr, false);
+  const json j =
+      json::parse(files::read_input_file(file, files::kMaxJsonFileBytes, file), nullptr, false);
   PlanForFigure out;
   if (j.contains("seed") && j["seed"].is_number_unsigned())
     out.seed = j["seed"].get<std::uint64_t>();
@@ -243,10 +255,7 @@ int run_figure(const FigureArgs& a) {
 // ---- replay ----
 
 std::unique_ptr<std::ifstream> open_replay(const std::string& file) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) {
-    throw InputError(file + ": cannot open replay file (no such file)");
-  }
+  files::check_input_file(file, files::kMaxReplayFileBytes, file);
   auto in = std::make_unique<std::ifstream>(file, std::ios::binary);
   if (!*in) throw InputError(file + ": cannot open replay file (unreadable)");
   return in;
@@ -381,10 +390,11 @@ int run_profile(const ProfileArgs& a) {
     load.seed = extra.seed;
     if (extra.resolution_m) load.resolution_m = extra.resolution_m;
     try {
-      map = planner::PlanningMap::build(worlds::load_world(scene_name(plan.scene), load));
+      map =
+          planner::PlanningMap::build(worlds::load_world(scene_named_by(a.plan, plan.scene), load));
     } catch (const InputError& e) {
       std::fprintf(stderr, "warning: %s: scene '%s' not loaded (%s): plotting the path only\n",
-                   a.plan.c_str(), plan.scene.c_str(), e.what());
+                   a.plan.c_str(), files::echo(plan.scene).c_str(), e.what());
     }
   }
   render::ProfileData data =
@@ -423,7 +433,7 @@ Runner add_render_command(CLI::App& app) {
   r->add_option("--camera", rep->camera, "chase | orbit | iso | top (default chase)");
   r->add_option("--fps", rep->fps, "Frame rate (default: the replay's)");
   r->add_option("--max-frames", rep->max_frames,
-                "Refuse replays that would render more frames (default 216000: 2 h at 30 fps)")
+                "Refuse replays that would render more frames (default 216000: 1 h at 60 fps)")
       ->check(CLI::Range(std::int64_t{1}, std::int64_t{100'000'000}));
   r->add_flag("-q,--quiet", rep->quiet, "No progress on stderr");
   add_mkdir_flag(*r, rep->mkdir);

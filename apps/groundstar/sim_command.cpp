@@ -86,9 +86,10 @@ Runner add_sim_command(CLI::App& app) {
       params.cruise_speed_m_s = *args->speed;
     }
     if (args->timeout) {
-      if (!(*args->timeout > 0.0 && *args->timeout <= 1e6)) {
-        throw InputError("--timeout = " + std::to_string(*args->timeout) +
-                         ": must be in (0, 1e6] s");
+      if (!(*args->timeout > 0.0 && *args->timeout <= sim::kMaxSimTimeS)) {
+        std::ostringstream os;
+        os << "--timeout = " << *args->timeout << ": must be in (0, " << sim::kMaxSimTimeS << "] s";
+        throw InputError(os.str());
       }
       params.timeout_s = *args->timeout;
     }

@@ -67,8 +67,10 @@ struct SweepSpec {
   std::vector<SweepCase> cases;
 };
 
-/// Most cases one sweep may have.
-inline constexpr std::size_t kMaxSweepCases = 1'000'000;
+/// Most cases one sweep may have, counted before any is made: the largest study here has
+/// 704; 10^5 cases of a minute each are ten weeks of a 10-core machine. (10^6 cases held
+/// 3.7 GB of case records before the first ran.)
+inline constexpr std::size_t kMaxSweepCases = 100'000;
 
 /// Parses and checks a sweep file (or, when no such file exists, the built-in sweep of that
 /// name) and expands its cases; resolves every scene and vehicle (built-in names, files

@@ -12,6 +12,7 @@
 #include <tuple>
 
 #include "groundstar/common/error.hpp"
+#include "groundstar/common/files.hpp"
 #include "output.hpp"
 #include "sweep_internal.hpp"
 
@@ -20,13 +21,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// A sweep's own files; anything but a readable regular file (a FIFO would block) is absent.
 std::optional<std::string> read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::ostringstream os;
-  os << in.rdbuf();
-  if (in.bad()) return std::nullopt;
-  return os.str();
+  try {
+    return files::read_input_file(path, files::kMaxJsonFileBytes, path.string());
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
 }
 
 double number_or(const Json& j, double fallback) {
@@ -226,7 +227,7 @@ SweepIndex read_index(const fs::path& dir) {
   try {
     j = Json::parse(*text);
   } catch (const Json::exception& e) {
-    throw bad(std::string("not valid JSON (") + e.what() + ")");
+    throw bad("not valid JSON: " + files::json_parse_error(e.what()));
   }
   if (member(j, "format") != kSweepFormat || member(j, "version") != kFormatVersion) {
     throw bad("field 'format' = " + member(j, "format").dump() +

@@ -246,7 +246,7 @@ std::vector<VehicleEntry> parse_vehicles(const YAML::Node& root, const Context& 
         identity.push_back(s);
       } else {
         if (s.empty()) throw InputError("unknown vehicle: not a built-in (" + join(builtins) + ")");
-        const fs::path path = reach.resolve(ctx.file, s, "the file");
+        const fs::path path = reach.resolve(ctx.file, s, "");  // `where` names it
         std::error_code ec;
         const std::string why = files::why_unreadable(path);
         if (!why.empty()) {

@@ -143,9 +143,9 @@ fs::path Reach::resolve(const fs::path& naming_file, const std::string& written,
   const fs::path p(written);
   const fs::path path = p.is_absolute() ? p : naming_file.parent_path() / p;
   if (!contains(path)) {
-    throw InputError(where + " = '" + echo(written) +
-                     "': outside the folders this file may read (" + describe() +
-                     "); --allow-dir DIR allows another");
+    const std::string why = "outside the folders this file may read (" + describe() +
+                            "); --allow-dir DIR allows another";
+    throw InputError(where.empty() ? why : where + " = '" + echo(written) + "': " + why);
   }
   return path;
 }
@@ -184,6 +184,16 @@ std::string echo(std::string_view value, std::size_t max_chars) {
     out += "...";
   }
   return out;
+}
+
+std::string json_parse_error(std::string_view what) {
+  if (what.rfind("[json.exception.", 0) == 0) {
+    const auto close = what.find("] ");
+    if (close != std::string_view::npos) what.remove_prefix(close + 2);
+  }
+  const auto last = what.find("; last read:");
+  if (last != std::string_view::npos) what = what.substr(0, last);
+  return echo(what, 200);
 }
 
 }  // namespace groundstar::files

@@ -1,5 +1,7 @@
 #include "groundstar/common/yaml_fields.hpp"
 
+#include <yaml-cpp/depthguard.h>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -33,6 +35,18 @@ std::string describe(const YAML::Node& node) {
   return "'" + files::echo(s) + "'";
 }
 
+YAML::Node load_text(const std::string& text, const std::string& file) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    throw InputError(file + ": YAML nested more than " + std::to_string(e.depth() - 1) +
+                     " levels deep (lists or mappings inside each other)");
+  } catch (const YAML::ParserException& e) {
+    throw InputError(file + ": YAML syntax error at line " + std::to_string(e.mark.line + 1) +
+                     ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
+  }
+}
+
 YAML::Node load_section(const std::string& text, const std::string& file,
                         std::string_view section) {
   if (text.empty()) return YAML::Node();
@@ -44,13 +58,7 @@ YAML::Node load_section(const std::string& text, const std::string& file,
 }
 
 YAML::Node load_file(const std::string& file) {
-  const std::string text = files::read_input_file(file, files::kMaxYamlFileBytes, file);
-  try {
-    return YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw InputError(file + ": YAML syntax error at line " + std::to_string(e.mark.line + 1) +
-                     ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
-  }
+  return load_text(files::read_input_file(file, files::kMaxYamlFileBytes, file), file);
 }
 
 void require_keys(const YAML::Node& node, const Context& ctx,

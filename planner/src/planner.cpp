@@ -175,7 +175,7 @@ std::string map_of(const std::string& source, const worlds::GridSpec& g) {
 }
 
 // Everything the planner's structures cannot hold, refused before anything is allocated.
-void check_plannable(const worlds::World& world) {
+void check_plannable(const worlds::World& world, std::uint64_t memory_limit_bytes) {
   const auto& n = world.grid.size_cells;
   // Like mesh vertices, a map beyond 1e7 m is a units mistake (and overflows bounds maths).
   const double extent = world.grid.resolution_m * double(std::max({n[0], n[1], n[2]}));
@@ -186,14 +186,16 @@ void check_plannable(const worlds::World& world) {
        << " m reaches beyond 1e7 m; check the units or resolution";
     throw InputError(os.str());
   }
-  // The surface index keeps about 12 bytes per (x, y) column while it is built.
+  // The surface index keeps about 12 bytes per (x, y) column while it is built: the whole
+  // peak of a floor-only 65536 x 4096 map (measured 11.4 bytes per column with its octree).
   const double column_bytes = double(n[0]) * double(n[1]) * 12.0;
-  if (column_bytes > double(std::uint64_t{4} << 30)) {
+  if (column_bytes > double(memory_limit_bytes)) {
     std::ostringstream os;
     os.precision(3);
     os << map_of(world.source, world.grid) << " has " << double(n[0]) * double(n[1])
-       << " columns; their surface index needs " << column_bytes / double(1ull << 30)
-       << " GiB (limit 4 GiB); use a coarser resolution";
+       << " columns; their surface index alone needs " << column_bytes / double(1ull << 30)
+       << " GiB, over the memory limit of " << double(memory_limit_bytes) / double(1ull << 30)
+       << " GiB; use a coarser resolution (or raise --memory-limit)";
     throw InputError(os.str());
   }
   // The octree's keys and the surface index's runs hold 16-bit coordinates.
@@ -213,7 +215,7 @@ constexpr std::uint64_t kDenseOctreeBytes = std::uint64_t{8} << 20;
 
 PlanningMap PlanningMap::build(const worlds::World& world, const MapOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
-  check_plannable(world);
+  check_plannable(world, options.memory_limit_bytes);
   PlanningMap m;
   m.grid = world.grid;
   m.source = world.source;

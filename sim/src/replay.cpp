@@ -8,8 +8,23 @@
 #include <sstream>
 
 #include "groundstar/common/error.hpp"
+#include "groundstar/common/files.hpp"
 
 namespace groundstar::sim {
+
+namespace {
+constexpr double kMaxReplayCoordinateM = 1e7;  // as mesh vertices
+constexpr double kPoseReachM = 1000.0;         // around the planned path
+
+// A replay is JSON per line: the parser's "line 1" is the file's current line.
+std::string line_error(const char* what) {
+  std::string s = files::json_parse_error(what);
+  const std::string from = "at line 1, column";
+  if (const auto at = s.find(from); at != std::string::npos)
+    s.replace(at, from.size(), "at column");
+  return s;
+}
+}  // namespace
 namespace {
 
 using nlohmann::json;
@@ -90,8 +105,13 @@ ReplayReader::ReplayReader(std::istream& in, std::string source)
     throw fail("empty file (expected a groundstar.replay header)");
   }
   line_ = 1;
-  json h = json::parse(text, nullptr, false);
-  if (h.is_discarded() || !h.is_object()) throw fail("not a JSON object");
+  json h;
+  try {
+    h = json::parse(text);
+  } catch (const json::exception& e) {
+    throw fail("not valid JSON: " + line_error(e.what()));
+  }
+  if (!h.is_object()) throw fail("not a JSON object");
   if (!h.contains("format") || h["format"] != "groundstar.replay") {
     throw fail("field 'format' is not \"groundstar.replay\" (not a replay file)");
   }
@@ -148,7 +168,18 @@ ReplayReader::ReplayReader(std::istream& in, std::string source)
     if (!ok) throw fail("body '" + b.name + "': sizes must be finite and > 0");
   }
   for (const Vec3& p : header_.path) {
-    if (!p.allFinite()) throw fail("field 'path': non-finite point");
+    if (!p.allFinite() || p.cwiseAbs().maxCoeff() > kMaxReplayCoordinateM) {
+      throw fail("field 'path': a point is not finite or beyond 1e7 m");
+    }
+    reach_.extend(p);
+  }
+  // A mission ends long before its vehicle is this far from its route (off_path_m, a fall),
+  // so a pose beyond is a corrupt file, not a drive; without a path, the bound of meshes.
+  if (reach_.empty()) {
+    reach_ = Aabb{Vec3::Constant(-kMaxReplayCoordinateM), Vec3::Constant(kMaxReplayCoordinateM)};
+  } else {
+    reach_.min -= Vec3::Constant(kPoseReachM);
+    reach_.max += Vec3::Constant(kPoseReachM);
   }
   for (const PlannedClimb& c : header_.climbs) {
     if (!std::isfinite(c.at_m) || !std::isfinite(c.height_m)) {
@@ -165,8 +196,13 @@ bool ReplayReader::next(ReplayFrame& frame) {
     auto fail = [&](const std::string& what) {
       return InputError(source_ + ": line " + std::to_string(line_) + ": " + what);
     };
-    const json j = json::parse(text, nullptr, false);
-    if (j.is_discarded() || !j.is_object()) throw fail("not a JSON object (truncated file?)");
+    json j;
+    try {
+      j = json::parse(text);
+    } catch (const json::exception& e) {
+      throw fail("not valid JSON (truncated file?): " + line_error(e.what()));
+    }
+    if (!j.is_object()) throw fail("not a JSON object");
     if (j.contains("end")) {
       ReplayEnd e;
       e.outcome = j["end"].value("outcome", "");
@@ -206,6 +242,12 @@ bool ReplayReader::next(ReplayFrame& frame) {
           if (!std::isfinite(x)) throw fail("non-finite pose");
         }
         frame.poses[i].position_m = Vec3(v[0], v[1], v[2]);
+        if (!reach_.contains(frame.poses[i].position_m)) {
+          throw fail("pose " + std::to_string(i) + " at " +
+                     format_point(frame.poses[i].position_m) + " is over " +
+                     std::to_string(int(kPoseReachM)) +
+                     " m from the planned path: not a drive (corrupt file?)");
+        }
         const Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
         if (!(q.norm() > 1e-9)) throw fail("a pose's quaternion has zero length");
         frame.poses[i].orientation = q.normalized();

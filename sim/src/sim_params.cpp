@@ -43,7 +43,7 @@ SimParams parse_sim_params(const std::string& yaml_text, const std::string& sour
   number("replay_rate_hz", p.replay_rate_hz, 0.0, 240.0);
   number("lookahead_time_s", p.lookahead_time_s, 0.0, 10.0);
   number("lookahead_min_m", p.lookahead_min_m, 0.0, 100.0);
-  if (node["timeout_s"]) number("timeout_s", p.timeout_s, 0.0, 1e6);
+  if (node["timeout_s"]) number("timeout_s", p.timeout_s, 0.0, kMaxSimTimeS);
   const int iterations = yaml::get_int(node, ctx, "solver_iterations", p.solver_iterations);
   if (iterations < 1 || iterations > 1000) {
     throw InputError(ctx.where("solver_iterations") + " = " + std::to_string(iterations) +

@@ -567,9 +567,9 @@ Simulation::Simulation(const worlds::World& world, const vehicles::VehicleSpec& 
   m.goal_tol = goal_tolerance_m(vehicle, params);
   m.off_path = std::max(params.off_path_m, vehicle.track_m());
   m.build();
-  m.timeout_s = params.timeout_s > 0
-                    ? params.timeout_s
-                    : 30.0 + 3.0 * m.tracker->length_m() / std::max(m.cruise, 0.05);
+  m.timeout_s = std::min(kMaxSimTimeS, params.timeout_s > 0 ? params.timeout_s
+                                                            : 30.0 + 3.0 * m.tracker->length_m() /
+                                                                         std::max(m.cruise, 0.05));
 }
 
 Simulation::~Simulation() = default;

@@ -3,8 +3,11 @@
 #include "support/cli.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <csignal>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -119,6 +122,37 @@ TEST_F(Cli, JsonReplacesALinkAndNeverWritesOverSpecialFiles) {
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("not a regular file"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::is_directory(dir_));
+}
+
+// A stopped run leaves nothing: its temporary files are removed by the signal handler.
+TEST_F(Cli, SigtermRemovesTemporaryFiles) {
+  const fs::path telemetry = dir_ / "t.csv", replay = dir_ / "r.jsonl";
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    std::freopen("/dev/null", "w", stdout);
+    std::freopen("/dev/null", "w", stderr);
+    ::execl(GS_CLI_PATH, GS_CLI_PATH, "sim", "terrain-1km", "--vehicle", "ugv-small", "-q",
+            "--telemetry", telemetry.c_str(), "--replay", replay.c_str(), nullptr);
+    ::_exit(127);
+  }
+  const auto temporaries = [&] {
+    int n = 0;
+    for (const auto& e : fs::directory_iterator(dir_)) {
+      n += e.path().filename().string().find(".tmp.") != std::string::npos;
+    }
+    return n;
+  };
+  // Both streams open once the plan is made (a few seconds), long before the drive ends.
+  for (int i = 0; i < 600 && temporaries() < 2; ++i) ::usleep(100'000);
+  ASSERT_EQ(temporaries(), 2) << "the run never opened its outputs";
+  ::kill(pid, SIGTERM);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) << status;
+  EXPECT_EQ(temporaries(), 0);
+  EXPECT_FALSE(fs::exists(telemetry));
+  EXPECT_FALSE(fs::exists(replay));
 }
 
 TEST_F(Cli, NoPathExitsTwo) {

@@ -26,3 +26,12 @@ gs_add_fuzzer(fuzz_sweep
   LIBS groundstar::sim groundstar::planner groundstar::worlds groundstar::vehicles
        groundstar::yaml nlohmann_json::nlohmann_json CLI11::CLI11)
 target_include_directories(fuzz_sweep PRIVATE ${PROJECT_SOURCE_DIR}/apps/groundstar)
+# Vehicle files, with the promises an accepted one makes.
+gs_add_fuzzer(fuzz_vehicle SOURCES fuzz_vehicle.cpp LIBS groundstar::vehicles)
+# Sweep case expansion: the cross product of fuzzed axes, checked case by case.
+gs_add_fuzzer(fuzz_sweep_cases
+  SOURCES fuzz_sweep_cases.cpp ${PROJECT_SOURCE_DIR}/apps/groundstar/sweep_spec.cpp
+          ${PROJECT_BINARY_DIR}/apps/builtin_sweeps.cpp
+  LIBS groundstar::sim groundstar::planner groundstar::worlds groundstar::vehicles
+       groundstar::yaml nlohmann_json::nlohmann_json CLI11::CLI11)
+target_include_directories(fuzz_sweep_cases PRIVATE ${PROJECT_SOURCE_DIR}/apps/groundstar)

@@ -96,7 +96,17 @@ TEST(Replay, BadFilesAreClearErrors) {
   EXPECT_TRUE(FailsWith([&] { read_all(good.str() + "{\"t\":0,\"poses\":[[0,0,0,1,0,0,0]]}\n"); },
                         {"line 2: frame has 1 poses for 2 bodies"}));
   EXPECT_TRUE(FailsWith([&] { read_all(good.str() + "{\"t\":0,\"poses\":[[0,0,0,1,0"); },
-                        {"line 2: not a JSON object (truncated file?)"}));
+                        {"line 2: not valid JSON (truncated file?): parse error at column 27"}));
+  // A pose far from the planned path is a corrupt file: it would draw every later frame blank.
+  std::stringstream path_header;
+  ReplayHeader with_path = header();
+  with_path.path = {Vec3(0, 0, 0), Vec3(10, 0, 0)};
+  ReplayWriter(path_header, with_path);
+  EXPECT_TRUE(FailsWith(
+      [&] {
+        read_all(path_header.str() + "{\"t\":0,\"poses\":[[1e300,0,0,1,0,0,0],[0,0,0,1,0,0,0]]}\n");
+      },
+      {"line 2: pose 0", "over 1000 m from the planned path"}));
 }
 
 }  // namespace

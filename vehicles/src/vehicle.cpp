@@ -136,14 +136,7 @@ std::string_view to_string(DriveType drive) {
 }
 
 VehicleSpec parse_vehicle_yaml(const std::string& text, const std::string& source) {
-  const YAML::Node root = [&] {
-    try {
-      return YAML::Load(text);
-    } catch (const YAML::ParserException& e) {
-      throw InputError(source + ": YAML syntax error at line " + std::to_string(e.mark.line + 1) +
-                       ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
-    }
-  }();
+  const YAML::Node root = yaml::load_text(text, source);
   const Context ctx{source, ""};
   yaml::require_keys(
       root, ctx,

@@ -48,8 +48,8 @@ class Reach {
   bool contains(const std::filesystem::path& path) const;
 
   /// `written`, as it appears in field `where` of the file `naming_file`, resolved against
-  /// that file's folder. Throws InputError naming `where`, the value and the folders when
-  /// it leads outside them. Does not check what is there.
+  /// that file's folder. Throws InputError naming `where` (if not empty), the value and the
+  /// folders when it leads outside them. Does not check what is there.
   std::filesystem::path resolve(const std::filesystem::path& naming_file,
                                 const std::string& written, const std::string& where) const;
 
@@ -64,5 +64,10 @@ class Reach {
 /// `value` for a one-line message: newlines, tabs and other control bytes escaped (\n, \t,
 /// \xNN), cut to at most `max_chars` characters ending in "..." when longer.
 std::string echo(std::string_view value, std::size_t max_chars = 80);
+
+/// nlohmann::json's parse error message for a user: "parse error at line 3, column 7:
+/// syntax error while parsing object - unexpected end of input", without the exception id
+/// and without the text it last read.
+std::string json_parse_error(std::string_view what);
 
 }  // namespace groundstar::files

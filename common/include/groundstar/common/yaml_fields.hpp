@@ -21,14 +21,17 @@ struct Context {
   std::string where(std::string_view key = {}) const;
 };
 
-/// Parses a YAML file; throws InputError on unreadable files and syntax errors.
+/// Parses a YAML file (a readable regular file of at most files::kMaxYamlFileBytes);
+/// throws InputError on unreadable files, syntax errors and too deep nesting.
 YAML::Node load_file(const std::string& file);
+
+/// Parses YAML text read from `file` (named in errors) as load_file does.
+YAML::Node load_text(const std::string& text, const std::string& file);
 
 /// Parses a section a scene file kept as YAML text (World::planner_yaml, sim_yaml). Empty
 /// text or a null document gives a null node; a syntax error throws InputError naming
 /// `file` and the section.
-YAML::Node load_section(const std::string& text, const std::string& file,
-                        std::string_view section);
+YAML::Node load_section(const std::string& text, const std::string& file, std::string_view section);
 
 /// Throws InputError unless `node` is a mapping whose keys are all in `allowed`.
 void require_keys(const YAML::Node& node, const Context& ctx,

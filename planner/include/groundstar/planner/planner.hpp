@@ -77,6 +77,8 @@ struct MapOptions {
   worlds::VoxelizeOptions voxelize;
   /// Build the octree (the grid planner alone does not need it).
   bool octree = true;
+  /// Maps whose estimated size exceeds this are refused before anything is allocated.
+  std::uint64_t memory_limit_bytes = std::uint64_t{4} << 30;
 };
 
 /// The voxelised world (sparse, as column runs) with its surfaces and its octree, built

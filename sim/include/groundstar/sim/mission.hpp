@@ -51,6 +51,10 @@ struct MissionPath {
 };
 
 /// Every simulation and controller setting, with its default.
+/// The most simulated time one mission may take (s), given or derived: a 1.4 km diagonal
+/// of terrain-1km at 1 m/s takes 1400 s; an hour bounds a 10-line scene's run and replay.
+inline constexpr double kMaxSimTimeS = 3600.0;
+
 struct SimParams {
   // Physics.
   double time_step_s = 1.0 / 240.0;
@@ -78,11 +82,11 @@ struct SimParams {
   double tilt_guard_deg = 40.0;
 
   // Failure detection.
-  double stuck_time_s = 6.0;         // no progress for this long
-  double stuck_progress_m = 0.05;    // ... of at least this much
-  double tip_angle_deg = 60.0;       // roll or pitch beyond
-  double off_path_m = 1.0;           // cross-track error beyond (raised to the track width)
-  double timeout_s = 0.0;            // 0: 30 s + 3 x the path's driving time at cruise speed
+  double stuck_time_s = 6.0;       // no progress for this long
+  double stuck_progress_m = 0.05;  // ... of at least this much
+  double tip_angle_deg = 60.0;     // roll or pitch beyond
+  double off_path_m = 1.0;         // cross-track error beyond (raised to the track width)
+  double timeout_s = 0.0;  // 0: 30 s + 3 x the path's driving time at cruise speed; <= kMaxSimTimeS
   double max_body_speed_m_s = 50.0;  // faster means the solver exploded
 
   double replay_rate_hz = 30.0;

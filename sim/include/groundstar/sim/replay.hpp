@@ -85,6 +85,7 @@ class ReplayReader {
   ReplayHeader header_;
   std::optional<ReplayEnd> end_;
   std::optional<double> last_time_s_;  // the previous frame's time, for the order check
+  Aabb reach_;  // where a body may be: the planned path's box grown by kPoseReachM
 };
 
 }  // namespace groundstar::sim
