@@ -39,6 +39,38 @@ class SceneTest : public ::groundstar::testing::TempDirTest {
   World load(std::string_view extra) const { return load_scene_file(scene(extra)); }
 };
 
+TEST_F(SceneTest, AMeshNamedAgainInThePlaceItHasAddsNothingElsewhereItAddsACopy) {
+  const World once = load("meshes:\n  - &c {file: parts/cube.obj}\n");
+  // YAML aliases and a second item spelled out: the same triangles in the same place.
+  const World aliased = load(
+      "meshes:\n  - &c {file: parts/cube.obj}\n  - *c\n  - *c\n"
+      "  - {file: parts/../parts/cube.obj}\n");
+  EXPECT_EQ(aliased.mesh.triangles.size(), once.mesh.triangles.size());
+  EXPECT_EQ(aliased.parts.size(), once.parts.size());
+  // Moved, or open instead of solid: more surface.
+  const World moved = load(
+      "meshes:\n  - &c {file: parts/cube.obj}\n"
+      "  - {file: parts/cube.obj, translation_m: [3, 0, 0]}\n"
+      "  - {file: parts/cube.obj, solid: false}\n");
+  EXPECT_EQ(moved.mesh.triangles.size(), 3 * once.mesh.triangles.size());
+}
+
+TEST_F(SceneTest, FilesOutsideTheScenesFolderAreRefusedUnlessAllowed) {
+  fs::create_directories(dir_ / "world");
+  const fs::path f = write("world/scene.yaml",
+                           "map: {resolution_m: 0.5}\nfloor: true\n"
+                           "meshes: [{file: ../parts/cube.obj}]\n");
+  EXPECT_TRUE(FailsWith([&] { load_scene_file(f); },
+                        {"world/scene.yaml: field 'meshes[0].file' = '../parts/cube.obj': outside "
+                         "the folders this file may read"}));
+  EXPECT_EQ(load_scene_file(f, {dir_ / "parts"}).mesh.triangles.size(), 12u);
+  const fs::path v = write("world/v.yaml",
+                           "map: {resolution_m: 0.5}\nfloor: true\n"
+                           "vehicle: /etc/hostname.yaml\n");
+  EXPECT_TRUE(FailsWith([&] { load_scene_file(v); },
+                        {"field 'vehicle' = '/etc/hostname.yaml': outside the folders"}));
+}
+
 TEST_F(SceneTest, FullSceneParses) {
   const fs::path f = write("full.yaml", R"(
 name: demo

@@ -172,6 +172,23 @@ class SceneFiles {
   explicit SceneFiles(files::Reach reach) : reach_(std::move(reach)) {}
   const files::Reach& reach() const { return reach_; }
 
+  // Whether an item placing `path` exactly so was seen before: a copy adds no surface (the
+  // same triangles in the same place voxelise to the same cells, solid or not), so it is
+  // dropped. 20 aliases of one 35 MB mesh took 50 s and 3.4 GB, parsed once or not.
+  bool repeats(const fs::path& path, const MeshTransform& t, bool solid) {
+    std::error_code ec;
+    const fs::path key = fs::canonical(path, ec);
+    if (ec) return false;
+    const auto same = [&](const Placement& p) {
+      return p.file == key && p.solid == solid && p.t.scale == t.scale &&
+             p.t.up_axis == t.up_axis && p.t.rotation_deg == t.rotation_deg &&
+             p.t.translation_m == t.translation_m;
+    };
+    if (std::any_of(placed_.begin(), placed_.end(), same)) return true;
+    placed_.push_back({key, t, solid});
+    return false;
+  }
+
   // The file's triangles as the file holds them; counts them against kMaxWorldTriangles.
   const TriangleMesh& mesh(const fs::path& path, const std::string& where) {
     std::error_code ec;
@@ -192,8 +209,14 @@ class SceneFiles {
   }
 
  private:
+  struct Placement {
+    fs::path file;
+    MeshTransform t;
+    bool solid;
+  };
   files::Reach reach_;
   std::vector<std::pair<fs::path, TriangleMesh>> meshes_;
+  std::vector<Placement> placed_;
   std::size_t triangles_ = 0;
 };
 
@@ -242,6 +265,7 @@ void parse_mesh_item(const YAML::Node& item, const Context& ctx, const fs::path&
     t.translation_m = to_vec(yaml::get_vec3(item, ctx, "translation_m"));
   if (has(item, "rotation_deg")) t.rotation_deg = to_vec(yaml::get_vec3(item, ctx, "rotation_deg"));
   const bool solid = yaml::get_bool(item, ctx, "solid", true);
+  if (sf.repeats(path, t, solid)) return;
 
   TriangleMesh mesh;
   try {
