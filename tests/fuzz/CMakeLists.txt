@@ -19,19 +19,18 @@ gs_add_fuzzer(fuzz_plan_json
   LIBS groundstar::sim groundstar::planner groundstar::worlds groundstar::vehicles
        nlohmann_json::nlohmann_json CLI11::CLI11)
 target_include_directories(fuzz_plan_json PRIVATE ${PROJECT_SOURCE_DIR}/apps/groundstar)
-# The sweep-file parser, also in the CLI (with the compiled-in built-in sweeps).
-gs_add_fuzzer(fuzz_sweep
-  SOURCES fuzz_sweep.cpp ${PROJECT_SOURCE_DIR}/apps/groundstar/sweep_spec.cpp
-          ${PROJECT_BINARY_DIR}/apps/builtin_sweeps.cpp
-  LIBS groundstar::sim groundstar::planner groundstar::worlds groundstar::vehicles
-       groundstar::yaml nlohmann_json::nlohmann_json CLI11::CLI11)
-target_include_directories(fuzz_sweep PRIVATE ${PROJECT_SOURCE_DIR}/apps/groundstar)
+# The sweep-file parser lives in the CLI: its source (with the compiled-in built-in sweeps)
+# is compiled into each target that fuzzes it.
+function(gs_add_sweep_fuzzer name source)
+  gs_add_fuzzer(${name}
+    SOURCES ${source} ${PROJECT_SOURCE_DIR}/apps/groundstar/sweep_spec.cpp
+            ${PROJECT_BINARY_DIR}/apps/builtin_sweeps.cpp
+    LIBS groundstar::sim groundstar::planner groundstar::worlds groundstar::vehicles
+         groundstar::yaml nlohmann_json::nlohmann_json CLI11::CLI11)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/apps/groundstar)
+endfunction()
+gs_add_sweep_fuzzer(fuzz_sweep fuzz_sweep.cpp)
 # Vehicle files, with the promises an accepted one makes.
 gs_add_fuzzer(fuzz_vehicle SOURCES fuzz_vehicle.cpp LIBS groundstar::vehicles)
 # Sweep case expansion: the cross product of fuzzed axes, checked case by case.
-gs_add_fuzzer(fuzz_sweep_cases
-  SOURCES fuzz_sweep_cases.cpp ${PROJECT_SOURCE_DIR}/apps/groundstar/sweep_spec.cpp
-          ${PROJECT_BINARY_DIR}/apps/builtin_sweeps.cpp
-  LIBS groundstar::sim groundstar::planner groundstar::worlds groundstar::vehicles
-       groundstar::yaml nlohmann_json::nlohmann_json CLI11::CLI11)
-target_include_directories(fuzz_sweep_cases PRIVATE ${PROJECT_SOURCE_DIR}/apps/groundstar)
+gs_add_sweep_fuzzer(fuzz_sweep_cases fuzz_sweep_cases.cpp)
