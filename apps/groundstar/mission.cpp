@@ -66,8 +66,8 @@ void add_mission_options(CLI::App& cmd, MissionArgs& args) {
   add_allow_dir_option(cmd, args.allow_dirs);
   add_mkdir_flag(cmd, args.mkdir);
   cmd.add_option("--memory-limit", args.memory_limit,
-                 "Refuse maps estimated above this size, before building them: 4G (default), "
-                 "512M, ...");
+                 "Refuse maps estimated above this size before building them, and stop searches "
+                 "before their state grows past it: 4G (default for maps), 512M, ...");
 }
 
 std::uint64_t parse_bytes(const std::string& text, const std::string& flag) {
@@ -186,6 +186,8 @@ Mission load_mission(const MissionArgs& args, Progress* progress) {
   if (args.penalty) m.params.penalty = planner::parse_penalty(*args.penalty, "--penalty");
   if (args.neighbors) m.params.neighbors = planner::parse_neighbors(*args.neighbors, "--neighbors");
   m.params.threads = args.threads;
+  // One limit for the map and the search's state (each checked on its own).
+  if (!args.memory_limit.empty()) m.params.max_search_bytes = m.memory_limit_bytes;
   if (args.alpha) {
     if (!(*args.alpha >= 0.0 && *args.alpha <= planner::kMaxAlpha)) {
       std::ostringstream os;

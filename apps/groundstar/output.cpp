@@ -16,14 +16,23 @@ namespace groundstar::cli {
 
 namespace fs = std::filesystem;
 
-void check_output_path(const fs::path& path, bool make_parents) {
-  const std::string name = files::echo(path.string());
+namespace {
+// An output replaces a regular file or a symlink (the link itself); never a directory, a
+// device, a FIFO or a socket.
+void refuse_special(const fs::path& path) {
   std::error_code ec;
   const fs::file_status st = fs::symlink_status(path, ec);
   if (fs::exists(st) && !fs::is_regular_file(st) && !fs::is_symlink(st)) {
-    throw InputError(name + ": exists and is not a regular file (" + files::why_unreadable(path) +
-                     "); not replacing it");
+    throw InputError(files::echo(path.string()) + ": exists and is not a regular file (" +
+                     files::why_unreadable(path) + "); not replacing it");
   }
+}
+}  // namespace
+
+void check_output_path(const fs::path& path, bool make_parents) {
+  const std::string name = files::echo(path.string());
+  refuse_special(path);
+  std::error_code ec;
   const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
   const fs::file_status ds = fs::status(dir, ec);
   if (!fs::exists(ds)) {
@@ -82,11 +91,7 @@ void OutputPlan::add_output(const fs::path& path, const std::string& flag) {
 }
 
 AtomicOutputFile::AtomicOutputFile(const fs::path& path) : path_(path) {
-  std::error_code ec;
-  const fs::file_status st = fs::symlink_status(path_, ec);
-  if (fs::exists(st) && !fs::is_regular_file(st) && !fs::is_symlink(st)) {
-    throw InputError(path_.string() + ": exists and is not a regular file; not replacing it");
-  }
+  refuse_special(path_);
   remove_stale_temp_files(path_);
   tmp_ = temp_path_for(path_);
   guard_ = std::make_unique<TempFileGuard>(tmp_);

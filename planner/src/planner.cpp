@@ -31,6 +31,8 @@ std::string_view to_string(PlanStatus s) {
       return "timeout";
     case PlanStatus::kUnsoundPath:
       return "unsound_path";
+    case PlanStatus::kMemoryLimit:
+      return "memory_limit";
   }
   return "?";
 }
@@ -63,6 +65,8 @@ std::string_view to_string(SearchStatus s) {
       return "expansion_limit";
     case SearchStatus::kTimeout:
       return "timeout";
+    case SearchStatus::kMemoryLimit:
+      return "memory_limit";
   }
   return "?";
 }
@@ -337,6 +341,8 @@ PlanStatus to_plan_status(SearchStatus s) {
       return PlanStatus::kExpansionLimit;
     case SearchStatus::kTimeout:
       return PlanStatus::kTimeout;
+    case SearchStatus::kMemoryLimit:
+      return PlanStatus::kMemoryLimit;
   }
   return PlanStatus::kNoPath;
 }
@@ -533,6 +539,20 @@ void check_grid_memory(const PlanningMap& map, std::size_t limit_bytes) {
   }
 }
 
+// The octree search keeps a 4-byte slot per leaf (its node ids), allocated up front.
+void check_octree_search_memory(const PlanningMap& map, std::size_t limit_bytes) {
+  const double bytes = double(map.octree.slot_count()) * sizeof(std::uint32_t);
+  if (bytes > double(limit_bytes)) {
+    std::ostringstream os;
+    os.precision(3);
+    os << map_of(map.source, map.grid) << ": the octree search needs " << bytes / double(1ull << 30)
+       << " GiB for its " << double(map.octree.slot_count()) << " leaves (limit "
+       << double(limit_bytes) / double(1ull << 30)
+       << " GiB); use a coarser resolution (or raise --memory-limit)";
+    throw InputError(os.str());
+  }
+}
+
 }  // namespace
 
 namespace {
@@ -691,6 +711,7 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
   sp.penalty = params.penalty;
   sp.max_expansions = params.max_expansions;
   sp.timeout_ms = params.timeout_ms;
+  sp.max_bytes = params.max_search_bytes;
   sp.progress = params.progress;
 
   std::vector<RawNode> raw;
@@ -709,6 +730,7 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
     }
     const Octree& tree = map.octree;
     r.stats.build_ms = map.octree_ms;
+    check_octree_search_memory(map, params.max_search_bytes);
     OctreeGraph graph(tree, map.surfaces, search_cl, map.grid.resolution_m, params.neighbors,
                       params.constraints);
     const OctreeLeaf start_leaf = tree.locate(r.start.cell);

@@ -132,8 +132,9 @@ TEST_F(Cli, SigtermRemovesTemporaryFiles) {
   if (pid == 0) {
     std::freopen("/dev/null", "w", stdout);
     std::freopen("/dev/null", "w", stderr);
-    ::execl(GS_CLI_PATH, GS_CLI_PATH, "sim", "terrain-1km", "--vehicle", "ugv-small", "-q",
-            "--telemetry", telemetry.c_str(), "--replay", replay.c_str(), nullptr);
+    // The yard at 5 cm/s: seconds of driving (more under the sanitizers) after a quick plan.
+    ::execl(GS_CLI_PATH, GS_CLI_PATH, "sim", "yard", "--vehicle", "ugv-small", "--speed", "0.05",
+            "-q", "--telemetry", telemetry.c_str(), "--replay", replay.c_str(), nullptr);
     ::_exit(127);
   }
   const auto temporaries = [&] {
@@ -143,7 +144,7 @@ TEST_F(Cli, SigtermRemovesTemporaryFiles) {
     }
     return n;
   };
-  // Both streams open once the plan is made (a few seconds), long before the drive ends.
+  // Both streams open once the plan is made, long before the drive ends.
   for (int i = 0; i < 600 && temporaries() < 2; ++i) ::usleep(100'000);
   ASSERT_EQ(temporaries(), 2) << "the run never opened its outputs";
   ::kill(pid, SIGTERM);

@@ -378,6 +378,25 @@ TEST(Planner, GridPlannerRefusesMapsItsSearchStateCannotFit) {
   EXPECT_EQ(plan(map, {1, 1, 0}, {60, 60, 0}, limits(1.0), p).status, PlanStatus::kOk);
 }
 
+TEST(Planner, OctreeSearchStopsAtItsMemoryLimitAndRefusesMapsItsSlotsCannotFit) {
+  const auto map = PlanningMap::build(testing::random_world(1032, {32, 32, 8}, 10, 6));
+  PlannerParams p = params(PlannerKind::kOctree);
+  const auto full = plan(map, {1.5, 30.5, 0}, {30.5, 1.5, 0}, limits(1.0), p);
+  ASSERT_EQ(full.status, PlanStatus::kOk);
+  // One byte less than it used: the search stops before growing past it, and says so.
+  p.max_search_bytes = full.stats.search_bytes - 1;
+  const auto capped = plan(map, {1.5, 30.5, 0}, {30.5, 1.5, 0}, limits(1.0), p);
+  EXPECT_EQ(capped.status, PlanStatus::kMemoryLimit);
+  EXPECT_EQ(to_string(capped.status), "memory_limit");
+  // Less than its per-leaf slots: refused before the search allocates anything.
+  p.max_search_bytes = 64;
+  EXPECT_TRUE(FailsWith(
+      [&] {
+        plan(map, {1.5, 30.5, 0}, {30.5, 1.5, 0}, limits(1.0), p);
+      },
+      {"the octree search needs", "leaves (limit"}));
+}
+
 TEST(Planner, FineResolutionOctreeRoutesAreSound) {
   // 0.2 m cells: the paper robot floats up to 6 cells, more than the repair's first margin.
   // This scene used to need one fine-grid repair; since repair and drape walk the same

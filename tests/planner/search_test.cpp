@@ -375,6 +375,33 @@ TEST(AStar, ExpansionLimitStopsTheSearch) {
   EXPECT_LE(r.expanded, 2u);
 }
 
+TEST(AStar, AMemoryBudgetStopsTheSearchBeforeItsStateGrowsPastIt) {
+  int stopped = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const Case c = make_case(seed);
+    const auto free_run = octree_case(c, seed), capped = octree_case(c, seed),
+               idle = octree_case(c, seed);
+    if (!free_run || !capped || !idle) continue;
+    const auto full = astar(free_run->graph, free_run->a, free_run->b, accumulated_penalty());
+    SearchParams none = accumulated_penalty();
+    none.max_expansions = 0;  // what the search holds before it grows
+    const auto start = astar(idle->graph, idle->a, idle->b, none);
+    if (full.status != SearchStatus::kFound || full.expanded < 10 ||
+        full.search_bytes <= start.search_bytes) {
+      continue;
+    }
+    // Half way between: it must stop, saying why, within the budget.
+    SearchParams p = accumulated_penalty();
+    p.max_bytes = (start.search_bytes + full.search_bytes) / 2;
+    const auto r = astar(capped->graph, capped->a, capped->b, p);
+    EXPECT_EQ(r.status, SearchStatus::kMemoryLimit) << "seed " << seed;
+    EXPECT_LE(r.search_bytes, p.max_bytes) << "seed " << seed;
+    EXPECT_LT(r.expanded, full.expanded) << "seed " << seed;
+    ++stopped;
+  }
+  EXPECT_GT(stopped, 0);
+}
+
 TEST(AStar, ExpansionLimitCountsExpandedNodes) {
   // A straight 1 x 4 corridor: the goal is reached after expanding the 3 cells before it.
   const auto world = testing::box_world({4, 1, 3}, {});

@@ -22,7 +22,7 @@ enum class PlannerKind { kGrid, kOctree };
 /// kUnsoundPath: the octree's route has an edge no fine-grid detour near it repairs, and the
 /// map is too large for the grid planner to decide instead (the path is returned for
 /// inspection, but must not be driven).
-enum class PlanStatus { kOk, kNoPath, kExpansionLimit, kTimeout, kUnsoundPath };
+enum class PlanStatus { kOk, kNoPath, kExpansionLimit, kTimeout, kUnsoundPath, kMemoryLimit };
 std::string_view to_string(PlannerKind k);
 std::string_view to_string(PlanStatus s);
 
@@ -51,7 +51,9 @@ struct PlannerParams {
   /// A start or goal that is not a valid cell moves to the nearest valid one within this.
   double snap_tolerance_m = 1.0;
   bool shortcut = true;  // smooth the draped path
-  /// The grid planner refuses maps whose dense search state would exceed this.
+  /// The grid planner refuses maps whose dense search state would exceed this, the octree
+  /// planner maps whose per-leaf slots would; a search whose state would grow beyond it
+  /// stops with kMemoryLimit.
   std::size_t max_search_bytes = std::size_t{8} << 30;
   /// Worker threads for the per-plan footprint mask (0: all cores); never changes the plan.
   int threads = 0;

@@ -28,7 +28,7 @@ enum class PenaltyMode {
   kPriority,     // the paper: alpha * r(n) enters f only
   kAccumulated,  // alpha * r(v) * edge length is added to g: a true path cost
 };
-enum class SearchStatus { kFound, kNoPath, kExpansionLimit, kTimeout };
+enum class SearchStatus { kFound, kNoPath, kExpansionLimit, kTimeout, kMemoryLimit };
 
 std::string_view to_string(Heuristic h);
 std::string_view to_string(PenaltyMode p);
@@ -43,6 +43,9 @@ struct SearchParams {
   PenaltyMode penalty = PenaltyMode::kPriority;
   std::uint64_t max_expansions = 100'000'000;  // nodes expanded at most
   double timeout_ms = 60'000.0;
+  /// The search stops (kMemoryLimit) rather than grow its state beyond this many bytes:
+  /// checked before each growth of the node arrays and the open list.
+  std::uint64_t max_bytes = std::uint64_t{8} << 30;
   Progress* progress = nullptr;  // expansions, when not null; not owned
 };
 
@@ -87,7 +90,11 @@ class NodeStates {
 
   /// Makes room for id v (amortised doubling).
   void reserve(std::size_t v) {
-    if (v >= n_) resize(std::max(v + 1, 2 * n_));
+    if (v >= n_) resize(grown_size(v));
+  }
+  /// Bytes the arrays would hold after reserve(v).
+  std::size_t bytes_after_reserve(std::size_t v) const {
+    return (v >= n_ ? grown_size(v) : n_) * kBytesPerNode;
   }
   float& g(NodeId v) { return g_[v]; }
   NodeId& parent(NodeId v) { return parent_[v]; }
@@ -96,6 +103,7 @@ class NodeStates {
   static constexpr std::size_t kBytesPerNode = sizeof(float) + sizeof(NodeId) + 1;
 
  private:
+  std::size_t grown_size(std::size_t v) const { return std::max(v + 1, 2 * n_); }
   void resize(std::size_t n) {
     std::unique_ptr<float[]> g(new float[n]);
     std::unique_ptr<NodeId[]> parent(new NodeId[n]);
@@ -193,7 +201,22 @@ SearchResult<typename Graph::NodeId> astar(Graph& graph, typename Graph::NodeId 
     }
     const NodeId u = e.id;
     const float gu = e.g;
+    bool over_budget = false;
+    // What the state would hold if the node arrays or the open list grew now (both double).
+    const auto grown_bytes = [&](NodeId v) {
+      const std::size_t heap_cap = heap.size() < heap.capacity()
+                                       ? heap.capacity()
+                                       : std::max<std::size_t>(2 * heap.capacity(), 16);
+      return double(nodes.bytes_after_reserve(v)) + double(heap_cap) * sizeof(Entry) +
+             double(graph.cache_bytes());
+    };
     graph.for_each_neighbor(u, [&](NodeId v, float length) {
+      if (over_budget) return;
+      if ((v >= nodes.size() || heap.size() == heap.capacity()) &&
+          grown_bytes(v) > double(params.max_bytes)) {
+        over_budget = true;
+        return;
+      }
       nodes.reserve(v);
       const std::uint8_t fv = nodes.flags(v);
       if (fv & kClosed) return;
@@ -207,6 +230,10 @@ SearchResult<typename Graph::NodeId> astar(Graph& graph, typename Graph::NodeId 
       ++result.generated;
       peak_heap = std::max(peak_heap, heap.size());
     });
+    if (over_budget) {
+      result.status = SearchStatus::kMemoryLimit;
+      break;
+    }
   }
 
   if (result.status == SearchStatus::kFound) {
