@@ -71,7 +71,8 @@ class ConfinedIOSystem final : public Assimp::DefaultIOSystem {
   bool admit(const char* file) const {
     const fs::path path(file);
     if (!reach_.contains(path)) {
-      note(file, "outside the folders the world may read (" + reach_.describe() + ")");
+      note(file, "outside the folders the world may read (" + reach_.describe() +
+                     "); --allow-dir DIR allows another");
       return false;
     }
     const std::string why = files::why_unreadable(path);
@@ -464,7 +465,8 @@ void check_off_and_ply(const std::filesystem::path& file, const std::string& nam
 TriangleMesh read_mesh_triangles(const fs::path& file, const files::Reach& reach,
                                  const std::string& name) {
   if (!reach.contains(file)) {
-    throw InputError(name + ": outside the folders the world may read (" + reach.describe() + ")");
+    throw InputError(name + ": outside the folders the world may read (" + reach.describe() +
+                     "); --allow-dir DIR allows another");
   }
   check_readable(file, name);
   Assimp::Importer importer;
