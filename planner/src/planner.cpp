@@ -539,20 +539,6 @@ void check_grid_memory(const PlanningMap& map, std::size_t limit_bytes) {
   }
 }
 
-// The octree search keeps a 4-byte slot per leaf (its node ids), allocated up front.
-void check_octree_search_memory(const PlanningMap& map, std::size_t limit_bytes) {
-  const double bytes = double(map.octree.slot_count()) * sizeof(std::uint32_t);
-  if (bytes > double(limit_bytes)) {
-    std::ostringstream os;
-    os.precision(3);
-    os << map_of(map.source, map.grid) << ": the octree search needs " << bytes / double(1ull << 30)
-       << " GiB for its " << double(map.octree.slot_count()) << " leaves (limit "
-       << double(limit_bytes) / double(1ull << 30)
-       << " GiB); use a coarser resolution (or raise --memory-limit)";
-    throw InputError(os.str());
-  }
-}
-
 }  // namespace
 
 namespace {
@@ -730,7 +716,6 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
     }
     const Octree& tree = map.octree;
     r.stats.build_ms = map.octree_ms;
-    check_octree_search_memory(map, params.max_search_bytes);
     OctreeGraph graph(tree, map.surfaces, search_cl, map.grid.resolution_m, params.neighbors,
                       params.constraints);
     const OctreeLeaf start_leaf = tree.locate(r.start.cell);

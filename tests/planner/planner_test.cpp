@@ -378,7 +378,7 @@ TEST(Planner, GridPlannerRefusesMapsItsSearchStateCannotFit) {
   EXPECT_EQ(plan(map, {1, 1, 0}, {60, 60, 0}, limits(1.0), p).status, PlanStatus::kOk);
 }
 
-TEST(Planner, OctreeSearchStopsAtItsMemoryLimitAndRefusesMapsItsSlotsCannotFit) {
+TEST(Planner, OctreeSearchStopsAtItsMemoryLimit) {
   const auto map = PlanningMap::build(testing::random_world(1032, {32, 32, 8}, 10, 6));
   PlannerParams p = params(PlannerKind::kOctree);
   const auto full = plan(map, {1.5, 30.5, 0}, {30.5, 1.5, 0}, limits(1.0), p);
@@ -388,13 +388,23 @@ TEST(Planner, OctreeSearchStopsAtItsMemoryLimitAndRefusesMapsItsSlotsCannotFit) 
   const auto capped = plan(map, {1.5, 30.5, 0}, {30.5, 1.5, 0}, limits(1.0), p);
   EXPECT_EQ(capped.status, PlanStatus::kMemoryLimit);
   EXPECT_EQ(to_string(capped.status), "memory_limit");
-  // Less than its per-leaf slots: refused before the search allocates anything.
-  p.max_search_bytes = 64;
-  EXPECT_TRUE(FailsWith(
-      [&] {
-        plan(map, {1.5, 30.5, 0}, {30.5, 1.5, 0}, limits(1.0), p);
-      },
-      {"the octree search needs", "leaves (limit"}));
+  EXPECT_LT(capped.stats.expanded, full.stats.expanded);
+}
+
+TEST(Planner, OctreeSearchMemoryGrowsWithTheRouteNotTheMap) {
+  // A short route on a wide floor: the search pays for the pages of the slot table it
+  // touches, not for a slot per leaf of the map.
+  std::vector<std::array<int, 5>> pillars;  // 1-cell posts every 4 cells: many small leaves
+  for (int y = 2; y < 512; y += 4) {
+    for (int x = 2; x < 512; x += 4) pillars.push_back({x, y, x + 1, y + 1, 2});
+  }
+  const auto map = PlanningMap::build(testing::box_world({512, 512, 4}, pillars));
+  const std::size_t per_leaf = map.octree.slot_count() * sizeof(std::uint32_t);
+  ASSERT_GT(per_leaf, std::size_t{1} << 20);
+  const auto r =
+      plan(map, {250.5, 250.5, 0}, {270.5, 260.5, 0}, limits(1.0), params(PlannerKind::kOctree));
+  ASSERT_EQ(r.status, PlanStatus::kOk);
+  EXPECT_LT(r.stats.search_bytes, per_leaf / 4) << per_leaf;  // it was >= per_leaf
 }
 
 TEST(Planner, FineResolutionOctreeRoutesAreSound) {

@@ -139,8 +139,8 @@ class GridGraph {
 class OctreeGraph {
  public:
   /// Leaves are numbered densely in the order the search first reaches them, so per-node
-  /// search state is as large as the search, not as the tree: only a slot -> id table spans
-  /// the tree, and it is committed where the search goes.
+  /// search state is as large as the search, not as the tree: the slot -> id table spans
+  /// the tree only as a directory of pages, each allocated where the search goes.
   using NodeId = std::uint32_t;
 
   /// Hard constraints: a leaf stands in for every cell of its bottom layer. Its support is
@@ -167,10 +167,8 @@ class OctreeGraph {
     const Node& n = nodes_[id];
     return (float(n.gap) + centre_offset_[n.anchored ? 0 : n.level_log2]) * res_;
   }
-  /// The slot table and the nodes reached.
-  std::size_t cache_bytes() const {
-    return tree_.slot_count() * sizeof(std::uint32_t) + nodes_.capacity() * sizeof(Node);
-  }
+  /// The pages of the slot table the search touched and the nodes reached.
+  std::size_t cache_bytes() const { return slot_id_.bytes() + nodes_.capacity() * sizeof(Node); }
 
   /// Evaluates `leaf` (from Octree::locate) and numbers it when a vehicle may occupy it;
   /// `anchor_cell`, if given, replaces its point (start and goal). Returns its id, or
@@ -276,7 +274,7 @@ class OctreeGraph {
   // r(n) = (gap + centre_offset_[level]) res: the node's point above its leaf's bottom face,
   // in cells (1/2 for hard constraints, size/2 for the paper's centres; [0] also anchors).
   std::array<float, 32> centre_offset_{};
-  ZeroedArray<std::uint32_t> slot_id_;
+  PagedArray<std::uint32_t> slot_id_;
   std::vector<Node> nodes_;
   std::vector<Measured> measured_;  // both directions, sorted by (a, b); few
 };
