@@ -13,21 +13,29 @@
 namespace groundstar::sim {
 
 namespace {
+
+using nlohmann::json;
+
 constexpr double kMaxReplayCoordinateM = 1e7;  // as mesh vertices
 constexpr double kPoseReachM = 1000.0;         // around the planned path
 
-// A replay is JSON per line: the parser's "line 1" is the file's current line.
-std::string line_error(const char* what) {
-  std::string s = files::json_parse_error(what);
-  const std::string from = "at line 1, column";
-  if (const auto at = s.find(from); at != std::string::npos)
-    s.replace(at, from.size(), "at column");
-  return s;
+// One record of a replay: a JSON object on one line. The parser's "line 1" is the file's
+// current line, which `where` (the error prefix) names. `hint` follows "not valid JSON".
+json parse_record(const std::string& text, const std::string& where, const char* hint) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::exception& e) {
+    std::string why = files::json_parse_error(e.what());
+    const std::string from = "at line 1, column";
+    if (const auto at = why.find(from); at != std::string::npos) {
+      why.replace(at, from.size(), "at column");
+    }
+    throw InputError(where + "not valid JSON" + hint + ": " + why);
+  }
+  if (!j.is_object()) throw InputError(where + "not a JSON object");
+  return j;
 }
-}  // namespace
-namespace {
-
-using nlohmann::json;
 
 // Micrometre and 1e-7 quaternion resolution: finer than any pixel, half the bytes.
 double round_to(double v, double scale) { return std::round(v * scale) / scale; }
@@ -105,13 +113,7 @@ ReplayReader::ReplayReader(std::istream& in, std::string source)
     throw fail("empty file (expected a groundstar.replay header)");
   }
   line_ = 1;
-  json h;
-  try {
-    h = json::parse(text);
-  } catch (const json::exception& e) {
-    throw fail("not valid JSON: " + line_error(e.what()));
-  }
-  if (!h.is_object()) throw fail("not a JSON object");
+  json h = parse_record(text, source_ + ": line 1: ", "");
   if (!h.contains("format") || h["format"] != "groundstar.replay") {
     throw fail("field 'format' is not \"groundstar.replay\" (not a replay file)");
   }
@@ -196,13 +198,8 @@ bool ReplayReader::next(ReplayFrame& frame) {
     auto fail = [&](const std::string& what) {
       return InputError(source_ + ": line " + std::to_string(line_) + ": " + what);
     };
-    json j;
-    try {
-      j = json::parse(text);
-    } catch (const json::exception& e) {
-      throw fail("not valid JSON (truncated file?): " + line_error(e.what()));
-    }
-    if (!j.is_object()) throw fail("not a JSON object");
+    const json j = parse_record(text, source_ + ": line " + std::to_string(line_) + ": ",
+                                " (truncated file?)");
     if (j.contains("end")) {
       ReplayEnd e;
       e.outcome = j["end"].value("outcome", "");

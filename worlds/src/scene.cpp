@@ -176,9 +176,8 @@ class SceneFiles {
   // same triangles in the same place voxelise to the same cells, solid or not), so it is
   // dropped. 20 aliases of one 35 MB mesh took 50 s and 3.4 GB, parsed once or not.
   bool repeats(const fs::path& path, const MeshTransform& t, bool solid) {
-    std::error_code ec;
-    const fs::path key = fs::canonical(path, ec);
-    if (ec) return false;
+    const fs::path key = canonical(path);
+    if (key.empty()) return false;
     const auto same = [&](const Placement& p) {
       return p.file == key && p.solid == solid && p.t.scale == t.scale &&
              p.t.up_axis == t.up_axis && p.t.rotation_deg == t.rotation_deg &&
@@ -191,10 +190,9 @@ class SceneFiles {
 
   // The file's triangles as the file holds them; counts them against kMaxWorldTriangles.
   const TriangleMesh& mesh(const fs::path& path, const std::string& where) {
-    std::error_code ec;
-    const fs::path key = fs::canonical(path, ec);
+    const fs::path key = canonical(path);
     auto it = std::find_if(meshes_.begin(), meshes_.end(),
-                           [&](const auto& m) { return !ec && m.first == key; });
+                           [&](const auto& m) { return !key.empty() && m.first == key; });
     if (it == meshes_.end()) {
       meshes_.emplace_back(key, read_mesh_triangles(path, reach_, path.string()));
       it = std::prev(meshes_.end());
@@ -209,6 +207,17 @@ class SceneFiles {
   }
 
  private:
+  // The file's one name (links followed), computed once per name; empty if it has none.
+  const fs::path& canonical(const fs::path& path) {
+    for (const auto& [as_named, key] : names_) {
+      if (as_named == path) return key;
+    }
+    std::error_code ec;
+    fs::path key = fs::canonical(path, ec);
+    names_.emplace_back(path, ec ? fs::path() : std::move(key));
+    return names_.back().second;
+  }
+
   struct Placement {
     fs::path file;
     MeshTransform t;
@@ -217,6 +226,7 @@ class SceneFiles {
   files::Reach reach_;
   std::vector<std::pair<fs::path, TriangleMesh>> meshes_;
   std::vector<Placement> placed_;
+  std::vector<std::pair<fs::path, fs::path>> names_;  // as named -> canonical
   std::size_t triangles_ = 0;
 };
 
