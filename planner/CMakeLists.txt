@@ -4,6 +4,8 @@ add_library(groundstar_planner
   src/octree_sparse.cpp
   src/graphs.cpp
   src/drape.cpp
+  src/params.cpp
+  src/planning_map.cpp
   src/planner.cpp
   src/check.cpp
 )

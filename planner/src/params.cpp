@@ -1,0 +1,163 @@
+// Planner settings: names of the enums and the `planner:` section of scene files.
+
+#include <array>
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include "groundstar/common/error.hpp"
+#include "groundstar/common/yaml_fields.hpp"
+#include "groundstar/planner/planner.hpp"
+
+namespace groundstar::planner {
+
+std::string_view to_string(PlannerKind k) { return k == PlannerKind::kGrid ? "grid" : "octree"; }
+
+std::string_view to_string(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::kOk:
+      return "ok";
+    case PlanStatus::kNoPath:
+      return "no_path";
+    case PlanStatus::kExpansionLimit:
+      return "expansion_limit";
+    case PlanStatus::kTimeout:
+      return "timeout";
+    case PlanStatus::kUnsoundPath:
+      return "unsound_path";
+    case PlanStatus::kMemoryLimit:
+      return "memory_limit";
+  }
+  return "?";
+}
+
+std::string_view to_string(Heuristic h) {
+  switch (h) {
+    case Heuristic::kManhattan:
+      return "manhattan";
+    case Heuristic::kEuclidean:
+      return "euclidean";
+    case Heuristic::kOctile:
+      return "octile";
+    case Heuristic::kZero:
+      return "zero";
+  }
+  return "?";
+}
+
+std::string_view to_string(PenaltyMode p) {
+  return p == PenaltyMode::kPriority ? "priority" : "accumulated";
+}
+
+std::string_view to_string(SearchStatus s) {
+  switch (s) {
+    case SearchStatus::kFound:
+      return "found";
+    case SearchStatus::kNoPath:
+      return "no_path";
+    case SearchStatus::kExpansionLimit:
+      return "expansion_limit";
+    case SearchStatus::kTimeout:
+      return "timeout";
+    case SearchStatus::kMemoryLimit:
+      return "memory_limit";
+  }
+  return "?";
+}
+
+namespace {
+
+template <class E, std::size_t N>
+E parse_enum(std::string_view s, std::string_view what, const std::array<E, N>& values) {
+  std::string known;
+  for (E v : values) {
+    if (to_string(v) == s) return v;
+    if (!known.empty()) known += '|';
+    known += to_string(v);
+  }
+  throw InputError(std::string(what) + " = '" + std::string(s) + "': expected " + known);
+}
+
+}  // namespace
+
+PlannerKind parse_planner_kind(std::string_view s, std::string_view what) {
+  return parse_enum(s, what, std::array{PlannerKind::kGrid, PlannerKind::kOctree});
+}
+Heuristic parse_heuristic(std::string_view s, std::string_view what) {
+  return parse_enum(s, what,
+                    std::array{Heuristic::kManhattan, Heuristic::kEuclidean, Heuristic::kOctile});
+}
+PenaltyMode parse_penalty(std::string_view s, std::string_view what) {
+  return parse_enum(s, what, std::array{PenaltyMode::kPriority, PenaltyMode::kAccumulated});
+}
+NeighborMode parse_neighbors(std::string_view s, std::string_view what) {
+  return parse_enum(s, what, std::array{NeighborMode::kPaper, NeighborMode::kComplete});
+}
+Constraints parse_constraints(std::string_view s, std::string_view what) {
+  return parse_enum(s, what,
+                    std::array{Constraints::kHard, Constraints::kSoft, Constraints::kSoftHard});
+}
+
+double check_heuristic_weight(double w, std::string_view what) {
+  if (!(w >= 1.0 && w <= kMaxHeuristicWeight)) {
+    std::ostringstream os;
+    os << what << " = " << w << ": must be in [1, " << kMaxHeuristicWeight << "]";
+    throw InputError(os.str());
+  }
+  return w;
+}
+
+PlannerParams parse_planner_params(const std::string& yaml_text, const std::string& source,
+                                   PlannerParams p) {
+  const YAML::Node node = yaml::load_section(yaml_text, source, "planner");
+  if (node.IsNull()) return p;
+  const yaml::Context ctx{source, "planner"};
+  yaml::require_keys(node, ctx,
+                     {"planner", "constraints", "alpha", "heuristic", "heuristic_weight", "penalty",
+                      "neighbors", "max_expansions", "timeout_ms", "snap_tolerance_m", "shortcut"});
+  const auto field = [&](std::string_view key) { return ctx.where(key); };
+  if (node["planner"]) {
+    p.planner = parse_planner_kind(yaml::get_string(node, ctx, "planner"), field("planner"));
+  }
+  if (node["constraints"]) {
+    p.constraints =
+        parse_constraints(yaml::get_string(node, ctx, "constraints"), field("constraints"));
+  }
+  p.alpha = yaml::get_double(node, ctx, "alpha", p.alpha);
+  yaml::require_non_negative(p.alpha, ctx, "alpha");
+  if (p.alpha > kMaxAlpha) {
+    std::ostringstream os;
+    os << ctx.where("alpha") << " = " << p.alpha << ": must be at most " << kMaxAlpha;
+    throw InputError(os.str());
+  }
+  if (node["heuristic"]) {
+    p.heuristic = parse_heuristic(yaml::get_string(node, ctx, "heuristic"), field("heuristic"));
+  }
+  if (node["heuristic_weight"]) {
+    p.heuristic_weight =
+        check_heuristic_weight(yaml::get_double(node, ctx, "heuristic_weight", p.heuristic_weight),
+                               ctx.where("heuristic_weight"));
+  }
+  if (node["penalty"]) {
+    p.penalty = parse_penalty(yaml::get_string(node, ctx, "penalty"), field("penalty"));
+  }
+  if (node["neighbors"]) {
+    p.neighbors = parse_neighbors(yaml::get_string(node, ctx, "neighbors"), field("neighbors"));
+  }
+  const double max_exp = yaml::get_double(node, ctx, "max_expansions", double(p.max_expansions));
+  if (!(max_exp >= 1.0 && max_exp <= 1e15 && max_exp == std::floor(max_exp))) {
+    std::ostringstream os;
+    os << ctx.where("max_expansions") << " = " << max_exp
+       << ": must be a whole number in [1, 1e15]";
+    throw InputError(os.str());
+  }
+  p.max_expansions = std::uint64_t(max_exp);
+  p.timeout_ms = yaml::get_double(node, ctx, "timeout_ms", p.timeout_ms);
+  yaml::require_positive(p.timeout_ms, ctx, "timeout_ms");
+  p.snap_tolerance_m = yaml::get_double(node, ctx, "snap_tolerance_m", p.snap_tolerance_m);
+  yaml::require_non_negative(p.snap_tolerance_m, ctx, "snap_tolerance_m");
+  p.shortcut = yaml::get_bool(node, ctx, "shortcut", p.shortcut);
+  return p;
+}
+
+}  // namespace groundstar::planner

@@ -1,0 +1,171 @@
+// The planning map: a world voxelised into column runs with its surfaces and octree, the
+// size checks that refuse what cannot be held, and a vehicle's body space on it.
+
+#include <algorithm>
+#include <chrono>
+#include <optional>
+#include <sstream>
+#include <string>
+
+#include "groundstar/common/error.hpp"
+#include "groundstar/planner/planner.hpp"
+#include "planner_internal.hpp"
+
+namespace groundstar::planner {
+
+namespace detail {
+
+std::string map_of(const std::string& source, const worlds::GridSpec& g) {
+  return source + ": map of " + std::to_string(g.size_cells[0]) + " x " +
+         std::to_string(g.size_cells[1]) + " x " + std::to_string(g.size_cells[2]) + " cells";
+}
+
+std::optional<double> footprint_radius_cells(const PlanningMap& map,
+                                             const vehicles::PlannerLimits& limits) {
+  const double radius_cells = limits.footprint_radius_m / map.grid.resolution_m;
+  if (!(radius_cells >= 0.5)) return std::nullopt;
+  return radius_cells;
+}
+
+}  // namespace detail
+
+using detail::footprint_radius_cells;
+using detail::map_of;
+using detail::ms_since;
+
+namespace {
+
+// Maps up to this many bytes of dense bits build their octree through the dense grid.
+bool uses_dense_octree(const worlds::GridSpec& g) {
+  return g.cell_count() / 8 <= std::uint64_t{8} << 20;
+}
+
+}  // namespace
+
+namespace {
+
+// Everything the planner's structures cannot hold, refused before anything is allocated.
+void check_plannable(const worlds::World& world, std::uint64_t memory_limit_bytes) {
+  const auto& n = world.grid.size_cells;
+  // Like mesh vertices, a map beyond 1e7 m is a units mistake (and overflows bounds maths).
+  const double extent = world.grid.resolution_m * double(std::max({n[0], n[1], n[2]}));
+  if (!(extent <= 1e7) || !world.grid.origin_m.allFinite() ||
+      world.grid.origin_m.cwiseAbs().maxCoeff() > 1e7) {
+    std::ostringstream os;
+    os << map_of(world.source, world.grid) << " at " << world.grid.resolution_m
+       << " m reaches beyond 1e7 m; check the units or resolution";
+    throw InputError(os.str());
+  }
+  // The surface index keeps about 12 bytes per (x, y) column while it is built: the whole
+  // peak of a floor-only 65536 x 4096 map (measured 11.4 bytes per column with its octree).
+  const double column_bytes = double(n[0]) * double(n[1]) * 12.0;
+  if (column_bytes > double(memory_limit_bytes)) {
+    std::ostringstream os;
+    os.precision(3);
+    os << map_of(world.source, world.grid) << " has " << double(n[0]) * double(n[1])
+       << " columns; their surface index alone needs " << column_bytes / double(1ull << 30)
+       << " GiB, over the memory limit of " << double(memory_limit_bytes) / double(1ull << 30)
+       << " GiB; use a coarser resolution (or raise --memory-limit)";
+    throw InputError(os.str());
+  }
+  // The octree's keys and the surface index's runs hold 16-bit coordinates.
+  if (n[0] > 65536 || n[1] > 65536 || n[2] > 65535) {
+    throw InputError(map_of(world.source, world.grid) +
+                     " is too large to plan on (at most 65536 cells a side and 65535 high); "
+                     "use a coarser resolution");
+  }
+}
+
+}  // namespace
+
+PlanningMap PlanningMap::build(const worlds::World& world, const MapOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  check_plannable(world, options.memory_limit_bytes);
+  PlanningMap m;
+  m.grid = world.grid;
+  m.source = world.source;
+  m.surfaces = SurfaceIndex(worlds::voxelize_columns(world, options.voxelize), world.floor);
+  // Small maps also get a dense bit grid, for the octree only: its bit pyramid builds the
+  // same tree about ten times faster than the column-run merge. Part of voxelising.
+  std::optional<worlds::VoxelGrid> dense;
+  if (options.octree && uses_dense_octree(m.grid)) dense = worlds::to_dense(m.surfaces.columns());
+  m.voxelize_ms = ms_since(t0);
+  if (options.octree) {
+    const auto t1 = std::chrono::steady_clock::now();
+    ProgressStage stage(options.voxelize.progress, "octree", 0, "");
+    m.octree = dense ? Octree(*dense) : Octree(m.surfaces.columns(), options.voxelize.threads);
+    m.has_octree = true;
+    m.octree_ms = ms_since(t1);
+  }
+  return m;
+}
+
+std::optional<FootprintMask> make_footprint(const PlanningMap& map,
+                                            const vehicles::PlannerLimits& limits, int threads) {
+  // The vehicle's width as a dilated copy of the occupancy: it depends on the vehicle, the
+  // map does not.
+  const std::optional<double> radius_cells = footprint_radius_cells(map, limits);
+  if (!radius_cells) return std::nullopt;
+  const CellLimits point = CellLimits::from(limits, map.grid.resolution_m);
+  return FootprintMask(map.surfaces, point.max_step_cells, *radius_cells, threads);
+}
+
+std::optional<PlanningMap> body_space(const PlanningMap& map, const vehicles::PlannerLimits& limits,
+                                      int threads) {
+  const std::optional<double> radius_cells = footprint_radius_cells(map, limits);
+  if (!radius_cells) return std::nullopt;
+  const auto t0 = std::chrono::steady_clock::now();
+  // Every face dilated by the disc, joined with the occupancy itself: the cells the disc
+  // of a vehicle centred there would touch something in.
+  const FootprintMask grown(map.surfaces, FootprintMask::kEveryFace, *radius_cells, threads);
+  const worlds::ColumnOccupancy& cols = map.surfaces.columns();
+  const std::int32_t nx = cols.nx(), ny = cols.ny();
+  std::vector<std::uint32_t> offsets(std::size_t(nx) * std::size_t(ny) + 1, 0);
+  std::vector<worlds::ColumnRun> runs;
+  runs.reserve(cols.run_count());
+  std::vector<worlds::ColumnRun> column;
+  for (std::int32_t y = 0; y < ny; ++y) {
+    for (std::int32_t x = 0; x < nx; ++x) {
+      column.assign(cols.column(x, y).begin(), cols.column(x, y).end());
+      // A grown margin is a flat, steep-sided top: no slope to drive onto it by.
+      for (const FootprintMask::Run& w : grown.column(x, y)) {
+        column.push_back({w.z_begin, w.z_end, 0, 9000});
+      }
+      std::sort(column.begin(), column.end(),
+                [](const auto& a, const auto& b) { return a.z_begin < b.z_begin; });
+      // Merge overlapping or touching runs; the top keeps the slopes of the run it is from.
+      std::size_t first = runs.size();
+      for (const worlds::ColumnRun& r : column) {
+        if (runs.size() > first && r.z_begin <= runs.back().z_end) {
+          worlds::ColumnRun& last = runs.back();
+          if (r.z_end > last.z_end || (r.z_end == last.z_end && r.top_steepest_cdeg < 9000)) {
+            last.top_slope_cdeg = r.top_slope_cdeg;
+            last.top_steepest_cdeg = r.top_steepest_cdeg;
+          }
+          last.z_end = std::max(last.z_end, r.z_end);
+        } else {
+          runs.push_back(r);
+        }
+      }
+      offsets[std::size_t(y) * std::size_t(nx) + std::size_t(x) + 1] = std::uint32_t(runs.size());
+    }
+  }
+  PlanningMap b;
+  b.grid = map.grid;
+  b.source = map.source;
+  b.surfaces =
+      SurfaceIndex(worlds::ColumnOccupancy(cols.spec(), std::move(offsets), std::move(runs)),
+                   map.surfaces.has_floor());
+  b.voxelize_ms = ms_since(t0);
+  b.body_radius_cells = *radius_cells;
+  if (map.has_octree) {
+    const auto t1 = std::chrono::steady_clock::now();
+    b.octree = uses_dense_octree(b.grid) ? Octree(worlds::to_dense(b.surfaces.columns()))
+                                         : Octree(b.surfaces.columns(), threads);
+    b.has_octree = true;
+    b.octree_ms = ms_since(t1);
+  }
+  return b;
+}
+
+}  // namespace groundstar::planner
