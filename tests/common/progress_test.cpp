@@ -166,10 +166,14 @@ TEST_F(ProgressOutput, AdvanceFromFourThreadsSumsExactly) {
   }
 }
 
-TEST(ProgressStage, NullProgressIsANoOp) {
-  ProgressStage stage(nullptr, "voxelise", 10, "rows");
-  stage.advance();
-  stage.advance(5);
+TEST(ProgressStage, NullProgressPrintsNothing) {
+  ::testing::internal::CaptureStderr();
+  {
+    ProgressStage stage(nullptr, "voxelise", 10, "rows");
+    stage.advance();
+    stage.advance(5);
+  }
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
 }
 
 TEST_F(ProgressOutput, StageBeginsAndEndsWithItsScope) {

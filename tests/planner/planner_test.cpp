@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 
 #include "groundstar/worlds/builtin_scenes.hpp"
@@ -203,16 +202,17 @@ TEST(Planner, PaperScenarioTwoClimbsAndOneDoesNot) {
   }
 }
 
-TEST_P(BothPlanners, UnreachableGoalIsNoPathQuickly) {
-  // The goal sits in a pen of tall walls.
+TEST_P(BothPlanners, UnreachableGoalIsNoPathAfterSearchingOnlyTheReachableFloor) {
+  // The goal sits in a pen of walls too tall to climb: the search ends when the floor outside
+  // is exhausted, so it expands at most one node per floor column (a work bound, not a time).
   const auto world = testing::box_world(
       {40, 40, 12},
       {{20, 20, 30, 21, 10}, {20, 29, 30, 30, 10}, {20, 20, 21, 30, 10}, {29, 20, 30, 30, 10}});
   const auto map = PlanningMap::build(world);
-  const auto t0 = std::chrono::steady_clock::now();
   const auto r = plan(map, {2.5, 2.5, 0}, {25.5, 25.5, 0}, limits(1.0), params(GetParam()));
   EXPECT_EQ(r.status, PlanStatus::kNoPath);
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+  EXPECT_GT(r.stats.expanded, 0u);
+  EXPECT_LE(r.stats.expanded, 40u * 40u - 10u * 10u);
 }
 
 TEST_P(BothPlanners, SameInputsSamePath) {

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -403,18 +402,13 @@ TEST(TerrainScene, DefaultHasAbout100kTrianglesInOneSolidHeightFieldPart) {
   for (std::size_t i = 0; i < w.boxes.size(); ++i) EXPECT_EQ(w.boxes[i].part, int(i) + 1);
 }
 
-TEST(TerrainScene, SameSpecSameMeshAndFastToBuild) {
-  const auto t0 = std::chrono::steady_clock::now();
+// Its build time is measured by `groundstar bench scale`, not here.
+TEST(TerrainScene, SameSpecSameMesh) {
   const World a = make_terrain_scene();
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const World b = make_terrain_scene();
   EXPECT_EQ(a.mesh.vertices, b.mesh.vertices);
   EXPECT_EQ(a.mesh.triangles, b.mesh.triangles);
   EXPECT_EQ(a.mesh.vertices, default_terrain().mesh.vertices);
-  // About 0.05 s in Release; the bound leaves room for sanitiser and debug builds.
-  EXPECT_LT(seconds, 2.0);
-  RecordProperty("terrain_build_ms", std::to_string(seconds * 1e3));
 }
 
 TEST(TerrainScene, NoHeightFieldTriangleIsSteeperThan20Degrees) {
