@@ -182,7 +182,6 @@ void print_table(const std::vector<Record>& recs, const std::string& setting) {
 int run_paper(const BenchArgs& args) {
   if (args.repeat < 1)
     throw InputError("--repeat = " + std::to_string(args.repeat) + ": must be >= 1");
-  if (!args.json.empty()) check_output_path(args.json);
   const Setting settings[] = {
       {"ours", planner::Constraints::kHard, planner::Heuristic::kEuclidean,
        planner::NeighborMode::kComplete, 1.0},
@@ -267,7 +266,7 @@ Runner add_bench_command(CLI::App& app) {
   cmd->add_option("--seed", scale->seed, "bench scale: seed of the terrain (default 1)")
       ->check(seed_validator());
   return [args, scale, repeat]() {
-    if (!args->json.empty()) {
+    if (!args->json.empty()) {  // checked here for every suite, before any work
       OutputPlan outputs(args->mkdir);
       outputs.add_input(args->scene);
       if (!args->vehicle.empty()) outputs.add_input(args->vehicle);

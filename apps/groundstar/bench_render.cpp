@@ -32,7 +32,6 @@ double seconds_since(Clock::time_point t0) {
 }  // namespace
 
 int run_render_bench(const RenderBenchArgs& args) {
-  if (!args.json.empty()) check_output_path(args.json);
   constexpr int kWidth = 1280, kHeight = 720;
   const BenchMission mission = plan_bench_mission(args.scene, args.vehicle, "bench render");
   const worlds::World& world = mission.world;

@@ -247,7 +247,6 @@ int run_scale_bench(const ScaleBenchArgs& args) {
   if (args.threads < 0) {
     throw InputError("--threads = " + std::to_string(args.threads) + ": must be >= 0");
   }
-  if (!args.json.empty()) check_output_path(args.json);
   const vehicles::VehicleSpec vehicle = vehicles::builtin_vehicle(kVehicle);
   Progress progress;  // silent unless a stage runs longer than a second
 

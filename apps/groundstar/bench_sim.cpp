@@ -37,7 +37,6 @@ int run_sim_bench(const SimBenchArgs& args) {
   if (args.repeat < 1 || args.repeat > 1000) {
     throw InputError("--repeat = " + std::to_string(args.repeat) + ": must be in 1..1000");
   }
-  if (!args.json.empty()) check_output_path(args.json);
   const BenchMission mission = plan_bench_mission(args.scene, args.vehicle, "bench sim");
   const worlds::World& world = mission.world;
   // Measured once here, not in every run (the runs' wall times never included it).

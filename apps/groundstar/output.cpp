@@ -27,8 +27,8 @@ void refuse_special(const fs::path& path) {
                      files::why_unreadable(path) + "); not replacing it");
   }
 }
-}  // namespace
 
+// The checks of OutputPlan::add_output that need no other file.
 void check_output_path(const fs::path& path, bool make_parents) {
   const std::string name = files::echo(path.string());
   refuse_special(path);
@@ -54,6 +54,7 @@ void check_output_path(const fs::path& path, bool make_parents) {
                      std::strerror(errno) + ")");
   }
 }
+}  // namespace
 
 void OutputPlan::check(const fs::path& output, const std::string& flag,
                        const fs::path& input) const {

@@ -18,13 +18,10 @@ namespace groundstar::cli {
 /// naming the path on failure.
 void write_file_atomic(const std::filesystem::path& path, const std::string& content);
 
-/// Throws InputError naming `path` and the reason unless it can be written as an output:
-/// absent, a regular file or a symlink (replaced, not followed) is there, and its folder
-/// exists and may be written. With `make_parents` (--mkdir) a missing folder is created.
-void check_output_path(const std::filesystem::path& path, bool make_parents = false);
-
 /// The files one command reads and writes. Every output is checked when it is added, before
-/// any work, and against every input added before or after it: a run never writes over a
+/// any work: absent, a regular file or a symlink (replaced, not followed) is there, and its
+/// folder exists and may be written (with `make_parents`, --mkdir, a missing one is
+/// created); and against every input added before or after it: a run never writes over a
 /// file it reads (`plan s.yaml --json s.yaml`), under any name.
 class OutputPlan {
  public:

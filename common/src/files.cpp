@@ -69,23 +69,27 @@ bool is_inside(const fs::path& path, const fs::path& folder) {
 
 }  // namespace
 
-std::string why_unreadable(const fs::path& path) {
-  struct stat st {};
+namespace {
+// What is at `path` (filled in `st`), or why it cannot be read as a regular file.
+std::string inspect(const fs::path& path, struct stat& st) {
   if (::stat(path.c_str(), &st) != 0) return why_from_errno(errno);
   std::string why = why_from_mode(st.st_mode);
   if (!why.empty()) return why;
   if (::access(path.c_str(), R_OK) != 0) return why_from_errno(errno);
   return {};
 }
+}  // namespace
+
+std::string why_unreadable(const fs::path& path) {
+  struct stat st {};
+  return inspect(path, st);
+}
 
 std::uintmax_t check_input_file(const fs::path& path, std::uintmax_t max_bytes,
                                 const std::string& name) {
-  const std::string why = why_unreadable(path);
-  if (!why.empty()) throw InputError(name + ": cannot open file (" + why + ")");
   struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) {
-    throw InputError(name + ": cannot open file (" + why_from_errno(errno) + ")");
-  }
+  const std::string why = inspect(path, st);
+  if (!why.empty()) throw InputError(name + ": cannot open file (" + why + ")");
   const auto size = static_cast<std::uintmax_t>(st.st_size);
   if (size > max_bytes) throw InputError(over_limit(name, size, max_bytes));
   return size;

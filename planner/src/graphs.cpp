@@ -8,22 +8,6 @@
 
 namespace groundstar::planner {
 
-std::string_view to_string(NeighborMode m) {
-  return m == NeighborMode::kPaper ? "paper" : "complete";
-}
-
-std::string_view to_string(Constraints c) {
-  switch (c) {
-    case Constraints::kHard:
-      return "hard";
-    case Constraints::kSoft:
-      return "soft";
-    case Constraints::kSoftHard:
-      return "soft+hard";
-  }
-  return "?";
-}
-
 namespace {
 
 std::size_t checked_cells(std::size_t n) {

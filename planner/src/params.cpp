@@ -1,4 +1,4 @@
-// Planner settings: names of the enums and the `planner:` section of scene files.
+// Planner settings: the names of every planner enum and the `planner:` section of scene files.
 
 #include <array>
 #include <cmath>
@@ -41,6 +41,22 @@ std::string_view to_string(Heuristic h) {
       return "octile";
     case Heuristic::kZero:
       return "zero";
+  }
+  return "?";
+}
+
+std::string_view to_string(NeighborMode m) {
+  return m == NeighborMode::kPaper ? "paper" : "complete";
+}
+
+std::string_view to_string(Constraints c) {
+  switch (c) {
+    case Constraints::kHard:
+      return "hard";
+    case Constraints::kSoft:
+      return "soft";
+    case Constraints::kSoftHard:
+      return "soft+hard";
   }
   return "?";
 }

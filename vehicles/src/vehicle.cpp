@@ -51,6 +51,12 @@ double positive(const YAML::Node& node, const Context& ctx, const char* key, dou
   return v;
 }
 
+// Reads a required number in (0, max].
+double required_positive(const YAML::Node& node, const Context& ctx, const char* key, double max) {
+  (void)yaml::require(node, ctx, key);  // "missing required field" when absent
+  return positive(node, ctx, key, 0.0, max);
+}
+
 // Reads an optional number in [0, max], keeping `fallback` when absent.
 double non_negative(const YAML::Node& node, const Context& ctx, const char* key, double fallback,
                     double max) {
@@ -238,7 +244,7 @@ VehicleSpec parse_vehicle_yaml(const std::string& text, const std::string& sourc
   const Context c = ctx.child("limits");
   yaml::require_keys(n, c, {"max_step_m", "max_slope_deg", "clearance_m", "footprint_radius_m"});
   PlannerLimits& l = v.limits;
-  l.max_step_m = positive(n, c, "max_step_m", yaml::get_double(n, c, "max_step_m"), kMaxLengthM);
+  l.max_step_m = required_positive(n, c, "max_step_m", kMaxLengthM);
   l.max_slope_deg = yaml::get_double(n, c, "max_slope_deg");
   if (!(l.max_slope_deg > 0.0 && l.max_slope_deg < 90.0)) {
     std::ostringstream os;
@@ -246,7 +252,7 @@ VehicleSpec parse_vehicle_yaml(const std::string& text, const std::string& sourc
        << ": must be between 0 and 90 (exclusive)";
     throw InputError(os.str());
   }
-  l.clearance_m = positive(n, c, "clearance_m", yaml::get_double(n, c, "clearance_m"), kMaxLengthM);
+  l.clearance_m = required_positive(n, c, "clearance_m", kMaxLengthM);
   // Optional: 0 plans for a point (the paper's robot); absent, half the widest part of the
   // vehicle plus a margin, so paths keep its wheels and body off walls.
   l.footprint_radius_m =

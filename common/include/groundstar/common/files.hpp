@@ -55,7 +55,6 @@ class Reach {
 
   /// The folders, for messages: "'a', 'b'".
   std::string describe() const;
-  const std::vector<std::filesystem::path>& folders() const { return folders_; }
 
  private:
   std::vector<std::filesystem::path> folders_;  // canonical
