@@ -7,6 +7,7 @@ add_library(groundstar_planner
   src/params.cpp
   src/planning_map.cpp
   src/planner.cpp
+  src/hierarchical.cpp
   src/check.cpp
 )
 add_library(groundstar::planner ALIAS groundstar_planner)

@@ -3,9 +3,11 @@
 #include <cctype>
 #include <cmath>
 #include <sstream>
+#include <tuple>
 
 #include "groundstar/common/error.hpp"
 #include "groundstar/common/files.hpp"
+#include "groundstar/planner/hierarchical.hpp"
 
 namespace groundstar::cli {
 
@@ -42,7 +44,18 @@ CLI::Validator seed_validator() {
 void add_mission_options(CLI::App& cmd, MissionArgs& args) {
   cmd.add_option("scene", args.scene, "Built-in scene name, scene file (.yaml) or mesh file")
       ->required();
-  cmd.add_option("--planner", args.planner, "grid | octree (default: octree)");
+  cmd.add_option("--planner", args.planner,
+                 "grid | octree | hierarchical (default: octree, hierarchical on maps one level "
+                 "cannot hold within --memory-limit)");
+  cmd.add_option("--coarse-resolution", args.coarse_resolution_m,
+                 "Hierarchical: the coarse map's cell in metres, 2, 4, 8, ... times "
+                 "--resolution (default: chosen from the map's size)");
+  cmd.add_option("--corridor-m", args.corridor_m,
+                 "Hierarchical: the corridor's width around the coarse route (default 16 "
+                 "coarse cells, at least 4 m)");
+  cmd.add_option("--window-m", args.window_m,
+                 "Hierarchical: the length of route each fine window plans (default 128 coarse "
+                 "cells)");
   cmd.add_option("--constraints", args.constraints,
                  "hard | soft | soft+hard: the vehicle's limits, the paper's height penalty "
                  "alone, or both (default hard)");
@@ -67,7 +80,7 @@ void add_mission_options(CLI::App& cmd, MissionArgs& args) {
   add_mkdir_flag(cmd, args.mkdir);
   cmd.add_option("--memory-limit", args.memory_limit,
                  "Refuse maps estimated above this size before building them, and stop searches "
-                 "before their state grows past it: 4G (default for maps), 512M, ...");
+                 "before their state grows past it: 2G (default for maps), 512M, ...");
 }
 
 std::uint64_t parse_bytes(const std::string& text, const std::string& flag) {
@@ -135,6 +148,19 @@ planner::MapOptions map_options(const Mission& mission, Progress* progress) {
   return o;
 }
 
+planner::PlanResult plan_mission(const Mission& mission, Progress* progress,
+                                 planner::CheckReport* check) {
+  planner::PlannerParams params = mission.params;
+  params.progress = progress;
+  if (params.planner == planner::PlannerKind::kHierarchical) {
+    return planner::plan_hierarchical(mission.world, mission.start_m, mission.goal_m,
+                                      mission.vehicle.limits, params,
+                                      map_options(mission, progress), check);
+  }
+  const auto map = planner::PlanningMap::build(mission.world, map_options(mission, progress));
+  return planner::plan(map, mission.start_m, mission.goal_m, mission.vehicle.limits, params);
+}
+
 Mission load_mission(const MissionArgs& args, Progress* progress) {
   Mission m;
   m.threads = args.threads;
@@ -188,6 +214,31 @@ Mission load_mission(const MissionArgs& args, Progress* progress) {
   m.params.threads = args.threads;
   // One limit for the map and the search's state (each checked on its own).
   if (!args.memory_limit.empty()) m.params.max_search_bytes = m.memory_limit_bytes;
+  for (const auto& [value, flag, field] :
+       {std::tuple{&args.coarse_resolution_m, "--coarse-resolution", &m.params.coarse_resolution_m},
+        std::tuple{&args.corridor_m, "--corridor-m", &m.params.corridor_m},
+        std::tuple{&args.window_m, "--window-m", &m.params.window_m}}) {
+    if (!*value) continue;
+    if (!(**value > 0.0 && **value <= planner::kMaxHierarchyLength)) {
+      std::ostringstream os;
+      os << flag << " = " << **value << ": must be > 0 and at most " << planner::kMaxHierarchyLength
+         << " m";
+      throw InputError(os.str());
+    }
+    *field = **value;
+  }
+  if (!args.planner && m.params.planner == planner::PlannerKind::kOctree &&
+      !planner::single_level_fits(m.world.grid, m.memory_limit_bytes)) {
+    m.params.planner = planner::PlannerKind::kHierarchical;
+    std::ostringstream os;
+    const auto& n = m.world.grid.size_cells;
+    os << "a map of " << n[0] << " x " << n[1] << " columns does not fit one level within "
+       << "--memory-limit: planning coarse-to-fine (--planner hierarchical)";
+    m.planner_note = os.str();
+  }
+  if (m.params.planner == planner::PlannerKind::kHierarchical) {
+    planner::coarse_factor(m.world.grid, m.params);  // a bad coarse resolution fails here
+  }
   if (args.alpha) {
     if (!(*args.alpha >= 0.0 && *args.alpha <= planner::kMaxAlpha)) {
       std::ostringstream os;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "groundstar/common/progress.hpp"
+#include "groundstar/planner/check.hpp"
 #include "groundstar/planner/planner.hpp"
 #include "groundstar/vehicles/vehicle.hpp"
 #include "groundstar/worlds/scene.hpp"
@@ -20,13 +21,14 @@ struct MissionArgs {
   std::string vehicle;  // empty: the scene's, else paper-robot
   std::optional<std::string> planner, constraints, heuristic, penalty, neighbors, up;
   std::optional<double> alpha, resolution_m, heuristic_weight;
-  std::optional<std::string> start, goal;  // "X,Y,Z"
-  std::uint64_t seed = 1;                  // built-in scenes
-  int threads = 0;                         // 0: all cores
-  bool quiet = false;                      // no progress on stderr
-  std::vector<std::string> allow_dirs;     // --allow-dir: more folders a scene may read
-  bool mkdir = false;                      // --mkdir: create the folders of outputs
-  std::string memory_limit;                // --memory-limit: "4G" (default), "512M"
+  std::optional<double> coarse_resolution_m, corridor_m, window_m;  // hierarchical planner
+  std::optional<std::string> start, goal;                           // "X,Y,Z"
+  std::uint64_t seed = 1;                                           // built-in scenes
+  int threads = 0;                                                  // 0: all cores
+  bool quiet = false;                                               // no progress on stderr
+  std::vector<std::string> allow_dirs;  // --allow-dir: more folders a scene may read
+  bool mkdir = false;                   // --mkdir: create the folders of outputs
+  std::string memory_limit;             // --memory-limit: "2G" (default), "512M"
 };
 
 /// "4G", "512M", "2048K" or plain bytes -> bytes. Throws InputError naming `flag`.
@@ -41,7 +43,15 @@ struct Mission {
   std::uint64_t seed = 1;
   int threads = 0;
   std::uint64_t memory_limit_bytes = planner::MapOptions{}.memory_limit_bytes;
+  /// Why the planner is not the one asked for (a map one level cannot hold), else empty.
+  std::string planner_note;
 };
+
+/// Plans the mission with its planner (hierarchical plans voxelise their own maps); `map`
+/// is the single-level map (null: built here) and `check` (may be null) gets the
+/// hierarchical planner's self-checks. `progress` may be null.
+planner::PlanResult plan_mission(const Mission& mission, Progress* progress,
+                                 planner::CheckReport* check = nullptr);
 
 /// Accepts a seed: a whole number from 0 to 10^19 (no wrap-around of larger ones).
 CLI::Validator seed_validator();

@@ -17,13 +17,20 @@ struct PlanArgs {
   bool check = false;
 };
 
+using Reports = std::vector<std::pair<const char*, planner::CheckReport>>;
+
 // --check: the octree against the map, the path against the vehicle's limits.
-bool run_checks(const Mission& m, const planner::PlanningMap& map, const planner::PlanResult& r) {
-  std::vector<std::pair<const char*, planner::CheckReport>> reports;
+Reports map_checks(const Mission& m, const planner::PlanningMap& map,
+                   const planner::PlanResult& r) {
+  Reports reports;
   if (map.has_octree) {
     reports.emplace_back("octree", planner::check_octree(map.octree, map.surfaces.columns()));
   }
   reports.emplace_back("path", planner::check_plan(map, r, m.vehicle.limits));
+  return reports;
+}
+
+bool print_checks(const Reports& reports) {
   bool ok = true;
   for (const auto& [what, rep] : reports) {
     std::printf("check    %s: %zu invariants, %s\n", what, rep.checked,
@@ -54,10 +61,27 @@ void print_summary(const Mission& m, const planner::PlanResult& r) {
               std::string(planner::to_string(m.params.heuristic)).c_str(), weight.c_str(),
               std::string(planner::to_string(m.params.penalty)).c_str(),
               std::string(planner::to_string(m.params.neighbors)).c_str());
+  if (!m.planner_note.empty()) std::printf("note     %s\n", m.planner_note.c_str());
   for (const auto* e : {&r.start, &r.goal}) {
     if (!e->note.empty()) std::printf("note     %s\n", e->note.c_str());
   }
   std::printf("status   %s\n", std::string(planner::to_string(r.status)).c_str());
+  if (!r.reason.empty()) std::printf("note     %s\n", r.reason.c_str());
+  for (const planner::LevelStats& l : r.stats.levels) {
+    std::printf(
+        "level    %s %g m: %llu columns, %llu leaves; voxelise %.0f ms, build %.0f ms, search "
+        "%.0f ms; structure %s, search %s",
+        l.level.c_str(), l.resolution_m, static_cast<unsigned long long>(l.columns),
+        static_cast<unsigned long long>(l.leaves), l.voxelize_ms, l.build_ms, l.search_ms,
+        format_bytes(double(l.structure_bytes)).c_str(),
+        format_bytes(double(l.search_bytes)).c_str());
+    if (l.windows > 0) {
+      std::printf("; %zu windows, corridor %g m, %.0f m^2", l.windows, l.corridor_m,
+                  l.corridor_area_m2);
+    }
+    std::printf("\n");
+    for (const std::string& why : l.replans) std::printf("replan   %s\n", why.c_str());
+  }
   if (r.stats.blocked_edges + r.stats.measured_edges > 0) {
     std::printf(
         "note     the fine grid found %zu octree edge(s) undrivable and %zu longer than "
@@ -122,13 +146,23 @@ Runner add_plan_command(CLI::App& app) {
     Progress progress = make_progress(args->mission);
     Mission mission = load_mission(args->mission, &progress);
     add_world_inputs(outputs, mission.world);
-    const auto map = planner::PlanningMap::build(mission.world, map_options(mission, &progress));
-    mission.params.progress = &progress;
-    const auto result =
-        planner::plan(map, mission.start_m, mission.goal_m, mission.vehicle.limits, mission.params);
+    planner::PlanResult result;
+    Reports reports;
+    if (mission.params.planner == planner::PlannerKind::kHierarchical) {
+      // Its fine maps exist a window at a time: each is checked while it does.
+      planner::CheckReport windows;
+      result = plan_mission(mission, &progress, args->check ? &windows : nullptr);
+      reports.emplace_back("windows", std::move(windows));
+    } else {
+      const auto map = planner::PlanningMap::build(mission.world, map_options(mission, &progress));
+      mission.params.progress = &progress;
+      result = planner::plan(map, mission.start_m, mission.goal_m, mission.vehicle.limits,
+                             mission.params);
+      if (args->check) reports = map_checks(mission, map, result);
+    }
     progress.end();
     print_summary(mission, result);
-    if (args->check && !run_checks(mission, map, result)) return kExitCheckFailed;
+    if (args->check && !print_checks(reports)) return kExitCheckFailed;
     if (!args->json.empty()) {
       write_file_atomic(args->json, plan_to_json(mission, result).dump(1) + "\n");
     }

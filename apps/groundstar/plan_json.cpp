@@ -29,22 +29,43 @@ nlohmann::json endpoint(const planner::Endpoint& e) {
 }  // namespace
 
 nlohmann::json stats_to_json(const planner::PlanStats& s) {
-  return {{"voxelize_ms", s.voxelize_ms},
-          {"footprint_ms", s.footprint_ms},
-          {"build_ms", s.build_ms},
-          {"search_ms", s.search_ms},
-          {"total_ms", s.total_ms},
-          {"drape_ms", s.drape_ms},
-          {"expanded", s.expanded},
-          {"generated", s.generated},
-          {"leaves", s.leaves},
-          {"structure_bytes", s.structure_bytes},
-          {"search_bytes", s.search_bytes},
-          {"repaired_edges", s.repaired_edges},
-          {"blocked_edges", s.blocked_edges},
-          {"measured_edges", s.measured_edges},
-          {"hard_check_expanded", s.hard_check_expanded},
-          {"peak_rss_bytes", s.peak_rss_bytes}};
+  nlohmann::json j = {{"voxelize_ms", s.voxelize_ms},
+                      {"footprint_ms", s.footprint_ms},
+                      {"build_ms", s.build_ms},
+                      {"search_ms", s.search_ms},
+                      {"total_ms", s.total_ms},
+                      {"drape_ms", s.drape_ms},
+                      {"expanded", s.expanded},
+                      {"generated", s.generated},
+                      {"leaves", s.leaves},
+                      {"structure_bytes", s.structure_bytes},
+                      {"search_bytes", s.search_bytes},
+                      {"repaired_edges", s.repaired_edges},
+                      {"blocked_edges", s.blocked_edges},
+                      {"measured_edges", s.measured_edges},
+                      {"hard_check_expanded", s.hard_check_expanded},
+                      {"peak_rss_bytes", s.peak_rss_bytes}};
+  if (!s.levels.empty()) {
+    nlohmann::json levels = nlohmann::json::array();
+    for (const planner::LevelStats& l : s.levels) {
+      levels.push_back({{"level", l.level},
+                        {"resolution_m", l.resolution_m},
+                        {"columns", l.columns},
+                        {"leaves", l.leaves},
+                        {"voxelize_ms", l.voxelize_ms},
+                        {"build_ms", l.build_ms},
+                        {"search_ms", l.search_ms},
+                        {"expanded", l.expanded},
+                        {"structure_bytes", l.structure_bytes},
+                        {"search_bytes", l.search_bytes},
+                        {"corridor_m", l.corridor_m},
+                        {"corridor_area_m2", l.corridor_area_m2},
+                        {"windows", l.windows},
+                        {"replans", l.replans}});
+    }
+    j["levels"] = levels;
+  }
+  return j;
 }
 
 nlohmann::json plan_to_json(const Mission& m, const planner::PlanResult& r) {
@@ -109,6 +130,7 @@ nlohmann::json plan_to_json(const Mission& m, const planner::PlanResult& r) {
   j["limit_violations"] = r.path.limit_violations;
   j["fell_back_to_grid"] = r.fell_back_to_grid;
   j["fell_back_to_hard"] = r.fell_back_to_hard;
+  if (!r.reason.empty()) j["reason"] = r.reason;
   j["stats"] = stats_to_json(r.stats);
   return j;
 }

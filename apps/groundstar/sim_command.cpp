@@ -140,16 +140,14 @@ Runner add_sim_command(CLI::App& app) {
                   plan.planner.c_str(), plan.path_length_m, path.climbs.size(), path.drops.size());
     } else {
       Progress progress = make_progress(args->mission);
-      const auto map = planner::PlanningMap::build(mission.world, map_options(mission, &progress));
-      planner::PlannerParams plan_params = mission.params;
-      plan_params.progress = &progress;
-      const auto result =
-          planner::plan(map, mission.start_m, mission.goal_m, mission.vehicle.limits, plan_params);
+      if (!mission.planner_note.empty()) std::printf("note     %s\n", mission.planner_note.c_str());
+      const auto result = plan_mission(mission, &progress);
       progress.end();
       const std::string planner_name(planner::to_string(result.planner));
       if (result.status != planner::PlanStatus::kOk) {
         std::printf("plan     %s: %s; nothing to drive\n", planner_name.c_str(),
                     std::string(planner::to_string(result.status)).c_str());
+        if (!result.reason.empty()) std::printf("note     %s\n", result.reason.c_str());
         return kExitNoPath;
       }
       path = sim::MissionPath::from_draped(result.path);

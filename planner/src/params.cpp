@@ -11,7 +11,17 @@
 
 namespace groundstar::planner {
 
-std::string_view to_string(PlannerKind k) { return k == PlannerKind::kGrid ? "grid" : "octree"; }
+std::string_view to_string(PlannerKind k) {
+  switch (k) {
+    case PlannerKind::kGrid:
+      return "grid";
+    case PlannerKind::kOctree:
+      return "octree";
+    case PlannerKind::kHierarchical:
+      return "hierarchical";
+  }
+  return "?";
+}
 
 std::string_view to_string(PlanStatus s) {
   switch (s) {
@@ -27,6 +37,8 @@ std::string_view to_string(PlanStatus s) {
       return "unsound_path";
     case PlanStatus::kMemoryLimit:
       return "memory_limit";
+    case PlanStatus::kCoarseNoPath:
+      return "coarse_no_path";
   }
   return "?";
 }
@@ -97,7 +109,8 @@ E parse_enum(std::string_view s, std::string_view what, const std::array<E, N>& 
 }  // namespace
 
 PlannerKind parse_planner_kind(std::string_view s, std::string_view what) {
-  return parse_enum(s, what, std::array{PlannerKind::kGrid, PlannerKind::kOctree});
+  return parse_enum(
+      s, what, std::array{PlannerKind::kGrid, PlannerKind::kOctree, PlannerKind::kHierarchical});
 }
 Heuristic parse_heuristic(std::string_view s, std::string_view what) {
   return parse_enum(s, what,
@@ -130,7 +143,8 @@ PlannerParams parse_planner_params(const std::string& yaml_text, const std::stri
   const yaml::Context ctx{source, "planner"};
   yaml::require_keys(node, ctx,
                      {"planner", "constraints", "alpha", "heuristic", "heuristic_weight", "penalty",
-                      "neighbors", "max_expansions", "timeout_ms", "snap_tolerance_m", "shortcut"});
+                      "neighbors", "max_expansions", "timeout_ms", "snap_tolerance_m", "shortcut",
+                      "coarse_resolution_m", "corridor_m", "window_m"});
   const auto field = [&](std::string_view key) { return ctx.where(key); };
   if (node["planner"]) {
     p.planner = parse_planner_kind(yaml::get_string(node, ctx, "planner"), field("planner"));
@@ -173,6 +187,18 @@ PlannerParams parse_planner_params(const std::string& yaml_text, const std::stri
   p.snap_tolerance_m = yaml::get_double(node, ctx, "snap_tolerance_m", p.snap_tolerance_m);
   yaml::require_non_negative(p.snap_tolerance_m, ctx, "snap_tolerance_m");
   p.shortcut = yaml::get_bool(node, ctx, "shortcut", p.shortcut);
+  for (const auto& [key, value] : {std::pair{"coarse_resolution_m", &p.coarse_resolution_m},
+                                   {"corridor_m", &p.corridor_m},
+                                   {"window_m", &p.window_m}}) {
+    *value = yaml::get_double(node, ctx, key, *value);
+    yaml::require_non_negative(*value, ctx, key);
+    if (*value > kMaxHierarchyLength) {
+      std::ostringstream os;
+      os << ctx.where(key) << " = " << *value << ": must be at most " << kMaxHierarchyLength
+         << " m";
+      throw InputError(os.str());
+    }
+  }
   return p;
 }
 

@@ -30,8 +30,10 @@ bool valid_endpoint(const PlanningMap& map, const CellLimits& limits, const Cell
   return s && s->z == c.z && limits.supports(c.x, c.y, *s, 0);
 }
 
-Endpoint resolve_endpoint(const PlanningMap& map, const CellLimits& limits, const Vec3& p,
-                          double tolerance_m, const std::string& name) {
+}  // namespace
+
+Endpoint detail::resolve_endpoint(const PlanningMap& map, const CellLimits& limits, const Vec3& p,
+                                  double tolerance_m, const std::string& name) {
   Endpoint e;
   e.requested_m = p;
   const auto b = map.grid.bounds();
@@ -110,6 +112,20 @@ Endpoint resolve_endpoint(const PlanningMap& map, const CellLimits& limits, cons
   e.used_m = surface_point(c);
   return e;
 }
+
+CellLimits detail::search_limits(Constraints constraints, const CellLimits& vehicle) {
+  switch (constraints) {
+    case Constraints::kSoft:
+      return CellLimits::unlimited();
+    case Constraints::kSoftHard:
+      return vehicle.with_unlimited_gap();
+    case Constraints::kHard:
+      break;
+  }
+  return vehicle;
+}
+
+namespace {
 
 PlanStatus to_plan_status(SearchStatus s) {
   switch (s) {
@@ -380,12 +396,9 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
   // step and slope its shortcuts keep to and the step it labels climbs and drops by).
   const CellLimits cl = CellLimits::from(limits, map.grid.resolution_m, footprint);
   // What the search enforces.
-  const CellLimits search_cl = soft ? CellLimits::unlimited()
-                               : params.constraints == Constraints::kSoftHard
-                                   ? cl.with_unlimited_gap()
-                                   : cl;
-  r.start = resolve_endpoint(map, search_cl, start_m, params.snap_tolerance_m, "start");
-  r.goal = resolve_endpoint(map, search_cl, goal_m, params.snap_tolerance_m, "goal");
+  const CellLimits search_cl = detail::search_limits(params.constraints, cl);
+  r.start = detail::resolve_endpoint(map, search_cl, start_m, params.snap_tolerance_m, "start");
+  r.goal = detail::resolve_endpoint(map, search_cl, goal_m, params.snap_tolerance_m, "goal");
   r.stats.voxelize_ms = map.voxelize_ms;
 
   SearchParams sp;
@@ -399,6 +412,9 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
   sp.progress = params.progress;
 
   std::vector<RawNode> raw;
+  if (params.planner == PlannerKind::kHierarchical) {
+    throw std::logic_error("plan: the hierarchical planner plans a World (plan_hierarchical)");
+  }
   if (params.planner == PlannerKind::kGrid) {
     check_grid_memory(map, params.max_search_bytes);
     GridGraph graph(map.surfaces, search_cl);
@@ -456,7 +472,10 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
   r.stats.total_ms = r.stats.build_ms + r.stats.search_ms;
 
   if (r.status == PlanStatus::kOk) {
-    for (const RawNode& n : raw) r.raw_path.push_back(n.point_m);
+    for (const RawNode& n : raw) {
+      r.raw_path.push_back(n.point_m);
+      r.raw_levels.push_back(n.level);
+    }
     for (std::size_t i = 1; i < r.raw_path.size(); ++i) {
       r.raw_length_m += (r.raw_path[i] - r.raw_path[i - 1]).norm();
     }

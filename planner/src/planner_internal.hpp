@@ -5,7 +5,9 @@
 #include <optional>
 #include <string>
 
+#include "groundstar/planner/limits.hpp"
 #include "groundstar/planner/planner.hpp"
+#include "groundstar/worlds/voxelizer.hpp"
 
 namespace groundstar::planner::detail {
 
@@ -20,5 +22,23 @@ std::string map_of(const std::string& source, const worlds::GridSpec& g);
 /// only the node's own column, which the clearance check already keeps free.
 std::optional<double> footprint_radius_cells(const PlanningMap& map,
                                              const vehicles::PlannerLimits& limits);
+
+/// The start or goal `p` checked on `map` for a vehicle with `limits` (the search's): the
+/// cell it stands on, or the nearest valid one within tolerance_m. Throws InputError naming
+/// `name` ("start", "goal") when outside the map or with no valid cell near.
+Endpoint resolve_endpoint(const PlanningMap& map, const CellLimits& limits, const Vec3& p,
+                          double tolerance_m, const std::string& name);
+
+/// What a search with `constraints` enforces, from the vehicle's limits on the map.
+CellLimits search_limits(Constraints constraints, const CellLimits& vehicle);
+
+/// PlanningMap::build on `grid` (world.grid, a crop of it at its resolution, or a coarser
+/// grid over it), with the columns `mask` closes (may be null) occupied top to bottom. With
+/// `crop_headroom_cells` >= 0 the map keeps only the band of z its open columns' surfaces
+/// need: from a cell under the lowest to this many cells over the highest (its grid's
+/// origin moves up by what is cut below).
+PlanningMap build_map(const worlds::World& world, const worlds::GridSpec& grid,
+                      const worlds::ColumnMask* mask, const MapOptions& options,
+                      std::int32_t crop_headroom_cells = -1);
 
 }  // namespace groundstar::planner::detail

@@ -6,6 +6,8 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "groundstar/common/error.hpp"
 #include "groundstar/planner/planner.hpp"
@@ -45,14 +47,14 @@ bool uses_dense_octree(const worlds::GridSpec& g) {
 namespace {
 
 // Everything the planner's structures cannot hold, refused before anything is allocated.
-void check_plannable(const worlds::World& world, std::uint64_t memory_limit_bytes) {
-  const auto& n = world.grid.size_cells;
+void check_plannable(const std::string& source, const worlds::GridSpec& grid,
+                     std::uint64_t memory_limit_bytes) {
+  const auto& n = grid.size_cells;
   // Like mesh vertices, a map beyond 1e7 m is a units mistake (and overflows bounds maths).
-  const double extent = world.grid.resolution_m * double(std::max({n[0], n[1], n[2]}));
-  if (!(extent <= 1e7) || !world.grid.origin_m.allFinite() ||
-      world.grid.origin_m.cwiseAbs().maxCoeff() > 1e7) {
+  const double extent = grid.resolution_m * double(std::max({n[0], n[1], n[2]}));
+  if (!(extent <= 1e7) || !grid.origin_m.allFinite() || grid.origin_m.cwiseAbs().maxCoeff() > 1e7) {
     std::ostringstream os;
-    os << map_of(world.source, world.grid) << " at " << world.grid.resolution_m
+    os << map_of(source, grid) << " at " << grid.resolution_m
        << " m reaches beyond 1e7 m; check the units or resolution";
     throw InputError(os.str());
   }
@@ -62,15 +64,15 @@ void check_plannable(const worlds::World& world, std::uint64_t memory_limit_byte
   if (column_bytes > double(memory_limit_bytes)) {
     std::ostringstream os;
     os.precision(3);
-    os << map_of(world.source, world.grid) << " has " << double(n[0]) * double(n[1])
+    os << map_of(source, grid) << " has " << double(n[0]) * double(n[1])
        << " columns; their surface index alone needs " << column_bytes / double(1ull << 30)
        << " GiB, over the memory limit of " << double(memory_limit_bytes) / double(1ull << 30)
-       << " GiB; use a coarser resolution (or raise --memory-limit)";
+       << " GiB; use --planner hierarchical, a coarser resolution or a higher --memory-limit";
     throw InputError(os.str());
   }
   // The octree's keys and the surface index's runs hold 16-bit coordinates.
   if (n[0] > 65536 || n[1] > 65536 || n[2] > 65535) {
-    throw InputError(map_of(world.source, world.grid) +
+    throw InputError(map_of(source, grid) +
                      " is too large to plan on (at most 65536 cells a side and 65535 high); "
                      "use a coarser resolution");
   }
@@ -79,12 +81,75 @@ void check_plannable(const worlds::World& world, std::uint64_t memory_limit_byte
 }  // namespace
 
 PlanningMap PlanningMap::build(const worlds::World& world, const MapOptions& options) {
+  return detail::build_map(world, world.grid, nullptr, options);
+}
+
+namespace {
+
+// The band of z that the open columns' surfaces need (see build_map), as [lo, hi).
+std::pair<std::int32_t, std::int32_t> surface_band(const SurfaceIndex& s,
+                                                   const worlds::ColumnMask* mask,
+                                                   std::int32_t headroom_cells) {
+  std::int32_t lo = s.nz(), hi = 0;
+  for (std::int32_t y = 0; y < s.ny(); ++y) {
+    for (std::int32_t x = 0; x < s.nx(); ++x) {
+      if (mask && !mask->is_open(x, y)) continue;
+      s.for_each_surface(x, y, [&](const Surface& f) {
+        lo = std::min(lo, f.z);
+        hi = std::max(hi, f.z);
+      });
+    }
+  }
+  if (lo > hi) return {0, s.nz()};  // no surface at all: nothing to crop to
+  return {std::max(0, lo - 1), std::min(s.nz(), hi + 1 + std::max(0, headroom_cells))};
+}
+
+// The runs within [lo, hi), moved down by lo.
+worlds::ColumnOccupancy crop_z(const worlds::ColumnOccupancy& cols, std::int32_t lo,
+                               std::int32_t hi) {
+  worlds::GridSpec g = cols.spec();
+  g.origin_m.z() += lo * g.resolution_m;
+  g.size_cells[2] = hi - lo;
+  std::vector<std::uint32_t> offsets{0};
+  offsets.reserve(std::size_t(cols.nx()) * std::size_t(cols.ny()) + 1);
+  std::vector<worlds::ColumnRun> runs;
+  runs.reserve(cols.run_count());
+  for (std::int32_t y = 0; y < cols.ny(); ++y) {
+    for (std::int32_t x = 0; x < cols.nx(); ++x) {
+      for (worlds::ColumnRun r : cols.column(x, y)) {
+        const std::int32_t b = std::max<std::int32_t>(r.z_begin, lo);
+        const std::int32_t e = std::min<std::int32_t>(r.z_end, hi);
+        if (b >= e) continue;
+        r.z_begin = std::uint16_t(b - lo);
+        r.z_end = std::uint16_t(e - lo);
+        runs.push_back(r);
+      }
+      offsets.push_back(std::uint32_t(runs.size()));
+    }
+  }
+  return worlds::ColumnOccupancy(g, std::move(offsets), std::move(runs));
+}
+
+}  // namespace
+
+PlanningMap detail::build_map(const worlds::World& world, const worlds::GridSpec& grid,
+                              const worlds::ColumnMask* mask, const MapOptions& options,
+                              std::int32_t crop_headroom_cells) {
   const auto t0 = std::chrono::steady_clock::now();
-  check_plannable(world, options.memory_limit_bytes);
+  check_plannable(world.source, grid, options.memory_limit_bytes);
   PlanningMap m;
-  m.grid = world.grid;
+  m.grid = grid;
   m.source = world.source;
-  m.surfaces = SurfaceIndex(worlds::voxelize_columns(world, options.voxelize), world.floor);
+  m.surfaces =
+      SurfaceIndex(worlds::voxelize_columns(world, grid, mask, options.voxelize), world.floor);
+  if (crop_headroom_cells >= 0) {
+    const auto [lo, hi] = surface_band(m.surfaces, mask, crop_headroom_cells);
+    if (lo > 0 || hi < m.surfaces.nz()) {
+      // Cut from below, the floor would stand on the cut: columns empty down to it stay so.
+      m.surfaces = SurfaceIndex(crop_z(m.surfaces.columns(), lo, hi), world.floor && lo == 0);
+      m.grid = m.surfaces.columns().spec();
+    }
+  }
   // Small maps also get a dense bit grid, for the octree only: its bit pyramid builds the
   // same tree about ten times faster than the column-run merge. Part of voxelising.
   std::optional<worlds::VoxelGrid> dense;

@@ -49,9 +49,9 @@ TEST_F(Cli, PlanWritesTheDocumentedJson) {
   EXPECT_FALSE(fs::exists(json.string() + ".tmp." + std::to_string(::getpid())));
 }
 
-TEST_F(Cli, CheckVerifiesEveryBuiltinSceneWithBothPlanners) {
+TEST_F(Cli, CheckVerifiesEveryBuiltinSceneWithEveryPlanner) {
   for (const char* scene : {"paper-s1", "paper-s2", "yard", "ramp", "stairs:0.05"}) {
-    for (const char* planner : {"grid", "octree"}) {
+    for (const char* planner : {"grid", "octree", "hierarchical"}) {
       for (const char* constraints : {"hard", "soft", "soft+hard"}) {
         // The grid's soft+hard search of the yard's air takes 3 s (a minute under the
         // sanitizers); the planner tests check it on the paper scenes.
@@ -62,11 +62,53 @@ TEST_F(Cli, CheckVerifiesEveryBuiltinSceneWithBothPlanners) {
         const Output r = run(std::string("plan ") + scene + " --planner " + planner +
                              " --constraints " + constraints + " --check -q");
         ASSERT_EQ(r.code, 0) << scene << " " << planner << " " << constraints << "\n" << r.out;
-        EXPECT_NE(r.out.find("check    path:"), std::string::npos) << r.out;
+        // The hierarchical planner's fine maps exist a window at a time, checked as they do.
+        EXPECT_NE(r.out.find(std::string(planner) == "hierarchical" ? "check    windows:"
+                                                                    : "check    path:"),
+                  std::string::npos)
+            << r.out;
         EXPECT_EQ(r.out.find("VIOLATED"), std::string::npos) << r.out;
       }
     }
   }
+}
+
+TEST_F(Cli, HierarchicalPlanListsItsLevels) {
+  const fs::path json = dir_ / "plan.json";
+  const Output r =
+      run("plan yard --planner hierarchical --coarse-resolution 0.2 --corridor-m 3 "
+          "--window-m 8 -q --json " +
+          json.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("level    coarse 0.2 m"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("level    fine 0.05 m"), std::string::npos) << r.out;
+  std::ifstream in(json);
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["planner"], "hierarchical");
+  const auto& levels = j["stats"]["levels"];
+  ASSERT_EQ(levels.size(), 2u);
+  EXPECT_EQ(levels[0]["level"], "coarse");
+  EXPECT_DOUBLE_EQ(levels[0]["resolution_m"].get<double>(), 0.2);
+  EXPECT_EQ(levels[1]["level"], "fine");
+  // 3 m, or wider where a window was planned again (the coarse route climbs pallets the
+  // vehicle cannot: a 0.2 m cell hides their height).
+  EXPECT_GE(levels[1]["corridor_m"].get<double>(), 3.0);
+  EXPECT_LE(levels[1]["corridor_m"].get<double>(), 12.0);
+  EXPECT_GE(levels[1]["windows"].get<int>(), 3);
+  for (const char* key : {"columns", "leaves", "voxelize_ms", "build_ms", "search_ms",
+                          "structure_bytes", "search_bytes", "corridor_area_m2", "replans"}) {
+    EXPECT_TRUE(levels[1].contains(key)) << key;
+  }
+  // Bad hierarchy settings are input errors naming the flag.
+  const Output bad = run("plan yard --planner hierarchical --coarse-resolution 0.3");
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.out.find("coarse resolution 0.3 m must be 2, 4, 8, ... or 64 times the map's "
+                         "0.05 m"),
+            std::string::npos)
+      << bad.out;
+  const Output negative = run("plan yard --planner hierarchical --corridor-m -2");
+  EXPECT_EQ(negative.code, 1);
+  EXPECT_NE(negative.out.find("--corridor-m = -2: must be > 0"), std::string::npos) << negative.out;
 }
 
 TEST_F(Cli, PlanReportsPeakMemoryAndTheThreadCountNeverChangesIt) {

@@ -273,10 +273,11 @@ TEST_F(SceneTest, BrokenMeshFileNamesSceneAndMesh) {
 TEST_F(SceneTest, TooLargeMap) {
   EXPECT_TRUE(FailsWith(
       [&] {
-        load_scene_file(scene("", "map: {resolution_m: 0.01, size_cells: [20000, 20000, 400]}\n"));
+        load_scene_file(
+            scene("", "map: {resolution_m: 0.01, size_cells: [300000, 300000, 400]}\n"));
       },
-      {"scene.yaml: map of 20000 x 20000 x 400 cells has 4.0e8 columns",
-       "exceeds the limit of 2.7e8 columns; use a coarser map.resolution_m"}));
+      {"scene.yaml: map of 300000 x 300000 x 400 cells has 9.0e10 columns",
+       "exceeds the limit of 6.9e10 columns; use a coarser map.resolution_m"}));
 }
 
 TEST_F(SceneTest, StartOrGoalOutsideTheMap) {
@@ -342,13 +343,13 @@ TEST_F(SceneTest, LoadWorldSceneFile) {
 }
 
 TEST_F(SceneTest, LoadWorldResolutionOverrideRescuesAHugeScene) {
-  const fs::path f = scene("", "map: {resolution_m: 0.001, size_cells: [100000, 100000, 1000]}\n");
+  const fs::path f = scene("", "map: {resolution_m: 0.0001, size_cells: [300000, 300000, 1000]}\n");
   EXPECT_TRUE(
       FailsWith([&] { load_world(f.string()); }, {"exceeds the limit", "map.resolution_m"}));
   LoadOptions o;
   o.resolution_m = 0.5;
   const World w = load_world(f.string(), o);
-  EXPECT_EQ(w.grid.size_cells, (std::array<std::int32_t, 3>{200, 200, 2}));
+  EXPECT_EQ(w.grid.size_cells, (std::array<std::int32_t, 3>{60, 60, 1}));
 }
 
 TEST_F(SceneTest, LoadWorldMaxCells) {

@@ -2,10 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
-#include "groundstar/worlds/builtin_scenes.hpp"
 #include "groundstar/common/rng.hpp"
+#include "groundstar/worlds/builtin_scenes.hpp"
 #include "groundstar/worlds/primitives.hpp"
 #include "support/test_util.hpp"
 
@@ -152,6 +154,54 @@ TEST(VoxelizeColumns, EqualsTheDenseReference) {
   }
 }
 
+// A crop of the grid with a mask: its open columns are the whole map's at the same place,
+// its closed ones occupied top to bottom (the corridor windows of the hierarchical planner).
+TEST(VoxelizeColumns, ACroppedMaskedGridHoldsTheWholeMapsOpenColumns) {
+  TerrainSceneSpec small_terrain;
+  small_terrain.size_m = 120.0;
+  small_terrain.resolution_m = 0.5;
+  small_terrain.height_m = 60.0;
+  small_terrain.vertices_per_side = 48;
+  for (const World& w : {make_terrain_scene(small_terrain), builtin_scene("yard")}) {
+    const ColumnOccupancy whole = voxelize_columns(w);
+    GridSpec crop = w.grid;
+    const std::int32_t dx = w.grid.size_cells[0] / 5, dy = w.grid.size_cells[1] / 3;
+    crop.origin_m += w.grid.resolution_m * Vec3(dx, dy, 0.0);
+    crop.size_cells[0] = w.grid.size_cells[0] / 2;
+    crop.size_cells[1] = w.grid.size_cells[1] / 2;
+    // A diagonal band, open across several 64-column tiles and closed in whole ones.
+    ColumnMask mask(crop.size_cells[0], crop.size_cells[1]);
+    for (std::int32_t y = 0; y < mask.ny; ++y) {
+      for (std::int32_t x = 0; x < mask.nx; ++x) {
+        if (std::abs(x - y) < 9) mask.set_open(x, y);
+      }
+    }
+    for (int threads : {1, 3}) {
+      VoxelizeOptions o;
+      o.threads = threads;
+      const ColumnOccupancy part = voxelize_columns(w, crop, &mask, o);
+      ASSERT_EQ(part.nx(), crop.size_cells[0]);
+      for (std::int32_t y = 0; y < mask.ny; ++y) {
+        for (std::int32_t x = 0; x < mask.nx; ++x) {
+          const auto got = part.column(x, y);
+          if (mask.is_open(x, y)) {
+            const auto want = whole.column(x + dx, y + dy);
+            ASSERT_TRUE(std::equal(got.begin(), got.end(), want.begin(), want.end()))
+                << w.name << " column " << x << ", " << y;
+          } else {
+            ASSERT_EQ(got.size(), 1u);
+            EXPECT_EQ(got[0].z_begin, 0);
+            EXPECT_EQ(got[0].z_end, part.nz());
+          }
+        }
+      }
+    }
+  }
+  const World w = builtin_scene("yard");
+  ColumnMask wrong(3, 3);
+  EXPECT_THROW(voxelize_columns(w, w.grid, &wrong), std::logic_error);
+}
+
 // Surface cells are exactly the cells the separating-axis test says a triangle overlaps
 // (cells touched only on their boundary excepted), however they are found: random gentle,
 // steep and tiny triangles against a brute-force test of every cell.
@@ -178,8 +228,10 @@ TEST(Voxelize, SurfaceCellsAreExactlyTheOverlappingCells) {
     for (int z = 0; z < 12; ++z) {
       for (int y = 0; y < 12; ++y) {
         for (int x = 0; x < 12; ++x) {
-          const bool expected = triangle_box_overlap(Vec3(x + 0.5, y + 0.5, z + 0.5), half, a, b, c);
-          ASSERT_EQ(v.occupancy.occupied({x, y, z}), expected) << trial << ": " << x << "," << y << "," << z;
+          const bool expected =
+              triangle_box_overlap(Vec3(x + 0.5, y + 0.5, z + 0.5), half, a, b, c);
+          ASSERT_EQ(v.occupancy.occupied({x, y, z}), expected)
+              << trial << ": " << x << "," << y << "," << z;
         }
       }
     }

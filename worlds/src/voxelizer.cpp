@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 
 #include "groundstar/common/error.hpp"
 #include "groundstar/common/parallel.hpp"
@@ -25,7 +27,8 @@ bool axis_separates(const Vec3& axis, const Vec3& v0, const Vec3& v1, const Vec3
 
 // Whether the plane through `p` (box-centred) with normal `n` misses the box.
 bool plane_separates(const Vec3& n, const Vec3& p, const Vec3& half) {
-  const double r = half.x() * std::abs(n.x()) + half.y() * std::abs(n.y()) + half.z() * std::abs(n.z());
+  const double r =
+      half.x() * std::abs(n.x()) + half.y() * std::abs(n.y()) + half.z() * std::abs(n.z());
   return std::abs(n.dot(p)) > r;
 }
 
@@ -71,7 +74,9 @@ constexpr float kHalfPi = 1.5707963267948966f;
 
 // A touching triangle's part in a cell's flattest up-facing slope (infinity: not up-facing)
 // and in its steepest face (down-facing counts as vertical).
-float flattest_of(float tilt) { return tilt < kHalfPi ? tilt : std::numeric_limits<float>::infinity(); }
+float flattest_of(float tilt) {
+  return tilt < kHalfPi ? tilt : std::numeric_limits<float>::infinity();
+}
 float steepest_of(float tilt) { return std::min(tilt, kHalfPi); }
 
 // The columns [x0, x1) x [y0, y1) one pass voxelises: the whole grid, or one tile.
@@ -252,15 +257,14 @@ void fill_from_crossings(std::vector<Crossing>& crossings, int nz, F&& fill) {
   }
 }
 
-void check_grid(const World& world) {
-  const GridSpec& g = world.grid;
+void check_grid(const std::string& source, const GridSpec& g) {
   if (!(g.resolution_m > 0.0) || !std::isfinite(g.resolution_m)) {
-    throw InputError(world.source + ": map resolution " + std::to_string(g.resolution_m) +
+    throw InputError(source + ": map resolution " + std::to_string(g.resolution_m) +
                      " m must be > 0");
   }
   for (int k = 0; k < 3; ++k) {
     if (g.size_cells[k] < 1) {
-      throw InputError(world.source + ": map size_cells must be >= 1 on every axis");
+      throw InputError(source + ": map size_cells must be >= 1 on every axis");
     }
   }
 }
@@ -393,10 +397,50 @@ void sort_by_column(std::vector<Interval>& cells, std::size_t columns) {
   cells.swap(sorted);
 }
 
-TileRuns voxelize_tile(const World& world, const std::vector<GridTriangle>& tris,
-                       const std::vector<std::uint32_t>& candidates, const Window& win) {
-  const GridSpec& spec = world.grid;
+// A closed column: occupied bottom to top, with a wall's steep top, so nothing stands in it.
+ColumnRun closed_run(int nz) { return {0, std::uint16_t(nz), 0, 9000}; }
+
+// Replaces the runs of the tile's closed columns by one closed run each.
+void close_columns(TileRuns& t, const ColumnMask& mask, const Window& win, int nz) {
   const int w = win.x1 - win.x0;
+  TileRuns out;
+  out.counts.assign(t.counts.size(), 0);
+  out.runs.reserve(t.runs.size());
+  std::size_t next = 0;
+  for (int y = win.y0; y < win.y1; ++y) {
+    for (int x = win.x0; x < win.x1; ++x) {
+      const std::size_t col = std::size_t((y - win.y0) * w + (x - win.x0));
+      if (mask.is_open(x, y)) {
+        out.runs.insert(out.runs.end(), t.runs.begin() + std::ptrdiff_t(next),
+                        t.runs.begin() + std::ptrdiff_t(next + t.counts[col]));
+        out.counts[col] = t.counts[col];
+      } else {
+        out.runs.push_back(closed_run(nz));
+        out.counts[col] = 1;
+      }
+      next += t.counts[col];
+    }
+  }
+  t = std::move(out);
+}
+
+TileRuns voxelize_tile(const World& world, const GridSpec& spec,
+                       const std::vector<GridTriangle>& tris,
+                       const std::vector<std::uint32_t>& candidates, const Window& win,
+                       const ColumnMask* mask) {
+  const int w = win.x1 - win.x0;
+  const std::size_t tile_columns = std::size_t(w) * std::size_t(win.y1 - win.y0);
+  if (mask) {
+    // A tile with no open column is all closed: nothing to voxelise.
+    bool any_open = false;
+    for (int y = win.y0; y < win.y1 && !any_open; ++y) {
+      for (int x = win.x0; x < win.x1 && !any_open; ++x) any_open = mask->is_open(x, y);
+    }
+    if (!any_open) {
+      return {std::vector<std::uint32_t>(tile_columns, 1),
+              std::vector<ColumnRun>(tile_columns, closed_run(spec.size_cells[2]))};
+    }
+  }
   const auto local = [&](int x, int y) { return std::uint32_t((y - win.y0) * w + (x - win.x0)); };
   constexpr float kNone = std::numeric_limits<float>::infinity();
   std::vector<Interval> cells;
@@ -418,8 +462,8 @@ TileRuns voxelize_tile(const World& world, const std::vector<GridTriangle>& tris
           i.flattest = flattest_of(tilt);
           i.steepest = steepest_of(tilt);
         } else {
-          cells.push_back({col, std::uint32_t(z), std::uint32_t(z) + 1, flattest_of(tilt),
-                           steepest_of(tilt)});
+          cells.push_back(
+              {col, std::uint32_t(z), std::uint32_t(z) + 1, flattest_of(tilt), steepest_of(tilt)});
         }
       });
       if (part.solid) {
@@ -430,13 +474,14 @@ TileRuns voxelize_tile(const World& world, const std::vector<GridTriangle>& tris
     }
     if (part.solid) {
       fill_from_crossings(crossings, spec.size_cells[2], [&](std::uint64_t col, int z0, int z1) {
-        cells.push_back({std::uint32_t(col), std::uint32_t(z0), std::uint32_t(z1) + 1, kNone, 0.0f});
+        cells.push_back(
+            {std::uint32_t(col), std::uint32_t(z0), std::uint32_t(z1) + 1, kNone, 0.0f});
       });
     }
   }
-  sort_by_column(cells, std::size_t(w) * std::size_t(win.y1 - win.y0));
+  sort_by_column(cells, tile_columns);
   TileRuns out;
-  out.counts.assign(std::size_t(w) * std::size_t(win.y1 - win.y0), 0);
+  out.counts.assign(tile_columns, 0);
   for (std::size_t i = 0; i < cells.size();) {
     // Overlapping or touching intervals of one column make one run; the flattest up-facing
     // and the steepest triangle touching its top cell come from the intervals ending there.
@@ -461,6 +506,7 @@ TileRuns voxelize_tile(const World& world, const std::vector<GridTriangle>& tris
     ++out.counts[col];
     i = j;
   }
+  if (mask) close_columns(out, *mask, win, spec.size_cells[2]);
   return out;
 }
 
@@ -472,7 +518,7 @@ std::uint16_t slope_cdeg(float slope_rad) {
 }
 
 VoxelizedWorld voxelize(const World& world, const VoxelizeOptions& options) {
-  check_grid(world);
+  check_grid(world.source, world.grid);
   const GridSpec& g = world.grid;
   const std::uint64_t bytes = ((std::uint64_t(g.size_cells[0]) + 63) / 64) * 8u *
                               std::uint64_t(g.size_cells[1]) * std::uint64_t(g.size_cells[2]);
@@ -490,8 +536,16 @@ VoxelizedWorld voxelize(const World& world, const VoxelizeOptions& options) {
 }
 
 ColumnOccupancy voxelize_columns(const World& world, const VoxelizeOptions& options) {
-  check_grid(world);
-  const GridSpec& g = world.grid;
+  return voxelize_columns(world, world.grid, nullptr, options);
+}
+
+ColumnOccupancy voxelize_columns(const World& world, const GridSpec& g, const ColumnMask* mask,
+                                 const VoxelizeOptions& options) {
+  check_grid(world.source, g);
+  if (mask && (mask->nx != g.size_cells[0] || mask->ny != g.size_cells[1] ||
+               mask->open.size() != std::size_t(mask->nx) * std::size_t(mask->ny))) {
+    throw std::logic_error("voxelize_columns: the column mask is not the grid's size");
+  }
   const int nx = g.size_cells[0], ny = g.size_cells[1], nz = g.size_cells[2];
   const std::uint64_t columns = std::uint64_t(nx) * std::uint64_t(ny);
   const auto too_large = [&](double bytes) {
@@ -547,8 +601,8 @@ ColumnOccupancy voxelize_columns(const World& world, const VoxelizeOptions& opti
     const int y0 = b * kTile, y1 = std::min(ny, y0 + kTile);
     parallel_for(std::size_t(tiles_x), threads, [&](std::size_t tx) {
       const int x0 = int(tx) * kTile;
-      band[tx] = voxelize_tile(world, tris, band_tris[std::size_t(b)],
-                               {x0, y0, std::min(nx, x0 + kTile), y1});
+      band[tx] = voxelize_tile(world, g, tris, band_tris[std::size_t(b)],
+                               {x0, y0, std::min(nx, x0 + kTile), y1}, mask);
     });
     band_tris[std::size_t(b)] = {};
     std::vector<ColumnRun>& runs = band_runs[std::size_t(b)];

@@ -18,17 +18,30 @@
 
 namespace groundstar::planner {
 
-enum class PlannerKind { kGrid, kOctree };
+/// kHierarchical: coarse-to-fine (hierarchical.hpp): the octree planner on a coarse map of
+/// the whole world, then on fine maps of a corridor around its route.
+enum class PlannerKind { kGrid, kOctree, kHierarchical };
 /// kUnsoundPath: the octree's route has an edge no fine-grid detour near it repairs, and the
 /// map is too large for the grid planner to decide instead (the path is returned for
-/// inspection, but must not be driven).
-enum class PlanStatus { kOk, kNoPath, kExpansionLimit, kTimeout, kUnsoundPath, kMemoryLimit };
+/// inspection, but must not be driven). kCoarseNoPath: the hierarchical planner's coarse map
+/// has no route; a fine one may still exist (where a coarse cell closes a narrow gap).
+enum class PlanStatus {
+  kOk,
+  kNoPath,
+  kExpansionLimit,
+  kTimeout,
+  kUnsoundPath,
+  kMemoryLimit,
+  kCoarseNoPath
+};
 std::string_view to_string(PlannerKind k);
 std::string_view to_string(PlanStatus s);
 
 /// Larger weights drown g + h in rounding (float costs); refused as input.
 inline constexpr double kMaxAlpha = 1e6;
 inline constexpr double kMaxHeuristicWeight = 100.0;
+/// coarse_resolution_m, corridor_m and window_m beyond this (metres) are units mistakes.
+inline constexpr double kMaxHierarchyLength = 1e4;
 
 /// Checks a heuristic weight: in [1, kMaxHeuristicWeight]. Throws InputError naming `what`.
 double check_heuristic_weight(double w, std::string_view what);
@@ -55,6 +68,12 @@ struct PlannerParams {
   /// planner maps whose per-leaf slots would; a search whose state would grow beyond it
   /// stops with kMemoryLimit.
   std::size_t max_search_bytes = std::size_t{8} << 30;
+  /// Hierarchical planner: the coarse map's cell (a power-of-two multiple of the fine one;
+  /// 0: chosen from the map's size), the corridor's full width around the coarse route and
+  /// the length of route each fine window plans (0: from the coarse cell).
+  double coarse_resolution_m = 0.0;
+  double corridor_m = 0.0;
+  double window_m = 0.0;
   /// Worker threads for the per-plan footprint mask (0: all cores); never changes the plan.
   int threads = 0;
   /// Reports long searches when not null. Not owned.
@@ -63,7 +82,7 @@ struct PlannerParams {
 
 /// Parses a `planner:` mapping (YAML text) over `defaults`. Keys: planner, constraints, alpha,
 /// heuristic, heuristic_weight, penalty, neighbors, max_expansions, timeout_ms,
-/// snap_tolerance_m, shortcut.
+/// snap_tolerance_m, shortcut, coarse_resolution_m, corridor_m, window_m.
 /// Throws InputError naming `source`, field and value.
 PlannerParams parse_planner_params(const std::string& yaml_text, const std::string& source,
                                    PlannerParams defaults = {});
@@ -80,7 +99,7 @@ struct MapOptions {
   /// Build the octree (the grid planner alone does not need it).
   bool octree = true;
   /// Maps whose estimated size exceeds this are refused before anything is allocated.
-  std::uint64_t memory_limit_bytes = std::uint64_t{4} << 30;
+  std::uint64_t memory_limit_bytes = std::uint64_t{2} << 30;
 };
 
 /// The voxelised world (sparse, as column runs) with its surfaces and its octree, built
@@ -99,6 +118,26 @@ struct PlanningMap {
 
   /// Throws InputError for a map the planner cannot hold (naming the limit and the value).
   static PlanningMap build(const worlds::World& world, const MapOptions& options = {});
+};
+
+/// One level of a hierarchical plan: the coarse map of the whole world, or the fine maps of
+/// the corridor's windows (times and leaves summed over them, bytes their largest).
+struct LevelStats {
+  std::string level;  // "coarse" or "fine"
+  double resolution_m = 0.0;
+  std::uint64_t columns = 0;  // (x, y) columns voxelised (a corridor's open ones)
+  std::uint64_t leaves = 0;   // octree leaves
+  double voxelize_ms = 0.0;
+  double build_ms = 0.0;  // octree (and, fine, the footprint mask)
+  double search_ms = 0.0;
+  std::uint64_t expanded = 0;
+  std::size_t structure_bytes = 0;
+  std::size_t search_bytes = 0;
+  double corridor_m = 0.0;        // fine: the corridor's full width (the widest used)
+  double corridor_area_m2 = 0.0;  // fine: the area of the columns voxelised
+  std::size_t windows = 0;        // fine: windows planned (re-plans included)
+  /// Fine: windows planned again wider, each with why.
+  std::vector<std::string> replans;
 };
 
 struct PlanStats {
@@ -122,6 +161,7 @@ struct PlanStats {
   /// expansions are in search_ms and expanded).
   std::uint64_t hard_check_expanded = 0;
   std::size_t peak_rss_bytes = 0;  // of the whole process when the plan finished
+  std::vector<LevelStats> levels;  // hierarchical plans: coarse, then fine
 };
 
 /// A start or goal after checking: where planning actually starts, and why it moved.
@@ -139,7 +179,8 @@ struct PlanResult {
   PlannerKind planner = PlannerKind::kOctree;
   Constraints constraints = Constraints::kHard;
   Endpoint start, goal;
-  std::vector<Vec3> raw_path;  // node points, metres
+  std::vector<Vec3> raw_path;            // node points, metres
+  std::vector<std::int32_t> raw_levels;  // the surface level (cell z) of each raw node
   double raw_length_m = 0.0;
   DrapedPath path;
   double cost = 0.0;
@@ -150,6 +191,9 @@ struct PlanResult {
   /// Soft+hard: the floating route could not be made drivable, so the hard limits' route
   /// (the same ground) answered; the stats add both searches.
   bool fell_back_to_hard = false;
+  /// Why the plan failed, when more can be said than the status (hierarchical: which level
+  /// and where); empty otherwise.
+  std::string reason;
 };
 
 /// Plans from start to goal. Throws InputError when start or goal lies outside the map, or

@@ -28,9 +28,10 @@ namespace groundstar::worlds {
 World load_scene_file(const std::filesystem::path& file,
                       const std::vector<std::filesystem::path>& allowed_dirs = {});
 
-/// Grids with more (x, y) columns than this are refused: each costs at least 4 bytes in the
-/// sparse map (2^28: 1 GiB), before any surface.
-inline constexpr std::uint64_t kMaxColumns = std::uint64_t{1} << 28;
+/// Grids with more (x, y) columns than this are refused (2^36: 13 km square at 5 cm). A
+/// single-level map of them costs at least 4 bytes a column and is refused by the planner
+/// beyond its memory limit; the hierarchical planner holds a coarse map and a corridor.
+inline constexpr std::uint64_t kMaxColumns = std::uint64_t{1} << 36;
 
 /// Scenes whose meshes hold more triangles than this in all (a file named twice counts
 /// twice) are refused: a real city block is a few million.

@@ -54,6 +54,30 @@ VoxelizedWorld voxelize(const World& world, const VoxelizeOptions& options = {})
 /// bad grid or when the runs exceed options.max_sparse_bytes.
 ColumnOccupancy voxelize_columns(const World& world, const VoxelizeOptions& options = {});
 
+/// Which columns of a grid voxelize_columns() fills from the triangles; the others are closed:
+/// occupied bottom to top, so nothing stands in them (a corridor of a wide map).
+struct ColumnMask {
+  std::int32_t nx = 0, ny = 0;
+  std::vector<std::uint8_t> open;  // nx * ny, row-major (x fastest); non-zero: open
+
+  ColumnMask() = default;
+  ColumnMask(std::int32_t nx_, std::int32_t ny_)
+      : nx(nx_), ny(ny_), open(std::size_t(nx_) * std::size_t(ny_), 0) {}
+  /// Precondition: 0 <= x < nx, 0 <= y < ny.
+  bool is_open(std::int32_t x, std::int32_t y) const {
+    return open[std::size_t(y) * std::size_t(nx) + std::size_t(x)] != 0;
+  }
+  void set_open(std::int32_t x, std::int32_t y) {
+    open[std::size_t(y) * std::size_t(nx) + std::size_t(x)] = 1;
+  }
+};
+
+/// voxelize_columns() of the world's triangles into `grid` instead of world.grid (a crop of
+/// it, or a coarser grid over the same space). `mask` (may be null: every column open) must
+/// have the grid's columns, else std::logic_error; tiles of closed columns cost nothing.
+ColumnOccupancy voxelize_columns(const World& world, const GridSpec& grid, const ColumnMask* mask,
+                                 const VoxelizeOptions& options = {});
+
 /// Column runs of a dense voxelisation (the reference for voxelize_columns()).
 ColumnOccupancy to_columns(const VoxelizedWorld& voxels);
 
