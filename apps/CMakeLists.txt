@@ -6,6 +6,7 @@ add_executable(groundstar
   groundstar/bench_command.cpp
   groundstar/bench_sim.cpp
   groundstar/bench_scale.cpp
+  groundstar/bench_levels.cpp
   groundstar/output.cpp
   groundstar/report_json.cpp
   groundstar/sim_command.cpp

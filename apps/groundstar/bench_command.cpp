@@ -265,6 +265,14 @@ Runner add_bench_command(CLI::App& app) {
       ->check(CLI::Range(0, 1024));
   cmd->add_option("--seed", scale->seed, "bench scale: seed of the terrain (default 1)")
       ->check(seed_validator());
+  cmd->add_flag("--levels", scale->levels,
+                "bench scale: kilometre worlds at fine cells, one level against coarse-to-fine "
+                "(--scenes, --resolutions, --vehicle)");
+  cmd->add_option("--scenes", scale->scenes,
+                  "bench scale --levels: comma-separated scenes (default terrain-1km)");
+  cmd->add_option("--resolutions", scale->resolutions,
+                  "bench scale --levels: comma-separated cell sizes in metres (default "
+                  "0.2,0.1,0.05)");
   return [args, scale, repeat]() {
     if (!args->json.empty()) {  // checked here for every suite, before any work
       OutputPlan outputs(args->mkdir);
@@ -281,6 +289,10 @@ Runner add_bench_command(CLI::App& app) {
       ScaleBenchArgs a = *scale;
       a.repeat = repeat->count() > 0 ? args->repeat : 1;
       a.json = args->json;
+      if (a.levels) {
+        if (!args->vehicle.empty()) a.vehicle = args->vehicle;
+        return run_levels_bench(a);
+      }
       return run_scale_bench(a);
     }
     throw InputError("bench suite '" + args->suite +

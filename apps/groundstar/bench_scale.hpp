@@ -17,6 +17,12 @@ struct ScaleBenchArgs {
   int repeat = 1;   // timings are medians of this many builds and plans
   std::uint64_t seed = 1;
   std::string json;
+  /// --levels: instead of the sizes, these scenes at these cell sizes (metres), one level
+  /// against coarse-to-fine, for this vehicle.
+  bool levels = false;
+  std::string scenes = "terrain-1km";
+  std::string resolutions = "0.2,0.1,0.05";
+  std::string vehicle = "ugv-small";
 };
 
 /// Sizes accepted by --sizes.
@@ -30,5 +36,10 @@ std::vector<int> parse_scale_sizes(const std::string& text);
 /// for ugv-large, prints one row per size and the growth exponents between the last two.
 /// A plan that fails is a row, not an error. Returns the exit code.
 int run_scale_bench(const ScaleBenchArgs& args);
+
+/// bench scale --levels: each scene at each resolution, planned corner to corner by the
+/// octree planner (where one level fits the default memory limit) and the hierarchical one,
+/// each in a child process: status, load + voxelise + plan wall time, peak RSS, path length.
+int run_levels_bench(const ScaleBenchArgs& args);
 
 }  // namespace groundstar::cli

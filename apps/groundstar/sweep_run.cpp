@@ -24,6 +24,7 @@
 #include "groundstar/sim/simulation.hpp"
 #include "mission.hpp"
 #include "output.hpp"
+#include "plan_json.hpp"
 #include "render_cli.hpp"
 #include "report_json.hpp"
 #include "sweep.hpp"
@@ -215,6 +216,8 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
       // not enter the map), so that is the map's key; a footprint's adds the vehicle's
       // width and step limit, all it depends on.
       const vehicles::PlannerLimits& limits = mission.vehicle.limits;
+      // A hierarchical plan voxelises its own corridor: nothing to share between cases.
+      const bool hierarchical = mission.params.planner == planner::PlannerKind::kHierarchical;
       const auto build_map = [&] {
         return std::make_shared<const planner::PlanningMap>(
             planner::PlanningMap::build(mission.world, map_options(mission, nullptr)));
@@ -222,25 +225,28 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
       const std::string map_key = in.scene_path + '\n' + std::to_string(mission.seed);
       bool map_reused = false, footprint_reused = false;
       const std::shared_ptr<const planner::PlanningMap> shared_map =
-          ctx.shared ? ctx.shared->maps.get(map_key, build_map, map_reused) : build_map();
-      const planner::PlanningMap& map = *shared_map;
+          hierarchical ? nullptr
+          : ctx.shared ? ctx.shared->maps.get(map_key, build_map, map_reused)
+                       : build_map();
       const Clock::time_point tf = Clock::now();
       const bool soft = mission.params.constraints == planner::Constraints::kSoft;
       // Hard limits and soft+hard plan with the walls (faces above the step) dilated by the
       // footprint; soft constraints on the body space (every obstacle grown by it).
       const auto build_footprint = [&]() -> std::shared_ptr<const planner::FootprintMask> {
-        auto f = planner::make_footprint(map, limits, ctx.threads);
+        auto f = planner::make_footprint(*shared_map, limits, ctx.threads);
         if (!f) return nullptr;
         return std::make_shared<const planner::FootprintMask>(std::move(*f));
       };
       const auto build_body = [&]() -> std::shared_ptr<const planner::PlanningMap> {
-        auto b = planner::body_space(map, limits, ctx.threads);
+        auto b = planner::body_space(*shared_map, limits, ctx.threads);
         if (!b) return nullptr;
         return std::make_shared<const planner::PlanningMap>(std::move(*b));
       };
       std::shared_ptr<const planner::FootprintMask> footprint;
       std::shared_ptr<const planner::PlanningMap> body;
-      if (soft) {
+      if (hierarchical) {
+        // Its windows' footprints and body spaces are its own.
+      } else if (soft) {
         const std::string key = map_key + "\nbody\n" + key_of(limits.footprint_radius_m);
         body =
             ctx.shared ? ctx.shared->bodies.get(key, build_body, footprint_reused) : build_body();
@@ -252,8 +258,9 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
       }
       const double footprint_ms = footprint_reused ? 0.0 : 1e3 * seconds_since(tf);
       const planner::PlanResult r =
-          planner::plan(body ? *body : map, mission.start_m, mission.goal_m, limits, mission.params,
-                        footprint.get());
+          hierarchical ? plan_mission(mission, nullptr)
+                       : planner::plan(body ? *body : *shared_map, mission.start_m, mission.goal_m,
+                                       limits, mission.params, footprint.get());
       const bool ok = r.status == planner::PlanStatus::kOk;
       Json heights = Json::array(), drop_heights = Json::array();
       for (const auto& climb : r.path.climbs) heights.push_back(climb.height_m);
@@ -302,10 +309,17 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
           {"goal_snapped_m", r.goal.snapped_m},
           {"path", ok ? points : Json()},
       };
+      if (!r.reason.empty()) record["plan"]["reason"] = r.reason;
+      if (!r.stats.levels.empty()) record["plan"]["levels"] = stats_to_json(r.stats)["levels"];
       // A reused map or footprint cost this case nothing to build.
       timing["map_reused"] = map_reused;
-      timing["voxelize_ms"] = map_reused ? 0.0 : map.voxelize_ms;
-      timing["octree_ms"] = map_reused ? 0.0 : map.octree_ms;
+      // A hierarchical plan's: both levels.
+      timing["voxelize_ms"] = map_reused   ? 0.0
+                              : shared_map ? shared_map->voxelize_ms
+                                           : r.stats.voxelize_ms;
+      timing["octree_ms"] = map_reused   ? 0.0
+                            : shared_map ? shared_map->octree_ms
+                                         : r.stats.build_ms;
       timing["footprint_reused"] = footprint_reused;
       timing["footprint_ms"] = footprint_ms;
       timing["build_ms"] = r.stats.build_ms;

@@ -59,4 +59,37 @@ TEST_F(BenchScale, RefusesASizeThatIsNotAPowerOfTwo) {
   EXPECT_EQ(r.out.find("side "), std::string::npos) << "ran anyway:\n" << r.out;
 }
 
+TEST_F(BenchScale, LevelsSetsOneLevelBesideCoarseToFine) {
+  const fs::path json = dir_ / "levels.json";
+  const Output r =
+      run("bench scale --levels --scenes paper-s1,terrain-1km --resolutions 1,0.5 "
+          "--vehicle ugv-large --json " +
+          json.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream in(json);
+  const auto j = nlohmann::json::parse(in);
+  ASSERT_EQ(j.size(), 8u);  // 2 scenes x 2 resolutions x 2 planners
+  for (std::size_t i = 0; i < j.size(); i += 2) {
+    const auto &one = j[i], &two = j[i + 1];
+    EXPECT_EQ(one["planner"], "octree");
+    EXPECT_EQ(two["planner"], "hierarchical");
+    EXPECT_EQ(one["scene"], two["scene"]);
+    EXPECT_EQ(one["resolution_m"], two["resolution_m"]);
+    for (const auto& row : {one, two}) {
+      EXPECT_EQ(row["status"], "ok") << row.dump();
+      for (const char* key : {"wall_s", "peak_rss_bytes", "path_length_m", "search_ms"}) {
+        EXPECT_TRUE(row.contains(key)) << key << " " << row.dump();
+      }
+    }
+    EXPECT_GT(two["windows"].get<int>(), 0);
+    // The same route within a few per cent (the hierarchy's is at most a little longer).
+    EXPECT_LT(two["path_length_m"].get<double>(), 1.05 * one["path_length_m"].get<double>())
+        << two.dump();
+  }
+  const Output bad = run("bench scale --levels --resolutions 0.1,x");
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.out.find("--resolutions = '0.1,x': 'x' is not a cell size"), std::string::npos)
+      << bad.out;
+}
+
 }  // namespace
