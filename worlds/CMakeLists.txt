@@ -5,6 +5,7 @@ add_library(groundstar_worlds
   src/world.cpp
   src/scene.cpp
   src/builtin_scenes.cpp
+  src/town_scene.cpp
   src/voxel_grid.cpp
   src/columns.cpp
   src/voxelizer.cpp

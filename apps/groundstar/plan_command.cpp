@@ -75,7 +75,9 @@ void print_summary(const Mission& m, const planner::PlanResult& r) {
         static_cast<unsigned long long>(l.leaves), l.voxelize_ms, l.build_ms, l.search_ms,
         format_bytes(double(l.structure_bytes)).c_str(),
         format_bytes(double(l.search_bytes)).c_str());
-    if (l.windows > 0) {
+    if (l.level == "coarse") {
+      std::printf("; %zu route search%s", l.windows, l.windows == 1 ? "" : "es");
+    } else {
       std::printf("; %zu windows, corridor %g m, %.0f m^2", l.windows, l.corridor_m,
                   l.corridor_area_m2);
     }

@@ -37,6 +37,11 @@ struct Sample {
   bool ground;
   float slope_rad;
   bool sloped;  // the surface is a slope (sloped_top)
+  /// The column the walk left to get here: a sample is taken only where the level or the
+  /// ground changes, so the last sample's surface may not be the one just before the change
+  /// (the lower end of a ramp follows its edge column).
+  float left_slope_rad = 0.0f;
+  bool left_sloped = false;
 };
 
 struct WalkResult {
@@ -161,9 +166,10 @@ class Walker {
       const double t_in = line.at_corner() ? line.step_diagonal()
                           : line.x_first() ? line.step_x()
                                            : line.step_y();
+      const Surface left = *s;
       s = drop(line.cx, line.cy, line.done() ? zb : height(0.5 * (t_in + line.next_t())));
       if (!s) return r;
-      arrive(r, out, a + std::min(t_in, 1.0) * line.d, *s, level, ground);
+      arrive(r, out, a + std::min(t_in, 1.0) * line.d, *s, left, level, ground);
     }
     r.ok = true;
     r.end_level = level;
@@ -204,10 +210,11 @@ class Walker {
       } else {
         t = line.step_y();
       }
+      const Surface left = *s;
       s = next ? next : choose(line.cx, line.cy, level, sloped);
       if (!s) return r;
       sloped = s->sloped;
-      arrive(r, out, a + std::min(t, 1.0) * line.d, *s, level, ground);
+      arrive(r, out, a + std::min(t, 1.0) * line.d, *s, left, level, ground);
     }
     r.ok = true;
     r.end_level = level;
@@ -218,9 +225,10 @@ class Walker {
   // The walk reaches surface s at `at`: where it changes the level or the kind of ground, a
   // sample (when `out`) and its climb or descent.
   static void arrive(WalkResult& r, std::vector<Sample>* out, const Eigen::Vector2d& at,
-                     const Surface& s, std::int32_t& level, bool& ground) {
+                     const Surface& s, const Surface& left, std::int32_t& level, bool& ground) {
     if (s.z == level && s.ground == ground) return;
-    if (out) out->push_back({at, s.z, s.ground, s.slope_rad, s.sloped});
+    if (out)
+      out->push_back({at, s.z, s.ground, s.slope_rad, s.sloped, left.slope_rad, left.sloped});
     accumulate(r, level, s.z);
     level = s.z;
     ground = s.ground;
@@ -494,7 +502,8 @@ DrapedPath drape(const std::vector<RawNode>& raw, const SurfaceIndex& surfaces,
     const double dz = at_new.z() - at_old.z();
     // One cell onto or off a slope steep enough, or any slope the planner may step by a cell.
     const bool is_ramp = std::abs(dz) <= 1.5 * res &&
-                         (std::max(cur_slope, s.slope_rad) >= ramp || cur_sloped || s.sloped);
+                         (std::max({cur_slope, s.slope_rad, s.left_slope_rad}) >= ramp ||
+                          cur_sloped || s.sloped || s.left_sloped);
     if (std::abs(dz) < 1e-9 || (is_ramp && i + 1 == samples.size())) {
       add_segment(flat_kind(cur_ground), cur, at_new);
       cur = at_new;

@@ -30,8 +30,10 @@ constexpr double kSingleLevelBytesPerColumn = 24.0;
 // Of each window's route, the part kept; the rest is planned again by the next window, so
 // the route bends where the next stretch needs it, not where a window happened to end.
 constexpr double kCommitFraction = 0.75;
-// A window without a route is planned again twice as wide, at most this many times.
+// A window without a route is planned again twice as wide, at most this many times; then the
+// coarse route is closed there and found again, at most kMaxCoarseReplans times in a plan.
 constexpr int kMaxWidenings = 2;
+constexpr int kMaxCoarseReplans = 8;
 
 // The coarse route, as arc length along its points (x-y; the route's height follows them).
 class Polyline {
@@ -99,10 +101,10 @@ worlds::GridSpec window_grid(const worlds::GridSpec& fine, const std::vector<Vec
   return g;
 }
 
-// Opens every column of `grid` whose centre lies within `reach` (x-y) of the polyline `pts`
-// (a single point: a disc). Returns how many it opened.
+// Sets (`open`) or clears every column of `grid` whose centre lies within `reach` (x-y) of
+// the polyline `pts` (a single point: a disc). Returns how many it changed.
 std::uint64_t open_capsules(worlds::ColumnMask& mask, const worlds::GridSpec& grid,
-                            const std::vector<Vec3>& pts, double reach) {
+                            const std::vector<Vec3>& pts, double reach, bool open = true) {
   const double res = grid.resolution_m;
   std::uint64_t opened = 0;
   const auto capsule = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
@@ -116,11 +118,11 @@ std::uint64_t open_capsules(worlds::ColumnMask& mask, const worlds::GridSpec& gr
     const double dd = d.squaredNorm();
     for (std::int32_t y = y0; y <= y1; ++y) {
       for (std::int32_t x = x0; x <= x1; ++x) {
-        if (mask.is_open(x, y)) continue;
+        if (mask.is_open(x, y) == open) continue;
         const Eigen::Vector2d c = o + res * Eigen::Vector2d(x + 0.5, y + 0.5);
         const double t = dd > 0.0 ? std::clamp((c - a).dot(d) / dd, 0.0, 1.0) : 0.0;
         if ((c - (a + t * d)).norm() <= reach) {
-          mask.set_open(x, y);
+          mask.open[std::size_t(y) * std::size_t(mask.nx) + std::size_t(x)] = open ? 1 : 0;
           ++opened;
         }
       }
@@ -131,13 +133,17 @@ std::uint64_t open_capsules(worlds::ColumnMask& mask, const worlds::GridSpec& gr
   return opened;
 }
 
-// Limits at the coarse cell that keep open what the vehicle drives at the fine one: a step
-// the vehicle climbs can span one more coarse cell than its height (where it crosses a cell
-// boundary), and a wall or a ceiling can grow by up to a cell into a gap.
-vehicles::PlannerLimits coarse_limits(const vehicles::PlannerLimits& l, double coarse_m) {
+// The vehicle's limits at the coarse cell. A wall or a ceiling grows by up to a cell into a
+// gap there, so the footprint and the clearance shrink (by half a cell, and a cell). The
+// step limit is the vehicle's, rounded down to whole coarse cells (a kerb under a cell is a
+// cell there: such a route keeps to ramps and slopes), or `relaxed`: one coarse cell more,
+// which keeps open every step the vehicle climbs (one can span a cell more than its
+// height where it crosses a cell boundary), and much it cannot.
+vehicles::PlannerLimits coarse_limits(const vehicles::PlannerLimits& l, double coarse_m,
+                                      bool relaxed) {
   vehicles::PlannerLimits c = l;
-  c.max_step_m = (std::floor(l.max_step_m / coarse_m + 1e-9) + 1.0) * coarse_m;
-  c.footprint_radius_m = std::max(0.0, l.footprint_radius_m - coarse_m);
+  if (relaxed) c.max_step_m = (std::floor(l.max_step_m / coarse_m + 1e-9) + 1.0) * coarse_m;
+  c.footprint_radius_m = std::max(0.0, l.footprint_radius_m - (relaxed ? 1.0 : 0.5) * coarse_m);
   c.clearance_m = std::max(0.0, l.clearance_m - coarse_m);
   return c;
 }
@@ -289,67 +295,53 @@ PlanResult plan_hierarchical(const worlds::World& world, const Vec3& start_m, co
   const Endpoint start = fine_endpoint(start_m, "start");
   const Endpoint goal = fine_endpoint(goal_m, "goal");
 
-  // 1. The coarse route over the whole world.
+  PlanResult r;
+  r.planner = PlannerKind::kHierarchical;
+  r.constraints = params.constraints;
+  r.start = start;
+  r.goal = goal;
+
+  // 1. The coarse map of the whole world, and routes on it.
   const std::int32_t k = coarse_factor(fine, params);
   const double coarse_m = res * k;
   worlds::GridSpec coarse = fine;
   coarse.resolution_m = coarse_m;
   for (std::size_t a = 0; a < 3; ++a) coarse.size_cells[a] = (fine.size_cells[a] + k - 1) / k;
-  PlanResult r;
-  r.planner = PlannerKind::kHierarchical;
-  r.constraints = params.constraints;
   LevelStats cs;
   cs.level = "coarse";
   cs.resolution_m = coarse_m;
-  std::optional<Polyline> route;
-  {
-    const PlanningMap cmap = detail::build_map(world, coarse, nullptr, mo);
-    PlannerParams cp = params;
-    cp.planner = PlannerKind::kOctree;
-    cp.snap_tolerance_m = std::max(params.snap_tolerance_m, 2.0 * coarse_m);
-    const PlanResult c = [&] {
+  PlanningMap cmap = detail::build_map(world, coarse, nullptr, mo);
+  cs.columns = std::uint64_t(coarse.size_cells[0]) * std::uint64_t(coarse.size_cells[1]);
+  cs.voxelize_ms = cmap.voxelize_ms;
+  cs.build_ms = cmap.octree_ms;
+  PlannerParams cp = params;
+  cp.planner = PlannerKind::kOctree;
+  cp.snap_tolerance_m = std::max(params.snap_tolerance_m, 2.0 * coarse_m);
+  PlanStatus coarse_status = PlanStatus::kOk;
+  // The vehicle's own limits first; relaxed ones when they leave no route.
+  const auto coarse_route = [&](const Vec3& from) -> std::optional<Polyline> {
+    for (const bool relaxed : {false, true}) {
+      PlanResult c;
       try {
-        return plan(cmap, start.used_m, goal.used_m, coarse_limits(limits, coarse_m), cp);
+        c = plan(cmap, from, goal.used_m, coarse_limits(limits, coarse_m, relaxed), cp);
       } catch (const InputError& e) {
         std::ostringstream os;
         os << e.what() << " (on the coarse map, " << coarse_m << " m cells)";
         throw InputError(os.str());
       }
-    }();
-    cs.columns = std::uint64_t(coarse.size_cells[0]) * std::uint64_t(coarse.size_cells[1]);
-    cs.leaves = cmap.octree.leaf_count();
-    cs.voxelize_ms = cmap.voxelize_ms;
-    cs.build_ms = cmap.octree_ms + c.stats.footprint_ms;
-    cs.search_ms = c.stats.search_ms;
-    cs.expanded = c.stats.expanded;
-    r.stats.generated = c.stats.generated;
-    cs.structure_bytes = c.stats.structure_bytes;
-    cs.search_bytes = c.stats.search_bytes;
-    r.stats.levels.push_back(cs);
-    if (c.status != PlanStatus::kOk) {
-      r.status = c.status == PlanStatus::kNoPath ? PlanStatus::kCoarseNoPath : c.status;
-      r.start = start;
-      r.goal = goal;
-      r.reason =
-          "the coarse map (" + metres(coarse_m) +
-          " cells, limits relaxed by a cell) has no route: " + std::string(to_string(c.status));
-    } else {
-      route.emplace(c.path.points);
+      ++cs.windows;
+      cs.build_ms += c.stats.footprint_ms;
+      cs.search_ms += c.stats.search_ms;
+      cs.expanded += c.stats.expanded;
+      cs.structure_bytes = c.stats.structure_bytes;
+      cs.search_bytes = std::max(cs.search_bytes, c.stats.search_bytes);
+      r.stats.generated += c.stats.generated;
+      coarse_status = c.status;
+      if (c.status == PlanStatus::kOk) return Polyline(c.path.points);
+      if (c.status != PlanStatus::kNoPath) break;  // out of budget: no second try
     }
-  }
-  r.stats.voxelize_ms = cs.voxelize_ms;
-  r.stats.build_ms = cs.build_ms;
-  r.stats.search_ms = cs.search_ms;
-  r.stats.expanded = cs.expanded;
-  r.stats.leaves = cs.leaves;
-  r.stats.structure_bytes = cs.structure_bytes;
-  r.stats.search_bytes = cs.search_bytes;
-  const auto finish = [&]() -> PlanResult {
-    r.stats.total_ms = r.stats.build_ms + r.stats.search_ms;
-    r.stats.peak_rss_bytes = peak_rss_bytes();
-    return std::move(r);
+    return std::nullopt;
   };
-  if (!route) return finish();
 
   // 2. Fine windows along the corridor.
   const double corridor_m =
@@ -362,18 +354,24 @@ PlanResult plan_hierarchical(const worlds::World& world, const Vec3& start_m, co
   fs.corridor_m = corridor_m;
   std::size_t fine_structure = 0;
   std::vector<RawNode> raw_all;
-  const double total_s = route->length();
-  double at_s = 0.0;
   Vec3 from = start.used_m;
-  bool first = true;
   PlannerParams fp = params;
   fp.planner = PlannerKind::kOctree;
+  int coarse_replans = 0;
   const auto level_of = [&](const PlanningMap& m) {
     return std::int32_t(std::lround((m.grid.origin_m.z() - fine.origin_m.z()) / res));
   };
-  while (true) {
+  std::optional<Polyline> route = coarse_route(from);
+  if (!route) {
+    r.status = coarse_status == PlanStatus::kNoPath ? PlanStatus::kCoarseNoPath : coarse_status;
+    r.reason = "the coarse map (" + metres(coarse_m) +
+               " cells, with the vehicle's limits and relaxed by a cell) has no route: " +
+               std::string(to_string(coarse_status));
+  }
+  double at_s = 0.0;
+  while (route) {
     PlanResult w;
-    bool done = false, last = false;
+    bool done = false, last = false, out_of_budget = false;
     std::string failure;
     double end_s = 0.0;
     for (int attempt = 0; attempt <= kMaxWidenings && !done; ++attempt) {
@@ -381,8 +379,8 @@ PlanResult plan_hierarchical(const worlds::World& world, const Vec3& start_m, co
       const double half = 0.5 * width;
       // A failing window reaches farther too: its end may stand where the fine vehicle
       // cannot go (on top of what the coarse route climbed).
-      end_s = std::min(total_s, at_s + window_m * (1.0 + 0.5 * attempt));
-      last = end_s >= total_s;
+      end_s = std::min(route->length(), at_s + window_m * (1.0 + 0.5 * attempt));
+      last = end_s >= route->length();
       const Vec3 target = last ? goal.used_m : route->at(end_s);
       const FineWindow fw =
           build_window(ws, route->between(std::max(0.0, at_s - half), end_s), {from, target}, half);
@@ -398,8 +396,8 @@ PlanResult plan_hierarchical(const worlds::World& world, const Vec3& start_m, co
       fs.leaves += map.octree.leaf_count();
       const CellLimits cl = CellLimits::from(limits, res, fm);
       const CellLimits search_cl = detail::search_limits(params.constraints, cl);
-      // The start is the user's (its tolerance), or the last window's committed node (a
-      // valid cell: no snap); an intermediate end may move anywhere in the corridor.
+      // The start is the last window's committed node (a valid cell: no snap); an
+      // intermediate end may move anywhere in the corridor.
       const Endpoint s = detail::resolve_endpoint(pm, search_cl, from, res, "start");
       std::optional<Endpoint> g;
       if (last) {
@@ -440,6 +438,7 @@ PlanResult plan_hierarchical(const worlds::World& world, const Vec3& start_m, co
         }
         if (w.status == PlanStatus::kTimeout || w.status == PlanStatus::kExpansionLimit ||
             w.status == PlanStatus::kMemoryLimit) {
+          out_of_budget = true;
           break;  // no budget left for a wider try
         }
       }
@@ -447,8 +446,6 @@ PlanResult plan_hierarchical(const worlds::World& world, const Vec3& start_m, co
         fs.replans.push_back("window " + std::to_string(fs.windows) + ": " + failure);
         continue;
       }
-      if (first) r.start = start;
-      if (last) r.goal = goal;
       // Keep the route up to its node nearest the point three quarters along the window.
       std::size_t keep = w.raw_path.size();
       if (!last) {
@@ -489,29 +486,51 @@ PlanResult plan_hierarchical(const worlds::World& world, const Vec3& start_m, co
         raw_all.push_back({piece_raw[i].point_m, piece_raw[i].level + dz});
       }
       from = piece_raw.back().point_m;
-      at_s = last ? total_s : at_s + kCommitFraction * (end_s - at_s);
-      first = false;
+      at_s = last ? route->length() : at_s + kCommitFraction * (end_s - at_s);
     }
-    if (!done) {
-      r.status = w.status == PlanStatus::kOk || w.status == PlanStatus::kUnsoundPath
-                     ? PlanStatus::kNoPath
-                     : w.status;
-      r.reason = "fine level: " + failure;
-      break;
-    }
-    if (last) {
+    if (done && last) {
       r.status = PlanStatus::kOk;
       break;
     }
+    if (done) continue;
+    // No fine route along this stretch, however wide: the coarse map hid what stops the
+    // vehicle there. Close the stretch on the coarse map (all but where the vehicle stands)
+    // and route again from here.
+    const std::vector<Vec3> stretch = route->between(std::min(at_s + 2.0 * coarse_m, end_s), end_s);
+    if (!out_of_budget && coarse_replans < kMaxCoarseReplans) {
+      ++coarse_replans;
+      worlds::ColumnMask closed(coarse.size_cells[0], coarse.size_cells[1]);
+      open_capsules(closed, coarse, stretch, 1.5 * coarse_m);
+      open_capsules(closed, coarse, {from}, 2.5 * coarse_m, false);
+      cmap = detail::close_columns(cmap, closed, params.threads);
+      cs.build_ms += cmap.voxelize_ms + cmap.octree_ms;
+      cs.leaves = cmap.octree.leaf_count();
+      fs.replans.push_back("coarse route closed from " + where_m(stretch.front()) + " to " +
+                           where_m(stretch.back()) + "; routed again from " + where_m(from));
+      route = coarse_route(from);
+      at_s = 0.0;
+      if (route) continue;
+      failure += "; and no coarse route avoids the stretches closed";
+    }
+    r.status = w.status == PlanStatus::kOk || w.status == PlanStatus::kUnsoundPath
+                   ? PlanStatus::kNoPath
+                   : w.status;
+    r.reason = "fine level: " + failure;
+    break;
   }
-  fs.structure_bytes = fine_structure;
-  r.stats.levels.push_back(fs);
-  r.stats.voxelize_ms += fs.voxelize_ms;
-  r.stats.build_ms += fs.build_ms;
-  r.stats.search_ms += fs.search_ms;
-  r.stats.leaves += fs.leaves;
-  r.stats.structure_bytes += fine_structure;
-  r.stats.search_bytes = std::max(r.stats.search_bytes, fs.search_bytes);
+  if (cs.leaves == 0) cs.leaves = cmap.octree.leaf_count();
+  r.stats.levels.push_back(cs);
+  if (fs.windows > 0) {
+    fs.structure_bytes = fine_structure;
+    r.stats.levels.push_back(fs);
+  }
+  r.stats.voxelize_ms = cs.voxelize_ms + fs.voxelize_ms;
+  r.stats.build_ms = cs.build_ms + fs.build_ms;
+  r.stats.search_ms = cs.search_ms + fs.search_ms;
+  r.stats.expanded += cs.expanded;
+  r.stats.leaves = cs.leaves + fs.leaves;
+  r.stats.structure_bytes = cs.structure_bytes + fine_structure;
+  r.stats.search_bytes = std::max(cs.search_bytes, fs.search_bytes);
   if (r.status == PlanStatus::kOk) {
     for (const RawNode& n : raw_all) {
       r.raw_path.push_back(n.point_m);
@@ -524,7 +543,9 @@ PlanResult plan_hierarchical(const worlds::World& world, const Vec3& start_m, co
   } else {
     r.path = {};
   }
-  return finish();
+  r.stats.total_ms = r.stats.build_ms + r.stats.search_ms;
+  r.stats.peak_rss_bytes = peak_rss_bytes();
+  return r;
 }
 
 }  // namespace groundstar::planner

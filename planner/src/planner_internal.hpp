@@ -41,4 +41,8 @@ PlanningMap build_map(const worlds::World& world, const worlds::GridSpec& grid,
                       const worlds::ColumnMask* mask, const MapOptions& options,
                       std::int32_t crop_headroom_cells = -1);
 
+/// `map` with the columns `closed` marks (set in its `open` bits: the grid's size) occupied
+/// top to bottom, its octree rebuilt (`threads`). Preconditions: `closed` has map's columns.
+PlanningMap close_columns(const PlanningMap& map, const worlds::ColumnMask& closed, int threads);
+
 }  // namespace groundstar::planner::detail

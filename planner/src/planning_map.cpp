@@ -165,6 +165,42 @@ PlanningMap detail::build_map(const worlds::World& world, const worlds::GridSpec
   return m;
 }
 
+PlanningMap detail::close_columns(const PlanningMap& map, const worlds::ColumnMask& closed,
+                                  int threads) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const worlds::ColumnOccupancy& cols = map.surfaces.columns();
+  std::vector<std::uint32_t> offsets{0};
+  offsets.reserve(std::size_t(cols.nx()) * std::size_t(cols.ny()) + 1);
+  std::vector<worlds::ColumnRun> runs;
+  runs.reserve(cols.run_count());
+  for (std::int32_t y = 0; y < cols.ny(); ++y) {
+    for (std::int32_t x = 0; x < cols.nx(); ++x) {
+      if (closed.is_open(x, y)) {  // set: closed
+        runs.push_back({0, std::uint16_t(cols.nz()), 0, 9000});
+      } else {
+        const auto c = cols.column(x, y);
+        runs.insert(runs.end(), c.begin(), c.end());
+      }
+      offsets.push_back(std::uint32_t(runs.size()));
+    }
+  }
+  PlanningMap m;
+  m.grid = map.grid;
+  m.source = map.source;
+  m.surfaces =
+      SurfaceIndex(worlds::ColumnOccupancy(cols.spec(), std::move(offsets), std::move(runs)),
+                   map.surfaces.has_floor());
+  m.voxelize_ms = ms_since(t0);
+  if (map.has_octree) {
+    const auto t1 = std::chrono::steady_clock::now();
+    m.octree = uses_dense_octree(m.grid) ? Octree(worlds::to_dense(m.surfaces.columns()))
+                                         : Octree(m.surfaces.columns(), threads);
+    m.has_octree = true;
+    m.octree_ms = ms_since(t1);
+  }
+  return m;
+}
+
 std::optional<FootprintMask> make_footprint(const PlanningMap& map,
                                             const vehicles::PlannerLimits& limits, int threads) {
   // The vehicle's width as a dilated copy of the occupancy: it depends on the vehicle, the

@@ -21,9 +21,15 @@ std::string joined(const CheckReport& r) {
 std::vector<worlds::World> scenes() {
   std::vector<worlds::World> w;
   for (const auto& name : worlds::builtin_scene_names()) {
-    if (name == "terrain-1km") continue;  // the same generator, smaller, below
+    // The kilometre worlds: the same generators, smaller, below.
+    if (name == "terrain-1km" || name == "town-1km") continue;
     w.push_back(worlds::builtin_scene(name));
   }
+  worlds::TownSceneSpec town;
+  town.size_m = 200.0;
+  town.resolution_m = 0.25;
+  town.height_m = 12.0;
+  w.push_back(worlds::make_town_scene(town));
   worlds::TerrainSceneSpec t;
   t.size_m = 160.0;
   t.resolution_m = 0.5;

@@ -6,8 +6,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "groundstar/common/error.hpp"
+#include "groundstar/worlds/builtin_scenes.hpp"
 #include "test_worlds.hpp"
 
 namespace groundstar::planner {
@@ -161,7 +163,19 @@ TEST(Hierarchical, AStepOnlyTheCoarseLevelClimbsFailsAtTheFineLevelSayingWhere) 
   EXPECT_EQ(h.status, PlanStatus::kNoPath);
   EXPECT_NE(h.reason.find("fine level"), std::string::npos) << h.reason;
   ASSERT_EQ(h.stats.levels.size(), 2u);
-  EXPECT_EQ(h.stats.levels[1].replans.size(), 3u);  // as wide, twice, four times
+  // Each failing stretch: as wide, twice, four times; then closed on the coarse map and
+  // routed again, a bounded number of times, until no coarse route is left.
+  const auto& replans = h.stats.levels[1].replans;
+  const auto closed = std::count_if(replans.begin(), replans.end(), [](const std::string& s) {
+    return s.find("coarse route closed") != std::string::npos;
+  });
+  EXPECT_GE(closed, 1);
+  EXPECT_LE(closed, 8);
+  // The last closing left no coarse route, or the one it left failed again.
+  EXPECT_TRUE(replans.size() == std::size_t(4 * closed) ||
+              replans.size() == std::size_t(4 * closed + 3))
+      << replans.size() << " " << closed;
+  EXPECT_EQ(h.stats.levels[0].windows, std::size_t(2 * (closed + 1)));  // limits, relaxed
   EXPECT_DOUBLE_EQ(h.stats.levels[1].corridor_m, 4 * 1.6);
   // One level agrees there is none.
   EXPECT_EQ(single_level(w, PlannerKind::kGrid).status, PlanStatus::kNoPath);
@@ -185,6 +199,35 @@ TEST(Hierarchical, EndpointsAreCheckedLikeOneLevelsAre) {
   EXPECT_TRUE(fails_with(Vec3(3.0, 3.0, 0.5),
                          "start (3, 3, 0.5) m lies inside an obstacle and no valid cell lies "
                          "within 0.2 m"));
+}
+
+// A small town at the cell its kerbs need: both UGVs reach the far corner, ugv-large over
+// kerbs ugv-small must go round, and the checks hold in every window.
+TEST(Hierarchical, TheTownsKerbsPartTheTwoUgvsAtFiveCentimetres) {
+  worlds::TownSceneSpec spec;
+  spec.size_m = 300.0;
+  spec.height_m = 12.0;
+  const worlds::World w = worlds::make_town_scene(spec);
+  const PlannerParams p = parse_planner_params(w.planner_yaml, w.source);
+  std::vector<PlanResult> plans;
+  for (const char* name : {"ugv-small", "ugv-large"}) {
+    const auto vehicle = vehicles::builtin_vehicle(name);
+    CheckReport check;
+    plans.push_back(plan_hierarchical(w, *w.start_m, *w.goal_m, vehicle.limits, p, {}, &check));
+    const PlanResult& h = plans.back();
+    ASSERT_EQ(h.status, PlanStatus::kOk) << name << ": " << h.reason;
+    EXPECT_TRUE(check.ok()) << name << ": " << check.violations.front();
+    for (const Climb& c : h.path.climbs) {
+      EXPECT_LE(c.height_m, vehicle.limits.max_step_m + 1e-9) << name << " at " << c.at_m;
+    }
+    EXPECT_LT(h.path.length_m, 1.25 * std::sqrt(2.0) * 295.0) << name;
+  }
+  double highest_small = 0.0, highest_large = 0.0;
+  for (const Climb& c : plans[0].path.climbs) highest_small = std::max(highest_small, c.height_m);
+  for (const Climb& c : plans[1].path.climbs) highest_large = std::max(highest_large, c.height_m);
+  EXPECT_LE(highest_small, 0.05 + 1e-9);  // one cell: the 0.04 m kerbs
+  EXPECT_GT(highest_large, 0.084);        // a kerb ugv-small may not climb
+  EXPECT_NE(plans[0].path.points, plans[1].path.points);
 }
 
 TEST(Hierarchical, TheCoarseCellIsAPowerOfTwoOfTheFineOne) {

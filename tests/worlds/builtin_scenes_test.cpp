@@ -618,5 +618,69 @@ TEST(TerrainScene, SmallSpecVoxelisesWithTheDeckAboveTheRoad) {
   }
 }
 
+TEST(TownScene, IsABuiltinWithoutParameterThatUsesTheSeed) {
+  const auto names = builtin_scene_names();
+  EXPECT_NE(std::find(names.begin(), names.end(), "town-1km"), names.end());
+  EXPECT_TRUE(builtin_scene_uses_seed("town-1km"));
+  const World w = builtin_scene("town-1km");
+  EXPECT_EQ(w.name, "town-1km");
+  EXPECT_EQ(w.source, "builtin:town-1km");
+  EXPECT_EQ(w.vehicle, "ugv-small");
+  EXPECT_TRUE(w.floor);
+  EXPECT_DOUBLE_EQ(w.grid.resolution_m, 0.05);
+  EXPECT_EQ(w.grid.size_cells, (std::array<std::int32_t, 3>{20000, 20000, 640}));
+  EXPECT_TRUE(FailsWith([] { builtin_scene("town-1km:2"); },
+                        {"builtin scene 'town-1km:2'", "takes no parameter"}));
+  const World again = builtin_scene("town-1km");
+  EXPECT_EQ(again.mesh.vertices, w.mesh.vertices);
+  EXPECT_EQ(again.mesh.triangles, w.mesh.triangles);
+  const World other = builtin_scene("town-1km", {2});
+  EXPECT_NE(other.mesh.vertices, w.mesh.vertices);
+  // Start and goal on the floor of opposite corner streets.
+  ASSERT_TRUE(w.start_m && w.goal_m);
+  EXPECT_EQ(w.start_m->z(), 0.0);
+  EXPECT_LT(w.start_m->head<2>().norm(), 8.0);
+  EXPECT_LT((w.goal_m->head<2>() - Eigen::Vector2d(1000, 1000)).norm(), 8.0);
+}
+
+TEST(TownScene, HasEveryKindOfBlockKerbsUnderACoarseCellAndABridgeOverAStreet) {
+  const TownLandmarks l = town_landmarks();
+  ASSERT_EQ(l.blocks_per_side, 10);
+  ASSERT_EQ(l.blocks.size(), 100u);
+  int kinds[3] = {0, 0, 0};
+  bool climbable_small = false, only_large = false;
+  for (const TownBlock& b : l.blocks) {
+    ++kinds[b.kind];
+    EXPECT_GE(b.kerb_m, 0.04);
+    EXPECT_LE(b.kerb_m, 0.15);
+    if (b.kind == TownBlock::kBuilding) continue;
+    climbable_small = climbable_small || b.kerb_m < 0.05;  // one 0.05 m cell
+    only_large = only_large || b.kerb_m > 0.1;             // over ugv-small's, under ugv-large's
+    // A street all round it.
+    EXPECT_GE(b.min_m.x(), 0.5 * kTownStreetM - 1e-9);
+    EXPECT_LE(b.max_m.x(), 1000.0 - 0.5 * kTownStreetM + 1e-9);
+  }
+  EXPECT_GT(kinds[TownBlock::kBuilding], 20);
+  EXPECT_GT(kinds[TownBlock::kSquare], 10);
+  EXPECT_GT(kinds[TownBlock::kTerrace], 2);
+  EXPECT_TRUE(climbable_small);
+  EXPECT_TRUE(only_large);
+  // The bridge spans the street between its two squares, high above it.
+  const TownBlock& west = l.blocks[std::size_t(l.bridge_blocks[0])];
+  const TownBlock& east = l.blocks[std::size_t(l.bridge_blocks[1])];
+  EXPECT_EQ(west.kind, TownBlock::kSquare);
+  EXPECT_EQ(east.kind, TownBlock::kSquare);
+  const Vec3 lo = l.bridge_deck_center_m - 0.5 * l.bridge_deck_size_m;
+  const Vec3 hi = l.bridge_deck_center_m + 0.5 * l.bridge_deck_size_m;
+  EXPECT_LT(lo.x(), west.max_m.x());
+  EXPECT_GT(hi.x(), east.min_m.x());
+  EXPECT_GE(lo.z(), 4.0);  // the underpass's clearance over the street
+  const World w = make_town_scene();
+  EXPECT_GT(w.boxes.size(), 300u);  // buildings, slabs, walls, bollards, planters, the deck
+  TownSceneSpec bad;
+  bad.size_m = 50.0;
+  EXPECT_TRUE(FailsWith([&] { make_town_scene(bad); }, {"town scene: size_m = 50", "[200, 4000]"}));
+}
+
 }  // namespace
 }  // namespace groundstar::worlds

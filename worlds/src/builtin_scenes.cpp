@@ -695,7 +695,7 @@ double parse_param(std::string_view name, std::string_view text, const ParamRule
 }  // namespace
 
 std::vector<std::string> builtin_scene_names() {
-  return {"paper-s1", "paper-s2", "step", "ramp", "stairs", "yard", "terrain-1km"};
+  return {"paper-s1", "paper-s2", "step", "ramp", "stairs", "yard", "terrain-1km", "town-1km"};
 }
 
 bool is_builtin_scene(std::string_view name) {
@@ -706,7 +706,7 @@ bool is_builtin_scene(std::string_view name) {
 
 bool builtin_scene_uses_seed(std::string_view name) {
   const std::string_view base = name.substr(0, name.find(':'));
-  return base == "paper-s1" || base == "paper-s2" || base == "terrain-1km";
+  return base == "paper-s1" || base == "paper-s2" || base == "terrain-1km" || base == "town-1km";
 }
 
 World builtin_scene(std::string_view name, const BuiltinOptions& options) {
@@ -751,6 +751,11 @@ World builtin_scene(std::string_view name, const BuiltinOptions& options) {
     TerrainSceneSpec spec;
     spec.seed = options.seed;
     return make_terrain_scene(spec);
+  }
+  if (base == "town-1km") {
+    TownSceneSpec spec;
+    spec.seed = options.seed;
+    return make_town_scene(spec);
   }
   std::string known;
   for (const auto& n : builtin_scene_names()) known += (known.empty() ? "" : ", ") + n;

@@ -135,7 +135,9 @@ struct LevelStats {
   std::size_t search_bytes = 0;
   double corridor_m = 0.0;        // fine: the corridor's full width (the widest used)
   double corridor_area_m2 = 0.0;  // fine: the area of the columns voxelised
-  std::size_t windows = 0;        // fine: windows planned (re-plans included)
+  /// Fine: windows planned (re-plans included); coarse: routes searched (with the vehicle's
+  /// limits, relaxed ones, and again after the fine level closed a stretch).
+  std::size_t windows = 0;
   /// Fine: windows planned again wider, each with why.
   std::vector<std::string> replans;
 };

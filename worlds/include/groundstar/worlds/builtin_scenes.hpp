@@ -1,7 +1,9 @@
 #pragma once
 // Seeded, file-free scenes: the paper's two scenarios, the calibration scenes (step, ramp,
-// stairs), the default mission (yard) and a generated 1 km terrain (terrain-1km).
+// stairs), the default mission (yard), a generated 1 km terrain (terrain-1km) and a 1 km
+// town (town-1km).
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -16,7 +18,7 @@ struct BuiltinOptions {
 };
 
 /// Base names accepted by builtin_scene(): paper-s1, paper-s2, step, ramp, stairs, yard,
-/// terrain-1km.
+/// terrain-1km, town-1km.
 std::vector<std::string> builtin_scene_names();
 
 /// Whether `name` names a built-in scene: a base name, optionally followed by ':' and a
@@ -25,7 +27,7 @@ std::vector<std::string> builtin_scene_names();
 bool is_builtin_scene(std::string_view name);
 
 /// Whether builtin_scene(name) uses `options.seed` (paper-s1, paper-s2 at either scale,
-/// terrain-1km); the others are fixed. False for a name that is not a built-in.
+/// terrain-1km, town-1km); the others are fixed. False for a name that is not a built-in.
 bool builtin_scene_uses_seed(std::string_view name);
 
 /// Builds a built-in scene. `step:H` (height, m), `ramp:DEG` (angle) and `stairs:R` (rise per
@@ -163,5 +165,59 @@ TerrainHeightField make_terrain_height_field(const TerrainSceneSpec& spec = {});
 /// make_terrain_height_field(spec).height_at(x_m, y_m): builds the field on every call, so
 /// for many points build it once.
 double terrain_height(const TerrainSceneSpec& spec, double x_m, double y_m);
+
+// --- Town ---------------------------------------------------------------------------------
+
+/// Blocks of town-1km are this far apart (centre to centre), streets between them this wide.
+inline constexpr double kTownBlockPitchM = 100.0;
+inline constexpr double kTownStreetM = 16.0;
+
+/// A kilometre of town where the planning resolution matters (issue "Kilometre worlds"):
+/// streets on the floor between square blocks, each a building (a tall box), a square or a
+/// terrace. Squares and terraces stand on a kerbed slab 0.04-0.15 m high with a dropped kerb
+/// (a 6 degree ramp) in the middle of each side; a 0.5 m wall crosses each square's middle,
+/// open in the middle where bollards stand 0.6 or 1.2 m apart (ugv-small fits through both,
+/// ugv-large through the wider only), and 1-4 planters (0.4 m low walls) lie about it. A
+/// terrace is a 1.5 m platform on its slab with stairs of 0.15 m steps up its west side and a
+/// ramp of 10-25 degrees up its south side. A bridge deck 4 m over one street joins the two
+/// squares beside it (a 12 degree ramp up in each): the street is an underpass. Kerbs under a
+/// 0.2 m cell are one cell there, a step neither UGV may climb, so at 0.2 m both use the
+/// dropped kerbs; at 0.05 m ugv-large (0.16 m step) climbs every kerb and the stairs,
+/// ugv-small (0.084 m) only the 0.04 m kerbs. Start and goal in opposite corner streets.
+struct TownSceneSpec {
+  double size_m = 1000.0;      // map side in x and y, [200, 4000]; blocks: size / 100
+  double resolution_m = 0.05;  // (0.01 .. 2]
+  double height_m = 32.0;      // map height; buildings are 8 to 30 m (at most height - 2)
+  std::uint64_t seed = 1;
+};
+
+struct TownBlock {
+  enum Kind { kBuilding, kSquare, kTerrace };
+  Kind kind = kBuilding;
+  Eigen::Vector2d min_m = Eigen::Vector2d::Zero(), max_m = Eigen::Vector2d::Zero();
+  double kerb_m = 0.0;         // squares and terraces: the slab's height
+  double height_m = 0.0;       // buildings
+  double bollard_gap_m = 0.0;  // squares
+  double ramp_deg = 0.0;       // terraces
+  int planters = 0;            // squares
+};
+
+/// The town's layout, from its seed: blocks row by row (x fastest), the bridge.
+struct TownLandmarks {
+  double block_pitch_m = kTownBlockPitchM;
+  double street_width_m = kTownStreetM;
+  int blocks_per_side = 0;
+  std::vector<TownBlock> blocks;
+  Vec3 bridge_deck_center_m = Vec3::Zero();
+  Vec3 bridge_deck_size_m = Vec3::Zero();
+  std::array<int, 2> bridge_blocks{0, 0};  // the two squares it joins (west, east)
+};
+
+/// Builds the town: grid origin (0, 0, 0), a floor (the streets), vehicle ugv-small,
+/// planner setting heuristic_weight 1.1. Named `town-1km` for a 1000 m map, `town-<size>m`
+/// otherwise. The same spec gives the same mesh. Throws InputError naming a bad field.
+World make_town_scene(const TownSceneSpec& spec = {});
+/// Throws like make_town_scene().
+TownLandmarks town_landmarks(const TownSceneSpec& spec = {});
 
 }  // namespace groundstar::worlds
