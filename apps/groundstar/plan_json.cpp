@@ -61,6 +61,8 @@ nlohmann::json stats_to_json(const planner::PlanStats& s) {
                         {"corridor_m", l.corridor_m},
                         {"corridor_area_m2", l.corridor_area_m2},
                         {"windows", l.windows},
+                        {"tiles_voxelized", l.tiles_voxelized},
+                        {"tiles_reused", l.tiles_reused},
                         {"replans", l.replans}});
     }
     j["levels"] = levels;

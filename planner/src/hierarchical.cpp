@@ -34,6 +34,9 @@ constexpr double kCommitFraction = 0.75;
 // coarse route is closed there and found again, at most kMaxCoarseReplans times in a plan.
 constexpr int kMaxWidenings = 2;
 constexpr int kMaxCoarseReplans = 8;
+// The fine tiles kept for the windows that overlap them (consecutive ones do by a quarter
+// and the corridor's width).
+constexpr std::size_t kTileCacheBytes = std::size_t{32} << 20;
 
 // The coarse route, as arc length along its points (x-y; the route's height follows them).
 class Polyline {
@@ -203,6 +206,7 @@ struct FineWindow {
 
 struct WindowSpec {
   const worlds::World* world = nullptr;
+  worlds::TiledVoxelizer* voxelizer = nullptr;  // the fine grid's tiles
   const vehicles::PlannerLimits* limits = nullptr;
   MapOptions map_options;
   std::int32_t headroom_cells = 0;  // build_map's crop
@@ -221,7 +225,11 @@ FineWindow build_window(const WindowSpec& spec, const std::vector<Vec3>& arc,
   std::uint64_t opened = arc.empty() ? 0 : open_capsules(mask, g, arc, reach);
   for (const Vec3& p : points) opened += open_capsules(mask, g, {p}, reach);
   FineWindow w{
-      detail::build_map(*spec.world, g, &mask, spec.map_options, crop_z ? spec.headroom_cells : -1),
+      // Corridor windows from the cached tiles; a small map around an endpoint on its own
+      // (it is not a corridor's, and it keeps the whole height: the point may be in the air).
+      crop_z ? detail::build_map(*spec.world, *spec.voxelizer, g, &mask, spec.map_options,
+                                 spec.headroom_cells)
+             : detail::build_map(*spec.world, g, &mask, spec.map_options),
       std::nullopt, std::nullopt, opened, 0.0};
   const auto t0 = std::chrono::steady_clock::now();
   if (spec.soft) {
@@ -276,8 +284,10 @@ PlanResult plan_hierarchical(const worlds::World& world, const Vec3& start_m, co
   MapOptions mo = map_options;
   mo.octree = true;
   const CellLimits point = CellLimits::from(limits, res);
+  worlds::TiledVoxelizer voxelizer(world, mo.voxelize, kTileCacheBytes);
   WindowSpec ws;
   ws.world = &world;
+  ws.voxelizer = &voxelizer;
   ws.limits = &limits;
   ws.map_options = mo;
   ws.headroom_cells = soft ? fine.size_cells[2] : point.clearance_cells + point.max_step_cells + 2;
@@ -520,6 +530,8 @@ PlanResult plan_hierarchical(const worlds::World& world, const Vec3& start_m, co
   }
   if (cs.leaves == 0) cs.leaves = cmap.octree.leaf_count();
   r.stats.levels.push_back(cs);
+  fs.tiles_voxelized = voxelizer.tiles_voxelized();
+  fs.tiles_reused = voxelizer.tiles_reused();
   if (fs.windows > 0) {
     fs.structure_bytes = fine_structure;
     r.stats.levels.push_back(fs);

@@ -41,6 +41,16 @@ PlanningMap build_map(const worlds::World& world, const worlds::GridSpec& grid,
                       const worlds::ColumnMask* mask, const MapOptions& options,
                       std::int32_t crop_headroom_cells = -1);
 
+/// build_map() of a crop of the world's grid, from `voxelizer`'s tiles.
+PlanningMap build_map(const worlds::World& world, worlds::TiledVoxelizer& voxelizer,
+                      const worlds::GridSpec& grid, const worlds::ColumnMask* mask,
+                      const MapOptions& options, std::int32_t crop_headroom_cells = -1);
+
+/// What both build_map()s do with the columns voxelised since `t0`.
+PlanningMap finish_map(const worlds::World& world, worlds::ColumnOccupancy columns,
+                       std::chrono::steady_clock::time_point t0, const worlds::ColumnMask* mask,
+                       const MapOptions& options, std::int32_t crop_headroom_cells);
+
 /// `map` with the columns `closed` marks (set in its `open` bits: the grid's size) occupied
 /// top to bottom, its octree rebuilt (`threads`). Preconditions: `closed` has map's columns.
 PlanningMap close_columns(const PlanningMap& map, const worlds::ColumnMask& closed, int threads);

@@ -135,13 +135,28 @@ worlds::ColumnOccupancy crop_z(const worlds::ColumnOccupancy& cols, std::int32_t
 PlanningMap detail::build_map(const worlds::World& world, const worlds::GridSpec& grid,
                               const worlds::ColumnMask* mask, const MapOptions& options,
                               std::int32_t crop_headroom_cells) {
-  const auto t0 = std::chrono::steady_clock::now();
   check_plannable(world.source, grid, options.memory_limit_bytes);
+  const auto t0 = std::chrono::steady_clock::now();
+  return finish_map(world, worlds::voxelize_columns(world, grid, mask, options.voxelize), t0, mask,
+                    options, crop_headroom_cells);
+}
+
+PlanningMap detail::build_map(const worlds::World& world, worlds::TiledVoxelizer& voxelizer,
+                              const worlds::GridSpec& grid, const worlds::ColumnMask* mask,
+                              const MapOptions& options, std::int32_t crop_headroom_cells) {
+  check_plannable(world.source, grid, options.memory_limit_bytes);
+  const auto t0 = std::chrono::steady_clock::now();
+  return finish_map(world, voxelizer.voxelize(grid, mask), t0, mask, options, crop_headroom_cells);
+}
+
+PlanningMap detail::finish_map(const worlds::World& world, worlds::ColumnOccupancy columns,
+                               std::chrono::steady_clock::time_point t0,
+                               const worlds::ColumnMask* mask, const MapOptions& options,
+                               std::int32_t crop_headroom_cells) {
   PlanningMap m;
-  m.grid = grid;
+  m.grid = columns.spec();
   m.source = world.source;
-  m.surfaces =
-      SurfaceIndex(worlds::voxelize_columns(world, grid, mask, options.voxelize), world.floor);
+  m.surfaces = SurfaceIndex(std::move(columns), world.floor);
   if (crop_headroom_cells >= 0) {
     const auto [lo, hi] = surface_band(m.surfaces, mask, crop_headroom_cells);
     if (lo > 0 || hi < m.surfaces.nz()) {

@@ -202,6 +202,66 @@ TEST(VoxelizeColumns, ACroppedMaskedGridHoldsTheWholeMapsOpenColumns) {
   EXPECT_THROW(voxelize_columns(w, w.grid, &wrong), std::logic_error);
 }
 
+// Windows voxelised tile by tile, from a bounded cache, hold the whole map's columns.
+TEST(TiledVoxelizer, WindowsHoldTheWholeMapsColumnsFromABoundedCache) {
+  TerrainSceneSpec small_terrain;
+  small_terrain.size_m = 120.0;
+  small_terrain.resolution_m = 0.25;
+  small_terrain.height_m = 60.0;
+  small_terrain.vertices_per_side = 48;
+  const World w = make_terrain_scene(small_terrain);  // 480 x 480 columns: 8 x 8 tiles
+  const ColumnOccupancy whole = voxelize_columns(w);
+  for (const std::size_t cache : {std::size_t{1} << 30, std::size_t{1}}) {
+    TiledVoxelizer tiles(w, {}, cache);
+    std::uint64_t reused_before = 0;
+    for (int i = 0; i < 4; ++i) {
+      // Overlapping windows along a diagonal, each a band of open columns.
+      GridSpec want = w.grid;
+      want.origin_m += w.grid.resolution_m * Vec3(70 * i + 5, 60 * i + 3, 0.0);
+      want.size_cells[0] = 150;
+      want.size_cells[1] = 170;
+      const GridSpec& g = want;  // across tiles, cutting some
+      ColumnMask mask(g.size_cells[0], g.size_cells[1]);
+      for (std::int32_t y = 0; y < mask.ny; ++y) {
+        for (std::int32_t x = 0; x < mask.nx; ++x) {
+          if (std::abs(x - y) < 40) mask.set_open(x, y);
+        }
+      }
+      const ColumnOccupancy part = tiles.voxelize(g, &mask);
+      const auto dx = std::int32_t(std::lround(g.origin_m.x() / w.grid.resolution_m));
+      const auto dy = std::int32_t(std::lround(g.origin_m.y() / w.grid.resolution_m));
+      for (std::int32_t y = 0; y < mask.ny; ++y) {
+        for (std::int32_t x = 0; x < mask.nx; ++x) {
+          const auto got = part.column(x, y);
+          if (mask.is_open(x, y)) {
+            const auto expect = whole.column(x + dx, y + dy);
+            ASSERT_TRUE(std::equal(got.begin(), got.end(), expect.begin(), expect.end()))
+                << "window " << i << " column " << x << ", " << y;
+          } else {
+            ASSERT_EQ(got.size(), 1u);
+            EXPECT_EQ(got[0].z_end, part.nz());
+          }
+        }
+      }
+      if (i > 0 && cache > 1) {
+        EXPECT_GT(tiles.tiles_reused(), reused_before) << i;
+      }
+      reused_before = tiles.tiles_reused();
+      EXPECT_LE(tiles.cache_bytes(), cache);
+    }
+    if (cache == 1) {
+      EXPECT_EQ(tiles.tiles_reused(), 0u);  // every tile evicted at once
+    }
+  }
+  TiledVoxelizer tiles(w);
+  GridSpec off = w.grid;
+  off.origin_m.x() += w.grid.resolution_m * 0.5;  // not on a cell
+  off.size_cells = {10, 10, w.grid.size_cells[2]};
+  EXPECT_THROW(tiles.voxelize(off, nullptr), std::logic_error);
+  off.origin_m.x() = w.grid.origin_m.x() + w.grid.resolution_m * 475;  // beyond the grid
+  EXPECT_THROW(tiles.voxelize(off, nullptr), std::logic_error);
+}
+
 // Surface cells are exactly the cells the separating-axis test says a triangle overlaps
 // (cells touched only on their boundary excepted), however they are found: random gentle,
 // steep and tiny triangles against a brute-force test of every cell.

@@ -4,9 +4,13 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <list>
+#include <memory>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 
 #include "groundstar/common/error.hpp"
 #include "groundstar/common/parallel.hpp"
@@ -397,6 +401,26 @@ void sort_by_column(std::vector<Interval>& cells, std::size_t columns) {
   cells.swap(sorted);
 }
 
+// The world's triangles in grid units of `g`, with the columns they reach (clipped).
+std::vector<GridTriangle> grid_triangles(const World& world, const GridSpec& g) {
+  const int nx = g.size_cells[0], ny = g.size_cells[1], nz = g.size_cells[2];
+  std::vector<GridTriangle> tris(world.mesh.triangles.size());
+  for (std::size_t i = 0; i < tris.size(); ++i) {
+    const auto& tri = world.mesh.triangles[i];
+    GridTriangle& t = tris[i];
+    t.a = to_grid(g, world.mesh.vertices[tri[0]]);
+    t.b = to_grid(g, world.mesh.vertices[tri[1]]);
+    t.c = to_grid(g, world.mesh.vertices[tri[2]]);
+    const Vec3 lo = t.a.cwiseMin(t.b).cwiseMin(t.c), hi = t.a.cwiseMax(t.b).cwiseMax(t.c);
+    t.x0 = std::max(0, cell_floor(lo.x(), nx));
+    t.x1 = std::min(nx - 1, cell_floor(hi.x(), nx));
+    t.y0 = std::max(0, cell_floor(lo.y(), ny));
+    t.y1 = std::min(ny - 1, cell_floor(hi.y(), ny));
+    if (!(cell_floor(hi.z(), nz) >= 0 && cell_floor(lo.z(), nz) < nz)) t.x0 = nx;  // off the grid
+  }
+  return tris;
+}
+
 // A closed column: occupied bottom to top, with a wall's steep top, so nothing stands in it.
 ColumnRun closed_run(int nz) { return {0, std::uint16_t(nz), 0, 9000}; }
 
@@ -426,7 +450,7 @@ void close_columns(TileRuns& t, const ColumnMask& mask, const Window& win, int n
 
 TileRuns voxelize_tile(const World& world, const GridSpec& spec,
                        const std::vector<GridTriangle>& tris,
-                       const std::vector<std::uint32_t>& candidates, const Window& win,
+                       std::span<const std::uint32_t> candidates, const Window& win,
                        const ColumnMask* mask) {
   const int w = win.x1 - win.x0;
   const std::size_t tile_columns = std::size_t(w) * std::size_t(win.y1 - win.y0);
@@ -562,20 +586,7 @@ ColumnOccupancy voxelize_columns(const World& world, const GridSpec& g, const Co
   const std::uint64_t offset_bytes = (columns + 1) * sizeof(std::uint32_t);
   if (offset_bytes > options.max_sparse_bytes) throw too_large(double(offset_bytes));
 
-  std::vector<GridTriangle> tris(world.mesh.triangles.size());
-  for (std::size_t i = 0; i < tris.size(); ++i) {
-    const auto& tri = world.mesh.triangles[i];
-    GridTriangle& t = tris[i];
-    t.a = to_grid(g, world.mesh.vertices[tri[0]]);
-    t.b = to_grid(g, world.mesh.vertices[tri[1]]);
-    t.c = to_grid(g, world.mesh.vertices[tri[2]]);
-    const Vec3 lo = t.a.cwiseMin(t.b).cwiseMin(t.c), hi = t.a.cwiseMax(t.b).cwiseMax(t.c);
-    t.x0 = std::max(0, cell_floor(lo.x(), nx));
-    t.x1 = std::min(nx - 1, cell_floor(hi.x(), nx));
-    t.y0 = std::max(0, cell_floor(lo.y(), ny));
-    t.y1 = std::min(ny - 1, cell_floor(hi.y(), ny));
-    if (!(cell_floor(hi.z(), nz) >= 0 && cell_floor(lo.z(), nz) < nz)) t.x0 = nx;  // off the grid
-  }
+  const std::vector<GridTriangle> tris = grid_triangles(world, g);
   // Triangles per band of kTile rows, in index order (so by part).
   const int bands = (ny + kTile - 1) / kTile, tiles_x = (nx + kTile - 1) / kTile;
   std::vector<std::vector<std::uint32_t>> band_tris(static_cast<std::size_t>(bands));
@@ -646,6 +657,207 @@ ColumnOccupancy voxelize_columns(const World& world, const GridSpec& g, const Co
     r = {};
   }
   return ColumnOccupancy(g, std::move(offsets), std::move(runs));
+}
+
+// --- Tiled, cached voxelisation -------------------------------------------------------------
+
+static_assert(TiledVoxelizer::kTileColumns == kTile);
+
+struct TiledVoxelizer::Impl {
+  // A voxelised tile: its runs, and where each column's start (tile-local row-major).
+  struct Tile {
+    Window win;
+    std::vector<std::uint32_t> start;  // columns + 1
+    std::vector<ColumnRun> runs;
+    std::size_t bytes() const {
+      return start.size() * sizeof(std::uint32_t) + runs.size() * sizeof(ColumnRun) + 64;
+    }
+  };
+  using TilePtr = std::shared_ptr<const Tile>;
+
+  const World& world;
+  VoxelizeOptions options;
+  std::size_t max_bytes;
+  std::vector<GridTriangle> tris;
+  std::int32_t tiles_x = 0, tiles_y = 0;
+  // Triangles per tile, in index order: tile t's are bins[bin_start[t] .. bin_start[t + 1]).
+  std::vector<std::uint32_t> bin_start, bins;
+  // The cache, least recently used at the front of `order`.
+  std::list<std::uint64_t> order;
+  std::unordered_map<std::uint64_t, std::pair<TilePtr, std::list<std::uint64_t>::iterator>> cache;
+  std::size_t bytes = 0;
+  std::uint64_t voxelized = 0, reused = 0;
+
+  Impl(const World& w, const VoxelizeOptions& o, std::size_t max)
+      : world(w), options(o), max_bytes(max) {
+    const GridSpec& g = world.grid;
+    check_grid(world.source, g);
+    if (g.size_cells[2] > 65535) {
+      throw InputError(world.source + ": map of " + std::to_string(g.size_cells[2]) +
+                       " cells high is taller than 65535 cells; use a coarser resolution");
+    }
+    tris = grid_triangles(world, g);
+    tiles_x = (g.size_cells[0] + kTile - 1) / kTile;
+    tiles_y = (g.size_cells[1] + kTile - 1) / kTile;
+    bin_start.assign(std::size_t(tiles_x) * std::size_t(tiles_y) + 1, 0);
+    const auto for_tiles = [&](const GridTriangle& t, auto&& f) {
+      if (t.x0 > t.x1 || t.y0 > t.y1) return;
+      for (int ty = t.y0 / kTile; ty <= t.y1 / kTile; ++ty) {
+        for (int tx = t.x0 / kTile; tx <= t.x1 / kTile; ++tx) {
+          f(std::size_t(ty) * std::size_t(tiles_x) + std::size_t(tx));
+        }
+      }
+    };
+    for (const GridTriangle& t : tris) for_tiles(t, [&](std::size_t k) { ++bin_start[k + 1]; });
+    for (std::size_t k = 1; k < bin_start.size(); ++k) bin_start[k] += bin_start[k - 1];
+    bins.resize(bin_start.back());
+    std::vector<std::uint32_t> at(bin_start.begin(), bin_start.end() - 1);
+    for (std::size_t i = 0; i < tris.size(); ++i) {
+      for_tiles(tris[i], [&](std::size_t k) { bins[at[k]++] = std::uint32_t(i); });
+    }
+  }
+
+  Window tile_window(std::size_t k) const {
+    const int tx = int(k % std::size_t(tiles_x)), ty = int(k / std::size_t(tiles_x));
+    const auto& n = world.grid.size_cells;
+    return {tx * kTile, ty * kTile, std::min(n[0], (tx + 1) * kTile),
+            std::min(n[1], (ty + 1) * kTile)};
+  }
+
+  TilePtr build(std::size_t k) const {
+    auto tile = std::make_shared<Tile>();
+    tile->win = tile_window(k);
+    const std::span<const std::uint32_t> candidates(bins.data() + bin_start[k],
+                                                    bin_start[k + 1] - bin_start[k]);
+    TileRuns runs = voxelize_tile(world, world.grid, tris, candidates, tile->win, nullptr);
+    tile->start.assign(runs.counts.size() + 1, 0);
+    for (std::size_t c = 0; c < runs.counts.size(); ++c) {
+      tile->start[c + 1] = tile->start[c] + runs.counts[c];
+    }
+    tile->runs = std::move(runs.runs);
+    return tile;
+  }
+
+  void touch(std::uint64_t k) {
+    auto& entry = cache.at(k);
+    order.splice(order.end(), order, entry.second);
+  }
+
+  void insert(std::uint64_t k, TilePtr tile) {
+    bytes += tile->bytes();
+    order.push_back(k);
+    cache.emplace(k, std::make_pair(std::move(tile), std::prev(order.end())));
+  }
+
+  // Evicts least recently used tiles down to the bound (the ones in use are shared).
+  void trim() {
+    while (bytes > max_bytes && !order.empty()) {
+      const auto it = cache.find(order.front());
+      bytes -= it->second.first->bytes();
+      cache.erase(it);
+      order.pop_front();
+    }
+  }
+};
+
+TiledVoxelizer::TiledVoxelizer(const World& world, const VoxelizeOptions& options,
+                               std::size_t max_cache_bytes)
+    : impl_(std::make_unique<Impl>(world, options, max_cache_bytes)) {}
+TiledVoxelizer::~TiledVoxelizer() = default;
+
+std::uint64_t TiledVoxelizer::tiles_voxelized() const { return impl_->voxelized; }
+std::uint64_t TiledVoxelizer::tiles_reused() const { return impl_->reused; }
+std::size_t TiledVoxelizer::cache_bytes() const { return impl_->bytes; }
+
+ColumnOccupancy TiledVoxelizer::voxelize(const GridSpec& window, const ColumnMask* mask) {
+  Impl& m = *impl_;
+  const GridSpec& g = m.world.grid;
+  const std::int32_t nx = window.size_cells[0], ny = window.size_cells[1];
+  const std::int32_t nz = g.size_cells[2];
+  std::int32_t o[2] = {0, 0};
+  bool ok = window.resolution_m == g.resolution_m && window.size_cells[2] == nz &&
+            window.origin_m.z() == g.origin_m.z() && nx >= 1 && ny >= 1;
+  for (int a = 0; a < 2 && ok; ++a) {
+    const double at = (window.origin_m[a] - g.origin_m[a]) / g.resolution_m;
+    o[a] = std::int32_t(std::lround(at));
+    ok = std::abs(at - o[a]) < 1e-6 && o[a] >= 0 &&
+         o[a] + window.size_cells[std::size_t(a)] <= g.size_cells[std::size_t(a)];
+  }
+  if (!ok) throw std::logic_error("TiledVoxelizer: the window is not a crop of the world's grid");
+  if (mask && (mask->nx != nx || mask->ny != ny ||
+               mask->open.size() != std::size_t(nx) * std::size_t(ny))) {
+    throw std::logic_error("TiledVoxelizer: the column mask is not the window's size");
+  }
+  const int tx0 = o[0] / kTile, ty0 = o[1] / kTile;
+  const int tx1 = (o[0] + nx - 1) / kTile, ty1 = (o[1] + ny - 1) / kTile;
+  const int wtx = tx1 - tx0 + 1;
+  // The window's tiles: from the cache, voxelised (in parallel) or, with no open column, none.
+  std::vector<Impl::TilePtr> tiles(std::size_t(wtx) * std::size_t(ty1 - ty0 + 1));
+  std::vector<std::size_t> missing;  // indices into `tiles`
+  for (int ty = ty0; ty <= ty1; ++ty) {
+    for (int tx = tx0; tx <= tx1; ++tx) {
+      const std::size_t slot = std::size_t(ty - ty0) * std::size_t(wtx) + std::size_t(tx - tx0);
+      const std::uint64_t k = std::uint64_t(ty) * std::uint64_t(m.tiles_x) + std::uint64_t(tx);
+      if (mask) {
+        const Window w = m.tile_window(k);
+        bool any_open = false;
+        for (int y = std::max(w.y0, o[1]); y < std::min(w.y1, o[1] + ny) && !any_open; ++y) {
+          for (int x = std::max(w.x0, o[0]); x < std::min(w.x1, o[0] + nx) && !any_open; ++x) {
+            any_open = mask->is_open(x - o[0], y - o[1]);
+          }
+        }
+        if (!any_open) continue;
+      }
+      if (const auto it = m.cache.find(k); it != m.cache.end()) {
+        tiles[slot] = it->second.first;
+        m.touch(k);
+        ++m.reused;
+      } else {
+        missing.push_back(slot);
+      }
+    }
+  }
+  parallel_for(missing.size(), resolve_threads(m.options.threads), [&](std::size_t i) {
+    const std::size_t slot = missing[i];
+    const int tx = tx0 + int(slot % std::size_t(wtx)), ty = ty0 + int(slot / std::size_t(wtx));
+    tiles[slot] = m.build(std::size_t(ty) * std::size_t(m.tiles_x) + std::size_t(tx));
+  });
+  for (const std::size_t slot : missing) {
+    const int tx = tx0 + int(slot % std::size_t(wtx)), ty = ty0 + int(slot / std::size_t(wtx));
+    m.insert(std::uint64_t(ty) * std::uint64_t(m.tiles_x) + std::uint64_t(tx), tiles[slot]);
+    ++m.voxelized;
+  }
+  // Row by row across the tiles; closed columns (and tiles) a closed run each.
+  std::vector<std::uint32_t> offsets{0};
+  offsets.reserve(std::size_t(nx) * std::size_t(ny) + 1);
+  std::vector<ColumnRun> runs;
+  const ColumnRun closed = closed_run(nz);
+  for (std::int32_t y = 0; y < ny; ++y) {
+    const int gy = o[1] + y;
+    for (std::int32_t x = 0; x < nx; ++x) {
+      const int gx = o[0] + x;
+      const std::size_t slot =
+          std::size_t(gy / kTile - ty0) * std::size_t(wtx) + std::size_t(gx / kTile - tx0);
+      const Impl::Tile* t = tiles[slot].get();
+      if (!t || (mask && !mask->is_open(x, y))) {
+        runs.push_back(closed);
+      } else {
+        const std::size_t c = std::size_t(gy - t->win.y0) * std::size_t(t->win.x1 - t->win.x0) +
+                              std::size_t(gx - t->win.x0);
+        runs.insert(runs.end(), t->runs.begin() + std::ptrdiff_t(t->start[c]),
+                    t->runs.begin() + std::ptrdiff_t(t->start[c + 1]));
+      }
+      if (runs.size() > std::numeric_limits<std::uint32_t>::max() - 1u) {
+        throw InputError(m.world.source + ": a window of " + std::to_string(nx) + " x " +
+                         std::to_string(ny) + " columns has more than 2^32 runs");
+      }
+      offsets.push_back(std::uint32_t(runs.size()));
+    }
+  }
+  tiles.clear();
+  m.trim();
+  GridSpec spec = window;
+  return ColumnOccupancy(spec, std::move(offsets), std::move(runs));
 }
 
 ColumnOccupancy to_columns(const VoxelizedWorld& voxels) {

@@ -138,6 +138,9 @@ struct LevelStats {
   /// Fine: windows planned (re-plans included); coarse: routes searched (with the vehicle's
   /// limits, relaxed ones, and again after the fine level closed a stretch).
   std::size_t windows = 0;
+  /// Fine: 64 x 64-column tiles voxelised, and taken again from the cache by a later window.
+  std::uint64_t tiles_voxelized = 0;
+  std::uint64_t tiles_reused = 0;
   /// Fine: windows planned again wider, each with why.
   std::vector<std::string> replans;
 };

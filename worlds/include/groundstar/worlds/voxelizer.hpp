@@ -2,6 +2,7 @@
 // Triangle meshes -> occupancy. Conservative surface cells plus solid filling.
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "groundstar/worlds/columns.hpp"
@@ -77,6 +78,38 @@ struct ColumnMask {
 /// have the grid's columns, else std::logic_error; tiles of closed columns cost nothing.
 ColumnOccupancy voxelize_columns(const World& world, const GridSpec& grid, const ColumnMask* mask,
                                  const VoxelizeOptions& options = {});
+
+/// Voxelises windows of one world's grid when they are needed, tile by tile (tiles of
+/// kTileColumns x kTileColumns columns on world.grid): the triangles are binned into tiles
+/// once, and the tiles voxelised are kept, up to a bounded size, for the windows that
+/// overlap them. A window's columns are those voxelize_columns() gives for the whole grid
+/// at the same place, whatever the threads or the order windows come in. Memory grows with
+/// the triangles, one counter per tile and the cache: never with the volume. Not
+/// thread-safe (one planner at a time); `world` must outlive it.
+class TiledVoxelizer {
+ public:
+  static constexpr std::int32_t kTileColumns = 64;
+
+  /// Throws InputError for a grid voxelize_columns() refuses.
+  TiledVoxelizer(const World& world, const VoxelizeOptions& options = {},
+                 std::size_t max_cache_bytes = std::size_t{256} << 20);
+  ~TiledVoxelizer();
+  TiledVoxelizer(const TiledVoxelizer&) = delete;
+  TiledVoxelizer& operator=(const TiledVoxelizer&) = delete;
+
+  /// The columns of `window`, with those `mask` closes (may be null) occupied top to bottom.
+  /// Preconditions, else std::logic_error: `window` is a crop of world.grid (its resolution
+  /// and its z, an x-y origin on a cell of it, inside it); `mask` has its columns.
+  ColumnOccupancy voxelize(const GridSpec& window, const ColumnMask* mask);
+
+  std::uint64_t tiles_voxelized() const;  // so far: tiles voxelised, tiles taken from the cache
+  std::uint64_t tiles_reused() const;
+  std::size_t cache_bytes() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 /// Column runs of a dense voxelisation (the reference for voxelize_columns()).
 ColumnOccupancy to_columns(const VoxelizedWorld& voxels);
