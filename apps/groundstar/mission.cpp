@@ -157,8 +157,24 @@ planner::PlanResult plan_mission(const Mission& mission, Progress* progress,
                                       mission.vehicle.limits, params,
                                       map_options(mission, progress), check);
   }
-  const auto map = planner::PlanningMap::build(mission.world, map_options(mission, progress));
-  return planner::plan(map, mission.start_m, mission.goal_m, mission.vehicle.limits, params);
+  planner::PlanResult r = [&] {
+    const auto map = planner::PlanningMap::build(mission.world, map_options(mission, progress));
+    return planner::plan(map, mission.start_m, mission.goal_m, mission.vehicle.limits, params);
+  }();  // the map is released before a rescue builds its own
+  return rescue_unsound(mission, std::move(r), progress, check);
+}
+
+planner::PlanResult rescue_unsound(const Mission& mission, planner::PlanResult result,
+                                   Progress* progress, planner::CheckReport* check) {
+  if (result.status != planner::PlanStatus::kUnsoundPath ||
+      mission.params.planner != planner::PlannerKind::kOctree) {
+    return result;
+  }
+  Mission h = mission;
+  h.params.planner = planner::PlannerKind::kHierarchical;
+  planner::PlanResult r = plan_mission(h, progress, check);
+  r.fell_back_to_hierarchical = true;
+  return r;
 }
 
 Mission load_mission(const MissionArgs& args, Progress* progress) {

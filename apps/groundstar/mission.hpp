@@ -47,11 +47,16 @@ struct Mission {
   std::string planner_note;
 };
 
-/// Plans the mission with its planner (hierarchical plans voxelise their own maps); `map`
-/// is the single-level map (null: built here) and `check` (may be null) gets the
-/// hierarchical planner's self-checks. `progress` may be null.
+/// Plans the mission with its planner (hierarchical plans voxelise their own maps); `check`
+/// (may be null) gets the hierarchical planner's self-checks. `progress` may be null.
 planner::PlanResult plan_mission(const Mission& mission, Progress* progress,
                                  planner::CheckReport* check = nullptr);
+
+/// An octree plan whose route could not be made drivable on a map too large for the grid
+/// fallback (unsound_path) is planned again coarse-to-fine, whose fine windows have it;
+/// any other result is returned as it is.
+planner::PlanResult rescue_unsound(const Mission& mission, planner::PlanResult result,
+                                   Progress* progress, planner::CheckReport* check = nullptr);
 
 /// Accepts a seed: a whole number from 0 to 10^19 (no wrap-around of larger ones).
 CLI::Validator seed_validator();

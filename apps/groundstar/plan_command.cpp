@@ -94,6 +94,11 @@ void print_summary(const Mission& m, const planner::PlanResult& r) {
     std::printf(
         "note     the octree route could not be made drivable; the grid planner answered\n");
   }
+  if (r.fell_back_to_hierarchical) {
+    std::printf(
+        "note     the octree route could not be made drivable and the map is too large for the "
+        "grid planner; the hierarchical planner answered\n");
+  }
   if (r.fell_back_to_hard) {
     std::printf(
         "note     the floating route could not be made drivable; the hard-limit route (the same "
@@ -161,6 +166,12 @@ Runner add_plan_command(CLI::App& app) {
       result = planner::plan(map, mission.start_m, mission.goal_m, mission.vehicle.limits,
                              mission.params);
       if (args->check) reports = map_checks(mission, map, result);
+    }
+    if (result.status == planner::PlanStatus::kUnsoundPath) {
+      planner::CheckReport windows;
+      result =
+          rescue_unsound(mission, std::move(result), &progress, args->check ? &windows : nullptr);
+      if (result.fell_back_to_hierarchical) reports = {{"windows", std::move(windows)}};
     }
     progress.end();
     print_summary(mission, result);

@@ -132,6 +132,7 @@ nlohmann::json plan_to_json(const Mission& m, const planner::PlanResult& r) {
   j["limit_violations"] = r.path.limit_violations;
   j["fell_back_to_grid"] = r.fell_back_to_grid;
   j["fell_back_to_hard"] = r.fell_back_to_hard;
+  j["fell_back_to_hierarchical"] = r.fell_back_to_hierarchical;
   if (!r.reason.empty()) j["reason"] = r.reason;
   j["stats"] = stats_to_json(r.stats);
   return j;

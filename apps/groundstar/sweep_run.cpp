@@ -259,8 +259,11 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
       const double footprint_ms = footprint_reused ? 0.0 : 1e3 * seconds_since(tf);
       const planner::PlanResult r =
           hierarchical ? plan_mission(mission, nullptr)
-                       : planner::plan(body ? *body : *shared_map, mission.start_m, mission.goal_m,
-                                       limits, mission.params, footprint.get());
+                       : rescue_unsound(
+                             mission,
+                             planner::plan(body ? *body : *shared_map, mission.start_m,
+                                           mission.goal_m, limits, mission.params, footprint.get()),
+                             nullptr);
       const bool ok = r.status == planner::PlanStatus::kOk;
       Json heights = Json::array(), drop_heights = Json::array();
       for (const auto& climb : r.path.climbs) heights.push_back(climb.height_m);
@@ -285,6 +288,7 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
           {"planner", std::string(planner::to_string(r.planner))},
           {"fell_back_to_grid", r.fell_back_to_grid},
           {"fell_back_to_hard", r.fell_back_to_hard},
+          {"fell_back_to_hierarchical", r.fell_back_to_hierarchical},
           {"hard_check_expanded", r.stats.hard_check_expanded},
           {"path_length_m", ok ? Json(r.path.length_m) : Json()},
           {"raw_length_m", ok ? Json(r.raw_length_m) : Json()},

@@ -296,7 +296,9 @@ PlanResult plan_hierarchical(const worlds::World& world, const Vec3& start_m, co
   // The start and the goal checked at the fine level first, as one level checks them (the
   // coarse one snaps farther): a small map around each.
   const auto fine_endpoint = [&](const Vec3& p, const char* name) {
-    const double reach = std::min(params.snap_tolerance_m, 64.0 * res) + 2.0 * res;
+    // The closed columns around it are walls to the footprint: they must lie beyond it.
+    const double reach =
+        std::min(params.snap_tolerance_m, 64.0 * res) + limits.footprint_radius_m + 2.0 * res;
     const FineWindow w = build_window(ws, {}, {p}, reach, false);  // p may be in the air
     const CellLimits cl = CellLimits::from(limits, res, w.mask());
     return detail::resolve_endpoint(w.planned(), detail::search_limits(params.constraints, cl), p,
@@ -326,8 +328,9 @@ PlanResult plan_hierarchical(const worlds::World& world, const Vec3& start_m, co
   cs.build_ms = cmap.octree_ms;
   PlannerParams cp = params;
   cp.planner = PlannerKind::kOctree;
-  cp.snap_tolerance_m = std::max(params.snap_tolerance_m, 2.0 * coarse_m);
+  cp.snap_tolerance_m = std::max(params.snap_tolerance_m, 3.0 * coarse_m);
   PlanStatus coarse_status = PlanStatus::kOk;
+  std::string coarse_error;  // why the coarse map has no cell for an endpoint
   // The vehicle's own limits first; relaxed ones when they leave no route.
   const auto coarse_route = [&](const Vec3& from) -> std::optional<Polyline> {
     for (const bool relaxed : {false, true}) {
@@ -335,9 +338,10 @@ PlanResult plan_hierarchical(const worlds::World& world, const Vec3& start_m, co
       try {
         c = plan(cmap, from, goal.used_m, coarse_limits(limits, coarse_m, relaxed), cp);
       } catch (const InputError& e) {
-        std::ostringstream os;
-        os << e.what() << " (on the coarse map, " << coarse_m << " m cells)";
-        throw InputError(os.str());
+        // The fine level accepted both endpoints: a coarse cell hides where they stand.
+        coarse_error = e.what();
+        coarse_status = PlanStatus::kNoPath;
+        continue;
       }
       ++cs.windows;
       cs.build_ms += c.stats.footprint_ms;
@@ -376,7 +380,7 @@ PlanResult plan_hierarchical(const worlds::World& world, const Vec3& start_m, co
     r.status = coarse_status == PlanStatus::kNoPath ? PlanStatus::kCoarseNoPath : coarse_status;
     r.reason = "the coarse map (" + metres(coarse_m) +
                " cells, with the vehicle's limits and relaxed by a cell) has no route: " +
-               std::string(to_string(coarse_status));
+               (coarse_error.empty() ? std::string(to_string(coarse_status)) : coarse_error);
   }
   double at_s = 0.0;
   while (route) {

@@ -111,6 +111,21 @@ TEST_F(Cli, HierarchicalPlanListsItsLevels) {
   EXPECT_NE(negative.out.find("--corridor-m = -2: must be > 0"), std::string::npos) << negative.out;
 }
 
+// town-1km at 0.2 m: one level fits, but its octree route keeps an edge no fine detour near
+// it repairs and the grid cannot hold the map (4e9 cells); coarse-to-fine answers instead.
+TEST_F(Cli, AnUnsoundOctreeRouteIsPlannedAgainCoarseToFine) {
+  const fs::path json = dir_ / "plan.json";
+  const Output r = run("plan town-1km --resolution 0.2 -q --json " + json.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("the hierarchical planner answered"), std::string::npos) << r.out;
+  std::ifstream in(json);
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_EQ(j["planner"], "hierarchical");
+  EXPECT_TRUE(j["fell_back_to_hierarchical"].get<bool>());
+  EXPECT_EQ(j["limit_violations"], 0);
+}
+
 TEST_F(Cli, PlanReportsPeakMemoryAndTheThreadCountNeverChangesIt) {
   const fs::path a = dir_ / "a.json", b = dir_ / "b.json";
   const Output r1 = run("plan yard --vehicle ugv-small --threads 1 -q --json " + a.string());

@@ -196,6 +196,9 @@ struct PlanResult {
   /// Soft+hard: the floating route could not be made drivable, so the hard limits' route
   /// (the same ground) answered; the stats add both searches.
   bool fell_back_to_hard = false;
+  /// The octree's route on one level could not be made drivable and the map was too large
+  /// for the grid planner, so the hierarchical planner answered (plan_mission in the CLI).
+  bool fell_back_to_hierarchical = false;
   /// Why the plan failed, when more can be said than the status (hierarchical: which level
   /// and where); empty otherwise.
   std::string reason;
