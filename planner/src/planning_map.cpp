@@ -180,6 +180,29 @@ PlanningMap detail::finish_map(const worlds::World& world, worlds::ColumnOccupan
   return m;
 }
 
+namespace {
+
+// A map like `like` (its grid, source and floor, an octree if it has one) of other columns,
+// built since t0.
+PlanningMap with_columns(const PlanningMap& like, worlds::ColumnOccupancy columns,
+                         std::chrono::steady_clock::time_point t0, int threads) {
+  PlanningMap m;
+  m.grid = like.grid;
+  m.source = like.source;
+  m.surfaces = SurfaceIndex(std::move(columns), like.surfaces.has_floor());
+  m.voxelize_ms = ms_since(t0);
+  if (like.has_octree) {
+    const auto t1 = std::chrono::steady_clock::now();
+    m.octree = uses_dense_octree(m.grid) ? Octree(worlds::to_dense(m.surfaces.columns()))
+                                         : Octree(m.surfaces.columns(), threads);
+    m.has_octree = true;
+    m.octree_ms = ms_since(t1);
+  }
+  return m;
+}
+
+}  // namespace
+
 PlanningMap detail::close_columns(const PlanningMap& map, const worlds::ColumnMask& closed,
                                   int threads) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -199,21 +222,8 @@ PlanningMap detail::close_columns(const PlanningMap& map, const worlds::ColumnMa
       offsets.push_back(std::uint32_t(runs.size()));
     }
   }
-  PlanningMap m;
-  m.grid = map.grid;
-  m.source = map.source;
-  m.surfaces =
-      SurfaceIndex(worlds::ColumnOccupancy(cols.spec(), std::move(offsets), std::move(runs)),
-                   map.surfaces.has_floor());
-  m.voxelize_ms = ms_since(t0);
-  if (map.has_octree) {
-    const auto t1 = std::chrono::steady_clock::now();
-    m.octree = uses_dense_octree(m.grid) ? Octree(worlds::to_dense(m.surfaces.columns()))
-                                         : Octree(m.surfaces.columns(), threads);
-    m.has_octree = true;
-    m.octree_ms = ms_since(t1);
-  }
-  return m;
+  return with_columns(
+      map, worlds::ColumnOccupancy(cols.spec(), std::move(offsets), std::move(runs)), t0, threads);
 }
 
 std::optional<FootprintMask> make_footprint(const PlanningMap& map,
@@ -266,21 +276,9 @@ std::optional<PlanningMap> body_space(const PlanningMap& map, const vehicles::Pl
       offsets[std::size_t(y) * std::size_t(nx) + std::size_t(x) + 1] = std::uint32_t(runs.size());
     }
   }
-  PlanningMap b;
-  b.grid = map.grid;
-  b.source = map.source;
-  b.surfaces =
-      SurfaceIndex(worlds::ColumnOccupancy(cols.spec(), std::move(offsets), std::move(runs)),
-                   map.surfaces.has_floor());
-  b.voxelize_ms = ms_since(t0);
+  PlanningMap b = with_columns(
+      map, worlds::ColumnOccupancy(cols.spec(), std::move(offsets), std::move(runs)), t0, threads);
   b.body_radius_cells = *radius_cells;
-  if (map.has_octree) {
-    const auto t1 = std::chrono::steady_clock::now();
-    b.octree = uses_dense_octree(b.grid) ? Octree(worlds::to_dense(b.surfaces.columns()))
-                                         : Octree(b.surfaces.columns(), threads);
-    b.has_octree = true;
-    b.octree_ms = ms_since(t1);
-  }
   return b;
 }
 

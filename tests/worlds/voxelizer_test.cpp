@@ -30,6 +30,16 @@ std::uint64_t count_in(const VoxelGrid& g, CellIndex lo, CellIndex hi) {
   return n;
 }
 
+// A 120 m terrain of 48 x 48 vertices at `resolution_m`: every kind of triangle, small.
+TerrainSceneSpec small_terrain_spec(double resolution_m) {
+  TerrainSceneSpec s;
+  s.size_m = 120.0;
+  s.resolution_m = resolution_m;
+  s.height_m = 60.0;
+  s.vertices_per_side = 48;
+  return s;
+}
+
 TEST(TriangleBoxOverlap, SeparatesAndTouches) {
   const Vec3 c(0, 0, 0), h(0.5, 0.5, 0.5);
   // A triangle through the box centre overlaps.
@@ -133,11 +143,7 @@ TEST(Voxelize, RefusesGridsTooLargeForMemory) {
 // top slopes, on every built-in scene and whatever the thread count; tiles cut through boxes,
 // ramps and the terrain's triangles.
 TEST(VoxelizeColumns, EqualsTheDenseReference) {
-  TerrainSceneSpec small_terrain;
-  small_terrain.size_m = 120.0;
-  small_terrain.resolution_m = 0.5;
-  small_terrain.height_m = 60.0;
-  small_terrain.vertices_per_side = 48;
+  const TerrainSceneSpec small_terrain = small_terrain_spec(0.5);
   std::vector<World> worlds{make_terrain_scene(small_terrain)};
   for (const char* name : {"paper-s1", "paper-s2", "yard", "ramp", "stairs", "step"}) {
     worlds.push_back(builtin_scene(name));
@@ -157,11 +163,7 @@ TEST(VoxelizeColumns, EqualsTheDenseReference) {
 // A crop of the grid with a mask: its open columns are the whole map's at the same place,
 // its closed ones occupied top to bottom (the corridor windows of the hierarchical planner).
 TEST(VoxelizeColumns, ACroppedMaskedGridHoldsTheWholeMapsOpenColumns) {
-  TerrainSceneSpec small_terrain;
-  small_terrain.size_m = 120.0;
-  small_terrain.resolution_m = 0.5;
-  small_terrain.height_m = 60.0;
-  small_terrain.vertices_per_side = 48;
+  const TerrainSceneSpec small_terrain = small_terrain_spec(0.5);
   for (const World& w : {make_terrain_scene(small_terrain), builtin_scene("yard")}) {
     const ColumnOccupancy whole = voxelize_columns(w);
     GridSpec crop = w.grid;
@@ -204,11 +206,7 @@ TEST(VoxelizeColumns, ACroppedMaskedGridHoldsTheWholeMapsOpenColumns) {
 
 // Windows voxelised tile by tile, from a bounded cache, hold the whole map's columns.
 TEST(TiledVoxelizer, WindowsHoldTheWholeMapsColumnsFromABoundedCache) {
-  TerrainSceneSpec small_terrain;
-  small_terrain.size_m = 120.0;
-  small_terrain.resolution_m = 0.25;
-  small_terrain.height_m = 60.0;
-  small_terrain.vertices_per_side = 48;
+  const TerrainSceneSpec small_terrain = small_terrain_spec(0.25);
   const World w = make_terrain_scene(small_terrain);  // 480 x 480 columns: 8 x 8 tiles
   const ColumnOccupancy whole = voxelize_columns(w);
   for (const std::size_t cache : {std::size_t{1} << 30, std::size_t{1}}) {
