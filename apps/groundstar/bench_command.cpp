@@ -269,7 +269,7 @@ Runner add_bench_command(CLI::App& app) {
                 "bench scale: kilometre worlds at fine cells, one level against coarse-to-fine "
                 "(--scenes, --resolutions, --vehicle)");
   cmd->add_option("--scenes", scale->scenes,
-                  "bench scale --levels: comma-separated scenes (default terrain-1km)");
+                  "bench scale --levels: comma-separated scenes (default terrain-1km,town-1km)");
   cmd->add_option("--resolutions", scale->resolutions,
                   "bench scale --levels: comma-separated cell sizes in metres (default "
                   "0.2,0.1,0.05)");

@@ -20,7 +20,7 @@ struct ScaleBenchArgs {
   /// --levels: instead of the sizes, these scenes at these cell sizes (metres), one level
   /// against coarse-to-fine, for this vehicle.
   bool levels = false;
-  std::string scenes = "terrain-1km";
+  std::string scenes = "terrain-1km,town-1km";
   std::string resolutions = "0.2,0.1,0.05";
   std::string vehicle = "ugv-small";
 };
