@@ -104,30 +104,41 @@ std::pair<std::int32_t, std::int32_t> surface_band(const SurfaceIndex& s,
   return {std::max(0, lo - 1), std::min(s.nz(), hi + 1 + std::max(0, headroom_cells))};
 }
 
-// The runs within [lo, hi), moved down by lo.
-worlds::ColumnOccupancy crop_z(const worlds::ColumnOccupancy& cols, std::int32_t lo,
-                               std::int32_t hi) {
-  worlds::GridSpec g = cols.spec();
-  g.origin_m.z() += lo * g.resolution_m;
-  g.size_cells[2] = hi - lo;
+// Column runs on `spec` (the grid of `cols`, or its crop in z) made column by column:
+// f(x, y, runs of `cols` there, out) appends the new column's runs to `out`, sorted and
+// disjoint.
+template <class F>
+worlds::ColumnOccupancy rewrite_columns(const worlds::ColumnOccupancy& cols,
+                                        const worlds::GridSpec& spec, F&& f) {
   std::vector<std::uint32_t> offsets{0};
   offsets.reserve(std::size_t(cols.nx()) * std::size_t(cols.ny()) + 1);
   std::vector<worlds::ColumnRun> runs;
   runs.reserve(cols.run_count());
   for (std::int32_t y = 0; y < cols.ny(); ++y) {
     for (std::int32_t x = 0; x < cols.nx(); ++x) {
-      for (worlds::ColumnRun r : cols.column(x, y)) {
-        const std::int32_t b = std::max<std::int32_t>(r.z_begin, lo);
-        const std::int32_t e = std::min<std::int32_t>(r.z_end, hi);
-        if (b >= e) continue;
-        r.z_begin = std::uint16_t(b - lo);
-        r.z_end = std::uint16_t(e - lo);
-        runs.push_back(r);
-      }
+      f(x, y, cols.column(x, y), runs);
       offsets.push_back(std::uint32_t(runs.size()));
     }
   }
-  return worlds::ColumnOccupancy(g, std::move(offsets), std::move(runs));
+  return worlds::ColumnOccupancy(spec, std::move(offsets), std::move(runs));
+}
+
+// The runs within [lo, hi), moved down by lo.
+worlds::ColumnOccupancy crop_z(const worlds::ColumnOccupancy& cols, std::int32_t lo,
+                               std::int32_t hi) {
+  worlds::GridSpec g = cols.spec();
+  g.origin_m.z() += lo * g.resolution_m;
+  g.size_cells[2] = hi - lo;
+  return rewrite_columns(cols, g, [&](std::int32_t, std::int32_t, auto column, auto& out) {
+    for (worlds::ColumnRun r : column) {
+      const std::int32_t b = std::max<std::int32_t>(r.z_begin, lo);
+      const std::int32_t e = std::min<std::int32_t>(r.z_end, hi);
+      if (b >= e) continue;
+      r.z_begin = std::uint16_t(b - lo);
+      r.z_end = std::uint16_t(e - lo);
+      out.push_back(r);
+    }
+  });
 }
 
 }  // namespace
@@ -207,23 +218,16 @@ PlanningMap detail::close_columns(const PlanningMap& map, const worlds::ColumnMa
                                   int threads) {
   const auto t0 = std::chrono::steady_clock::now();
   const worlds::ColumnOccupancy& cols = map.surfaces.columns();
-  std::vector<std::uint32_t> offsets{0};
-  offsets.reserve(std::size_t(cols.nx()) * std::size_t(cols.ny()) + 1);
-  std::vector<worlds::ColumnRun> runs;
-  runs.reserve(cols.run_count());
-  for (std::int32_t y = 0; y < cols.ny(); ++y) {
-    for (std::int32_t x = 0; x < cols.nx(); ++x) {
-      if (closed.is_open(x, y)) {  // set: closed
-        runs.push_back({0, std::uint16_t(cols.nz()), 0, 9000});
-      } else {
-        const auto c = cols.column(x, y);
-        runs.insert(runs.end(), c.begin(), c.end());
-      }
-      offsets.push_back(std::uint32_t(runs.size()));
-    }
-  }
-  return with_columns(
-      map, worlds::ColumnOccupancy(cols.spec(), std::move(offsets), std::move(runs)), t0, threads);
+  const worlds::ColumnRun full{0, std::uint16_t(cols.nz()), 0, 9000};
+  auto closed_cols = rewrite_columns(cols, cols.spec(),
+                                     [&](std::int32_t x, std::int32_t y, auto column, auto& out) {
+                                       if (closed.is_open(x, y)) {  // set: closed
+                                         out.push_back(full);
+                                       } else {
+                                         out.insert(out.end(), column.begin(), column.end());
+                                       }
+                                     });
+  return with_columns(map, std::move(closed_cols), t0, threads);
 }
 
 std::optional<FootprintMask> make_footprint(const PlanningMap& map,
@@ -245,39 +249,32 @@ std::optional<PlanningMap> body_space(const PlanningMap& map, const vehicles::Pl
   // of a vehicle centred there would touch something in.
   const FootprintMask grown(map.surfaces, FootprintMask::kEveryFace, *radius_cells, threads);
   const worlds::ColumnOccupancy& cols = map.surfaces.columns();
-  const std::int32_t nx = cols.nx(), ny = cols.ny();
-  std::vector<std::uint32_t> offsets(std::size_t(nx) * std::size_t(ny) + 1, 0);
-  std::vector<worlds::ColumnRun> runs;
-  runs.reserve(cols.run_count());
   std::vector<worlds::ColumnRun> column;
-  for (std::int32_t y = 0; y < ny; ++y) {
-    for (std::int32_t x = 0; x < nx; ++x) {
-      column.assign(cols.column(x, y).begin(), cols.column(x, y).end());
-      // A grown margin is a flat, steep-sided top: no slope to drive onto it by.
-      for (const FootprintMask::Run& w : grown.column(x, y)) {
-        column.push_back({w.z_begin, w.z_end, 0, 9000});
-      }
-      std::sort(column.begin(), column.end(),
-                [](const auto& a, const auto& b) { return a.z_begin < b.z_begin; });
-      // Merge overlapping or touching runs; the top keeps the slopes of the run it is from.
-      std::size_t first = runs.size();
-      for (const worlds::ColumnRun& r : column) {
-        if (runs.size() > first && r.z_begin <= runs.back().z_end) {
-          worlds::ColumnRun& last = runs.back();
-          if (r.z_end > last.z_end || (r.z_end == last.z_end && r.top_steepest_cdeg < 9000)) {
-            last.top_slope_cdeg = r.top_slope_cdeg;
-            last.top_steepest_cdeg = r.top_steepest_cdeg;
-          }
-          last.z_end = std::max(last.z_end, r.z_end);
-        } else {
-          runs.push_back(r);
+  auto grown_cols = rewrite_columns(
+      cols, cols.spec(), [&](std::int32_t x, std::int32_t y, auto original, auto& runs) {
+        column.assign(original.begin(), original.end());
+        // A grown margin is a flat, steep-sided top: no slope to drive onto it by.
+        for (const FootprintMask::Run& w : grown.column(x, y)) {
+          column.push_back({w.z_begin, w.z_end, 0, 9000});
         }
-      }
-      offsets[std::size_t(y) * std::size_t(nx) + std::size_t(x) + 1] = std::uint32_t(runs.size());
-    }
-  }
-  PlanningMap b = with_columns(
-      map, worlds::ColumnOccupancy(cols.spec(), std::move(offsets), std::move(runs)), t0, threads);
+        std::sort(column.begin(), column.end(),
+                  [](const auto& a, const auto& b) { return a.z_begin < b.z_begin; });
+        // Merge overlapping or touching runs; the top keeps the slopes of the run it is from.
+        const std::size_t first = runs.size();
+        for (const worlds::ColumnRun& r : column) {
+          if (runs.size() > first && r.z_begin <= runs.back().z_end) {
+            worlds::ColumnRun& last = runs.back();
+            if (r.z_end > last.z_end || (r.z_end == last.z_end && r.top_steepest_cdeg < 9000)) {
+              last.top_slope_cdeg = r.top_slope_cdeg;
+              last.top_steepest_cdeg = r.top_steepest_cdeg;
+            }
+            last.z_end = std::max(last.z_end, r.z_end);
+          } else {
+            runs.push_back(r);
+          }
+        }
+      });
+  PlanningMap b = with_columns(map, std::move(grown_cols), t0, threads);
   b.body_radius_cells = *radius_cells;
   return b;
 }
