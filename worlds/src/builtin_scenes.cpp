@@ -6,6 +6,7 @@
 #include <climits>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -694,72 +695,128 @@ double parse_param(std::string_view name, std::string_view text, const ParamRule
 
 }  // namespace
 
-std::vector<std::string> builtin_scene_names() {
-  return {"paper-s1", "paper-s2", "step", "ramp", "stairs", "yard", "terrain-1km", "town-1km"};
+namespace {
+
+// How a built-in is asked for: its full name (for messages), its parameter (the text after
+// ':', when there is one) and the options.
+struct BuiltinRequest {
+  std::string_view name;
+  std::optional<std::string_view> param;
+  const BuiltinOptions& options;
+};
+
+// A built-in without a parameter refuses one.
+void takes_no_parameter(const BuiltinRequest& r, std::string_view base) {
+  if (r.param) {
+    throw InputError("builtin scene '" + std::string(r.name) + "': '" + std::string(base) +
+                     "' takes no parameter");
+  }
 }
 
-bool is_builtin_scene(std::string_view name) {
-  const std::string_view base = name.substr(0, name.find(':'));
-  const auto names = builtin_scene_names();
-  return std::find(names.begin(), names.end(), base) != names.end();
+// The paper's layouts at their own scale, or scaled for a UGV (`:small`, `:large`).
+World paper_scene(const BuiltinRequest& r, std::string_view base) {
+  PaperScale scale;
+  if (r.param) {
+    if (*r.param != "small" && *r.param != "large") {
+      throw InputError("builtin scene '" + std::string(r.name) + "': parameter '" +
+                       std::string(*r.param) + "' is not a scale; '" + std::string(base) +
+                       "' takes none, 'small' or 'large' (" + std::string(base) + ":small)");
+    }
+    scale = *r.param == "small" ? kPaperSmall : kPaperLarge;
+  }
+  return base == "paper-s1" ? paper_s1(r.options.seed, scale) : paper_s2(r.options.seed, scale);
 }
+
+// Every built-in scene, once: its name, whether the seed shapes it, how it is built.
+struct Builtin {
+  std::string_view name;
+  bool uses_seed;
+  World (*build)(const BuiltinRequest&);
+};
+
+constexpr Builtin kBuiltins[] = {
+    {"paper-s1", true, [](const BuiltinRequest& r) { return paper_scene(r, "paper-s1"); }},
+    {"paper-s2", true, [](const BuiltinRequest& r) { return paper_scene(r, "paper-s2"); }},
+    {"step", false,
+     [](const BuiltinRequest& r) {
+       StepSceneSpec spec;
+       if (r.param) {
+         spec.height_m = parse_param(r.name, *r.param, {"height", "m", kMaxStepHeightM, true});
+       }
+       return make_step_scene(spec);
+     }},
+    {"ramp", false,
+     [](const BuiltinRequest& r) {
+       RampSceneSpec spec;
+       if (r.param) {
+         spec.angle_deg =
+             parse_param(r.name, *r.param, {"angle", "degrees", kMaxRampAngleDeg, false});
+       }
+       return make_ramp_scene(spec);
+     }},
+    {"stairs", false,
+     [](const BuiltinRequest& r) {
+       StairsSceneSpec spec;
+       if (r.param)
+         spec.rise_m = parse_param(r.name, *r.param, {"rise", "m", kMaxStairRiseM, true});
+       return make_stairs_scene(spec);
+     }},
+    {"yard", false,  // a fixed layout: the seed is not used
+     [](const BuiltinRequest& r) {
+       takes_no_parameter(r, "yard");
+       return make_yard_scene();
+     }},
+    {"terrain-1km", true,
+     [](const BuiltinRequest& r) {
+       takes_no_parameter(r, "terrain-1km");
+       TerrainSceneSpec spec;
+       spec.seed = r.options.seed;
+       return make_terrain_scene(spec);
+     }},
+    {"town-1km", true,
+     [](const BuiltinRequest& r) {
+       takes_no_parameter(r, "town-1km");
+       TownSceneSpec spec;
+       spec.seed = r.options.seed;
+       return make_town_scene(spec);
+     }},
+};
+
+const Builtin* find_builtin(std::string_view name) {
+  const std::string_view base = name.substr(0, name.find(':'));
+  for (const Builtin& b : kBuiltins) {
+    if (b.name == base) return &b;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+std::vector<std::string> builtin_scene_names() {
+  std::vector<std::string> names;
+  for (const Builtin& b : kBuiltins) names.emplace_back(b.name);
+  return names;
+}
+
+bool is_builtin_scene(std::string_view name) { return find_builtin(name) != nullptr; }
 
 bool builtin_scene_uses_seed(std::string_view name) {
-  const std::string_view base = name.substr(0, name.find(':'));
-  return base == "paper-s1" || base == "paper-s2" || base == "terrain-1km" || base == "town-1km";
+  const Builtin* b = find_builtin(name);
+  return b && b->uses_seed;
 }
 
 World builtin_scene(std::string_view name, const BuiltinOptions& options) {
+  const Builtin* b = find_builtin(name);
+  if (!b) {
+    std::string known;
+    for (const auto& n : builtin_scene_names()) known += (known.empty() ? "" : ", ") + n;
+    throw InputError("unknown built-in scene '" + std::string(name) + "' (known: " + known + ")");
+  }
   const std::size_t colon = name.find(':');
-  const std::string_view base = name.substr(0, colon);
-  const bool has_param = colon != std::string_view::npos;
-  const std::string_view param = has_param ? name.substr(colon + 1) : std::string_view{};
-  if (base == "step") {
-    StepSceneSpec spec;
-    if (has_param) spec.height_m = parse_param(name, param, {"height", "m", kMaxStepHeightM, true});
-    return make_step_scene(spec);
-  }
-  if (base == "ramp") {
-    RampSceneSpec spec;
-    if (has_param) {
-      spec.angle_deg = parse_param(name, param, {"angle", "degrees", kMaxRampAngleDeg, false});
-    }
-    return make_ramp_scene(spec);
-  }
-  if (base == "stairs") {
-    StairsSceneSpec spec;
-    if (has_param) spec.rise_m = parse_param(name, param, {"rise", "m", kMaxStairRiseM, true});
-    return make_stairs_scene(spec);
-  }
-  if ((base == "paper-s1" || base == "paper-s2") && has_param) {
-    if (param != "small" && param != "large") {
-      throw InputError("builtin scene '" + std::string(name) + "': parameter '" +
-                       std::string(param) + "' is not a scale; '" + std::string(base) +
-                       "' takes none, 'small' or 'large' (" + std::string(base) + ":small)");
-    }
-    const PaperScale& scale = param == "small" ? kPaperSmall : kPaperLarge;
-    return base == "paper-s1" ? paper_s1(options.seed, scale) : paper_s2(options.seed, scale);
-  }
-  if (is_builtin_scene(base) && has_param) {
-    throw InputError("builtin scene '" + std::string(name) + "': '" + std::string(base) +
-                     "' takes no parameter");
-  }
-  if (base == "paper-s1") return paper_s1(options.seed, PaperScale{});
-  if (base == "paper-s2") return paper_s2(options.seed, PaperScale{});
-  if (base == "yard") return make_yard_scene();  // a fixed layout: the seed is not used
-  if (base == "terrain-1km") {
-    TerrainSceneSpec spec;
-    spec.seed = options.seed;
-    return make_terrain_scene(spec);
-  }
-  if (base == "town-1km") {
-    TownSceneSpec spec;
-    spec.seed = options.seed;
-    return make_town_scene(spec);
-  }
-  std::string known;
-  for (const auto& n : builtin_scene_names()) known += (known.empty() ? "" : ", ") + n;
-  throw InputError("unknown built-in scene '" + std::string(name) + "' (known: " + known + ")");
+  const BuiltinRequest request{
+      name, colon == std::string_view::npos ? std::nullopt : std::optional(name.substr(colon + 1)),
+      options};
+  return b->build(request);
 }
 
 }  // namespace groundstar::worlds
