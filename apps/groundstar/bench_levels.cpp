@@ -34,10 +34,7 @@ constexpr std::uint64_t kSingleLevelLimit = planner::MapOptions{}.memory_limit_b
 
 std::vector<double> parse_resolutions(const std::string& text) {
   std::vector<double> out;
-  std::size_t pos = 0;
-  for (;;) {
-    const std::size_t end = std::min(text.find(',', pos), text.size());
-    const std::string token = text.substr(pos, end - pos);
+  for (const std::string& token : split_commas(text)) {
     double v = 0.0;
     try {
       std::size_t used = 0;
@@ -51,20 +48,6 @@ std::vector<double> parse_resolutions(const std::string& text) {
                        "' is not a cell size in metres in [0.01, 10]");
     }
     out.push_back(v);
-    if (end == text.size()) break;
-    pos = end + 1;
-  }
-  return out;
-}
-
-std::vector<std::string> split(const std::string& text) {
-  std::vector<std::string> out;
-  std::size_t pos = 0;
-  for (;;) {
-    const std::size_t end = std::min(text.find(',', pos), text.size());
-    out.push_back(text.substr(pos, end - pos));
-    if (end == text.size()) break;
-    pos = end + 1;
   }
   return out;
 }
@@ -157,7 +140,7 @@ json in_child(const std::function<json()>& f) {
 
 int run_levels_bench(const ScaleBenchArgs& args) {
   const std::vector<double> resolutions = parse_resolutions(args.resolutions);
-  const std::vector<std::string> scenes = split(args.scenes);
+  const std::vector<std::string> scenes = split_commas(args.scenes);
   const vehicles::VehicleSpec vehicle = vehicles::resolve_vehicle(args.vehicle);
   std::printf(
       "groundstar bench scale --levels: %s at %s m, vehicle %s, one level (octree, where a map "

@@ -213,6 +213,17 @@ nlohmann::json row_to_json(const ScaleRow& r, const ScaleBenchArgs& args) {
 
 }  // namespace
 
+std::vector<std::string> split_commas(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t pos = 0;
+  for (;;) {
+    const std::size_t end = std::min(text.find(',', pos), text.size());
+    out.push_back(text.substr(pos, end - pos));
+    if (end == text.size()) return out;
+    pos = end + 1;
+  }
+}
+
 std::vector<int> parse_scale_sizes(const std::string& text) {
   std::vector<int> sizes;
   const auto bad = [&](const std::string& token, const std::string& why) {
@@ -220,10 +231,7 @@ std::vector<int> parse_scale_sizes(const std::string& text) {
   };
   const std::string range = " is not a power of two in " + std::to_string(kScaleMinSize) + ".." +
                             std::to_string(kScaleMaxSize);
-  std::size_t pos = 0;
-  for (;;) {
-    const std::size_t end = std::min(text.find(',', pos), text.size());
-    const std::string token = text.substr(pos, end - pos);
+  for (const std::string& token : split_commas(text)) {
     if (token.empty() || token.size() > 5 ||
         token.find_first_not_of("0123456789") != std::string::npos) {
       throw bad("'" + token + "'", range);
@@ -231,8 +239,6 @@ std::vector<int> parse_scale_sizes(const std::string& text) {
     const int n = std::stoi(token);
     if (n < kScaleMinSize || n > kScaleMaxSize || (n & (n - 1)) != 0) throw bad(token, range);
     sizes.push_back(n);
-    if (end == text.size()) break;
-    pos = end + 1;
   }
   std::sort(sizes.begin(), sizes.end());
   sizes.erase(std::unique(sizes.begin(), sizes.end()), sizes.end());

@@ -25,6 +25,9 @@ struct ScaleBenchArgs {
   std::string vehicle = "ugv-small";
 };
 
+/// "a,b,c" -> {"a", "b", "c"} (an empty text: one empty item), for the comma-separated flags.
+std::vector<std::string> split_commas(const std::string& text);
+
 /// Sizes accepted by --sizes.
 inline constexpr int kScaleMinSize = 16, kScaleMaxSize = 8192;
 

@@ -45,7 +45,6 @@ class Polyline {
     for (std::size_t i = 1; i < p_.size(); ++i) s_[i] = s_[i - 1] + xy(p_[i] - p_[i - 1]);
   }
   double length() const { return s_.back(); }
-  const std::vector<Vec3>& points() const { return p_; }
 
   Vec3 at(double s) const {
     s = std::clamp(s, 0.0, length());

@@ -273,6 +273,14 @@ void check_grid(const std::string& source, const GridSpec& g) {
   }
 }
 
+// A column mask must have its grid's columns (a caller's bug otherwise).
+void check_mask(const ColumnMask* mask, const GridSpec& g, const char* who) {
+  if (mask && (mask->nx != g.size_cells[0] || mask->ny != g.size_cells[1] ||
+               mask->open.size() != std::size_t(mask->nx) * std::size_t(mask->ny))) {
+    throw std::logic_error(std::string(who) + ": the column mask is not the grid's size");
+  }
+}
+
 std::string gib(double bytes) {
   std::ostringstream os;
   os.precision(3);
@@ -566,10 +574,7 @@ ColumnOccupancy voxelize_columns(const World& world, const VoxelizeOptions& opti
 ColumnOccupancy voxelize_columns(const World& world, const GridSpec& g, const ColumnMask* mask,
                                  const VoxelizeOptions& options) {
   check_grid(world.source, g);
-  if (mask && (mask->nx != g.size_cells[0] || mask->ny != g.size_cells[1] ||
-               mask->open.size() != std::size_t(mask->nx) * std::size_t(mask->ny))) {
-    throw std::logic_error("voxelize_columns: the column mask is not the grid's size");
-  }
+  check_mask(mask, g, "voxelize_columns");
   const int nx = g.size_cells[0], ny = g.size_cells[1], nz = g.size_cells[2];
   const std::uint64_t columns = std::uint64_t(nx) * std::uint64_t(ny);
   const auto too_large = [&](double bytes) {
@@ -784,10 +789,7 @@ ColumnOccupancy TiledVoxelizer::voxelize(const GridSpec& window, const ColumnMas
          o[a] + window.size_cells[std::size_t(a)] <= g.size_cells[std::size_t(a)];
   }
   if (!ok) throw std::logic_error("TiledVoxelizer: the window is not a crop of the world's grid");
-  if (mask && (mask->nx != nx || mask->ny != ny ||
-               mask->open.size() != std::size_t(nx) * std::size_t(ny))) {
-    throw std::logic_error("TiledVoxelizer: the column mask is not the window's size");
-  }
+  check_mask(mask, window, "TiledVoxelizer");
   const int tx0 = o[0] / kTile, ty0 = o[1] / kTile;
   const int tx1 = (o[0] + nx - 1) / kTile, ty1 = (o[1] + ny - 1) / kTile;
   const int wtx = tx1 - tx0 + 1;
