@@ -10,6 +10,7 @@ add_library(groundstar_planner
   src/hierarchical.cpp
   src/check.cpp
   src/body.cpp
+  src/heading.cpp
 )
 add_library(groundstar::planner ALIAS groundstar_planner)
 target_include_directories(groundstar_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

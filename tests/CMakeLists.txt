@@ -28,6 +28,7 @@ gs_add_test(planner_tests
           planner/drape_test.cpp planner/planner_test.cpp planner/mission_scenes_test.cpp
           planner/scale_test.cpp planner/check_test.cpp planner/footprint_test.cpp
           planner/body_test.cpp
+          planner/heading_test.cpp
           planner/constraints_test.cpp planner/hierarchical_test.cpp
   LIBS groundstar::planner groundstar::worlds)
 gs_add_test(cli_tests SOURCES apps/cli_test.cpp apps/calibrate_cli_test.cpp apps/sim_command_test.cpp

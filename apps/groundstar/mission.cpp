@@ -65,6 +65,9 @@ void add_mission_options(CLI::App& cmd, MissionArgs& args) {
                  "Weighted A*: w >= 1, cost at most w times the optimum (default 1)");
   cmd.add_option("--penalty", args.penalty, "priority | accumulated");
   cmd.add_option("--neighbors", args.neighbors, "paper | complete (octree only)");
+  cmd.add_option("--heading", args.heading,
+                 "on | off: plan again with headings where the vehicle's turning outline does "
+                 "not fit (default on)");
   cmd.add_option("--start", args.start, "Start X,Y,Z in metres");
   cmd.add_option("--goal", args.goal, "Goal X,Y,Z in metres");
   cmd.add_option("--resolution", args.resolution_m, "Cell size in metres (re-fits the grid)");
@@ -229,6 +232,12 @@ Mission load_mission(const MissionArgs& args, Progress* progress) {
         planner::check_heuristic_weight(*args.heuristic_weight, "--heuristic-weight");
   }
   if (args.penalty) m.params.penalty = planner::parse_penalty(*args.penalty, "--penalty");
+  if (args.heading) {
+    if (*args.heading != "on" && *args.heading != "off") {
+      throw InputError("--heading = '" + *args.heading + "': expected on or off");
+    }
+    m.params.heading.enabled = *args.heading == "on";
+  }
   if (args.neighbors) m.params.neighbors = planner::parse_neighbors(*args.neighbors, "--neighbors");
   m.params.threads = args.threads;
   // One limit for the map and the search's state (each checked on its own).

@@ -20,6 +20,7 @@ struct MissionArgs {
   std::string scene;
   std::string vehicle;  // empty: the scene's, else paper-robot
   std::optional<std::string> planner, constraints, heuristic, penalty, neighbors, up;
+  std::optional<std::string> heading;  // "on" | "off": the heading-aware stage
   std::optional<double> alpha, resolution_m, heuristic_weight;
   std::optional<double> coarse_resolution_m, corridor_m, window_m;  // hierarchical planner
   std::optional<std::string> start, goal;                           // "X,Y,Z"

@@ -117,8 +117,13 @@ void print_summary(const Mission& m, const planner::PlanResult& r) {
     }
     std::printf("\n");
     for (const auto& c : r.path.climbs) {
-      std::printf("climb    at %.1f m: %.2f m up at (%.2f, %.2f)%s\n", c.at_m, c.height_m,
-                  c.from.x(), c.from.y(), c.exceeds_limit ? ", exceeds the step limit" : "");
+      std::printf("climb    at %.1f m: %.2f m up at (%.2f, %.2f)%s", c.at_m, c.height_m, c.from.x(),
+                  c.from.y(), c.exceeds_limit ? ", exceeds the step limit" : "");
+      if (r.heading) {
+        std::printf("; come at %.0f deg off square, straight for %.2f m",
+                    c.approach_rad * 180 / M_PI, c.lead_in_m);
+      }
+      std::printf("\n");
     }
     for (const auto& d : r.path.drops) {
       std::printf("drop     at %.1f m: %.2f m down at (%.2f, %.2f), beyond the step limit\n",
@@ -138,6 +143,15 @@ void print_summary(const Mission& m, const planner::PlanResult& r) {
       }
       std::printf("\n");
     }
+  }
+  if (r.heading) {
+    const planner::HeadingReport& h = *r.heading;
+    std::printf(
+        "heading  %zu stretches the turning body meets, %zu planned again (%zu corridors "
+        "widened, %llu states); %zu passages refused and searched around; %zu turns in "
+        "place; %zu of %zu askew climbs given a lead-in; margin %.2f m; %.2f ms\n",
+        h.stretches, h.replanned, h.widened, static_cast<unsigned long long>(h.expanded), h.rounds,
+        h.pivots, h.lead_ins, h.lead_ins_tried, h.margin_m, h.ms);
   }
   const auto& s = r.stats;
   std::printf(

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 #include "groundstar/common/error.hpp"
@@ -118,6 +119,10 @@ nlohmann::json plan_to_json(const Mission& m, const planner::PlanResult& r) {
                       {"to", point(c.to)},
                       {"height_m", c.height_m},
                       {"exceeds_limit", c.exceeds_limit}});
+    if (r.heading) {
+      climbs.back()["approach_deg"] = c.approach_rad * 180.0 / std::numbers::pi;
+      climbs.back()["lead_in_m"] = c.lead_in_m;
+    }
   }
   j["climbs"] = climbs;
   j["climbs_over_limit"] = r.path.climbs_over_limit();
@@ -135,7 +140,37 @@ nlohmann::json plan_to_json(const Mission& m, const planner::PlanResult& r) {
   j["fell_back_to_hierarchical"] = r.fell_back_to_hierarchical;
   if (!r.reason.empty()) j["reason"] = r.reason;
   if (r.body) j["body"] = body_to_json(*r.body, planner::BodyShape::of(m.vehicle.limits));
+  if (r.heading) {
+    j["heading"] = heading_to_json(*r.heading);
+    if (r.status == planner::PlanStatus::kOk) {
+      j["headings_rad"] = r.path.headings_rad;
+      nlohmann::json pivots = nlohmann::json::array();
+      for (const auto& p : r.path.pivots) {
+        pivots.push_back({{"at_m", p.at_m},
+                          {"at", point(p.at)},
+                          {"from_rad", p.from_rad},
+                          {"to_rad", p.to_rad}});
+      }
+      j["pivots"] = pivots;
+    }
+  }
   j["stats"] = stats_to_json(r.stats);
+  return j;
+}
+
+nlohmann::json heading_to_json(const planner::HeadingReport& h) {
+  nlohmann::json j = {{"stretches", h.stretches},
+                      {"replanned", h.replanned},
+                      {"widened", h.widened},
+                      {"rounds", h.rounds},
+                      {"pivots", h.pivots},
+                      {"lead_ins_tried", h.lead_ins_tried},
+                      {"lead_ins", h.lead_ins},
+                      {"margin_m", h.margin_m},
+                      {"expanded", h.expanded},
+                      {"ms", h.ms},
+                      {"too_narrow", h.too_narrow_at.has_value()}};
+  if (h.too_narrow_at) j["too_narrow_at"] = point(*h.too_narrow_at);
   return j;
 }
 
@@ -270,6 +305,25 @@ PlanFile read_plan_json(const std::string& file) {
   };
   events("climbs", false, [&](double at, double h) { plan.path.climbs.push_back({at, h}); });
   events("drops", true, [&](double at, double h) { plan.path.drops.push_back({at, h}); });
+  // Turns in place (heading-aware plans): {at_m, to_rad} on the path, in order.
+  if (j.contains("pivots")) {
+    if (!j["pivots"].is_array()) throw InputError(file + ": pivots: expected a list");
+    double last = 0.0;
+    for (std::size_t i = 0; i < j["pivots"].size(); ++i) {
+      const std::string w = file + ": pivots[" + std::to_string(i) + "]";
+      const json& e = j["pivots"][i];
+      if (!e.is_object()) throw InputError(w + " = " + e.dump() + ": expected an object");
+      const double at = read_number(e, "at_m", w), to = read_number(e, "to_rad", w);
+      if (at < last || at > length + 1e-6) {
+        std::ostringstream os;
+        os << w << ".at_m = " << at << ": outside the path after the pivot before (" << last
+           << " to " << length << " m)";
+        throw InputError(os.str());
+      }
+      last = at;
+      plan.path.pivots.push_back({at, to});
+    }
+  }
   if (j.contains("face_lead_m")) {
     plan.path.face_lead_m = read_number(j, "face_lead_m", file);
     if (!(plan.path.face_lead_m >= 0.0 && plan.path.face_lead_m <= length)) {

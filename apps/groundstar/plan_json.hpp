@@ -14,6 +14,7 @@ nlohmann::json stats_to_json(const planner::PlanStats& s);
 nlohmann::json plan_to_json(const Mission& mission, const planner::PlanResult& result);
 /// The outline check of a plan (`body` in the plan JSON and the sweep record).
 nlohmann::json body_to_json(const planner::BodyReport& body, const planner::BodyShape& shape);
+nlohmann::json heading_to_json(const planner::HeadingReport& heading);
 
 /// What a simulation needs from a plan file written by plan_to_json.
 struct PlanFile {

@@ -70,6 +70,11 @@ Json result_row(const CollectedCase& c) {
   return row;
 }
 
+// A field of the plan's heading-aware report (null where the stage did not run).
+Json heading(const CollectedCase& c, const char* key) {
+  return member(member(member(c.record, "plan"), "heading"), key);
+}
+
 struct CsvColumn {
   const char* name;
   Json (*get)(const CollectedCase&);
@@ -158,6 +163,15 @@ const CsvColumn kColumns[] = {
      [](const CollectedCase& c) {
        return member(member(member(c.record, "plan"), "body"), "max_depth_m");
      }},
+    // The heading-aware stage (issue 19): stretches planned again, passages refused, turns
+    // in place, climbs given a lead-in.
+    {"heading_stretches", [](const CollectedCase& c) { return heading(c, "stretches"); }},
+    {"heading_replanned", [](const CollectedCase& c) { return heading(c, "replanned"); }},
+    {"too_narrow", [](const CollectedCase& c) { return heading(c, "too_narrow"); }},
+    {"pivots", [](const CollectedCase& c) { return heading(c, "pivots"); }},
+    {"lead_ins_tried", [](const CollectedCase& c) { return heading(c, "lead_ins_tried"); }},
+    {"lead_ins", [](const CollectedCase& c) { return heading(c, "lead_ins"); }},
+    {"heading_margin_m", [](const CollectedCase& c) { return heading(c, "margin_m"); }},
 };
 
 #undef GS_PLAN
@@ -311,7 +325,8 @@ void write_results(const fs::path& dir, const std::vector<CollectedCase>& cases)
   // clang-format off
   static constexpr const char* kTiming[] = {
       "threads", "map_reused", "voxelize_ms", "octree_ms", "footprint_reused", "footprint_ms",
-      "build_ms", "search_ms", "total_ms", "drape_ms", "effective_track_reused", "sim_wall_s",
+      "build_ms", "search_ms", "total_ms", "drape_ms", "heading_ms", "effective_track_reused",
+      "sim_wall_s",
       "real_time_factor", "case_wall_s", "peak_rss_bytes", "calibration_reused"};
   // clang-format on
   std::string timing = "index,id";

@@ -328,6 +328,11 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
       };
       if (!r.reason.empty()) record["plan"]["reason"] = r.reason;
       if (r.body) record["plan"]["body"] = body_to_json(*r.body, planner::BodyShape::of(limits));
+      if (r.heading) {
+        record["plan"]["heading"] = heading_to_json(*r.heading);
+        record["plan"]["heading"].erase("ms");  // times are the record's timing
+        timing["heading_ms"] = r.heading->ms;
+      }
       if (!r.stats.levels.empty()) record["plan"]["levels"] = stats_to_json(r.stats)["levels"];
       // A reused map or footprint cost this case nothing to build.
       timing["map_reused"] = map_reused;

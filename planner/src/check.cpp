@@ -214,6 +214,39 @@ CheckReport check_plan(const PlanningMap& world_map, const PlanResult& result,
     fail(r, "the path does not run from the start " + format_point(result.start.used_m) +
                 " to the goal " + format_point(result.goal.used_m));
   }
+  // A heading-aware route: the body (with the margin it was refined for) sweeps no wall,
+  // straight along each segment and turning at each vertex, by the SAT checker (not the
+  // stage's own sweeps); every point has a heading; the turns in place are its vertices.
+  if (result.heading && !soft) {
+    const BodyShape full = BodyShape::of(limits);
+    if (!full.empty()) {
+      const double shrink = full.margin_m - result.heading->margin_m;
+      const BodyShape shape{full.half_length_m - shrink, full.half_width_m - shrink,
+                            result.heading->margin_m};
+      const FootprintMask walls = make_walls(map, limits);
+      const BodyChecker checker(walls, g, point_limits, shape);
+      const BodyReport b = check_body(result.path, checker);
+      ++r.checked;
+      if (!b.clear()) {
+        fail(r, "the " + std::to_string(2 * shape.half_length_m) + " x " +
+                    std::to_string(2 * shape.half_width_m) + " m body meets a wall on " +
+                    std::to_string(b.straight_hits) + " poses and " + std::to_string(b.turn_hits) +
+                    " turns, first at " + format_point(b.first_hit_at.value_or(Vec3::Zero())) +
+                    " m");
+      }
+      ++r.checked;
+      if (result.path.headings_rad.size() != pts.size()) {
+        fail(r, "the path has " + std::to_string(pts.size()) + " points and " +
+                    std::to_string(result.path.headings_rad.size()) + " headings");
+      }
+      for (const Pivot& p : result.path.pivots) {
+        ++r.checked;
+        const bool at_vertex = std::any_of(pts.begin(), pts.end(),
+                                           [&](const Vec3& q) { return (q - p.at).norm() < 1e-9; });
+        if (!at_vertex) fail(r, "turn in place at " + format_point(p.at) + " m is off the path");
+      }
+    }
+  }
   return r;
 }
 

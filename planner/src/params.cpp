@@ -144,7 +144,7 @@ PlannerParams parse_planner_params(const std::string& yaml_text, const std::stri
   yaml::require_keys(node, ctx,
                      {"planner", "constraints", "alpha", "heuristic", "heuristic_weight", "penalty",
                       "neighbors", "max_expansions", "timeout_ms", "snap_tolerance_m", "shortcut",
-                      "coarse_resolution_m", "corridor_m", "window_m"});
+                      "coarse_resolution_m", "corridor_m", "window_m", "heading"});
   const auto field = [&](std::string_view key) { return ctx.where(key); };
   if (node["planner"]) {
     p.planner = parse_planner_kind(yaml::get_string(node, ctx, "planner"), field("planner"));
@@ -187,6 +187,7 @@ PlannerParams parse_planner_params(const std::string& yaml_text, const std::stri
   p.snap_tolerance_m = yaml::get_double(node, ctx, "snap_tolerance_m", p.snap_tolerance_m);
   yaml::require_non_negative(p.snap_tolerance_m, ctx, "snap_tolerance_m");
   p.shortcut = yaml::get_bool(node, ctx, "shortcut", p.shortcut);
+  p.heading.enabled = yaml::get_bool(node, ctx, "heading", p.heading.enabled);
   for (const auto& [key, value] : {std::pair{"coarse_resolution_m", &p.coarse_resolution_m},
                                    {"corridor_m", &p.corridor_m},
                                    {"window_m", &p.window_m}}) {

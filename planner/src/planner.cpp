@@ -317,6 +317,46 @@ void search_octree(PlanResult& r, OctreeGraph& graph, OctreeGraph::NodeId start,
   r.stats.measured_edges = graph.measured_edges();
 }
 
+std::string too_narrow_reason(const Vec3& at, const BodyShape& body) {
+  std::ostringstream os;
+  os.precision(3);
+  os << std::fixed << "too_narrow_at (" << at.x() << ", " << at.y() << ", " << at.z()
+     << "): the vehicle's " << 2 * body.half_length_m << " x " << 2 * body.half_width_m
+     << " m outline fits no route there";
+  return os.str();
+}
+
+// Two rounds of the heading stage as one report: counts summed, the last round's route.
+HeadingReport merged(const HeadingReport& a, const HeadingReport& b) {
+  HeadingReport m = b;
+  m.stretches += a.stretches;
+  m.replanned += a.replanned;
+  m.widened += a.widened;
+  m.expanded += a.expanded;
+  m.ms += a.ms;
+  return m;
+}
+
+// The heading-aware stage on an ok hard plan: its path replaced by the refined one, or the
+// plan refused where the body fits no route. Nothing for a vehicle without an outline.
+void refine_plan_headings(PlanResult& r, const PlanningMap& map, const CellLimits& cl,
+                          const BodyShape& body, const FootprintMask* walls,
+                          const PlannerParams& params) {
+  if (body.empty() || walls == nullptr) return;
+  const auto t0 = std::chrono::steady_clock::now();
+  HeadingResult h =
+      refine_headings(r.path, map.surfaces, map.grid, cl, *walls, body, params.heading);
+  h.report.ms = ms_since(t0);
+  if (!h.report.ran) return;  // a body the map's cells cannot resolve: the disc decides
+  if (h.report.too_narrow_at) {
+    r.status = PlanStatus::kNoPath;
+    r.reason = too_narrow_reason(*h.report.too_narrow_at, body);
+  } else {
+    r.path = std::move(h.path);
+  }
+  r.heading = h.report;
+}
+
 // Dense search state of the grid planner over the whole map.
 double grid_search_bytes(const PlanningMap& map) {
   return double(map.grid.cell_count()) * double(GridGraph::kBytesPerCell);
@@ -412,6 +452,11 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
   sp.progress = params.progress;
 
   std::vector<RawNode> raw;
+  // The octree's graph and endpoints, kept for searching again without a passage the
+  // heading-aware stage refused.
+  std::optional<OctreeGraph> octree_graph;
+  std::optional<OctreeGraph::NodeId> octree_start, octree_goal;
+  std::vector<OctreeKey> keys;
   if (params.planner == PlannerKind::kHierarchical) {
     throw std::logic_error("plan: the hierarchical planner plans a World (plan_hierarchical)");
   }
@@ -430,15 +475,14 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
     }
     const Octree& tree = map.octree;
     r.stats.build_ms = map.octree_ms;
-    OctreeGraph graph(tree, map.surfaces, search_cl, map.grid.resolution_m, params.neighbors,
-                      params.constraints);
+    OctreeGraph& graph = octree_graph.emplace(tree, map.surfaces, search_cl, map.grid.resolution_m,
+                                              params.neighbors, params.constraints);
     const OctreeLeaf start_leaf = tree.locate(r.start.cell);
     const OctreeLeaf goal_leaf = tree.locate(r.goal.cell);
     // An endpoint rests on a surface inside a free leaf, so its leaf's bottom layer is the
     // endpoint's and the leaf is supported; a failure here would be a bug, reported as no path.
     const auto start_id = graph.add(start_leaf, &r.start.cell);
     const auto goal_id = graph.add(goal_leaf, &r.goal.cell);
-    std::vector<OctreeKey> keys;
     if (!start_id || !goal_id) {
       r.status = PlanStatus::kNoPath;
     } else if (start_leaf.slot == goal_leaf.slot) {
@@ -459,6 +503,8 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
       collect(r, graph, s, map, raw);
     } else {
       search_octree(r, graph, *start_id, *goal_id, map, cl, sp, raw, keys);
+      octree_start = start_id;
+      octree_goal = goal_id;
     }
 
     r.stats.leaves = tree.leaf_count();
@@ -471,7 +517,10 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
   r.stats.hard_check_expanded = check.expanded;
   r.stats.total_ms = r.stats.build_ms + r.stats.search_ms;
 
-  if (r.status == PlanStatus::kOk) {
+  const auto drape_route = [&] {
+    r.raw_path.clear();
+    r.raw_levels.clear();
+    r.raw_length_m = 0.0;
     for (const RawNode& n : raw) {
       r.raw_path.push_back(n.point_m);
       r.raw_levels.push_back(n.level);
@@ -485,11 +534,48 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
     dopt.follow_route_height = soft;
     r.path = drape(raw, map.surfaces, map.grid, cl, dopt);
     r.path.face_lead_m = map.body_radius_cells * map.grid.resolution_m;
-    r.stats.drape_ms = ms_since(t0);
+    r.stats.drape_ms += ms_since(t0);
     // Never hand out a path the vehicle cannot drive: the octree's coarse route crossed
     // something no nearby detour fixes (a narrow trench under a big leaf), or a soft route
     // floats over a column with nothing under it.
     if (r.path.limit_violations > 0) r.status = PlanStatus::kUnsoundPath;
+  };
+  if (r.status == PlanStatus::kOk) drape_route();
+  const BodyShape body = BodyShape::of(limits);
+  if (r.status == PlanStatus::kOk && params.constraints == Constraints::kHard &&
+      params.heading.enabled && resolves(body, map.grid.resolution_m)) {
+    std::optional<FootprintMask> walls;
+    HeadingReport total;
+    for (int round = 0;; ++round) {
+      if (!walls) walls = make_walls(map, limits, params.threads);
+      refine_plan_headings(r, map, cl, body, walls ? &*walls : nullptr, params);
+      if (!r.heading) break;
+      total = merged(total, *r.heading);
+      total.rounds = std::size_t(round);
+      r.heading = total;
+      // Refused: the octree searches again without the passage, a few times.
+      if (r.status == PlanStatus::kOk || !octree_graph || !octree_start ||
+          round == params.heading.max_searches) {
+        break;
+      }
+      const Vec3 at = *r.heading->too_narrow_at - map.grid.origin_m;
+      octree_graph->exclude_disc(at.head<2>().cast<float>(), float(body.circumradius_m()));
+      const PlanStats before = r.stats;
+      r.status = PlanStatus::kOk;
+      r.reason.clear();
+      search_octree(r, *octree_graph, *octree_start, *octree_goal, map, cl, sp, raw, keys);
+      r.stats.search_ms += before.search_ms;
+      r.stats.expanded += before.expanded;
+      r.stats.generated += before.generated;
+      r.stats.search_bytes = std::max(r.stats.search_bytes, before.search_bytes);
+      if (r.status != PlanStatus::kOk) {
+        // No route around it either: the passage's refusal is the answer.
+        r.reason = total.too_narrow_at ? too_narrow_reason(*total.too_narrow_at, body) : "";
+        break;
+      }
+      drape_route();
+      if (r.status != PlanStatus::kOk) break;
+    }
   }
   // The fine grid decides, when its search state fits, where the octree's answer cannot be
   // trusted: an unsound route, or no route once edges were blocked (a repair window is

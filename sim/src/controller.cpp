@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace groundstar::sim {
 namespace {
@@ -59,8 +60,9 @@ Vec3 PathTracker::point_at(double s) const {
   return points_[i] + t * (points_[i + 1] - points_[i]);
 }
 
-PurePursuit::PurePursuit(const Config& config, std::vector<PlannedClimb> climbs)
-    : config_(config), climbs_(std::move(climbs)) {}
+PurePursuit::PurePursuit(const Config& config, std::vector<PlannedClimb> climbs,
+                         std::vector<PlannedPivot> pivots)
+    : config_(config), climbs_(std::move(climbs)), pivots_(std::move(pivots)) {}
 
 DriveCommand PurePursuit::update(const PlanarState& state, double progress_m,
                                  const PathTracker& path, double dt_s) {
@@ -68,7 +70,35 @@ DriveCommand PurePursuit::update(const PlanarState& state, double progress_m,
   const double lookahead = std::clamp(c.lookahead_time_s * std::abs(state.speed_m_s),
                                       c.lookahead_min_m, c.lookahead_max_m);
   const double remaining = std::max(0.0, path.length_m() - progress_m);
-  const Vec3 target = path.point_at(progress_m + lookahead);
+  // A planned pivot ahead: turn there once arrived; until then aim along the arriving
+  // segment (its line beyond the corner), so the corner is not cut.
+  const PlannedPivot* pivot = next_pivot_ < pivots_.size() ? &pivots_[next_pivot_] : nullptr;
+  pivoting_ = false;
+  if (pivot && progress_m >= pivot->at_m - kPivotArriveM) {
+    const double err = std::remainder(pivot->heading_rad - state.yaw_rad, 2.0 * std::numbers::pi);
+    if (std::abs(err) > kPivotDoneRad) {
+      DriveCommand cmd;
+      last_speed_ = 0.0;
+      pivoting_ = true;
+      // Stopped first: a turn started rolling skids the body sideways off the line.
+      if (std::abs(state.speed_m_s) > kPivotStopMS) return cmd;
+      cmd.turn_in_place = true;
+      // Slower near the end, so it stops on the heading instead of past it.
+      const double rate = std::clamp(2.0 * std::abs(err), 0.15, c.turn_rate_rad_s);
+      cmd.yaw_rate_rad_s = std::copysign(rate, err);
+      return cmd;
+    }
+    ++next_pivot_;
+    pivot = next_pivot_ < pivots_.size() ? &pivots_[next_pivot_] : nullptr;
+  }
+  Vec3 target = path.point_at(progress_m + lookahead);
+  if (pivot && progress_m + lookahead > pivot->at_m) {
+    const Vec3 corner = path.point_at(pivot->at_m);
+    Vec3 in = corner - path.point_at(pivot->at_m - 0.1);
+    in.z() = 0.0;
+    if (in.norm() > 1e-9)
+      target = corner + (progress_m + lookahead - pivot->at_m) * in.normalized();
+  }
   const Eigen::Vector2d d = target.head<2>() - state.position_m;
   // The target in the vehicle's frame.
   const double cy = std::cos(state.yaw_rad), sy = std::sin(state.yaw_rad);
@@ -96,6 +126,10 @@ DriveCommand PurePursuit::update(const PlanarState& state, double progress_m,
     }
   }
   v = std::min(v, std::sqrt(2.0 * c.goal_decel_m_s2 * remaining) + 0.05);
+  if (pivot) {
+    const double to_pivot = std::max(0.0, pivot->at_m - progress_m);
+    v = std::min(v, std::sqrt(2.0 * c.goal_decel_m_s2 * to_pivot) + 0.02);
+  }
   // Acceleration limit (braking is left to the motors' torque cap).
   v = std::min(v, last_speed_ + c.accel_m_s2 * dt_s);
   v = std::max(v, 0.0);

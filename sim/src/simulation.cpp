@@ -21,6 +21,9 @@ namespace {
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 // Where the vehicle first faces: along the path's first stretch of at least 0.3 m.
+// Turning in place by this much (radians) counts as progress for the stuck detector.
+constexpr double kStuckTurnRad = 0.1;
+
 double initial_yaw(const std::vector<Vec3>& pts) {
   for (const Vec3& p : pts) {
     const Eigen::Vector2d d = p.head<2>() - pts.front().head<2>();
@@ -134,6 +137,7 @@ MissionPath MissionPath::from_draped(const planner::DrapedPath& path) {
   m.points = path.points;
   for (const planner::Climb& c : path.climbs) m.climbs.push_back({c.at_m, c.height_m});
   for (const planner::Drop& d : path.drops) m.drops.push_back({d.at_m, d.height_m});
+  for (const planner::Pivot& p : path.pivots) m.pivots.push_back({p.at_m, p.to_rad});
   m.face_lead_m = path.face_lead_m;
   return m;
 }
@@ -161,6 +165,7 @@ struct Simulation::Impl {
   std::vector<ClimbTrack> climbs;
   std::vector<DropTrack> drops;
   double best_progress = 0.0, best_progress_time = 0.0;
+  double yaw_at_progress = 0.0;  // the yaw when the stuck timer last restarted
   double cross_track_sq_sum = 0.0;
   std::uint64_t ticks = 0;
   std::uint64_t report_samples = 0;
@@ -205,7 +210,7 @@ void Simulation::Impl::build() {
   // Slow down for a drop as for a climb: a vehicle comes to an edge at walking pace.
   std::vector<PlannedClimb> slow_at = path.climbs;
   for (const PlannedDrop& d : path.drops) slow_at.push_back({d.at_m, d.height_m});
-  pursuit = std::make_unique<PurePursuit>(pc, std::move(slow_at));
+  pursuit = std::make_unique<PurePursuit>(pc, std::move(slow_at), path.pivots);
 
   state = SimState{};
   report = MissionReport{};
@@ -237,6 +242,7 @@ void Simulation::Impl::build() {
   // Progress is expected from the end of settling on.
   best_progress = cross_track_sq_sum = 0.0;
   best_progress_time = params.settle_time_s;
+  yaw_at_progress = state.yaw_rad;
   ticks = report_samples = 0;
   was_in_contact = false;
   wall_s = 0.0;
@@ -497,9 +503,15 @@ void Simulation::Impl::tick() {
     ++report_samples;
     report.cross_track_rms_m = std::sqrt(cross_track_sq_sum / double(report_samples));
   }
-  if (state.progress_m > best_progress + params.stuck_progress_m) {
-    best_progress = state.progress_m;
+  // A turn in place the plan asks for makes no progress along the path; turning, the
+  // vehicle is not stuck (a turn that stalls still is).
+  const double turned =
+      std::abs(std::remainder(state.yaw_rad - yaw_at_progress, 2.0 * std::numbers::pi));
+  if (state.progress_m > best_progress + params.stuck_progress_m ||
+      (pursuit->pivoting() && turned > kStuckTurnRad)) {
+    best_progress = std::max(best_progress, state.progress_m);
     best_progress_time = state.time_s;
+    yaw_at_progress = state.yaw_rad;
   }
   report.progress_m = std::max(report.progress_m, state.progress_m);
   if (outputs.telemetry_csv != nullptr) write_telemetry();

@@ -130,7 +130,7 @@ TEST_F(Cli, AnUnsoundOctreeRouteIsPlannedAgainCoarseToFine) {
 // plan (on the body space) is not checked.
 TEST_F(Cli, PlanChecksTheTurningBodyAlongItsPath) {
   const fs::path json = dir_ / "plan.json";
-  const Output r = run("plan yard --vehicle ugv-large -q --json " + json.string());
+  const Output r = run("plan yard --vehicle ugv-large --heading off -q --json " + json.string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("body     1.60 x 1.30 m (margin 0.05 m): "), std::string::npos) << r.out;
   std::ifstream in(json);

@@ -65,6 +65,52 @@ TEST(PurePursuit, TurnsInPlaceWhenFacingAway) {
   EXPECT_DOUBLE_EQ(cmd.speed_m_s, 0.0);
 }
 
+// A kinematic unicycle driven by the controller along an L: the largest distance from the
+// polyline, and where it ends.
+struct Drive {
+  double max_off_m = 0.0;
+  Eigen::Vector2d end = Eigen::Vector2d::Zero();
+  double end_yaw = 0.0;
+  std::size_t pivots_done = 0;
+};
+Drive drive_l(std::vector<PlannedPivot> pivots) {
+  const std::vector<Vec3> pts = {{0, 0, 0}, {3, 0, 0}, {3, 3, 0}};
+  PathTracker path(pts);
+  PurePursuit pp(PurePursuit::Config{}, {}, std::move(pivots));
+  PlanarState s;
+  Drive d;
+  constexpr double dt = 1.0 / 60.0;
+  for (int i = 0; i < 60 * 60; ++i) {
+    const auto pr = path.project({s.position_m.x(), s.position_m.y(), 0.0});
+    const DriveCommand cmd = pp.update(s, pr.s_m, path, dt);
+    const double w = cmd.turn_in_place ? cmd.yaw_rate_rad_s : cmd.speed_m_s * cmd.curvature_1_m;
+    const double v = cmd.turn_in_place ? 0.0 : cmd.speed_m_s;
+    s.position_m += v * dt * Eigen::Vector2d(std::cos(s.yaw_rad), std::sin(s.yaw_rad));
+    s.yaw_rad += w * dt;
+    s.speed_m_s = v;
+    // Distance to the polyline.
+    const Eigen::Vector2d p = s.position_m;
+    const double off = std::min(std::hypot(p.y(), std::max({0.0, p.x() - 3.0, -p.x()})),
+                                std::hypot(p.x() - 3.0, std::max({0.0, p.y() - 3.0, -p.y()})));
+    d.max_off_m = std::max(d.max_off_m, off);
+    if (path.length_m() - pr.s_m < 0.05) break;
+  }
+  d.end = s.position_m;
+  d.end_yaw = s.yaw_rad;
+  d.pivots_done = pp.pivots_done();
+  return d;
+}
+
+TEST(PurePursuit, StopsAndTurnsInPlaceWhereThePlanSaysInsteadOfCuttingTheCorner) {
+  const Drive curve = drive_l({});
+  const Drive pivot = drive_l({{3.0, std::numbers::pi / 2}});
+  EXPECT_GT(curve.max_off_m, 0.1);   // pure pursuit rounds the corner off
+  EXPECT_LT(pivot.max_off_m, 0.04);  // drives to it, turns there, drives on
+  EXPECT_EQ(pivot.pivots_done, 1u);
+  EXPECT_NEAR(pivot.end.x(), 3.0, 0.03);
+  EXPECT_GT(pivot.end.y(), 2.9);
+}
+
 TEST(SkidSteer, WheelSpeedsFromSpeedAndCurvature) {
   DriveCommand cmd;
   cmd.speed_m_s = 1.0;

@@ -105,8 +105,12 @@ TEST(Simulation, ABoxCornerTheGeometricSteeringStalledOnIsPassed) {
   const worlds::World world = worlds::builtin_scene("paper-s2:small", options);
   const auto vehicle = vehicles::builtin_vehicle("ugv-small");
   const planner::PlanningMap map = planner::PlanningMap::build(world);
+  // The route as the position-only planner drew it (the heading stage turns in place at
+  // that corner instead, which any steering passes).
+  planner::PlannerParams position_only;
+  position_only.heading.enabled = false;
   const planner::PlanResult plan =
-      planner::plan(map, *world.start_m, *world.goal_m, vehicle.limits, {});
+      planner::plan(map, *world.start_m, *world.goal_m, vehicle.limits, position_only);
   ASSERT_EQ(plan.status, planner::PlanStatus::kOk);
   const MissionPath path = MissionPath::from_draped(plan.path);
 

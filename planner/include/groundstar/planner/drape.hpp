@@ -33,6 +33,10 @@ struct Climb {
   double height_m = 0.0;
   /// Taller than the vehicle's step limit: only soft constraints plan such a climb.
   bool exceeds_limit = false;
+  /// Heading-aware routes: the approach's angle off the edge's normal (radians), and how far
+  /// before the climb the route runs straight within 0.2 rad of it (metres; see heading.hpp).
+  double approach_rad = 0.0;
+  double lead_in_m = 0.0;
 };
 
 /// A fall off an edge taller than the step limit (a kDrop segment); height_m > 0.
@@ -41,6 +45,14 @@ struct Drop {
   Vec3 from = Vec3::Zero();
   Vec3 to = Vec3::Zero();
   double height_m = 0.0;
+};
+
+/// A turn in place a heading-aware route makes (see heading.hpp).
+struct Pivot {
+  double at_m = 0.0;  // arc length along the draped path
+  Vec3 at = Vec3::Zero();
+  double from_rad = 0.0;  // the heading arriving
+  double to_rad = 0.0;    // the heading leaving
 };
 
 struct DrapedPath {
@@ -57,6 +69,10 @@ struct DrapedPath {
   /// plan made on the vehicle's body space the footprint radius (where the vehicle's centre
   /// is when its front meets the face).
   double face_lead_m = 0.0;
+  /// A heading-aware route (refine_headings): the heading leaving each point (radians), and
+  /// where the vehicle turns in place. Empty for a route planned by position only.
+  std::vector<double> headings_rad;
+  std::vector<Pivot> pivots;
   std::size_t climbs_over_limit() const;
 };
 

@@ -197,6 +197,15 @@ class OctreeGraph {
   std::size_t blocked_edges() const;
   std::size_t measured_edges() const { return measured_.size() / 2 - blocked_edges(); }
 
+  /// Removes, for later searches on this graph, every move whose line (between the leaves'
+  /// points, x-y) passes within `radius_m` of `centre_m` (metres from the grid origin, as
+  /// point()), but the start's and the goal's inside it: a passage the heading-aware stage
+  /// found the vehicle's body does not fit.
+  void exclude_disc(const Eigen::Vector2f& centre_m, float radius_m) {
+    excluded_.push_back({centre_m, radius_m * radius_m});
+  }
+  std::size_t excluded_discs() const { return excluded_.size(); }
+
   template <class F>
   void for_each_neighbor(NodeId u, F&& f) {
     const Node nu = nodes_[u];
@@ -209,6 +218,7 @@ class OctreeGraph {
       const NodeId v = entry - kFirstId;
       const Node& n = nodes_[v];
       if (!limits_.step_ok(nu.level, nu.sloped, n.level, n.sloped)) return;
+      if (!excluded_.empty() && excluded(nu, n)) return;
       float length = (n.anchor - nu.anchor).norm();
       if (nu.measured) {
         if (const float* m = measured_length(u, v)) {
@@ -269,6 +279,27 @@ class OctreeGraph {
     return it != measured_.end() && it->a == a && it->b == b ? &it->length_m : nullptr;
   }
 
+  struct Disc {
+    Eigen::Vector2f centre;
+    float radius2;
+  };
+  // Whether the move between a and b passes through an excluded disc (in x-y); a start or
+  // goal inside one keeps its moves, the passage being where the mission begins or ends.
+  bool excluded(const Node& a, const Node& b) const {
+    const Eigen::Vector2f p = a.anchor.head<2>(), q = b.anchor.head<2>();
+    const Eigen::Vector2f pq = q - p;
+    const float l2 = pq.squaredNorm();
+    for (const Disc& d : excluded_) {
+      if ((a.anchored && (p - d.centre).squaredNorm() <= d.radius2) ||
+          (b.anchored && (q - d.centre).squaredNorm() <= d.radius2)) {
+        continue;
+      }
+      const float t = l2 > 0.0f ? std::clamp((d.centre - p).dot(pq) / l2, 0.0f, 1.0f) : 0.0f;
+      if ((p + t * pq - d.centre).squaredNorm() <= d.radius2) return true;
+    }
+    return false;
+  }
+
   const Octree& tree_;
   const SurfaceIndex& surfaces_;
   CellLimits limits_;
@@ -281,6 +312,7 @@ class OctreeGraph {
   PagedArray<std::uint32_t> slot_id_;
   std::vector<Node> nodes_;
   std::vector<Measured> measured_;  // both directions, sorted by (a, b); few
+  std::vector<Disc> excluded_;      // few: one per passage refused
 };
 
 }  // namespace groundstar::planner

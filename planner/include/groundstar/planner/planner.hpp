@@ -10,6 +10,7 @@
 #include "groundstar/planner/drape.hpp"
 #include "groundstar/planner/footprint.hpp"
 #include "groundstar/planner/graphs.hpp"
+#include "groundstar/planner/heading.hpp"
 #include "groundstar/planner/octree.hpp"
 #include "groundstar/planner/search.hpp"
 #include "groundstar/planner/surface_index.hpp"
@@ -75,6 +76,9 @@ struct PlannerParams {
   double coarse_resolution_m = 0.0;
   double corridor_m = 0.0;
   double window_m = 0.0;
+  /// The heading-aware stage (hard constraints, vehicles with an outline): the route's
+  /// stretches the turning body does not fit are planned again with headings.
+  HeadingParams heading;
   /// Worker threads for the per-plan footprint mask (0: all cores); never changes the plan.
   int threads = 0;
   /// Reports long searches when not null. Not owned.
@@ -83,7 +87,8 @@ struct PlannerParams {
 
 /// Parses a `planner:` mapping (YAML text) over `defaults`. Keys: planner, constraints, alpha,
 /// heuristic, heuristic_weight, penalty, neighbors, max_expansions, timeout_ms,
-/// snap_tolerance_m, shortcut, coarse_resolution_m, corridor_m, window_m.
+/// snap_tolerance_m, shortcut, coarse_resolution_m, corridor_m, window_m, heading (bool: the
+/// heading-aware stage).
 /// Throws InputError naming `source`, field and value.
 PlannerParams parse_planner_params(const std::string& yaml_text, const std::string& source,
                                    PlannerParams defaults = {});
@@ -206,6 +211,9 @@ struct PlanResult {
   /// What the vehicle's turning outline meets along the path, driven as a polyline (see
   /// check_plan_body); empty where it was not checked.
   std::optional<BodyReport> body;
+  /// What the heading-aware stage did (hard plans of a vehicle with an outline); empty where
+  /// it did not run. A route it refuses is kNoPath with its too_narrow_at in `reason`.
+  std::optional<HeadingReport> heading;
 };
 
 /// Plans from start to goal. Throws InputError when start or goal lies outside the map, or

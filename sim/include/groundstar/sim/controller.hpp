@@ -67,16 +67,33 @@ class PurePursuit {
     double turn_rate_rad_s = 1.0;
     double goal_decel_m_s2 = 0.5;
   };
-  PurePursuit(const Config& config, std::vector<PlannedClimb> climbs);
+  /// `pivots`: turns in place the plan asks for, in path order. Before one the controller
+  /// aims along the arriving segment, not past the corner, and slows to stop on it; there it
+  /// stops, turns in place to the planned heading (within kPivotDoneRad), then drives on.
+  PurePursuit(const Config& config, std::vector<PlannedClimb> climbs,
+              std::vector<PlannedPivot> pivots = {});
 
   /// One control step of `dt_s`, from the vehicle's state and its progress on `path`.
   DriveCommand update(const PlanarState& state, double progress_m, const PathTracker& path,
                       double dt_s);
+  /// Standstill, as after a tilt guard stop; the pivots done stay done.
   void reset() { last_speed_ = 0.0; }
+  /// Planned pivots done so far, and whether the last command was (stopping for) one.
+  std::size_t pivots_done() const { return next_pivot_; }
+  bool pivoting() const { return pivoting_; }
+
+  static constexpr double kPivotDoneRad = 0.03;
+  /// A pivot waits until the vehicle rolls slower than this (m/s).
+  static constexpr double kPivotStopMS = 0.05;
+  /// A pivot starts once the progress is this close to it (metres).
+  static constexpr double kPivotArriveM = 0.02;
 
  private:
   Config config_;
   std::vector<PlannedClimb> climbs_;
+  std::vector<PlannedPivot> pivots_;
+  std::size_t next_pivot_ = 0;
+  bool pivoting_ = false;
   double last_speed_ = 0.0;
 };
 

@@ -37,16 +37,24 @@ struct PlannedDrop {
   double height_m = 0.0;
 };
 
+/// A turn in place the plan asks for (heading-aware plans): at arc length at_m the vehicle
+/// stops and turns to heading_rad before it drives on.
+struct PlannedPivot {
+  double at_m = 0.0;
+  double heading_rad = 0.0;
+};
+
 /// The route to drive: a draped path (on the surface, metres), its planned climbs and drops.
 struct MissionPath {
   std::vector<Vec3> points;
   std::vector<PlannedClimb> climbs;
   std::vector<PlannedDrop> drops;
+  std::vector<PlannedPivot> pivots;  // in path order
   /// How far past a climb's or drop's arc length the obstacle's face may lie, metres
   /// (DrapedPath::face_lead_m): the simulator judges it that much longer.
   double face_lead_m = 0.0;
 
-  /// From the planner's draped path (same points, climbs and drops).
+  /// From the planner's draped path (same points, climbs, drops and turns in place).
   static MissionPath from_draped(const planner::DrapedPath& path);
 };
 

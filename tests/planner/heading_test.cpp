@@ -1,0 +1,245 @@
+// The heading-aware stage: its sweeps against the body checker, the slot cases the issue
+// names (an exact-width corridor driven straight, a 90 degree turn in a slot 0.1 m wider than
+// the body refused, the same turn made in a room), determinism, and the plan that goes round
+// a passage the body does not fit.
+
+#include "groundstar/planner/heading.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "groundstar/planner/planner.hpp"
+#include "test_worlds.hpp"
+
+namespace groundstar::planner {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// A test map with its wall cells and limits (a 1-cell step, 4 cells of clearance).
+struct SweepWorld {
+  PlanningMap map;
+  FootprintMask walls;
+  CellLimits limits;
+  explicit SweepWorld(const worlds::World& w)
+      : map(PlanningMap::build(w)),
+        walls(map.surfaces, 1, 0.0, 1),
+        limits(CellLimits::from(limits_m(w.grid.resolution_m), w.grid.resolution_m)) {}
+  static vehicles::PlannerLimits limits_m(double res) {
+    vehicles::PlannerLimits l;
+    l.max_step_m = res;
+    l.clearance_m = 4.0 * res;
+    return l;
+  }
+  Eigen::Array4i all() const { return {0, 0, map.grid.size_cells[0], map.grid.size_cells[1]}; }
+};
+
+TEST(BodySweep, AgreesWithTheBodyCheckerOnRandomWorlds) {
+  int clear = 0, blocked = 0, turns_blocked = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    const SweepWorld w(testing::random_world(seed, {24, 20, 8}, 6, 5));
+    const BodyShape body{1.0 + 0.4 * double(seed % 3), 0.7};
+    const BodyChecker checker(w.walls, w.map.grid, w.limits, body);
+    const BodySweep sweep(w.walls, w.map.grid, w.limits, body, w.all());
+    testing::Rng rng(seed + 100);
+    for (int k = 0; k < 80; ++k) {
+      const Pose2 pose{{rng.uniform(20, 220) / 10.0, rng.uniform(20, 180) / 10.0},
+                       rng.uniform(0, 628) / 100.0};
+      const std::int32_t level = rng.uniform(0, 3);
+      const bool c = sweep.clear(pose, level);
+      EXPECT_EQ(c, checker.clear(pose, level)) << seed << " " << k;
+      (c ? clear : blocked) += 1;
+      // A straight drive along the heading: clear exactly when every pose on the way is, and
+      // poses a half-length apart cover the way.
+      const double len = rng.uniform(0, 40) / 10.0;
+      const Eigen::Vector2d u(std::cos(pose.heading_rad), std::sin(pose.heading_rad));
+      const Eigen::Vector2d end = pose.xy_m + len * u;
+      const int n = std::max(1, int(std::ceil(len / (0.5 * body.half_length_m))));
+      bool all = true;
+      for (int i = 0; i <= n; ++i) {
+        all = all && checker.clear({pose.xy_m + (len * i / n) * u, pose.heading_rad}, level);
+      }
+      EXPECT_EQ(sweep.straight_clear(pose.xy_m, end, pose.heading_rad, level), all)
+          << seed << " " << k;
+      // A turn in place: as the checker samples it.
+      const double to = pose.heading_rad + rng.uniform(-300, 300) / 100.0;
+      const bool turn = sweep.turn_clear(pose.xy_m, pose.heading_rad, to, level);
+      EXPECT_EQ(turn, !checker.turn_hit(pose.xy_m, pose.heading_rad, to, level))
+          << seed << " " << k;
+      turns_blocked += !turn;
+    }
+  }
+  EXPECT_GT(clear, 100);
+  EXPECT_GT(blocked, 100);
+  EXPECT_GT(turns_blocked, 100);
+}
+
+TEST(BodySweep, DiscAgreesWithBruteForce) {
+  const SweepWorld w(testing::random_world(3, {30, 30, 8}, 10, 5));
+  const BodySweep sweep(w.walls, w.map.grid, w.limits, BodyShape{0.5, 0.3}, w.all());
+  CellLimits bands = w.limits;
+  bands.footprint = &w.walls;
+  testing::Rng rng(7);
+  int blocked = 0;
+  for (int k = 0; k < 300; ++k) {
+    const Eigen::Vector2d c(rng.uniform(0, 3000) / 100.0, rng.uniform(0, 3000) / 100.0);
+    const double r = rng.uniform(10, 600) / 100.0;
+    const std::int32_t level = rng.uniform(0, 3);
+    // A wall column's square meets the open disc: its nearest point is nearer than r.
+    bool hit = false;
+    for (std::int32_t y = 0; y < 30 && !hit; ++y) {
+      for (std::int32_t x = 0; x < 30 && !hit; ++x) {
+        if (bands.footprint_clear(x, y, level)) continue;
+        const Eigen::Vector2d q(std::clamp(c.x(), double(x), x + 1.0),
+                                std::clamp(c.y(), double(y), y + 1.0));
+        hit = (q - c).norm() < r - 1e-6;
+      }
+    }
+    EXPECT_EQ(sweep.disc_clear(c, r, level), !hit) << k;
+    blocked += hit;
+  }
+  EXPECT_GT(blocked, 50);
+  EXPECT_LT(blocked, 250);
+}
+
+// The L-shaped slot of body_test.cpp: 0.9 m wide at 0.1 m cells, in along x at y in
+// [2.0, 2.9), out along y at x in [3.1, 4.0); `room` opens its corner into a room.
+worlds::World slot_world(bool room) {
+  if (!room) {
+    return testing::box_world({60, 60, 6},
+                              {{0, 0, 60, 20, 3}, {0, 29, 31, 60, 3}, {40, 20, 60, 60, 3}}, 0.1);
+  }
+  return testing::box_world({60, 60, 6},
+                            {{0, 0, 60, 16, 3},
+                             {0, 16, 27, 20, 3},
+                             {0, 29, 27, 60, 3},
+                             {27, 33, 31, 60, 3},
+                             {44, 16, 60, 60, 3},
+                             {40, 33, 44, 60, 3}},
+                            0.1);
+}
+
+DrapedPath l_path() {
+  DrapedPath p;
+  p.points = {{0.7, 2.45, 0.0}, {3.55, 2.45, 0.0}, {3.55, 5.3, 0.0}};
+  return p;
+}
+
+TEST(RefineHeadings, ACorridorExactlyAsWideAsTheBodyIsDrivenStraight) {
+  const SweepWorld w(testing::box_world({60, 14, 6}, {{0, 0, 60, 4, 2}, {0, 10, 60, 14, 2}}, 0.1));
+  DrapedPath path;
+  path.points = {{0.6, 0.7, 0.0}, {5.4, 0.7, 0.0}};
+  const HeadingResult r =
+      refine_headings(path, w.map.surfaces, w.map.grid, w.limits, w.walls, BodyShape{0.5, 0.3});
+  EXPECT_TRUE(r.report.ok());
+  EXPECT_EQ(r.report.stretches, 0u);
+  EXPECT_EQ(r.path.points, path.points);
+  EXPECT_EQ(r.path.headings_rad, (std::vector<double>{0.0, 0.0}));
+  EXPECT_TRUE(r.path.pivots.empty());
+}
+
+TEST(RefineHeadings, ATurnInASlotATenthWiderThanTheBodyIsRefusedAndMadeInARoom) {
+  const BodyShape body{0.6, 0.4};  // 1.2 x 0.8 m: no 0.9 m L-corridor turns it
+  const SweepWorld narrow(slot_world(false));
+  const HeadingResult n = refine_headings(l_path(), narrow.map.surfaces, narrow.map.grid,
+                                          narrow.limits, narrow.walls, body);
+  EXPECT_FALSE(n.report.ok());
+  ASSERT_TRUE(n.report.too_narrow_at.has_value());
+  EXPECT_LT((n.report.too_narrow_at->head<2>() - Eigen::Vector2d(3.55, 2.45)).norm(), 1.0);
+  EXPECT_EQ(n.path.points, l_path().points);  // refused: the route as it came
+
+  const SweepWorld open(slot_world(true));
+  const HeadingResult o =
+      refine_headings(l_path(), open.map.surfaces, open.map.grid, open.limits, open.walls, body);
+  ASSERT_TRUE(o.report.ok());
+  ASSERT_FALSE(o.path.pivots.empty());
+  // Every segment and every turn of the refined route is clear for the body.
+  const BodyChecker checker(open.walls, open.map.grid, open.limits, body);
+  const BodyReport check = check_body(o.path, checker);
+  EXPECT_TRUE(check.clear()) << check.straight_hits << " " << check.turn_hits;
+  EXPECT_EQ(o.path.headings_rad.size(), o.path.points.size());
+  // The turn itself is in the room (x in [2.7, 4.4), y in [1.6, 3.3)).
+  bool in_room = false;
+  for (const Pivot& p : o.path.pivots) {
+    in_room |= p.at.x() > 2.7 && p.at.x() < 4.4 && p.at.y() > 1.6 && p.at.y() < 3.3;
+  }
+  EXPECT_TRUE(in_room);
+  EXPECT_NEAR(o.path.points.back().x(), 3.55, 1e-9);
+  EXPECT_NEAR(o.path.points.back().y(), 5.3, 1e-9);
+}
+
+TEST(RefineHeadings, IsDeterministic) {
+  const SweepWorld w(testing::random_world(11, {40, 40, 8}, 12, 5));
+  DrapedPath path;
+  path.points = {{0.5, 0.5, 0.0}, {20.0, 35.0, 0.0}, {38.0, 2.0, 0.0}};
+  const BodyShape body{2.0, 1.2};
+  const HeadingResult a =
+      refine_headings(path, w.map.surfaces, w.map.grid, w.limits, w.walls, body);
+  const HeadingResult b =
+      refine_headings(path, w.map.surfaces, w.map.grid, w.limits, w.walls, body);
+  EXPECT_EQ(a.path.points, b.path.points);
+  EXPECT_EQ(a.path.headings_rad, b.path.headings_rad);
+  EXPECT_EQ(a.report.expanded, b.report.expanded);
+  EXPECT_EQ(a.report.too_narrow_at.has_value(), b.report.too_narrow_at.has_value());
+}
+
+// A corridor 1.6 m wide up the left side, an L-shaped passage 0.9 m wide out of it (in
+// along x at y in [2.0, 2.9), up along y at x in [5.1, 6.0)) and a band 2 m wide along the
+// top joining the corridor to the top of the L. The goal lies in the L's upright: the short
+// way turns inside the L, the long one pivots in the band and drives straight down into it.
+// `band`: the top band open.
+worlds::World two_ways(bool band) {
+  std::vector<std::array<int, 5>> boxes = {
+      {16, 0, 100, 20, 3}, {16, 29, 51, 80, 3}, {60, 20, 100, 80, 3}};
+  if (!band) boxes.push_back({0, 80, 51, 100, 3});
+  return testing::box_world({100, 100, 6}, boxes, 0.1);
+}
+
+vehicles::PlannerLimits long_body() {
+  vehicles::PlannerLimits l;
+  l.max_step_m = 0.1;
+  l.clearance_m = 0.4;
+  l.max_slope_deg = 30.0;
+  l.footprint_radius_m = 0.4;
+  l.body_length_m = 1.2;
+  l.body_width_m = 0.8;
+  l.body_margin_m = 0.0;
+  return l;
+}
+
+TEST(PlanHeadings, GoesRoundAPassageTheBodyDoesNotFit) {
+  const PlanningMap map = PlanningMap::build(two_ways(true));
+  const Vec3 start(0.8, 2.45, 0.0), goal(5.55, 5.0, 0.0);
+  PlannerParams off;
+  off.heading.enabled = false;
+  const PlanResult short_way = plan(map, start, goal, long_body(), off);
+  ASSERT_EQ(short_way.status, PlanStatus::kOk);
+  const auto body_short = check_plan_body(map, short_way, long_body());
+  ASSERT_TRUE(body_short.has_value());
+  EXPECT_FALSE(body_short->clear());  // the disc fits the L, the body does not turn in it
+
+  const PlanResult r = plan(map, start, goal, long_body(), PlannerParams{});
+  ASSERT_EQ(r.status, PlanStatus::kOk) << r.reason;
+  ASSERT_TRUE(r.heading.has_value());
+  EXPECT_GE(r.heading->rounds, 1u);
+  EXPECT_GT(r.path.length_m, short_way.path.length_m + 4.0);  // round by the band
+  const auto body = check_plan_body(map, r, long_body());
+  ASSERT_TRUE(body.has_value());
+  EXPECT_TRUE(body->clear()) << body->straight_hits << " " << body->turn_hits;
+  // The route it drives never enters the L's lower leg.
+  for (const Vec3& p : r.path.points) EXPECT_FALSE(p.x() > 2.0 && p.y() < 3.0) << p.transpose();
+}
+
+TEST(PlanHeadings, RefusesWithWhereWhenNoWayFits) {
+  const PlanningMap map = PlanningMap::build(two_ways(false));
+  const PlanResult r = plan(map, {0.8, 2.45, 0.0}, {5.55, 5.0, 0.0}, long_body(), PlannerParams{});
+  EXPECT_EQ(r.status, PlanStatus::kNoPath);
+  ASSERT_TRUE(r.heading.has_value());
+  ASSERT_TRUE(r.heading->too_narrow_at.has_value());
+  EXPECT_NE(r.reason.find("too_narrow_at ("), std::string::npos) << r.reason;
+}
+
+}  // namespace
+}  // namespace groundstar::planner
