@@ -1109,6 +1109,7 @@ HeadingResult refine_headings(const DrapedPath& path, const SurfaceIndex& surfac
       again.report.expanded += out.report.expanded;
       again.report.widened += out.report.widened;
       again.report.margin_m = 0.0;
+      again.report.ran = true;
       if (!again.report.too_narrow_at) out = std::move(again);
     }
   }

@@ -126,6 +126,31 @@ TEST_F(Cli, AnUnsoundOctreeRouteIsPlannedAgainCoarseToFine) {
   EXPECT_EQ(j["limit_violations"], 0);
 }
 
+// ugv-large's outline fits no route through the yard (the position-only route's body meets
+// walls 0.23 m deep): a refusal that says where, in the JSON and on stdout, exit 2.
+TEST_F(Cli, APlanTheTurningBodyFitsNoRouteForIsRefusedSayingWhere) {
+  const fs::path json = dir_ / "plan.json";
+  const Output r = run("plan yard --vehicle ugv-large -q --json " + json.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("too_narrow_at ("), std::string::npos) << r.out;
+  std::ifstream in(json);
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["status"], "no_path");
+  ASSERT_TRUE(j.contains("heading")) << j.dump();
+  EXPECT_TRUE(j["heading"]["too_narrow"].get<bool>());
+  ASSERT_TRUE(j["heading"]["too_narrow_at"].is_array());
+  EXPECT_NE(j["reason"].get<std::string>().find("too_narrow_at"), std::string::npos);
+  // ugv-small's refined route is ok and says where it turns in place.
+  const Output s = run("plan yard --vehicle ugv-small -q --check --json " + json.string());
+  ASSERT_EQ(s.code, 0) << s.out;
+  std::ifstream in2(json);
+  const auto k = nlohmann::json::parse(in2);
+  EXPECT_EQ(k["status"], "ok");
+  EXPECT_EQ(k["headings_rad"].size(), k["path"].size());
+  EXPECT_FALSE(k["pivots"].empty());
+  EXPECT_FALSE(k["heading"]["too_narrow"].get<bool>());
+}
+
 // The turning outline along a one-level plan: in the JSON and on a summary line; a soft
 // plan (on the body space) is not checked.
 TEST_F(Cli, PlanChecksTheTurningBodyAlongItsPath) {
