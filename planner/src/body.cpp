@@ -20,13 +20,18 @@ double BodyShape::circumradius_m() const { return std::hypot(half_length_m, half
 BodyChecker::BodyChecker(const FootprintMask& walls, const worlds::GridSpec& grid,
                          const CellLimits& limits, const BodyShape& body)
     : walls_(walls), grid_(grid), bands_(limits), body_(body) {
+  check_body_inputs(walls, grid, body);
+  bands_.footprint = &walls_;
+}
+
+void check_body_inputs(const FootprintMask& walls, const worlds::GridSpec& grid,
+                       const BodyShape& body) {
   GS_CHECK(!body.empty(), "half extents " + std::to_string(body.half_length_m) + " x " +
                               std::to_string(body.half_width_m) + " m");
   GS_CHECK(walls.nx() == grid.size_cells[0] && walls.ny() == grid.size_cells[1],
            "walls of " + std::to_string(walls.nx()) + " x " + std::to_string(walls.ny()) +
                " columns on a grid of " + std::to_string(grid.size_cells[0]) + " x " +
                std::to_string(grid.size_cells[1]));
-  bands_.footprint = &walls_;
 }
 
 std::optional<BodyChecker::Hit> BodyChecker::hit(const Pose2& pose, std::int32_t level) const {

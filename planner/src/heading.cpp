@@ -9,7 +9,6 @@
 #include <queue>
 #include <string>
 
-#include "groundstar/common/contracts.hpp"
 
 namespace groundstar::planner {
 namespace {
@@ -86,12 +85,7 @@ std::vector<float> distance_field(const std::vector<std::uint32_t>& prefix, std:
 BodySweep::BodySweep(const FootprintMask& walls, const worlds::GridSpec& grid,
                      const CellLimits& limits, const BodyShape& body, const Eigen::Array4i& region)
     : walls_(walls), grid_(grid), bands_(limits), body_(body) {
-  GS_CHECK(!body.empty(), "half extents " + std::to_string(body.half_length_m) + " x " +
-                              std::to_string(body.half_width_m) + " m");
-  GS_CHECK(walls.nx() == grid.size_cells[0] && walls.ny() == grid.size_cells[1],
-           "walls of " + std::to_string(walls.nx()) + " x " + std::to_string(walls.ny()) +
-               " columns on a grid of " + std::to_string(grid.size_cells[0]) + " x " +
-               std::to_string(grid.size_cells[1]));
+  check_body_inputs(walls, grid, body);
   bands_.footprint = &walls_;
   x0_ = std::max(0, region[0]);
   y0_ = std::max(0, region[1]);

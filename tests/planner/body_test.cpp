@@ -16,22 +16,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-// A test map with its wall cells and limits (a 1-cell step, 4 cells of clearance).
-struct BodyWorld {
-  PlanningMap map;
-  FootprintMask walls;
-  CellLimits limits;
-  explicit BodyWorld(const worlds::World& w)
-      : map(PlanningMap::build(w)),
-        walls(map.surfaces, 1, 0.0, 1),
-        limits(CellLimits::from(limits_m(w.grid.resolution_m), w.grid.resolution_m)) {}
-  static vehicles::PlannerLimits limits_m(double res) {
-    vehicles::PlannerLimits l;
-    l.max_step_m = res;
-    l.clearance_m = 4.0 * res;
-    return l;
-  }
-};
+using BodyWorld = testing::WallWorld;
 
 // Whether a point (cells) lies in the rectangle of `pose` grown by `grow` cells.
 bool inside(const Pose2& pose, const BodyShape& body, double res, double grow,
@@ -117,17 +102,9 @@ TEST(BodyChecker, APivotAtASlotsCornerIsTurnedOnlyWhereItsCircleFits) {
   // With the corner opened to a room its circle fits in, the same turn is clear.
   const BodyShape body{0.6, 0.4};
   // Cells of 0.1 m: the x leg is y in [20, 29), the y leg x in [31, 40).
-  const BodyWorld narrow(testing::box_world(
-      {60, 60, 6}, {{0, 0, 60, 20, 3}, {0, 29, 31, 60, 3}, {40, 20, 60, 60, 3}}, 0.1));
+  const BodyWorld narrow(testing::slot_world(false));
   // The same with a room x in [27, 44), y in [16, 33) around the corner.
-  const BodyWorld open(testing::box_world({60, 60, 6},
-                                          {{0, 0, 60, 16, 3},
-                                           {0, 16, 27, 20, 3},
-                                           {0, 29, 27, 60, 3},
-                                           {27, 33, 31, 60, 3},
-                                           {44, 16, 60, 60, 3},
-                                           {40, 33, 44, 60, 3}},
-                                          0.1));
+  const BodyWorld open(testing::slot_world(true));
   const BodyChecker nc(narrow.walls, narrow.map.grid, narrow.limits, body);
   const BodyChecker oc(open.walls, open.map.grid, open.limits, body);
   const Eigen::Vector2d corner(3.55, 2.45);      // the centre of the corner square

@@ -18,23 +18,12 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-// A test map with its wall cells and limits (a 1-cell step, 4 cells of clearance).
-struct SweepWorld {
-  PlanningMap map;
-  FootprintMask walls;
-  CellLimits limits;
-  explicit SweepWorld(const worlds::World& w)
-      : map(PlanningMap::build(w)),
-        walls(map.surfaces, 1, 0.0, 1),
-        limits(CellLimits::from(limits_m(w.grid.resolution_m), w.grid.resolution_m)) {}
-  static vehicles::PlannerLimits limits_m(double res) {
-    vehicles::PlannerLimits l;
-    l.max_step_m = res;
-    l.clearance_m = 4.0 * res;
-    return l;
-  }
-  Eigen::Array4i all() const { return {0, 0, map.grid.size_cells[0], map.grid.size_cells[1]}; }
-};
+using SweepWorld = testing::WallWorld;
+
+// The whole map as a sweep's region.
+Eigen::Array4i all(const SweepWorld& w) {
+  return {0, 0, w.map.grid.size_cells[0], w.map.grid.size_cells[1]};
+}
 
 TEST(BodySweep, AgreesWithTheBodyCheckerOnRandomWorlds) {
   int clear = 0, blocked = 0, turns_blocked = 0;
@@ -42,7 +31,7 @@ TEST(BodySweep, AgreesWithTheBodyCheckerOnRandomWorlds) {
     const SweepWorld w(testing::random_world(seed, {24, 20, 8}, 6, 5));
     const BodyShape body{1.0 + 0.4 * double(seed % 3), 0.7};
     const BodyChecker checker(w.walls, w.map.grid, w.limits, body);
-    const BodySweep sweep(w.walls, w.map.grid, w.limits, body, w.all());
+    const BodySweep sweep(w.walls, w.map.grid, w.limits, body, all(w));
     testing::Rng rng(seed + 100);
     for (int k = 0; k < 80; ++k) {
       const Pose2 pose{{rng.uniform(20, 220) / 10.0, rng.uniform(20, 180) / 10.0},
@@ -78,7 +67,7 @@ TEST(BodySweep, AgreesWithTheBodyCheckerOnRandomWorlds) {
 
 TEST(BodySweep, DiscAgreesWithBruteForce) {
   const SweepWorld w(testing::random_world(3, {30, 30, 8}, 10, 5));
-  const BodySweep sweep(w.walls, w.map.grid, w.limits, BodyShape{0.5, 0.3}, w.all());
+  const BodySweep sweep(w.walls, w.map.grid, w.limits, BodyShape{0.5, 0.3}, all(w));
   CellLimits bands = w.limits;
   bands.footprint = &w.walls;
   testing::Rng rng(7);
@@ -104,23 +93,6 @@ TEST(BodySweep, DiscAgreesWithBruteForce) {
   EXPECT_LT(blocked, 250);
 }
 
-// The L-shaped slot of body_test.cpp: 0.9 m wide at 0.1 m cells, in along x at y in
-// [2.0, 2.9), out along y at x in [3.1, 4.0); `room` opens its corner into a room.
-worlds::World slot_world(bool room) {
-  if (!room) {
-    return testing::box_world({60, 60, 6},
-                              {{0, 0, 60, 20, 3}, {0, 29, 31, 60, 3}, {40, 20, 60, 60, 3}}, 0.1);
-  }
-  return testing::box_world({60, 60, 6},
-                            {{0, 0, 60, 16, 3},
-                             {0, 16, 27, 20, 3},
-                             {0, 29, 27, 60, 3},
-                             {27, 33, 31, 60, 3},
-                             {44, 16, 60, 60, 3},
-                             {40, 33, 44, 60, 3}},
-                            0.1);
-}
-
 DrapedPath l_path() {
   DrapedPath p;
   p.points = {{0.7, 2.45, 0.0}, {3.55, 2.45, 0.0}, {3.55, 5.3, 0.0}};
@@ -142,7 +114,7 @@ TEST(RefineHeadings, ACorridorExactlyAsWideAsTheBodyIsDrivenStraight) {
 
 TEST(RefineHeadings, ATurnInASlotATenthWiderThanTheBodyIsRefusedAndMadeInARoom) {
   const BodyShape body{0.6, 0.4};  // 1.2 x 0.8 m: no 0.9 m L-corridor turns it
-  const SweepWorld narrow(slot_world(false));
+  const SweepWorld narrow(testing::slot_world(false));
   const HeadingResult n = refine_headings(l_path(), narrow.map.surfaces, narrow.map.grid,
                                           narrow.limits, narrow.walls, body);
   EXPECT_FALSE(n.report.ok());
@@ -150,7 +122,7 @@ TEST(RefineHeadings, ATurnInASlotATenthWiderThanTheBodyIsRefusedAndMadeInARoom) 
   EXPECT_LT((n.report.too_narrow_at->head<2>() - Eigen::Vector2d(3.55, 2.45)).norm(), 1.0);
   EXPECT_EQ(n.path.points, l_path().points);  // refused: the route as it came
 
-  const SweepWorld open(slot_world(true));
+  const SweepWorld open(testing::slot_world(true));
   const HeadingResult o =
       refine_headings(l_path(), open.map.surfaces, open.map.grid, open.limits, open.walls, body);
   ASSERT_TRUE(o.report.ok());

@@ -52,4 +52,39 @@ inline worlds::VoxelizedWorld voxels_from(const worlds::GridSpec& spec,
   return v;
 }
 
+/// A map with its wall cells and limits for the body checks (a 1-cell step, 4 cells of
+/// clearance).
+struct WallWorld {
+  PlanningMap map;
+  FootprintMask walls;
+  CellLimits limits;
+  explicit WallWorld(const worlds::World& w)
+      : map(PlanningMap::build(w)),
+        walls(map.surfaces, 1, 0.0, 1),
+        limits(CellLimits::from(limits_m(w.grid.resolution_m), w.grid.resolution_m)) {}
+  static vehicles::PlannerLimits limits_m(double res) {
+    vehicles::PlannerLimits l;
+    l.max_step_m = res;
+    l.clearance_m = 4.0 * res;
+    return l;
+  }
+};
+
+/// An L-shaped slot 0.9 m wide at 0.1 m cells, in along x at y in [2.0, 2.9), out along y at
+/// x in [3.1, 4.0); `room`: its corner opened into a room x in [2.7, 4.4), y in [1.6, 3.3).
+inline worlds::World slot_world(bool room) {
+  if (!room) {
+    return box_world({60, 60, 6}, {{0, 0, 60, 20, 3}, {0, 29, 31, 60, 3}, {40, 20, 60, 60, 3}},
+                     0.1);
+  }
+  return box_world({60, 60, 6},
+                   {{0, 0, 60, 16, 3},
+                    {0, 16, 27, 20, 3},
+                    {0, 29, 27, 60, 3},
+                    {27, 33, 31, 60, 3},
+                    {44, 16, 60, 60, 3},
+                    {40, 33, 44, 60, 3}},
+                   0.1);
+}
+
 }  // namespace groundstar::planner::testing

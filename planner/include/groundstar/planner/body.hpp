@@ -34,6 +34,11 @@ struct Pose2 {
   double heading_rad = 0.0;
 };
 
+/// The checks' shared preconditions: a body that is not empty, walls made for `grid`'s x-y
+/// size. Throws ContractViolation naming the values.
+void check_body_inputs(const FootprintMask& walls, const worlds::GridSpec& grid,
+                       const BodyShape& body);
+
 /// Checks a body rectangle on one map. A wall column (a column holding wall cells, see
 /// FootprintMask) counts where its square meets the rectangle's interior; touching its edge
 /// does not, so a body exactly as wide as a corridor fits it. Its wall cells count in the
