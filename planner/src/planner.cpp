@@ -338,14 +338,13 @@ HeadingReport merged(const HeadingReport& a, const HeadingReport& b) {
 }
 
 // The heading-aware stage on an ok hard plan: its path replaced by the refined one, or the
-// plan refused where the body fits no route. Nothing for a vehicle without an outline.
+// plan refused where the body fits no route. `walls`: make_walls(map, limits)'s.
 void refine_plan_headings(PlanResult& r, const PlanningMap& map, const CellLimits& cl,
-                          const BodyShape& body, const FootprintMask* walls,
+                          const BodyShape& body, const FootprintMask& walls,
                           const PlannerParams& params) {
-  if (body.empty() || walls == nullptr) return;
   const auto t0 = std::chrono::steady_clock::now();
   HeadingResult h =
-      refine_headings(r.path, map.surfaces, map.grid, cl, *walls, body, params.heading);
+      refine_headings(r.path, map.surfaces, map.grid, cl, walls, body, params.heading);
   h.report.ms = ms_since(t0);
   if (!h.report.ran) return;  // a body the map's cells cannot resolve: the disc decides
   if (h.report.too_narrow_at) {
@@ -544,11 +543,10 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
   const BodyShape body = BodyShape::of(limits);
   if (r.status == PlanStatus::kOk && params.constraints == Constraints::kHard &&
       params.heading.enabled && resolves(body, map.grid.resolution_m)) {
-    std::optional<FootprintMask> walls;
+    const FootprintMask walls = make_walls(map, limits, params.threads);
     HeadingReport total;
     for (int round = 0;; ++round) {
-      if (!walls) walls = make_walls(map, limits, params.threads);
-      refine_plan_headings(r, map, cl, body, walls ? &*walls : nullptr, params);
+      refine_plan_headings(r, map, cl, body, walls, params);
       if (!r.heading) break;
       total = merged(total, *r.heading);
       total.rounds = std::size_t(round);
