@@ -74,7 +74,10 @@ DriveCommand PurePursuit::update(const PlanarState& state, double progress_m,
   // segment (its line beyond the corner), so the corner is not cut.
   const PlannedPivot* pivot = next_pivot_ < pivots_.size() ? &pivots_[next_pivot_] : nullptr;
   pivoting_ = false;
-  if (pivot && progress_m >= pivot->at_m - kPivotArriveM) {
+  // Once arrived the turn holds until done: the progress measured while turning jitters
+  // across the arrival mark.
+  if (pivot && (turning_ || progress_m >= pivot->at_m - kPivotArriveM)) {
+    turning_ = true;
     const double err = std::remainder(pivot->heading_rad - state.yaw_rad, 2.0 * std::numbers::pi);
     if (std::abs(err) > kPivotDoneRad) {
       DriveCommand cmd;
@@ -89,6 +92,7 @@ DriveCommand PurePursuit::update(const PlanarState& state, double progress_m,
       return cmd;
     }
     ++next_pivot_;
+    turning_ = false;
     pivot = next_pivot_ < pivots_.size() ? &pivots_[next_pivot_] : nullptr;
   }
   Vec3 target = path.point_at(progress_m + lookahead);

@@ -579,9 +579,14 @@ Simulation::Simulation(const worlds::World& world, const vehicles::VehicleSpec& 
   m.goal_tol = goal_tolerance_m(vehicle, params);
   m.off_path = std::max(params.off_path_m, vehicle.track_m());
   m.build();
-  m.timeout_s = std::min(kMaxSimTimeS, params.timeout_s > 0 ? params.timeout_s
-                                                            : 30.0 + 3.0 * m.tracker->length_m() /
-                                                                         std::max(m.cruise, 0.05));
+  // Derived: 30 s, three times the drive at cruise speed, and for each planned turn in place
+  // the stop and a half turn at the turn rate, three times over.
+  const double pivot_s = 3.0 * (2.0 + std::numbers::pi / std::max(params.turn_rate_rad_s, 0.05));
+  m.timeout_s =
+      std::min(kMaxSimTimeS, params.timeout_s > 0
+                                 ? params.timeout_s
+                                 : 30.0 + 3.0 * m.tracker->length_m() / std::max(m.cruise, 0.05) +
+                                       pivot_s * double(m.path.pivots.size()));
 }
 
 Simulation::~Simulation() = default;

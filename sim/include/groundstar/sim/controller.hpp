@@ -94,6 +94,7 @@ class PurePursuit {
   std::vector<PlannedPivot> pivots_;
   std::size_t next_pivot_ = 0;
   bool pivoting_ = false;
+  bool turning_ = false;  // arrived at the next pivot, turning until done
   double last_speed_ = 0.0;
 };
 

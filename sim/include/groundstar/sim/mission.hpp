@@ -94,7 +94,9 @@ struct SimParams {
   double stuck_progress_m = 0.05;  // ... of at least this much
   double tip_angle_deg = 60.0;     // roll or pitch beyond
   double off_path_m = 1.0;         // cross-track error beyond (raised to the track width)
-  double timeout_s = 0.0;  // 0: 30 s + 3 x the path's driving time at cruise speed; <= kMaxSimTimeS
+  /// 0: 30 s + 3 x the path's driving time at cruise speed + 3 x (2 s + a half turn) per
+  /// planned turn in place; <= kMaxSimTimeS.
+  double timeout_s = 0.0;
   double max_body_speed_m_s = 50.0;  // faster means the solver exploded
 
   double replay_rate_hz = 30.0;
