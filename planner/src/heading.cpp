@@ -9,7 +9,6 @@
 #include <queue>
 #include <string>
 
-
 namespace groundstar::planner {
 namespace {
 
@@ -860,12 +859,11 @@ void refine_for(const SurfaceIndex& surfaces, const worlds::GridSpec& grid,
   // A stretch is planned again from this far before its first hit to this far after its
   // last: room to turn in place before and after.
   const double pad = 2.0 * body.half_length_m + 0.5;
-  const auto refuse = [&](const Stretch& st, double from_m, double to_m) {
+  // Where a refused stretch is reported: its middle hit.
+  const auto refuse = [&](const Stretch& st) {
     const RoutePoint& at = st.hits[st.hits.size() / 2];
     out.report.too_narrow_at =
         Vec3(at.xy.x(), at.xy.y(), grid.origin_m.z() + grid.resolution_m * at.level);
-    out.narrow_from_m = from_m;
-    out.narrow_to_m = to_m;
   };
   // Rounds: a replaced stretch may leave a joint that meets a wall; the next round sees it.
   constexpr int kRounds = 3;
@@ -874,7 +872,7 @@ void refine_for(const SurfaceIndex& surfaces, const worlds::GridSpec& grid,
     if (round == 0) out.report.stretches = stretches.size();
     if (stretches.empty()) break;
     if (round == kRounds) {
-      refuse(stretches.front(), stretches.front().from_m, stretches.front().to_m);
+      refuse(stretches.front());
       break;
     }
     const DrapedPath& cur = out.path;
@@ -926,7 +924,7 @@ void refine_for(const SurfaceIndex& surfaces, const worlds::GridSpec& grid,
         if (route.found) break;
       }
       if (!route.found) {
-        refuse(st, a, b);
+        refuse(st);
         break;
       }
       ++out.report.replanned;

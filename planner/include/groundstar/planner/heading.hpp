@@ -121,8 +121,6 @@ struct HeadingReport {
 struct HeadingResult {
   DrapedPath path;  // the refined route, with headings_rad and pivots; when !report.ok(): the input
   HeadingReport report;
-  /// When !report.ok(): the arc length interval (of the input) that could not be refined.
-  double narrow_from_m = 0.0, narrow_to_m = 0.0;
 };
 
 /// Whether a map of `resolution_m` cells resolves `body` for the heading stage (at least
