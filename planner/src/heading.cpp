@@ -418,7 +418,7 @@ class Refiner {
     constexpr double kOffsetSpan = 0.6, kOffsetStep = 0.01;    // metres
     constexpr double kDrawM = 1.5, kDrawStep = 0.05;
     constexpr int kPerPlace = 6;
-    const std::vector<double> headings = path.headings_rad;
+    const std::vector<double>& headings = path.headings_rad;
     // Clusters: hits within 0.3 m of the first of their cluster; its middle hit stands for it.
     std::vector<RoutePoint> places;
     for (std::size_t i = 0; i < st.hits.size();) {
@@ -516,6 +516,40 @@ class Refiner {
     a.level = level_of(t < 1.0 ? p[k] : p[k + 1]);
     a.vertical = (p[k + 1] - p[k]).head<2>().norm() < 1e-9;
     return a;
+  }
+
+  // Where a replanned stretch [a, b] (arc length, `a` no earlier than `floor_m`) begins and
+  // ends: off vertical segments (the level there is ambiguous), the route's own ends at its
+  // start and goal, and the headings they are left and met with (none at start and goal).
+  struct Ends {
+    double a = 0.0, b = 0.0;
+    RoutePoint entry, exit;
+    std::optional<double> entry_heading, exit_heading;
+  };
+  Ends ends(const DrapedPath& path, const std::vector<double>& s, double a, double b,
+            double floor_m) const {
+    const auto& p = path.points;
+    const double total = s.back();
+    auto ea = along(path, s, a);
+    while (ea.vertical && a > floor_m) ea = along(path, s, a = std::max(floor_m, a - 0.05));
+    auto eb = along(path, s, b);
+    while (eb.vertical && b < total) eb = along(path, s, b = std::min(total, b + 0.05));
+    Ends e;
+    e.a = a;
+    e.b = b;
+    e.entry = {ea.xy, ea.level};
+    e.exit = {eb.xy, eb.level};
+    if (a <= 1e-9) {
+      e.entry = {p.front().head<2>(), level_of(p.front())};
+    } else {
+      e.entry_heading = ea.heading;
+    }
+    if (b >= total - 1e-9) {
+      e.exit = {p.back().head<2>(), level_of(p.back())};
+    } else {
+      e.exit_heading = eb.heading;
+    }
+    return e;
   }
 
   struct Route {
@@ -792,8 +826,7 @@ class Refiner {
   double res_;
 };
 
-// Points of `path` as route points, a climb's vertical pair as one (the surface walk finds
-// the level again).
+// Points [from, to) of `path` as route points (redrape drops a climb's repeated point).
 void append_points(const DrapedPath& path, std::size_t from, std::size_t to, const Refiner& r,
                    std::vector<RoutePoint>& out) {
   for (std::size_t i = from; i < to; ++i) {
@@ -893,27 +926,19 @@ void refine_for(const SurfaceIndex& surfaces, const worlds::GridSpec& grid,
         st.to_m = more.to_m;
         b = std::min(total, more.to_m + pad);
       }
-      // Entry and exit off vertical segments (the level there is ambiguous).
-      auto ea = r.along(cur, s, a);
-      while (ea.vertical && a > done_m) ea = r.along(cur, s, a = std::max(done_m, a - 0.05));
-      auto eb = r.along(cur, s, b);
-      while (eb.vertical && b < total) eb = r.along(cur, s, b = std::min(total, b + 0.05));
-      const bool from_start = a <= 1e-9, to_goal = b >= total - 1e-9;
+      const Refiner::Ends e = r.ends(cur, s, a, b, done_m);
+      a = e.a;
+      b = e.b;
+      const RoutePoint &entry = e.entry, &exit = e.exit;
       std::size_t first_inside = next_point;
       while (first_inside < p.size() && s[first_inside] < a - 1e-9) ++first_inside;
       append_points(cur, next_point, first_inside, r, nodes);
-      const RoutePoint entry = from_start ? RoutePoint{p.front().head<2>(), r.level_of(p.front())}
-                                          : RoutePoint{ea.xy, ea.level};
-      const RoutePoint exit = to_goal ? RoutePoint{p.back().head<2>(), r.level_of(p.back())}
-                                      : RoutePoint{eb.xy, eb.level};
       std::vector<Eigen::Vector2d> guide{entry.xy};
       for (std::size_t k = first_inside; k < p.size() && s[k] < b; ++k) {
         guide.push_back(p[k].head<2>());
       }
       guide.push_back(exit.xy);
-      std::optional<double> eh, xh;
-      if (!from_start) eh = ea.heading;
-      if (!to_goal) xh = eb.heading;
+      const std::optional<double> eh = e.entry_heading, xh = e.exit_heading;
       const std::vector<Gate> gates = r.gates(st, cur);
       Refiner::Route route;
       double corridor = params.corridor_m;
@@ -998,20 +1023,11 @@ void lead_ins(const SurfaceIndex& surfaces, const worlds::GridSpec& grid, const 
     std::vector<double> s(p.size(), 0.0);
     for (std::size_t i = 1; i < p.size(); ++i) s[i] = s[i - 1] + (p[i] - p[i - 1]).norm();
     const double total = s.back();
-    double a = std::max(0.0, climb.at_m - lead - pad),
-           b = std::min(total, climb.at_m + pad + length);
-    auto ea = r.along(cur, s, a);
-    while (ea.vertical && a > 0.0) ea = r.along(cur, s, a = std::max(0.0, a - 0.05));
-    auto eb = r.along(cur, s, b);
-    while (eb.vertical && b < total) eb = r.along(cur, s, b = std::min(total, b + 0.05));
-    const bool from_start = a <= 1e-9, to_goal = b >= total - 1e-9;
-    const RoutePoint entry = from_start ? RoutePoint{p.front().head<2>(), r.level_of(p.front())}
-                                        : RoutePoint{ea.xy, ea.level};
-    const RoutePoint exit = to_goal ? RoutePoint{p.back().head<2>(), r.level_of(p.back())}
-                                    : RoutePoint{eb.xy, eb.level};
-    std::optional<double> eh, xh;
-    if (!from_start) eh = ea.heading;
-    if (!to_goal) xh = eb.heading;
+    const Refiner::Ends e = r.ends(cur, s, std::max(0.0, climb.at_m - lead - pad),
+                                   std::min(total, climb.at_m + pad + length), 0.0);
+    const double a = e.a, b = e.b;
+    const RoutePoint &entry = e.entry, &exit = e.exit;
+    const std::optional<double> eh = e.entry_heading, xh = e.exit_heading;
     const auto foot = r.level_of(climb.from), top = r.level_of(climb.to);
     const Eigen::Vector2d t(-normal->y(), normal->x());
     std::vector<Eigen::Vector2d> guide_in{entry.xy}, guide_out;
