@@ -301,8 +301,8 @@ struct Stretch {
   std::vector<RoutePoint> hits;     // where, in route order
 };
 
-// A straight pass the body fits through a narrow place: from `a` to `b` at `heading`, on
-// `level` at a and `end_level` at b.
+// A straight pass the body fits through a narrow place: from `a` (on `level`) to `b` at
+// `heading`; it may change level on the way (up a ramp between walls).
 // `a` to `in` are where it may be entered, `out` to `b` where it may be left (the body has
 // passed the narrow place once its centre is at `out`).
 struct Gate {
@@ -314,13 +314,15 @@ struct Gate {
 class Refiner {
  public:
   Refiner(const SurfaceIndex& surfaces, const worlds::GridSpec& grid, const CellLimits& limits,
-          const FootprintMask& walls, const BodyShape& body, const HeadingParams& params)
+          const FootprintMask& walls, const BodyShape& body, const HeadingParams& params,
+          std::optional<double> start_heading)
       : surfaces_(surfaces),
         grid_(grid),
         limits_(limits),
         walls_(walls),
         body_(body),
         params_(params),
+        start_heading_(start_heading),
         res_(grid.resolution_m) {}
 
   std::int32_t level_of(const Vec3& q) const {
@@ -328,6 +330,41 @@ class Refiner {
   }
   Eigen::Vector2d cells(const Eigen::Vector2d& xy_m) const {
     return (xy_m - grid_.origin_m.head<2>()) / res_;
+  }
+
+  // The level the body, driven straight from `a` to `b` (metres; either way along its
+  // `heading`) from `level`, arrives on, where the surface walk allows the drive and it meets
+  // no wall; empty where not. A drive that stays on its level is one rectangle; one that
+  // changes level (a ramp) is swept in pieces, each on the level the walk has reached, so a
+  // pass up a ramp between walls is checked where the body is.
+  std::optional<std::int32_t> pass(const BodySweep& sw, const Eigen::Vector2d& a,
+                                   const Eigen::Vector2d& b, double heading,
+                                   std::int32_t level) const {
+    const auto end = walk_end_level(surfaces_, limits_, cells(a), cells(b), level);
+    if (!end) return std::nullopt;
+    if (*end == level) {
+      if (!sw.straight_clear(a, b, heading, level)) return std::nullopt;
+      return level;
+    }
+    constexpr double kPieceM = 0.1;
+    const int n = std::max(1, int(std::ceil((b - a).norm() / kPieceM)));
+    Eigen::Vector2d from = a;
+    std::int32_t lv = level;
+    for (int i = 1; i <= n; ++i) {
+      const Eigen::Vector2d to = a + (double(i) / n) * (b - a);
+      const auto e = walk_end_level(surfaces_, limits_, cells(from), cells(to), lv);
+      if (!e || !sw.straight_clear(from, to, heading, lv) || !sw.clear({to, heading}, *e)) {
+        return std::nullopt;
+      }
+      from = to;
+      lv = *e;
+    }
+    return lv;
+  }
+  // The level a walk from `a` on `level` ends on at `b` (metres), or `level` where it fails.
+  std::int32_t level_at(const Eigen::Vector2d& a, std::int32_t level,
+                        const Eigen::Vector2d& b) const {
+    return walk_end_level(surfaces_, limits_, cells(a), cells(b), level).value_or(level);
   }
 
   // A sweep over the cells within `pad_m` of the box of `pts` (metres).
@@ -380,8 +417,9 @@ class Refiner {
       for (std::size_t k = i; k < j; ++k) {
         const Eigen::Vector2d a = p[k].head<2>(), b = p[k + 1].head<2>();
         const std::int32_t lv = level_of(p[k]);
-        if (k > 0 && std::abs(wrap(h[k] - h[k - 1])) >= 1e-6 &&
-            !sw.turn_clear(a, h[k - 1], h[k], lv)) {
+        const std::optional<double> before = k > 0 ? std::optional(h[k - 1]) : start_heading_;
+        if (before && std::abs(wrap(h[k] - *before)) >= 1e-6 &&
+            !sw.turn_clear(a, *before, h[k], lv)) {
           hit(s, p[k]);
         }
         const double seg = (p[k + 1] - p[k]).norm();
@@ -458,7 +496,8 @@ class Refiner {
         int run = 0, best_run = 0, best_end = 0;
         for (int o = -no; o <= no + 1; ++o) {
           const Eigen::Vector2d q = c.xy + o * kOffsetStep * v;
-          if (o <= no && sw.straight_clear(q - hl * u, q + hl * u, th, c.level)) {
+          if (o <= no && pass(sw, q, q - hl * u, th, c.level) &&
+              pass(sw, q, q + hl * u, th, c.level)) {
             if (++run > best_run) {
               best_run = run;
               best_end = o;
@@ -478,17 +517,24 @@ class Refiner {
       for (const Candidate& f : found) {
         const Eigen::Vector2d u(std::cos(f.heading), std::sin(f.heading)), v(-u.y(), u.x());
         const Eigen::Vector2d q = c.xy + f.offset * v;
-        Gate g{q - hl * u, q - hl * u, q + hl * u, q + hl * u, f.heading, c.level};
+        Gate g{q - hl * u, q - hl * u, q + hl * u, q + hl * u, f.heading, 0};
+        // Drawn out a piece at a time, each from the level its end has reached (a pass may
+        // climb: up a ramp between walls).
+        std::int32_t la = *pass(sw, q, g.a, f.heading, c.level);
+        std::int32_t lb = *pass(sw, q, g.b, f.heading, c.level);
         for (double t = kDrawStep; t <= kDrawM + 1e-9; t += kDrawStep) {
-          if (!sw.straight_clear(g.a - kDrawStep * u, g.b, f.heading, c.level)) break;
+          const auto e = pass(sw, g.a, g.a - kDrawStep * u, f.heading, la);
+          if (!e) break;
           g.a -= kDrawStep * u;
+          la = *e;
         }
         for (double t = kDrawStep; t <= kDrawM + 1e-9; t += kDrawStep) {
-          if (!sw.straight_clear(g.a, g.b + kDrawStep * u, f.heading, c.level)) break;
+          const auto e = pass(sw, g.b, g.b + kDrawStep * u, f.heading, lb);
+          if (!e) break;
           g.b += kDrawStep * u;
+          lb = *e;
         }
-        // On one level: a pass that climbs is left to the search's own moves.
-        if (!walkable(surfaces_, limits_, cells(g.a), cells(g.b), c.level, c.level)) continue;
+        g.level = la;
         out.push_back(g);
       }
     }
@@ -513,7 +559,8 @@ class Refiner {
     Along a;
     a.xy = q.head<2>();
     a.heading = path.headings_rad[k];
-    a.level = level_of(t < 1.0 ? p[k] : p[k + 1]);
+    // Walked from the segment's start: a sloped segment changes level along it.
+    a.level = t < 1.0 ? level_at(p[k].head<2>(), level_of(p[k]), a.xy) : level_of(p[k + 1]);
     a.vertical = (p[k + 1] - p[k]).head<2>().norm() < 1e-9;
     return a;
   }
@@ -541,6 +588,7 @@ class Refiner {
     e.exit = {eb.xy, eb.level};
     if (a <= 1e-9) {
       e.entry = {p.front().head<2>(), level_of(p.front())};
+      e.entry_heading = start_heading_;
     } else {
       e.entry_heading = ea.heading;
     }
@@ -563,10 +611,11 @@ class Refiner {
   // with a continuous heading, closed per (cell of lattice_m, heading bin). Moves: straight
   // ahead, turns in place by a bin either way or onto the guide's own heading there, and
   // shots (turn to face a target, drive to it, turn to its heading) through a gate or, near
-  // the exit, onto it.
+  // the exit, onto it. Gives up after `max_expansions` states.
   Route search(const RoutePoint& entry, std::optional<double> entry_heading, const RoutePoint& exit,
                std::optional<double> exit_heading, const std::vector<Eigen::Vector2d>& guide,
-               const std::vector<Gate>& gates, double corridor_m) const {
+               const std::vector<Gate>& gates, double corridor_m,
+               std::uint64_t max_expansions) const {
     Route out;
     const double d = res_ * std::max(1.0, std::round(params_.lattice_m / res_));
     const double step = 1.5 * d;  // leaves its cell whatever the heading
@@ -681,10 +730,7 @@ class Refiner {
       float cost = 0.0f;
       if (dq.norm() > 1e-9) {
         leave = std::atan2(dq.y(), dq.x());
-        if (!sw.straight_clear(q, target, leave, lv) || !sw.clear({target, leave}, target_level)) {
-          return std::nullopt;
-        }
-        const auto end = walk_end_level(surfaces_, limits_, cells(q), cells(target), lv);
+        const auto end = pass(sw, q, target, leave, lv);
         if (!end || *end != target_level || !sw.turn_clear(q, th, leave, lv)) return std::nullopt;
         cost += turn_cost(th, leave) + float(dq.norm());
       }
@@ -700,6 +746,7 @@ class Refiner {
     constexpr int kGateTries = 16;
     constexpr double kGateStepM = 0.2;
     std::vector<std::optional<Eigen::Vector2d>> gate_entry(gates.size());
+    std::vector<std::int32_t> gate_level(gates.size(), 0);  // at the entry
     std::vector<int> gate_tries(gates.size(), 0);
     std::int64_t found = -1;
     while (!open.empty()) {
@@ -708,7 +755,7 @@ class Refiner {
       if (nodes[k].closed) continue;
       nodes[k].closed = true;
       const Node n = nodes[k];
-      if (++out.expanded > params_.max_expansions) break;
+      if (++out.expanded > max_expansions) break;
       const Eigen::Vector2d q(n.x, n.y);
       const double th = n.heading;
       const std::int32_t lv = n.level;
@@ -729,22 +776,23 @@ class Refiner {
         const double span_in = (gt.in - gt.a).norm(), span_out = (gt.b - gt.out).norm();
         for (double t = 0.0; t <= span_in + 1e-9 && !gate_entry[gi]; t += kGateStepM) {
           const Eigen::Vector2d e = gt.in - t * u;
-          const auto c = shot(q, th, lv, e, gt.level, gt.heading);
+          const std::int32_t le = level_at(gt.a, gt.level, e);
+          const auto c = shot(q, th, lv, e, le, gt.heading);
           if (!c) continue;
           gate_entry[gi] = e;
+          gate_level[gi] = le;
           for (double t2 = 0.0; t2 <= span_out + 1e-9; t2 += kGateStepM) {
             const Eigen::Vector2d x = gt.out + t2 * u;
-            push(x, gt.heading, gt.level, n.g + *c + float((x - e).norm()), from, std::int32_t(gi));
+            push(x, gt.heading, level_at(e, le, x), n.g + *c + float((x - e).norm()), from,
+                 std::int32_t(gi));
           }
         }
       }
       // Straight ahead.
       const Eigen::Vector2d q2 = q + step * Eigen::Vector2d(std::cos(th), std::sin(th));
       if (cell_of(q2) >= 0) {
-        const auto end = walk_end_level(surfaces_, limits_, cells(q), cells(q2), lv);
-        if (end && sw.straight_clear(q, q2, th, lv) && sw.clear({q2, th}, *end)) {
+        if (const auto end = pass(sw, q, q2, th, lv))
           push(q2, th, *end, n.g + float(step), from, -1);
-        }
       }
       // Turns in place: a bin either way, and onto the guide's heading here.
       const double guide_th = guide_heading[std::size_t(cell_of(q))];
@@ -765,7 +813,7 @@ class Refiner {
     };
     for (const std::uint32_t k : chain) {
       const Node& n = nodes[k];
-      if (n.via >= 0) add({*gate_entry[std::size_t(n.via)], gates[std::size_t(n.via)].level});
+      if (n.via >= 0) add({*gate_entry[std::size_t(n.via)], gate_level[std::size_t(n.via)]});
       add({Eigen::Vector2d(n.x, n.y), n.level});
     }
     add(exit);
@@ -791,6 +839,7 @@ class Refiner {
     while (i < last) {
       std::size_t next = i + 1;
       for (std::size_t j = last; j > i + 1; --j) {
+        // Across a level change only as searched: a shortcut would move a climb.
         if (pts[j].level != pts[i].level) continue;
         const double th = direction(i, j);
         if (heading && !sw.turn_clear(pts[i].xy, *heading, th, pts[i].level)) continue;
@@ -801,11 +850,7 @@ class Refiner {
           continue;
         }
         if (j < last && !sw.turn_clear(pts[j].xy, th, direction(j, j + 1), pts[j].level)) continue;
-        if (!sw.straight_clear(pts[i].xy, pts[j].xy, th, pts[i].level)) continue;
-        if (!walkable(surfaces_, limits_, cells(pts[i].xy), cells(pts[j].xy), pts[i].level,
-                      pts[j].level)) {
-          continue;
-        }
+        if (pass(sw, pts[i].xy, pts[j].xy, th, pts[i].level) != pts[j].level) continue;
         next = j;
         break;
       }
@@ -823,6 +868,7 @@ class Refiner {
   const FootprintMask& walls_;
   const BodyShape& body_;
   const HeadingParams& params_;
+  std::optional<double> start_heading_;  // arrived at the route's start with (else free)
   double res_;
 };
 
@@ -887,8 +933,9 @@ ClimbApproach approach(const DrapedPath& path, std::size_t ci, double normal_rad
 // too_narrow_at and the interval).
 void refine_for(const SurfaceIndex& surfaces, const worlds::GridSpec& grid,
                 const CellLimits& limits, const FootprintMask& walls, const BodyShape& body,
-                const HeadingParams& params, HeadingResult& out) {
-  const Refiner r(surfaces, grid, limits, walls, body, params);
+                const HeadingParams& params, std::optional<double> start_heading,
+                HeadingResult& out) {
+  const Refiner r(surfaces, grid, limits, walls, body, params, start_heading);
   // A stretch is planned again from this far before its first hit to this far after its
   // last: room to turn in place before and after.
   const double pad = 2.0 * body.half_length_m + 0.5;
@@ -944,7 +991,7 @@ void refine_for(const SurfaceIndex& surfaces, const worlds::GridSpec& grid,
       double corridor = params.corridor_m;
       for (int w = 0; w <= params.widenings; ++w, corridor *= 2.0) {
         if (w > 0) ++out.report.widened;
-        route = r.search(entry, eh, exit, xh, guide, gates, corridor);
+        route = r.search(entry, eh, exit, xh, guide, gates, corridor, params.max_expansions);
         out.report.expanded += route.expanded;
         if (route.found) break;
       }
@@ -1005,8 +1052,8 @@ std::optional<Eigen::Vector2d> climb_normal(const Climb& c, const SurfaceIndex& 
 // where the body does not fit on the first line) and from its end on the upper side.
 void lead_ins(const SurfaceIndex& surfaces, const worlds::GridSpec& grid, const CellLimits& limits,
               const FootprintMask& walls, const BodyShape& body, const HeadingParams& params,
-              HeadingResult& out) {
-  const Refiner r(surfaces, grid, limits, walls, body, params);
+              std::optional<double> start_heading, HeadingResult& out) {
+  const Refiner r(surfaces, grid, limits, walls, body, params, start_heading);
   const double length = 2.0 * body.half_length_m;
   const double lead = params.lead_in_lengths * length;
   const double pad = length + 0.5;  // room to turn before the run and after it
@@ -1045,23 +1092,23 @@ void lead_ins(const SurfaceIndex& surfaces, const worlds::GridSpec& grid, const 
     std::optional<std::pair<RoutePoint, RoutePoint>> run;
     for (const double run_m : {lead, 0.75 * lead, 0.5 * lead}) {
       run.reset();
-      for (int k = 0; k <= 12 && !run; ++k) {
+      for (int k = 0; k <= 24 && !run; ++k) {
         const double off = 0.05 * double((k + 1) / 2) * (k % 2 ? 1.0 : -1.0);
         const Eigen::Vector2d edge = climb.from.head<2>() + off * t;
         const Eigen::Vector2d start = edge - run_m * *normal, end = edge + 0.5 * length * *normal;
-        const auto level_end = walk_end_level(surfaces, limits, r.cells(start), r.cells(end), foot);
-        if (!level_end || *level_end != top) continue;
-        if (!sw.straight_clear(start, end, th, foot) || !sw.clear({end, th}, top)) continue;
+        if (r.pass(sw, start, end, th, foot) != top) continue;
         run = std::pair{RoutePoint{start, foot}, RoutePoint{end, top}};
       }
       if (!run) continue;
       std::vector<Eigen::Vector2d> gin = guide_in, gout = guide_out;
       gin.push_back(run->first.xy);
       gout.insert(gout.begin(), run->second.xy);
-      auto in = r.search(entry, eh, run->first, th, gin, none, params.corridor_m);
+      auto in = r.search(entry, eh, run->first, th, gin, none, params.corridor_m,
+                         params.lead_in_max_expansions);
       out.report.expanded += in.expanded;
       if (!in.found) continue;
-      auto outl = r.search(run->second, th, exit, xh, gout, none, params.corridor_m);
+      auto outl = r.search(run->second, th, exit, xh, gout, none, params.corridor_m,
+                           params.lead_in_max_expansions);
       out.report.expanded += outl.expanded;
       if (!outl.found) continue;
       leg_in = std::move(in);
@@ -1090,10 +1137,26 @@ void lead_ins(const SurfaceIndex& surfaces, const worlds::GridSpec& grid, const 
 
 }  // namespace
 
+void HeadingReport::add_piece(const HeadingReport& piece) {
+  margin_m = ran ? std::min(margin_m, piece.margin_m) : piece.margin_m;
+  ran = ran || piece.ran;
+  stretches += piece.stretches;
+  replanned += piece.replanned;
+  widened += piece.widened;
+  pivots += piece.pivots;
+  lead_ins_tried += piece.lead_ins_tried;
+  lead_ins += piece.lead_ins;
+  expanded += piece.expanded;
+  ms += piece.ms;
+  rounds += piece.rounds;
+  if (piece.too_narrow_at) too_narrow_at = piece.too_narrow_at;
+}
+
 HeadingResult refine_headings(const DrapedPath& path, const SurfaceIndex& surfaces,
                               const worlds::GridSpec& grid, const CellLimits& limits,
                               const FootprintMask& walls, const BodyShape& body,
-                              const HeadingParams& params) {
+                              const HeadingParams& params,
+                              std::optional<double> start_heading_rad) {
   const auto t0 = std::chrono::steady_clock::now();
   HeadingResult out;
   out.path = path;
@@ -1103,7 +1166,7 @@ HeadingResult refine_headings(const DrapedPath& path, const SurfaceIndex& surfac
   // is all the precision there is (and the lattice cannot move by less than a cell).
   out.report.ran = resolves(body, grid.resolution_m) && params.enabled && path.points.size() >= 2;
   if (out.report.ran) {
-    refine_for(surfaces, grid, limits, walls, body, params, out);
+    refine_for(surfaces, grid, limits, walls, body, params, start_heading_rad, out);
     // The margin is for the controller's tracking error; where the outline fits only
     // without it, that route beats none (the report says so).
     if (out.report.too_narrow_at && body.margin_m > 0.0) {
@@ -1112,7 +1175,7 @@ HeadingResult refine_headings(const DrapedPath& path, const SurfaceIndex& surfac
       HeadingResult again;
       again.path = path;
       again.path.headings_rad = out.path.headings_rad;
-      refine_for(surfaces, grid, limits, walls, bare, params, again);
+      refine_for(surfaces, grid, limits, walls, bare, params, start_heading_rad, again);
       again.report.stretches = out.report.stretches;
       again.report.expanded += out.report.expanded;
       again.report.widened += out.report.widened;
@@ -1129,7 +1192,7 @@ HeadingResult refine_headings(const DrapedPath& path, const SurfaceIndex& surfac
         out.report.margin_m > 0.0
             ? body
             : BodyShape{body.half_length_m - body.margin_m, body.half_width_m - body.margin_m, 0.0};
-    lead_ins(surfaces, grid, limits, walls, used, params, out);
+    lead_ins(surfaces, grid, limits, walls, used, params, start_heading_rad, out);
   }
   // Every climb: how square it is come at, and over how long a straight run.
   for (std::size_t ci = 0; ci < out.path.climbs.size(); ++ci) {

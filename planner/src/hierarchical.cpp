@@ -185,6 +185,15 @@ void append_piece(DrapedPath& path, const DrapedPath& piece) {
   path.face_lead_m = piece.face_lead_m;
 }
 
+// The heading the route so far ends with: its last segment's that moves in x-y.
+std::optional<double> end_heading(const DrapedPath& path) {
+  for (std::size_t i = path.points.size(); i >= 2; --i) {
+    const Vec3 d = path.points[i - 1] - path.points[i - 2];
+    if (d.head<2>().norm() > 1e-9) return std::atan2(d.y(), d.x());
+  }
+  return std::nullopt;
+}
+
 std::string where_m(const Vec3& p) { return format_point(p, 4) + " m"; }
 
 std::string metres(double v) {
@@ -331,6 +340,7 @@ PlanResult plan_hierarchical(const worlds::World& world, const Vec3& start_m, co
   PlannerParams cp = params;
   cp.planner = PlannerKind::kOctree;
   cp.snap_tolerance_m = std::max(params.snap_tolerance_m, 3.0 * coarse_m);
+  cp.heading.enabled = false;  // the fine windows refine; a coarse cell cannot resolve a body
   PlanStatus coarse_status = PlanStatus::kOk;
   std::string coarse_error;  // why the coarse map has no cell for an endpoint
   // The vehicle's own limits first; relaxed ones when they leave no route.
@@ -373,6 +383,11 @@ PlanResult plan_hierarchical(const worlds::World& world, const Vec3& start_m, co
   Vec3 from = start.used_m;
   PlannerParams fp = params;
   fp.planner = PlannerKind::kOctree;
+  // The heading stage, on each kept piece in its window's map (a window's own plan runs it
+  // too, so its octree route goes round what the body cannot pass).
+  const BodyShape body = BodyShape::of(limits);
+  const bool refine = !soft && params.heading.enabled && resolves(body, res);
+  std::optional<HeadingReport> heading;
   int coarse_replans = 0;
   const auto level_of = [&](const PlanningMap& m) {
     return std::int32_t(std::lround((m.grid.origin_m.z() - fine.origin_m.z()) / res));
@@ -491,6 +506,24 @@ PlanResult plan_hierarchical(const worlds::World& world, const Vec3& start_m, co
       piece.path = drape(piece_raw, pm.surfaces, pm.grid, cl, dopt);
       piece.path.face_lead_m = pm.body_radius_cells * res;
       r.stats.drape_ms += ms_since(td);
+      if (refine) {
+        const auto th = std::chrono::steady_clock::now();
+        const FootprintMask walls = make_walls(pm, limits, params.threads);
+        HeadingResult h = refine_headings(piece.path, pm.surfaces, pm.grid, cl, walls, body,
+                                          params.heading, end_heading(r.path));
+        h.report.ms = detail::ms_since(th);
+        // The window's own searches round passages the body does not fit count too.
+        if (w.heading) h.report.rounds += w.heading->rounds;
+        if (h.report.too_narrow_at) {
+          failure = detail::too_narrow_reason(*h.report.too_narrow_at, body);
+          fs.replans.push_back("window " + std::to_string(fs.windows) + ": " + failure);
+          done = false;
+          continue;
+        }
+        if (!heading) heading.emplace();
+        heading->add_piece(h.report);
+        piece.path = std::move(h.path);
+      }
       if (check) {
         add_checks(check, check_octree(map.octree, map.surfaces.columns()));
         piece.start = s;
@@ -550,6 +583,12 @@ PlanResult plan_hierarchical(const worlds::World& world, const Vec3& start_m, co
   r.stats.structure_bytes = cs.structure_bytes + fine_structure;
   r.stats.search_bytes = std::max(cs.search_bytes, fs.search_bytes);
   if (r.status == PlanStatus::kOk) {
+    if (refine) {
+      r.path.headings_rad = path_headings(r.path);
+      r.path.pivots = find_pivots(r.path, params.heading.pivot_min_rad);
+      if (heading) heading->pivots = r.path.pivots.size();  // joins included
+    }
+    r.heading = heading;
     for (const RawNode& n : raw_all) {
       r.raw_path.push_back(n.point_m);
       r.raw_levels.push_back(n.level);

@@ -317,26 +317,6 @@ void search_octree(PlanResult& r, OctreeGraph& graph, OctreeGraph::NodeId start,
   r.stats.measured_edges = graph.measured_edges();
 }
 
-std::string too_narrow_reason(const Vec3& at, const BodyShape& body) {
-  std::ostringstream os;
-  os.precision(3);
-  os << std::fixed << "too_narrow_at (" << at.x() << ", " << at.y() << ", " << at.z()
-     << "): the vehicle's " << 2 * body.half_length_m << " x " << 2 * body.half_width_m
-     << " m outline fits no route there";
-  return os.str();
-}
-
-// Two rounds of the heading stage as one report: counts summed, the last round's route.
-HeadingReport merged(const HeadingReport& a, const HeadingReport& b) {
-  HeadingReport m = b;
-  m.stretches += a.stretches;
-  m.replanned += a.replanned;
-  m.widened += a.widened;
-  m.expanded += a.expanded;
-  m.ms += a.ms;
-  return m;
-}
-
 // The heading-aware stage on an ok hard plan: its path replaced by the refined one, or the
 // plan refused where the body fits no route. `walls`: make_walls(map, limits)'s.
 void refine_plan_headings(PlanResult& r, const PlanningMap& map, const CellLimits& cl,
@@ -349,7 +329,7 @@ void refine_plan_headings(PlanResult& r, const PlanningMap& map, const CellLimit
   if (!h.report.ran) return;  // a body the map's cells cannot resolve: the disc decides
   if (h.report.too_narrow_at) {
     r.status = PlanStatus::kNoPath;
-    r.reason = too_narrow_reason(*h.report.too_narrow_at, body);
+    r.reason = detail::too_narrow_reason(*h.report.too_narrow_at, body);
   } else {
     r.path = std::move(h.path);
   }
@@ -548,7 +528,7 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
     for (int round = 0;; ++round) {
       refine_plan_headings(r, map, cl, body, walls, params);
       if (!r.heading) break;
-      total = merged(total, *r.heading);
+      total = detail::merged(total, *r.heading);
       total.rounds = std::size_t(round);
       r.heading = total;
       // Refused: the octree searches again without the passage, a few times.
@@ -568,7 +548,7 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
       r.stats.search_bytes = std::max(r.stats.search_bytes, before.search_bytes);
       if (r.status != PlanStatus::kOk) {
         // No route around it either: the passage's refusal is the answer.
-        r.reason = total.too_narrow_at ? too_narrow_reason(*total.too_narrow_at, body) : "";
+        r.reason = total.too_narrow_at ? detail::too_narrow_reason(*total.too_narrow_at, body) : "";
         break;
       }
       drape_route();
@@ -614,5 +594,28 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
   r.stats.peak_rss_bytes = peak_rss_bytes();
   return r;
 }
+
+namespace detail {
+
+std::string too_narrow_reason(const Vec3& at, const BodyShape& body) {
+  std::ostringstream os;
+  os.precision(3);
+  os << std::fixed << "too_narrow_at (" << at.x() << ", " << at.y() << ", " << at.z()
+     << "): the vehicle's " << 2 * body.half_length_m << " x " << 2 * body.half_width_m
+     << " m outline fits no route there";
+  return os.str();
+}
+
+HeadingReport merged(const HeadingReport& a, const HeadingReport& b) {
+  HeadingReport m = b;
+  m.stretches += a.stretches;
+  m.replanned += a.replanned;
+  m.widened += a.widened;
+  m.expanded += a.expanded;
+  m.ms += a.ms;
+  return m;
+}
+
+}  // namespace detail
 
 }  // namespace groundstar::planner

@@ -55,4 +55,10 @@ PlanningMap finish_map(const worlds::World& world, worlds::ColumnOccupancy colum
 /// top to bottom, its octree rebuilt (`threads`). Preconditions: `closed` has map's columns.
 PlanningMap close_columns(const PlanningMap& map, const worlds::ColumnMask& closed, int threads);
 
+/// The `reason` of a plan refused by the heading stage at `at` (metres) for `body`.
+std::string too_narrow_reason(const Vec3& at, const BodyShape& body);
+
+/// Two runs of the heading stage as one report: counts summed, the last run's route.
+HeadingReport merged(const HeadingReport& a, const HeadingReport& b);
+
 }  // namespace groundstar::planner::detail

@@ -29,7 +29,7 @@ PathTracker::PathTracker(const std::vector<Vec3>& points) {
 PathTracker::Projection PathTracker::project(const Vec3& p) {
   Projection best;
   double best_d2 = std::numeric_limits<double>::infinity();
-  const double lo = last_s_ - kBehindM, hi = last_s_ + kAheadM;
+  const double lo = std::max(floor_s_, last_s_ - kBehindM), hi = last_s_ + kAheadM;
   // Segments are few near the window; a linear scan from the first candidate is enough.
   auto first = std::upper_bound(s_.begin(), s_.end(), lo);
   std::size_t i = first == s_.begin() ? 0 : std::size_t(first - s_.begin()) - 1;
@@ -37,7 +37,11 @@ PathTracker::Projection PathTracker::project(const Vec3& p) {
     const Vec3& a = points_[i];
     const Vec3 ab = points_[i + 1] - a;
     const double len2 = ab.squaredNorm();
-    const double t = std::clamp((p - a).dot(ab) / len2, 0.0, 1.0);
+    // Within the segment, and not before the floor.
+    const double t_floor =
+        s_[i + 1] > floor_s_ && s_[i] < floor_s_ ? (floor_s_ - s_[i]) / (s_[i + 1] - s_[i]) : 0.0;
+    if (s_[i + 1] < floor_s_) continue;
+    const double t = std::clamp((p - a).dot(ab) / len2, t_floor, 1.0);
     const Vec3 q = a + t * ab;
     const double d2 = (p - q).squaredNorm();
     if (d2 < best_d2) {

@@ -457,6 +457,7 @@ void Simulation::Impl::tick() {
     ps.yaw_rad = state.yaw_rad;
     ps.speed_m_s = state.speed_m_s;
     const DriveCommand cmd = pursuit->update(ps, state.progress_m, *tracker, dt_control);
+    tracker->keep_beyond(pursuit->pivoted_at_m());
     model->command(cmd);
     const WheelSpeeds ws = skid_steer_wheel_speeds(
         cmd, vehicle.steering_track_m(), vehicle.wheels.radius_m, vehicle.motors.max_speed_rad_s);

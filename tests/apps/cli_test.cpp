@@ -126,11 +126,13 @@ TEST_F(Cli, AnUnsoundOctreeRouteIsPlannedAgainCoarseToFine) {
   EXPECT_EQ(j["limit_violations"], 0);
 }
 
-// ugv-large's outline fits no route through the yard (the position-only route's body meets
-// walls 0.23 m deep): a refusal that says where, in the JSON and on stdout, exit 2.
+// ugv-large's outline cannot turn at the corner of an L passage its disc fits (the only
+// way): a refusal that says where, in the JSON and on stdout, exit 2.
 TEST_F(Cli, APlanTheTurningBodyFitsNoRouteForIsRefusedSayingWhere) {
   const fs::path json = dir_ / "plan.json";
-  const Output r = run("plan yard --vehicle ugv-large -q --json " + json.string());
+  const Output r =
+      run("plan " + (fs::path(GS_TEST_DATA_DIR) / "bad" / "too_narrow_slot.yaml").string() +
+          " -q --json " + json.string());
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("too_narrow_at ("), std::string::npos) << r.out;
   std::ifstream in(json);

@@ -11,6 +11,8 @@
 #include <numbers>
 
 #include "groundstar/planner/planner.hpp"
+#include "groundstar/vehicles/vehicle.hpp"
+#include "groundstar/worlds/builtin_scenes.hpp"
 #include "test_worlds.hpp"
 
 namespace groundstar::planner {
@@ -211,6 +213,36 @@ TEST(PlanHeadings, RefusesWithWhereWhenNoWayFits) {
   ASSERT_TRUE(r.heading.has_value());
   ASSERT_TRUE(r.heading->too_narrow_at.has_value());
   EXPECT_NE(r.reason.find("too_narrow_at ("), std::string::npos) << r.reason;
+}
+
+TEST(PlanHeadings, TakesTheYardsRampUpBetweenItsEdgesSquare) {
+  // The yard's deck is reached by a ramp 1.5 m wide whose side edges drop more than a step:
+  // 1.4 m of it is open to ugv-large's 1.6 x 1.3 m outline (margin included), so the body
+  // must come onto it square, along +y at x 16.75 within a few centimetres. The pass up it
+  // changes level at every cell, so it is swept on the levels it climbs through.
+  const worlds::World w = worlds::builtin_scene("yard");
+  const PlanningMap map = PlanningMap::build(w);
+  const vehicles::PlannerLimits limits = vehicles::builtin_vehicle("ugv-large").limits;
+  const PlanResult r = plan(map, *w.start_m, *w.goal_m, limits, PlannerParams{});
+  ASSERT_EQ(r.status, PlanStatus::kOk) << r.reason;
+  ASSERT_TRUE(r.heading.has_value());
+  EXPECT_GE(r.heading->replanned, 1u);
+  EXPECT_GT(r.heading->margin_m, 0.0);
+  const auto body = check_plan_body(map, r, limits);
+  ASSERT_TRUE(body.has_value());
+  EXPECT_TRUE(body->clear()) << body->straight_hits << " " << body->turn_hits;
+  int on_ramp = 0;
+  const auto& p = r.path.points;
+  for (std::size_t i = 0; i + 1 < p.size(); ++i) {
+    const auto inside = [](const Vec3& q) {
+      return q.x() > 16.0 && q.x() < 17.5 && q.y() > 13.5 && q.y() < 15.0;
+    };
+    if (!inside(p[i]) || !inside(p[i + 1]) || (p[i + 1] - p[i]).head<2>().norm() < 1e-9) continue;
+    ++on_ramp;
+    EXPECT_NEAR(r.path.headings_rad[i], kPi / 2, 0.07) << i;
+    EXPECT_NEAR(p[i].x(), 16.75, 0.06) << i;
+  }
+  EXPECT_GE(on_ramp, 1);
 }
 
 }  // namespace

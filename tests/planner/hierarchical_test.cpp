@@ -9,6 +9,8 @@
 #include <cmath>
 
 #include "groundstar/common/error.hpp"
+#include "groundstar/planner/body.hpp"
+#include "groundstar/planner/heading.hpp"
 #include "groundstar/worlds/builtin_scenes.hpp"
 #include "test_worlds.hpp"
 
@@ -101,6 +103,60 @@ TEST(Hierarchical, WindowsStitchIntoOneCheckedPath) {
   const PlanningMap map = PlanningMap::build(w);
   const CheckReport whole = check_plan(map, h, small_limits());
   EXPECT_TRUE(whole.ok()) << whole.violations.front();
+}
+
+TEST(Hierarchical, EveryWindowsPieceIsRefinedForTheTurningBody) {
+  // A body 1.0 x 0.7 m (ten and seven cells) on the obstacle courses: the windows' routes are
+  // refined for it in their own maps, joins included; the whole path, checked on one map of
+  // the world, is clear for the outline at every pose and turn. Without the stage some are
+  // not (so the stage is what clears them).
+  vehicles::PlannerLimits l = small_limits();
+  l.footprint_radius_m = 0.3;
+  l.body_length_m = 1.0;
+  l.body_width_m = 0.7;
+  int planned = 0, refined = 0, hit_without = 0;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const worlds::World w = obstacle_course(seed);
+    const PlanningMap map = PlanningMap::build(w);
+    const FootprintMask walls = make_walls(map, l);
+    const BodyChecker checker(walls, map.grid, CellLimits::from(l, map.grid.resolution_m),
+                              BodyShape::of(l));
+    const PlanResult h = plan_hierarchical(w, *w.start_m, *w.goal_m, l, small_windows());
+    if (h.status != PlanStatus::kOk) {
+      // Refused only where the outline fits nowhere, and then saying where.
+      EXPECT_NE(h.reason.find("too_narrow_at"), std::string::npos) << seed << ": " << h.reason;
+      continue;
+    }
+    ++planned;
+    ASSERT_TRUE(h.heading.has_value()) << seed;
+    EXPECT_TRUE(h.heading->ran);
+    refined += h.heading->replanned > 0;
+    const BodyReport b = check_body(h.path, checker);
+    // Into the outline never; into its margin only where a piece fit only without it.
+    EXPECT_EQ(b.deep_hits, 0u) << "seed " << seed;
+    if (h.heading->margin_m > 0.0) {
+      EXPECT_EQ(b.straight_hits + b.turn_hits, 0u) << "seed " << seed;
+    }
+    ASSERT_EQ(h.path.headings_rad.size(), h.path.points.size());
+    const std::vector<Pivot> pivots = find_pivots(h.path, PlannerParams{}.heading.pivot_min_rad);
+    ASSERT_EQ(h.path.pivots.size(), pivots.size());
+    for (std::size_t i = 0; i < pivots.size(); ++i) {
+      EXPECT_DOUBLE_EQ(h.path.pivots[i].at_m, pivots[i].at_m) << i;
+    }
+    EXPECT_EQ(h.path.limit_violations, 0);
+
+    PlannerParams off = small_windows();
+    off.heading.enabled = false;
+    const PlanResult o = plan_hierarchical(w, *w.start_m, *w.goal_m, l, off);
+    EXPECT_FALSE(o.heading.has_value());
+    if (o.status == PlanStatus::kOk) {
+      const BodyReport ob = check_body(o.path, checker);
+      hit_without += ob.straight_hits + ob.turn_hits > 0;
+    }
+  }
+  EXPECT_GE(planned, 4);
+  EXPECT_GE(refined, 1);
+  EXPECT_GE(hit_without, 1);
 }
 
 TEST(Hierarchical, SameInputsSamePathForAnyThreadCount) {

@@ -34,6 +34,26 @@ TEST(PathTracker, FollowsAHairpinInOrder) {
   EXPECT_NEAR(t.project({9.0, 0.35, 0}).s_m, 11.4, 1e-9);
 }
 
+TEST(PathTracker, DoesNotGoBackOverATurnMade) {
+  // Out along y = 0, a turn in place at (2, 0) (a lead-in's doubling back), and back along
+  // y = 0.1. Back at x = 1, 4 cm off the outbound leg: within the window that leg is nearer,
+  // so the projection slips back onto it (and the controller would turn round again);
+  // once the turn is made, it stays on the return leg.
+  const std::vector<Vec3> path{{0, 0, 0}, {2, 0, 0}, {2, 0.1, 0}, {0, 0.1, 0}};
+  for (const bool keep : {false, true}) {
+    PathTracker t(path);
+    for (double x = 0.0; x <= 2.0; x += 0.25) t.project({x, 0.0, 0});
+    t.project({2.0, 0.1, 0});
+    if (keep) t.keep_beyond(2.0);
+    const double s = t.project({1.0, 0.04, 0}).s_m;
+    if (keep) {
+      EXPECT_NEAR(s, 3.1, 1e-9);
+    } else {
+      EXPECT_NEAR(s, 1.0, 1e-9);
+    }
+  }
+}
+
 TEST(PurePursuit, SteersTowardThePathAndSlowsBeforeAClimb) {
   PathTracker path({{0, 0, 0}, {10, 0, 0}});
   PurePursuit::Config c;

@@ -89,6 +89,10 @@ struct HeadingParams {
   static constexpr double kMinHalfWidthCells = 3.0;
   /// Search states expanded per stretch, at most.
   std::uint64_t max_expansions = 50'000;
+  /// Per leg of a lead-in, at most: a lead-in is a better approach, not a route, and the
+  /// legs that exist are short (a few hundred states on the paper layouts), so one that
+  /// needs more is given up rather than searched out.
+  std::uint64_t lead_in_max_expansions = 5'000;
   /// Where a stretch is refused, the octree planner searches again without the passage
   /// (its leaves within the body's circumradius of it), at most this many times.
   int max_searches = 4;
@@ -116,6 +120,9 @@ struct HeadingReport {
   /// Where the body fits no route in the widest corridor (metres; empty when refined).
   std::optional<Vec3> too_narrow_at;
   bool ok() const { return !too_narrow_at; }
+  /// Adds the report of another piece of the same route (a coarse-to-fine plan's windows):
+  /// counts and time summed, the least margin kept; a refusal is the piece's.
+  void add_piece(const HeadingReport& piece);
 };
 
 struct HeadingResult {
@@ -134,11 +141,14 @@ inline bool resolves(const BodyShape& body, double resolution_m) {
 /// vehicle's on this grid with its disc footprint (what every move's surface walk keeps to);
 /// `walls`: make_walls()'s. The result's path has a heading per point (the one leaving it)
 /// and its turns in place; every segment driven straight at its heading and every pivot is
-/// clear of walls for the body.
+/// clear of walls for the body. `start_heading_rad`: the heading the vehicle arrives at the
+/// path's start with (a route planned in pieces: the last piece's), so the turn there is
+/// checked and kept clear too; empty, it starts at any heading.
 HeadingResult refine_headings(const DrapedPath& path, const SurfaceIndex& surfaces,
                               const worlds::GridSpec& grid, const CellLimits& limits,
                               const FootprintMask& walls, const BodyShape& body,
-                              const HeadingParams& params = {});
+                              const HeadingParams& params = {},
+                              std::optional<double> start_heading_rad = std::nullopt);
 
 /// The turns in place of a path with headings: every point where the heading changes by at
 /// least `pivot_min_rad`.

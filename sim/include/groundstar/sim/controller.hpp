@@ -2,6 +2,7 @@
 // Path following for ground vehicles: arc-length progress tracking and regulated pure
 // pursuit (Macenski et al., 2023) with skid-steer wheel speeds. No physics in here.
 
+#include <algorithm>
 #include <vector>
 
 #include "groundstar/common/geometry.hpp"
@@ -23,6 +24,9 @@ class PathTracker {
   /// The closest path point to `p` within a window around the previous projection, so a
   /// path that passes over or near itself (a bridge, a hairpin) is followed in order.
   Projection project(const Vec3& p);
+  /// From now on projections lie at or beyond arc length `s_m`: a turn in place made there
+  /// is not gone back over, where the route doubles back on itself after it.
+  void keep_beyond(double s_m) { floor_s_ = std::max(floor_s_, s_m); }
 
   double length_m() const { return s_.back(); }
   /// The point at arc length s (clamped to the path).
@@ -33,6 +37,7 @@ class PathTracker {
   std::vector<Vec3> points_;
   std::vector<double> s_;  // cumulative arc length at each point
   double last_s_ = 0.0;
+  double floor_s_ = 0.0;
 };
 
 /// A planar vehicle state for the controller.
@@ -81,6 +86,8 @@ class PurePursuit {
   /// Planned pivots done so far, and whether the last command was (stopping for) one.
   std::size_t pivots_done() const { return next_pivot_; }
   bool pivoting() const { return pivoting_; }
+  /// Where the last pivot made lies (arc length, metres); 0 before the first.
+  double pivoted_at_m() const { return next_pivot_ > 0 ? pivots_[next_pivot_ - 1].at_m : 0.0; }
 
   static constexpr double kPivotDoneRad = 0.03;
   /// A pivot waits until the vehicle rolls slower than this (m/s).
