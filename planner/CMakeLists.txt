@@ -10,6 +10,7 @@ add_library(groundstar_planner
   src/hierarchical.cpp
   src/check.cpp
   src/body.cpp
+  src/body_sweep.cpp
   src/heading.cpp
 )
 add_library(groundstar::planner ALIAS groundstar_planner)

@@ -27,7 +27,7 @@ gs_add_test(planner_tests
   SOURCES planner/surface_index_test.cpp planner/octree_test.cpp planner/search_test.cpp
           planner/drape_test.cpp planner/planner_test.cpp planner/mission_scenes_test.cpp
           planner/scale_test.cpp planner/check_test.cpp planner/footprint_test.cpp
-          planner/body_test.cpp
+          planner/body_test.cpp planner/body_sweep_test.cpp
           planner/heading_test.cpp
           planner/constraints_test.cpp planner/hierarchical_test.cpp
   LIBS groundstar::planner groundstar::worlds)

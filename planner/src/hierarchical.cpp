@@ -383,8 +383,10 @@ PlanResult plan_hierarchical(const worlds::World& world, const Vec3& start_m, co
   Vec3 from = start.used_m;
   PlannerParams fp = params;
   fp.planner = PlannerKind::kOctree;
-  // The heading stage, on each kept piece in its window's map (a window's own plan runs it
-  // too, so its octree route goes round what the body cannot pass).
+  // The heading stage runs on each kept piece in its window's map, not on the window's whole
+  // route (a quarter of which the next window plans again); a piece the body fits nowhere
+  // fails its window, which is planned wider and then closed on the coarse map.
+  fp.heading.enabled = false;
   const BodyShape body = BodyShape::of(limits);
   const bool refine = !soft && params.heading.enabled && resolves(body, res);
   std::optional<HeadingReport> heading;
@@ -512,8 +514,6 @@ PlanResult plan_hierarchical(const worlds::World& world, const Vec3& start_m, co
         HeadingResult h = refine_headings(piece.path, pm.surfaces, pm.grid, cl, walls, body,
                                           params.heading, end_heading(r.path));
         h.report.ms = detail::ms_since(th);
-        // The window's own searches round passages the body does not fit count too.
-        if (w.heading) h.report.rounds += w.heading->rounds;
         if (h.report.too_narrow_at) {
           failure = detail::too_narrow_reason(*h.report.too_narrow_at, body);
           fs.replans.push_back("window " + std::to_string(fs.windows) + ": " + failure);
