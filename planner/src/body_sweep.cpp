@@ -88,29 +88,50 @@ BodySweep::BodySweep(const FootprintMask& walls, const worlds::GridSpec& grid,
   h_ = std::max(0, std::min(grid.size_cells[1], region[3]) - y0_);
   nx_ = grid.size_cells[0];
   ny_ = grid.size_cells[1];
+  // Once: most columns hold no wall at any level (open ground, a hillside), so a level is
+  // built from these alone, and one none of them counts on costs nothing more.
+  for (std::int32_t j = 0; j < h_; ++j) {
+    for (std::int32_t i = 0; i < w_; ++i) {
+      if (!walls_.column(x0_ + i, y0_ + j).empty()) {
+        wall_columns_.push_back(std::uint32_t(j) * std::uint32_t(w_) + std::uint32_t(i));
+      }
+    }
+  }
 }
 
-const BodySweep::Level& BodySweep::level(std::int32_t z) const {
-  for (const Level& l : levels_) {
+BodySweep::Level& BodySweep::level(std::int32_t z) const {
+  for (Level& l : levels_) {
     if (l.z == z) return l;
   }
   Level l;
   l.z = z;
+  l.empty = true;
   const std::size_t row = std::size_t(w_) + 1;
-  l.prefix.assign(row * std::size_t(h_), 0);
-  for (std::int32_t j = 0; j < h_; ++j) {
-    std::uint32_t* p = l.prefix.data() + row * std::size_t(j);
-    std::uint32_t acc = 0;
-    const std::int32_t y = y0_ + j;
-    for (std::int32_t i = 0; i < w_; ++i) {
-      const std::int32_t x = x0_ + i;
-      acc += !walls_.column(x, y).empty() && !bands_.footprint_clear(x, y, z);
-      p[i + 1] = acc;
+  for (const std::uint32_t k : wall_columns_) {
+    const std::uint32_t j = k / std::uint32_t(w_), i = k % std::uint32_t(w_);
+    if (bands_.footprint_clear(x0_ + std::int32_t(i), y0_ + std::int32_t(j), z)) continue;
+    if (l.empty) l.prefix.assign(row * std::size_t(h_), 0);
+    l.empty = false;
+    l.prefix[row * j + i + 1] = 1;
+  }
+  if (!l.empty) {
+    for (std::int32_t j = 0; j < h_; ++j) {
+      std::uint32_t* p = l.prefix.data() + row * std::size_t(j);
+      for (std::int32_t i = 0; i < w_; ++i) p[i + 1] += p[i];
     }
   }
-  l.distance = distance_field(l.prefix, w_, h_);
   levels_.push_back(std::move(l));
   return levels_.back();
+}
+
+bool BodySweep::has_distances(Level& l) const {
+  constexpr int kQueriesBeforeDistances = 16;
+  if (l.empty) return false;
+  if (l.distance.empty()) {
+    if (++l.queries < kQueriesBeforeDistances) return false;
+    l.distance = distance_field(l.prefix, w_, h_);
+  }
+  return true;
 }
 
 float BodySweep::distance_cells(const Level& l, const Eigen::Vector2d& c) const {
@@ -136,6 +157,7 @@ bool BodySweep::polygon_clear(const Eigen::Vector2d* c, int n, std::int32_t z) c
   if (cx0 > cx1 || cy0 > cy1) return true;
   if (cx0 < x0_ || cy0 < y0_ || cx1 >= x0_ + w_ || cy1 >= y0_ + h_) return false;
   const Level& lv = level(z);
+  if (lv.empty) return true;
   const std::size_t row = std::size_t(w_) + 1;
   // The rectangle's boundary as a left and a right chain from its lowest corner to its
   // highest, each two edges through its leftmost (rightmost) corner: x along a chain is
@@ -198,10 +220,10 @@ bool BodySweep::straight_clear(const Eigen::Vector2d& a, const Eigen::Vector2d& 
   // Along the heading, from behind a's rear to ahead of b's front.
   const double along = (cb - ca).dot(u);
   const double hl = body_.half_length_m / res, hw = body_.half_width_m / res;
-  // Distances first: the sweep is the union of the body at positions no more than its
-  // half-length apart along it; a wall cell nearer one of them than the inscribed circle
-  // reaches is inside, one farther from all than the circumscribed circle is outside.
-  if (w_ > 0 && h_ > 0) {
+  // Distances first, where the level has them: the sweep is the union of the body at positions no
+  // more than its half-length apart along it; a wall cell nearer one of them than the inscribed
+  // circle reaches is inside, one farther from all than the circumscribed circle is outside.
+  if (w_ > 0 && h_ > 0 && has_distances(level(level_z))) {
     const Level& lv = level(level_z);
     const int n = std::max(1, int(std::ceil(std::abs(along) / hl)));
     const double outer = std::hypot(hl, hw) + std::numbers::sqrt2;
@@ -247,10 +269,13 @@ bool BodySweep::disc_clear(const Eigen::Vector2d& xy, double radius_m, std::int3
   const auto cx1 = std::min(nx_ - 1, std::int32_t(std::ceil(c.x() + r - kTouch)) - 1);
   if (cx0 > cx1 || cy0 > cy1) return true;
   if (cx0 < x0_ || cy0 < y0_ || cx1 >= x0_ + w_ || cy1 >= y0_ + h_) return false;
-  const Level& lv = level(z);
-  const double dc = distance_cells(lv, c);
-  if (dc - std::numbers::sqrt2 >= r) return true;
-  if (dc + 0.5 * std::numbers::sqrt2 < r - kTouch) return false;
+  Level& lv = level(z);
+  if (lv.empty) return true;
+  if (has_distances(lv)) {
+    const double dc = distance_cells(lv, c);
+    if (dc - std::numbers::sqrt2 >= r) return true;
+    if (dc + 0.5 * std::numbers::sqrt2 < r - kTouch) return false;
+  }
   const std::size_t row = std::size_t(w_) + 1;
   for (std::int32_t y = cy0; y <= cy1; ++y) {
     const double dy = std::max({0.0, double(y) - c.y(), c.y() - double(y + 1)});

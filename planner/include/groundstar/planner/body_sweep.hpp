@@ -41,10 +41,15 @@ class BodySweep {
  private:
   struct Level {
     std::int32_t z = 0;
+    bool empty = false;                 // no wall column counts here: nothing is built
     std::vector<std::uint32_t> prefix;  // per row: (w + 1) counts of wall columns to x
     std::vector<float> distance;        // per cell: to the nearest wall cell, cells
+    int queries = 0;                    // asked without the distances so far
   };
-  const Level& level(std::int32_t z) const;
+  Level& level(std::int32_t z) const;
+  // Whether `l` has its distance field: built once it has been asked often enough to pay
+  // for it (a scan asks a level a few times, a search thousands).
+  bool has_distances(Level& l) const;
   // The distance field at point `c` (cells); 0 outside the region.
   float distance_cells(const Level& l, const Eigen::Vector2d& c) const;
   // Whether the rectangle (`n` = 4 corners, cells, counter-clockwise) meets a wall column.
@@ -56,6 +61,7 @@ class BodySweep {
   BodyShape body_;
   std::int32_t x0_ = 0, y0_ = 0, w_ = 0, h_ = 0;  // the region, clipped to the grid
   std::int32_t nx_ = 0, ny_ = 0;                  // the grid
+  std::vector<std::uint32_t> wall_columns_;       // of the region (j * w + i) holding walls
   mutable std::vector<Level> levels_;             // built on first use, a few per stretch
 };
 
