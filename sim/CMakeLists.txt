@@ -8,6 +8,7 @@ add_library(groundstar_sim
   src/controller.cpp
   src/simulation.cpp
   src/turn_trial.cpp
+  src/tracking_trial.cpp
   src/replay.cpp
   src/sim_params.cpp
   src/calibration.cpp

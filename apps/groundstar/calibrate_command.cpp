@@ -59,12 +59,20 @@ void print_result(const sim::CalibrationResult& r, const vehicles::VehicleSpec& 
               r.effective_track_m,
               r.effective_track_measured ? "measured on a 1.5 m circle" : "from the vehicle file",
               v.track_m());
+  std::printf(
+      "tracking  the outline within %.3f m of the plan's poses (rms %.3f, p95 %.3f m) on a %.0f m "
+      "course of turns in place and bends (%s)\n",
+      r.tracking.max_m, r.tracking.rms_m, r.tracking.p95_m, r.tracking.course_m,
+      std::string(sim::to_string(r.tracking.outcome)).c_str());
   std::printf("runs      %d simulations, %.0f s simulated in %.1f s wall\n\n", r.runs, r.sim_time_s,
               r.wall_time_s);
   std::printf("suggested limits (safety margin %.2f), for the vehicle file's `limits:`\n",
               r.safety_margin);
   std::printf("limits:\n  max_step_m: %g\n", r.suggested.max_step_m);
   if (o.ramps) std::printf("  max_slope_deg: %g\n", r.suggested.max_slope_deg);
+  std::printf(
+      "  body_margin_m: %g   # the outline's margin: 95 %% of the tracking trial's strays\n",
+      r.suggested.body_margin_m);
   if (r.effective_track_measured) {
     std::printf("and for `wheels:` (optional: the simulator measures it when absent)\n");
     std::printf("  effective_track_m: %.3f\n", r.effective_track_m);
@@ -88,7 +96,12 @@ nlohmann::json result_json(const sim::CalibrationResult& r, const sim::Calibrati
   j["max_step_m"] = r.max_step_m;
   j["max_slope_deg"] = o.ramps ? nlohmann::json(r.max_slope_deg) : nlohmann::json(nullptr);
   j["suggested"] = {{"max_step_m", r.suggested.max_step_m},
-                    {"max_slope_deg", r.suggested.max_slope_deg}};
+                    {"max_slope_deg", r.suggested.max_slope_deg},
+                    {"body_margin_m", r.suggested.body_margin_m}};
+  j["tracking"] = {
+      {"max_m", r.tracking.max_m},       {"p95_m", r.tracking.p95_m},
+      {"rms_m", r.tracking.rms_m},       {"samples", r.tracking.samples},
+      {"course_m", r.tracking.course_m}, {"outcome", sim::to_string(r.tracking.outcome)}};
   j["safety_margin"] = r.safety_margin;
   j["effective_track_m"] = r.effective_track_m;
   j["effective_track_measured"] = r.effective_track_measured;

@@ -258,6 +258,12 @@ CalibrationResult calibrate(const vehicles::VehicleSpec& vehicle,
   res.max_step_m = min_step;
   res.max_slope_deg = o.ramps ? min_slope : 0.0;
   res.suggested = vehicle.limits;
+  res.tracking = measure_tracking_error(steered, o.sim);
+  res.sim_time_s += res.tracking.sim_time_s;
+  // The 95th percentile, not the largest: ugv-large planned with its 0.066 m maximum instead
+  // of 0.05 lost missions on unseen seeds (a route refused, one led over a climb it failed)
+  // and saved none.
+  res.suggested.body_margin_m = std::ceil(res.tracking.p95_m * 100.0 - 1e-9) / 100.0;
   res.suggested.max_step_m = round_down(o.safety_margin * res.max_step_m, o.step_round_m);
   if (o.ramps) {
     res.suggested.max_slope_deg =

@@ -52,6 +52,16 @@ TEST_F(CalibrateCli, CalibrateWritesTheDocumentedJson) {
     EXPECT_TRUE(s.contains(key)) << key;
   }
   EXPECT_EQ(j["runs"].get<int>(), s["runs"].get<int>());
+  // The tracking trial: the margin suggested is its 95th percentile stray, rounded up to
+  // the centimetre.
+  ASSERT_TRUE(j.contains("tracking"));
+  EXPECT_EQ(j["tracking"]["outcome"], "reached");
+  const double stray = j["tracking"]["p95_m"].get<double>();
+  EXPECT_GT(stray, 0.0);
+  EXPECT_GE(j["tracking"]["max_m"].get<double>(), stray);
+  EXPECT_GE(j["suggested"]["body_margin_m"].get<double>(), stray);
+  EXPECT_LT(j["suggested"]["body_margin_m"].get<double>(), stray + 0.01 + 1e-9);
+  EXPECT_NE(r.out.find("  body_margin_m: "), std::string::npos) << r.out;
   EXPECT_LE(s["step"]["failed_m"].get<double>() - s["step"]["climbed_m"].get<double>(), 0.02);
 }
 

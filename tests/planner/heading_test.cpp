@@ -144,8 +144,8 @@ TEST(PlanHeadings, RefusesWithWhereWhenNoWayFits) {
 
 TEST(PlanHeadings, TakesTheYardsRampUpBetweenItsEdgesSquare) {
   // The yard's deck is reached by a ramp 1.5 m wide whose side edges drop more than a step:
-  // 1.4 m of it is open to ugv-large's 1.6 x 1.3 m outline (margin included), so the body
-  // must come onto it square, along +y at x 16.75 within a few centimetres. The pass up it
+  // 1.4 m of it is open to ugv-large's 1.64 x 1.34 m outline (margin included), so the body
+  // must drive up it square, along +y at x 16.75 within a few centimetres. The pass up it
   // changes level at every cell, so it is swept on the levels it climbs through.
   const worlds::World w = worlds::builtin_scene("yard");
   const PlanningMap map = PlanningMap::build(w);
@@ -162,7 +162,8 @@ TEST(PlanHeadings, TakesTheYardsRampUpBetweenItsEdgesSquare) {
   const auto& p = r.path.points;
   for (std::size_t i = 0; i + 1 < p.size(); ++i) {
     const auto inside = [](const Vec3& q) {
-      return q.x() > 16.0 && q.x() < 17.5 && q.y() > 13.5 && q.y() < 15.0;
+      // Where its edges stand higher than a step over the ground: from 0.82 m up the ramp.
+      return q.x() > 16.0 && q.x() < 17.5 && q.y() > 14.3 && q.y() < 15.0;
     };
     if (!inside(p[i]) || !inside(p[i + 1]) || (p[i + 1] - p[i]).head<2>().norm() < 1e-9) continue;
     ++on_ramp;

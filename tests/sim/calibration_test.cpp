@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "groundstar/common/error.hpp"
+#include "groundstar/planner/heading.hpp"
 #include "groundstar/sim/simulation.hpp"
 #include "groundstar/vehicles/vehicle.hpp"
 #include "groundstar/worlds/builtin_scenes.hpp"
@@ -187,6 +188,32 @@ TEST(CalibrationInput, LeggedVehiclesAndBadOptionsAreRefused) {
   l.max_step_m = 0.0;
   v.limits = l;
   EXPECT_TRUE(FailsWith([&] { validate(small, v); }, {"max_step_m"}));
+}
+
+// The tracking trial: the course is a heading-aware plan's (turns in place where the
+// heading changes by 0.15 rad or more, curves under that); both UGVs drive it within a few
+// centimetres of the plan's poses; a controller that looks far ahead cuts the bends, and the
+// measure says so; the same inputs give the same figures.
+TEST(TrackingTrial, MeasuresHowFarTheOutlineStraysFromThePlansPoses) {
+  const planner::DrapedPath course = tracking_course();
+  EXPECT_EQ(course.pivots.size(), 6u);
+  EXPECT_EQ(course.headings_rad.size(), course.points.size());
+  for (const char* name : {"ugv-small", "ugv-large"}) {
+    const vehicles::VehicleSpec v = with_effective_track(vehicles::builtin_vehicle(name), {});
+    const TrackingError e = measure_tracking_error(v);
+    EXPECT_EQ(e.outcome, MissionOutcome::kReached) << name;
+    EXPECT_GT(e.samples, 1000u) << name;
+    EXPECT_LE(e.rms_m, e.p95_m + 1e-12) << name;
+    EXPECT_LE(e.p95_m, e.max_m) << name;
+    EXPECT_LT(e.max_m, 0.1) << name;
+    SimParams loose;
+    loose.lookahead_min_m = 2.5;
+    const TrackingError cut = measure_tracking_error(v, loose);
+    EXPECT_GT(cut.max_m, e.max_m + 0.02) << name;
+    const TrackingError again = measure_tracking_error(v);
+    EXPECT_EQ(again.max_m, e.max_m) << name;
+    EXPECT_EQ(again.samples, e.samples) << name;
+  }
 }
 
 }  // namespace

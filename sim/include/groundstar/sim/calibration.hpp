@@ -61,6 +61,28 @@ TrialResult run_step_trial(const vehicles::VehicleSpec& vehicle, double height_m
 TrialResult run_ramp_trial(const vehicles::VehicleSpec& vehicle, double angle_deg, double speed_m_s,
                            const SimParams& base = {});
 
+// --- Tracking ----------------------------------------------------------------------------
+
+/// The course the tracking trial drives on a flat floor: straight runs joined by turns in
+/// place of 45 to 135 degrees either way, and bends under the pivot threshold driven as a
+/// curve, as heading-aware plans are (with headings and pivots).
+planner::DrapedPath tracking_course();
+
+/// How far the controller lets the vehicle's outline stray from the plan's poses.
+struct TrackingError {
+  /// Per control tick (settling and turns in place excepted): the largest distance of an
+  /// outline corner from where it stands at the planned pose at the progress measured.
+  double rms_m = 0.0, p95_m = 0.0, max_m = 0.0;
+  std::size_t samples = 0;
+  double course_m = 0.0, sim_time_s = 0.0;
+  MissionOutcome outcome = MissionOutcome::kTimeout;  // kReached when it drove the course
+};
+
+/// Drives tracking_course() with `vehicle` (as calibrate steers it) under `params`.
+/// Precondition: a simulable vehicle.
+TrackingError measure_tracking_error(const vehicles::VehicleSpec& vehicle,
+                                     const SimParams& params = {});
+
 // --- Calibration -------------------------------------------------------------------------
 
 /// The default approach speeds, slowest first: 10 %, 20 % and 40 % of the vehicle's top
@@ -113,7 +135,10 @@ struct CalibrationResult {
   /// The smallest of the speeds' steepest driven ramps. With the default SimParams the
   /// tilt guard (40 deg) sets it: the pitch overshoots the slope at the ramp's foot.
   double max_slope_deg = 0.0;
-  vehicles::PlannerLimits suggested;  // the vehicle's limits with max_step and slope replaced
+  /// The vehicle's limits with max_step_m and max_slope_deg replaced, and body_margin_m:
+  /// the tracking trial's 95th percentile stray, rounded up to the centimetre.
+  vehicles::PlannerLimits suggested;
+  TrackingError tracking;
   /// The track the controller steers through (measure_effective_track_m), and whether it was
   /// measured here (the vehicle file leaves wheels.effective_track_m at 0) or given.
   double effective_track_m = 0.0;
