@@ -267,6 +267,9 @@ Mission load_mission(const MissionArgs& args, Progress* progress) {
   if (m.params.planner == planner::PlannerKind::kHierarchical) {
     planner::coarse_factor(m.world.grid, m.params);  // a bad coarse resolution fails here
   }
+  if (const auto why = planner::inadmissible_because(m.params.planner, m.params.heuristic)) {
+    m.planner_note += (m.planner_note.empty() ? "" : "; ") + *why;
+  }
   if (args.alpha) {
     if (!(*args.alpha >= 0.0 && *args.alpha <= planner::kMaxAlpha)) {
       std::ostringstream os;

@@ -152,6 +152,12 @@ void print_summary(const Mission& m, const planner::PlanResult& r) {
         "place; %zu of %zu askew climbs given a lead-in; margin %.2f m; %.2f ms\n",
         h.stretches, h.replanned, h.widened, static_cast<unsigned long long>(h.expanded), h.rounds,
         h.pivots, h.lead_ins, h.lead_ins_tried, h.margin_m, h.ms);
+    if (h.unchecked_joins > 0) {
+      std::printf(
+          "note     %zu window join(s) where no route on fits the heading the last piece arrives "
+          "with: the turn there is not checked for the body\n",
+          h.unchecked_joins);
+    }
   }
   const auto& s = r.stats;
   std::printf(

@@ -169,7 +169,8 @@ nlohmann::json heading_to_json(const planner::HeadingReport& h) {
                       {"margin_m", h.margin_m},
                       {"expanded", h.expanded},
                       {"ms", h.ms},
-                      {"too_narrow", h.too_narrow_at.has_value()}};
+                      {"too_narrow", h.too_narrow_at.has_value()},
+                      {"unchecked_joins", h.unchecked_joins}};
   if (h.too_narrow_at) j["too_narrow_at"] = point(*h.too_narrow_at);
   return j;
 }

@@ -898,6 +898,7 @@ void HeadingReport::add_piece(const HeadingReport& piece) {
   expanded += piece.expanded;
   ms += piece.ms;
   rounds += piece.rounds;
+  unchecked_joins += piece.unchecked_joins;
   if (piece.too_narrow_at) too_narrow_at = piece.too_narrow_at;
 }
 

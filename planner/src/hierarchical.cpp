@@ -511,8 +511,23 @@ PlanResult plan_hierarchical(const worlds::World& world, const Vec3& start_m, co
       if (refine) {
         const auto th = std::chrono::steady_clock::now();
         const FootprintMask walls = make_walls(pm, limits, params.threads);
+        const std::optional<double> arrive = end_heading(r.path);
         HeadingResult h = refine_headings(piece.path, pm.surfaces, pm.grid, cl, walls, body,
-                                          params.heading, end_heading(r.path));
+                                          params.heading, arrive);
+        // Refused at the join: the last piece ends where the body cannot turn onto any way
+        // on (its commit is final). Leaving the join at any heading is the best left; that
+        // turn is then not checked, and the report says so.
+        if (h.report.too_narrow_at && arrive &&
+            (h.report.too_narrow_at->head<2>() - piece.path.points.front().head<2>()).norm() <=
+                body.circumradius_m()) {
+          HeadingResult free =
+              refine_headings(piece.path, pm.surfaces, pm.grid, cl, walls, body, params.heading);
+          if (!free.report.too_narrow_at) {
+            free.report.expanded += h.report.expanded;
+            free.report.unchecked_joins = 1;
+            h = std::move(free);
+          }
+        }
         h.report.ms = detail::ms_since(th);
         if (h.report.too_narrow_at) {
           failure = detail::too_narrow_reason(*h.report.too_narrow_at, body);

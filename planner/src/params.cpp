@@ -43,6 +43,18 @@ std::string_view to_string(PlanStatus s) {
   return "?";
 }
 
+std::optional<std::string> inadmissible_because(PlannerKind planner, Heuristic heuristic) {
+  if (heuristic == Heuristic::kManhattan) {
+    return "the manhattan heuristic (the paper's) overestimates diagonal moves: routes may be "
+           "longer than the shortest (euclidean is admissible)";
+  }
+  if (heuristic == Heuristic::kOctile && planner != PlannerKind::kGrid) {
+    return "the octile heuristic is admissible on the grid only (the octree's edges run in any "
+           "direction): routes may be longer than the shortest (euclidean is admissible)";
+  }
+  return std::nullopt;
+}
+
 std::string_view to_string(Heuristic h) {
   switch (h) {
     case Heuristic::kManhattan:

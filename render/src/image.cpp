@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "font.hpp"
+#include "groundstar/common/error.hpp"
 
 namespace groundstar::render {
 
@@ -55,6 +56,30 @@ std::string encode_png(const Image& image) {
   }
   out.resize(size);
   png_image_free(&png);
+  return out;
+}
+
+Image decode_png(std::string_view bytes) {
+  png_image png{};
+  png.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_memory(&png, bytes.data(), bytes.size())) {
+    throw InputError(std::string("not a PNG (libpng: ") + png.message + ")");
+  }
+  png.format = PNG_FORMAT_RGB;
+  // The header's size, bounded so a hostile one cannot ask for more than 64 Mpixel.
+  constexpr png_uint_32 kMaxPixels = 1u << 26;
+  if (png.width == 0 || png.height == 0 || png.width > kMaxPixels / png.height) {
+    png_image_free(&png);
+    throw InputError("a PNG of " + std::to_string(png.width) + " x " + std::to_string(png.height) +
+                     " pixels: at most 64 Mpixel are read");
+  }
+  Image out(int(png.width), int(png.height));
+  if (!png_image_finish_read(&png, nullptr, out.bytes().data(), png_int_32(png.width) * 3,
+                             nullptr)) {
+    const std::string why = png.message;
+    png_image_free(&png);
+    throw InputError("a damaged PNG (libpng: " + why + ")");
+  }
   return out;
 }
 

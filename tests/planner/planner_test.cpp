@@ -487,6 +487,23 @@ TEST(Planner, MapsTooLargeToPlanNameTheirSize) {
   EXPECT_TRUE(FailsWith([&] { PlanningMap::build(w); }, {"test-world", "70000 x 1 x 2", "65536"}));
 }
 
+TEST(PlannerParams, SaysWhereAHeuristicMayOverestimate) {
+  using PK = PlannerKind;
+  for (const PK k : {PK::kGrid, PK::kOctree, PK::kHierarchical}) {
+    EXPECT_FALSE(inadmissible_because(k, Heuristic::kEuclidean));
+    EXPECT_FALSE(inadmissible_because(k, Heuristic::kZero));
+    const auto manhattan = inadmissible_because(k, Heuristic::kManhattan);
+    ASSERT_TRUE(manhattan);
+    EXPECT_NE(manhattan->find("diagonal"), std::string::npos);
+  }
+  EXPECT_FALSE(inadmissible_because(PK::kGrid, Heuristic::kOctile));
+  for (const PK k : {PK::kOctree, PK::kHierarchical}) {
+    const auto octile = inadmissible_because(k, Heuristic::kOctile);
+    ASSERT_TRUE(octile);
+    EXPECT_NE(octile->find("grid only"), std::string::npos);
+  }
+}
+
 TEST(PlannerParams, ParsesYamlAndRejectsBadFields) {
   const auto p = parse_planner_params("{planner: grid, alpha: 2.5, heuristic: octile}", "s.yaml");
   EXPECT_EQ(p.planner, PlannerKind::kGrid);

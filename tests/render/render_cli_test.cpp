@@ -3,11 +3,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 
+#include "groundstar/render/image.hpp"
+#include "groundstar/render/renderer.hpp"
 #include "groundstar/render/video.hpp"
 #include "groundstar/sim/replay.hpp"
 #include "support/cli.hpp"
@@ -52,6 +56,13 @@ class RenderCli : public testing::TempDirTest {
     return write("replay.jsonl", text).string();
   }
 
+  static std::string read(const std::string& file) {
+    std::ifstream in(file, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+
   static bool is_png(const std::string& file) {
     std::ifstream in(file, std::ios::binary);
     char sig[8] = {};
@@ -88,6 +99,37 @@ TEST_F(RenderCli, FigureAndProfileOfAPlan) {
   ASSERT_EQ(fig.code, 0) << fig.out;
   EXPECT_NE(fig.out.find("free leaves"), std::string::npos) << fig.out;
   EXPECT_TRUE(is_png(path("fig.png")));
+  // Decoded, from the top: the path's colours as lit (ground red, climb orange) are there,
+  // and only because of the path: without its layer, none.
+  const auto shade_of = [](render::Rgb c, render::Rgb k) {
+    const double s = double(std::max({c.r, c.g, c.b})) / std::max({k.r, k.g, k.b});
+    if (s < 0.6 || s > 1.05) return false;
+    return std::abs(c.r - s * k.r) <= 3 && std::abs(c.g - s * k.g) <= 3 &&
+           std::abs(c.b - s * k.b) <= 3;
+  };
+  const auto count = [&](const std::string& file, render::Rgb k) {
+    const render::Image img = render::decode_png(read(file));
+    EXPECT_EQ(img.width(), 160);
+    EXPECT_EQ(img.height(), 120);
+    int n = 0;
+    for (int y = 0; y < img.height(); ++y) {
+      for (int x = 0; x < img.width(); ++x) n += shade_of(img.at(x, y), k);
+    }
+    return n;
+  };
+  for (const char* show : {"mesh,path", "mesh"}) {
+    const auto f = run_cli("render figure step:0.06 --plan " + path("p.json") + " --show " + show +
+                           " --camera top --size 160x120 -o " + path("top.png"));
+    ASSERT_EQ(f.code, 0) << f.out;
+    const bool with_path = std::string(show) == "mesh,path";
+    for (const render::Rgb k : {render::kPathGround, render::kPathClimb}) {
+      if (with_path) {
+        EXPECT_GE(count(path("top.png"), k), 10) << show;
+      } else {
+        EXPECT_EQ(count(path("top.png"), k), 0) << show;
+      }
+    }
+  }
   const auto prof =
       run_cli("render profile " + path("p.json") + " --vehicle ugv-small -o " + path("prof.png"));
   ASSERT_EQ(prof.code, 0) << prof.out;

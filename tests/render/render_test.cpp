@@ -418,11 +418,23 @@ TEST_F(Video, MissingFfmpegOddSizesAndWrongFramesAreClearErrors) {
 
 // ---- images, text, profile ----
 
-TEST(Image, PngEncodesWithTheSignature) {
-  Image img(4, 2, {10, 20, 30});
+TEST(Image, PngRoundTripsEveryPixel) {
+  Image img(37, 11, {10, 20, 30});
+  for (int y = 0; y < img.height(); ++y) {
+    for (int x = 0; x < img.width(); ++x) {
+      img.set(x, y, {std::uint8_t(7 * x), std::uint8_t(23 * y), std::uint8_t(x * y)});
+    }
+  }
   const std::string png = encode_png(img);
-  ASSERT_GT(png.size(), 8u);
   EXPECT_EQ(png.substr(1, 3), "PNG");
+  const Image back = decode_png(png);
+  ASSERT_EQ(back.width(), img.width());
+  ASSERT_EQ(back.height(), img.height());
+  EXPECT_EQ(back.bytes(), img.bytes());
+  // Not a PNG, or cut short: an error, not an image.
+  EXPECT_TRUE(FailsWith([&] { decode_png("not a png"); }, {"not a PNG"}));
+  EXPECT_TRUE(
+      FailsWith([&] { decode_png(std::string_view(png).substr(0, png.size() / 2)); }, {"damaged"}));
 }
 
 TEST(Image, TextUsesTheBuiltInFont) {

@@ -74,6 +74,10 @@ struct HeadingReport {
   std::size_t rounds = 0;
   /// Where the body fits no route in the widest corridor (metres; empty when refined).
   std::optional<Vec3> too_narrow_at;
+  /// Coarse-to-fine: joins of window pieces whose turn the body is not checked for (no
+  /// route from the last piece's end fits the heading it arrives with; the piece was
+  /// refined leaving the join at any heading).
+  std::size_t unchecked_joins = 0;
   bool ok() const { return !too_narrow_at; }
   /// Adds the report of another piece of the same route (a coarse-to-fine plan's windows):
   /// counts and time summed, the least margin kept; a refusal is the piece's.

@@ -48,6 +48,12 @@ inline constexpr double kMaxHierarchyLength = 1e4;
 /// Checks a heuristic weight: in [1, kMaxHeuristicWeight]. Throws InputError naming `what`.
 double check_heuristic_weight(double w, std::string_view what);
 
+/// Why `heuristic` may overestimate on `planner`'s graph, so that a route comes out longer
+/// than the shortest (weights aside); empty where it is admissible. Manhattan overestimates
+/// every diagonal move (it is the paper's); octile is tight on the grid's 26 directions but
+/// not on the octree's edges, which run in any direction.
+std::optional<std::string> inadmissible_because(PlannerKind planner, Heuristic heuristic);
+
 /// Every planner setting, with its default. Loaded from YAML by parse_planner_params only.
 struct PlannerParams {
   PlannerKind planner = PlannerKind::kOctree;

@@ -47,6 +47,10 @@ class Image {
 
 /// PNG file contents (8-bit RGB). Throws std::runtime_error if libpng fails.
 std::string encode_png(const Image& image);
+/// The image in PNG file contents (any colour type libpng reads, as 8-bit RGB; alpha is
+/// composited over black). Throws InputError naming libpng's complaint when `png` is not a
+/// PNG, is damaged or is larger than 64 Mpixel.
+Image decode_png(std::string_view png);
 
 // --- 2D drawing (clipped to the image) ---
 
