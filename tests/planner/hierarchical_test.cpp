@@ -130,6 +130,7 @@ TEST(Hierarchical, EveryWindowsPieceIsRefinedForTheTurningBody) {
     ++planned;
     ASSERT_TRUE(h.heading.has_value()) << seed;
     EXPECT_TRUE(h.heading->ran);
+    EXPECT_EQ(h.heading->unchecked_joins, 0u) << seed;  // every join's turn checked
     refined += h.heading->replanned > 0;
     const BodyReport b = check_body(h.path, checker);
     // Into the outline never; into its margin only where a piece fit only without it.
