@@ -95,7 +95,7 @@ namespace {
 // ---- plan files, as far as figures need them ----
 
 struct PlanForFigure {
-  std::vector<render::PathSegment> segments;
+  std::vector<planner::PathSegment> segments;
   std::optional<Vec3> start, goal;
   std::optional<double> resolution_m;
   std::uint64_t seed = 1;
@@ -138,23 +138,24 @@ PlanForFigure read_plan_for_figure(const std::string& file) {
         throw InputError(where + "' = " + s.dump() + ": expected {kind, from, to}");
       }
       const std::string kind = s["kind"].get<std::string>();
-      render::PathKind k;
+      planner::SegmentKind k;
       if (kind == "ground") {
-        k = render::PathKind::kGround;
+        k = planner::SegmentKind::kGround;
       } else if (kind == "obstacle") {
-        k = render::PathKind::kObstacle;
+        k = planner::SegmentKind::kObstacle;
       } else if (kind == "climb") {
-        k = render::PathKind::kClimb;
+        k = planner::SegmentKind::kClimb;
       } else if (kind == "descent") {
-        k = render::PathKind::kDescent;
+        k = planner::SegmentKind::kDescent;
       } else if (kind == "drop") {
-        k = render::PathKind::kDrop;
+        k = planner::SegmentKind::kDrop;
       } else {
         throw InputError(where + ".kind' = \"" + kind +
                          "\": expected ground, obstacle, climb, descent or drop");
       }
-      out.segments.push_back(
-          {point_of(s["from"], where + ".from'"), point_of(s["to"], where + ".to'"), k});
+      const Vec3 from = point_of(s["from"], where + ".from'"),
+                 to = point_of(s["to"], where + ".to'");
+      out.segments.push_back({k, from, to, to.z() - from.z()});
     }
   } else {
     out.segments = render::classify_path(plan.path.points, std::nullopt);

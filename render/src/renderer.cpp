@@ -400,30 +400,30 @@ struct Renderer::Impl {
     }
     if (layers.path) {
       const double w = half_width_m;
-      const auto vertical = [](const PathSegment& s) {
-        return s.kind == PathKind::kClimb || s.kind == PathKind::kDescent ||
-               s.kind == PathKind::kDrop;
+      const auto vertical = [](const planner::PathSegment& s) {
+        return s.kind == planner::SegmentKind::kClimb || s.kind == planner::SegmentKind::kDescent ||
+               s.kind == planner::SegmentKind::kDrop;
       };
-      const auto colour = [](const PathSegment& s) {
+      const auto colour = [](const planner::PathSegment& s) {
         switch (s.kind) {
-          case PathKind::kClimb:
-          case PathKind::kDescent:
+          case planner::SegmentKind::kClimb:
+          case planner::SegmentKind::kDescent:
             return kPathClimb;
-          case PathKind::kDrop:
+          case planner::SegmentKind::kDrop:
             return kPathDrop;
-          case PathKind::kObstacle:
+          case planner::SegmentKind::kObstacle:
             return kPathObstacle;
-          case PathKind::kGround:
+          case planner::SegmentKind::kGround:
             break;
         }
         return kPathGround;
       };
-      for (const PathSegment& s : scene.path) {
+      for (const planner::PathSegment& s : scene.path) {
         push_tube(v, s.from, s.to, vertical(s) ? 1.4 * w : w, to_color(colour(s)));
       }
       // Joints: a small box at every vertex fills the gaps between tubes.
       for (std::size_t i = 0; i < scene.path.size(); ++i) {
-        const PathSegment& s = scene.path[i];
+        const planner::PathSegment& s = scene.path[i];
         const Rgb c = colour(s);
         const double jw = vertical(s) ? 1.4 * w : w;
         for (const Vec3& p : {s.from, s.to}) {

@@ -13,7 +13,7 @@ Aabb SceneDesc::bounds() const {
     b.extend(Vec3(floor_area.min.x(), floor_area.min.y(), *floor_z));
     b.extend(Vec3(floor_area.max.x(), floor_area.max.y(), *floor_z));
   }
-  for (const PathSegment& s : path) {
+  for (const planner::PathSegment& s : path) {
     b.extend(s.from);
     b.extend(s.to);
   }
@@ -55,20 +55,21 @@ std::vector<LeafBox> free_leaf_boxes(const planner::Octree& octree, const worlds
   return out;
 }
 
-std::vector<PathSegment> classify_path(const std::vector<Vec3>& points,
-                                       std::optional<double> floor_z, double step_m) {
-  std::vector<PathSegment> out;
+std::vector<planner::PathSegment> classify_path(const std::vector<Vec3>& points,
+                                                std::optional<double> floor_z, double step_m) {
+  using planner::SegmentKind;
+  std::vector<planner::PathSegment> out;
   for (std::size_t i = 1; i < points.size(); ++i) {
     const Vec3 &a = points[i - 1], &b = points[i];
     const double dz = b.z() - a.z();
     const double dxy = std::hypot(b.x() - a.x(), b.y() - a.y());
-    PathKind kind = PathKind::kGround;
+    SegmentKind kind = SegmentKind::kGround;
     if (std::abs(dz) > step_m && std::abs(dz) > dxy) {
-      kind = dz > 0 ? PathKind::kClimb : PathKind::kDescent;
+      kind = dz > 0 ? SegmentKind::kClimb : SegmentKind::kDescent;
     } else if (floor_z && std::max(a.z(), b.z()) > *floor_z + step_m) {
-      kind = PathKind::kObstacle;
+      kind = SegmentKind::kObstacle;
     }
-    out.push_back({a, b, kind});
+    out.push_back({kind, a, b, dz});
   }
   return out;
 }

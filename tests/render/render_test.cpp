@@ -36,7 +36,7 @@ SceneDesc known_scene() {
   }
   s.mesh.triangles = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
                       {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
-  s.path = {{{2, 1, 0}, {2, 9, 0}, PathKind::kGround}};
+  s.path = {{planner::SegmentKind::kGround, {2, 1, 0}, {2, 9, 0}}};
   s.start = Vec3(2, 1, 0);
   s.goal = Vec3(8, 8, 0);
   return s;
@@ -142,8 +142,8 @@ TEST(Renderer, KnownSceneFromTheTopHasBackgroundObstaclePathAndMarkers) {
 TEST(Renderer, PathKindsHaveThePapersColours) {
   SceneDesc scene = known_scene();
   scene.start = scene.goal = std::nullopt;
-  scene.path = {{{5, 4.5, 1}, {5, 5.5, 1}, PathKind::kObstacle},
-                {{8, 2, 0}, {8, 2, 0.8}, PathKind::kClimb}};
+  scene.path = {{planner::SegmentKind::kObstacle, {5, 4.5, 1}, {5, 5.5, 1}},
+                {planner::SegmentKind::kClimb, {8, 2, 0}, {8, 2, 0.8}, 0.8}};
   Renderer r(scene, small());
   const Camera cam = fit_camera(CameraMode::kTop, scene.bounds(), double(kW) / kH);
   Image img;
@@ -482,10 +482,10 @@ TEST(Profile, ArcLengthsCountVerticalSegments) {
 TEST(Scene, ClassifyPathFindsClimbsDescentsAndObstacleTops) {
   const auto s = classify_path({{0, 0, 0}, {1, 0, 0}, {1, 0, 0.5}, {2, 0, 0.5}, {2, 0, 0}}, 0.0);
   ASSERT_EQ(s.size(), 4u);
-  EXPECT_EQ(s[0].kind, PathKind::kGround);
-  EXPECT_EQ(s[1].kind, PathKind::kClimb);
-  EXPECT_EQ(s[2].kind, PathKind::kObstacle);
-  EXPECT_EQ(s[3].kind, PathKind::kDescent);
+  EXPECT_EQ(s[0].kind, planner::SegmentKind::kGround);
+  EXPECT_EQ(s[1].kind, planner::SegmentKind::kClimb);
+  EXPECT_EQ(s[2].kind, planner::SegmentKind::kObstacle);
+  EXPECT_EQ(s[3].kind, planner::SegmentKind::kDescent);
 }
 
 }  // namespace

@@ -1,12 +1,14 @@
 #pragma once
 // What the renderer draws, as plain data: triangles, an optional floor, octree leaves, a
 // path coloured by segment kind, start and goal markers and the vehicle's bodies. Built
-// from a World, an Octree and a plan (the CLI converts plan files to PathSegment lists).
+// from a World, an Octree and a plan (the CLI converts plan files to planner::PathSegment
+// lists: the planner's own segments, one type for the concept).
 
 #include <optional>
 #include <vector>
 
 #include "groundstar/common/geometry.hpp"
+#include "groundstar/planner/drape.hpp"
 #include "groundstar/sim/replay.hpp"
 #include "groundstar/worlds/mesh.hpp"
 
@@ -19,16 +21,6 @@ struct GridSpec;
 }  // namespace groundstar::worlds
 
 namespace groundstar::render {
-
-/// The paper's colours: red on the ground, black on obstacles; climbs and descents stand out,
-/// and drops (falls taller than the step limit) stand out from them.
-enum class PathKind { kGround, kObstacle, kClimb, kDescent, kDrop };
-
-struct PathSegment {
-  Vec3 from = Vec3::Zero();
-  Vec3 to = Vec3::Zero();
-  PathKind kind = PathKind::kGround;
-};
 
 /// A free octree leaf's box, with its level (size 2^level cells) for colouring.
 struct LeafBox {
@@ -43,7 +35,9 @@ struct SceneDesc {
   double grid_step_m = 0.0;       // floor grid spacing; 0: chosen from the floor's size
   std::vector<LeafBox> leaves;
   int max_leaf_level = 0;  // for the colour scale
-  std::vector<PathSegment> path;
+  /// Drawn in the paper's colours by kind: red on the ground, black on obstacles; climbs and
+  /// descents stand out, and drops (falls taller than the step limit) stand out from them.
+  std::vector<planner::PathSegment> path;
   std::optional<Vec3> start, goal;
   std::vector<sim::ReplayBody> bodies;  // posed per frame
 
@@ -69,7 +63,8 @@ std::vector<LeafBox> free_leaf_boxes(const planner::Octree& octree, const worlds
 /// Segments for a path without kinds (a replay's): vertical changes of more than
 /// `step_m` become climbs or descents; flat parts are ground within `step_m` of `floor_z`
 /// (or everywhere without a floor), else obstacle.
-std::vector<PathSegment> classify_path(const std::vector<Vec3>& points,
-                                       std::optional<double> floor_z, double step_m = 0.01);
+std::vector<planner::PathSegment> classify_path(const std::vector<Vec3>& points,
+                                                std::optional<double> floor_z,
+                                                double step_m = 0.01);
 
 }  // namespace groundstar::render
