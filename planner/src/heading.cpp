@@ -267,10 +267,14 @@ class Refiner {
         const Eigen::Vector2d u(std::cos(f.heading), std::sin(f.heading)), v(-u.y(), u.x());
         const Eigen::Vector2d q = c.xy + f.offset * v;
         Gate g{q - hl * u, q - hl * u, q + hl * u, q + hl * u, f.heading, 0};
+        // The run's middle (half a step between two offsets that fit, where its length is
+        // even) is checked again: it is where the gate passes.
+        const auto a0 = pass(sw, q, g.a, f.heading, c.level);
+        const auto b0 = pass(sw, q, g.b, f.heading, c.level);
+        if (!a0 || !b0) continue;
         // Drawn out a piece at a time, each from the level its end has reached (a pass may
         // climb: up a ramp between walls).
-        std::int32_t la = *pass(sw, q, g.a, f.heading, c.level);
-        std::int32_t lb = *pass(sw, q, g.b, f.heading, c.level);
+        std::int32_t la = *a0, lb = *b0;
         for (double t = kDrawStep; t <= kDrawM + 1e-9; t += kDrawStep) {
           const auto e = pass(sw, g.a, g.a - kDrawStep * u, f.heading, la);
           if (!e) break;
