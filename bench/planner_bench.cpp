@@ -7,7 +7,8 @@
 #include <unordered_map>
 #include <unordered_set>
 
-#include "groundstar/planner/graphs.hpp"
+#include "groundstar/planner/detail/graphs.hpp"
+#include "groundstar/planner/detail/search.hpp"
 #include "groundstar/planner/octree.hpp"
 #include "groundstar/planner/planner.hpp"
 #include "groundstar/vehicles/vehicle.hpp"
@@ -49,7 +50,7 @@ void BM_OctreeBuildDense(benchmark::State& state, const char* name) {
 void BM_OctreeBuildSparse(benchmark::State& state, const char* name) {
   const Scene& s = scene(name);
   for (auto _ : state) {
-    planner::Octree tree(s.map.surfaces.columns(), 1);
+    planner::Octree tree(s.map.surfaces().columns(), 1);
     benchmark::DoNotOptimize(tree.internal_count());
   }
 }
@@ -59,7 +60,7 @@ void BM_OctreeBuildSparse(benchmark::State& state, const char* name) {
 void BM_OctreeBuildViaDense(benchmark::State& state, const char* name) {
   const Scene& s = scene(name);
   for (auto _ : state) {
-    planner::Octree tree(worlds::to_dense(s.map.surfaces.columns()));
+    planner::Octree tree(worlds::to_dense(s.map.surfaces().columns()));
     benchmark::DoNotOptimize(tree.internal_count());
   }
 }
@@ -71,7 +72,7 @@ planner::PlannerParams settings(planner::PlannerKind kind, bool paper) {
   p.planner = kind;
   if (paper) {
     p.constraints = planner::Constraints::kSoft;
-    p.heuristic = planner::Heuristic::kManhattan;
+    p.search.heuristic = planner::Heuristic::kManhattan;
     p.neighbors = planner::NeighborMode::kPaper;
   }
   return p;
@@ -149,18 +150,17 @@ GridProblem grid_problem(const Scene& s) {
   const auto r = planner::plan(s.map, *s.world.start_m, *s.world.goal_m, s.vehicle.limits, p);
   GridProblem g;
   // paper-robot plans as a point (footprint_radius_m: 0), so no footprint mask.
-  g.limits = planner::CellLimits::from(s.vehicle.limits, s.map.grid.resolution_m);
+  g.limits = planner::CellLimits::from(s.vehicle.limits, s.map.grid().resolution_m);
   g.start = r.start.cell;
   g.goal = r.goal.cell;
-  g.search.alpha = p.alpha;
-  g.search.heuristic = p.heuristic;
+  g.search = p.search;
   return g;
 }
 
 // One search on a fresh graph (as plan() makes one per plan, endpoints evaluated first):
 // its cost and expansions.
 std::pair<double, std::size_t> grid_search(const Scene& s, const GridProblem& gp, bool textbook) {
-  planner::GridGraph graph(s.map.surfaces, gp.limits);
+  planner::GridGraph graph(s.map.surfaces(), gp.limits);
   graph.support(gp.start);
   graph.support(gp.goal);
   const auto start = graph.id(gp.start), goal = graph.id(gp.goal);

@@ -63,8 +63,8 @@ Record run(const std::string& scene, const worlds::World& world,
   planner::PlannerParams p;
   p.planner = kind;
   p.constraints = setting.constraints;
-  p.alpha = setting.alpha;
-  p.heuristic = setting.heuristic;
+  p.search.alpha = setting.alpha;
+  p.search.heuristic = setting.heuristic;
   p.neighbors = setting.neighbors;
   std::vector<double> build, search, total;
   planner::PlanResult last;

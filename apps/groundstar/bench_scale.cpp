@@ -76,7 +76,7 @@ ScaleRow run_size(int n, const ScaleBenchArgs& args, const vehicles::VehicleSpec
 
   planner::PlannerParams params;
   params.threads = args.threads;
-  params.progress = progress;
+  params.search.progress = progress;
   // The scene's start and goal lie on the mesh; on coarse cells the voxelised surface is up
   // to a cell above them, so they may snap up to two cells (never less than the default).
   params.snap_tolerance_m = std::max(params.snap_tolerance_m, kSnapCells * spec.resolution_m);
@@ -88,13 +88,13 @@ ScaleRow run_size(int n, const ScaleBenchArgs& args, const vehicles::VehicleSpec
     {
       const planner::PlanningMap map = planner::PlanningMap::build(world, mo);
       row.rss_bytes = current_rss_bytes();
-      voxelize.push_back(map.voxelize_ms);
-      octree.push_back(map.octree_ms);
-      row.column_runs = map.surfaces.run_count();
-      row.surface_bytes = map.surfaces.memory_bytes();
-      row.octree_bytes = map.octree.memory_bytes();
-      row.leaves = map.octree.leaf_count();
-      row.internal_nodes = map.octree.internal_count();
+      voxelize.push_back(map.voxelize_ms());
+      octree.push_back(map.octree_ms());
+      row.column_runs = map.surfaces().run_count();
+      row.surface_bytes = map.surfaces().memory_bytes();
+      row.octree_bytes = map.octree().memory_bytes();
+      row.leaves = map.octree().leaf_count();
+      row.internal_nodes = map.octree().internal_count();
       try {
         const planner::PlanResult r =
             planner::plan(map, *world.start_m, *world.goal_m, vehicle.limits, params);

@@ -154,7 +154,7 @@ planner::MapOptions map_options(const Mission& mission, Progress* progress) {
 planner::PlanResult plan_mission(const Mission& mission, Progress* progress,
                                  planner::CheckReport* check) {
   planner::PlannerParams params = mission.params;
-  params.progress = progress;
+  params.search.progress = progress;
   if (params.planner == planner::PlannerKind::kHierarchical) {
     return planner::plan_hierarchical(mission.world, mission.start_m, mission.goal_m,
                                       mission.vehicle.limits, params,
@@ -226,12 +226,13 @@ Mission load_mission(const MissionArgs& args, Progress* progress) {
   if (args.constraints) {
     m.params.constraints = planner::parse_constraints(*args.constraints, "--constraints");
   }
-  if (args.heuristic) m.params.heuristic = planner::parse_heuristic(*args.heuristic, "--heuristic");
+  if (args.heuristic)
+    m.params.search.heuristic = planner::parse_heuristic(*args.heuristic, "--heuristic");
   if (args.heuristic_weight) {
-    m.params.heuristic_weight =
+    m.params.search.heuristic_weight =
         planner::check_heuristic_weight(*args.heuristic_weight, "--heuristic-weight");
   }
-  if (args.penalty) m.params.penalty = planner::parse_penalty(*args.penalty, "--penalty");
+  if (args.penalty) m.params.search.penalty = planner::parse_penalty(*args.penalty, "--penalty");
   if (args.heading) {
     if (*args.heading != "on" && *args.heading != "off") {
       throw InputError("--heading = '" + *args.heading + "': expected on or off");
@@ -241,7 +242,7 @@ Mission load_mission(const MissionArgs& args, Progress* progress) {
   if (args.neighbors) m.params.neighbors = planner::parse_neighbors(*args.neighbors, "--neighbors");
   m.params.threads = args.threads;
   // One limit for the map and the search's state (each checked on its own).
-  if (!args.memory_limit.empty()) m.params.max_search_bytes = m.memory_limit_bytes;
+  if (!args.memory_limit.empty()) m.params.search.max_bytes = m.memory_limit_bytes;
   for (const auto& [value, flag, field] :
        {std::tuple{&args.coarse_resolution_m, "--coarse-resolution", &m.params.coarse_resolution_m},
         std::tuple{&args.corridor_m, "--corridor-m", &m.params.corridor_m},
@@ -267,7 +268,7 @@ Mission load_mission(const MissionArgs& args, Progress* progress) {
   if (m.params.planner == planner::PlannerKind::kHierarchical) {
     planner::coarse_factor(m.world.grid, m.params);  // a bad coarse resolution fails here
   }
-  if (const auto why = planner::inadmissible_because(m.params.planner, m.params.heuristic)) {
+  if (const auto why = planner::inadmissible_because(m.params.planner, m.params.search.heuristic)) {
     m.planner_note += (m.planner_note.empty() ? "" : "; ") + *why;
   }
   if (args.alpha) {
@@ -276,7 +277,7 @@ Mission load_mission(const MissionArgs& args, Progress* progress) {
       os << "--alpha = " << *args.alpha << ": must be in [0, " << planner::kMaxAlpha << "]";
       throw InputError(os.str());
     }
-    m.params.alpha = *args.alpha;
+    m.params.search.alpha = *args.alpha;
   }
 
   if (args.start) {

@@ -23,8 +23,8 @@ using Reports = std::vector<std::pair<const char*, planner::CheckReport>>;
 Reports map_checks(const Mission& m, const planner::PlanningMap& map,
                    const planner::PlanResult& r) {
   Reports reports;
-  if (map.has_octree) {
-    reports.emplace_back("octree", planner::check_octree(map.octree, map.surfaces.columns()));
+  if (map.has_octree()) {
+    reports.emplace_back("octree", planner::check_octree(map.octree(), map.surfaces().columns()));
   }
   reports.emplace_back("path", planner::check_plan(map, r, m.vehicle.limits));
   return reports;
@@ -53,13 +53,14 @@ void print_summary(const Mission& m, const planner::PlanResult& r) {
   std::printf("scene    %s: %d x %d x %d cells at %g m; vehicle %s (step %g m, slope %g deg)\n",
               m.world.source.c_str(), g.size_cells[0], g.size_cells[1], g.size_cells[2], res,
               m.vehicle.name.c_str(), m.vehicle.limits.max_step_m, m.vehicle.limits.max_slope_deg);
-  const std::string weight =
-      m.params.heuristic_weight != 1.0 ? " x" + format_number(m.params.heuristic_weight) : "";
+  const std::string weight = m.params.search.heuristic_weight != 1.0
+                                 ? " x" + format_number(m.params.search.heuristic_weight)
+                                 : "";
   std::printf("planner  %s, %s constraints, alpha %g, %s%s heuristic, %s penalty, %s neighbours\n",
               std::string(planner::to_string(m.params.planner)).c_str(),
-              std::string(planner::to_string(m.params.constraints)).c_str(), m.params.alpha,
-              std::string(planner::to_string(m.params.heuristic)).c_str(), weight.c_str(),
-              std::string(planner::to_string(m.params.penalty)).c_str(),
+              std::string(planner::to_string(m.params.constraints)).c_str(), m.params.search.alpha,
+              std::string(planner::to_string(m.params.search.heuristic)).c_str(), weight.c_str(),
+              std::string(planner::to_string(m.params.search.penalty)).c_str(),
               std::string(planner::to_string(m.params.neighbors)).c_str());
   if (!m.planner_note.empty()) std::printf("note     %s\n", m.planner_note.c_str());
   for (const auto* e : {&r.start, &r.goal}) {
@@ -196,7 +197,7 @@ Runner add_plan_command(CLI::App& app) {
       reports.emplace_back("windows", std::move(windows));
     } else {
       const auto map = planner::PlanningMap::build(mission.world, map_options(mission, &progress));
-      mission.params.progress = &progress;
+      mission.params.search.progress = &progress;
       result = planner::plan(map, mission.start_m, mission.goal_m, mission.vehicle.limits,
                              mission.params);
       result.body = planner::check_plan_body(map, result, mission.vehicle.limits);

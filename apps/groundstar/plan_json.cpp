@@ -82,10 +82,10 @@ nlohmann::json plan_to_json(const Mission& m, const planner::PlanResult& r) {
   j["seed"] = m.seed;
   j["vehicle"] = m.vehicle.name;
   j["params"] = {{"constraints", std::string(planner::to_string(m.params.constraints))},
-                 {"alpha", m.params.alpha},
-                 {"heuristic", std::string(planner::to_string(m.params.heuristic))},
-                 {"heuristic_weight", m.params.heuristic_weight},
-                 {"penalty", std::string(planner::to_string(m.params.penalty))},
+                 {"alpha", m.params.search.alpha},
+                 {"heuristic", std::string(planner::to_string(m.params.search.heuristic))},
+                 {"heuristic_weight", m.params.search.heuristic_weight},
+                 {"penalty", std::string(planner::to_string(m.params.search.penalty))},
                  {"neighbors", std::string(planner::to_string(m.params.neighbors))}};
   j["limits"] = {{"max_step_m", m.vehicle.limits.max_step_m},
                  {"max_slope_deg", m.vehicle.limits.max_slope_deg},

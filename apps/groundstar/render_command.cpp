@@ -230,7 +230,7 @@ int run_figure(const FigureArgs& a) {
   if (!layers.path) scene.start = scene.goal = std::nullopt;
   if (layers.octree) {
     const auto map = planner::PlanningMap::build(world);
-    scene.leaves = render::free_leaf_boxes(map.octree, world.grid);
+    scene.leaves = render::free_leaf_boxes(map.octree(), world.grid);
     for (const auto& l : scene.leaves)
       scene.max_leaf_level = std::max(scene.max_leaf_level, l.level);
   }

@@ -93,20 +93,23 @@ class SharedCache {
   std::list<std::pair<std::string, std::shared_ptr<const T>>> entries_;
 };
 
+// A vehicle prepared on a shared map (its footprint, walls or body space), holding the map so
+// that the map outlives it whichever cache lets go first.
+struct SharedVehicle {
+  std::shared_ptr<const planner::PlanningMap> map;
+  planner::PreparedVehicle vehicle;
+};
+
 struct SharedWork {
   explicit SharedWork(std::size_t workers)
       : maps(workers),
-        footprints(workers),
-        walls(workers),
-        bodies(workers),
+        vehicles(workers),
         steering(std::max<std::size_t>(workers, 8)),
         physical(std::max<std::size_t>(workers, 8)) {}
   SharedCache<planner::PlanningMap> maps;
-  SharedCache<planner::FootprintMask> footprints;  // null values: vehicles planned as points
-  SharedCache<planner::FootprintMask> walls;       // a step's wall cells, for the body check
-  SharedCache<planner::PlanningMap> bodies;        // soft constraints: a vehicle's body space
-  SharedCache<double> steering;  // a vehicle's effective track (measured once, not per case)
-  SharedCache<double> physical;  // a vehicle's calibrated physical step limit (once)
+  SharedCache<SharedVehicle> vehicles;  // per map, vehicle limits and soft or not
+  SharedCache<double> steering;         // a vehicle's effective track (measured once, not per case)
+  SharedCache<double> physical;         // a vehicle's calibrated physical step limit (once)
 };
 
 // Exact text of a double, for cache keys.
@@ -200,12 +203,12 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
         {"vehicle", mission.vehicle.name},
         {"planner", std::string(planner::to_string(p.planner))},
         {"constraints", std::string(planner::to_string(p.constraints))},
-        {"alpha", p.alpha},
+        {"alpha", p.search.alpha},
         {"max_step_m", mission.vehicle.limits.max_step_m},
-        {"heuristic", std::string(planner::to_string(p.heuristic))},
+        {"heuristic", std::string(planner::to_string(p.search.heuristic))},
         {"neighbors", std::string(planner::to_string(p.neighbors))},
-        {"penalty", std::string(planner::to_string(p.penalty))},
-        {"heuristic_weight", p.heuristic_weight},
+        {"penalty", std::string(planner::to_string(p.search.penalty))},
+        {"heuristic_weight", p.search.heuristic_weight},
     };
     if (physical_step_m) record["settings"]["physical_max_step_m"] = *physical_step_m;
     timing["load_s"] = seconds_since(t0);
@@ -230,52 +233,39 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
           hierarchical ? nullptr
           : ctx.shared ? ctx.shared->maps.get(map_key, build_map, map_reused)
                        : build_map();
-      const Clock::time_point tf = Clock::now();
       const bool soft = mission.params.constraints == planner::Constraints::kSoft;
       // Hard limits and soft+hard plan with the walls (faces above the step) dilated by the
-      // footprint; soft constraints on the body space (every obstacle grown by it).
-      const auto build_footprint = [&]() -> std::shared_ptr<const planner::FootprintMask> {
-        auto f = planner::make_footprint(*shared_map, limits, ctx.threads);
-        if (!f) return nullptr;
-        return std::make_shared<const planner::FootprintMask>(std::move(*f));
+      // footprint; soft constraints on the body space (every obstacle grown by it). What a
+      // prepared vehicle holds depends on the map and every one of its limits.
+      const auto build_vehicle = [&] {
+        planner::PrepareOptions prepare;
+        prepare.hard = !soft;
+        prepare.soft = soft;
+        prepare.threads = ctx.threads;
+        return std::make_shared<const SharedVehicle>(
+            SharedVehicle{shared_map, planner::PreparedVehicle(*shared_map, limits, prepare)});
       };
-      const auto build_body = [&]() -> std::shared_ptr<const planner::PlanningMap> {
-        auto b = planner::body_space(*shared_map, limits, ctx.threads);
-        if (!b) return nullptr;
-        return std::make_shared<const planner::PlanningMap>(std::move(*b));
-      };
-      std::shared_ptr<const planner::FootprintMask> footprint;
-      std::shared_ptr<const planner::PlanningMap> body;
-      if (hierarchical) {
+      std::shared_ptr<const SharedVehicle> prepared;
+      if (!hierarchical) {
         // Its windows' footprints and body spaces are its own.
-      } else if (soft) {
-        const std::string key = map_key + "\nbody\n" + key_of(limits.footprint_radius_m);
-        body =
-            ctx.shared ? ctx.shared->bodies.get(key, build_body, footprint_reused) : build_body();
-      } else {
         const std::string key =
-            map_key + '\n' + key_of(limits.max_step_m) + '\n' + key_of(limits.footprint_radius_m);
-        footprint = ctx.shared ? ctx.shared->footprints.get(key, build_footprint, footprint_reused)
-                               : build_footprint();
+            map_key + (soft ? "\nsoft" : "\nhard") + '\n' + key_of(limits.max_step_m) + ' ' +
+            key_of(limits.max_slope_deg) + ' ' + key_of(limits.clearance_m) + ' ' +
+            key_of(limits.footprint_radius_m) + ' ' + (limits.footprint_drops ? "1 " : "0 ") +
+            key_of(limits.body_length_m) + ' ' + key_of(limits.body_width_m) + ' ' +
+            key_of(limits.body_margin_m);
+        prepared = ctx.shared ? ctx.shared->vehicles.get(key, build_vehicle, footprint_reused)
+                              : build_vehicle();
       }
-      const double footprint_ms = footprint_reused ? 0.0 : 1e3 * seconds_since(tf);
-      planner::PlanResult r =
-          hierarchical ? plan_mission(mission, nullptr)
-                       : planner::plan(body ? *body : *shared_map, mission.start_m, mission.goal_m,
-                                       limits, mission.params, footprint.get());
-      // The turning outline against the map's wall cells (shared like the footprints).
-      if (!hierarchical && !soft && r.status == planner::PlanStatus::kOk &&
-          !planner::BodyShape::of(limits).empty()) {
-        const auto build_walls = [&] {
-          return std::make_shared<const planner::FootprintMask>(
-              planner::make_walls(*shared_map, limits, ctx.threads));
-        };
-        bool walls_reused = false;
-        const std::string key = map_key + "\nwalls\n" + key_of(limits.max_step_m);
-        const auto walls =
-            ctx.shared ? ctx.shared->walls.get(key, build_walls, walls_reused) : build_walls();
-        r.body = planner::check_plan_body(*shared_map, r, limits, walls.get());
-      }
+      const double footprint_ms =
+          !prepared || footprint_reused
+              ? 0.0
+              : (soft ? prepared->vehicle.body_space_ms() : prepared->vehicle.footprint_ms());
+      planner::PlanResult r = hierarchical ? plan_mission(mission, nullptr)
+                                           : planner::plan(prepared->vehicle, mission.start_m,
+                                                           mission.goal_m, mission.params);
+      // The turning outline against the map's wall cells (prepared with the vehicle).
+      if (!hierarchical && !soft) r.body = planner::check_plan_body(prepared->vehicle, r);
       if (!hierarchical) r = rescue_unsound(mission, std::move(r), nullptr);
       const bool ok = r.status == planner::PlanStatus::kOk;
       Json heights = Json::array(), drop_heights = Json::array();
@@ -338,10 +328,10 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
       timing["map_reused"] = map_reused;
       // A hierarchical plan's: both levels.
       timing["voxelize_ms"] = map_reused   ? 0.0
-                              : shared_map ? shared_map->voxelize_ms
+                              : shared_map ? shared_map->voxelize_ms()
                                            : r.stats.voxelize_ms;
       timing["octree_ms"] = map_reused   ? 0.0
-                            : shared_map ? shared_map->octree_ms
+                            : shared_map ? shared_map->octree_ms()
                                          : r.stats.build_ms;
       timing["footprint_reused"] = footprint_reused;
       timing["footprint_ms"] = footprint_ms;

@@ -6,6 +6,7 @@
 
 #include "groundstar/planner/drape.hpp"
 #include "groundstar/planner/footprint.hpp"
+#include "planner_internal.hpp"
 
 namespace groundstar::planner {
 namespace {
@@ -90,11 +91,11 @@ CheckReport check_plan(const PlanningMap& world_map, const PlanResult& result,
   if (result.status != PlanStatus::kOk) return r;
   // A soft plan rests on the vehicle's body space (its obstacles grown by the footprint).
   std::optional<PlanningMap> body;
-  if (result.constraints == Constraints::kSoft && world_map.body_radius_cells == 0.0) {
+  if (result.constraints == Constraints::kSoft && world_map.body_radius_cells() == 0.0) {
     body = body_space(world_map, limits);
   }
   const PlanningMap& map = body ? *body : world_map;
-  const worlds::GridSpec& g = map.grid;
+  const worlds::GridSpec& g = map.grid();
   const double res = g.resolution_m;
   const bool soft = result.constraints == Constraints::kSoft;
   // The same limits the planner used, footprint included. A soft plan keeps none but the
@@ -104,7 +105,7 @@ CheckReport check_plan(const PlanningMap& world_map, const PlanResult& result,
   const double radius_cells = limits.footprint_radius_m / res;
   std::optional<FootprintMask> footprint;
   if (radius_cells >= 0.5 && !soft) {
-    footprint.emplace(map.surfaces, point_limits.max_step_cells, radius_cells, 0);
+    footprint.emplace(map.surfaces(), point_limits.max_step_cells, radius_cells, 0);
   }
   CellLimits cl = CellLimits::from(limits, res, footprint ? &*footprint : nullptr);
   if (soft) {
@@ -130,7 +131,7 @@ CheckReport check_plan(const PlanningMap& world_map, const PlanResult& result,
                    y = std::int32_t(std::floor(q.y() + dy));
         if (x < 0 || y < 0 || x >= g.size_cells[0] || y >= g.size_cells[1]) continue;
         if (lv < 0 || lv >= g.size_cells[2]) continue;
-        const auto s = map.surfaces.free_below(x, y, lv);
+        const auto s = map.surfaces().free_below(x, y, lv);
         if (s && s->z == lv && cl.supports(x, y, *s, 0)) return true;
       }
     }
@@ -160,7 +161,7 @@ CheckReport check_plan(const PlanningMap& world_map, const PlanResult& result,
     bool drivable = false;
     for (std::int32_t d = 0; d <= rise && !drivable; ++d) {
       for (std::int32_t start : {la - d, la + d}) {
-        const auto end = walk_end_level(map.surfaces, cl, qa, qb, start);
+        const auto end = walk_end_level(map.surfaces(), cl, qa, qb, start);
         if (end && std::abs(*end - lb) <= rise) drivable = true;
       }
     }
@@ -223,7 +224,7 @@ CheckReport check_plan(const PlanningMap& world_map, const PlanResult& result,
       const double shrink = full.margin_m - result.heading->margin_m;
       const BodyShape shape{full.half_length_m - shrink, full.half_width_m - shrink,
                             result.heading->margin_m};
-      const FootprintMask walls = make_walls(map, limits);
+      const FootprintMask walls = detail::make_walls(map, limits, 0);
       const BodyChecker checker(walls, g, point_limits, shape);
       const BodyReport b = check_body(result.path, checker);
       ++r.checked;

@@ -1,4 +1,4 @@
-#include "groundstar/planner/graphs.hpp"
+#include "groundstar/planner/detail/graphs.hpp"
 
 #include <limits>
 #include <stdexcept>

@@ -246,7 +246,7 @@ FineWindow build_window(const WindowSpec& spec, const std::vector<Vec3>& arc,
   if (spec.soft) {
     w.body = body_space(w.map, *spec.limits, spec.threads);
   } else {
-    w.footprint = make_footprint(w.map, *spec.limits, spec.threads);
+    w.footprint = detail::make_footprint(w.map, *spec.limits, spec.threads);
   }
   w.footprint_ms = ms_since(t0);
   return w;
@@ -335,8 +335,8 @@ PlanResult plan_hierarchical(const worlds::World& world, const Vec3& start_m, co
   cs.resolution_m = coarse_m;
   PlanningMap cmap = detail::build_map(world, coarse, nullptr, mo);
   cs.columns = std::uint64_t(coarse.size_cells[0]) * std::uint64_t(coarse.size_cells[1]);
-  cs.voxelize_ms = cmap.voxelize_ms;
-  cs.build_ms = cmap.octree_ms;
+  cs.voxelize_ms = cmap.voxelize_ms();
+  cs.build_ms = cmap.octree_ms();
   PlannerParams cp = params;
   cp.planner = PlannerKind::kOctree;
   cp.snap_tolerance_m = std::max(params.snap_tolerance_m, 3.0 * coarse_m);
@@ -392,7 +392,7 @@ PlanResult plan_hierarchical(const worlds::World& world, const Vec3& start_m, co
   std::optional<HeadingReport> heading;
   int coarse_replans = 0;
   const auto level_of = [&](const PlanningMap& m) {
-    return std::int32_t(std::lround((m.grid.origin_m.z() - fine.origin_m.z()) / res));
+    return std::int32_t(std::lround((m.grid().origin_m.z() - fine.origin_m.z()) / res));
   };
   std::optional<Polyline> route = coarse_route(from);
   if (!route) {
@@ -424,9 +424,9 @@ PlanResult plan_hierarchical(const worlds::World& world, const Vec3& start_m, co
       fs.columns += fw.columns;
       fs.corridor_area_m2 += double(fw.columns) * res * res;
       fs.corridor_m = std::max(fs.corridor_m, width);
-      fs.voxelize_ms += map.voxelize_ms;
-      fs.build_ms += map.octree_ms + fw.footprint_ms;
-      fs.leaves += map.octree.leaf_count();
+      fs.voxelize_ms += map.voxelize_ms();
+      fs.build_ms += map.octree_ms() + fw.footprint_ms;
+      fs.leaves += map.octree().leaf_count();
       const CellLimits cl = CellLimits::from(limits, res, fm);
       const CellLimits search_cl = detail::search_limits(params.constraints, cl);
       // The start is the last window's committed node (a valid cell: no snap); an
@@ -446,11 +446,11 @@ PlanResult plan_hierarchical(const worlds::World& world, const Vec3& start_m, co
       if (g) {
         // Budgets: the windows together keep the caller's.
         const double elapsed = ms_since(t_all);
-        fp.timeout_ms = std::max(1.0, params.timeout_ms - elapsed);
-        fp.max_expansions =
-            params.max_expansions - std::min(params.max_expansions - 1, r.stats.expanded);
+        fp.search.timeout_ms = std::max(1.0, params.search.timeout_ms - elapsed);
+        fp.search.max_expansions = params.search.max_expansions -
+                                   std::min(params.search.max_expansions - 1, r.stats.expanded);
         fp.snap_tolerance_m = res;
-        w = plan(pm, s.used_m, g->used_m, limits, fp, fm);
+        w = detail::plan_on(pm, s.used_m, g->used_m, limits, fp, fm, nullptr);
         fs.search_ms += w.stats.search_ms;
         fs.expanded += w.stats.expanded;
         fs.search_bytes = std::max(fs.search_bytes, w.stats.search_bytes);
@@ -505,14 +505,14 @@ PlanResult plan_hierarchical(const worlds::World& world, const Vec3& start_m, co
       PlanResult piece;
       piece.status = PlanStatus::kOk;
       piece.constraints = params.constraints;
-      piece.path = drape(piece_raw, pm.surfaces, pm.grid, cl, dopt);
-      piece.path.face_lead_m = pm.body_radius_cells * res;
+      piece.path = drape(piece_raw, pm.surfaces(), pm.grid(), cl, dopt);
+      piece.path.face_lead_m = pm.body_radius_cells() * res;
       r.stats.drape_ms += ms_since(td);
       if (refine) {
         const auto th = std::chrono::steady_clock::now();
-        const FootprintMask walls = make_walls(pm, limits, params.threads);
+        const FootprintMask walls = detail::make_walls(pm, limits, params.threads);
         const std::optional<double> arrive = end_heading(r.path);
-        HeadingResult h = refine_headings(piece.path, pm.surfaces, pm.grid, cl, walls, body,
+        HeadingResult h = refine_headings(piece.path, pm.surfaces(), pm.grid(), cl, walls, body,
                                           params.heading, arrive);
         // Refused at the join: the last piece ends where the body cannot turn onto any way
         // on (its commit is final). Leaving the join at any heading is the best left; that
@@ -520,8 +520,8 @@ PlanResult plan_hierarchical(const worlds::World& world, const Vec3& start_m, co
         if (h.report.too_narrow_at && arrive &&
             (h.report.too_narrow_at->head<2>() - piece.path.points.front().head<2>()).norm() <=
                 body.circumradius_m()) {
-          HeadingResult free =
-              refine_headings(piece.path, pm.surfaces, pm.grid, cl, walls, body, params.heading);
+          HeadingResult free = refine_headings(piece.path, pm.surfaces(), pm.grid(), cl, walls,
+                                               body, params.heading);
           if (!free.report.too_narrow_at) {
             free.report.expanded += h.report.expanded;
             free.report.unchecked_joins = 1;
@@ -540,7 +540,7 @@ PlanResult plan_hierarchical(const worlds::World& world, const Vec3& start_m, co
         piece.path = std::move(h.path);
       }
       if (check) {
-        add_checks(check, check_octree(map.octree, map.surfaces.columns()));
+        add_checks(check, check_octree(map.octree(), map.surfaces().columns()));
         piece.start = s;
         piece.goal.used_m = piece_raw.back().point_m;
         add_checks(check, check_plan(pm, piece, limits));
@@ -567,8 +567,8 @@ PlanResult plan_hierarchical(const worlds::World& world, const Vec3& start_m, co
       open_capsules(closed, coarse, stretch, 1.5 * coarse_m);
       open_capsules(closed, coarse, {from}, 2.5 * coarse_m, false);
       cmap = detail::close_columns(cmap, closed, params.threads);
-      cs.build_ms += cmap.voxelize_ms + cmap.octree_ms;
-      cs.leaves = cmap.octree.leaf_count();
+      cs.build_ms += cmap.voxelize_ms() + cmap.octree_ms();
+      cs.leaves = cmap.octree().leaf_count();
       fs.replans.push_back("coarse route closed from " + where_m(stretch.front()) + " to " +
                            where_m(stretch.back()) + "; routed again from " + where_m(from));
       route = coarse_route(from);
@@ -582,7 +582,7 @@ PlanResult plan_hierarchical(const worlds::World& world, const Vec3& start_m, co
     r.reason = "fine level: " + failure;
     break;
   }
-  if (cs.leaves == 0) cs.leaves = cmap.octree.leaf_count();
+  if (cs.leaves == 0) cs.leaves = cmap.octree().leaf_count();
   r.stats.levels.push_back(cs);
   fs.tiles_voxelized = voxelizer.tiles_voxelized();
   fs.tiles_reused = voxelizer.tiles_reused();

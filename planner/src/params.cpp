@@ -165,37 +165,39 @@ PlannerParams parse_planner_params(const std::string& yaml_text, const std::stri
     p.constraints =
         parse_constraints(yaml::get_string(node, ctx, "constraints"), field("constraints"));
   }
-  p.alpha = yaml::get_double(node, ctx, "alpha", p.alpha);
-  yaml::require_non_negative(p.alpha, ctx, "alpha");
-  if (p.alpha > kMaxAlpha) {
+  p.search.alpha = yaml::get_double(node, ctx, "alpha", p.search.alpha);
+  yaml::require_non_negative(p.search.alpha, ctx, "alpha");
+  if (p.search.alpha > kMaxAlpha) {
     std::ostringstream os;
-    os << ctx.where("alpha") << " = " << p.alpha << ": must be at most " << kMaxAlpha;
+    os << ctx.where("alpha") << " = " << p.search.alpha << ": must be at most " << kMaxAlpha;
     throw InputError(os.str());
   }
   if (node["heuristic"]) {
-    p.heuristic = parse_heuristic(yaml::get_string(node, ctx, "heuristic"), field("heuristic"));
+    p.search.heuristic =
+        parse_heuristic(yaml::get_string(node, ctx, "heuristic"), field("heuristic"));
   }
   if (node["heuristic_weight"]) {
-    p.heuristic_weight =
-        check_heuristic_weight(yaml::get_double(node, ctx, "heuristic_weight", p.heuristic_weight),
-                               ctx.where("heuristic_weight"));
+    p.search.heuristic_weight = check_heuristic_weight(
+        yaml::get_double(node, ctx, "heuristic_weight", p.search.heuristic_weight),
+        ctx.where("heuristic_weight"));
   }
   if (node["penalty"]) {
-    p.penalty = parse_penalty(yaml::get_string(node, ctx, "penalty"), field("penalty"));
+    p.search.penalty = parse_penalty(yaml::get_string(node, ctx, "penalty"), field("penalty"));
   }
   if (node["neighbors"]) {
     p.neighbors = parse_neighbors(yaml::get_string(node, ctx, "neighbors"), field("neighbors"));
   }
-  const double max_exp = yaml::get_double(node, ctx, "max_expansions", double(p.max_expansions));
+  const double max_exp =
+      yaml::get_double(node, ctx, "max_expansions", double(p.search.max_expansions));
   if (!(max_exp >= 1.0 && max_exp <= 1e15 && max_exp == std::floor(max_exp))) {
     std::ostringstream os;
     os << ctx.where("max_expansions") << " = " << max_exp
        << ": must be a whole number in [1, 1e15]";
     throw InputError(os.str());
   }
-  p.max_expansions = std::uint64_t(max_exp);
-  p.timeout_ms = yaml::get_double(node, ctx, "timeout_ms", p.timeout_ms);
-  yaml::require_positive(p.timeout_ms, ctx, "timeout_ms");
+  p.search.max_expansions = std::uint64_t(max_exp);
+  p.search.timeout_ms = yaml::get_double(node, ctx, "timeout_ms", p.search.timeout_ms);
+  yaml::require_positive(p.search.timeout_ms, ctx, "timeout_ms");
   p.snap_tolerance_m = yaml::get_double(node, ctx, "snap_tolerance_m", p.snap_tolerance_m);
   yaml::require_non_negative(p.snap_tolerance_m, ctx, "snap_tolerance_m");
   p.shortcut = yaml::get_bool(node, ctx, "shortcut", p.shortcut);

@@ -25,8 +25,8 @@ namespace {
 
 // A vehicle may start or end on cell c when it rests on a surface there.
 bool valid_endpoint(const PlanningMap& map, const CellLimits& limits, const CellIndex& c) {
-  if (!map.grid.contains(c) || map.surfaces.occupied(c.x, c.y, c.z)) return false;
-  const auto s = map.surfaces.below(c.x, c.y, c.z);
+  if (!map.grid().contains(c) || map.surfaces().occupied(c.x, c.y, c.z)) return false;
+  const auto s = map.surfaces().below(c.x, c.y, c.z);
   return s && s->z == c.z && limits.supports(c.x, c.y, *s, 0);
 }
 
@@ -36,30 +36,30 @@ Endpoint detail::resolve_endpoint(const PlanningMap& map, const CellLimits& limi
                                   double tolerance_m, const std::string& name) {
   Endpoint e;
   e.requested_m = p;
-  const auto b = map.grid.bounds();
+  const auto b = map.grid().bounds();
   if (!p.allFinite() || !b.contains(p)) {
-    throw InputError(map.source + ": " + name + " " + format_point(p, 4) +
+    throw InputError(map.source() + ": " + name + " " + format_point(p, 4) +
                      " m is outside the map " + format_point(b.min, 4) + " .. " +
                      format_point(b.max, 4));
   }
   // A point given exactly on a surface (z = 0.3 on a 0.05 m grid is 5.999... cells) stands
   // on it, not in the cell below.
-  CellIndex c = map.grid.cell_of(p + Vec3(0, 0, 1e-6 * map.grid.resolution_m));
+  CellIndex c = map.grid().cell_of(p + Vec3(0, 0, 1e-6 * map.grid().resolution_m));
   for (int k = 0; k < 3; ++k) {  // the far faces of the map belong to the last cell
     std::int32_t& v = k == 0 ? c.x : (k == 1 ? c.y : c.z);
-    v = std::min(v, map.grid.size_cells[std::size_t(k)] - 1);
+    v = std::min(v, map.grid().size_cells[std::size_t(k)] - 1);
   }
-  const double res = map.grid.resolution_m;
+  const double res = map.grid().resolution_m;
   // A point in free space stands on the surface under it.
-  if (!map.surfaces.occupied(c.x, c.y, c.z)) {
-    if (const auto s = map.surfaces.below(c.x, c.y, c.z); s && limits.supports(c.x, c.y, *s, 0)) {
+  if (!map.surfaces().occupied(c.x, c.y, c.z)) {
+    if (const auto s = map.surfaces().below(c.x, c.y, c.z); s && limits.supports(c.x, c.y, *s, 0)) {
       c.z = s->z;
     }
   }
   // Where a vehicle on cell q stands: the middle of the cell's floor.
   const auto surface_point = [&](const CellIndex& q) {
-    return Vec3(map.grid.cell_center(q).x(), map.grid.cell_center(q).y(),
-                map.grid.origin_m.z() + q.z * res);
+    return Vec3(map.grid().cell_center(q).x(), map.grid().cell_center(q).y(),
+                map.grid().origin_m.z() + q.z * res);
   };
   if (!valid_endpoint(map, limits, c)) {
     // Nearest valid cell within the tolerance, searched in growing cube shells (clipped to
@@ -75,7 +75,7 @@ Endpoint detail::resolve_endpoint(const PlanningMap& map, const CellLimits& limi
           for (std::int32_t dx = -k; dx <= k; ++dx) {
             if (std::max({std::abs(dx), std::abs(dy), std::abs(dz)}) != k) continue;  // shell
             const CellIndex q{orig.x + dx, orig.y + dy, orig.z + dz};
-            if (!map.grid.contains(q)) continue;
+            if (!map.grid().contains(q)) continue;
             const double d = (surface_point(q) - p).norm();
             if (d < best && d <= tolerance_m && valid_endpoint(map, limits, q)) {
               best = d;
@@ -85,18 +85,18 @@ Endpoint detail::resolve_endpoint(const PlanningMap& map, const CellLimits& limi
         }
       }
     }
-    const bool inside = map.surfaces.occupied(orig.x, orig.y, orig.z);
+    const bool inside = map.surfaces().occupied(orig.x, orig.y, orig.z);
     std::string why =
         inside ? "lies inside an obstacle" : "is not on a surface the vehicle can stand on";
-    if (inside && map.body_radius_cells > 0.0) {
+    if (inside && map.body_radius_cells() > 0.0) {
       std::ostringstream os;
       os << "lies inside an obstacle grown by the vehicle's footprint ("
-         << map.body_radius_cells * res << " m: soft constraints plan its body)";
+         << map.body_radius_cells() * res << " m: soft constraints plan its body)";
       why = os.str();
     }
     if (!std::isfinite(best)) {
       std::ostringstream os;
-      os << map.source << ": " << name << " " << format_point(p, 4) << " m " << why
+      os << map.source() << ": " << name << " " << format_point(p, 4) << " m " << why
          << " and no valid cell lies within " << std::min(tolerance_m, kMaxSnapCells * res)
          << " m (snap_tolerance_m, at most " << kMaxSnapCells << " cells)";
       throw InputError(os.str());
@@ -153,7 +153,7 @@ void collect(PlanResult& r, const Graph& graph, const SearchResult<typename Grap
   r.stats.generated = s.generated;
   r.stats.search_bytes = s.search_bytes;
   for (auto id : s.nodes) {
-    const Vec3 p = map.grid.origin_m + graph.point(id).template cast<double>();
+    const Vec3 p = map.grid().origin_m + graph.point(id).template cast<double>();
     raw.push_back({p, graph.level(id)});
   }
 }
@@ -173,7 +173,7 @@ std::vector<RawNode> repair_leaf_edges(const PlanningMap& map, const CellLimits&
                                        std::vector<double>& drive_m) {
   drive_m.assign(raw.size(), 0.0);
   // The same cell coordinates the drape walks, so repair and drape agree on every edge.
-  const auto xy = [&](const RawNode& n) { return node_xy_cells(n.point_m, map.grid); };
+  const auto xy = [&](const RawNode& n) { return node_xy_cells(n.point_m, map.grid()); };
   // The column a node stands over, from the same snapped coordinates: a leaf's point on a
   // cell corner belongs to the cell above and right of it (the column its support was
   // found in), which rounding in metres can miss by one.
@@ -184,7 +184,7 @@ std::vector<RawNode> repair_leaf_edges(const PlanningMap& map, const CellLimits&
   std::vector<RawNode> out{raw.front()};
   for (std::size_t i = 1; i < raw.size(); ++i) {
     const RawNode &a = raw[i - 1], &b = raw[i];
-    if (walkable(map.surfaces, cl, xy(a), xy(b), a.level, b.level)) {
+    if (walkable(map.surfaces(), cl, xy(a), xy(b), a.level, b.level)) {
       drive_m[i] = (b.point_m - a.point_m).norm();
       out.push_back(b);
       continue;
@@ -206,7 +206,7 @@ std::vector<RawNode> repair_leaf_edges(const PlanningMap& map, const CellLimits&
                          std::max(a.level, b.level) + band + margin};
       const double cells = double(hi.x - lo.x) * double(hi.y - lo.y) * double(hi.z - lo.z);
       if (cells > double(kMaxRepairCells)) break;
-      GridGraph g(map.surfaces, cl, lo, hi);
+      GridGraph g(map.surfaces(), cl, lo, hi);
       if (!g.contains(ca) || !g.contains(cb) || !g.support(ca).valid || !g.support(cb).valid) {
         break;
       }
@@ -216,12 +216,12 @@ std::vector<RawNode> repair_leaf_edges(const PlanningMap& map, const CellLimits&
       // cell corner, so the joins to a and b must be drivable too, or the detour is not one.
       std::vector<RawNode> detour{a};
       for (const auto id : local.nodes) {
-        const RawNode n{map.grid.origin_m + g.point(id).cast<double>(), g.level(id)};
+        const RawNode n{map.grid().origin_m + g.point(id).cast<double>(), g.level(id)};
         if (n.point_m != detour.back().point_m) detour.push_back(n);
       }
       if (b.point_m != detour.back().point_m) detour.push_back(b);
       const auto joins = [&](std::size_t k) {
-        return walkable(map.surfaces, cl, xy(detour[k - 1]), xy(detour[k]), detour[k - 1].level,
+        return walkable(map.surfaces(), cl, xy(detour[k - 1]), xy(detour[k]), detour[k - 1].level,
                         detour[k].level);
       };
       if (!joins(1) || !joins(detour.size() - 1)) continue;
@@ -291,7 +291,7 @@ void search_octree(PlanResult& r, OctreeGraph& graph, OctreeGraph::NodeId start,
         extra_m += excess_m[i];
       }
     }
-    const double res = map.grid.resolution_m;
+    const double res = map.grid().resolution_m;
     if (!blocked && extra_m <= std::max(4.0 * res, 0.05 * length_m)) break;
     if (n == kMaxOctreeSearches) break;
     // Remaining budgets: the searches together keep the caller's limits.
@@ -324,7 +324,7 @@ void refine_plan_headings(PlanResult& r, const PlanningMap& map, const CellLimit
                           const PlannerParams& params) {
   const auto t0 = std::chrono::steady_clock::now();
   HeadingResult h =
-      refine_headings(r.path, map.surfaces, map.grid, cl, walls, body, params.heading);
+      refine_headings(r.path, map.surfaces(), map.grid(), cl, walls, body, params.heading);
   h.report.ms = ms_since(t0);
   if (!h.report.ran) return;  // a body the map's cells cannot resolve: the disc decides
   if (h.report.too_narrow_at) {
@@ -338,7 +338,7 @@ void refine_plan_headings(PlanResult& r, const PlanningMap& map, const CellLimit
 
 // Dense search state of the grid planner over the whole map.
 double grid_search_bytes(const PlanningMap& map) {
-  return double(map.grid.cell_count()) * double(GridGraph::kBytesPerCell);
+  return double(map.grid().cell_count()) * double(GridGraph::kBytesPerCell);
 }
 
 // Refused before allocating when it cannot fit.
@@ -347,8 +347,8 @@ void check_grid_memory(const PlanningMap& map, std::size_t limit_bytes) {
   if (bytes > double(limit_bytes)) {
     std::ostringstream os;
     os.precision(3);
-    os << map_of(map.source, map.grid) << ": the grid planner needs " << bytes / double(1ull << 30)
-       << " GiB (limit " << double(limit_bytes) / double(1ull << 30)
+    os << map_of(map.source(), map.grid()) << ": the grid planner needs "
+       << bytes / double(1ull << 30) << " GiB (limit " << double(limit_bytes) / double(1ull << 30)
        << " GiB); use --planner octree or a coarser resolution";
     throw InputError(os.str());
   }
@@ -356,56 +356,53 @@ void check_grid_memory(const PlanningMap& map, std::size_t limit_bytes) {
 
 }  // namespace
 
-PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
-                const vehicles::PlannerLimits& limits, const PlannerParams& params) {
-  const auto tf = std::chrono::steady_clock::now();
+PlanResult plan(const PreparedVehicle& vehicle, const Vec3& start_m, const Vec3& goal_m,
+                const PlannerParams& params) {
+  GS_CHECK(vehicle.prepared_for(params.constraints),
+           "plan: the vehicle on " + vehicle.map().source() + " was not prepared for " +
+               std::string(to_string(params.constraints)) + " constraints (PrepareOptions)");
   if (params.constraints == Constraints::kSoft) {
-    const std::optional<PlanningMap> body = body_space(map, limits, params.threads);
-    const double body_ms = ms_since(tf);
-    PlanResult r = plan(body ? *body : map, start_m, goal_m, limits, params, nullptr);
-    r.stats.footprint_ms = body_ms;
-    r.stats.voxelize_ms = map.voxelize_ms;
+    PlanResult r = detail::plan_on(vehicle.soft_map(), start_m, goal_m, vehicle.limits(), params,
+                                   nullptr, nullptr);
+    r.stats.voxelize_ms = vehicle.map().voxelize_ms();
     return r;
   }
-  const std::optional<FootprintMask> footprint = make_footprint(map, limits, params.threads);
-  const double footprint_ms = ms_since(tf);
-  PlanResult r = plan(map, start_m, goal_m, limits, params, footprint ? &*footprint : nullptr);
-  r.stats.footprint_ms = footprint_ms;
-  return r;
+  return detail::plan_on(vehicle.map(), start_m, goal_m, vehicle.limits(), params,
+                         vehicle.footprint(), vehicle.walls());
 }
 
 PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
-                const vehicles::PlannerLimits& limits, const PlannerParams& params,
-                const FootprintMask* footprint) {
+                const vehicles::PlannerLimits& limits, const PlannerParams& params) {
+  const bool soft = params.constraints == Constraints::kSoft;
+  PrepareOptions prepare;
+  prepare.hard = !soft;
+  prepare.soft = soft;
+  prepare.threads = params.threads;
+  const PreparedVehicle vehicle(map, limits, prepare);
+  PlanResult r = plan(vehicle, start_m, goal_m, params);
+  r.stats.footprint_ms = soft ? vehicle.body_space_ms() : vehicle.footprint_ms();
+  return r;
+}
+
+PlanResult detail::plan_on(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
+                           const vehicles::PlannerLimits& limits, const PlannerParams& params,
+                           const FootprintMask* footprint, const FootprintMask* walls) {
+  GS_CHECK(params.planner != PlannerKind::kHierarchical,
+           "plan: the hierarchical planner plans a World (plan_hierarchical)");
   PlanResult r;
   r.planner = params.planner;
   r.constraints = params.constraints;
   const bool soft = params.constraints == Constraints::kSoft;
-  const CellLimits point = CellLimits::from(limits, map.grid.resolution_m);
-  const std::optional<double> radius_cells = footprint_radius_cells(map, limits);
-  if (soft) {
-    // The width is in the map: the vehicle's body space, planned for a point.
-    if (footprint != nullptr || map.body_radius_cells != radius_cells.value_or(0.0)) {
-      throw std::logic_error(
-          "plan: soft constraints plan on the vehicle's body_space() map, without a footprint "
-          "mask");
-    }
-  } else if (map.body_radius_cells != 0.0 || (footprint != nullptr) != radius_cells.has_value() ||
-             (footprint &&
-              (footprint->max_step_cells() != point.max_step_cells ||
-               footprint->radius_cells() != *radius_cells || footprint->nx() != map.surfaces.nx() ||
-               footprint->ny() != map.surfaces.ny()))) {
-    throw std::logic_error("plan: the footprint mask was not made for these limits");
-  }
-  // Soft+hard keeps the ground the hard limits keep, so a route exists exactly where one
-  // with hard limits does. Those ask first: to prove there is none, soft+hard would search
-  // all the air above the map (10-14 M leaves and a timeout on a 20 m map at 1/64 m cells).
+  // Soft+hard keeps the ground the hard limits keep  // Soft+hard keeps the ground the hard limits
+  // keep, so a route exists exactly where one with hard limits does. Those ask first: to prove
+  // there is none, soft+hard would search all the air above the map (10-14 M leaves and a timeout
+  // on a 20 m map at 1/64 m cells).
   PlanStats check;
   std::optional<PlanResult> hard_answer;
   if (params.constraints == Constraints::kSoftHard) {
     PlannerParams hard = params;
     hard.constraints = Constraints::kHard;
-    hard_answer = plan(map, start_m, goal_m, limits, hard, footprint);
+    hard_answer = plan_on(map, start_m, goal_m, limits, hard, footprint, walls);
     hard_answer->constraints = Constraints::kSoftHard;
     hard_answer->stats.hard_check_expanded = hard_answer->stats.expanded;
     if (hard_answer->status != PlanStatus::kOk) return *hard_answer;
@@ -413,22 +410,14 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
   }
   // The vehicle's limits: what the repairs and the drape keep to (with soft constraints, the
   // step and slope its shortcuts keep to and the step it labels climbs and drops by).
-  const CellLimits cl = CellLimits::from(limits, map.grid.resolution_m, footprint);
+  const CellLimits cl = CellLimits::from(limits, map.grid().resolution_m, footprint);
   // What the search enforces.
   const CellLimits search_cl = detail::search_limits(params.constraints, cl);
   r.start = detail::resolve_endpoint(map, search_cl, start_m, params.snap_tolerance_m, "start");
   r.goal = detail::resolve_endpoint(map, search_cl, goal_m, params.snap_tolerance_m, "goal");
-  r.stats.voxelize_ms = map.voxelize_ms;
+  r.stats.voxelize_ms = map.voxelize_ms();
 
-  SearchParams sp;
-  sp.alpha = params.alpha;
-  sp.heuristic = params.heuristic;
-  sp.heuristic_weight = params.heuristic_weight;
-  sp.penalty = params.penalty;
-  sp.max_expansions = params.max_expansions;
-  sp.timeout_ms = params.timeout_ms;
-  sp.max_bytes = params.max_search_bytes;
-  sp.progress = params.progress;
+  const SearchParams& sp = params.search;
 
   std::vector<RawNode> raw;
   // The octree's graph and endpoints, kept for searching again without a passage the
@@ -436,26 +425,21 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
   std::optional<OctreeGraph> octree_graph;
   std::optional<OctreeGraph::NodeId> octree_start, octree_goal;
   std::vector<OctreeKey> keys;
-  if (params.planner == PlannerKind::kHierarchical) {
-    throw std::logic_error("plan: the hierarchical planner plans a World (plan_hierarchical)");
-  }
   if (params.planner == PlannerKind::kGrid) {
-    check_grid_memory(map, params.max_search_bytes);
-    GridGraph graph(map.surfaces, search_cl);
+    check_grid_memory(map, params.search.max_bytes);
+    GridGraph graph(map.surfaces(), search_cl);
     graph.support(r.start.cell);
     graph.support(r.goal.cell);
     const auto s = astar(graph, graph.id(r.start.cell), graph.id(r.goal.cell), sp);
     collect(r, graph, s, map, raw);
-    r.stats.leaves = map.grid.cell_count();
-    r.stats.structure_bytes = map.surfaces.memory_bytes();
+    r.stats.leaves = map.grid().cell_count();
+    r.stats.structure_bytes = map.surfaces().memory_bytes();
   } else {
-    if (!map.has_octree) {
-      throw std::logic_error("plan: the octree planner needs a map built with its octree");
-    }
-    const Octree& tree = map.octree;
-    r.stats.build_ms = map.octree_ms;
-    OctreeGraph& graph = octree_graph.emplace(tree, map.surfaces, search_cl, map.grid.resolution_m,
-                                              params.neighbors, params.constraints);
+    const Octree& tree = map.octree();  // checked: a map built with its octree
+    r.stats.build_ms = map.octree_ms();
+    OctreeGraph& graph =
+        octree_graph.emplace(tree, map.surfaces(), search_cl, map.grid().resolution_m,
+                             params.neighbors, params.constraints);
     const OctreeLeaf start_leaf = tree.locate(r.start.cell);
     const OctreeLeaf goal_leaf = tree.locate(r.goal.cell);
     // An endpoint rests on a surface inside a free leaf, so its leaf's bottom layer is the
@@ -467,8 +451,8 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
     } else if (start_leaf.slot == goal_leaf.slot) {
       // One leaf holds both: the straight move is the route, checked below like any edge.
       r.status = PlanStatus::kOk;
-      raw.push_back({map.grid.cell_center(r.start.cell), r.start.level});
-      raw.push_back({map.grid.cell_center(r.goal.cell), r.goal.level});
+      raw.push_back({map.grid().cell_center(r.start.cell), r.start.level});
+      raw.push_back({map.grid().cell_center(r.goal.cell), r.goal.level});
       keys = {start_leaf.key, start_leaf.key};
       if (!soft) {
         std::vector<double> drive_m;
@@ -487,7 +471,7 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
     }
 
     r.stats.leaves = tree.leaf_count();
-    r.stats.structure_bytes = tree.memory_bytes() + map.surfaces.memory_bytes();
+    r.stats.structure_bytes = tree.memory_bytes() + map.surfaces().memory_bytes();
   }
   // The hard limits' search counts in soft+hard's.
   r.stats.search_ms += check.search_ms;
@@ -511,8 +495,8 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
     DrapeOptions dopt;
     dopt.shortcut = params.shortcut;
     dopt.follow_route_height = soft;
-    r.path = drape(raw, map.surfaces, map.grid, cl, dopt);
-    r.path.face_lead_m = map.body_radius_cells * map.grid.resolution_m;
+    r.path = drape(raw, map.surfaces(), map.grid(), cl, dopt);
+    r.path.face_lead_m = map.body_radius_cells() * map.grid().resolution_m;
     r.stats.drape_ms += ms_since(t0);
     // Never hand out a path the vehicle cannot drive: the octree's coarse route crossed
     // something no nearby detour fixes (a narrow trench under a big leaf), or a soft route
@@ -522,11 +506,12 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
   if (r.status == PlanStatus::kOk) drape_route();
   const BodyShape body = BodyShape::of(limits);
   if (r.status == PlanStatus::kOk && params.constraints == Constraints::kHard &&
-      params.heading.enabled && resolves(body, map.grid.resolution_m)) {
-    const FootprintMask walls = make_walls(map, limits, params.threads);
+      params.heading.enabled && resolves(body, map.grid().resolution_m)) {
+    std::optional<FootprintMask> own_walls;
+    if (walls == nullptr) walls = &own_walls.emplace(make_walls(map, limits, params.threads));
     HeadingReport total;
     for (int round = 0;; ++round) {
-      refine_plan_headings(r, map, cl, body, walls, params);
+      refine_plan_headings(r, map, cl, body, *walls, params);
       if (!r.heading) break;
       total = detail::merged(total, *r.heading);
       total.rounds = std::size_t(round);
@@ -536,7 +521,7 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
           round == params.heading.max_searches) {
         break;
       }
-      const Vec3 at = *r.heading->too_narrow_at - map.grid.origin_m;
+      const Vec3 at = *r.heading->too_narrow_at - map.grid().origin_m;
       octree_graph->exclude_disc(at.head<2>().cast<float>(), float(body.circumradius_m()));
       const PlanStats before = r.stats;
       r.status = PlanStatus::kOk;
@@ -574,10 +559,10 @@ PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
     return h;
   }
   if (doubtful && !soft && params.planner == PlannerKind::kOctree &&
-      grid_search_bytes(map) <= double(params.max_search_bytes)) {
+      grid_search_bytes(map) <= double(params.search.max_bytes)) {
     PlannerParams grid_params = params;
     grid_params.planner = PlannerKind::kGrid;
-    PlanResult g = plan(map, start_m, goal_m, limits, grid_params);
+    PlanResult g = plan_on(map, start_m, goal_m, limits, grid_params, footprint, walls);
     g.planner = PlannerKind::kOctree;
     g.fell_back_to_grid = true;
     g.stats.build_ms += r.stats.build_ms;

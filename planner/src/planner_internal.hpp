@@ -5,6 +5,8 @@
 #include <optional>
 #include <string>
 
+#include "groundstar/planner/detail/graphs.hpp"
+#include "groundstar/planner/detail/search.hpp"
 #include "groundstar/planner/limits.hpp"
 #include "groundstar/planner/planner.hpp"
 #include "groundstar/worlds/voxelizer.hpp"
@@ -54,6 +56,22 @@ PlanningMap finish_map(const worlds::World& world, worlds::ColumnOccupancy colum
 /// `map` with the columns `closed` marks (set in its `open` bits: the grid's size) occupied
 /// top to bottom, its octree rebuilt (`threads`). Preconditions: `closed` has map's columns.
 PlanningMap close_columns(const PlanningMap& map, const worlds::ColumnMask& closed, int threads);
+
+/// The vehicle's width on `map` as plan() uses it with hard limits (walls dilated by
+/// footprint_radius_m); empty when it plans as a point (a radius under half a cell).
+std::optional<FootprintMask> make_footprint(const PlanningMap& map,
+                                            const vehicles::PlannerLimits& limits, int threads);
+
+/// The wall cells of `map` for the vehicle's step (a FootprintMask of radius 0).
+FootprintMask make_walls(const PlanningMap& map, const vehicles::PlannerLimits& limits,
+                         int threads);
+
+/// plan() on `map` with what the vehicle was prepared with: `footprint` make_footprint's (null
+/// for a point), `walls` make_walls' (null: built where the heading stage needs them). With
+/// soft constraints `map` is the body space and `footprint` null.
+PlanResult plan_on(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
+                   const vehicles::PlannerLimits& limits, const PlannerParams& params,
+                   const FootprintMask* footprint, const FootprintMask* walls);
 
 /// The `reason` of a plan refused by the heading stage at `at` (metres) for `body`.
 std::string too_narrow_reason(const Vec3& at, const BodyShape& body);

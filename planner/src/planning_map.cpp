@@ -24,7 +24,7 @@ std::string map_of(const std::string& source, const worlds::GridSpec& g) {
 
 std::optional<double> footprint_radius_cells(const PlanningMap& map,
                                              const vehicles::PlannerLimits& limits) {
-  const double radius_cells = limits.footprint_radius_m / map.grid.resolution_m;
+  const double radius_cells = limits.footprint_radius_m / map.grid().resolution_m;
   if (!(radius_cells >= 0.5)) return std::nullopt;
   return radius_cells;
 }
@@ -151,51 +151,43 @@ PlanningMap detail::build_map(const worlds::World& world, worlds::TiledVoxelizer
   return finish_map(world, voxelizer.voxelize(grid, mask), t0, mask, options, crop_headroom_cells);
 }
 
+PlanningMap::PlanningMap(SurfaceIndex surfaces, MapOrigin origin, bool with_octree, int threads,
+                         Progress* progress)
+    : grid_(surfaces.columns().spec()), surfaces_(std::move(surfaces)), origin_(std::move(origin)) {
+  if (with_octree) {
+    const auto t1 = std::chrono::steady_clock::now();
+    ProgressStage stage(progress, "octree", 0, "");
+    octree_.emplace(surfaces_.columns(), threads);
+    octree_ms_ = ms_since(t1);
+  }
+}
+
 PlanningMap detail::finish_map(const worlds::World& world, worlds::ColumnOccupancy columns,
                                std::chrono::steady_clock::time_point t0,
                                const worlds::ColumnMask* mask, const MapOptions& options,
                                std::int32_t crop_headroom_cells) {
-  PlanningMap m;
-  m.grid = columns.spec();
-  m.source = world.source;
-  m.surfaces = SurfaceIndex(std::move(columns), world.floor);
+  SurfaceIndex surfaces(std::move(columns), world.floor);
   if (crop_headroom_cells >= 0) {
-    const auto [lo, hi] = surface_band(m.surfaces, mask, crop_headroom_cells);
-    if (lo > 0 || hi < m.surfaces.nz()) {
+    const auto [lo, hi] = surface_band(surfaces, mask, crop_headroom_cells);
+    if (lo > 0 || hi < surfaces.nz()) {
       // Cut from below, the floor would stand on the cut: columns empty down to it stay so.
-      m.surfaces = SurfaceIndex(crop_z(m.surfaces.columns(), lo, hi), world.floor && lo == 0);
-      m.grid = m.surfaces.columns().spec();
+      surfaces = SurfaceIndex(crop_z(surfaces.columns(), lo, hi), world.floor && lo == 0);
     }
   }
-  m.voxelize_ms = ms_since(t0);
-  if (options.octree) {
-    const auto t1 = std::chrono::steady_clock::now();
-    ProgressStage stage(options.voxelize.progress, "octree", 0, "");
-    m.octree = Octree(m.surfaces.columns(), options.voxelize.threads);
-    m.has_octree = true;
-    m.octree_ms = ms_since(t1);
-  }
-  return m;
+  return PlanningMap(std::move(surfaces), {world.source, ms_since(t0), 0.0}, options.octree,
+                     options.voxelize.threads, options.voxelize.progress);
 }
 
 namespace {
 
-// A map like `like` (its grid, source and floor, an octree if it has one) of other columns,
-// built since t0.
+// A map like `like` (its source and floor, an octree if it has one) of other columns (on its
+// grid), built since t0, grown by `body_radius_cells`.
 PlanningMap with_columns(const PlanningMap& like, worlds::ColumnOccupancy columns,
-                         std::chrono::steady_clock::time_point t0, int threads) {
-  PlanningMap m;
-  m.grid = like.grid;
-  m.source = like.source;
-  m.surfaces = SurfaceIndex(std::move(columns), like.surfaces.has_floor());
-  m.voxelize_ms = ms_since(t0);
-  if (like.has_octree) {
-    const auto t1 = std::chrono::steady_clock::now();
-    m.octree = Octree(m.surfaces.columns(), threads);
-    m.has_octree = true;
-    m.octree_ms = ms_since(t1);
-  }
-  return m;
+                         std::chrono::steady_clock::time_point t0, int threads,
+                         double body_radius_cells = 0.0) {
+  SurfaceIndex surfaces(std::move(columns), like.surfaces().has_floor());
+  return PlanningMap(std::move(surfaces), {like.source(), ms_since(t0), body_radius_cells},
+                     like.has_octree(), threads);
 }
 
 }  // namespace
@@ -203,7 +195,7 @@ PlanningMap with_columns(const PlanningMap& like, worlds::ColumnOccupancy column
 PlanningMap detail::close_columns(const PlanningMap& map, const worlds::ColumnMask& closed,
                                   int threads) {
   const auto t0 = std::chrono::steady_clock::now();
-  const worlds::ColumnOccupancy& cols = map.surfaces.columns();
+  const worlds::ColumnOccupancy& cols = map.surfaces().columns();
   const worlds::ColumnRun full{0, std::uint16_t(cols.nz()), 0, 9000};
   auto closed_cols = rewrite_columns(cols, cols.spec(),
                                      [&](std::int32_t x, std::int32_t y, auto column, auto& out) {
@@ -216,35 +208,74 @@ PlanningMap detail::close_columns(const PlanningMap& map, const worlds::ColumnMa
   return with_columns(map, std::move(closed_cols), t0, threads);
 }
 
-std::optional<FootprintMask> make_footprint(const PlanningMap& map,
-                                            const vehicles::PlannerLimits& limits, int threads) {
+std::optional<FootprintMask> detail::make_footprint(const PlanningMap& map,
+                                                    const vehicles::PlannerLimits& limits,
+                                                    int threads) {
   // The vehicle's width as a dilated copy of the occupancy: it depends on the vehicle, the
   // map does not.
   const std::optional<double> radius_cells = footprint_radius_cells(map, limits);
   if (!radius_cells) return std::nullopt;
-  const CellLimits point = CellLimits::from(limits, map.grid.resolution_m);
-  return FootprintMask(map.surfaces, point.max_step_cells, *radius_cells, threads);
+  const CellLimits point = CellLimits::from(limits, map.grid().resolution_m);
+  return FootprintMask(map.surfaces(), point.max_step_cells, *radius_cells, threads);
 }
 
-FootprintMask make_walls(const PlanningMap& map, const vehicles::PlannerLimits& limits,
-                         int threads) {
-  const CellLimits point = CellLimits::from(limits, map.grid.resolution_m);
-  return FootprintMask(map.surfaces, point.max_step_cells, 0.0, threads);
+FootprintMask detail::make_walls(const PlanningMap& map, const vehicles::PlannerLimits& limits,
+                                 int threads) {
+  const CellLimits point = CellLimits::from(limits, map.grid().resolution_m);
+  return FootprintMask(map.surfaces(), point.max_step_cells, 0.0, threads);
 }
 
-std::optional<BodyReport> check_plan_body(const PlanningMap& map, const PlanResult& result,
-                                          const vehicles::PlannerLimits& limits,
-                                          const FootprintMask* walls) {
-  const BodyShape body = BodyShape::of(limits);
+PreparedVehicle::PreparedVehicle(const PlanningMap& map, const vehicles::PlannerLimits& limits,
+                                 const PrepareOptions& options)
+    : map_(&map), limits_(limits), options_(options) {
+  if (options.hard) {
+    const auto t0 = std::chrono::steady_clock::now();
+    footprint_ = detail::make_footprint(map, limits, options.threads);
+    if (!BodyShape::of(limits).empty()) {
+      walls_.emplace(detail::make_walls(map, limits, options.threads));
+    }
+    footprint_ms_ = ms_since(t0);
+  }
+  if (options.soft) {
+    const auto t0 = std::chrono::steady_clock::now();
+    body_space_ = body_space(map, limits, options.threads);
+    body_space_ms_ = ms_since(t0);
+  }
+}
+
+bool PreparedVehicle::prepared_for(Constraints c) const {
+  return c == Constraints::kSoft ? options_.soft : options_.hard;
+}
+
+const PlanningMap& PreparedVehicle::soft_map() const {
+  GS_CHECK(options_.soft, "the vehicle on " + map_->source() +
+                              " was prepared without soft constraints (PrepareOptions::soft)");
+  return body_space_ ? *body_space_ : *map_;
+}
+
+std::optional<BodyReport> check_plan_body(const PreparedVehicle& vehicle,
+                                          const PlanResult& result) {
+  const BodyShape body = BodyShape::of(vehicle.limits());
   if (body.empty() || result.status != PlanStatus::kOk ||
       result.constraints == Constraints::kSoft) {
     return std::nullopt;
   }
-  std::optional<FootprintMask> own;
-  if (!walls) walls = &own.emplace(make_walls(map, limits));
-  const BodyChecker checker(*walls, map.grid, CellLimits::from(limits, map.grid.resolution_m),
-                            body);
+  GS_CHECK(vehicle.walls() != nullptr,
+           "check_plan_body: the vehicle on " + vehicle.map().source() +
+               " was prepared without hard constraints (PrepareOptions::hard)");
+  const worlds::GridSpec& grid = vehicle.map().grid();
+  const BodyChecker checker(*vehicle.walls(), grid,
+                            CellLimits::from(vehicle.limits(), grid.resolution_m), body);
   return check_body(result.path, checker);
+}
+
+std::optional<BodyReport> check_plan_body(const PlanningMap& map, const PlanResult& result,
+                                          const vehicles::PlannerLimits& limits) {
+  if (BodyShape::of(limits).empty() || result.status != PlanStatus::kOk ||
+      result.constraints == Constraints::kSoft) {
+    return std::nullopt;  // nothing to check: no walls to build
+  }
+  return check_plan_body(PreparedVehicle(map, limits), result);
 }
 
 std::optional<PlanningMap> body_space(const PlanningMap& map, const vehicles::PlannerLimits& limits,
@@ -254,8 +285,8 @@ std::optional<PlanningMap> body_space(const PlanningMap& map, const vehicles::Pl
   const auto t0 = std::chrono::steady_clock::now();
   // Every face dilated by the disc, joined with the occupancy itself: the cells the disc
   // of a vehicle centred there would touch something in.
-  const FootprintMask grown(map.surfaces, FootprintMask::kEveryFace, *radius_cells, threads);
-  const worlds::ColumnOccupancy& cols = map.surfaces.columns();
+  const FootprintMask grown(map.surfaces(), FootprintMask::kEveryFace, *radius_cells, threads);
+  const worlds::ColumnOccupancy& cols = map.surfaces().columns();
   std::vector<worlds::ColumnRun> column;
   auto grown_cols = rewrite_columns(
       cols, cols.spec(), [&](std::int32_t x, std::int32_t y, auto original, auto& runs) {
@@ -281,9 +312,7 @@ std::optional<PlanningMap> body_space(const PlanningMap& map, const vehicles::Pl
           }
         }
       });
-  PlanningMap b = with_columns(map, std::move(grown_cols), t0, threads);
-  b.body_radius_cells = *radius_cells;
-  return b;
+  return with_columns(map, std::move(grown_cols), t0, threads, *radius_cells);
 }
 
 }  // namespace groundstar::planner

@@ -13,11 +13,11 @@ namespace {
 
 // Height of the highest surface of column (x, y) at most `tol` above z; nullopt if none.
 std::optional<double> surface_under(const planner::PlanningMap& map, const Vec3& p, double tol) {
-  const worlds::GridSpec& g = map.grid;
+  const worlds::GridSpec& g = map.grid();
   const CellIndex c = g.cell_of(p);
   if (c.x < 0 || c.y < 0 || c.x >= g.size_cells[0] || c.y >= g.size_cells[1]) return std::nullopt;
   std::optional<double> best;
-  map.surfaces.for_each_surface(c.x, c.y, [&](const planner::Surface& s) {
+  map.surfaces().for_each_surface(c.x, c.y, [&](const planner::Surface& s) {
     const double h = g.origin_m.z() + s.z * g.resolution_m;
     if (h <= p.z() + tol) best = h;
   });
@@ -40,7 +40,7 @@ ProfileData profile_from_path(const std::vector<Vec3>& points,
     d.path.emplace_back(s, points[i].z());
   }
   if (!map || points.size() < 2) return d;
-  const double res = map->grid.resolution_m;
+  const double res = map->grid().resolution_m;
   const double step = sample_m > 0 ? sample_m : res * 0.5;
   s = 0.0;
   for (std::size_t i = 1; i < points.size(); ++i) {

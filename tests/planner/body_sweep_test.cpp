@@ -16,7 +16,7 @@ using SweepWorld = testing::WallWorld;
 
 // The whole map as a sweep's region.
 Eigen::Array4i all(const SweepWorld& w) {
-  return {0, 0, w.map.grid.size_cells[0], w.map.grid.size_cells[1]};
+  return {0, 0, w.map.grid().size_cells[0], w.map.grid().size_cells[1]};
 }
 
 TEST(BodySweep, AgreesWithTheBodyCheckerOnRandomWorlds) {
@@ -24,8 +24,8 @@ TEST(BodySweep, AgreesWithTheBodyCheckerOnRandomWorlds) {
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
     const SweepWorld w(testing::random_world(seed, {24, 20, 8}, 6, 5));
     const BodyShape body{1.0 + 0.4 * double(seed % 3), 0.7};
-    const BodyChecker checker(w.walls, w.map.grid, w.limits, body);
-    const BodySweep sweep(w.walls, w.map.grid, w.limits, body, all(w));
+    const BodyChecker checker(w.walls, w.map.grid(), w.limits, body);
+    const BodySweep sweep(w.walls, w.map.grid(), w.limits, body, all(w));
     testing::Rng rng(seed + 100);
     for (int k = 0; k < 80; ++k) {
       const Pose2 pose{{rng.uniform(20, 220) / 10.0, rng.uniform(20, 180) / 10.0},
@@ -61,7 +61,7 @@ TEST(BodySweep, AgreesWithTheBodyCheckerOnRandomWorlds) {
 
 TEST(BodySweep, DiscAgreesWithBruteForce) {
   const SweepWorld w(testing::random_world(3, {30, 30, 8}, 10, 5));
-  const BodySweep sweep(w.walls, w.map.grid, w.limits, BodyShape{0.5, 0.3}, all(w));
+  const BodySweep sweep(w.walls, w.map.grid(), w.limits, BodyShape{0.5, 0.3}, all(w));
   CellLimits bands = w.limits;
   bands.footprint = &w.walls;
   testing::Rng rng(7);

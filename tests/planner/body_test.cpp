@@ -32,13 +32,13 @@ bool inside(const Pose2& pose, const BodyShape& body, double res, double grow,
 // holds a sample once grown by 0.05).
 bool brute_hit(const BodyWorld& w, const Pose2& pose, const BodyShape& body, std::int32_t level,
                double grow) {
-  const double res = w.map.grid.resolution_m;
+  const double res = w.map.grid().resolution_m;
   CellLimits bands = w.limits;
   bands.footprint = &w.walls;
   const Eigen::Vector2d c = pose.xy_m / res;
   const double reach = body.circumradius_m() / res + 1.0;
-  for (std::int32_t y = 0; y < w.map.grid.size_cells[1]; ++y) {
-    for (std::int32_t x = 0; x < w.map.grid.size_cells[0]; ++x) {
+  for (std::int32_t y = 0; y < w.map.grid().size_cells[1]; ++y) {
+    for (std::int32_t x = 0; x < w.map.grid().size_cells[0]; ++x) {
       if (std::abs(x + 0.5 - c.x()) > reach || std::abs(y + 0.5 - c.y()) > reach) continue;
       if (bands.footprint_clear(x, y, level)) continue;
       for (int i = 0; i < 20; ++i) {
@@ -58,7 +58,7 @@ TEST(BodyChecker, AgreesWithBruteForceOnRandomWorlds) {
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
     const BodyWorld w(testing::random_world(seed, {24, 20, 8}, 6, 5));
     const BodyShape body{1.0 + 0.4 * double(seed % 3), 0.7};
-    const BodyChecker checker(w.walls, w.map.grid, w.limits, body);
+    const BodyChecker checker(w.walls, w.map.grid(), w.limits, body);
     testing::Rng rng(seed);
     for (int k = 0; k < 60; ++k) {
       const Pose2 pose{{rng.uniform(20, 220) / 10.0, rng.uniform(20, 180) / 10.0},
@@ -84,7 +84,7 @@ TEST(BodyChecker, ACorridorExactlyAsWideAsTheBodyIsDrivenStraight) {
   // Walls 2 cells tall along y = [0, 4) and [10, 14) at 0.1 m cells: a corridor 0.6 m wide.
   const BodyWorld w(testing::box_world({60, 14, 6}, {{0, 0, 60, 4, 2}, {0, 10, 60, 14, 2}}, 0.1));
   const BodyShape body{0.5, 0.3};
-  const BodyChecker checker(w.walls, w.map.grid, w.limits, body);
+  const BodyChecker checker(w.walls, w.map.grid(), w.limits, body);
   EXPECT_TRUE(checker.clear({{3.0, 0.7}, 0.0}, 0));
   EXPECT_TRUE(checker.clear({{3.0, 0.7}, kPi}, 0));
   EXPECT_FALSE(checker.clear({{3.0, 0.71}, 0.0}, 0));  // a centimetre off the axis
@@ -105,8 +105,8 @@ TEST(BodyChecker, APivotAtASlotsCornerIsTurnedOnlyWhereItsCircleFits) {
   const BodyWorld narrow(testing::slot_world(false));
   // The same with a room x in [27, 44), y in [16, 33) around the corner.
   const BodyWorld open(testing::slot_world(true));
-  const BodyChecker nc(narrow.walls, narrow.map.grid, narrow.limits, body);
-  const BodyChecker oc(open.walls, open.map.grid, open.limits, body);
+  const BodyChecker nc(narrow.walls, narrow.map.grid(), narrow.limits, body);
+  const BodyChecker oc(open.walls, open.map.grid(), open.limits, body);
   const Eigen::Vector2d corner(3.55, 2.45);      // the centre of the corner square
   EXPECT_TRUE(nc.clear({{3.4, 2.45}, 0.0}, 0));  // as far into the x leg as it goes
   EXPECT_FALSE(nc.clear({{3.41, 2.45}, 0.0}, 0));
@@ -143,7 +143,7 @@ TEST(BodyChecker, ATurnTheEndsClearButTheSweepDoesNotIsTheFirstHitInPathOrder) {
                                         {33, 55, 42, 60, 3}},
                                        0.1));
   const BodyShape body{0.6, 0.4};
-  const BodyChecker checker(w.walls, w.map.grid, w.limits, body);
+  const BodyChecker checker(w.walls, w.map.grid(), w.limits, body);
   const Eigen::Vector2d middle(3.75, 2.45);
   EXPECT_TRUE(checker.clear({middle, 0.0}, 0));
   EXPECT_TRUE(checker.clear({middle, kPi / 2}, 0));

@@ -42,7 +42,7 @@ std::vector<worlds::World> scenes() {
 TEST(Check, EveryBuiltinSceneAndBothPlannersPass) {
   for (const worlds::World& w : scenes()) {
     const auto map = PlanningMap::build(w);
-    const CheckReport tree = check_octree(map.octree, map.surfaces.columns());
+    const CheckReport tree = check_octree(map.octree(), map.surfaces().columns());
     EXPECT_TRUE(tree.ok()) << w.name << "\n" << joined(tree);
     EXPECT_GT(tree.checked, 1u);
     const auto vehicle = vehicles::resolve_vehicle(w.vehicle);
@@ -113,7 +113,7 @@ TEST(Check, HoldsASoftPlanToTheGroundAndItsLabels) {
   limits.max_step_m = 1.0;
   PlannerParams p;
   p.constraints = Constraints::kSoft;
-  p.alpha = 0.0;
+  p.search.alpha = 0.0;
   const auto r = plan(map, {2.5, 2.5, 0}, {21.5, 2.5, 0}, limits, p);
   ASSERT_EQ(r.status, PlanStatus::kOk);
   ASSERT_EQ(r.path.climbs_over_limit(), 1u);
@@ -144,8 +144,8 @@ TEST(Check, CatchesAnOctreeThatDoesNotMatchTheMap) {
   const worlds::World a = testing::box_world({16, 16, 8}, {{2, 2, 6, 6, 3}});
   const worlds::World b = testing::box_world({16, 16, 8}, {{2, 2, 6, 6, 4}});
   const auto ma = PlanningMap::build(a), mb = PlanningMap::build(b);
-  EXPECT_TRUE(check_octree(ma.octree, ma.surfaces.columns()).ok());
-  const CheckReport c = check_octree(ma.octree, mb.surfaces.columns());
+  EXPECT_TRUE(check_octree(ma.octree(), ma.surfaces().columns()).ok());
+  const CheckReport c = check_octree(ma.octree(), mb.surfaces().columns());
   EXPECT_FALSE(c.ok());
   EXPECT_NE(joined(c).find("not uniform"), std::string::npos) << joined(c);
 }

@@ -25,7 +25,7 @@ PlannerParams params(PlannerKind kind, Constraints constraints, double alpha) {
   PlannerParams p;
   p.planner = kind;
   p.constraints = constraints;
-  p.alpha = alpha;
+  p.search.alpha = alpha;
   return p;
 }
 
@@ -77,15 +77,16 @@ void expect_labels_consistent(const DrapedPath& path, double step_m) {
 // Every draped point rests on a surface: the cell under it is occupied (or the floor) and
 // its own cell is free.
 void expect_points_on_surfaces(const PlanningMap& map, const DrapedPath& path) {
-  const double res = map.grid.resolution_m;
+  const double res = map.grid().resolution_m;
   for (const Vec3& p : path.points) {
     const std::int32_t z = std::int32_t(std::lround(p.z() / res));
     bool on = false;
     for (double ex : {-1e-6, 1e-6}) {
       for (double ey : {-1e-6, 1e-6}) {
-        const CellIndex c = map.grid.cell_of(p + Vec3(ex, ey, 0));
-        if (c.x < 0 || c.y < 0 || c.x >= map.surfaces.nx() || c.y >= map.surfaces.ny()) continue;
-        map.surfaces.for_each_surface(c.x, c.y, [&](const Surface& s) { on |= s.z == z; });
+        const CellIndex c = map.grid().cell_of(p + Vec3(ex, ey, 0));
+        if (c.x < 0 || c.y < 0 || c.x >= map.surfaces().nx() || c.y >= map.surfaces().ny())
+          continue;
+        map.surfaces().for_each_surface(c.x, c.y, [&](const Surface& s) { on |= s.z == z; });
       }
     }
     EXPECT_TRUE(on) << "point (" << p.transpose() << ") is not on a surface";
@@ -193,7 +194,7 @@ TEST_P(EachPlanner, SoftConstraintsPlanTheBodyOnItsConfigurationSpace) {
   // 1.6 cells, at every height the obstacle has, and nothing else.
   const auto space = body_space(map, limits(1.0, 1.6, 3.0));
   ASSERT_TRUE(space);
-  EXPECT_DOUBLE_EQ(space->body_radius_cells, 1.6);
+  EXPECT_DOUBLE_EQ(space->body_radius_cells(), 1.6);
   EXPECT_FALSE(body_space(map, limits(1.0, 0.4, 3.0))) << "a radius under half a cell";
   for (std::int32_t y = 0; y < 20; ++y) {
     for (std::int32_t x = 0; x < 30; ++x) {
@@ -201,33 +202,41 @@ TEST_P(EachPlanner, SoftConstraintsPlanTheBodyOnItsConfigurationSpace) {
         bool near = false;
         for (std::int32_t oy = 0; oy < 20; ++oy) {
           for (std::int32_t ox = 0; ox < 30; ++ox) {
-            if (!map.surfaces.occupied(ox, oy, z)) continue;
+            if (!map.surfaces().occupied(ox, oy, z)) continue;
             const double dx = std::max(0.0, std::abs(ox - x) - 0.5),
                          dy = std::max(0.0, std::abs(oy - y) - 0.5);
             near |= ox == x && oy == y ? true : std::hypot(dx, dy) < 1.6;
           }
         }
-        ASSERT_EQ(space->surfaces.occupied(x, y, z), near) << x << " " << y << " " << z;
+        ASSERT_EQ(space->surfaces().occupied(x, y, z), near) << x << " " << y << " " << z;
       }
     }
   }
   // The route keeps the body's distance from every face it passes: its nodes are free in
   // the body space.
   for (const Vec3& p : body.raw_path) {
-    const CellIndex c = space->grid.cell_of(p);
-    EXPECT_FALSE(space->surfaces.occupied(c.x, c.y, c.z)) << p.transpose();
+    const CellIndex c = space->grid().cell_of(p);
+    EXPECT_FALSE(space->surfaces().occupied(c.x, c.y, c.z)) << p.transpose();
   }
-  // plan() takes the body space for soft constraints, and refuses the world map or a mask.
-  const auto given = plan(*space, start, goal, limits(1.0, 1.6, 3.0),
-                          params(GetParam(), Constraints::kSoft, 1), nullptr);
+  // A vehicle prepared for soft plans plans on this body space; one prepared for hard plans
+  // only is refused soft ones, and the other way round.
+  PrepareOptions soft_only;
+  soft_only.hard = false;
+  soft_only.soft = true;
+  soft_only.threads = 1;
+  const PreparedVehicle soft_vehicle(map, limits(1.0, 1.6, 3.0), soft_only);
+  EXPECT_EQ(soft_vehicle.soft_map().body_radius_cells(), 1.6);
+  EXPECT_EQ(soft_vehicle.footprint(), nullptr);
+  const auto given = plan(soft_vehicle, start, goal, params(GetParam(), Constraints::kSoft, 1));
   EXPECT_EQ(given.path.points, body.path.points);
-  EXPECT_THROW(plan(map, start, goal, limits(1.0, 1.6, 3.0),
-                    params(GetParam(), Constraints::kSoft, 1), nullptr),
-               std::logic_error);
-  const auto walls = make_footprint(map, limits(1.0, 1.6, 3.0));
-  EXPECT_THROW(plan(*space, start, goal, limits(1.0, 1.6, 3.0),
-                    params(GetParam(), Constraints::kHard, 1), &*walls),
-               std::logic_error);
+  EXPECT_THROW((void)plan(soft_vehicle, start, goal, params(GetParam(), Constraints::kHard, 1)),
+               ContractViolation);
+  const PreparedVehicle hard_vehicle(map, limits(1.0, 1.6, 3.0));
+  EXPECT_THROW((void)hard_vehicle.soft_map(), ContractViolation);
+  EXPECT_THROW((void)plan(hard_vehicle, start, goal, params(GetParam(), Constraints::kSoft, 1)),
+               ContractViolation);
+  EXPECT_EQ(plan(hard_vehicle, start, goal, params(GetParam(), Constraints::kHard, 1)).status,
+            hard.status);
 }
 
 // Soft octree and soft grid search the same free space (every free node on a floor is one),

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "groundstar/planner/detail/graphs.hpp"
+#include "groundstar/planner/detail/search.hpp"
 #include "groundstar/planner/planner.hpp"
 #include "test_worlds.hpp"
 
@@ -23,7 +25,7 @@ TEST(Drape, LabelsGroundClimbObstacleDescent) {
   const auto map = PlanningMap::build(world);
   const std::vector<RawNode> raw = {
       {{0.5, 1.5, 0.5}, 0}, {{6.5, 1.5, 2.5}, 2}, {{13.5, 1.5, 0.5}, 0}};
-  const DrapedPath d = drape(raw, map.surfaces, map.grid, cells(2));
+  const DrapedPath d = drape(raw, map.surfaces(), map.grid(), cells(2));
   ASSERT_EQ(d.segments.size(), 5u);
   const SegmentKind kinds[] = {SegmentKind::kGround, SegmentKind::kClimb, SegmentKind::kObstacle,
                                SegmentKind::kDescent, SegmentKind::kGround};
@@ -44,7 +46,7 @@ TEST(Drape, ShortcutsNeverCrossTallObstaclesOrAddClimbs) {
   std::vector<RawNode> raw;
   for (int x = 1; x <= 15; ++x) raw.push_back({{x + 0.5, 4.5, 0.5}, 0});
   for (int y = 5; y <= 15; ++y) raw.push_back({{15.5, y + 0.5, 0.5}, 0});
-  const DrapedPath d = drape(raw, map.surfaces, map.grid, cells(1));
+  const DrapedPath d = drape(raw, map.surfaces(), map.grid(), cells(1));
   EXPECT_TRUE(d.climbs.empty());
   for (const Vec3& p : d.points) EXPECT_DOUBLE_EQ(p.z(), 0.0);
   // The corner is cut, but the path stays clear of the tall box [6, 12]^2.
@@ -86,8 +88,8 @@ TEST(Drape, ACornerIsPassedAsTheGridsDiagonalMovePassesIt) {
   // walk must too, or every grid route that takes it would be reported undrivable.
   const auto world = testing::box_world({6, 6, 4}, {{0, 3, 3, 6, 1}, {3, 3, 6, 6, 2}});
   const auto map = PlanningMap::build(world);
-  EXPECT_TRUE(walkable(map.surfaces, cells(1), {2.5, 3.5}, {3.5, 2.5}, 1, 0));
-  GridGraph grid(map.surfaces, cells(1));
+  EXPECT_TRUE(walkable(map.surfaces(), cells(1), {2.5, 3.5}, {3.5, 2.5}, 1, 0));
+  GridGraph grid(map.surfaces(), cells(1));
   const auto from = grid.id({2, 3, 1});
   ASSERT_TRUE(grid.support({2, 3, 1}).valid);
   bool diagonal = false;
@@ -98,7 +100,7 @@ TEST(Drape, ACornerIsPassedAsTheGridsDiagonalMovePassesIt) {
   // Through the corner straight between two boxes too tall to pass by: still refused.
   const auto walls = testing::box_world({6, 6, 4}, {{0, 3, 3, 6, 3}, {3, 0, 6, 3, 3}});
   const auto walled = PlanningMap::build(walls);
-  EXPECT_FALSE(walkable(walled.surfaces, cells(1), {2.5, 2.5}, {3.5, 3.5}, 0, 0));
+  EXPECT_FALSE(walkable(walled.surfaces(), cells(1), {2.5, 2.5}, {3.5, 3.5}, 0, 0));
 }
 
 TEST(Drape, LongStraightRouteBecomesOneSegment) {
@@ -108,7 +110,7 @@ TEST(Drape, LongStraightRouteBecomesOneSegment) {
   const auto map = PlanningMap::build(world);
   std::vector<RawNode> raw;
   for (int x = 0; x < 20000; ++x) raw.push_back({{x + 0.5, 0.5, 0.5}, 0});
-  const DrapedPath d = drape(raw, map.surfaces, map.grid, cells(1));
+  const DrapedPath d = drape(raw, map.surfaces(), map.grid(), cells(1));
   EXPECT_EQ(d.segments.size(), 1u);
   EXPECT_DOUBLE_EQ(d.length_m, 19999.0);
 }

@@ -49,7 +49,7 @@ TEST(FootprintMask, EqualsBruteForceDilationOfTheWalls) {
       w.add_part(worlds::make_ramp(r), "ramp");
     }
     const auto map = PlanningMap::build(w);
-    const SurfaceIndex& s = map.surfaces;
+    const SurfaceIndex& s = map.surfaces();
     for (std::int32_t max_step : {0, 1, 2}) {
       for (double radius : {0.6, 1.3, 2.7}) {
         const FootprintMask mask(s, max_step, radius, int(seed % 3));

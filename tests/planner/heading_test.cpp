@@ -33,7 +33,7 @@ TEST(RefineHeadings, ACorridorExactlyAsWideAsTheBodyIsDrivenStraight) {
   DrapedPath path;
   path.points = {{0.6, 0.7, 0.0}, {5.4, 0.7, 0.0}};
   const HeadingResult r =
-      refine_headings(path, w.map.surfaces, w.map.grid, w.limits, w.walls, BodyShape{0.5, 0.3});
+      refine_headings(path, w.map.surfaces(), w.map.grid(), w.limits, w.walls, BodyShape{0.5, 0.3});
   EXPECT_TRUE(r.report.ok());
   EXPECT_EQ(r.report.stretches, 0u);
   EXPECT_EQ(r.path.points, path.points);
@@ -44,7 +44,7 @@ TEST(RefineHeadings, ACorridorExactlyAsWideAsTheBodyIsDrivenStraight) {
 TEST(RefineHeadings, ATurnInASlotATenthWiderThanTheBodyIsRefusedAndMadeInARoom) {
   const BodyShape body{0.6, 0.4};  // 1.2 x 0.8 m: no 0.9 m L-corridor turns it
   const SweepWorld narrow(testing::slot_world(false));
-  const HeadingResult n = refine_headings(l_path(), narrow.map.surfaces, narrow.map.grid,
+  const HeadingResult n = refine_headings(l_path(), narrow.map.surfaces(), narrow.map.grid(),
                                           narrow.limits, narrow.walls, body);
   EXPECT_FALSE(n.report.ok());
   ASSERT_TRUE(n.report.too_narrow_at.has_value());
@@ -52,12 +52,12 @@ TEST(RefineHeadings, ATurnInASlotATenthWiderThanTheBodyIsRefusedAndMadeInARoom) 
   EXPECT_EQ(n.path.points, l_path().points);  // refused: the route as it came
 
   const SweepWorld open(testing::slot_world(true));
-  const HeadingResult o =
-      refine_headings(l_path(), open.map.surfaces, open.map.grid, open.limits, open.walls, body);
+  const HeadingResult o = refine_headings(l_path(), open.map.surfaces(), open.map.grid(),
+                                          open.limits, open.walls, body);
   ASSERT_TRUE(o.report.ok());
   ASSERT_FALSE(o.path.pivots.empty());
   // Every segment and every turn of the refined route is clear for the body.
-  const BodyChecker checker(open.walls, open.map.grid, open.limits, body);
+  const BodyChecker checker(open.walls, open.map.grid(), open.limits, body);
   const BodyReport check = check_body(o.path, checker);
   EXPECT_TRUE(check.clear()) << check.straight_hits << " " << check.turn_hits;
   EXPECT_EQ(o.path.headings_rad.size(), o.path.points.size());
@@ -77,9 +77,9 @@ TEST(RefineHeadings, IsDeterministic) {
   path.points = {{0.5, 0.5, 0.0}, {20.0, 35.0, 0.0}, {38.0, 2.0, 0.0}};
   const BodyShape body{2.0, 1.2};
   const HeadingResult a =
-      refine_headings(path, w.map.surfaces, w.map.grid, w.limits, w.walls, body);
+      refine_headings(path, w.map.surfaces(), w.map.grid(), w.limits, w.walls, body);
   const HeadingResult b =
-      refine_headings(path, w.map.surfaces, w.map.grid, w.limits, w.walls, body);
+      refine_headings(path, w.map.surfaces(), w.map.grid(), w.limits, w.walls, body);
   EXPECT_EQ(a.path.points, b.path.points);
   EXPECT_EQ(a.path.headings_rad, b.path.headings_rad);
   EXPECT_EQ(a.report.expanded, b.report.expanded);

@@ -118,8 +118,9 @@ TEST(Hierarchical, EveryWindowsPieceIsRefinedForTheTurningBody) {
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     const worlds::World w = obstacle_course(seed);
     const PlanningMap map = PlanningMap::build(w);
-    const FootprintMask walls = make_walls(map, l);
-    const BodyChecker checker(walls, map.grid, CellLimits::from(l, map.grid.resolution_m),
+    const PreparedVehicle vehicle(map, l);
+    const FootprintMask& walls = *vehicle.walls();
+    const BodyChecker checker(walls, map.grid(), CellLimits::from(l, map.grid().resolution_m),
                               BodyShape::of(l));
     const PlanResult h = plan_hierarchical(w, *w.start_m, *w.goal_m, l, small_windows());
     if (h.status != PlanStatus::kOk) {

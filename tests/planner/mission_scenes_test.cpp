@@ -185,38 +185,45 @@ TEST_F(Yard, RoutesKeepTheVehiclesFootprintOffObstacles) {
   }
 }
 
-// A footprint mask depends on the map and the vehicle's width and step only: one built
-// ahead serves plans with other settings and gives the plans plan() gives on its own; a
-// mask made for other limits is refused.
-TEST_F(Yard, AFootprintBuiltOnceServesEveryPlanOfTheVehicle) {
+// A prepared vehicle (its footprint and walls built once) serves plans with other settings
+// and gives the plans plan() gives on its own, preparing it each time; it holds what it was
+// built for, so a mask cannot meet other limits.
+TEST_F(Yard, AVehiclePreparedOnceServesEveryPlanOfIt) {
   const vehicles::PlannerLimits limits = vehicles::builtin_vehicle("ugv-small").limits;
-  const std::optional<FootprintMask> footprint = make_footprint(*map_, limits);
-  ASSERT_TRUE(footprint);
+  const PreparedVehicle prepared(*map_, limits);
+  ASSERT_NE(prepared.footprint(), nullptr);
+  ASSERT_NE(prepared.walls(), nullptr);
+  EXPECT_EQ(prepared.footprint()->radius_cells(),
+            limits.footprint_radius_m / map_->grid().resolution_m);
+  EXPECT_EQ(prepared.footprint()->max_step_cells(),
+            CellLimits::from(limits, map_->grid().resolution_m).max_step_cells);
   for (const double alpha : {0.0, 5.0}) {
     PlannerParams p;
-    p.alpha = alpha;
+    p.search.alpha = alpha;
     const PlanResult own = plan(*map_, *world_->start_m, *world_->goal_m, limits, p);
-    const PlanResult shared =
-        plan(*map_, *world_->start_m, *world_->goal_m, limits, p, &*footprint);
+    const PlanResult shared = plan(prepared, *world_->start_m, *world_->goal_m, p);
     ASSERT_EQ(own.status, PlanStatus::kOk);
     EXPECT_EQ(shared.status, own.status);
     EXPECT_EQ(shared.cost, own.cost);
     EXPECT_EQ(shared.path.points, own.path.points);
     EXPECT_GT(own.stats.footprint_ms, 0.0);
     EXPECT_EQ(shared.stats.footprint_ms, 0.0);
+    // The body check with the prepared walls and with its own agree.
+    const auto with_prepared = check_plan_body(prepared, shared);
+    const auto with_own = check_plan_body(*map_, shared, limits);
+    ASSERT_TRUE(with_prepared && with_own);
+    EXPECT_EQ(with_prepared->poses, with_own->poses);
+    EXPECT_GT(with_prepared->poses, 0u);
+    EXPECT_EQ(with_prepared->straight_hits + with_prepared->turn_hits,
+              with_own->straight_hits + with_own->turn_hits);
   }
-  const PlannerParams p;
-  vehicles::PlannerLimits steeper = limits, wider = limits, point = limits;
-  steeper.max_step_m *= 3;
-  wider.footprint_radius_m += 0.1;
+  vehicles::PlannerLimits point = limits;
   point.footprint_radius_m = 0.0;
-  const Vec3 &s = *world_->start_m, &g = *world_->goal_m;
-  EXPECT_THROW(plan(*map_, s, g, steeper, p, &*footprint), std::logic_error);
-  EXPECT_THROW(plan(*map_, s, g, wider, p, &*footprint), std::logic_error);
-  EXPECT_THROW(plan(*map_, s, g, limits, p, nullptr), std::logic_error);
-  EXPECT_THROW(plan(*map_, s, g, point, p, &*footprint), std::logic_error);
-  EXPECT_FALSE(make_footprint(*map_, point));
-  EXPECT_EQ(plan(*map_, s, g, point, p, nullptr).status, PlanStatus::kOk);
+  point.body_length_m = point.body_width_m = 0.0;
+  const PreparedVehicle point_vehicle(*map_, point);
+  EXPECT_EQ(point_vehicle.footprint(), nullptr);
+  EXPECT_EQ(point_vehicle.walls(), nullptr);
+  EXPECT_EQ(plan(point_vehicle, *world_->start_m, *world_->goal_m, {}).status, PlanStatus::kOk);
 }
 
 }  // namespace

@@ -25,8 +25,8 @@ PlannerParams params(PlannerKind kind, double alpha = 1.0,
                      PenaltyMode penalty = PenaltyMode::kPriority) {
   PlannerParams p;
   p.planner = kind;
-  p.alpha = alpha;
-  p.penalty = penalty;
+  p.search.alpha = alpha;
+  p.search.penalty = penalty;
   return p;
 }
 
@@ -39,7 +39,7 @@ INSTANTIATE_TEST_SUITE_P(Planner, BothPlanners,
 
 // Every horizontal piece of the draped path lies on a surface of the columns it crosses.
 void expect_on_surface(const PlanningMap& map, const DrapedPath& path) {
-  const double res = map.grid.resolution_m;
+  const double res = map.grid().resolution_m;
   for (const PathSegment& s : path.segments) {
     if (s.kind == SegmentKind::kClimb || s.kind == SegmentKind::kDescent) continue;
     for (double t : {0.25, 0.5, 0.75}) {
@@ -48,10 +48,10 @@ void expect_on_surface(const PlanningMap& map, const DrapedPath& path) {
       bool on = false;
       for (double ex : {-1e-9, 1e-9}) {
         for (double ey : {-1e-9, 1e-9}) {
-          const CellIndex c = map.grid.cell_of(p + Vec3(ex, ey, 0));
-          if (!map.grid.contains({c.x, c.y, 0})) continue;
-          map.surfaces.for_each_surface(c.x, c.y, [&](const Surface& surf) {
-            on |= std::abs(surf.z * res - (p.z() - map.grid.origin_m.z())) < 1e-6;
+          const CellIndex c = map.grid().cell_of(p + Vec3(ex, ey, 0));
+          if (!map.grid().contains({c.x, c.y, 0})) continue;
+          map.surfaces().for_each_surface(c.x, c.y, [&](const Surface& surf) {
+            on |= std::abs(surf.z * res - (p.z() - map.grid().origin_m.z())) < 1e-6;
           });
         }
       }
@@ -160,11 +160,11 @@ TEST(Planner, AVehicleStandsNowhereItsFootprintHangsOverADropDeeperThanAStep) {
     const auto map = PlanningMap::build(testing::box_world({40, 20, 8}, {{0, 0, 40, 10, height}}));
     auto l = limits(1.0, 4.0);
     l.footprint_radius_m = 1.6;
-    const auto mask = make_footprint(map, l, 1);
-    ASSERT_TRUE(mask.has_value());
-    const CellLimits cl = CellLimits::from(l, 1.0, &*mask);
+    const PreparedVehicle vehicle(map, l, {.threads = 1});
+    ASSERT_NE(vehicle.footprint(), nullptr);
+    const CellLimits cl = CellLimits::from(l, 1.0, vehicle.footprint());
     const auto stands = [&](std::int32_t y) {
-      const auto s = map.surfaces.below(20, y, 7);
+      const auto s = map.surfaces().below(20, y, 7);
       return s && cl.supports(20, y, *s, 0);
     };
     for (std::int32_t y = 0; y < 20; ++y) {
@@ -401,7 +401,7 @@ TEST(Planner, GridPlannerRefusesMapsItsSearchStateCannotFit) {
   const auto world = testing::box_world({64, 64, 32}, {});
   const auto map = PlanningMap::build(world);
   PlannerParams p = params(PlannerKind::kGrid);
-  p.max_search_bytes = 1 << 20;
+  p.search.max_bytes = 1 << 20;
   EXPECT_TRUE(FailsWith(
       [&] {
         plan(map, {1, 1, 0}, {60, 60, 0}, limits(1.0), p);
@@ -417,7 +417,7 @@ TEST(Planner, OctreeSearchStopsAtItsMemoryLimit) {
   const auto full = plan(map, {1.5, 30.5, 0}, {30.5, 1.5, 0}, limits(1.0), p);
   ASSERT_EQ(full.status, PlanStatus::kOk);
   // One byte less than it used: the search stops before growing past it, and says so.
-  p.max_search_bytes = full.stats.search_bytes - 1;
+  p.search.max_bytes = full.stats.search_bytes - 1;
   const auto capped = plan(map, {1.5, 30.5, 0}, {30.5, 1.5, 0}, limits(1.0), p);
   EXPECT_EQ(capped.status, PlanStatus::kMemoryLimit);
   EXPECT_EQ(to_string(capped.status), "memory_limit");
@@ -432,7 +432,7 @@ TEST(Planner, OctreeSearchMemoryGrowsWithTheRouteNotTheMap) {
     for (int x = 2; x < 512; x += 4) pillars.push_back({x, y, x + 1, y + 1, 2});
   }
   const auto map = PlanningMap::build(testing::box_world({512, 512, 4}, pillars));
-  const std::size_t per_leaf = map.octree.slot_count() * sizeof(std::uint32_t);
+  const std::size_t per_leaf = map.octree().slot_count() * sizeof(std::uint32_t);
   ASSERT_GT(per_leaf, std::size_t{1} << 20);
   const auto r =
       plan(map, {250.5, 250.5, 0}, {270.5, 260.5, 0}, limits(1.0), params(PlannerKind::kOctree));
@@ -507,8 +507,8 @@ TEST(PlannerParams, SaysWhereAHeuristicMayOverestimate) {
 TEST(PlannerParams, ParsesYamlAndRejectsBadFields) {
   const auto p = parse_planner_params("{planner: grid, alpha: 2.5, heuristic: octile}", "s.yaml");
   EXPECT_EQ(p.planner, PlannerKind::kGrid);
-  EXPECT_DOUBLE_EQ(p.alpha, 2.5);
-  EXPECT_EQ(p.heuristic, Heuristic::kOctile);
+  EXPECT_DOUBLE_EQ(p.search.alpha, 2.5);
+  EXPECT_EQ(p.search.heuristic, Heuristic::kOctile);
   EXPECT_TRUE(FailsWith([] { parse_planner_params("{alpha: -1}", "s.yaml"); },
                         {"s.yaml", "planner.alpha", "-1"}));
   EXPECT_TRUE(FailsWith([] { parse_planner_params("{heuristic: astar}", "s.yaml"); },
@@ -517,8 +517,8 @@ TEST(PlannerParams, ParsesYamlAndRejectsBadFields) {
                         {"s.yaml", "planner.alpah", "unknown"}));
   EXPECT_TRUE(FailsWith([] { parse_planner_params("{max_expansions: 0.5}", "s.yaml"); },
                         {"s.yaml", "planner.max_expansions", "whole number"}));
-  EXPECT_DOUBLE_EQ(parse_planner_params("{heuristic_weight: 1.25}", "s.yaml").heuristic_weight,
-                   1.25);
+  EXPECT_DOUBLE_EQ(
+      parse_planner_params("{heuristic_weight: 1.25}", "s.yaml").search.heuristic_weight, 1.25);
   EXPECT_TRUE(FailsWith([] { parse_planner_params("{heuristic_weight: 0.9}", "s.yaml"); },
                         {"s.yaml", "planner.heuristic_weight", "0.9", "[1, 100]"}));
 }

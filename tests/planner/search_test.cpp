@@ -1,4 +1,4 @@
-#include "groundstar/planner/search.hpp"
+#include "groundstar/planner/detail/search.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <queue>
 #include <set>
 
-#include "groundstar/planner/graphs.hpp"
+#include "groundstar/planner/detail/graphs.hpp"
 #include "groundstar/planner/octree.hpp"
 #include "test_worlds.hpp"
 
@@ -67,7 +67,7 @@ bool pick_endpoints(const Case& c, std::uint64_t seed, CellIndex& a, CellIndex& 
   const auto& g = c.world.grid;
   for (int y = 0; y < g.size_cells[1]; ++y) {
     for (int x = 0; x < g.size_cells[0]; ++x) {
-      c.map.surfaces.for_each_surface(x, y, [&](const Surface& s) {
+      c.map.surfaces().for_each_surface(x, y, [&](const Surface& s) {
         if (s.z < g.size_cells[2] && cl.supports(x, y, s, 0)) valid.push_back({x, y, s.z});
       });
     }
@@ -100,11 +100,11 @@ TEST_P(BothModes, GridCostEqualsDijkstraWithAdmissibleHeuristics) {
     if (!pick_endpoints(c, seed, a, b)) continue;
     const CellLimits cl = limits_of(c, GetParam());
     const double alpha = double(seed % 3);
-    GridGraph ref(c.map.surfaces, cl);
+    GridGraph ref(c.map.surfaces(), cl);
     ref.support(a);
     const double d = dijkstra(ref, ref.id(a), ref.id(b), alpha);
     for (Heuristic h : {Heuristic::kEuclidean, Heuristic::kOctile, Heuristic::kZero}) {
-      GridGraph graph(c.map.surfaces, cl);
+      GridGraph graph(c.map.surfaces(), cl);
       graph.support(a);
       SearchParams p;
       p.alpha = alpha;
@@ -139,12 +139,12 @@ TEST(AStar, WeightedHeuristicStaysWithinItsBound) {
     CellIndex a, b;
     if (!pick_endpoints(c, seed, a, b)) continue;
     const CellLimits cl = CellLimits::from(c.limits, 1.0);
-    GridGraph ref(c.map.surfaces, cl);
+    GridGraph ref(c.map.surfaces(), cl);
     ref.support(a);
     const double d = dijkstra(ref, ref.id(a), ref.id(b), 0.0);
     if (std::isinf(d)) continue;
     for (double w : {1.0, 1.1, 1.5, 3.0}) {
-      GridGraph graph(c.map.surfaces, cl);
+      GridGraph graph(c.map.surfaces(), cl);
       graph.support(a);
       SearchParams p;
       p.alpha = 0.0;
@@ -173,10 +173,10 @@ std::unique_ptr<OctreeCase> octree_case(const Case& c, std::uint64_t seed,
                                         Constraints mode = Constraints::kHard) {
   CellIndex a, b;
   if (!pick_endpoints(c, seed, a, b)) return nullptr;
-  const Octree& tree = c.map.octree;
+  const Octree& tree = c.map.octree();
   const OctreeLeaf la = tree.locate(a), lb = tree.locate(b);
   if (la.slot == lb.slot) return nullptr;
-  OctreeGraph graph(tree, c.map.surfaces, limits_of(c, mode), 1.0, NeighborMode::kComplete, mode);
+  OctreeGraph graph(tree, c.map.surfaces(), limits_of(c, mode), 1.0, NeighborMode::kComplete, mode);
   const auto ga = graph.add(la, &a), gb = graph.add(lb, &b);
   EXPECT_TRUE(ga && gb) << "seed " << seed;
   if (!ga || !gb) return nullptr;
@@ -282,7 +282,7 @@ std::int32_t level_below(const SurfaceIndex& s, std::int32_t x, std::int32_t y, 
 TEST(SoftGraphs, NodesAndPenaltiesAreThePapersOnBothGraphs) {
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
     const Case c = make_case(seed);
-    const SurfaceIndex& s = c.map.surfaces;
+    const SurfaceIndex& s = c.map.surfaces();
     GridGraph grid(s, CellLimits::unlimited());
     for (std::int32_t z = 0; z < s.nz(); ++z) {
       for (std::int32_t y = 0; y < s.ny(); ++y) {
@@ -298,10 +298,10 @@ TEST(SoftGraphs, NodesAndPenaltiesAreThePapersOnBothGraphs) {
     }
     // Every free leaf is a node, its point is its centre and r is the centre's height above
     // the highest surface under the (up to four) columns that meet there.
-    OctreeGraph graph(c.map.octree, s, CellLimits::unlimited(), 1.0, NeighborMode::kComplete,
+    OctreeGraph graph(c.map.octree(), s, CellLimits::unlimited(), 1.0, NeighborMode::kComplete,
                       Constraints::kSoft);
     int leaves = 0;
-    c.map.octree.for_each_leaf([&](const OctreeLeaf& leaf) {
+    c.map.octree().for_each_leaf([&](const OctreeLeaf& leaf) {
       const OctreeKey& k = leaf.key;
       if (leaf.occupied) {
         EXPECT_FALSE(graph.add(leaf));
@@ -330,8 +330,8 @@ TEST(SoftGraphs, NodesAndPenaltiesAreThePapersOnBothGraphs) {
 TEST(SoftGraphs, OctreeNeighboursAreEveryFreeLeafTouching) {
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     const Case c = make_case(seed);
-    const Octree& tree = c.map.octree;
-    OctreeGraph graph(tree, c.map.surfaces, CellLimits::unlimited(), 1.0, NeighborMode::kComplete,
+    const Octree& tree = c.map.octree();
+    OctreeGraph graph(tree, c.map.surfaces(), CellLimits::unlimited(), 1.0, NeighborMode::kComplete,
                       Constraints::kSoft);
     std::vector<OctreeLeaf> free_leaves;
     tree.for_each_leaf([&](const OctreeLeaf& l) {
@@ -366,7 +366,7 @@ TEST(AStar, ExpansionLimitStopsTheSearch) {
   const Case c = make_case(3);
   CellIndex a, b;
   ASSERT_TRUE(pick_endpoints(c, 3, a, b));
-  GridGraph graph(c.map.surfaces, CellLimits::from(c.limits, 1.0));
+  GridGraph graph(c.map.surfaces(), CellLimits::from(c.limits, 1.0));
   graph.support(a);
   SearchParams p;
   p.max_expansions = 2;
@@ -409,7 +409,7 @@ TEST(AStar, ExpansionLimitCountsExpandedNodes) {
   vehicles::PlannerLimits l;
   l.clearance_m = 1.0;
   for (std::uint64_t limit : {3u, 2u}) {
-    GridGraph graph(map.surfaces, CellLimits::from(l, 1.0));
+    GridGraph graph(map.surfaces(), CellLimits::from(l, 1.0));
     graph.support({0, 0, 0});
     SearchParams p;
     p.max_expansions = limit;

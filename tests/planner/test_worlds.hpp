@@ -60,7 +60,7 @@ struct WallWorld {
   CellLimits limits;
   explicit WallWorld(const worlds::World& w)
       : map(PlanningMap::build(w)),
-        walls(map.surfaces, 1, 0.0, 1),
+        walls(map.surfaces(), 1, 0.0, 1),
         limits(CellLimits::from(limits_m(w.grid.resolution_m), w.grid.resolution_m)) {}
   static vehicles::PlannerLimits limits_m(double res) {
     vehicles::PlannerLimits l;

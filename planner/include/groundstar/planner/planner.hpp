@@ -6,13 +6,14 @@
 #include <string_view>
 #include <vector>
 
+#include "groundstar/common/contracts.hpp"
+#include "groundstar/common/progress.hpp"
 #include "groundstar/planner/body.hpp"
 #include "groundstar/planner/drape.hpp"
 #include "groundstar/planner/footprint.hpp"
-#include "groundstar/planner/graphs.hpp"
 #include "groundstar/planner/heading.hpp"
 #include "groundstar/planner/octree.hpp"
-#include "groundstar/planner/search.hpp"
+#include "groundstar/planner/search_params.hpp"
 #include "groundstar/planner/surface_index.hpp"
 #include "groundstar/vehicles/vehicle.hpp"
 #include "groundstar/worlds/voxelizer.hpp"
@@ -60,22 +61,14 @@ struct PlannerParams {
   /// What the search enforces: the vehicle's limits (hard, the default), only the height
   /// penalty (soft, the paper's), or the penalty over limited ground (soft+hard).
   Constraints constraints = Constraints::kHard;
-  double alpha = 1.0;  // weight of r(n), metres per metre of height above the surface
-  Heuristic heuristic = Heuristic::kEuclidean;
-  /// Weighted A*: >= 1; above 1 the search is faster and its cost at most this many times
-  /// the optimum (euclidean/octile heuristics). Large maps plan much faster at 1.1-1.5.
-  double heuristic_weight = 1.0;
-  PenaltyMode penalty = PenaltyMode::kPriority;
+  /// The search's cost (alpha, heuristic and its weight, penalty) and limits (expansions,
+  /// time, bytes: the grid planner refuses maps whose dense search state would exceed
+  /// max_bytes, the octree planner maps whose per-leaf slots would).
+  SearchParams search;
   NeighborMode neighbors = NeighborMode::kComplete;
-  std::uint64_t max_expansions = 50'000'000;
-  double timeout_ms = 60'000.0;
   /// A start or goal that is not a valid cell moves to the nearest valid one within this.
   double snap_tolerance_m = 1.0;
   bool shortcut = true;  // smooth the draped path
-  /// The grid planner refuses maps whose dense search state would exceed this, the octree
-  /// planner maps whose per-leaf slots would; a search whose state would grow beyond it
-  /// stops with kMemoryLimit.
-  std::size_t max_search_bytes = std::size_t{8} << 30;
   /// Hierarchical planner: the coarse map's cell (a power-of-two multiple of the fine one;
   /// 0: chosen from the map's size), the corridor's full width around the coarse route and
   /// the length of route each fine window plans (0: from the coarse cell).
@@ -87,8 +80,6 @@ struct PlannerParams {
   HeadingParams heading;
   /// Worker threads for the per-plan footprint mask (0: all cores); never changes the plan.
   int threads = 0;
-  /// Reports long searches when not null. Not owned.
-  Progress* progress = nullptr;
 };
 
 /// Parses a `planner:` mapping (YAML text) over `defaults`. Keys: planner, constraints, alpha,
@@ -114,22 +105,56 @@ struct MapOptions {
   std::uint64_t memory_limit_bytes = std::uint64_t{2} << 30;
 };
 
-/// The voxelised world (sparse, as column runs) with its surfaces and its octree, built
-/// once and shared by all plans. Never holds a dense grid, so it scales with the surfaces.
-struct PlanningMap {
-  worlds::GridSpec grid;
-  SurfaceIndex surfaces;  // the occupancy and what stands on it
-  Octree octree;          // a single occupied leaf when MapOptions::octree was false
-  bool has_octree = false;
+/// Where a map came from: its world's source, how long its columns took, and for a
+/// body_space() map the footprint radius (cells) its occupancy was grown by.
+struct MapOrigin {
   std::string source;
-  double voxelize_ms = 0.0;  // voxelisation into column runs
-  double octree_ms = 0.0;    // building the octree from them
+  double voxelize_ms = 0.0;
+  double body_radius_cells = 0.0;  ///< 0 for the world as it is
+};
+
+/// The voxelised world (sparse, as column runs) with its surfaces and, when built with one,
+/// its octree: built once, then shared (read only) by any number of plans. Never holds a
+/// dense grid, so it scales with the surfaces, not the world's volume.
+class PlanningMap {
+ public:
+  /// An empty map (no cells, no octree), to assign a built one to.
+  PlanningMap() = default;
+  /// A map of `surfaces` (its grid: their columns' spec). With `with_octree`, the octree of
+  /// those columns is built on `threads` (0: all cores), reported to `progress` (may be null)
+  /// and timed in octree_ms().
+  PlanningMap(SurfaceIndex surfaces, MapOrigin origin, bool with_octree, int threads = 0,
+              Progress* progress = nullptr);
+
+  /// Voxelises `world` and builds the map.
+  /// @throws InputError for a map the planner cannot hold (naming the limit and the value).
+  [[nodiscard]] static PlanningMap build(const worlds::World& world,
+                                         const MapOptions& options = {});
+
+  [[nodiscard]] const worlds::GridSpec& grid() const { return grid_; }
+  /// The occupancy and what stands on it.
+  [[nodiscard]] const SurfaceIndex& surfaces() const { return surfaces_; }
+  [[nodiscard]] bool has_octree() const { return octree_.has_value(); }
+  /// @pre has_octree() (else ContractViolation): the map was built with MapOptions::octree.
+  [[nodiscard]] const Octree& octree() const {
+    GS_CHECK(octree_.has_value(), "map of " + origin_.source + " was built without its octree");
+    return *octree_;
+  }
+  [[nodiscard]] const std::string& source() const { return origin_.source; }
+  [[nodiscard]] const MapOrigin& origin() const { return origin_; }
+  /// Voxelisation into column runs, and building the octree from them (0 without one).
+  [[nodiscard]] double voxelize_ms() const { return origin_.voxelize_ms; }
+  [[nodiscard]] double octree_ms() const { return octree_ms_; }
   /// 0 for the world as it is; a body_space() map: the footprint radius (cells) its
   /// occupancy was grown by.
-  double body_radius_cells = 0.0;
+  [[nodiscard]] double body_radius_cells() const { return origin_.body_radius_cells; }
 
-  /// Throws InputError for a map the planner cannot hold (naming the limit and the value).
-  static PlanningMap build(const worlds::World& world, const MapOptions& options = {});
+ private:
+  worlds::GridSpec grid_;
+  SurfaceIndex surfaces_;
+  std::optional<Octree> octree_;
+  MapOrigin origin_;
+  double octree_ms_ = 0.0;
 };
 
 /// One level of a hierarchical plan: the coarse map of the whole world, or the fine maps of
@@ -222,46 +247,90 @@ struct PlanResult {
   std::optional<HeadingReport> heading;
 };
 
-/// Plans from start to goal. Throws InputError when start or goal lies outside the map, or
-/// in an obstacle or unsupported with no valid cell within params.snap_tolerance_m. An
-/// unreachable goal is PlanStatus::kNoPath, never an exception.
-PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
-                const vehicles::PlannerLimits& limits, const PlannerParams& params);
+/// What a PreparedVehicle builds: hard plans (hard and soft+hard constraints) need the
+/// vehicle's footprint on the map, soft ones its body space. A vehicle with an outline also
+/// gets the map's wall cells for its step (the heading stage and check_plan_body use them).
+struct PrepareOptions {
+  bool hard = true;
+  bool soft = false;
+  int threads = 0;  ///< worker threads (0: all cores); never changes what is built
+};
 
-/// The vehicle's width on `map` as plan() uses it with hard limits (walls dilated by
-/// footprint_radius_m); empty when the vehicle plans as a point (a radius under half a
-/// cell). It depends on the map, max_step_m and footprint_radius_m only, so many plans can
-/// share one.
-std::optional<FootprintMask> make_footprint(const PlanningMap& map,
-                                            const vehicles::PlannerLimits& limits, int threads = 0);
+/// A vehicle's limits prepared for one map: its footprint mask, wall cells and body space,
+/// each built for exactly these limits on exactly this map, once, and shared (read only) by
+/// any number of plans and body checks of that vehicle there. So a mask cannot meet limits
+/// or a map it was not made for. Holds a reference to `map`, which must outlive it.
+class PreparedVehicle {
+ public:
+  /// Builds what `options` asks for (each is cheap where the vehicle plans as a point).
+  PreparedVehicle(const PlanningMap& map, const vehicles::PlannerLimits& limits,
+                  const PrepareOptions& options = {});
 
-/// The wall cells of `map` for the vehicle's step (a FootprintMask of radius 0), what
-/// check_plan_body checks the outline against; many plans can share one.
-FootprintMask make_walls(const PlanningMap& map, const vehicles::PlannerLimits& limits,
-                         int threads = 0);
+  [[nodiscard]] const PlanningMap& map() const { return *map_; }
+  [[nodiscard]] const vehicles::PlannerLimits& limits() const { return limits_; }
+  /// Whether plans with constraints `c` can use it (hard and soft+hard need
+  /// PrepareOptions::hard, soft needs PrepareOptions::soft).
+  [[nodiscard]] bool prepared_for(Constraints c) const;
+  /// Its width on map(): the walls dilated by footprint_radius_m; null where it plans as a
+  /// point (a radius under half a cell) or was not prepared for hard plans.
+  [[nodiscard]] const FootprintMask* footprint() const {
+    return footprint_ ? &*footprint_ : nullptr;
+  }
+  /// The wall cells of map() for its step (a radius-0 mask); null for a vehicle without an
+  /// outline or not prepared for hard plans.
+  [[nodiscard]] const FootprintMask* walls() const { return walls_ ? &*walls_ : nullptr; }
+  /// The map soft plans search: body_space(map(), limits()), or map() itself for a point.
+  /// @pre prepared_for(Constraints::kSoft) (else ContractViolation).
+  [[nodiscard]] const PlanningMap& soft_map() const;
+  /// Building the footprint (and walls), and the body space.
+  [[nodiscard]] double footprint_ms() const { return footprint_ms_; }
+  [[nodiscard]] double body_space_ms() const { return body_space_ms_; }
 
-/// The vehicle's outline (BodyShape::of(limits)) along an ok plan's draped path on `map`
+ private:
+  const PlanningMap* map_;
+  vehicles::PlannerLimits limits_;
+  PrepareOptions options_;
+  std::optional<FootprintMask> footprint_, walls_;
+  std::optional<PlanningMap> body_space_;
+  double footprint_ms_ = 0.0, body_space_ms_ = 0.0;
+};
+
+/// Plans from start to goal for `vehicle` on its map.
+/// @pre vehicle.prepared_for(params.constraints), params.planner is not kHierarchical
+///   (plan_hierarchical plans a World) and, for the octree planner, the map has its octree
+///   (else ContractViolation).
+/// @throws InputError when start or goal lies outside the map, or in an obstacle or
+///   unsupported with no valid cell within params.snap_tolerance_m, or (grid planner) when
+///   the map's dense search state would exceed params.search.max_bytes.
+/// An unreachable goal is PlanStatus::kNoPath, never an exception. The vehicle's build
+/// times are not in the stats.
+[[nodiscard]] PlanResult plan(const PreparedVehicle& vehicle, const Vec3& start_m,
+                              const Vec3& goal_m, const PlannerParams& params);
+
+/// As above, preparing the vehicle for this one plan (its build time in
+/// stats.footprint_ms).
+[[nodiscard]] PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
+                              const vehicles::PlannerLimits& limits, const PlannerParams& params);
+
+/// The vehicle's outline (BodyShape::of(limits)) along an ok plan's draped path on its map
 /// (check_body): straight along each segment, turning in place at each vertex. Empty for a
 /// vehicle without an outline, a plan that is not ok, or soft constraints (whose path rests
-/// on the body space). `walls`: make_walls(map, limits)'s, or null to build them here.
-std::optional<BodyReport> check_plan_body(const PlanningMap& map, const PlanResult& result,
-                                          const vehicles::PlannerLimits& limits,
-                                          const FootprintMask* walls = nullptr);
+/// on the body space).
+/// @pre for a plan it would check, vehicle.prepared_for(Constraints::kHard).
+[[nodiscard]] std::optional<BodyReport> check_plan_body(const PreparedVehicle& vehicle,
+                                                        const PlanResult& result);
+/// As above, building the map's wall cells for this one check.
+[[nodiscard]] std::optional<BodyReport> check_plan_body(const PlanningMap& map,
+                                                        const PlanResult& result,
+                                                        const vehicles::PlannerLimits& limits);
 
 /// The vehicle's configuration space for soft constraints: `map` with every obstacle grown
 /// in x-y by footprint_radius_m (a ramp's one-cell risers excepted), its octree too when
 /// `map` has one. The paper plans for a point; on this map a point keeps the vehicle's width
 /// from everything it passes, and meets what it climbs where the vehicle's front meets it.
 /// Empty when the vehicle plans as a point. Depends on the map and footprint_radius_m only.
-std::optional<PlanningMap> body_space(const PlanningMap& map, const vehicles::PlannerLimits& limits,
-                                      int threads = 0);
-
-/// As above with the footprint given: `footprint` is make_footprint(map, limits)'s (null
-/// when that is empty), else std::logic_error. With soft constraints `map` is instead
-/// body_space(world map, limits)'s (the world map itself for a point vehicle) and
-/// `footprint` null. Their build times are not in the stats.
-PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
-                const vehicles::PlannerLimits& limits, const PlannerParams& params,
-                const FootprintMask* footprint);
+[[nodiscard]] std::optional<PlanningMap> body_space(const PlanningMap& map,
+                                                    const vehicles::PlannerLimits& limits,
+                                                    int threads = 0);
 
 }  // namespace groundstar::planner

@@ -16,28 +16,13 @@
 #include <vector>
 
 #include "groundstar/common/contracts.hpp"
+#include "groundstar/planner/detail/zeroed_array.hpp"
 #include "groundstar/planner/limits.hpp"
 #include "groundstar/planner/octree.hpp"
+#include "groundstar/planner/search_params.hpp"
 #include "groundstar/planner/surface_index.hpp"
-#include "groundstar/planner/zeroed_array.hpp"
 
 namespace groundstar::planner {
-
-enum class NeighborMode { kPaper, kComplete };
-std::string_view to_string(NeighborMode m);
-
-/// What a search enforces (docs/cli.md, "Constraints").
-///  - kHard: the vehicle's limits decide which nodes and moves exist (valid nodes rest on a
-///    surface it may stand on, at most a step's height above it; moves join surfaces within a
-///    step); alpha r(n) only ranks what is left.
-///  - kSoft: the paper's. Every free node with a surface somewhere below it is a node, every
-///    move between free neighbours is allowed, and only alpha r(n), r from the node's centre,
-///    keeps the route on surfaces and off obstacles too tall to climb.
-///  - kSoftHard: the paper's nodes (any height above the surface, r from the centre) with the
-///    hard limits on the surfaces beneath them: the route may float, the ground it is draped
-///    onto obeys every limit.
-enum class Constraints { kHard, kSoft, kSoftHard };
-std::string_view to_string(Constraints c);
 
 /// What a vehicle at a node stands on: valid nodes are free, supported within the limits.
 struct Support {

@@ -13,41 +13,10 @@
 #include <string_view>
 #include <vector>
 
-#include "groundstar/common/progress.hpp"
-#include "groundstar/planner/zeroed_array.hpp"
+#include "groundstar/planner/detail/zeroed_array.hpp"
+#include "groundstar/planner/search_params.hpp"
 
 namespace groundstar::planner {
-
-enum class Heuristic {
-  kManhattan,  // the paper's; inadmissible once diagonal moves exist
-  kEuclidean,  // admissible on any graph whose edge cost is at least its length
-  kOctile,     // tight and admissible on the 26-connected grid only
-  kZero,       // Dijkstra
-};
-enum class PenaltyMode {
-  kPriority,     // the paper: alpha * r(n) enters f only
-  kAccumulated,  // alpha * r(v) * edge length is added to g: a true path cost
-};
-enum class SearchStatus { kFound, kNoPath, kExpansionLimit, kTimeout, kMemoryLimit };
-
-std::string_view to_string(Heuristic h);
-std::string_view to_string(PenaltyMode p);
-std::string_view to_string(SearchStatus s);
-
-struct SearchParams {
-  double alpha = 1.0;
-  Heuristic heuristic = Heuristic::kEuclidean;
-  /// f = g + w h (+ alpha r): w > 1 expands fewer nodes and finds paths at most w times the
-  /// optimal cost (with an admissible heuristic); 1 is plain A*.
-  double heuristic_weight = 1.0;
-  PenaltyMode penalty = PenaltyMode::kPriority;
-  std::uint64_t max_expansions = 100'000'000;  // nodes expanded at most
-  double timeout_ms = 60'000.0;
-  /// The search stops (kMemoryLimit) rather than grow its state beyond this many bytes:
-  /// checked before each growth of the node arrays and the open list.
-  std::uint64_t max_bytes = std::uint64_t{8} << 30;
-  Progress* progress = nullptr;  // expansions, when not null; not owned
-};
 
 template <class NodeId>
 struct SearchResult {
