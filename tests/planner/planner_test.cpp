@@ -265,18 +265,18 @@ TEST(Planner, BadEndpointsAreClearErrors) {
   const auto p = params(PlannerKind::kOctree);
   EXPECT_TRUE(FailsWith(
       [&] {
-        plan(map, {-1, 2, 0}, {18, 18, 0}, limits(1.0), p);
+        (void)plan(map, {-1, 2, 0}, {18, 18, 0}, limits(1.0), p);
       },
       {"test-world", "start", "outside the map"}));
   EXPECT_TRUE(FailsWith(
       [&] {
-        plan(map, {2, 2, 0}, {18, 25, 0}, limits(1.0), p);
+        (void)plan(map, {2, 2, 0}, {18, 25, 0}, limits(1.0), p);
       },
       {"goal", "outside the map"}));
   // Deep inside the box: nothing valid within the 1 m snap tolerance.
   EXPECT_TRUE(FailsWith(
       [&] {
-        plan(map, {10, 10, 1}, {18, 18, 0}, limits(1.0), p);
+        (void)plan(map, {10, 10, 1}, {18, 18, 0}, limits(1.0), p);
       },
       {"start", "inside an obstacle", "snap_tolerance_m"}));
   // Just inside its face: snapped to the floor beside it, and said so.
@@ -404,7 +404,7 @@ TEST(Planner, GridPlannerRefusesMapsItsSearchStateCannotFit) {
   p.search.max_bytes = 1 << 20;
   EXPECT_TRUE(FailsWith(
       [&] {
-        plan(map, {1, 1, 0}, {60, 60, 0}, limits(1.0), p);
+        (void)plan(map, {1, 1, 0}, {60, 60, 0}, limits(1.0), p);
       },
       {"test-world", "grid planner needs", "GiB", "64 x 64 x 32"}));
   p.planner = PlannerKind::kOctree;  // the octree needs no dense search state
@@ -484,7 +484,7 @@ TEST(Planner, FarAwayGeometryAndHugeTolerancesAreHandled) {
 
 TEST(Planner, MapsTooLargeToPlanNameTheirSize) {
   worlds::World w = testing::box_world({70000, 1, 2}, {});
-  EXPECT_TRUE(FailsWith([&] { PlanningMap::build(w); }, {"test-world", "70000 x 1 x 2", "65536"}));
+  EXPECT_TRUE(FailsWith([&] { (void)PlanningMap::build(w); }, {"test-world", "70000 x 1 x 2", "65536"}));
 }
 
 TEST(PlannerParams, SaysWhereAHeuristicMayOverestimate) {
