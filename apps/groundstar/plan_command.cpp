@@ -41,6 +41,15 @@ bool print_checks(const Reports& reports) {
   return ok;
 }
 
+// --check in the JSON: per check, the invariants verified and those that failed.
+nlohmann::json checks_to_json(const Reports& reports) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [what, rep] : reports) {
+    j[what] = {{"invariants", rep.checked}, {"ok", rep.ok()}, {"violations", rep.violations}};
+  }
+  return j;
+}
+
 std::string format_number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%g", v);
@@ -211,10 +220,14 @@ Runner add_plan_command(CLI::App& app) {
     }
     progress.end();
     print_summary(mission, result);
-    if (args->check && !print_checks(reports)) return kExitCheckFailed;
+    const bool checks_hold = !args->check || print_checks(reports);
+    // Written also when a check fails: the file then says which invariant broke.
     if (!args->json.empty()) {
-      write_file_atomic(args->json, plan_to_json(mission, result).dump(1) + "\n");
+      nlohmann::json j = plan_to_json(mission, result);
+      if (args->check) j["checks"] = checks_to_json(reports);
+      write_file_atomic(args->json, j.dump(1) + "\n");
     }
+    if (!checks_hold) return kExitCheckFailed;
     return result.status == planner::PlanStatus::kOk ? kExitOk : kExitNoPath;
   };
 }
