@@ -29,6 +29,9 @@ namespace fs = std::filesystem;
 
 struct BadCase {
   std::string name, args, message, generate;
+  // Output files under {tmp} that must exist, each with these top-level fields:
+  // {"out.json": {"status": "no_path"}}.
+  nlohmann::json json;
   int exit = 1;
   int timeout_s = 20;
   int memory_mb = 4096;  // virtual memory cap outside the sanitizers
@@ -56,6 +59,7 @@ std::vector<BadCase> load_cases() {
     b.generate = c.value("generate", "");
     b.timeout_s = c.value("timeout_s", 20);
     b.memory_mb = c.value("memory_mb", 4096);
+    b.json = c.value("json", nlohmann::json::object());
     cases.push_back(std::move(b));
   }
   return cases;
@@ -330,6 +334,14 @@ TEST_P(BadInputs, FailsCleanly) {
     const std::string text((std::istreambuf_iterator<char>(in)), {});
     EXPECT_EQ(text.find(kOutsideMarker), std::string::npos)
         << c.name << ": " << f << " holds bytes of a file outside the world";
+  }
+  for (const auto& [file, fields] : c.json.items()) {
+    std::ifstream in(out / file);
+    const auto j = nlohmann::json::parse(in, nullptr, false);
+    ASSERT_TRUE(j.is_object()) << c.name << ": " << file << " missing or not a JSON object";
+    for (const auto& [key, value] : fields.items()) {
+      EXPECT_EQ(j.value(key, nlohmann::json()), value) << c.name << ": " << file << " " << key;
+    }
   }
   if (c.exit == 0) {
     EXPECT_FALSE(left.empty()) << c.name << ": exit 0 but no output written";

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -15,6 +16,7 @@ namespace {
 namespace fs = std::filesystem;
 
 using Output = ::groundstar::testing::CliOutput;
+using ::groundstar::testing::line_words;
 constexpr auto& run = ::groundstar::testing::run_cli;
 
 using BenchScale = ::groundstar::testing::TempDirTest;
@@ -24,9 +26,12 @@ TEST_F(BenchScale, GrowsWithTheSideAndWritesOneRowPerSize) {
   const Output r = run("bench scale --sizes 32,64 --json " + json.string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("growth"), std::string::npos) << r.out;
-  // Both sizes start a row of the table.
-  EXPECT_NE(r.out.find("\n    32 "), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("\n    64 "), std::string::npos) << r.out;
+  // Both sizes start a row of the table, which says each planned.
+  for (const char* side : {"32", "64"}) {
+    const auto row = line_words(r.out, {side});
+    ASSERT_FALSE(row.empty()) << side << "\n" << r.out;
+    EXPECT_NE(std::find(row.begin(), row.end(), "ok"), row.end()) << side << "\n" << r.out;
+  }
   std::ifstream in(json);
   const auto j = nlohmann::json::parse(in);
   ASSERT_TRUE(j.is_array());
@@ -56,7 +61,11 @@ TEST_F(BenchScale, RefusesASizeThatIsNotAPowerOfTwo) {
   }
   const Output r = run("bench scale --sizes 100");
   EXPECT_NE(r.out.find("100"), std::string::npos) << r.out;
-  EXPECT_EQ(r.out.find("side "), std::string::npos) << "ran anyway:\n" << r.out;
+  // No table: its header names the side.
+  const auto out_words = ::groundstar::testing::words(r.out);
+  EXPECT_EQ(std::find(out_words.begin(), out_words.end(), "side"), out_words.end())
+      << "ran anyway:\n"
+      << r.out;
 }
 
 TEST_F(BenchScale, LevelsSetsOneLevelBesideCoarseToFine) {

@@ -3,9 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include "support/cli.hpp"
@@ -23,6 +27,22 @@ nlohmann::json read_json(const fs::path& file) {
   return nlohmann::json::parse(in);
 }
 
+// The `key: value` lines of the YAML block that `calibrate` prints under "limits:" for the
+// vehicle file (indented, as YAML nests them), by key; a line's comment is left out.
+std::map<std::string, std::string> printed_limits(const std::string& out) {
+  std::map<std::string, std::string> values;
+  std::istringstream in(out);
+  std::string line;
+  while (std::getline(in, line) && line != "limits:") {
+  }
+  while (std::getline(in, line) && !line.empty() &&
+         std::isspace(static_cast<unsigned char>(line[0]))) {
+    const auto w = ::groundstar::testing::words(line);
+    if (w.size() >= 2 && w[0].back() == ':') values[w[0].substr(0, w[0].size() - 1)] = w[1];
+  }
+  return values;
+}
+
 using CalibrateCli = ::groundstar::testing::TempDirTest;
 
 TEST_F(CalibrateCli, CalibrateWritesTheDocumentedJson) {
@@ -32,8 +52,12 @@ TEST_F(CalibrateCli, CalibrateWritesTheDocumentedJson) {
           "--json " +
           json.string());
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("limits:\n  max_step_m: "), std::string::npos) << r.out;
   const auto j = read_json(json);
+  // The block to paste into the vehicle file holds the suggested values (as %g: 6 digits).
+  const auto printed = printed_limits(r.out);
+  ASSERT_TRUE(printed.count("max_step_m")) << r.out;
+  EXPECT_NEAR(std::stod(printed.at("max_step_m")), j["suggested"]["max_step_m"].get<double>(), 1e-6)
+      << r.out;
   EXPECT_EQ(j["vehicle"], "ugv-small");
   for (const char* key : {"max_step_m", "max_slope_deg", "suggested", "speeds", "runs",
                           "wall_time_s", "sim_time_s", "safety_margin"}) {
@@ -61,7 +85,10 @@ TEST_F(CalibrateCli, CalibrateWritesTheDocumentedJson) {
   EXPECT_GE(j["tracking"]["max_m"].get<double>(), stray);
   EXPECT_GE(j["suggested"]["body_margin_m"].get<double>(), stray);
   EXPECT_LT(j["suggested"]["body_margin_m"].get<double>(), stray + 0.01 + 1e-9);
-  EXPECT_NE(r.out.find("  body_margin_m: "), std::string::npos) << r.out;
+  ASSERT_TRUE(printed.count("body_margin_m")) << r.out;
+  EXPECT_NEAR(std::stod(printed.at("body_margin_m")), j["suggested"]["body_margin_m"].get<double>(),
+              1e-6)
+      << r.out;
   EXPECT_LE(s["step"]["failed_m"].get<double>() - s["step"]["climbed_m"].get<double>(), 0.02);
 }
 
@@ -72,7 +99,7 @@ TEST_F(CalibrateCli, ValidateWritesTheDocumentedJson) {
       run("validate --vehicle ugv-small --max-step 0.08 --cases 4 --resolution 0.02 --json " +
           json.string());
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("agreement 100.0 %"), std::string::npos) << r.out;
+  EXPECT_TRUE(::groundstar::testing::has_line_words(r.out, {"agreement", "100.0", "%"})) << r.out;
   const auto j = read_json(json);
   EXPECT_EQ(j["vehicle"], "ugv-small");
   for (const char* key : {"agreement", "cases", "limits", "unsafe", "conservative"}) {
@@ -97,10 +124,21 @@ TEST_F(CalibrateCli, ValidateWritesTheDocumentedJson) {
 
 TEST_F(CalibrateCli, ValidateExitsThreeOnAnUnsafeLimit) {
   // 0.2 m is beyond what ugv-small's 0.15 m wheels climb: the 0.167 m case is unsafe.
-  const Output r = run("validate --vehicle ugv-small --max-step 0.2 --cases 4 --resolution 0.05");
+  const fs::path json = dir_ / "val.json";
+  const Output r =
+      run("validate --vehicle ugv-small --max-step 0.2 --cases 4 --resolution 0.05 --json " +
+          json.string());
   EXPECT_EQ(r.code, 3) << r.out;
-  EXPECT_NE(r.out.find("UNSAFE"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("result    FAIL"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("UNSAFE"), std::string::npos) << r.out;  // the table flags it
+  const auto j = read_json(json);
+  EXPECT_FALSE(j["pass"].get<bool>()) << j.dump();
+  EXPECT_GE(j["unsafe"].get<int>(), 1) << j.dump();
+  bool unsafe_0167 = false;
+  for (const auto& c : j["cases"]) {
+    unsafe_0167 |= std::abs(c["height_m"].get<double>() - 0.2 * 5 / 6) < 1e-3 &&
+                   c["planner"] == "climb" && c["physics"] == "failed";
+  }
+  EXPECT_TRUE(unsafe_0167) << j["cases"].dump();
 }
 
 TEST_F(CalibrateCli, BadInputExitsOneWithOneClearLine) {

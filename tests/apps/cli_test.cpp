@@ -6,12 +6,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "support/test_util.hpp"
 
@@ -20,7 +22,14 @@ namespace {
 namespace fs = std::filesystem;
 
 using Output = ::groundstar::testing::CliOutput;
+using ::groundstar::testing::has_line_words;
+using ::groundstar::testing::words;
 constexpr auto& run = ::groundstar::testing::run_cli;
+
+nlohmann::json read_json(const fs::path& file) {
+  std::ifstream in(file);
+  return nlohmann::json::parse(in);
+}
 
 using Cli = ::groundstar::testing::TempDirTest;
 
@@ -28,9 +37,7 @@ TEST_F(Cli, PlanWritesTheDocumentedJson) {
   const fs::path json = dir_ / "plan.json";
   const Output r = run("plan paper-s2 --planner octree --json " + json.string());
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("status   ok"), std::string::npos) << r.out;
-  std::ifstream in(json);
-  const auto j = nlohmann::json::parse(in);
+  const auto j = read_json(json);
   EXPECT_EQ(j["status"], "ok");
   EXPECT_EQ(j["planner"], "octree");
   for (const char* key :
@@ -59,15 +66,28 @@ TEST_F(Cli, CheckVerifiesEveryBuiltinSceneWithEveryPlanner) {
             std::string(constraints) == "soft+hard") {
           continue;
         }
-        const Output r = run(std::string("plan ") + scene + " --planner " + planner +
-                             " --constraints " + constraints + " --check -q");
-        ASSERT_EQ(r.code, 0) << scene << " " << planner << " " << constraints << "\n" << r.out;
-        // The hierarchical planner's fine maps exist a window at a time, checked as they do.
-        EXPECT_NE(r.out.find(std::string(planner) == "hierarchical" ? "check    windows:"
-                                                                    : "check    path:"),
-                  std::string::npos)
-            << r.out;
+        const std::string what = std::string(scene) + " " + planner + " " + constraints;
+        const fs::path json = dir_ / "plan.json";
+        const Output r =
+            run(std::string("plan ") + scene + " --planner " + planner + " --constraints " +
+                constraints + " --check -q --json " + json.string());
+        ASSERT_EQ(r.code, 0) << what << "\n" << r.out;
         EXPECT_EQ(r.out.find("VIOLATED"), std::string::npos) << r.out;
+        const auto checks = read_json(json)["checks"];
+        // The hierarchical planner's fine maps exist a window at a time, checked as they do.
+        const bool hierarchical = std::string(planner) == "hierarchical";
+        ASSERT_TRUE(checks.contains(hierarchical ? "windows" : "path")) << what << checks.dump();
+        if (std::string(planner) == "octree") {
+          EXPECT_TRUE(checks.contains("octree")) << what;
+        }
+        if (hierarchical) {
+          EXPECT_EQ(checks.size(), 1u) << what << checks.dump();
+        }
+        for (const auto& [name, check] : checks.items()) {
+          EXPECT_TRUE(check["ok"].get<bool>()) << what << " " << name << check.dump();
+          EXPECT_TRUE(check["violations"].empty()) << what << " " << name << check.dump();
+          EXPECT_GT(check["invariants"].get<std::size_t>(), 0u) << what << " " << name;
+        }
       }
     }
   }
@@ -80,16 +100,14 @@ TEST_F(Cli, HierarchicalPlanListsItsLevels) {
           "--window-m 8 -q --json " +
           json.string());
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("level    coarse 0.2 m"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("level    fine 0.05 m"), std::string::npos) << r.out;
-  std::ifstream in(json);
-  const auto j = nlohmann::json::parse(in);
+  const auto j = read_json(json);
   EXPECT_EQ(j["planner"], "hierarchical");
   const auto& levels = j["stats"]["levels"];
   ASSERT_EQ(levels.size(), 2u);
   EXPECT_EQ(levels[0]["level"], "coarse");
   EXPECT_DOUBLE_EQ(levels[0]["resolution_m"].get<double>(), 0.2);
   EXPECT_EQ(levels[1]["level"], "fine");
+  EXPECT_DOUBLE_EQ(levels[1]["resolution_m"].get<double>(), 0.05);  // the yard's own cells
   // 3 m, or wider where a window was planned again (the coarse route climbs pallets the
   // vehicle cannot: a 0.2 m cell hides their height).
   EXPECT_GE(levels[1]["corridor_m"].get<double>(), 3.0);
@@ -159,13 +177,14 @@ TEST_F(Cli, PlanChecksTheTurningBodyAlongItsPath) {
   const fs::path json = dir_ / "plan.json";
   const Output r = run("plan yard --vehicle ugv-large --heading off -q --json " + json.string());
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("body     1.60 x 1.30 m (margin 0.05 m): "), std::string::npos) << r.out;
-  std::ifstream in(json);
-  const auto j = nlohmann::json::parse(in);
+  EXPECT_TRUE(has_line_words(r.out, {"body", "1.60", "x", "1.30", "m", "(margin", "0.05", "m):"}))
+      << r.out;
+  const auto j = read_json(json);
   ASSERT_TRUE(j.contains("body")) << j.dump();
   const auto& b = j["body"];
   EXPECT_DOUBLE_EQ(b["half_length_m"].get<double>(), 0.8);
   EXPECT_DOUBLE_EQ(b["half_width_m"].get<double>(), 0.65);
+  EXPECT_DOUBLE_EQ(b["margin_m"].get<double>(), 0.05);
   EXPECT_GT(b["poses"].get<int>(), 100);
   EXPECT_LE(b["deep_hits"].get<int>(), b["straight_hits"].get<int>() + b["turn_hits"].get<int>());
   EXPECT_EQ(b["clear"].get<bool>(), b["straight_hits"] == 0 && b["turn_hits"] == 0);
@@ -277,9 +296,14 @@ start_m: [2, 2, 0]
 goal_m: [13, 13, 0]
 vehicle: ugv-small
 )");
-  const Output r = run("plan " + scene.string());
+  const fs::path json = dir_ / "plan.json";
+  const Output r = run("plan " + scene.string() + " --json " + json.string());
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("no_path"), std::string::npos);
+  // The plan file is complete and says so: no path, nothing to drive.
+  const auto j = read_json(json);
+  EXPECT_EQ(j["status"], "no_path");
+  EXPECT_TRUE(j["path"].empty()) << j.dump();
 }
 
 TEST_F(Cli, BadInputExitsOneWithOneClearLine) {
@@ -347,13 +371,16 @@ TEST_F(Cli, BenchPaperWritesOneRecordPerSceneAndPlanner) {
     const std::size_t at = r.out.find("Table 1, settings '" + setting + "'");
     ASSERT_NE(at, std::string::npos) << setting;
     const std::string table = r.out.substr(at, r.out.find("Table 1", at + 1) - at);
-    EXPECT_EQ(table.find("n/a") != std::string::npos, failed) << table;
+    const auto cells = words(table);
+    const auto has_cell = [](const std::vector<std::string>& c, const std::string& cell) {
+      return std::find(c.begin(), c.end(), cell) != c.end();
+    };
+    EXPECT_EQ(has_cell(cells, "n/a"), failed) << table;
     // A planner without a path has no length: "-", not 0.00.
-    const std::size_t length_row = table.find("Path length [m]");
-    ASSERT_NE(length_row, std::string::npos) << table;
-    const std::string row = table.substr(length_row, table.find('\n', length_row) - length_row);
-    EXPECT_EQ(row.find(" -") != std::string::npos, failed) << row;
-    EXPECT_EQ(row.find(" 0.00"), std::string::npos) << row;
+    const auto row = ::groundstar::testing::line_words(table, {"Path", "length", "[m]"});
+    ASSERT_FALSE(row.empty()) << table;
+    EXPECT_EQ(has_cell(row, "-"), failed) << table;
+    EXPECT_FALSE(has_cell(row, "0.00")) << table;
   }
 }
 

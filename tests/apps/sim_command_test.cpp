@@ -48,11 +48,16 @@ TEST_F(SimCli, ASoftPlanDropsOffALedgeAndPhysicsJudgesTheDrop) {
   const auto p = run_cli("plan " + scene.string() + " --constraints soft --json " + plan.string());
   ASSERT_EQ(p.code, 0) << p.out;
   EXPECT_NE(p.out.find("soft constraints"), std::string::npos) << p.out;
-  EXPECT_NE(p.out.find("drop     at"), std::string::npos) << p.out;
   const auto j = read_json(plan);
   EXPECT_EQ(j["params"]["constraints"], "soft");
   ASSERT_EQ(j["drops"].size(), 1u);
   EXPECT_NEAR(j["drops"][0]["height_m"].get<double>(), 0.3, 1e-9);
+  // Off the ledge's edge (x 2.5 m): the drop lies where the centre is when the footprint
+  // leaves it, its radius (face_lead_m) beyond, along the straight run from x 0.8 m.
+  const double drop_x = j["drops"][0]["from"][0].get<double>();
+  const double drop_at = j["drops"][0]["at_m"].get<double>();
+  EXPECT_NEAR(drop_x, 2.5 + j["face_lead_m"].get<double>(), 0.05) << j["drops"].dump();
+  EXPECT_NEAR(drop_at, drop_x - 0.8, 0.05) << j["drops"].dump();
   EXPECT_EQ(j["climbs_over_limit"], 0);
   bool drop_segment = false;
   for (const auto& s : j["segments"]) drop_segment |= s["kind"] == "drop";
@@ -65,10 +70,16 @@ TEST_F(SimCli, ASoftPlanDropsOffALedgeAndPhysicsJudgesTheDrop) {
   EXPECT_EQ(rep["outcome"], "tipped");
   ASSERT_EQ(rep["drops"].size(), 1u);
   EXPECT_EQ(rep["drops"][0]["outcome"], "tipped");
-  EXPECT_NE(from_file.out.find("drop     at"), std::string::npos) << from_file.out;
-  const auto planned = run_cli("sim " + scene.string() + " --constraints soft -q");
-  EXPECT_EQ(planned.code, 3);
-  EXPECT_NE(planned.out.find("tipped"), std::string::npos) << planned.out;
+  // The drop the plan file names, where it names it.
+  EXPECT_NEAR(rep["drops"][0]["at_m"].get<double>(), drop_at, 1e-9);
+  EXPECT_NEAR(rep["drops"][0]["planned_height_m"].get<double>(), 0.3, 1e-9);
+  const fs::path planned_report = dir_ / "planned.json";
+  const auto planned =
+      run_cli("sim " + scene.string() + " --constraints soft -q --json " + planned_report.string());
+  EXPECT_EQ(planned.code, 3) << planned.out;
+  const auto planned_rep = read_json(planned_report);
+  EXPECT_EQ(planned_rep["outcome"], "tipped");
+  EXPECT_EQ(planned_rep["plan"]["source"], "planned");
 }
 
 TEST_F(SimCli, ConstraintsFlagIsCheckedAndNamed) {
@@ -83,7 +94,6 @@ TEST_F(SimCli, YardMissionWritesReportTelemetryAndReplay) {
   const auto r = run_cli("sim yard --vehicle ugv-small --json " + report.string() +
                          " --telemetry " + tel.string() + " --replay " + rep.string());
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("sim      reached"), std::string::npos) << r.out;
   const auto j = read_json(report);
   EXPECT_EQ(j["format"], "groundstar.report");
   EXPECT_EQ(j["outcome"], "reached");

@@ -1,6 +1,7 @@
 // `groundstar sweep`: cases, results, sharding + merge, resume, bad sweep files, determinism.
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -20,6 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 
 using Output = ::groundstar::testing::CliOutput;
+using ::groundstar::testing::has_line_words;
 constexpr auto& run = ::groundstar::testing::run_cli;
 
 using Sweep = ::groundstar::testing::TempDirTest;
@@ -48,6 +50,32 @@ std::set<std::string> case_files(const fs::path& dir) {
     names.insert(e.path().filename().string());
   }
   return names;
+}
+
+// Each case record in dir/cases by file name: its inode and bytes. A case the sweep skips
+// keeps its file; one it runs is written anew (a new file renamed into place).
+using CaseRecords = std::map<std::string, std::pair<ino_t, std::string>>;
+CaseRecords case_records(const fs::path& dir) {
+  CaseRecords records;
+  for (const std::string& name : case_files(dir)) {
+    struct stat st {};
+    EXPECT_EQ(::stat((dir / "cases" / name).c_str(), &st), 0) << name;
+    records[name] = {st.st_ino, read(dir / "cases" / name)};
+  }
+  return records;
+}
+
+// Which cases a run over `before` ran (their records new or rewritten) and skipped (kept).
+struct RunCases {
+  std::set<std::string> ran, skipped;
+};
+RunCases run_cases(const CaseRecords& before, const CaseRecords& after) {
+  RunCases r;
+  for (const auto& [name, record] : after) {
+    const auto it = before.find(name);
+    (it != before.end() && it->second == record ? r.skipped : r.ran).insert(name);
+  }
+  return r;
 }
 
 // Runs `sweep FILE -o OUT -q ARGS`; its results.jsonl rows, none (and a failure) on a bad exit.
@@ -101,7 +129,7 @@ TEST_F(Sweep, RunsEveryCaseAndWritesOneRowPerCaseInOrder) {
   const fs::path out = dir_ / "out";
   const Output r = run("sweep " + kTiny + " -o " + out.string() + " --quiet");
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("ran      6, skipped 0"), std::string::npos) << r.out;
+  EXPECT_TRUE(has_line_words(r.out, {"ran", "6,", "skipped", "0"})) << r.out;
   EXPECT_NE(r.out.find("success"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("peak RSS"), std::string::npos) << r.out;
   EXPECT_EQ(case_files(out).size(), 6u);
@@ -209,9 +237,13 @@ TEST_F(Sweep, ResumeSkipsFinishedCasesAndRerunsATruncatedOne) {
   ASSERT_EQ(run("sweep " + kTiny + " -o " + out.string() + " -q").code, 0);
   const std::string jsonl = read(out / "results.jsonl");
 
+  const CaseRecords done = case_records(out);
+  ASSERT_EQ(done.size(), 6u);
   const Output again = run("sweep " + kTiny + " -o " + out.string() + " -q");
   ASSERT_EQ(again.code, 0) << again.out;
-  EXPECT_NE(again.out.find("ran      0, skipped 6"), std::string::npos) << again.out;
+  const RunCases second = run_cases(done, case_records(out));
+  EXPECT_EQ(second.ran.size(), 0u);
+  EXPECT_EQ(second.skipped.size(), 6u);
   EXPECT_EQ(read(out / "results.jsonl"), jsonl);
 
   // Cut one result in half and empty another: both run again, the rest are kept.
@@ -221,9 +253,12 @@ TEST_F(Sweep, ResumeSkipsFinishedCasesAndRerunsATruncatedOne) {
   const std::string text = read(cut);
   std::ofstream(cut, std::ios::binary | std::ios::trunc) << text.substr(0, text.size() / 2);
   std::ofstream(empty, std::ios::binary | std::ios::trunc);
+  const CaseRecords damaged = case_records(out);
   const Output fixed = run("sweep " + kTiny + " -o " + out.string() + " -q");
   ASSERT_EQ(fixed.code, 0) << fixed.out;
-  EXPECT_NE(fixed.out.find("ran      2, skipped 4"), std::string::npos) << fixed.out;
+  const RunCases third = run_cases(damaged, case_records(out));
+  EXPECT_EQ(third.ran, (std::set<std::string>{cut.filename().string(), empty.filename().string()}));
+  EXPECT_EQ(third.skipped.size(), 4u);
   EXPECT_NE(fixed.out.find("2 of them rerun"), std::string::npos) << fixed.out;
   EXPECT_EQ(read(out / "results.jsonl"), jsonl);
   EXPECT_TRUE(nlohmann::json::accept(read(cut)));
@@ -237,10 +272,20 @@ planner:
   alpha: [0, 1, 2, 5]
 sim: false
 )");
+  const CaseRecords six = case_records(out);
   const Output grown = run("sweep " + more.string() + " -o " + out.string() + " -q");
   ASSERT_EQ(grown.code, 0) << grown.out;
-  EXPECT_NE(grown.out.find("ran      2, skipped 6"), std::string::npos) << grown.out;
-  EXPECT_EQ(read_jsonl(out / "results.jsonl").size(), 8u);
+  const RunCases fourth = run_cases(six, case_records(out));
+  EXPECT_EQ(fourth.ran.size(), 2u);
+  EXPECT_EQ(fourth.skipped.size(), 6u);
+  const auto grown_rows = read_jsonl(out / "results.jsonl");
+  EXPECT_EQ(grown_rows.size(), 8u);
+  // The two it ran are the new alpha's.
+  for (const auto& row : grown_rows) {
+    EXPECT_EQ(fourth.ran.count(row["id"].get<std::string>() + ".json") == 1,
+              row["inputs"]["alpha"] == 2.0)
+        << row.dump();
+  }
 }
 
 TEST_F(Sweep, JobsNeverChangeTheResults) {
@@ -611,7 +656,7 @@ TEST_F(Sweep, ReplaysRenderTheWorstCasesDrivenAgain) {
   EXPECT_EQ(rows[0]["mission"]["outcome"], "reached");
   ASSERT_NE(rows[1]["mission"]["outcome"], "reached") << rows[1].dump();
   const std::string worst = rows[1]["id"];
-  EXPECT_NE(r.out.find("replays  1/1 " + worst + " step:0.12"), std::string::npos) << r.out;
+  EXPECT_TRUE(has_line_words(r.out, {"replays", "1/1", worst, "step:0.12"})) << r.out;
   EXPECT_EQ(r.out.find("drove differently"), std::string::npos) << r.out;
   EXPECT_GT(fs::file_size(out / "replays" / (worst + ".mp4")), 1000u);
   EXPECT_TRUE(fs::exists(out / "replays" / (worst + ".replay.jsonl")));

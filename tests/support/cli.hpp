@@ -5,7 +5,11 @@
 
 #include <array>
 #include <cstdio>
+#include <initializer_list>
+#include <sstream>
 #include <string>
+#include <string_view>
+#include <vector>
 
 namespace groundstar::testing {
 
@@ -30,5 +34,35 @@ inline CliOutput run_cli_prefixed(const std::string& prefix, const std::string& 
 
 /// `args` go through the shell as written; stderr is merged into `out`.
 inline CliOutput run_cli(const std::string& args) { return run_cli_prefixed("", args); }
+
+/// The whitespace-separated words of `text`.
+inline std::vector<std::string> words(std::string_view text) {
+  std::istringstream in{std::string(text)};
+  std::vector<std::string> w;
+  for (std::string s; in >> s;) w.push_back(s);
+  return w;
+}
+
+/// The words of the first line of `out` that begins with the words `first`; empty when no
+/// line does. Human output is matched by its words, never by its column padding.
+inline std::vector<std::string> line_words(const std::string& out,
+                                           std::initializer_list<std::string_view> first) {
+  std::istringstream in(out);
+  for (std::string line; std::getline(in, line);) {
+    const std::vector<std::string> w = words(line);
+    if (w.size() < first.size()) continue;
+    bool match = true;
+    std::size_t i = 0;
+    for (std::string_view f : first) match = match && w[i++] == f;
+    if (match && !w.empty()) return w;
+  }
+  return {};
+}
+
+/// Whether a line of `out` begins with the words `first`, however they are spaced:
+/// has_line_words(out, {"ran", "6,", "skipped", "0"}) matches "ran      6, skipped 0 ...".
+inline bool has_line_words(const std::string& out, std::initializer_list<std::string_view> first) {
+  return !line_words(out, first).empty();
+}
 
 }  // namespace groundstar::testing
