@@ -36,7 +36,7 @@ gs_add_test(cli_tests SOURCES apps/cli_test.cpp apps/calibrate_cli_test.cpp apps
 add_dependencies(cli_tests groundstar)
 gs_add_test(sim_tests
   SOURCES sim/simulation_test.cpp sim/replay_test.cpp sim/controller_test.cpp
-          sim/calibration_test.cpp
+          sim/calibration_test.cpp sim/physics_test.cpp
   LIBS groundstar::sim)
 gs_add_test(render_tests
   SOURCES render/render_test.cpp render/render_cli_test.cpp render/chart_test.cpp

@@ -29,7 +29,7 @@ PhysicsWorld::PhysicsWorld(const worlds::World& world, const PhysicsWorldOptions
                                                           solver_.get(), config_.get())) {
   static std::once_flag hook_set;  // Bullet's hook is process-wide: set it once
   std::call_once(hook_set, [] { gContactAddedCallback = adjust_internal_edge_contacts; });
-  dynamics_->setGravity(btVector3(0, 0, -9.81));
+  dynamics_->setGravity(to_bt(options.gravity_m_s2));
   // Static bodies never move: only the vehicle's bounding boxes need refreshing each step.
   dynamics_->setForceUpdateAllAabbs(false);
   btContactSolverInfo& info = dynamics_->getSolverInfo();

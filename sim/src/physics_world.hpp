@@ -15,6 +15,7 @@ struct PhysicsWorldOptions {
   bool box_primitives = true;
   double friction = 1.0;
   int solver_iterations = 12;
+  Vec3 gravity_m_s2 = Vec3(0, 0, -9.81);
 };
 
 /// Owns every Bullet object of the static scene and the dynamics world the vehicle joins.

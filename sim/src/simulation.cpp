@@ -190,6 +190,7 @@ void Simulation::Impl::build() {
   wo.box_primitives = params.box_primitives;
   wo.friction = params.world_friction;
   wo.solver_iterations = params.solver_iterations;
+  wo.gravity_m_s2 = params.gravity_m_s2;
   physics = std::make_unique<detail::PhysicsWorld>(world, wo);
   model = detail::make_skid_steer(*physics, vehicle, path.points.front(), initial_yaw(path.points));
   tracker = std::make_unique<PathTracker>(path.points);
@@ -618,6 +619,7 @@ void Simulation::reset() {
 const SimState& Simulation::state() const { return impl_->state; }
 MissionReport Simulation::report() const { return impl_->report; }
 std::vector<Pose> Simulation::body_poses() const { return impl_->model->body_poses(); }
+std::vector<WheelState> Simulation::wheel_states() const { return impl_->model->wheel_states(); }
 
 double climb_window_m(const vehicles::VehicleSpec& vehicle) {
   return std::hypot(vehicle.wheelbase_m() / 2, vehicle.track_m() / 2) + vehicle.wheels.radius_m +

@@ -59,6 +59,12 @@ class SkidSteer final : public VehicleModel {
         local.setOrigin(hub);
         Wheel& wheel = wheels_.emplace_back();
         wheel.left = side == 0;
+        wheel.hub = hub;
+        // Bullet writes the feedback from the first step on; until then it reads as none.
+        wheel.feedback.m_appliedForceBodyA.setZero();
+        wheel.feedback.m_appliedForceBodyB.setZero();
+        wheel.feedback.m_appliedTorqueBodyA.setZero();
+        wheel.feedback.m_appliedTorqueBodyB.setZero();
         wheel.body = make_body(*wheel_shape_, w.mass_kg, base * local);
         wheel.body->setFriction(w.friction);
         wheel.body->setRollingFriction(w.rolling_friction);
@@ -153,6 +159,39 @@ class SkidSteer final : public VehicleModel {
     return out;
   }
 
+  std::vector<WheelState> wheel_states() const override {
+    const btTransform& ct = chassis_->getWorldTransform();
+    const btVector3 up = ct.getBasis().getColumn(2);
+    const btVector3 axle = ct.getBasis().getColumn(1);
+    std::vector<WheelState> out(wheels_.size());
+    for (std::size_t i = 0; i < wheels_.size(); ++i) {
+      const Wheel& wh = wheels_[i];
+      WheelState& s = out[i];
+      // The hub's place in the chassis frame: the joint's frames meet at `hub` unloaded.
+      s.compression_m = (ct.invXform(wh.body->getWorldTransform().getOrigin()) - wh.hub).z();
+      s.suspension_force_n = -wh.feedback.m_appliedForceBodyB.dot(up);
+      s.spin_rad_s = (wh.body->getAngularVelocity() - chassis_->getAngularVelocity()).dot(axle);
+    }
+    // Contact impulses of the last step (split impulse keeps penetration recovery out of
+    // them), as forces.
+    const btDiscreteDynamicsWorld& dw = world_.dynamics();
+    const double dt = dw.getSolverInfo().m_timeStep;
+    const auto& d = *static_cast<const btCollisionDispatcher*>(dw.getDispatcher());
+    for (int m = 0; m < d.getNumManifolds(); ++m) {
+      const btPersistentManifold* pm = d.getManifoldByIndexInternal(m);
+      const btCollisionObject* a = pm->getBody0();
+      const btCollisionObject* b = pm->getBody1();
+      for (std::size_t i = 0; i < wheels_.size(); ++i) {
+        const btCollisionObject* w = wheels_[i].body.get();
+        if ((a != w && b != w) || !world_.is_static(a == w ? b : a)) continue;
+        for (int k = 0; k < pm->getNumContacts(); ++k) {
+          out[i].ground_force_n += pm->getContactPoint(k).getAppliedImpulse() / dt;
+        }
+      }
+    }
+    return out;
+  }
+
   bool unstable(double max_speed_m_s) const override {
     auto bad = [&](const btRigidBody& b) {
       const btVector3& p = b.getWorldTransform().getOrigin();
@@ -175,6 +214,7 @@ class SkidSteer final : public VehicleModel {
 
   struct Wheel {
     bool left = true;
+    btVector3 hub;  // unloaded, in the chassis frame
     std::unique_ptr<btRigidBody> body;
     std::unique_ptr<btGeneric6DofSpring2Constraint> joint;
     btJointFeedback feedback;

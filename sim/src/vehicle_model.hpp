@@ -35,6 +35,8 @@ class VehicleModel {
   virtual const btRigidBody& chassis() const = 0;
   virtual std::vector<ReplayBody> describe_bodies() const = 0;
   virtual std::vector<Pose> body_poses() const = 0;
+  /// After the last physics step, wheels in body_poses order.
+  virtual std::vector<WheelState> wheel_states() const = 0;
   /// Any body's state is not finite.
   virtual bool unstable(double max_speed_m_s) const = 0;
 };

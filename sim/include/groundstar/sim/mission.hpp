@@ -72,6 +72,9 @@ struct SimParams {
   /// Scene boxes collide as exact boxes (false: as the same triangles the planner voxelised).
   bool box_primitives = true;
   double world_friction = 1.0;
+  /// Tilted, it turns a flat floor into an incline (tests of the friction limit). The flat
+  /// floor trials (measure_effective_track_m, measure_tracking_error) keep the default.
+  Vec3 gravity_m_s2 = Vec3(0, 0, -9.81);
 
   // Regulated pure pursuit.
   double cruise_speed_m_s = 1.0;  // capped at 80 % of the vehicle's top speed

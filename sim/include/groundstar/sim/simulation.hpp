@@ -41,6 +41,20 @@ struct SimState {
   bool finished = false;
 };
 
+/// One wheel's suspension and ground contact over the last physics step (SI units).
+struct WheelState {
+  /// The hub's rise above its unloaded place on the chassis, along the chassis' z (the
+  /// spring's compression; negative when extended).
+  double compression_m = 0.0;
+  /// What the suspension joint pushes the wheel down with, along the chassis' z (spring,
+  /// damper and travel stops).
+  double suspension_force_n = 0.0;
+  /// The normal force the world's static bodies (floor, boxes, mesh) press the wheel with.
+  double ground_force_n = 0.0;
+  /// Spin about the axle relative to the chassis, positive rolling forward.
+  double spin_rad_s = 0.0;
+};
+
 /// Optional streams a run writes as it goes (nullptr: not written).
 struct SimOutputs {
   std::ostream* telemetry_csv = nullptr;  // one row per control tick
@@ -75,6 +89,8 @@ class Simulation {
   MissionReport report() const;
   /// Bodies in replay order, their current poses (chassis first, then wheels).
   std::vector<Pose> body_poses() const;
+  /// The wheels in body_poses order (left side front to back, then the right side).
+  std::vector<WheelState> wheel_states() const;
 
  private:
   struct Impl;
