@@ -83,7 +83,7 @@ Runner add_sim_command(CLI::App& app) {
       if (!(*args->speed > 0.0 && *args->speed <= 100.0)) {
         throw InputError("--speed = " + std::to_string(*args->speed) + ": must be in (0, 100] m/s");
       }
-      params.cruise_speed_m_s = *args->speed;
+      params.controller.cruise_speed_m_s = *args->speed;
     }
     if (args->timeout) {
       if (!(*args->timeout > 0.0 && *args->timeout <= sim::kMaxSimTimeS)) {
@@ -187,7 +187,7 @@ Runner add_sim_command(CLI::App& app) {
       j["vehicle"] = mission.vehicle.name;
       j["plan"] = plan_info;
       j["params"] = {{"time_step_s", params.time_step_s},
-                     {"cruise_speed_m_s", params.cruise_speed_m_s},
+                     {"cruise_speed_m_s", params.controller.cruise_speed_m_s},
                      {"box_primitives", params.box_primitives}};
       j.update(report_to_json(report));
       write_file_atomic(args->json, j.dump(1) + "\n");

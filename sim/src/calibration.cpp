@@ -52,7 +52,7 @@ Fit fit(const vehicles::VehicleSpec& v, double speed_m_s) {
   f.climb_window = climb_window_m(v);
   f.goal_tol = goal_tolerance_m(v, defaults);
   const double speed = std::min(speed_m_s, 0.8 * v.max_speed_m_s());
-  f.run_up = std::max(0.5, speed * speed / (2 * defaults.accel_m_s2) + 0.3);
+  f.run_up = std::max(0.5, speed * speed / (2 * defaults.controller.accel_m_s2) + 0.3);
   const double footprint = v.limits.footprint_radius_m > 0 ? v.limits.footprint_radius_m
                                                            : v.default_footprint_radius_m();
   f.width = std::max(1.2, 2 * (footprint + 0.25));
@@ -159,8 +159,8 @@ MissionPath ramp_trial_path(const worlds::World& world, const worlds::RampSceneS
 
 SimParams trial_params(const SimParams& base, double speed_m_s) {
   SimParams p = base;
-  p.cruise_speed_m_s = speed_m_s;
-  p.climb_speed_m_s = speed_m_s;
+  p.controller.cruise_speed_m_s = speed_m_s;
+  p.controller.climb_speed_m_s = speed_m_s;
   return p;
 }
 

@@ -32,8 +32,8 @@ SimParams parse_sim_params(const std::string& yaml_text, const std::string& sour
     field = yaml::get_double(node, ctx, key, field);
     require_range(field, lo, hi, ctx, key);
   };
-  number("cruise_speed_m_s", p.cruise_speed_m_s, 0.0, 100.0);
-  number("climb_speed_m_s", p.climb_speed_m_s, 0.0, 100.0);
+  number("cruise_speed_m_s", p.controller.cruise_speed_m_s, 0.0, 100.0);
+  number("climb_speed_m_s", p.controller.climb_speed_m_s, 0.0, 100.0);
   number("world_friction", p.world_friction, 0.0, 10.0);
   number("goal_tolerance_m", p.goal_tolerance_m, 0.0, 1e3);
   number("stuck_time_s", p.stuck_time_s, 0.0, 1e4);
@@ -41,8 +41,8 @@ SimParams parse_sim_params(const std::string& yaml_text, const std::string& sour
   number("off_path_m", p.off_path_m, 0.0, 1e4);
   number("tilt_guard_deg", p.tilt_guard_deg, 0.0, 180.0);
   number("replay_rate_hz", p.replay_rate_hz, 0.0, 240.0);
-  number("lookahead_time_s", p.lookahead_time_s, 0.0, 10.0);
-  number("lookahead_min_m", p.lookahead_min_m, 0.0, 100.0);
+  number("lookahead_time_s", p.controller.lookahead_time_s, 0.0, 10.0);
+  number("lookahead_min_m", p.controller.lookahead_min_m, 0.0, 100.0);
   if (node["timeout_s"]) number("timeout_s", p.timeout_s, 0.0, kMaxSimTimeS);
   const int iterations = yaml::get_int(node, ctx, "solver_iterations", p.solver_iterations);
   if (iterations < 1 || iterations > 1000) {

@@ -196,18 +196,12 @@ void Simulation::Impl::build() {
   tracker = std::make_unique<PathTracker>(path.points);
 
   climb_reach = climb_window_m(vehicle);
-  PurePursuit::Config pc;
+  PurePursuit::Config pc = params.controller;
   pc.cruise_speed_m_s = cruise;
-  pc.climb_speed_m_s = std::min(params.climb_speed_m_s, cruise);
-  pc.climb_slowdown_m = params.climb_slowdown_m + climb_reach;
+  pc.climb_speed_m_s = std::min(pc.climb_speed_m_s, cruise);
+  pc.climb_slowdown_m += climb_reach;
   pc.climb_pass_m = climb_reach + path.face_lead_m;
-  pc.accel_m_s2 = params.accel_m_s2;
-  pc.lookahead_time_s = params.lookahead_time_s;
-  pc.lookahead_min_m = params.lookahead_min_m;
-  pc.lookahead_max_m = std::max(params.lookahead_max_m, pc.lookahead_min_m);
-  pc.min_turn_radius_m = params.min_turn_radius_m;
-  pc.turn_in_place_rad = params.turn_in_place_deg / kRadToDeg;
-  pc.turn_rate_rad_s = params.turn_rate_rad_s;
+  pc.lookahead_max_m = std::max(pc.lookahead_max_m, pc.lookahead_min_m);
   // Slow down for a drop as for a climb: a vehicle comes to an edge at walking pace.
   std::vector<PlannedClimb> slow_at = path.climbs;
   for (const PlannedDrop& d : path.drops) slow_at.push_back({d.at_m, d.height_m});
@@ -577,13 +571,13 @@ Simulation::Simulation(const worlds::World& world, const vehicles::VehicleSpec& 
   m.params = params;
   m.outputs = outputs;
   m.bounds = world.grid.bounds();
-  m.cruise = std::min(params.cruise_speed_m_s, 0.8 * vehicle.max_speed_m_s());
+  m.cruise = std::min(params.controller.cruise_speed_m_s, 0.8 * vehicle.max_speed_m_s());
   m.goal_tol = goal_tolerance_m(vehicle, params);
   m.off_path = std::max(params.off_path_m, vehicle.track_m());
   m.build();
   // Derived: 30 s, three times the drive at cruise speed, and for each planned turn in place
   // the stop and a half turn at the turn rate, three times over.
-  const double pivot_s = 3.0 * (2.0 + std::numbers::pi / std::max(params.turn_rate_rad_s, 0.05));
+  const double pivot_s = 3.0 * (2.0 + std::numbers::pi / std::max(params.controller.turn_rate_rad_s, 0.05));
   m.timeout_s =
       std::min(kMaxSimTimeS, params.timeout_s > 0
                                  ? params.timeout_s

@@ -207,7 +207,7 @@ TEST(TrackingTrial, MeasuresHowFarTheOutlineStraysFromThePlansPoses) {
     EXPECT_LE(e.p95_m, e.max_m) << name;
     EXPECT_LT(e.max_m, 0.1) << name;
     SimParams loose;
-    loose.lookahead_min_m = 2.5;
+    loose.controller.lookahead_min_m = 2.5;
     const TrackingError cut = measure_tracking_error(v, loose);
     EXPECT_GT(cut.max_m, e.max_m + 0.02) << name;
     const TrackingError again = measure_tracking_error(v);

@@ -117,7 +117,7 @@ TEST(Simulation, ABoxCornerTheGeometricSteeringStalledOnIsPassed) {
   auto geometric = vehicle;
   geometric.wheels.effective_track_m = geometric.track_m();
   SimParams old_controller;
-  old_controller.lookahead_time_s = 0.8;
+  old_controller.controller.lookahead_time_s = 0.8;
   const MissionReport before = run_mission(world, geometric, path, old_controller);
   EXPECT_EQ(before.outcome, MissionOutcome::kStuck) << before.reason;
   EXPECT_GT(before.max_pitch_deg, 30.0);  // up the box's corner
@@ -364,12 +364,12 @@ TEST(SimParams, ParsedFromASceneSectionStrictly) {
       "{cruise_speed_m_s: 0.6, solver_iterations: 30, box_primitives: false, "
       "lookahead_time_s: 0.9, lookahead_min_m: 0.8}",
       "s.yaml");
-  EXPECT_DOUBLE_EQ(p.cruise_speed_m_s, 0.6);
-  EXPECT_DOUBLE_EQ(p.lookahead_time_s, 0.9);
-  EXPECT_DOUBLE_EQ(p.lookahead_min_m, 0.8);
+  EXPECT_DOUBLE_EQ(p.controller.cruise_speed_m_s, 0.6);
+  EXPECT_DOUBLE_EQ(p.controller.lookahead_time_s, 0.9);
+  EXPECT_DOUBLE_EQ(p.controller.lookahead_min_m, 0.8);
   EXPECT_EQ(p.solver_iterations, 30);
   EXPECT_FALSE(p.box_primitives);
-  EXPECT_DOUBLE_EQ(p.climb_speed_m_s, SimParams{}.climb_speed_m_s);
+  EXPECT_DOUBLE_EQ(p.controller.climb_speed_m_s, SimParams{}.controller.climb_speed_m_s);
   EXPECT_TRUE(FailsWith([] { parse_sim_params("{cruise_speed: 1}", "s.yaml"); },
                         {"s.yaml", "cruise_speed"}));
   EXPECT_TRUE(FailsWith([] { parse_sim_params("{cruise_speed_m_s: -1}", "s.yaml"); },

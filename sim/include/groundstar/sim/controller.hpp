@@ -58,20 +58,7 @@ struct DriveCommand {
 /// planned climbs and near the goal, and acceleration-limited.
 class PurePursuit {
  public:
-  struct Config {
-    double cruise_speed_m_s = 1.0;
-    double climb_speed_m_s = 0.35;
-    double climb_slowdown_m = 0.8;  // before a climb
-    double climb_pass_m = 0.6;      // after a climb starts (the vehicle's length over it)
-    double accel_m_s2 = 1.0;
-    double lookahead_time_s = 0.6;
-    double lookahead_min_m = 0.5;
-    double lookahead_max_m = 2.0;
-    double min_turn_radius_m = 1.0;
-    double turn_in_place_rad = 1.05;
-    double turn_rate_rad_s = 1.0;
-    double goal_decel_m_s2 = 0.5;
-  };
+  using Config = PursuitConfig;
   /// `pivots`: turns in place the plan asks for, in path order. Before one the controller
   /// aims along the arriving segment, not past the corner, and slows to stop on it; there it
   /// stops, turns in place to the planned heading (within kPivotDoneRad), then drives on.

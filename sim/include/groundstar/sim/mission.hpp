@@ -2,6 +2,7 @@
 // What a simulated mission is asked to do and what came of it. SI units throughout.
 
 #include <cstdint>
+#include <numbers>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -63,6 +64,24 @@ struct MissionPath {
 /// of terrain-1km at 1 m/s takes 1400 s; an hour bounds a 10-line scene's run and replay.
 inline constexpr double kMaxSimTimeS = 3600.0;
 
+/// What the pure-pursuit controller (controller.hpp) drives with: speeds, lookahead and when
+/// to turn on the spot. SI units.
+struct PursuitConfig {
+  double cruise_speed_m_s = 1.0;
+  double climb_speed_m_s = 0.35;  ///< near a planned climb
+  double climb_slowdown_m = 0.8;  ///< slow down this far before a climb
+  double climb_pass_m = 0.6;      ///< after a climb starts (the vehicle's length over it)
+  double accel_m_s2 = 1.0;
+  double lookahead_time_s = 0.6;
+  double lookahead_min_m = 0.5;
+  double lookahead_max_m = 2.0;
+  double min_turn_radius_m = 1.0;  ///< tighter curves slow down proportionally
+  /// Heading error above which it turns on the spot (60 degrees).
+  double turn_in_place_rad = 60.0 / (180.0 / std::numbers::pi);
+  double turn_rate_rad_s = 1.0;  ///< yaw rate when turning on the spot
+  double goal_decel_m_s2 = 0.5;
+};
+
 struct SimParams {
   // Physics.
   double time_step_s = 1.0 / 240.0;
@@ -76,17 +95,12 @@ struct SimParams {
   /// floor trials (measure_effective_track_m, measure_tracking_error) keep the default.
   Vec3 gravity_m_s2 = Vec3(0, 0, -9.81);
 
-  // Regulated pure pursuit.
-  double cruise_speed_m_s = 1.0;  // capped at 80 % of the vehicle's top speed
-  double climb_speed_m_s = 0.35;  // near a planned climb
-  double climb_slowdown_m = 0.8;  // slow down this far before a climb
-  double accel_m_s2 = 1.0;
-  double lookahead_time_s = 0.6;
-  double lookahead_min_m = 0.5;
-  double lookahead_max_m = 2.0;
-  double min_turn_radius_m = 1.0;   // tighter curves slow down proportionally
-  double turn_in_place_deg = 60.0;  // heading error above which it turns on the spot
-  double turn_rate_rad_s = 1.0;     // yaw rate when turning on the spot
+  /// Regulated pure pursuit, as the user sets it. The simulation drives with it adjusted to
+  /// the vehicle and the plan: cruise speed capped at 80 % of the vehicle's top speed, climb
+  /// speed at most the cruise speed, the slowdown and pass distances around a climb widened by
+  /// the vehicle's reach (climb_pass_m is set from the plan), lookahead_max_m at least
+  /// lookahead_min_m.
+  PursuitConfig controller;
   double goal_tolerance_m = 0.3;    // raised to half the body length
   /// Tilt guard: the motors brake while roll or pitch exceeds this, as real UGVs do, so a
   /// vehicle that starts to wheelie up a wall falls back instead of flipping over.
