@@ -18,6 +18,7 @@ option(GROUNDSTAR_SANITIZE "Build with ASan + UBSan" OFF)
 option(GROUNDSTAR_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; `make fuzz`)" OFF)
 
 include(cmake/Warnings.cmake)
+include(cmake/Install.cmake)
 if(GROUNDSTAR_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
@@ -44,6 +45,7 @@ add_subdirectory(planner)
 add_subdirectory(sim)
 add_subdirectory(render)
 add_subdirectory(apps)
+groundstar_install_package()
 
 if(GROUNDSTAR_SANITIZE)
   # The tests spend their time in the subsystem libraries, the compiler in the CLI and the
@@ -59,6 +61,7 @@ if(GROUNDSTAR_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+  add_subdirectory(examples/cpp)
 endif()
 
 if(GROUNDSTAR_FUZZ)

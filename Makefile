@@ -8,7 +8,7 @@ FUZZ_SEED ?= 1
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps build demo test test-asan test-slurm fuzz bench clean format
+.PHONY: all deps build demo test docs test-asan test-slurm fuzz bench clean format
 
 all: build
 
@@ -46,6 +46,14 @@ demo: build
 
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+# The API reference of the public headers (docs/Doxyfile) in $(BUILD_DIR)/docs/html; any
+# Doxygen warning (a @param naming no parameter, a broken reference) fails it.
+docs:
+	@bash scripts/install-deps.sh --docs
+	@mkdir -p $(BUILD_DIR)/docs
+	GS_DOCS_OUT=$(BUILD_DIR)/docs doxygen docs/Doxyfile
+	@echo "API reference: $(BUILD_DIR)/docs/html/index.html"
 
 # scripts/slurm on a real, throwaway single-node Slurm (installed by install-deps.sh --slurm):
 # a 4-shard sweep as a job array, its merge job, the merge checked against a local run. Where

@@ -14,7 +14,10 @@ add_library(groundstar_planner
   src/heading.cpp
 )
 add_library(groundstar::planner ALIAS groundstar_planner)
-target_include_directories(groundstar_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(groundstar_planner PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(groundstar_planner PUBLIC groundstar::worlds groundstar::vehicles
                                          PUBLIC groundstar::runtime PRIVATE groundstar::yaml)
 groundstar_warnings(groundstar_planner)
+groundstar_install(groundstar_planner planner)
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -20,8 +20,11 @@ add_library(groundstar_render
   src/video.cpp
 )
 add_library(groundstar::render ALIAS groundstar_render)
-target_include_directories(groundstar_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+target_include_directories(groundstar_render PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
                                              PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(groundstar_render PUBLIC groundstar::sim groundstar::planner groundstar::worlds
                                         PRIVATE PkgConfig::OSMESA PkgConfig::LIBPNG Threads::Threads)
 groundstar_warnings(groundstar_render)
+groundstar_install(groundstar_render render)
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -4,6 +4,7 @@
 set -euo pipefail
 
 # --fuzz: also clang and its libFuzzer runtime (for `make fuzz`).
+# --docs: also doxygen (for `make docs`).
 # --slurm: also a single-node Slurm (controller, node daemon, client tools, munge) for
 # `make test-slurm`, which runs daemons of its own (own config, ports, key) beside any system ones.
 packages=(
@@ -16,8 +17,9 @@ packages=(
 for opt in "$@"; do
   case "$opt" in
     --fuzz) packages+=(clang libclang-rt-14-dev) ;;
+    --docs) packages+=(doxygen) ;;
     --slurm) packages+=(slurmctld slurmd slurm-client munge) ;;
-    *) echo "install-deps: unknown option '$opt' (known: --fuzz, --slurm)" >&2; exit 2 ;;
+    *) echo "install-deps: unknown option '$opt' (known: --fuzz, --docs, --slurm)" >&2; exit 2 ;;
   esac
 done
 

@@ -14,10 +14,13 @@ add_library(groundstar_sim
   src/calibration.cpp
 )
 add_library(groundstar::sim ALIAS groundstar_sim)
-target_include_directories(groundstar_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+target_include_directories(groundstar_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(groundstar_sim PUBLIC groundstar::planner groundstar::worlds
                                             groundstar::vehicles
                                      PRIVATE PkgConfig::BULLET nlohmann_json::nlohmann_json
                                              groundstar::yaml)
 groundstar_warnings(groundstar_sim)
+groundstar_install(groundstar_sim sim)
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

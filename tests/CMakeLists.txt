@@ -48,3 +48,16 @@ gs_add_test(sweep_plots_tests
           ${PROJECT_SOURCE_DIR}/apps/groundstar/output.cpp
   LIBS groundstar::render nlohmann_json::nlohmann_json CLI11::CLI11)
 target_include_directories(sweep_plots_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/groundstar)
+
+# The C++ examples (examples/cpp) run as documented, and build against the installed package.
+add_test(NAME Examples.PlanAndDriveTheYard COMMAND plan_and_drive yard ugv-small)
+add_test(NAME Examples.CustomWorldClimbsItsKerb COMMAND custom_world)
+set_tests_properties(Examples.PlanAndDriveTheYard Examples.CustomWorldClimbsItsKerb
+                     PROPERTIES TIMEOUT 300)
+if(NOT GROUNDSTAR_SANITIZE)
+  # An instrumented build's libraries need the sanitizer runtime the example does not link.
+  add_test(NAME Install.ExamplesBuildAgainstTheInstalledPackage
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh ${PROJECT_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR}/examples/cpp ${CMAKE_CURRENT_BINARY_DIR}/install-test)
+  set_tests_properties(Install.ExamplesBuildAgainstTheInstalledPackage PROPERTIES TIMEOUT 900)
+endif()

@@ -10,7 +10,10 @@ configure_file(src/builtin_vehicles.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_v
 
 add_library(groundstar_vehicles src/vehicle.cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_vehicles.cpp)
 add_library(groundstar::vehicles ALIAS groundstar_vehicles)
-target_include_directories(groundstar_vehicles PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+target_include_directories(groundstar_vehicles PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
                                                PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(groundstar_vehicles PUBLIC groundstar::common PRIVATE groundstar::yaml)
 groundstar_warnings(groundstar_vehicles)
+groundstar_install(groundstar_vehicles vehicles)
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

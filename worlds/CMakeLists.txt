@@ -11,7 +11,10 @@ add_library(groundstar_worlds
   src/voxelizer.cpp
 )
 add_library(groundstar::worlds ALIAS groundstar_worlds)
-target_include_directories(groundstar_worlds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(groundstar_worlds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(groundstar_worlds PUBLIC groundstar::common groundstar::files
                                         PRIVATE groundstar::yaml groundstar::runtime assimp::assimp)
 groundstar_warnings(groundstar_worlds)
+groundstar_install(groundstar_worlds worlds)
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

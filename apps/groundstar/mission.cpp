@@ -266,7 +266,7 @@ Mission load_mission(const MissionArgs& args, Progress* progress) {
     m.planner_note = os.str();
   }
   if (m.params.planner == planner::PlannerKind::kHierarchical) {
-    planner::coarse_factor(m.world.grid, m.params);  // a bad coarse resolution fails here
+    (void)planner::coarse_factor(m.world.grid, m.params);  // a bad coarse resolution fails here
   }
   if (const auto why = planner::inadmissible_because(m.params.planner, m.params.search.heuristic)) {
     m.planner_note += (m.planner_note.empty() ? "" : "; ") + *why;

@@ -38,12 +38,12 @@ TEST_F(Files, SaysWhatIsThereWithoutOpeningIt) {
 TEST_F(Files, ReadsWholeFilesUnderTheirLimitOnly) {
   const fs::path f = write("a.yaml", "0123456789");
   EXPECT_EQ(read_input_file(f, 10, "a.yaml"), "0123456789");
-  EXPECT_TRUE(FailsWith([&] { read_input_file(f, 9, "a.yaml"); },
+  EXPECT_TRUE(FailsWith([&] { (void)read_input_file(f, 9, "a.yaml"); },
                         {"a.yaml: file is 10 bytes, over the limit of 9"}));
   ASSERT_EQ(::mkfifo((dir_ / "f.yaml").c_str(), 0600), 0);
-  EXPECT_TRUE(FailsWith([&] { read_input_file(dir_ / "f.yaml", 100, "f.yaml"); },
+  EXPECT_TRUE(FailsWith([&] { (void)read_input_file(dir_ / "f.yaml", 100, "f.yaml"); },
                         {"f.yaml: cannot open file (it is a FIFO)"}));
-  EXPECT_TRUE(FailsWith([&] { check_input_file(dir_, 100, "d"); },
+  EXPECT_TRUE(FailsWith([&] { (void)check_input_file(dir_, 100, "d"); },
                         {"d: cannot open file (it is a directory)"}));
 }
 

@@ -316,7 +316,7 @@ TEST(Constraints, ParsedFromTheSceneAndNamedInErrors) {
   EXPECT_EQ(p.constraints, Constraints::kSoftHard);
   EXPECT_EQ(parse_planner_params("alpha: 2\n", "s.yaml").constraints, Constraints::kHard);
   try {
-    parse_planner_params("constraints: loose\n", "s.yaml");
+    (void)parse_planner_params("constraints: loose\n", "s.yaml");
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(),

@@ -245,7 +245,7 @@ TEST(Hierarchical, EndpointsAreCheckedLikeOneLevelsAre) {
     PlannerParams p;
     p.snap_tolerance_m = 0.2;  // the coarse level snaps farther (two cells); the fine does not
     try {
-      plan_hierarchical(w, start, Vec3(6.0, 6.0, 0.0), small_limits(), p);
+      (void)plan_hierarchical(w, start, Vec3(6.0, 6.0, 0.0), small_limits(), p);
     } catch (const InputError& e) {
       const bool found = std::string(e.what()).find(what) != std::string::npos;
       if (!found) ADD_FAILURE() << e.what();
@@ -300,7 +300,7 @@ TEST(Hierarchical, TheCoarseCellIsAPowerOfTwoOfTheFineOne) {
   EXPECT_EQ(coarse_factor(g, p), 8);
   for (double bad : {0.05, 0.3, 0.15, 6.4}) {
     p.coarse_resolution_m = bad;
-    EXPECT_THROW(coarse_factor(g, p), InputError) << bad;
+    EXPECT_THROW((void)coarse_factor(g, p), InputError) << bad;
   }
   EXPECT_TRUE(single_level_fits(g, std::uint64_t{1} << 30));
   g.size_cells = {20000, 20000, 4000};

@@ -484,7 +484,8 @@ TEST(Planner, FarAwayGeometryAndHugeTolerancesAreHandled) {
 
 TEST(Planner, MapsTooLargeToPlanNameTheirSize) {
   worlds::World w = testing::box_world({70000, 1, 2}, {});
-  EXPECT_TRUE(FailsWith([&] { (void)PlanningMap::build(w); }, {"test-world", "70000 x 1 x 2", "65536"}));
+  EXPECT_TRUE(
+      FailsWith([&] { (void)PlanningMap::build(w); }, {"test-world", "70000 x 1 x 2", "65536"}));
 }
 
 TEST(PlannerParams, SaysWhereAHeuristicMayOverestimate) {
@@ -509,17 +510,17 @@ TEST(PlannerParams, ParsesYamlAndRejectsBadFields) {
   EXPECT_EQ(p.planner, PlannerKind::kGrid);
   EXPECT_DOUBLE_EQ(p.search.alpha, 2.5);
   EXPECT_EQ(p.search.heuristic, Heuristic::kOctile);
-  EXPECT_TRUE(FailsWith([] { parse_planner_params("{alpha: -1}", "s.yaml"); },
+  EXPECT_TRUE(FailsWith([] { (void)parse_planner_params("{alpha: -1}", "s.yaml"); },
                         {"s.yaml", "planner.alpha", "-1"}));
-  EXPECT_TRUE(FailsWith([] { parse_planner_params("{heuristic: astar}", "s.yaml"); },
+  EXPECT_TRUE(FailsWith([] { (void)parse_planner_params("{heuristic: astar}", "s.yaml"); },
                         {"s.yaml", "planner.heuristic", "astar"}));
-  EXPECT_TRUE(FailsWith([] { parse_planner_params("{alpah: 1}", "s.yaml"); },
+  EXPECT_TRUE(FailsWith([] { (void)parse_planner_params("{alpah: 1}", "s.yaml"); },
                         {"s.yaml", "planner.alpah", "unknown"}));
-  EXPECT_TRUE(FailsWith([] { parse_planner_params("{max_expansions: 0.5}", "s.yaml"); },
+  EXPECT_TRUE(FailsWith([] { (void)parse_planner_params("{max_expansions: 0.5}", "s.yaml"); },
                         {"s.yaml", "planner.max_expansions", "whole number"}));
   EXPECT_DOUBLE_EQ(
       parse_planner_params("{heuristic_weight: 1.25}", "s.yaml").search.heuristic_weight, 1.25);
-  EXPECT_TRUE(FailsWith([] { parse_planner_params("{heuristic_weight: 0.9}", "s.yaml"); },
+  EXPECT_TRUE(FailsWith([] { (void)parse_planner_params("{heuristic_weight: 0.9}", "s.yaml"); },
                         {"s.yaml", "planner.heuristic_weight", "0.9", "[1, 100]"}));
 }
 

@@ -238,13 +238,13 @@ TEST(Chart, ManySeriesGetDistinctColoursAndTheLegendStaysInTheImage) {
 
 TEST(Chart, BadSizesAndRangesAreClearErrors) {
   const Chart c = two_series();
-  EXPECT_TRUE(FailsWith([&] { render_chart(c, 10, 10); }, {"10x10"}));
-  EXPECT_TRUE(FailsWith([&] { render_chart(c, 9000, 600); }, {"9000x600"}));
-  EXPECT_TRUE(FailsWith([&] { render_chart(c, 600, -1); }, {"600x-1"}));
+  EXPECT_TRUE(FailsWith([&] { (void)render_chart(c, 10, 10); }, {"10x10"}));
+  EXPECT_TRUE(FailsWith([&] { (void)render_chart(c, 9000, 600); }, {"9000x600"}));
+  EXPECT_TRUE(FailsWith([&] { (void)render_chart(c, 600, -1); }, {"600x-1"}));
   Chart bad = c;
   bad.y_min = 5.0;
   bad.y_max = 5.0;
-  EXPECT_TRUE(FailsWith([&] { render_chart(bad, 600, 400); }, {"y range"}));
+  EXPECT_TRUE(FailsWith([&] { (void)render_chart(bad, 600, 400); }, {"y range"}));
 }
 
 TEST(Chart, TheSameChartGivesTheSamePixels) {

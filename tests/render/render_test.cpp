@@ -432,9 +432,9 @@ TEST(Image, PngRoundTripsEveryPixel) {
   ASSERT_EQ(back.height(), img.height());
   EXPECT_EQ(back.bytes(), img.bytes());
   // Not a PNG, or cut short: an error, not an image.
-  EXPECT_TRUE(FailsWith([&] { decode_png("not a png"); }, {"not a PNG"}));
-  EXPECT_TRUE(
-      FailsWith([&] { decode_png(std::string_view(png).substr(0, png.size() / 2)); }, {"damaged"}));
+  EXPECT_TRUE(FailsWith([&] { (void)decode_png("not a png"); }, {"not a PNG"}));
+  EXPECT_TRUE(FailsWith([&] { (void)decode_png(std::string_view(png).substr(0, png.size() / 2)); },
+                        {"damaged"}));
 }
 
 TEST(Image, TextUsesTheBuiltInFont) {
@@ -468,7 +468,7 @@ TEST(Profile, PlotsThePathTheClimbAndTheLimit) {
   EXPECT_GT(red, 100);
   EXPECT_GT(orange, 20);
   EXPECT_GT(blue, 20);
-  EXPECT_TRUE(FailsWith([&] { render_profile(d, 10, 10); }, {"10x10"}));
+  EXPECT_TRUE(FailsWith([&] { (void)render_profile(d, 10, 10); }, {"10x10"}));
 }
 
 TEST(Profile, ArcLengthsCountVerticalSegments) {

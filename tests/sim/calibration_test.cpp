@@ -171,23 +171,23 @@ TEST(CalibrationTrial, PathsFollowTheSurface) {
 
 TEST(CalibrationInput, LeggedVehiclesAndBadOptionsAreRefused) {
   const auto legged = vehicles::builtin_vehicle("paper-robot");
-  EXPECT_TRUE(FailsWith([&] { calibrate(legged); }, {"paper-robot", "legged"}));
-  EXPECT_TRUE(FailsWith([&] { validate(legged); }, {"paper-robot", "legged"}));
+  EXPECT_TRUE(FailsWith([&] { (void)calibrate(legged); }, {"paper-robot", "legged"}));
+  EXPECT_TRUE(FailsWith([&] { (void)validate(legged); }, {"paper-robot", "legged"}));
   const auto small = vehicles::builtin_vehicle("ugv-small");
   CalibrationOptions c;
   c.safety_margin = 1.5;
-  EXPECT_TRUE(FailsWith([&] { calibrate(small, c); }, {"safety_margin", "1.5"}));
+  EXPECT_TRUE(FailsWith([&] { (void)calibrate(small, c); }, {"safety_margin", "1.5"}));
   c = {};
   c.speeds_m_s = {-1.0};
-  EXPECT_TRUE(FailsWith([&] { calibrate(small, c); }, {"speeds_m_s", "-1"}));
+  EXPECT_TRUE(FailsWith([&] { (void)calibrate(small, c); }, {"speeds_m_s", "-1"}));
   ValidationOptions v;
   v.cases = 1;
-  EXPECT_TRUE(FailsWith([&] { validate(small, v); }, {"cases"}));
+  EXPECT_TRUE(FailsWith([&] { (void)validate(small, v); }, {"cases"}));
   v = {};
   vehicles::PlannerLimits l = small.limits;
   l.max_step_m = 0.0;
   v.limits = l;
-  EXPECT_TRUE(FailsWith([&] { validate(small, v); }, {"max_step_m"}));
+  EXPECT_TRUE(FailsWith([&] { (void)validate(small, v); }, {"max_step_m"}));
 }
 
 // The tracking trial: the course is a heading-aware plan's (turns in place where the

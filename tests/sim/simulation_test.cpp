@@ -70,7 +70,7 @@ TEST(Simulation, EffectiveTrackIsMeasuredWiderThanTheTrackAndRepeatably) {
     EXPECT_EQ(with_effective_track(vehicle).wheels.effective_track_m, a) << name;
   }
   vehicles::VehicleSpec legged = vehicles::builtin_vehicle("paper-robot");
-  EXPECT_THROW(measure_effective_track_m(legged), InputError);
+  EXPECT_THROW((void)measure_effective_track_m(legged), InputError);
 }
 
 TEST(Simulation, ACircleIsFollowedCloserThroughTheEffectiveTrack) {
@@ -370,15 +370,15 @@ TEST(SimParams, ParsedFromASceneSectionStrictly) {
   EXPECT_EQ(p.solver_iterations, 30);
   EXPECT_FALSE(p.box_primitives);
   EXPECT_DOUBLE_EQ(p.controller.climb_speed_m_s, SimParams{}.controller.climb_speed_m_s);
-  EXPECT_TRUE(FailsWith([] { parse_sim_params("{cruise_speed: 1}", "s.yaml"); },
+  EXPECT_TRUE(FailsWith([] { (void)parse_sim_params("{cruise_speed: 1}", "s.yaml"); },
                         {"s.yaml", "cruise_speed"}));
-  EXPECT_TRUE(FailsWith([] { parse_sim_params("{cruise_speed_m_s: -1}", "s.yaml"); },
+  EXPECT_TRUE(FailsWith([] { (void)parse_sim_params("{cruise_speed_m_s: -1}", "s.yaml"); },
                         {"s.yaml", "sim.cruise_speed_m_s", "-1"}));
-  EXPECT_TRUE(FailsWith([] { parse_sim_params("{lookahead_time_s: 0}", "s.yaml"); },
+  EXPECT_TRUE(FailsWith([] { (void)parse_sim_params("{lookahead_time_s: 0}", "s.yaml"); },
                         {"sim.lookahead_time_s", "0"}));
-  EXPECT_TRUE(FailsWith([] { parse_sim_params("{solver_iterations: 0}", "s.yaml"); },
+  EXPECT_TRUE(FailsWith([] { (void)parse_sim_params("{solver_iterations: 0}", "s.yaml"); },
                         {"sim.solver_iterations", "0"}));
-  EXPECT_TRUE(FailsWith([] { parse_sim_params("{box_primitives: maybe}", "s.yaml"); },
+  EXPECT_TRUE(FailsWith([] { (void)parse_sim_params("{box_primitives: maybe}", "s.yaml"); },
                         {"sim.box_primitives", "maybe"}));
 }
 

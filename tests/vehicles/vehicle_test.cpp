@@ -147,7 +147,7 @@ TEST(Suspension, DampingIsAFractionOfCritical) {
 }
 
 TEST(BuiltinVehicles, UnknownName) {
-  EXPECT_TRUE(FailsWith([] { builtin_vehicle("tank"); },
+  EXPECT_TRUE(FailsWith([] { (void)builtin_vehicle("tank"); },
                         {"unknown vehicle 'tank'", "paper-robot", "ugv-large", "ugv-small"}));
 }
 
@@ -224,7 +224,7 @@ TEST(ParseVehicle, UnknownFields) {
                         {"bot.yaml: field 'body.lenght_m': unknown field", "length_m"}));
   EXPECT_TRUE(FailsWith(
       [] {
-        parse_vehicle_yaml(
+        (void)parse_vehicle_yaml(
             "name: t\nlimits: {max_step_m: 0.1, max_slope_deg: 20, clearance_m: 0.4, speed: 3}\n",
             "bot.yaml");
       },
@@ -305,9 +305,9 @@ TEST(ParseVehicle, WheelsMustReachTheGround) {
   EXPECT_NO_THROW(parse("body: {ground_clearance_m: 0.29}\nwheels: {radius_m: 0.15}\n"));
   EXPECT_TRUE(FailsWith(
       [] {
-        parse_vehicle_yaml("name: t\ndrive: tracked\n" + kLimits +
-                               "body: {ground_clearance_m: 0.4}\nwheels: {radius_m: 0.2}\n",
-                           "bot.yaml");
+        (void)parse_vehicle_yaml("name: t\ndrive: tracked\n" + kLimits +
+                                     "body: {ground_clearance_m: 0.4}\nwheels: {radius_m: 0.2}\n",
+                                 "bot.yaml");
       },
       {"field 'body.ground_clearance_m' = 0.4"}));
 }
@@ -342,19 +342,19 @@ TEST(ParseVehicle, BadValues) {
   for (const char* slope : {"0", "90", "-10", "120"}) {
     const std::string text = std::string("name: t\nlimits: {max_step_m: 0.1, max_slope_deg: ") +
                              slope + ", clearance_m: 0.4}\n";
-    EXPECT_TRUE(FailsWith([&] { parse_vehicle_yaml(text, "bot.yaml"); },
+    EXPECT_TRUE(FailsWith([&] { (void)parse_vehicle_yaml(text, "bot.yaml"); },
                           {"field 'limits.max_slope_deg' = ", slope, "between 0 and 90"}));
   }
   EXPECT_TRUE(FailsWith(
       [] {
-        parse_vehicle_yaml(
+        (void)parse_vehicle_yaml(
             "name: t\nlimits: {max_step_m: -0.1, max_slope_deg: 20, clearance_m: 0.4}\n",
             "bot.yaml");
       },
       {"field 'limits.max_step_m' = -0.1: must be > 0"}));
   EXPECT_TRUE(FailsWith(
       [] {
-        parse_vehicle_yaml(
+        (void)parse_vehicle_yaml(
             "name: t\nlimits: {max_step_m: 0.1, max_slope_deg: 20, clearance_m: "
             "0.4, body_margin_m: -0.01}\n",
             "bot.yaml");
@@ -368,18 +368,19 @@ TEST(ParseVehicle, BadValues) {
 }
 
 TEST(ParseVehicle, MissingRequiredParts) {
-  EXPECT_TRUE(FailsWith([] { parse_vehicle_yaml(kLimits, "bot.yaml"); },
+  EXPECT_TRUE(FailsWith([] { (void)parse_vehicle_yaml(kLimits, "bot.yaml"); },
                         {"bot.yaml: field 'name': missing required field"}));
-  EXPECT_TRUE(FailsWith([] { parse_vehicle_yaml("name: t\n", "bot.yaml"); },
+  EXPECT_TRUE(FailsWith([] { (void)parse_vehicle_yaml("name: t\n", "bot.yaml"); },
                         {"bot.yaml: field 'limits': missing required field"}));
   EXPECT_TRUE(FailsWith(
       [] {
-        parse_vehicle_yaml("name: t\nlimits: {max_step_m: 0.1, max_slope_deg: 20}\n", "bot.yaml");
+        (void)parse_vehicle_yaml("name: t\nlimits: {max_step_m: 0.1, max_slope_deg: 20}\n",
+                                 "bot.yaml");
       },
       {"field 'limits.clearance_m': missing required field"}));
-  EXPECT_TRUE(
-      FailsWith([] { parse_vehicle_yaml("", "bot.yaml"); }, {"bot.yaml", "must be a mapping"}));
-  EXPECT_TRUE(FailsWith([] { parse_vehicle_yaml("name: [t\n", "bot.yaml"); },
+  EXPECT_TRUE(FailsWith([] { (void)parse_vehicle_yaml("", "bot.yaml"); },
+                        {"bot.yaml", "must be a mapping"}));
+  EXPECT_TRUE(FailsWith([] { (void)parse_vehicle_yaml("name: [t\n", "bot.yaml"); },
                         {"bot.yaml: YAML syntax error at line"}));
 }
 
@@ -406,18 +407,18 @@ TEST_F(VehicleFiles, LoadAndResolve) {
 
 TEST_F(VehicleFiles, ErrorsNameTheFile) {
   const fs::path bad = write("bad.yaml", "name: rover\n" + kLimits + "body: {mass_kg: -1}\n");
-  EXPECT_TRUE(FailsWith([&] { load_vehicle_file(bad); },
+  EXPECT_TRUE(FailsWith([&] { (void)load_vehicle_file(bad); },
                         {bad.string() + ": field 'body.mass_kg' = -1: must be > 0"}));
   const fs::path ugv =
       write("ugv.yaml", "name: rover\n" + kLimits + "suspension: {travel_m: 0.2}\n");
-  EXPECT_TRUE(FailsWith([&] { load_vehicle_file(ugv); },
+  EXPECT_TRUE(FailsWith([&] { (void)load_vehicle_file(ugv); },
                         {ugv.string() + ": field 'suspension.travel_m' = 0.2: must be < "
                                         "wheels.radius_m = 0.15"}));
   const fs::path missing = dir_ / "missing.yaml";
   EXPECT_TRUE(
-      FailsWith([&] { load_vehicle_file(missing); }, {missing.string(), "cannot open file"}));
+      FailsWith([&] { (void)load_vehicle_file(missing); }, {missing.string(), "cannot open file"}));
   EXPECT_TRUE(FailsWith(
-      [&] { resolve_vehicle("hovercraft"); },
+      [&] { (void)resolve_vehicle("hovercraft"); },
       {"unknown vehicle 'hovercraft': not a built-in (paper-robot, ugv-large, ugv-small) and no "
        "such file"}));
 }

@@ -56,7 +56,7 @@ TEST(BuiltinScenes, UsesSeedMatchesWhetherTheSeedChangesTheScene) {
 
 TEST(BuiltinScenes, UnknownNameIsAnInputError) {
   EXPECT_FALSE(is_builtin_scene("paper-s3"));
-  EXPECT_TRUE(::groundstar::testing::FailsWith([] { builtin_scene("paper-s3"); },
+  EXPECT_TRUE(::groundstar::testing::FailsWith([] { (void)builtin_scene("paper-s3"); },
                                                {"paper-s3", "paper-s1", "yard"}));
 }
 
@@ -296,7 +296,7 @@ TEST(BuiltinScenes, BadParametersAreInputErrorsNamingSceneAndValue) {
         Case{"yard:1", "yard:1", "takes no parameter"},
         Case{"paper-s1:2", "'2'", "takes none, 'small' or 'large'"},
         Case{"paper-s2:huge", "'huge'", "is not a scale"}}) {
-    EXPECT_TRUE(FailsWith([&] { builtin_scene(c.name); },
+    EXPECT_TRUE(FailsWith([&] { (void)builtin_scene(c.name); },
                           {"builtin scene '" + std::string(c.name) + "'", c.value, c.why}))
         << c.name;
   }
@@ -305,19 +305,19 @@ TEST(BuiltinScenes, BadParametersAreInputErrorsNamingSceneAndValue) {
 TEST(BuiltinScenes, BadSpecsAreInputErrorsNamingTheField) {
   StepSceneSpec step;
   step.height_m = 0;
-  EXPECT_TRUE(FailsWith([&] { make_step_scene(step); }, {"step scene", "height_m = 0"}));
+  EXPECT_TRUE(FailsWith([&] { (void)make_step_scene(step); }, {"step scene", "height_m = 0"}));
   step = {};
   step.goal_x_m = 1.0;  // before the step
-  EXPECT_TRUE(FailsWith([&] { make_step_scene(step); }, {"goal_x_m = 1"}));
+  EXPECT_TRUE(FailsWith([&] { (void)make_step_scene(step); }, {"goal_x_m = 1"}));
   RampSceneSpec ramp;
   ramp.angle_deg = 75;
-  EXPECT_TRUE(FailsWith([&] { make_ramp_scene(ramp); }, {"ramp scene", "angle_deg = 75"}));
+  EXPECT_TRUE(FailsWith([&] { (void)make_ramp_scene(ramp); }, {"ramp scene", "angle_deg = 75"}));
   ramp = {};
   ramp.resolution_m = -1;
-  EXPECT_TRUE(FailsWith([&] { make_ramp_scene(ramp); }, {"resolution_m = -1"}));
+  EXPECT_TRUE(FailsWith([&] { (void)make_ramp_scene(ramp); }, {"resolution_m = -1"}));
   StairsSceneSpec stairs;
   stairs.steps = 0;
-  EXPECT_TRUE(FailsWith([&] { make_stairs_scene(stairs); }, {"stairs scene", "steps = 0"}));
+  EXPECT_TRUE(FailsWith([&] { (void)make_stairs_scene(stairs); }, {"stairs scene", "steps = 0"}));
 }
 
 TEST(BuiltinScenes, LoadWorldTakesParametrisedNames) {
@@ -329,7 +329,8 @@ TEST(BuiltinScenes, LoadWorldTakesParametrisedNames) {
   const World c = load_world("ramp:20", coarse);
   EXPECT_DOUBLE_EQ(c.grid.resolution_m, 0.05);
   EXPECT_GE(c.grid.bounds().max.x(), w.grid.bounds().max.x() - 1.0);
-  EXPECT_TRUE(FailsWith([] { load_world("stairs:abc"); }, {"stairs:abc", "'abc'", "not a number"}));
+  EXPECT_TRUE(
+      FailsWith([] { (void)load_world("stairs:abc"); }, {"stairs:abc", "'abc'", "not a number"}));
 }
 
 // --- terrain-1km ----------------------------------------------------------------------------
@@ -375,7 +376,7 @@ TEST(TerrainScene, IsABuiltinWithoutParameterThatUsesTheSeed) {
   EXPECT_EQ(w.grid.origin_m, Vec3::Zero());
   EXPECT_DOUBLE_EQ(w.grid.resolution_m, 0.25);
   EXPECT_EQ(w.grid.size_cells, (std::array<std::int32_t, 3>{4000, 4000, 800}));
-  EXPECT_TRUE(FailsWith([] { builtin_scene("terrain-1km:2"); },
+  EXPECT_TRUE(FailsWith([] { (void)builtin_scene("terrain-1km:2"); },
                         {"builtin scene 'terrain-1km:2'", "takes no parameter"}));
   const World other = builtin_scene("terrain-1km", {2});
   EXPECT_NE(other.mesh.vertices, w.mesh.vertices);
@@ -562,9 +563,9 @@ TEST(TerrainScene, BadSpecsAreInputErrorsNamingTheField) {
   add([](auto& s) { s.vertices_per_side = 5000; }, {"vertices_per_side = 5000"});
   for (const Case& c : cases) {
     SCOPED_TRACE(c.pieces[0]);
-    for (const auto& fn : {+[](const TerrainSceneSpec& s) { make_terrain_scene(s); },
-                           +[](const TerrainSceneSpec& s) { terrain_landmarks(s); },
-                           +[](const TerrainSceneSpec& s) { terrain_height(s, 1.0, 1.0); }}) {
+    for (const auto& fn : {+[](const TerrainSceneSpec& s) { (void)make_terrain_scene(s); },
+                           +[](const TerrainSceneSpec& s) { (void)terrain_landmarks(s); },
+                           +[](const TerrainSceneSpec& s) { (void)terrain_height(s, 1.0, 1.0); }}) {
       const auto r = FailsWith([&] { fn(c.spec); }, {});
       EXPECT_TRUE(r);
       for (const std::string& p : c.pieces) {
@@ -629,7 +630,7 @@ TEST(TownScene, IsABuiltinWithoutParameterThatUsesTheSeed) {
   EXPECT_TRUE(w.floor);
   EXPECT_DOUBLE_EQ(w.grid.resolution_m, 0.05);
   EXPECT_EQ(w.grid.size_cells, (std::array<std::int32_t, 3>{20000, 20000, 640}));
-  EXPECT_TRUE(FailsWith([] { builtin_scene("town-1km:2"); },
+  EXPECT_TRUE(FailsWith([] { (void)builtin_scene("town-1km:2"); },
                         {"builtin scene 'town-1km:2'", "takes no parameter"}));
   const World again = builtin_scene("town-1km");
   EXPECT_EQ(again.mesh.vertices, w.mesh.vertices);
@@ -679,7 +680,8 @@ TEST(TownScene, HasEveryKindOfBlockKerbsUnderACoarseCellAndABridgeOverAStreet) {
   EXPECT_GT(w.boxes.size(), 300u);  // buildings, slabs, walls, bollards, planters, the deck
   TownSceneSpec bad;
   bad.size_m = 50.0;
-  EXPECT_TRUE(FailsWith([&] { make_town_scene(bad); }, {"town scene: size_m = 50", "[200, 4000]"}));
+  EXPECT_TRUE(
+      FailsWith([&] { (void)make_town_scene(bad); }, {"town scene: size_m = 50", "[200, 4000]"}));
 }
 
 }  // namespace

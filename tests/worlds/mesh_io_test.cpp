@@ -150,8 +150,8 @@ TEST(MeshTransform, ScaleRotateTranslateOnAFile) {
 TEST(MeshTransform, RejectsNonPositiveScale) {
   MeshTransform t;
   t.scale = Vec3(1, 0, 1);
-  EXPECT_TRUE(
-      FailsWith([&] { load_mesh_file(kMeshes / "cube.obj", t); }, {"cube.obj", "scale", "> 0"}));
+  EXPECT_TRUE(FailsWith([&] { (void)load_mesh_file(kMeshes / "cube.obj", t); },
+                        {"cube.obj", "scale", "> 0"}));
 }
 
 // --- bad input ---------------------------------------------------------------------------
@@ -159,18 +159,19 @@ TEST(MeshTransform, RejectsNonPositiveScale) {
 TEST_F(TempDir, MissingFile) {
   const fs::path f = dir_ / "missing.obj";
   EXPECT_TRUE(
-      FailsWith([&] { load_mesh_file(f); }, {f.string(), "cannot open file (no such file)"}));
+      FailsWith([&] { (void)load_mesh_file(f); }, {f.string(), "cannot open file (no such file)"}));
 }
 
 TEST_F(TempDir, DirectoryIsNotAMesh) {
   fs::create_directories(dir_ / "folder.obj");
-  EXPECT_TRUE(FailsWith([&] { load_mesh_file(dir_ / "folder.obj"); }, {"folder.obj", "directory"}));
+  EXPECT_TRUE(
+      FailsWith([&] { (void)load_mesh_file(dir_ / "folder.obj"); }, {"folder.obj", "directory"}));
 }
 
 TEST_F(TempDir, EmptyFiles) {
   for (const char* name : {"empty.obj", "empty.stl", "empty.ply"}) {
     const fs::path f = write(name, "");
-    EXPECT_TRUE(FailsWith([&] { load_mesh_file(f); }, {name, "empty"}));
+    EXPECT_TRUE(FailsWith([&] { (void)load_mesh_file(f); }, {name, "empty"}));
   }
 }
 
@@ -179,7 +180,7 @@ TEST_F(TempDir, GarbageBytesWithMeshExtensions) {
   for (int i = 0; i < 203; ++i) garbage.push_back(static_cast<char>((i * 37 + 11) % 256));
   for (const char* name : {"garbage.stl", "garbage.ply", "garbage.glb"}) {
     const fs::path f = write(name, garbage);
-    EXPECT_TRUE(FailsWith([&] { load_mesh_file(f); }, {name, "assimp cannot read it: "}));
+    EXPECT_TRUE(FailsWith([&] { (void)load_mesh_file(f); }, {name, "assimp cannot read it: "}));
   }
 }
 
@@ -188,40 +189,42 @@ TEST_F(TempDir, TruncatedBinaryStl) {
   std::string bytes = binary_stl(cube, 12);
   bytes.resize(84 + 50 * 5 + 17);  // header says 12 triangles, body stops mid-record
   const fs::path f = write("truncated.stl", bytes);
-  EXPECT_TRUE(FailsWith([&] { load_mesh_file(f); }, {"truncated.stl", "assimp cannot read it"}));
+  EXPECT_TRUE(
+      FailsWith([&] { (void)load_mesh_file(f); }, {"truncated.stl", "assimp cannot read it"}));
 }
 
 TEST_F(TempDir, NanVertex) {
   const fs::path f = write("nan.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
-  EXPECT_TRUE(FailsWith([&] { load_mesh_file(f); }, {"nan.obj", "vertex", "not finite", "nan"}));
+  EXPECT_TRUE(
+      FailsWith([&] { (void)load_mesh_file(f); }, {"nan.obj", "vertex", "not finite", "nan"}));
 }
 
 TEST_F(TempDir, InfiniteVertex) {
   const fs::path f = write("inf.obj", "v inf 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
-  EXPECT_TRUE(FailsWith([&] { load_mesh_file(f); }, {"inf.obj", "not finite", "inf"}));
+  EXPECT_TRUE(FailsWith([&] { (void)load_mesh_file(f); }, {"inf.obj", "not finite", "inf"}));
 }
 
 TEST_F(TempDir, FarAwayVertex) {
   const fs::path f = write("far.obj", "v 2e7 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
-  EXPECT_TRUE(FailsWith([&] { load_mesh_file(f); }, {"far.obj", "beyond 1e7 m"}));
+  EXPECT_TRUE(FailsWith([&] { (void)load_mesh_file(f); }, {"far.obj", "beyond 1e7 m"}));
   // In range in the file, out of range once scaled.
   const fs::path g = write("near.obj", "v 2e6 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
   MeshTransform t;
   t.scale = Vec3::Constant(10);
-  EXPECT_TRUE(FailsWith([&] { load_mesh_file(g, t); }, {"near.obj", "beyond 1e7 m"}));
+  EXPECT_TRUE(FailsWith([&] { (void)load_mesh_file(g, t); }, {"near.obj", "beyond 1e7 m"}));
 }
 
 TEST_F(TempDir, FaceIndexOutOfRange) {
   const fs::path f = write("bad_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99\n");
-  EXPECT_TRUE(FailsWith([&] { load_mesh_file(f); }, {"bad_index.obj"}));
+  EXPECT_TRUE(FailsWith([&] { (void)load_mesh_file(f); }, {"bad_index.obj"}));
 }
 
 TEST_F(TempDir, OnlyPointsAndLines) {
   const fs::path f = write("lines.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nl 1 2\nl 2 3\np 1\n");
-  EXPECT_TRUE(FailsWith([&] { load_mesh_file(f); },
+  EXPECT_TRUE(FailsWith([&] { (void)load_mesh_file(f); },
                         {"lines.obj: no triangles (only points/lines or empty)"}));
   const fs::path g = write("verts.obj", "# vertices, no faces\nv 0 0 0\nv 1 0 0\nv 0 1 0\n");
-  EXPECT_TRUE(FailsWith([&] { load_mesh_file(g); }, {"verts.obj", "no triangles"}));
+  EXPECT_TRUE(FailsWith([&] { (void)load_mesh_file(g); }, {"verts.obj", "no triangles"}));
 }
 
 TEST_F(TempDir, PointsAndLinesAreDroppedBesideTriangles) {
@@ -258,7 +261,7 @@ TEST_F(TempDir, CopiesOfATriangleAreDroppedButOppositeWindingIsKept) {
 TEST_F(TempDir, AllDegenerateIsAnError) {
   const fs::path f = write("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n");
   EXPECT_TRUE(
-      FailsWith([&] { load_mesh_file(f); }, {"flat.obj", "no triangles with non-zero area"}));
+      FailsWith([&] { (void)load_mesh_file(f); }, {"flat.obj", "no triangles with non-zero area"}));
 }
 
 TEST(ValidateMesh, InMemoryChecks) {
@@ -285,12 +288,12 @@ using BrokenFiles = ::groundstar::testing::TempDirTest;
 
 TEST_F(BrokenFiles, HeadersClaimingMoreElementsThanBytesAreRefusedUpFront) {
   const auto off = write("huge.off", "OFF\n1000000000 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
-  EXPECT_TRUE(FailsWith([&] { load_mesh_file(off); }, {"huge.off", "declares", "bytes"}));
+  EXPECT_TRUE(FailsWith([&] { (void)load_mesh_file(off); }, {"huge.off", "declares", "bytes"}));
   const auto ply = write("huge.ply",
                          "ply\nformat ascii 1.0\nelement vertex 4294967295\nproperty float x\n"
                          "property float y\nproperty float z\nelement face 1\n"
                          "property list uchar int vertex_indices\nend_header\n0 0 0\n");
-  EXPECT_TRUE(FailsWith([&] { load_mesh_file(ply); }, {"huge.ply", "declares"}));
+  EXPECT_TRUE(FailsWith([&] { (void)load_mesh_file(ply); }, {"huge.ply", "declares"}));
 }
 
 // assimp 5.2's PLY reader corrupts the heap on malformed headers (fuzz_mesh found a crash
@@ -330,7 +333,7 @@ TEST_F(BrokenFiles, MalformedPlyHeadersAreRefusedNamingTheLine) {
                 "'element vertex 3.5': expected 'element NAME COUNT'"},
        }) {
     const auto file = write(c.name, c.text);
-    EXPECT_TRUE(FailsWith([&] { load_mesh_file(file); }, {c.name, "PLY header", c.message}))
+    EXPECT_TRUE(FailsWith([&] { (void)load_mesh_file(file); }, {c.name, "PLY header", c.message}))
         << c.name;
   }
 }
@@ -339,16 +342,17 @@ TEST_F(BrokenFiles, MalformedPlyHeadersAreRefusedNamingTheLine) {
 // PLY text reached the PLY reader and hung. A file is read as its extension says or not at all.
 TEST_F(BrokenFiles, ContentOfAnotherFormatIsNotReadUnderAnExtension) {
   const auto ply = write("hang.gltf", "ply\nformat ascii 1.0");
-  EXPECT_TRUE(FailsWith([&] { load_mesh_file(ply); },
+  EXPECT_TRUE(FailsWith([&] { (void)load_mesh_file(ply); },
                         {"hang.gltf", "assimp cannot read it: its content is not glTF"}));
   // The fuzz_mesh input: magic "ply" then a control byte, which the PLY reader took.
   const auto magic = write("magic.gltf", std::string("ply\x1a"
                                                      "format ascii 1.0\nend_header\n"));
-  EXPECT_TRUE(FailsWith([&] { load_mesh_file(magic); }, {"magic.gltf", "content is not glTF"}));
+  EXPECT_TRUE(
+      FailsWith([&] { (void)load_mesh_file(magic); }, {"magic.gltf", "content is not glTF"}));
   const auto off = write("huge.gltf", "OFF\n1000000000 1 0\n0 0 0\n");
-  EXPECT_TRUE(FailsWith([&] { load_mesh_file(off); }, {"huge.gltf", "content is not glTF"}));
+  EXPECT_TRUE(FailsWith([&] { (void)load_mesh_file(off); }, {"huge.gltf", "content is not glTF"}));
   const auto obj = write("obj.glb", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
-  EXPECT_TRUE(FailsWith([&] { load_mesh_file(obj); }, {"obj.glb", "content is not glTF"}));
+  EXPECT_TRUE(FailsWith([&] { (void)load_mesh_file(obj); }, {"obj.glb", "content is not glTF"}));
   // The same OBJ text under its own extension loads, and a real glTF file still does.
   EXPECT_EQ(
       load_mesh_file(write("obj.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")).triangles.size(),
@@ -358,10 +362,11 @@ TEST_F(BrokenFiles, ContentOfAnotherFormatIsNotReadUnderAnExtension) {
 
 TEST_F(BrokenFiles, UnknownExtensionNamesTheFormatsAssimpReads) {
   const auto f = write("tri.mymesh", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
-  EXPECT_TRUE(FailsWith([&] { load_mesh_file(f); },
+  EXPECT_TRUE(FailsWith([&] { (void)load_mesh_file(f); },
                         {"tri.mymesh", "unknown mesh format '.mymesh'", "*.obj", "*.gltf"}));
   const auto none = write("noextension", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
-  EXPECT_TRUE(FailsWith([&] { load_mesh_file(none); }, {"noextension", "unknown mesh format ''"}));
+  EXPECT_TRUE(
+      FailsWith([&] { (void)load_mesh_file(none); }, {"noextension", "unknown mesh format ''"}));
 }
 
 TEST_F(BrokenFiles, BadIndicesAndTruncationAreErrorsNotCrashes) {
@@ -370,15 +375,16 @@ TEST_F(BrokenFiles, BadIndicesAndTruncationAreErrorsNotCrashes) {
       "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
       "0 0 0\n1 0 0\n0 1 0\n";
   const auto neg = write("neg.ply", header + "3 0 1 -1\n");
-  EXPECT_TRUE(FailsWith([&] { load_mesh_file(neg); }, {"neg.ply"}));
+  EXPECT_TRUE(FailsWith([&] { (void)load_mesh_file(neg); }, {"neg.ply"}));
   const std::string cube = [] {
     std::ifstream in(kMeshes / "cube.ply");
     return std::string(std::istreambuf_iterator<char>(in), {});
   }();
   const auto cut = write("cut.ply", cube.substr(0, cube.find("end_header") + 40));
-  EXPECT_TRUE(FailsWith([&] { load_mesh_file(cut); }, {"cut.ply"}));
+  EXPECT_TRUE(FailsWith([&] { (void)load_mesh_file(cut); }, {"cut.ply"}));
   const auto off = write("bad.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n");
-  EXPECT_TRUE(FailsWith([&] { load_mesh_file(off); }, {"bad.off", "face 0", "vertex 7 of 3"}));
+  EXPECT_TRUE(
+      FailsWith([&] { (void)load_mesh_file(off); }, {"bad.off", "face 0", "vertex 7 of 3"}));
 }
 
 // assimp clamps out-of-range OFF indices in every header variant (colours, normals, a
@@ -397,7 +403,8 @@ TEST_F(BrokenFiles, OffHeaderVariantsAreCheckedForFaceIndices) {
     std::string body = v.head;
     for (const char* p : {"0 0 0", "1 0 0", "0 1 0"}) body += p + v.vertex + "\n";
     const auto bad = write(v.name, body + "3 0 1 7\n");
-    EXPECT_TRUE(FailsWith([&] { load_mesh_file(bad); }, {v.name, "face 0 uses vertex 7 of 3"}));
+    EXPECT_TRUE(
+        FailsWith([&] { (void)load_mesh_file(bad); }, {v.name, "face 0 uses vertex 7 of 3"}));
     EXPECT_EQ(load_mesh_file(write(v.name, body + "3 0 1 2\n")).triangles.size(), 1u);
   }
 }

@@ -60,14 +60,14 @@ TEST_F(SceneTest, FilesOutsideTheScenesFolderAreRefusedUnlessAllowed) {
   const fs::path f = write("world/scene.yaml",
                            "map: {resolution_m: 0.5}\nfloor: true\n"
                            "meshes: [{file: ../parts/cube.obj}]\n");
-  EXPECT_TRUE(FailsWith([&] { load_scene_file(f); },
+  EXPECT_TRUE(FailsWith([&] { (void)load_scene_file(f); },
                         {"world/scene.yaml: field 'meshes[0].file' = '../parts/cube.obj': outside "
                          "the folders this file may read"}));
   EXPECT_EQ(load_scene_file(f, {dir_ / "parts"}).mesh.triangles.size(), 12u);
   const fs::path v = write("world/v.yaml",
                            "map: {resolution_m: 0.5}\nfloor: true\n"
                            "vehicle: /etc/hostname.yaml\n");
-  EXPECT_TRUE(FailsWith([&] { load_scene_file(v); },
+  EXPECT_TRUE(FailsWith([&] { (void)load_scene_file(v); },
                         {"field 'vehicle' = '/etc/hostname.yaml': outside the folders"}));
 }
 
@@ -181,7 +181,7 @@ TEST_F(SceneTest, VehiclePathIsRelativeToTheScene) {
 TEST_F(SceneTest, UnknownFields) {
   EXPECT_TRUE(FailsWith([&] { load("colour: red\n"); },
                         {"scene.yaml: field 'colour': unknown field (allowed: name, map"}));
-  EXPECT_TRUE(FailsWith([&] { load_scene_file(scene("", "map: {resolutoin_m: 0.5}\n")); },
+  EXPECT_TRUE(FailsWith([&] { (void)load_scene_file(scene("", "map: {resolutoin_m: 0.5}\n")); },
                         {"scene.yaml: field 'map.resolutoin_m': unknown field", "resolution_m"}));
   EXPECT_TRUE(FailsWith(
       [&] { load("primitives:\n  - box: {center_m: [1, 1, 1], size_m: [1, 1, 1], colour: 1}\n"); },
@@ -191,33 +191,37 @@ TEST_F(SceneTest, UnknownFields) {
 }
 
 TEST_F(SceneTest, WrongTypes) {
-  EXPECT_TRUE(FailsWith([&] { load_scene_file(scene("", "map: {resolution_m: \"abc\"}\n")); },
+  EXPECT_TRUE(FailsWith([&] { (void)load_scene_file(scene("", "map: {resolution_m: \"abc\"}\n")); },
                         {"scene.yaml: field 'map.resolution_m' = 'abc': expected a number"}));
   const fs::path f = write("floor.yaml", "map: {resolution_m: 0.5}\nfloor: maybe\n");
-  EXPECT_TRUE(FailsWith([&] { load_scene_file(f); },
+  EXPECT_TRUE(FailsWith([&] { (void)load_scene_file(f); },
                         {"floor.yaml: field 'floor' = 'maybe': expected true or false"}));
   EXPECT_TRUE(
       FailsWith([&] { load("start_m: [1, 2]\n"); }, {"field 'start_m' = ", "expected [x, y, z]"}));
   EXPECT_TRUE(FailsWith([&] { load("meshes: parts/cube.obj\n"); },
                         {"field 'meshes' = 'parts/cube.obj': expected a list"}));
   EXPECT_TRUE(FailsWith(
-      [&] { load_scene_file(scene("", "map: {resolution_m: 1, size_cells: [10, 10.5, 2]}\n")); },
+      [&] {
+        (void)load_scene_file(scene("", "map: {resolution_m: 1, size_cells: [10, 10.5, 2]}\n"));
+      },
       {"field 'map.size_cells'", "whole numbers"}));
   EXPECT_TRUE(FailsWith([&] { load("planner: fast\n"); }, {"field 'planner' = 'fast'", "mapping"}));
 }
 
 TEST_F(SceneTest, BadValues) {
-  EXPECT_TRUE(FailsWith([&] { load_scene_file(scene("", "map: {resolution_m: -1}\n")); },
+  EXPECT_TRUE(FailsWith([&] { (void)load_scene_file(scene("", "map: {resolution_m: -1}\n")); },
                         {"scene.yaml: field 'map.resolution_m' = -1: must be > 0"}));
   EXPECT_TRUE(FailsWith(
-      [&] { load_scene_file(scene("", "map: {resolution_m: 0.5, size_cells: [0, 4, 4]}\n")); },
+      [&] {
+        (void)load_scene_file(scene("", "map: {resolution_m: 0.5, size_cells: [0, 4, 4]}\n"));
+      },
       {"field 'map.size_cells'", "between 1 and"}));
   EXPECT_TRUE(FailsWith(
-      [&] { load_scene_file(scene("", "map: {resolution_m: 0.5, origin_m: [0, 0, 0]}\n")); },
+      [&] { (void)load_scene_file(scene("", "map: {resolution_m: 0.5, origin_m: [0, 0, 0]}\n")); },
       {"field 'map.origin_m'", "size_cells"}));
-  EXPECT_TRUE(
-      FailsWith([&] { load_scene_file(scene("", "map: {resolution_m: 0.5, margin_m: -2}\n")); },
-                {"field 'map.margin_m' = -2: must be >= 0"}));
+  EXPECT_TRUE(FailsWith(
+      [&] { (void)load_scene_file(scene("", "map: {resolution_m: 0.5, margin_m: -2}\n")); },
+      {"field 'map.margin_m' = -2: must be >= 0"}));
   EXPECT_TRUE(
       FailsWith([&] { load("primitives:\n  - box: {center_m: [0, 0, 0], size_m: [1, 0, 1]}\n"); },
                 {"field 'primitives[0].box.size_m' = [1, 0, 1]", "> 0"}));
@@ -273,7 +277,7 @@ TEST_F(SceneTest, BrokenMeshFileNamesSceneAndMesh) {
 TEST_F(SceneTest, TooLargeMap) {
   EXPECT_TRUE(FailsWith(
       [&] {
-        load_scene_file(
+        (void)load_scene_file(
             scene("", "map: {resolution_m: 0.01, size_cells: [300000, 300000, 400]}\n"));
       },
       {"scene.yaml: map of 300000 x 300000 x 400 cells has 9.0e10 columns",
@@ -282,15 +286,15 @@ TEST_F(SceneTest, TooLargeMap) {
 
 TEST_F(SceneTest, StartOrGoalOutsideTheMap) {
   const std::string map = "map: {resolution_m: 0.5, size_cells: [20, 20, 4]}\n";
-  EXPECT_TRUE(FailsWith([&] { load_scene_file(scene("start_m: [100, 1, 0]\n", map)); },
+  EXPECT_TRUE(FailsWith([&] { (void)load_scene_file(scene("start_m: [100, 1, 0]\n", map)); },
                         {"scene.yaml: field 'start_m' = [100, 1, 0]: outside the map", "x 0..10"}));
-  EXPECT_TRUE(FailsWith([&] { load_scene_file(scene("goal_m: [1, 1, -0.1]\n", map)); },
+  EXPECT_TRUE(FailsWith([&] { (void)load_scene_file(scene("goal_m: [1, 1, -0.1]\n", map)); },
                         {"field 'goal_m' = [1, 1, -0.1]: outside the map"}));
 }
 
 TEST_F(SceneTest, NoGeometryNoFloor) {
   const fs::path f = write("void.yaml", "map: {resolution_m: 0.5}\nstart_m: [0, 0, 0]\n");
-  EXPECT_TRUE(FailsWith([&] { load_scene_file(f); }, {"void.yaml", "no geometry"}));
+  EXPECT_TRUE(FailsWith([&] { (void)load_scene_file(f); }, {"void.yaml", "no geometry"}));
 }
 
 TEST_F(SceneTest, FloorOnlyNeedsAnExtent) {
@@ -299,10 +303,11 @@ TEST_F(SceneTest, FloorOnlyNeedsAnExtent) {
 
 TEST_F(SceneTest, SyntaxErrorAndEmptyFile) {
   const fs::path f = write("broken.yaml", "map: {resolution_m: 0.5\n");
-  EXPECT_TRUE(FailsWith([&] { load_scene_file(f); }, {"broken.yaml: YAML syntax error at line"}));
+  EXPECT_TRUE(
+      FailsWith([&] { (void)load_scene_file(f); }, {"broken.yaml: YAML syntax error at line"}));
   const fs::path e = write("empty.yaml", "");
-  EXPECT_TRUE(FailsWith([&] { load_scene_file(e); }, {"empty.yaml", "must be a mapping"}));
-  EXPECT_TRUE(FailsWith([&] { load_scene_file(dir_ / "absent.yaml"); },
+  EXPECT_TRUE(FailsWith([&] { (void)load_scene_file(e); }, {"empty.yaml", "must be a mapping"}));
+  EXPECT_TRUE(FailsWith([&] { (void)load_scene_file(dir_ / "absent.yaml"); },
                         {"absent.yaml", "cannot open file"}));
 }
 
@@ -316,13 +321,13 @@ TEST_F(SceneTest, LoadWorldBuiltin) {
 }
 
 TEST_F(SceneTest, LoadWorldUnknownNameOrFile) {
-  EXPECT_TRUE(
-      FailsWith([&] { load_world("xyz"); }, {"unknown scene 'xyz': not a built-in (",
-                                             builtin_scene_names().front(), ") and no such file"}));
+  EXPECT_TRUE(FailsWith([&] { (void)load_world("xyz"); },
+                        {"unknown scene 'xyz': not a built-in (", builtin_scene_names().front(),
+                         ") and no such file"}));
   const std::string missing = (dir_ / "missing.obj").string();
-  EXPECT_TRUE(FailsWith([&] { load_world(missing); }, {missing, "no such file"}));
+  EXPECT_TRUE(FailsWith([&] { (void)load_world(missing); }, {missing, "no such file"}));
   const std::string missing_yaml = (dir_ / "missing.yaml").string();
-  EXPECT_TRUE(FailsWith([&] { load_world(missing_yaml); }, {missing_yaml, "no such file"}));
+  EXPECT_TRUE(FailsWith([&] { (void)load_world(missing_yaml); }, {missing_yaml, "no such file"}));
 }
 
 TEST_F(SceneTest, LoadWorldSceneFile) {
@@ -345,7 +350,7 @@ TEST_F(SceneTest, LoadWorldSceneFile) {
 TEST_F(SceneTest, LoadWorldResolutionOverrideRescuesAHugeScene) {
   const fs::path f = scene("", "map: {resolution_m: 0.0001, size_cells: [300000, 300000, 1000]}\n");
   EXPECT_TRUE(
-      FailsWith([&] { load_world(f.string()); }, {"exceeds the limit", "map.resolution_m"}));
+      FailsWith([&] { (void)load_world(f.string()); }, {"exceeds the limit", "map.resolution_m"}));
   LoadOptions o;
   o.resolution_m = 0.5;
   const World w = load_world(f.string(), o);
@@ -356,12 +361,13 @@ TEST_F(SceneTest, LoadWorldMaxCells) {
   LoadOptions o;
   o.max_cells = 1000;
   const fs::path f = scene("", "map: {resolution_m: 0.5, size_cells: [10, 10, 11]}\n");
-  EXPECT_TRUE(FailsWith([&] { load_world(f.string(), o); },
+  EXPECT_TRUE(FailsWith([&] { (void)load_world(f.string(), o); },
                         {"map of 10 x 10 x 11 cells (1100 cells", "limit of 1000 cells"}));
   const std::string mesh = (dir_ / "parts" / "cube.obj").string();
-  EXPECT_TRUE(FailsWith([&] { load_world(mesh, o); }, {mesh, "exceeds the limit of 1000 cells"}));
   EXPECT_TRUE(
-      FailsWith([&] { load_world(builtin_scene_names().front(), o); }, {"exceeds the limit"}));
+      FailsWith([&] { (void)load_world(mesh, o); }, {mesh, "exceeds the limit of 1000 cells"}));
+  EXPECT_TRUE(FailsWith([&] { (void)load_world(builtin_scene_names().front(), o); },
+                        {"exceeds the limit"}));
 }
 
 TEST_F(SceneTest, LoadWorldBareMesh) {
@@ -389,7 +395,7 @@ TEST_F(SceneTest, LoadWorldBareMesh) {
       [&] {
         LoadOptions bad;
         bad.resolution_m = -1;
-        load_world(mesh, bad);
+        (void)load_world(mesh, bad);
       },
       {"resolution", "-1", "> 0"}));
 }
@@ -408,11 +414,12 @@ TEST(FitGrid, CoversBoundsPlusMargin) {
 TEST(FitGrid, RejectsBadInput) {
   Aabb b;
   b.extend(Vec3(0, 0, 0));
-  EXPECT_TRUE(FailsWith([&] { fit_grid(b, 0.0, 1.0, "src.yaml"); },
+  EXPECT_TRUE(FailsWith([&] { (void)fit_grid(b, 0.0, 1.0, "src.yaml"); },
                         {"src.yaml", "resolution_m = 0", "> 0"}));
+  EXPECT_TRUE(FailsWith([&] { (void)fit_grid(Aabb{}, 0.5, 1.0, "src.yaml"); },
+                        {"src.yaml", "nothing to fit"}));
   EXPECT_TRUE(
-      FailsWith([&] { fit_grid(Aabb{}, 0.5, 1.0, "src.yaml"); }, {"src.yaml", "nothing to fit"}));
-  EXPECT_TRUE(FailsWith([&] { fit_grid(b, 1e-12, 1.0, "src.yaml"); }, {"src.yaml", "coarser"}));
+      FailsWith([&] { (void)fit_grid(b, 1e-12, 1.0, "src.yaml"); }, {"src.yaml", "coarser"}));
 }
 
 TEST(DefaultMeshResolution, NiceValues) {

@@ -136,7 +136,8 @@ TEST(Voxelize, RampCellsCarryTheirSlope) {
 
 TEST(Voxelize, RefusesGridsTooLargeForMemory) {
   World w = empty_world({100000, 100000, 1000});
-  EXPECT_TRUE(::groundstar::testing::FailsWith([&] { voxelize(w); }, {"test", "GiB", "100000"}));
+  EXPECT_TRUE(
+      ::groundstar::testing::FailsWith([&] { (void)voxelize(w); }, {"test", "GiB", "100000"}));
 }
 
 // The sparse voxeliser (what the planner uses) gives exactly the dense reference's cells and
@@ -331,7 +332,7 @@ TEST(VoxelizeColumns, RefusesRunsBeyondTheLimit) {
   w.add_part(make_box(b), "box");
   VoxelizeOptions o;
   o.max_sparse_bytes = 1000;
-  EXPECT_TRUE(::groundstar::testing::FailsWith([&] { voxelize_columns(w, o); },
+  EXPECT_TRUE(::groundstar::testing::FailsWith([&] { (void)voxelize_columns(w, o); },
                                                {"test", "column runs", "limit"}));
 }
 

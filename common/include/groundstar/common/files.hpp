@@ -21,7 +21,7 @@ inline constexpr std::uintmax_t kMaxReplayFileBytes = 1ull << 30;  // replay log
 /// Why `path` cannot be read as a regular file: "no such file", "it is a directory", "it is
 /// a FIFO", "it is a socket", "it is a device", "a symlink loop", "permission denied",
 /// "not a regular file"; empty when it can. Never opens the file (a FIFO would block).
-std::string why_unreadable(const std::filesystem::path& path);
+[[nodiscard]] std::string why_unreadable(const std::filesystem::path& path);
 
 /// Throws InputError "NAME: cannot open file (WHY)" unless `path` is a readable regular
 /// file, and "NAME: file is N bytes, over the limit of M" when it exceeds `max_bytes`.
@@ -30,8 +30,8 @@ std::uintmax_t check_input_file(const std::filesystem::path& path, std::uintmax_
                                 const std::string& name);
 
 /// The whole file, checked as above; throws InputError naming `name` on a read error.
-std::string read_input_file(const std::filesystem::path& path, std::uintmax_t max_bytes,
-                            const std::string& name);
+[[nodiscard]] std::string read_input_file(const std::filesystem::path& path,
+                                          std::uintmax_t max_bytes, const std::string& name);
 
 /// The folders a file may name other files in: the folder of the naming file plus any the
 /// user allowed (--allow-dir). Paths are compared after following every symlink, so a link
@@ -60,13 +60,13 @@ class Reach {
   std::vector<std::filesystem::path> folders_;  // canonical
 };
 
-/// `value` for a one-line message: newlines, tabs and other control bytes escaped (\n, \t,
-/// \xNN), cut to at most `max_chars` characters ending in "..." when longer.
-std::string echo(std::string_view value, std::size_t max_chars = 80);
+/// `value` for a one-line message: newlines, tabs and other control bytes escaped (`\n`, `\t`,
+/// `\xNN`), cut to at most `max_chars` characters ending in "..." when longer.
+[[nodiscard]] std::string echo(std::string_view value, std::size_t max_chars = 80);
 
 /// nlohmann::json's parse error message for a user: "parse error at line 3, column 7:
 /// syntax error while parsing object - unexpected end of input", without the exception id
 /// and without the text it last read.
-std::string json_parse_error(std::string_view what);
+[[nodiscard]] std::string json_parse_error(std::string_view what);
 
 }  // namespace groundstar::files

@@ -43,7 +43,7 @@ struct CellIndex {
 };
 
 /// "(x, y, z)" for messages, with `precision` significant digits.
-inline std::string format_point(const Vec3& p, int precision = 6) {
+[[nodiscard]] inline std::string format_point(const Vec3& p, int precision = 6) {
   std::ostringstream os;
   os.precision(precision);
   os << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";

@@ -10,7 +10,7 @@ namespace groundstar {
 /// Worker threads to use for `requested`: `requested` itself when > 0; otherwise (0 or
 /// negative) every hardware thread this process may run on (its CPU affinity mask, so
 /// `taskset` is honoured), at least 1.
-int resolve_threads(int requested);
+[[nodiscard]] int resolve_threads(int requested);
 
 /// Runs f(i) for every i in [0, n) on up to `threads` threads (the calling thread is one of
 /// them; threads <= 1 or n <= 1 runs inline, in order). Indices are handed out in

@@ -31,7 +31,7 @@ struct ProgressOptions {
 /// be counted in either stage. Output is written by whichever thread finds an update due,
 /// under a mutex, so lines never interleave.
 ///
-/// Output, on a terminal: one line rewritten in place with '\r' and cleared at the end,
+/// Output, on a terminal: one line rewritten in place with `\r` and cleared at the end,
 ///   "voxelise  45% (1800/4000 rows) 1.2 s, 1.5 k rows/s, ~1.5 s left"
 /// or, with an unknown total, "search 1.2 M units, 3.4 s". Elsewhere (a log file, a pipe):
 /// one plain line per update, at most every 2 s. A stage that printed anything, or ran

@@ -6,9 +6,9 @@
 namespace groundstar {
 
 /// Peak resident memory of this process so far, bytes (getrusage ru_maxrss). 0 if unknown.
-std::size_t peak_rss_bytes();
+[[nodiscard]] std::size_t peak_rss_bytes();
 
 /// Current resident memory, bytes (/proc/self/statm). 0 if unknown.
-std::size_t current_rss_bytes();
+[[nodiscard]] std::size_t current_rss_bytes();
 
 }  // namespace groundstar

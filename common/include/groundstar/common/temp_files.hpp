@@ -25,7 +25,7 @@ class TempFileGuard {
 };
 
 /// The name of a temporary file of this process beside `path`: "NAME.tmp.PID".
-std::filesystem::path temp_path_for(const std::filesystem::path& path);
+[[nodiscard]] std::filesystem::path temp_path_for(const std::filesystem::path& path);
 
 /// Removes "NAME.tmp.PID" files beside `path` whose process no longer runs: what a crashed
 /// or killed run of an earlier groundstar left.

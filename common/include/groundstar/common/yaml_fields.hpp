@@ -23,15 +23,16 @@ struct Context {
 
 /// Parses a YAML file (a readable regular file of at most files::kMaxYamlFileBytes);
 /// throws InputError on unreadable files, syntax errors and too deep nesting.
-YAML::Node load_file(const std::string& file);
+[[nodiscard]] YAML::Node load_file(const std::string& file);
 
 /// Parses YAML text read from `file` (named in errors) as load_file does.
-YAML::Node load_text(const std::string& text, const std::string& file);
+[[nodiscard]] YAML::Node load_text(const std::string& text, const std::string& file);
 
 /// Parses a section a scene file kept as YAML text (World::planner_yaml, sim_yaml). Empty
 /// text or a null document gives a null node; a syntax error throws InputError naming
 /// `file` and the section.
-YAML::Node load_section(const std::string& text, const std::string& file, std::string_view section);
+[[nodiscard]] YAML::Node load_section(const std::string& text, const std::string& file,
+                                      std::string_view section);
 
 /// Throws InputError unless `node` is a mapping whose keys are all in `allowed`.
 void require_keys(const YAML::Node& node, const Context& ctx,
@@ -40,22 +41,26 @@ void require_keys(const YAML::Node& node, const Context& ctx,
 /// Throws InputError naming the field when `node[key]` is missing.
 YAML::Node require(const YAML::Node& node, const Context& ctx, std::string_view key);
 
-double get_double(const YAML::Node& node, const Context& ctx, std::string_view key);
-double get_double(const YAML::Node& node, const Context& ctx, std::string_view key,
-                  double fallback);
-int get_int(const YAML::Node& node, const Context& ctx, std::string_view key, int fallback);
-bool get_bool(const YAML::Node& node, const Context& ctx, std::string_view key, bool fallback);
-std::string get_string(const YAML::Node& node, const Context& ctx, std::string_view key);
-std::string get_string(const YAML::Node& node, const Context& ctx, std::string_view key,
-                       const std::string& fallback);
+[[nodiscard]] double get_double(const YAML::Node& node, const Context& ctx, std::string_view key);
+[[nodiscard]] double get_double(const YAML::Node& node, const Context& ctx, std::string_view key,
+                                double fallback);
+[[nodiscard]] int get_int(const YAML::Node& node, const Context& ctx, std::string_view key,
+                          int fallback);
+[[nodiscard]] bool get_bool(const YAML::Node& node, const Context& ctx, std::string_view key,
+                            bool fallback);
+[[nodiscard]] std::string get_string(const YAML::Node& node, const Context& ctx,
+                                     std::string_view key);
+[[nodiscard]] std::string get_string(const YAML::Node& node, const Context& ctx,
+                                     std::string_view key, const std::string& fallback);
 /// A 3-element sequence of finite numbers.
-std::array<double, 3> get_vec3(const YAML::Node& node, const Context& ctx, std::string_view key);
+[[nodiscard]] std::array<double, 3> get_vec3(const YAML::Node& node, const Context& ctx,
+                                             std::string_view key);
 
 /// Throws InputError "file: field 'k' = v: must be > 0" style messages.
 void require_positive(double value, const Context& ctx, std::string_view key);
 void require_non_negative(double value, const Context& ctx, std::string_view key);
 
 /// Renders a scalar or small node for an error message.
-std::string describe(const YAML::Node& node);
+[[nodiscard]] std::string describe(const YAML::Node& node);
 
 }  // namespace groundstar::yaml

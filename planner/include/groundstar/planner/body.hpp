@@ -84,7 +84,7 @@ class BodyChecker {
 /// The heading a vehicle driving `path` has at each point: that of the segment leaving it
 /// (the last point: of the one arriving), vertical segments taking their neighbours'.
 /// A path with no horizontal segment heads along +x.
-std::vector<double> path_headings(const DrapedPath& path);
+[[nodiscard]] std::vector<double> path_headings(const DrapedPath& path);
 
 /// What the body meets along a draped path driven as a polyline: straight along each segment
 /// at its heading, sampled at most half a cell apart, and turning in place at every point
@@ -104,6 +104,6 @@ struct BodyReport {
 };
 
 /// Preconditions: `path` points lie on the checker's map, on surfaces (z = a level's top).
-BodyReport check_body(const DrapedPath& path, const BodyChecker& checker);
+[[nodiscard]] BodyReport check_body(const DrapedPath& path, const BodyChecker& checker);
 
 }  // namespace groundstar::planner

@@ -20,7 +20,7 @@ struct CheckReport {
 /// The octree's leaves tile its cube exactly (their volumes add up to it, in Morton order
 /// without overlap) and each is uniform: a free leaf lies inside the grid and holds no
 /// occupied cell, an occupied one holds no free cell. Costs a column scan per leaf column.
-CheckReport check_octree(const Octree& tree, const worlds::ColumnOccupancy& columns);
+[[nodiscard]] CheckReport check_octree(const Octree& tree, const worlds::ColumnOccupancy& columns);
 
 /// For a plan with status ok: every draped point stands on a surface the vehicle may stand
 /// on (free, supported, within the slope and clearance limits, no wall in its footprint);
@@ -32,7 +32,7 @@ CheckReport check_octree(const Octree& tree, const worlds::ColumnOccupancy& colu
 /// points rest on surfaces of the vehicle's body space (body_space(map, limits), built here
 /// unless `map` is one; any slope or clearance) and its climbs and drops may exceed the
 /// step, labelled.
-CheckReport check_plan(const PlanningMap& map, const PlanResult& result,
-                       const vehicles::PlannerLimits& limits);
+[[nodiscard]] CheckReport check_plan(const PlanningMap& map, const PlanResult& result,
+                                     const vehicles::PlannerLimits& limits);
 
 }  // namespace groundstar::planner

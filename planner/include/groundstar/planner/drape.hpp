@@ -17,7 +17,7 @@ namespace groundstar::planner {
 /// kDrop: a descent taller than the vehicle's step limit (a fall off an edge), which only a
 /// route planned with soft constraints takes.
 enum class SegmentKind { kGround, kObstacle, kClimb, kDescent, kDrop };
-std::string_view to_string(SegmentKind k);
+[[nodiscard]] std::string_view to_string(SegmentKind k);
 
 struct PathSegment {
   SegmentKind kind = SegmentKind::kGround;
@@ -97,24 +97,27 @@ struct DrapeOptions {
 /// A node point (metres) in cells (x-y), on the half-cell lattice node points lie on: they
 /// arrive a hair off it (single-precision anchors; 1.525 / 0.05 = 30.4999...), which would
 /// make a diagonal move through a cell corner miss the corner rule of the surface walk.
-Eigen::Vector2d node_xy_cells(const Vec3& point_m, const worlds::GridSpec& grid);
+[[nodiscard]] Eigen::Vector2d node_xy_cells(const Vec3& point_m, const worlds::GridSpec& grid);
 
 /// The level a vehicle standing on `level_a` at `a` arrives on when it drives the straight
 /// line to `b` (cells, x-y) over surfaces within the limits; empty when it cannot.
-std::optional<std::int32_t> walk_end_level(const SurfaceIndex& surfaces, const CellLimits& limits,
-                                           const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-                                           std::int32_t level_a);
+[[nodiscard]] std::optional<std::int32_t> walk_end_level(const SurfaceIndex& surfaces,
+                                                         const CellLimits& limits,
+                                                         const Eigen::Vector2d& a,
+                                                         const Eigen::Vector2d& b,
+                                                         std::int32_t level_a);
 
 /// Whether a vehicle standing on `level_a` at `a` can drive the straight line to `b` (cells,
 /// x-y) over surfaces within the limits and arrive on `level_b`.
-bool walkable(const SurfaceIndex& surfaces, const CellLimits& limits, const Eigen::Vector2d& a,
-              const Eigen::Vector2d& b, std::int32_t level_a, std::int32_t level_b);
+[[nodiscard]] bool walkable(const SurfaceIndex& surfaces, const CellLimits& limits,
+                            const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                            std::int32_t level_a, std::int32_t level_b);
 
 /// Drapes `raw` (at least one node). `limits` are the vehicle's: what the surface walk keeps
 /// to, and what labels a vertical change (a climb taller than its step exceeds the limit, a
 /// descent taller than it is a drop). Preconditions: every node lies inside the grid.
-DrapedPath drape(const std::vector<RawNode>& raw, const SurfaceIndex& surfaces,
-                 const worlds::GridSpec& grid, const CellLimits& limits,
-                 const DrapeOptions& options = {});
+[[nodiscard]] DrapedPath drape(const std::vector<RawNode>& raw, const SurfaceIndex& surfaces,
+                               const worlds::GridSpec& grid, const CellLimits& limits,
+                               const DrapeOptions& options = {});
 
 }  // namespace groundstar::planner

@@ -91,7 +91,7 @@ struct HeadingResult {
 
 /// Whether a map of `resolution_m` cells resolves `body` for the heading stage (at least
 /// kMinHalfWidthCells each side of its centre, the margin aside).
-inline bool resolves(const BodyShape& body, double resolution_m) {
+[[nodiscard]] inline bool resolves(const BodyShape& body, double resolution_m) {
   return !body.empty() &&
          (body.half_width_m - body.margin_m) / resolution_m >= HeadingParams::kMinHalfWidthCells;
 }
@@ -103,14 +103,14 @@ inline bool resolves(const BodyShape& body, double resolution_m) {
 /// clear of walls for the body. `start_heading_rad`: the heading the vehicle arrives at the
 /// path's start with (a route planned in pieces: the last piece's), so the turn there is
 /// checked and kept clear too; empty, it starts at any heading.
-HeadingResult refine_headings(const DrapedPath& path, const SurfaceIndex& surfaces,
-                              const worlds::GridSpec& grid, const CellLimits& limits,
-                              const FootprintMask& walls, const BodyShape& body,
-                              const HeadingParams& params = {},
-                              std::optional<double> start_heading_rad = std::nullopt);
+[[nodiscard]] HeadingResult refine_headings(const DrapedPath& path, const SurfaceIndex& surfaces,
+                                            const worlds::GridSpec& grid, const CellLimits& limits,
+                                            const FootprintMask& walls, const BodyShape& body,
+                                            const HeadingParams& params = {},
+                                            std::optional<double> start_heading_rad = std::nullopt);
 
 /// The turns in place of a path with headings: every point where the heading changes by at
 /// least `pivot_min_rad`.
-std::vector<Pivot> find_pivots(const DrapedPath& path, double pivot_min_rad);
+[[nodiscard]] std::vector<Pivot> find_pivots(const DrapedPath& path, double pivot_min_rad);
 
 }  // namespace groundstar::planner

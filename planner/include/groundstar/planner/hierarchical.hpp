@@ -14,13 +14,14 @@ namespace groundstar::planner {
 /// The coarse map's cell as a multiple of world.grid's: params.coarse_resolution_m rounded
 /// to a power of two (InputError when it is not one, within 1 %, or under 2), else the
 /// smallest power of two from 2 to 64 whose map has at most kAutoCoarseColumns columns.
-std::int32_t coarse_factor(const worlds::GridSpec& fine, const PlannerParams& params);
+[[nodiscard]] std::int32_t coarse_factor(const worlds::GridSpec& fine, const PlannerParams& params);
 inline constexpr std::uint64_t kAutoCoarseColumns = std::uint64_t{1} << 23;
 
 /// Whether a single-level map of `grid` fits `memory_limit_bytes` by the peak a map and an
 /// octree plan on it take per column (24 bytes on terrain-1km); the CLI plans larger maps
 /// hierarchically unless told otherwise.
-bool single_level_fits(const worlds::GridSpec& grid, std::uint64_t memory_limit_bytes);
+[[nodiscard]] bool single_level_fits(const worlds::GridSpec& grid,
+                                     std::uint64_t memory_limit_bytes);
 
 /// Plans from start to goal on `world` at world.grid's resolution (the fine level).
 ///  1. Coarse: the octree planner on the world voxelised at coarse_factor() times the cell,
@@ -36,10 +37,15 @@ bool single_level_fits(const worlds::GridSpec& grid, std::uint64_t memory_limit_
 ///     plan fails with the fine window's status and `reason` says where.
 /// The stats sum both levels (bytes: the largest held at once) and list them in `levels`.
 /// With `check` not null, every window's octree and its piece of the path are checked
-/// (check_octree, check_plan) and the reports added to it. Throws InputError for a start
-/// or goal outside the map or with no valid cell near it (at the coarse or the fine level).
-PlanResult plan_hierarchical(const worlds::World& world, const Vec3& start_m, const Vec3& goal_m,
-                             const vehicles::PlannerLimits& limits, const PlannerParams& params,
-                             const MapOptions& map_options = {}, CheckReport* check = nullptr);
+/// (check_octree, check_plan) and the reports added to it.
+/// Start and goal are in metres, in the world frame; any constraints (hard, soft, soft+hard).
+/// @throws InputError for a start or goal outside the map or with no valid cell near it (at
+///   the coarse or the fine level).
+[[nodiscard]] PlanResult plan_hierarchical(const worlds::World& world, const Vec3& start_m,
+                                           const Vec3& goal_m,
+                                           const vehicles::PlannerLimits& limits,
+                                           const PlannerParams& params,
+                                           const MapOptions& map_options = {},
+                                           CheckReport* check = nullptr);
 
 }  // namespace groundstar::planner

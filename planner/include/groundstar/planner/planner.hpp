@@ -37,8 +37,8 @@ enum class PlanStatus {
   kMemoryLimit,
   kCoarseNoPath
 };
-std::string_view to_string(PlannerKind k);
-std::string_view to_string(PlanStatus s);
+[[nodiscard]] std::string_view to_string(PlannerKind k);
+[[nodiscard]] std::string_view to_string(PlanStatus s);
 
 /// Larger weights drown g + h in rounding (float costs); refused as input.
 inline constexpr double kMaxAlpha = 1e6;
@@ -47,13 +47,14 @@ inline constexpr double kMaxHeuristicWeight = 100.0;
 inline constexpr double kMaxHierarchyLength = 1e4;
 
 /// Checks a heuristic weight: in [1, kMaxHeuristicWeight]. Throws InputError naming `what`.
-double check_heuristic_weight(double w, std::string_view what);
+[[nodiscard]] double check_heuristic_weight(double w, std::string_view what);
 
 /// Why `heuristic` may overestimate on `planner`'s graph, so that a route comes out longer
 /// than the shortest (weights aside); empty where it is admissible. Manhattan overestimates
 /// every diagonal move (it is the paper's); octile is tight on the grid's 26 directions but
 /// not on the octree's edges, which run in any direction.
-std::optional<std::string> inadmissible_because(PlannerKind planner, Heuristic heuristic);
+[[nodiscard]] std::optional<std::string> inadmissible_because(PlannerKind planner,
+                                                              Heuristic heuristic);
 
 /// Every planner setting, with its default. Loaded from YAML by parse_planner_params only.
 struct PlannerParams {
@@ -87,14 +88,15 @@ struct PlannerParams {
 /// snap_tolerance_m, shortcut, coarse_resolution_m, corridor_m, window_m, heading (bool: the
 /// heading-aware stage).
 /// Throws InputError naming `source`, field and value.
-PlannerParams parse_planner_params(const std::string& yaml_text, const std::string& source,
-                                   PlannerParams defaults = {});
+[[nodiscard]] PlannerParams parse_planner_params(const std::string& yaml_text,
+                                                 const std::string& source,
+                                                 PlannerParams defaults = {});
 /// Parsers for single values (CLI flags); throw InputError naming `what`.
-PlannerKind parse_planner_kind(std::string_view s, std::string_view what);
-Heuristic parse_heuristic(std::string_view s, std::string_view what);
-PenaltyMode parse_penalty(std::string_view s, std::string_view what);
-NeighborMode parse_neighbors(std::string_view s, std::string_view what);
-Constraints parse_constraints(std::string_view s, std::string_view what);
+[[nodiscard]] PlannerKind parse_planner_kind(std::string_view s, std::string_view what);
+[[nodiscard]] Heuristic parse_heuristic(std::string_view s, std::string_view what);
+[[nodiscard]] PenaltyMode parse_penalty(std::string_view s, std::string_view what);
+[[nodiscard]] NeighborMode parse_neighbors(std::string_view s, std::string_view what);
+[[nodiscard]] Constraints parse_constraints(std::string_view s, std::string_view what);
 
 struct MapOptions {
   /// Threads, progress and memory limits of the voxelisation; threads also build the octree.

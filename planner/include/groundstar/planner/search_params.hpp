@@ -38,11 +38,11 @@ enum class Constraints { kHard, kSoft, kSoftHard };
 
 enum class SearchStatus { kFound, kNoPath, kExpansionLimit, kTimeout, kMemoryLimit };
 
-std::string_view to_string(Heuristic h);
-std::string_view to_string(PenaltyMode p);
-std::string_view to_string(NeighborMode m);
-std::string_view to_string(Constraints c);
-std::string_view to_string(SearchStatus s);
+[[nodiscard]] std::string_view to_string(Heuristic h);
+[[nodiscard]] std::string_view to_string(PenaltyMode p);
+[[nodiscard]] std::string_view to_string(NeighborMode m);
+[[nodiscard]] std::string_view to_string(Constraints c);
+[[nodiscard]] std::string_view to_string(SearchStatus s);
 
 /// One A* search's cost and limits. The planner's (PlannerParams::search) and the engine's
 /// are this one struct, so they share these defaults.

@@ -20,14 +20,14 @@ using SurfaceRun = worlds::ColumnRun;
 /// one-cell riser onto or off it comes from the grid cutting a ramp or a hill into steps, not
 /// from a wall (whose edge cell its steep face touches), and may be driven even when the step
 /// limit is under a cell (terrain at 0.25 m for a 0.16 m step limit).
-inline bool sloped_top(const worlds::ColumnRun& r) {
+[[nodiscard]] inline bool sloped_top(const worlds::ColumnRun& r) {
   return r.top_slope_cdeg > 0 && r.top_steepest_cdeg <= 4500;
 }
 
 /// The tallest level change (cells) a vehicle with `max_step_cells` may drive between two
 /// neighbouring surfaces: one cell when either is a slope (the foot or the brow of a ramp),
 /// else the step limit.
-inline std::int32_t rise_limit(std::int32_t max_step_cells, bool either_sloped) {
+[[nodiscard]] inline std::int32_t rise_limit(std::int32_t max_step_cells, bool either_sloped) {
   return either_sloped && max_step_cells < 1 ? 1 : max_step_cells;
 }
 

@@ -11,9 +11,9 @@
 namespace groundstar::render {
 
 enum class CameraMode { kIso, kTop, kSide, kChase, kOrbit };
-std::string_view to_string(CameraMode m);
+[[nodiscard]] std::string_view to_string(CameraMode m);
 /// "iso", "top", "side", "chase", "orbit"; nullopt otherwise.
-std::optional<CameraMode> parse_camera_mode(std::string_view s);
+[[nodiscard]] std::optional<CameraMode> parse_camera_mode(std::string_view s);
 
 struct Camera {
   Vec3 eye = Vec3(0, -10, 10);
@@ -34,7 +34,8 @@ struct Camera {
 /// A still camera of `mode` (iso, top, side; orbit at `orbit_angle_rad` around the scene)
 /// that shows all of `bounds` in an image of `aspect` (width / height), with a small margin.
 /// Chase has no still form: it is treated as iso.
-Camera fit_camera(CameraMode mode, const Aabb& bounds, double aspect, double orbit_angle_rad = 0.0);
+[[nodiscard]] Camera fit_camera(CameraMode mode, const Aabb& bounds, double aspect,
+                                double orbit_angle_rad = 0.0);
 
 /// Follows a vehicle from behind and above, smoothing position and heading with a time
 /// constant so the view does not shake with the suspension. Deterministic: the same poses at

@@ -35,7 +35,7 @@ struct Chart {
 };
 
 /// The default colour of series `index`: ten distinct colours, then again from the first.
-Rgb chart_color(std::size_t index);
+[[nodiscard]] Rgb chart_color(std::size_t index);
 
 /// Where render_chart puts the data of a chart at a size.
 struct ChartFrame {
@@ -50,7 +50,7 @@ struct ChartFrame {
 };
 
 /// The frame render_chart(chart, width, height) draws in; the same checks and errors.
-ChartFrame chart_frame(const Chart& chart, int width = 1000, int height = 600);
+[[nodiscard]] ChartFrame chart_frame(const Chart& chart, int width = 1000, int height = 600);
 
 /// Draws the chart: the title on top, the y label above the y axis, the x label under the
 /// x axis and the legend (the series with a label, in order) below it, outside the data;
@@ -60,6 +60,6 @@ ChartFrame chart_frame(const Chart& chart, int width = 1000, int height = 600);
 /// written in the middle. A single x or y value is padded to a range around it. The same
 /// chart and size give the same pixels. Throws InputError for a size outside 200x150 to
 /// 8192x8192 or a fixed range whose minimum is not below its maximum.
-Image render_chart(const Chart& chart, int width = 1000, int height = 600);
+[[nodiscard]] Image render_chart(const Chart& chart, int width = 1000, int height = 600);
 
 }  // namespace groundstar::render

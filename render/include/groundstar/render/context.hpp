@@ -22,9 +22,9 @@ class OffscreenContext {
 /// An OSMesa context with OpenGL 4.5 core (3.3 core at least). The renderer draws into its
 /// own framebuffer objects, so the context's default framebuffer is tiny. Throws
 /// std::runtime_error when OSMesa cannot create one.
-std::unique_ptr<OffscreenContext> make_osmesa_context();
+[[nodiscard]] std::unique_ptr<OffscreenContext> make_osmesa_context();
 
 /// The default off-screen context for this build (OSMesa).
-std::unique_ptr<OffscreenContext> make_default_context();
+[[nodiscard]] std::unique_ptr<OffscreenContext> make_default_context();
 
 }  // namespace groundstar::render

@@ -46,11 +46,11 @@ class Image {
 };
 
 /// PNG file contents (8-bit RGB). Throws std::runtime_error if libpng fails.
-std::string encode_png(const Image& image);
+[[nodiscard]] std::string encode_png(const Image& image);
 /// The image in PNG file contents (any colour type libpng reads, as 8-bit RGB; alpha is
 /// composited over black). Throws InputError naming libpng's complaint when `png` is not a
 /// PNG, is damaged or is larger than 64 Mpixel.
-Image decode_png(std::string_view png);
+[[nodiscard]] Image decode_png(std::string_view png);
 
 // --- 2D drawing (clipped to the image) ---
 
@@ -66,13 +66,13 @@ void draw_dashed_line(Image& img, double x0, double y0, double x1, double y1, Rg
 /// `scale` x `scale` image pixels, top-left corner at (x, y). '\n' starts a new line.
 void draw_text(Image& img, int x, int y, std::string_view text, Rgb c, int scale = 1);
 /// The size draw_text covers: 6 x 8 font cells (glyph plus spacing) per character.
-int text_width(std::string_view text, int scale = 1);
-int text_height(std::string_view text, int scale = 1);
+[[nodiscard]] int text_width(std::string_view text, int scale = 1);
+[[nodiscard]] int text_height(std::string_view text, int scale = 1);
 /// draw_text on a translucent box, for overlays readable over any background.
 void draw_label(Image& img, int x, int y, std::string_view text, Rgb fg, Rgb bg, int scale = 1,
                 double bg_alpha = 0.7);
 
 /// FNV-1a 64 of the pixel bytes, for comparing frames.
-std::uint64_t hash_pixels(const Image& img);
+[[nodiscard]] std::uint64_t hash_pixels(const Image& img);
 
 }  // namespace groundstar::render

@@ -27,13 +27,13 @@ struct ProfileData {
 /// Arc lengths (3D, as the planner's climbs count them) and heights of `points`; with a
 /// map, the surface under the path's x-y track every `sample_m` metres: the highest
 /// surface at most half a cell above the path there.
-ProfileData profile_from_path(const std::vector<Vec3>& points,
-                              const std::vector<sim::PlannedClimb>& climbs,
-                              const planner::PlanningMap* map, double sample_m = 0.0);
+[[nodiscard]] ProfileData profile_from_path(const std::vector<Vec3>& points,
+                                            const std::vector<sim::PlannedClimb>& climbs,
+                                            const planner::PlanningMap* map, double sample_m = 0.0);
 
 /// Plots the profile: an upper panel of heights and a lower panel of the vertical change at
 /// each climb or descent against the step limit (a dashed line). Throws InputError for a
 /// bad size.
-Image render_profile(const ProfileData& data, int width = 1200, int height = 600);
+[[nodiscard]] Image render_profile(const ProfileData& data, int width = 1200, int height = 600);
 
 }  // namespace groundstar::render

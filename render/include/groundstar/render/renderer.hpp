@@ -43,16 +43,20 @@ void check_image_size(int width, int height, const std::string& what);
 
 class Renderer {
  public:
-  /// Uploads the scene once. `context` null: make_default_context(). Throws
-  /// std::runtime_error if the context or GL setup fails, InputError for a bad size.
+  /// Uploads the scene once.
+  /// @param scene what to draw (scene_from_world and the layers' data).
+  /// @param options frame size, anti-aliasing and layers.
+  /// @param context an OpenGL context to draw in; null: make_default_context() (OSMesa).
+  /// @throws std::runtime_error if the context or GL setup fails; InputError for a bad size
+  ///   (check_image_size).
   Renderer(const SceneDesc& scene, const RenderOptions& options,
            std::unique_ptr<OffscreenContext> context = nullptr);
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  int width() const;
-  int height() const;
+  [[nodiscard]] int width() const;
+  [[nodiscard]] int height() const;
   /// "OpenGL 4.5 (Core Profile) Mesa 22.3.6 on llvmpipe ... via OSMesa".
   std::string info() const;
   /// A half width the path tube gets for this scene.

@@ -55,16 +55,17 @@ struct Layers {
 };
 
 /// The world's mesh, floor and start/goal. The floor area is the grid's x-y extent.
-SceneDesc scene_from_world(const worlds::World& world);
+[[nodiscard]] SceneDesc scene_from_world(const worlds::World& world);
 
 /// Every free leaf of `octree` inside `grid` (leaves in the padding are occupied).
-std::vector<LeafBox> free_leaf_boxes(const planner::Octree& octree, const worlds::GridSpec& grid);
+[[nodiscard]] std::vector<LeafBox> free_leaf_boxes(const planner::Octree& octree,
+                                                   const worlds::GridSpec& grid);
 
 /// Segments for a path without kinds (a replay's): vertical changes of more than
 /// `step_m` become climbs or descents; flat parts are ground within `step_m` of `floor_z`
 /// (or everywhere without a floor), else obstacle.
-std::vector<planner::PathSegment> classify_path(const std::vector<Vec3>& points,
-                                                std::optional<double> floor_z,
-                                                double step_m = 0.01);
+[[nodiscard]] std::vector<planner::PathSegment> classify_path(const std::vector<Vec3>& points,
+                                                              std::optional<double> floor_z,
+                                                              double step_m = 0.01);
 
 }  // namespace groundstar::render

@@ -32,10 +32,10 @@ struct VideoOptions {
 };
 
 /// The format an output name asks for: .mp4 or .webm (case-insensitive); nullopt otherwise.
-std::optional<VideoFormat> video_format_for(const std::filesystem::path& path);
+[[nodiscard]] std::optional<VideoFormat> video_format_for(const std::filesystem::path& path);
 
 /// True if `program` can be started (found on PATH or executable at that path).
-bool program_available(const std::string& program);
+[[nodiscard]] bool program_available(const std::string& program);
 
 class VideoEncoder {
  public:

@@ -28,23 +28,27 @@ namespace groundstar::sim {
 /// `speed_m_s`, the goal lies far enough behind the step for every wheel to be up, and the
 /// map is wide enough for the vehicle's footprint. `resolution_m` only sizes the grid (the
 /// physics collides with the exact geometry).
-worlds::StepSceneSpec trial_step_spec(const vehicles::VehicleSpec& vehicle, double height_m,
-                                      double speed_m_s, double resolution_m = 0.05);
+[[nodiscard]] worlds::StepSceneSpec trial_step_spec(const vehicles::VehicleSpec& vehicle,
+                                                    double height_m, double speed_m_s,
+                                                    double resolution_m = 0.05);
 /// The ramp world a trial drives: a ramp of `angle_deg` long enough for the whole vehicle to
 /// stand on it, then a platform.
-worlds::RampSceneSpec trial_ramp_spec(const vehicles::VehicleSpec& vehicle, double angle_deg,
-                                      double speed_m_s, double resolution_m = 0.05);
+[[nodiscard]] worlds::RampSceneSpec trial_ramp_spec(const vehicles::VehicleSpec& vehicle,
+                                                    double angle_deg, double speed_m_s,
+                                                    double resolution_m = 0.05);
 
 /// The straight path over a step world (`world` built from `spec`): points every ~0.1 m from
 /// its start to its goal on the surface (a vertical pair at the step) and one planned climb
 /// at the step's arc length.
-MissionPath step_trial_path(const worlds::World& world, const worlds::StepSceneSpec& spec);
+[[nodiscard]] MissionPath step_trial_path(const worlds::World& world,
+                                          const worlds::StepSceneSpec& spec);
 /// The straight path up a ramp world, on its surface; no planned climbs.
-MissionPath ramp_trial_path(const worlds::World& world, const worlds::RampSceneSpec& spec);
+[[nodiscard]] MissionPath ramp_trial_path(const worlds::World& world,
+                                          const worlds::RampSceneSpec& spec);
 
 /// The simulator's settings for a trial at one approach speed: `base` with cruise and climb
 /// speed both set to `speed_m_s`.
-SimParams trial_params(const SimParams& base, double speed_m_s);
+[[nodiscard]] SimParams trial_params(const SimParams& base, double speed_m_s);
 
 struct TrialResult {
   bool passed = false;  // steps: reached and the climb verdict is climbed; ramps: reached
@@ -52,21 +56,23 @@ struct TrialResult {
 };
 
 /// Drives `step_trial_path(spec)` through `world` (built from `spec`).
-TrialResult run_step_trial(const worlds::World& world, const worlds::StepSceneSpec& spec,
-                           const vehicles::VehicleSpec& vehicle, const SimParams& params);
+[[nodiscard]] TrialResult run_step_trial(const worlds::World& world,
+                                         const worlds::StepSceneSpec& spec,
+                                         const vehicles::VehicleSpec& vehicle,
+                                         const SimParams& params);
 /// Builds the step world for `height_m` and drives it at `speed_m_s` (trial_params(base, v)).
-TrialResult run_step_trial(const vehicles::VehicleSpec& vehicle, double height_m, double speed_m_s,
-                           const SimParams& base = {});
+[[nodiscard]] TrialResult run_step_trial(const vehicles::VehicleSpec& vehicle, double height_m,
+                                         double speed_m_s, const SimParams& base = {});
 /// Builds the ramp world for `angle_deg` and drives it at `speed_m_s`.
-TrialResult run_ramp_trial(const vehicles::VehicleSpec& vehicle, double angle_deg, double speed_m_s,
-                           const SimParams& base = {});
+[[nodiscard]] TrialResult run_ramp_trial(const vehicles::VehicleSpec& vehicle, double angle_deg,
+                                         double speed_m_s, const SimParams& base = {});
 
 // --- Tracking ----------------------------------------------------------------------------
 
 /// The course the tracking trial drives on a flat floor: straight runs joined by turns in
 /// place of 45 to 135 degrees either way, and bends under the pivot threshold driven as a
 /// curve, as heading-aware plans are (with headings and pivots).
-planner::DrapedPath tracking_course();
+[[nodiscard]] planner::DrapedPath tracking_course();
 
 /// How far the controller lets the vehicle's outline stray from the plan's poses.
 struct TrackingError {
@@ -80,15 +86,15 @@ struct TrackingError {
 
 /// Drives tracking_course() with `vehicle` (as calibrate steers it) under `params`.
 /// Precondition: a simulable vehicle.
-TrackingError measure_tracking_error(const vehicles::VehicleSpec& vehicle,
-                                     const SimParams& params = {});
+[[nodiscard]] TrackingError measure_tracking_error(const vehicles::VehicleSpec& vehicle,
+                                                   const SimParams& params = {});
 
 // --- Calibration -------------------------------------------------------------------------
 
 /// The default approach speeds, slowest first: 10 %, 20 % and 40 % of the vehicle's top
 /// speed (VehicleSpec::max_speed_m_s()), around the controller's climb speed (0.35 m/s).
 /// Slower approaches climb less (less momentum), so the slowest decides the limit.
-std::vector<double> default_calibration_speeds(const vehicles::VehicleSpec& vehicle);
+[[nodiscard]] std::vector<double> default_calibration_speeds(const vehicles::VehicleSpec& vehicle);
 
 struct CalibrationOptions {
   /// Approach speeds (m/s). Empty: default_calibration_speeds(vehicle).
@@ -150,8 +156,8 @@ struct CalibrationResult {
 };
 
 /// Throws InputError for a vehicle the simulator cannot drive (legged) or bad options.
-CalibrationResult calibrate(const vehicles::VehicleSpec& vehicle,
-                            const CalibrationOptions& options = {});
+[[nodiscard]] CalibrationResult calibrate(const vehicles::VehicleSpec& vehicle,
+                                          const CalibrationOptions& options = {});
 
 // --- Validation --------------------------------------------------------------------------
 
@@ -159,7 +165,7 @@ CalibrationResult calibrate(const vehicles::VehicleSpec& vehicle,
 /// into whole cells, so the planner's quantised limit (floor(max_step_m / resolution)
 /// cells) is max_step_m exactly and a step of h (ceil(h / resolution) cells) is climbed
 /// exactly when h <= max_step_m.
-double default_validation_resolution(double max_step_m);
+[[nodiscard]] double default_validation_resolution(double max_step_m);
 
 struct ValidationOptions {
   /// The limits to validate; empty: the vehicle's own (a candidate limit otherwise).
@@ -211,7 +217,7 @@ struct ValidationResult {
 
 /// Throws InputError for a legged vehicle or bad options (a limit <= 0, a sweep that does
 /// not fit the step scene).
-ValidationResult validate(const vehicles::VehicleSpec& vehicle,
-                          const ValidationOptions& options = {});
+[[nodiscard]] ValidationResult validate(const vehicles::VehicleSpec& vehicle,
+                                        const ValidationOptions& options = {});
 
 }  // namespace groundstar::sim

@@ -99,7 +99,8 @@ struct WheelSpeeds {
 
 /// Skid-steer wheel speeds for a command: v ± ω·track/2 over the wheel radius, scaled down
 /// together so neither side exceeds `max_wheel_speed_rad_s`.
-WheelSpeeds skid_steer_wheel_speeds(const DriveCommand& cmd, double track_m, double wheel_radius_m,
-                                    double max_wheel_speed_rad_s);
+[[nodiscard]] WheelSpeeds skid_steer_wheel_speeds(const DriveCommand& cmd, double track_m,
+                                                  double wheel_radius_m,
+                                                  double max_wheel_speed_rad_s);
 
 }  // namespace groundstar::sim

@@ -22,9 +22,9 @@ enum class ClimbOutcome { kClimbed, kFailed, kBypassed, kNotReached };
 /// the mission ended there for another reason (kFailed: stuck on the edge), it passed
 /// without going down (kBypassed), or it never got there (kNotReached).
 enum class DropOutcome { kSurvived, kTipped, kFell, kFailed, kBypassed, kNotReached };
-std::string_view to_string(MissionOutcome o);
-std::string_view to_string(ClimbOutcome o);
-std::string_view to_string(DropOutcome o);
+[[nodiscard]] std::string_view to_string(MissionOutcome o);
+[[nodiscard]] std::string_view to_string(ClimbOutcome o);
+[[nodiscard]] std::string_view to_string(DropOutcome o);
 
 /// A climb the planner chose, located by arc length along the path.
 struct PlannedClimb {
@@ -101,7 +101,7 @@ struct SimParams {
   /// the vehicle's reach (climb_pass_m is set from the plan), lookahead_max_m at least
   /// lookahead_min_m.
   PursuitConfig controller;
-  double goal_tolerance_m = 0.3;    // raised to half the body length
+  double goal_tolerance_m = 0.3;  // raised to half the body length
   /// Tilt guard: the motors brake while roll or pitch exceeds this, as real UGVs do, so a
   /// vehicle that starts to wheelie up a wall falls back instead of flipping over.
   double tilt_guard_deg = 40.0;
@@ -124,8 +124,8 @@ struct SimParams {
 /// timeout_s, goal_tolerance_m, stuck_time_s, tip_angle_deg, off_path_m, tilt_guard_deg,
 /// replay_rate_hz, lookahead_time_s, lookahead_min_m. Throws InputError naming `source`,
 /// the field and the value.
-SimParams parse_sim_params(const std::string& yaml_text, const std::string& source,
-                           SimParams defaults = {});
+[[nodiscard]] SimParams parse_sim_params(const std::string& yaml_text, const std::string& source,
+                                         SimParams defaults = {});
 
 struct ClimbVerdict {
   double at_m = 0.0;

@@ -104,11 +104,12 @@ void require_simulable(const vehicles::VehicleSpec& vehicle);
 /// How far either side of a planned climb's arc length the simulator judges it (metres):
 /// from the first wheel touching the edge to the last one past it, for any crossing angle
 /// (the wheels' half-diagonal plus a wheel radius and 5 cm).
-double climb_window_m(const vehicles::VehicleSpec& vehicle);
+[[nodiscard]] double climb_window_m(const vehicles::VehicleSpec& vehicle);
 
 /// The distance to the goal at which the simulator counts it reached (metres):
 /// params.goal_tolerance_m, raised to half the vehicle's body length.
-double goal_tolerance_m(const vehicles::VehicleSpec& vehicle, const SimParams& params);
+[[nodiscard]] double goal_tolerance_m(const vehicles::VehicleSpec& vehicle,
+                                      const SimParams& params);
 
 /// The track the vehicle's yaw rate follows (WheelSpec::effective_track_m), measured: on a
 /// flat floor it drives a circle of `turn_radius_m` at `speed_m_s` with wheel speeds set
@@ -117,18 +118,30 @@ double goal_tolerance_m(const vehicles::VehicleSpec& vehicle, const SimParams& p
 /// the shipped UGVs). A vehicle that does not turn at all in the trial gets its geometric
 /// track back. Deterministic; about 20 ms. Throws InputError for a vehicle
 /// require_simulable refuses.
-double measure_effective_track_m(const vehicles::VehicleSpec& vehicle, const SimParams& params = {},
-                                 double speed_m_s = 0.5, double turn_radius_m = 1.5);
+[[nodiscard]] double measure_effective_track_m(const vehicles::VehicleSpec& vehicle,
+                                               const SimParams& params = {}, double speed_m_s = 0.5,
+                                               double turn_radius_m = 1.5);
 
 /// `vehicle` with wheels.effective_track_m measured (measure_effective_track_m) when it is
 /// 0; as given otherwise. Simulation does this itself; callers that run many missions of
 /// one vehicle measure once with it.
-vehicles::VehicleSpec with_effective_track(const vehicles::VehicleSpec& vehicle,
-                                           const SimParams& params = {});
+[[nodiscard]] vehicles::VehicleSpec with_effective_track(const vehicles::VehicleSpec& vehicle,
+                                                         const SimParams& params = {});
 
-/// Convenience: one run start to finish.
-MissionReport run_mission(const worlds::World& world, const vehicles::VehicleSpec& vehicle,
-                          const MissionPath& path, const SimParams& params = {},
-                          const SimOutputs& outputs = {});
+/// Drives `path` on `world` with `vehicle`, start to finish (a Simulation run until it ends),
+/// and judges every planned climb and drop.
+/// @param world the world the path was planned on (its meshes and boxes become the ground).
+/// @param vehicle a wheeled vehicle (legged ones are refused).
+/// @param path the plan to follow (MissionPath::from_draped of a PlanResult's path), metres.
+/// @param params time step, controller and failure thresholds.
+/// @param outputs telemetry and replay streams to write while driving (may be empty).
+/// @throws InputError for a vehicle the simulator cannot drive or a path of fewer than two
+///   distinct points.
+/// @return the outcome (MissionOutcome), why it ended, and a verdict per climb and drop. The
+///   same inputs give the same report, bit for bit.
+[[nodiscard]] MissionReport run_mission(const worlds::World& world,
+                                        const vehicles::VehicleSpec& vehicle,
+                                        const MissionPath& path, const SimParams& params = {},
+                                        const SimOutputs& outputs = {});
 
 }  // namespace groundstar::sim

@@ -68,7 +68,7 @@ struct MotorSpec {
 };
 
 enum class DriveType { kSkidSteer, kTracked, kLegged };
-std::string_view to_string(DriveType drive);
+[[nodiscard]] std::string_view to_string(DriveType drive);
 
 struct VehicleSpec {
   std::string name;
@@ -121,13 +121,13 @@ struct VehicleSpec {
 /// for non-legged drives, running gear that does not fit (ground clearance >= wheel diameter,
 /// suspension travel >= wheel radius, track <= wheel width) throw InputError naming source,
 /// field and value.
-VehicleSpec parse_vehicle_yaml(const std::string& text, const std::string& source);
-VehicleSpec load_vehicle_file(const std::filesystem::path& file);
+[[nodiscard]] VehicleSpec parse_vehicle_yaml(const std::string& text, const std::string& source);
+[[nodiscard]] VehicleSpec load_vehicle_file(const std::filesystem::path& file);
 
-std::vector<std::string> builtin_vehicle_names();
+[[nodiscard]] std::vector<std::string> builtin_vehicle_names();
 /// Throws InputError for an unknown name (listing the known ones).
-VehicleSpec builtin_vehicle(std::string_view name);
+[[nodiscard]] VehicleSpec builtin_vehicle(std::string_view name);
 /// A built-in name, or else a path to a vehicle file.
-VehicleSpec resolve_vehicle(const std::string& name_or_path);
+[[nodiscard]] VehicleSpec resolve_vehicle(const std::string& name_or_path);
 
 }  // namespace groundstar::vehicles

@@ -19,16 +19,16 @@ struct BuiltinOptions {
 
 /// Base names accepted by builtin_scene(): paper-s1, paper-s2, step, ramp, stairs, yard,
 /// terrain-1km, town-1km.
-std::vector<std::string> builtin_scene_names();
+[[nodiscard]] std::vector<std::string> builtin_scene_names();
 
 /// Whether `name` names a built-in scene: a base name, optionally followed by ':' and a
 /// parameter (`step:0.15`). The parameter is checked by builtin_scene(), so `step:abc` is a
 /// built-in name whose parameter is wrong.
-bool is_builtin_scene(std::string_view name);
+[[nodiscard]] bool is_builtin_scene(std::string_view name);
 
 /// Whether builtin_scene(name) uses `options.seed` (paper-s1, paper-s2 at either scale,
 /// terrain-1km, town-1km); the others are fixed. False for a name that is not a built-in.
-bool builtin_scene_uses_seed(std::string_view name);
+[[nodiscard]] bool builtin_scene_uses_seed(std::string_view name);
 
 /// Builds a built-in scene. `step:H` (height, m), `ramp:DEG` (angle) and `stairs:R` (rise per
 /// step, m) take a parameter after a colon; `paper-s1:small` and `paper-s2:small` are the
@@ -40,7 +40,7 @@ bool builtin_scene_uses_seed(std::string_view name);
 /// others take none. `paper-s1`, `paper-s2` (either scale) and `terrain-1km` use `options.seed`;
 /// the others are fixed. Throws InputError for an unknown name, or a parameter that is not a number
 /// or out of range (naming scene and value).
-World builtin_scene(std::string_view name, const BuiltinOptions& options = {});
+[[nodiscard]] World builtin_scene(std::string_view name, const BuiltinOptions& options = {});
 
 // --- Calibration scenes -----------------------------------------------------------------
 // A floor and one obstacle spanning the map's whole width (y), so there is no way around it;
@@ -59,7 +59,7 @@ struct StepSceneSpec {
   double start_x_m = 0.75;
   double goal_x_m = 4.5;
 };
-World make_step_scene(const StepSceneSpec& spec = {});
+[[nodiscard]] World make_step_scene(const StepSceneSpec& spec = {});
 
 /// A ramp of `angle_deg` rising along +x from ramp_x_m up to a platform of `height_m`
 /// (length height / tan(angle)), then the platform for `platform_length_m` to the map end.
@@ -73,7 +73,7 @@ struct RampSceneSpec {
   double platform_length_m = 3.0;
   double start_x_m = 0.75;
 };
-World make_ramp_scene(const RampSceneSpec& spec = {});
+[[nodiscard]] World make_ramp_scene(const RampSceneSpec& spec = {});
 
 /// `steps` steps of `rise_m` and `depth_m` from stairs_x_m, then a platform at the top
 /// (steps * rise_m high) for `platform_length_m` to the map end. Goal in its middle.
@@ -87,12 +87,12 @@ struct StairsSceneSpec {
   double platform_length_m = 3.0;
   double start_x_m = 0.75;
 };
-World make_stairs_scene(const StairsSceneSpec& spec = {});
+[[nodiscard]] World make_stairs_scene(const StairsSceneSpec& spec = {});
 
 /// The default mission: a fixed 20 m x 20 m yard at 0.05 m cells for ugv-small, laid out in
 /// builtin_scenes.cpp. Its route climbs a curb and a low step, drives a ramp up to a deck
 /// and weaves around crates, walls and pallets (pallets are too tall for ugv-small).
-World make_yard_scene();
+[[nodiscard]] World make_yard_scene();
 
 // --- Terrain ------------------------------------------------------------------------------
 
@@ -118,7 +118,7 @@ struct TerrainSceneSpec {
 /// Named `terrain-1km` for a 1000 m map, `terrain-<size>m` otherwise; source "builtin:"
 /// + name. The same spec gives the same mesh, bit for bit. Throws InputError naming the
 /// field and value for a bad spec, or a height_m too low for the hills.
-World make_terrain_scene(const TerrainSceneSpec& spec = {});
+[[nodiscard]] World make_terrain_scene(const TerrainSceneSpec& spec = {});
 
 /// Where the road, bridge and tunnel are. They depend on size_m and resolution_m (on fine
 /// grids the road and the rim lie on cell planes), not on the seed or the vertex count. The road
@@ -142,7 +142,7 @@ struct TerrainLandmarks {
   double tunnel_ridge_top_z_m = 0.0;  // top of the roof and both side blocks, above the rim
 };
 /// Throws InputError for a bad spec, like make_terrain_scene().
-TerrainLandmarks terrain_landmarks(const TerrainSceneSpec& spec = {});
+[[nodiscard]] TerrainLandmarks terrain_landmarks(const TerrainSceneSpec& spec = {});
 
 /// The terrain's height field as make_terrain_scene() triangulates it (no bridge, no tunnel).
 /// Vertex (i, j) is (xs_m[i], ys_m[j], z_m[j * xs_m.size() + i]). Rows are evenly spaced;
@@ -160,11 +160,11 @@ struct TerrainHeightField {
 };
 /// Builds the height field alone (about as costly as the scene). Throws like
 /// make_terrain_scene().
-TerrainHeightField make_terrain_height_field(const TerrainSceneSpec& spec = {});
+[[nodiscard]] TerrainHeightField make_terrain_height_field(const TerrainSceneSpec& spec = {});
 
 /// make_terrain_height_field(spec).height_at(x_m, y_m): builds the field on every call, so
 /// for many points build it once.
-double terrain_height(const TerrainSceneSpec& spec, double x_m, double y_m);
+[[nodiscard]] double terrain_height(const TerrainSceneSpec& spec, double x_m, double y_m);
 
 // --- Town ---------------------------------------------------------------------------------
 
@@ -216,8 +216,8 @@ struct TownLandmarks {
 /// Builds the town: grid origin (0, 0, 0), a floor (the streets), vehicle ugv-small,
 /// planner setting heuristic_weight 1.1. Named `town-1km` for a 1000 m map, `town-<size>m`
 /// otherwise. The same spec gives the same mesh. Throws InputError naming a bad field.
-World make_town_scene(const TownSceneSpec& spec = {});
+[[nodiscard]] World make_town_scene(const TownSceneSpec& spec = {});
 /// Throws like make_town_scene().
-TownLandmarks town_landmarks(const TownSceneSpec& spec = {});
+[[nodiscard]] TownLandmarks town_landmarks(const TownSceneSpec& spec = {});
 
 }  // namespace groundstar::worlds

@@ -78,9 +78,9 @@ class ColumnOccupancy {
 class VoxelGrid;
 
 /// The dense grid of the same cells. Costs a bit per cell: for small maps only.
-VoxelGrid to_dense(const ColumnOccupancy& columns);
+[[nodiscard]] VoxelGrid to_dense(const ColumnOccupancy& columns);
 
 /// A slope in radians as ColumnRun stores it: 0.01 degree, and 0 below 1e-4 rad (flat).
-std::uint16_t slope_cdeg(float slope_rad);
+[[nodiscard]] std::uint16_t slope_cdeg(float slope_rad);
 
 }  // namespace groundstar::worlds

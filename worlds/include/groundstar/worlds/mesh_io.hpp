@@ -29,7 +29,8 @@ struct MeshTransform {
 /// has its extension, its content is not that format, assimp cannot parse it (with
 /// assimp's message), it has no triangles, a vertex is NaN/Inf or beyond 1e7 m, or a face
 /// index is out of range.
-TriangleMesh load_mesh_file(const std::filesystem::path& file, const MeshTransform& transform = {});
+[[nodiscard]] TriangleMesh load_mesh_file(const std::filesystem::path& file,
+                                          const MeshTransform& transform = {});
 
 /// What load_mesh_file repaired silently; none of it is an error.
 struct MeshLoadStats {
@@ -41,11 +42,11 @@ struct MeshLoadStats {
 /// As above, and reports the repairs in `stats`. The files assimp opens for it must lie in
 /// the mesh's own folder (see read_mesh_triangles). Vertices at exactly the same position are
 /// always joined, so a closed solid stays closed even if the file split it by normals or UVs.
-TriangleMesh load_mesh_file(const std::filesystem::path& file, const MeshTransform& transform,
-                            MeshLoadStats& stats);
+[[nodiscard]] TriangleMesh load_mesh_file(const std::filesystem::path& file,
+                                          const MeshTransform& transform, MeshLoadStats& stats);
 
 /// The matrix M in p -> M p + t that `transform` applies (up-axis turn, scale, rotation).
-Eigen::Matrix3d mesh_transform_matrix(const MeshTransform& transform);
+[[nodiscard]] Eigen::Matrix3d mesh_transform_matrix(const MeshTransform& transform);
 
 /// The triangles of a mesh file as the file holds them: triangulated, node transforms baked
 /// in, points and lines dropped, every vertex finite (checked before any join), nothing
@@ -53,13 +54,13 @@ Eigen::Matrix3d mesh_transform_matrix(const MeshTransform& transform);
 /// glTF's buffers and textures) must lie inside `reach`, be regular files (never a FIFO
 /// or a device) of at most files::kMaxMeshFileBytes; `name` names the mesh in errors.
 /// Throws InputError as load_mesh_file does.
-TriangleMesh read_mesh_triangles(const std::filesystem::path& file, const files::Reach& reach,
-                                 const std::string& name);
+[[nodiscard]] TriangleMesh read_mesh_triangles(const std::filesystem::path& file,
+                                               const files::Reach& reach, const std::string& name);
 
 /// What load_mesh_file does after reading: `transform`, then the checks of validate_mesh,
 /// then equal positions joined and degenerate or repeated triangles dropped (in `stats`).
-TriangleMesh prepare_mesh(TriangleMesh raw, const MeshTransform& transform, const std::string& name,
-                          MeshLoadStats& stats);
+[[nodiscard]] TriangleMesh prepare_mesh(TriangleMesh raw, const MeshTransform& transform,
+                                        const std::string& name, MeshLoadStats& stats);
 
 /// Checks a mesh built in memory the same way; `source` names it in errors.
 void validate_mesh(const TriangleMesh& mesh, const std::string& source);

@@ -34,8 +34,8 @@ struct StairsSpec {
 };
 
 /// Outward-facing, closed (watertight) meshes. Preconditions: sizes > 0, steps >= 1.
-TriangleMesh make_box(const BoxSpec& spec);
-TriangleMesh make_ramp(const RampSpec& spec);
-TriangleMesh make_stairs(const StairsSpec& spec);
+[[nodiscard]] TriangleMesh make_box(const BoxSpec& spec);
+[[nodiscard]] TriangleMesh make_ramp(const RampSpec& spec);
+[[nodiscard]] TriangleMesh make_stairs(const StairsSpec& spec);
 
 }  // namespace groundstar::worlds

@@ -25,8 +25,8 @@ namespace groundstar::worlds {
 /// Every file the scene names (meshes, the files assimp opens for them, a vehicle file) must
 /// lie in the scene's folder or one of `allowed_dirs`, be a regular file and stay below
 /// the size caps of files.hpp; each mesh file is read once however often it is named.
-World load_scene_file(const std::filesystem::path& file,
-                      const std::vector<std::filesystem::path>& allowed_dirs = {});
+[[nodiscard]] World load_scene_file(const std::filesystem::path& file,
+                                    const std::vector<std::filesystem::path>& allowed_dirs = {});
 
 /// Grids with more (x, y) columns than this are refused (2^36: 13 km square at 5 cm). A
 /// single-level map of them costs at least 4 bytes a column and is refused by the planner
@@ -57,18 +57,20 @@ struct LoadOptions {
 /// `margin_m` at `resolution_m` or else default_mesh_resolution().
 /// `resolution_m` on a scene or built-in keeps the grid origin (so the floor stays put) and
 /// re-sizes the grid to cover at least the same extent.
-/// Throws InputError when the grid exceeds kMaxColumns or `max_cells` (saying how large it
-/// is), when
-/// start or goal lie outside the grid, or when SCENE is neither a built-in nor a file.
-World load_world(const std::string& scene, const LoadOptions& options = {});
+/// @param scene a built-in name, a scene file or a mesh file.
+/// @param options overrides (resolution, up axis, margin, seed, folders it may read).
+/// @throws InputError when the grid exceeds kMaxColumns or `max_cells` (saying how large it
+///   is), when start or goal lie outside the grid, when SCENE is neither a built-in nor a
+///   file, or for any bad field or mesh (naming the file, the field and the value).
+[[nodiscard]] World load_world(const std::string& scene, const LoadOptions& options = {});
 
 /// Cell size for a bare mesh without an override: the longest side of `bounds` / 256,
 /// rounded up to 1, 2 or 5 times a power of ten, and at least 0.01 m.
-double default_mesh_resolution(const Aabb& bounds);
+[[nodiscard]] double default_mesh_resolution(const Aabb& bounds);
 
 /// Fits `size_cells` and `origin_m` so the grid covers `bounds` plus `margin_m` on every side,
 /// keeping `resolution_m`. Throws InputError naming `source` if resolution is not > 0.
-GridSpec fit_grid(const Aabb& bounds, double resolution_m, double margin_m,
-                  const std::string& source);
+[[nodiscard]] GridSpec fit_grid(const Aabb& bounds, double resolution_m, double margin_m,
+                                const std::string& source);
 
 }  // namespace groundstar::worlds

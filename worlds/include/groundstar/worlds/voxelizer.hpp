@@ -46,14 +46,15 @@ struct VoxelizeOptions {
 /// along z through cell centres, counted from the top: a cell is inside when an odd number
 /// of the part's surfaces lie above it. A closed mesh fills its inside; an open height
 /// surface (terrain) fills everything under it. Throws InputError if the grid is too large.
-VoxelizedWorld voxelize(const World& world, const VoxelizeOptions& options = {});
+[[nodiscard]] VoxelizedWorld voxelize(const World& world, const VoxelizeOptions& options = {});
 
 /// The same cells as voxelize() (and the same top slopes as to_columns() of it), straight
 /// into column runs without a dense grid: the map is cut into tiles of columns, each tile
 /// voxelises the triangles that reach it, tiles run in parallel and are joined in order.
 /// Memory grows with the runs (the surfaces), not with the volume. Throws InputError for a
 /// bad grid or when the runs exceed options.max_sparse_bytes.
-ColumnOccupancy voxelize_columns(const World& world, const VoxelizeOptions& options = {});
+[[nodiscard]] ColumnOccupancy voxelize_columns(const World& world,
+                                               const VoxelizeOptions& options = {});
 
 /// Which columns of a grid voxelize_columns() fills from the triangles; the others are closed:
 /// occupied bottom to top, so nothing stands in them (a corridor of a wide map).
@@ -76,8 +77,9 @@ struct ColumnMask {
 /// voxelize_columns() of the world's triangles into `grid` instead of world.grid (a crop of
 /// it, or a coarser grid over the same space). `mask` (may be null: every column open) must
 /// have the grid's columns, else std::logic_error; tiles of closed columns cost nothing.
-ColumnOccupancy voxelize_columns(const World& world, const GridSpec& grid, const ColumnMask* mask,
-                                 const VoxelizeOptions& options = {});
+[[nodiscard]] ColumnOccupancy voxelize_columns(const World& world, const GridSpec& grid,
+                                               const ColumnMask* mask,
+                                               const VoxelizeOptions& options = {});
 
 /// Voxelises windows of one world's grid when they are needed, tile by tile (tiles of
 /// kTileColumns x kTileColumns columns on world.grid): the triangles are binned into tiles
@@ -112,11 +114,11 @@ class TiledVoxelizer {
 };
 
 /// Column runs of a dense voxelisation (the reference for voxelize_columns()).
-ColumnOccupancy to_columns(const VoxelizedWorld& voxels);
+[[nodiscard]] ColumnOccupancy to_columns(const VoxelizedWorld& voxels);
 
 /// Exact triangle / axis-aligned box overlap test (separating axes). Boxes are given by
 /// centre and half size. Touching counts as overlap.
-bool triangle_box_overlap(const Vec3& box_center, const Vec3& box_half, const Vec3& a,
-                          const Vec3& b, const Vec3& c);
+[[nodiscard]] bool triangle_box_overlap(const Vec3& box_center, const Vec3& box_half, const Vec3& a,
+                                        const Vec3& b, const Vec3& c);
 
 }  // namespace groundstar::worlds
