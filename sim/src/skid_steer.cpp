@@ -77,6 +77,9 @@ class SkidSteer final : public VehicleModel {
         j.setAngularLowerLimit(btVector3(1, 0, 0));  // lower > upper: free
         j.setAngularUpperLimit(btVector3(-1, 0, 0));
         j.enableSpring(2, true);
+        // Bullet softens a spring it would sample faster than a quarter of its frequency
+        // (sqrt(k / m) dt > 0.25, m the reduced mass); the shipped vehicles stay below it
+        // (the physics test checks their sag).
         j.setStiffness(2, k);
         j.setDamping(2, c);
         j.setEquilibriumPoint(2, 0.0);

@@ -1,5 +1,5 @@
-// The simulated vehicle against values worked out by hand from its parameters: the wheel
-// loads, rolling without slip and the friction angle of a braked vehicle.
+// The simulated vehicle against values worked out by hand from its parameters: the static
+// sag, the wheel loads, rolling without slip and the friction angle of a braked vehicle.
 
 #include <gtest/gtest.h>
 
@@ -50,6 +50,32 @@ void run_until(Simulation& sim, double t_s) {
 }
 
 double gravity() { return SimParams{}.gravity_m_s2.norm(); }
+
+TEST(Physics, AParkedVehicleSagsByAThirdOfItsSuspensionTravel) {
+  for (const char* name : kVehicles) {
+    const auto v = vehicles::builtin_vehicle(name);
+    // The derived stiffness's design: the chassis' weight, shared by the springs,
+    // compresses each by a third of the travel.
+    ASSERT_EQ(v.suspension.stiffness_n_m, 0.0) << name << ": stiffness derived";
+    const double sag_m = v.suspension.travel_m / 3.0;
+    ASSERT_NEAR(v.body.mass_kg * gravity() / v.wheels.count / v.suspension_stiffness_n_m(), sag_m,
+                1e-12)
+        << name;
+    Simulation sim(flat_world(), v, straight({3, 3, 0}, {9, 3, 0}), parked(2.0));
+    run_until(sim, 2.0);
+    double mean_m = 0.0;
+    for (const WheelState& w : sim.wheel_states()) {
+      // Static friction holds the drop's small front-to-rear squeeze: loads differ by ~3 %.
+      EXPECT_NEAR(w.compression_m, sag_m, 0.05 * sag_m) << name;
+      mean_m += w.compression_m / v.wheels.count;
+    }
+    EXPECT_NEAR(mean_m, sag_m, 0.02 * sag_m) << name;
+    // The chassis is placed with unloaded springs: it sinks by the sag (and the wheels'
+    // sub-millimetre contact penetration).
+    const double unloaded_z = v.body.ground_clearance_m + v.body.height_m / 2;
+    EXPECT_NEAR(unloaded_z - sim.state().chassis.position_m.z(), sag_m, 0.03 * sag_m) << name;
+  }
+}
 
 TEST(Physics, WheelLoadsSumToTheVehiclesWeight) {
   for (const char* name : kVehicles) {

@@ -120,11 +120,11 @@ TEST(BuiltinVehicles, UgvLarge) {
 TEST(Suspension, DerivedStiffnessSagsAThirdOfTheTravel) {
   for (const std::string& n : {std::string("ugv-small"), std::string("ugv-large")}) {
     const VehicleSpec v = builtin_vehicle(n);
-    const double load_n = v.total_mass_kg() * 9.81 / v.wheels.count;
+    const double load_n = v.body.mass_kg * 9.81 / v.wheels.count;  // the springs hold the chassis
     EXPECT_NEAR(load_n / v.suspension_stiffness_n_m(), v.suspension.travel_m / 3.0, 1e-12) << n;
   }
-  // ugv-small: 40 kg * 9.81 / 4 wheels = 98.1 N per wheel over 0.01 m of sag.
-  EXPECT_NEAR(builtin_vehicle("ugv-small").suspension_stiffness_n_m(), 9810.0, 1e-6);
+  // ugv-small: a 30 kg chassis * 9.81 / 4 wheels = 73.575 N per spring over 0.01 m of sag.
+  EXPECT_NEAR(builtin_vehicle("ugv-small").suspension_stiffness_n_m(), 7357.5, 1e-6);
 }
 
 TEST(Suspension, ExplicitStiffnessWins) {
@@ -138,7 +138,7 @@ TEST(Suspension, DampingIsAFractionOfCritical) {
   const double k = v.suspension_stiffness_n_m();
   const double m_share = v.total_mass_kg() / v.wheels.count;  // 10 kg
   EXPECT_NEAR(v.suspension_damping_n_s_m(), 0.7 * 2.0 * std::sqrt(k * m_share), 1e-9);
-  EXPECT_NEAR(v.suspension_damping_n_s_m(), 0.7 * 2.0 * std::sqrt(9810.0 * 10.0), 1e-6);
+  EXPECT_NEAR(v.suspension_damping_n_s_m(), 0.7 * 2.0 * std::sqrt(7357.5 * 10.0), 1e-6);
   // Critical damping (ratio 1) of an explicit spring: c = 2 sqrt(k m).
   const VehicleSpec c = parse(
       "body: {mass_kg: 36}\nwheels: {count: 4, mass_kg: 1}\n"

@@ -118,8 +118,9 @@ DriveType parse_drive(const std::string& s, const Context& ctx) {
 
 double VehicleSpec::suspension_stiffness_n_m() const {
   if (suspension.stiffness_n_m > 0.0) return suspension.stiffness_n_m;
-  // Static sag of a third of the travel: each wheel carries an equal share of the weight.
-  const double load_n = total_mass_kg() * kGravity / wheels.count;
+  // Static sag of a third of the travel: each spring carries an equal share of the
+  // chassis' weight (the wheels' own weight goes straight to the ground).
+  const double load_n = body.mass_kg * kGravity / wheels.count;
   return load_n / (suspension.travel_m / 3.0);
 }
 

@@ -57,7 +57,8 @@ struct WheelSpec {
 
 /// Per-wheel spring-damper between the chassis and the wheel hub, along the chassis' z.
 struct SuspensionSpec {
-  double stiffness_n_m = 0.0;  // 0: chosen so the static sag is a third of the travel
+  /// 0: chosen so the chassis' weight compresses the springs by a third of the travel.
+  double stiffness_n_m = 0.0;
   double damping_ratio = 0.7;  // of critical damping for the wheel's share of the mass
   double travel_m = 0.03;      // hub moves +-travel_m about its rest position
 };
