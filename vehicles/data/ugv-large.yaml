@@ -8,6 +8,6 @@ wheels: {count: 4, radius_m: 0.35, width_m: 0.2, mass_kg: 12, friction: 1.0, rol
          wheelbase_m: 0.8}    # shorter than the track (1.0 m) so it can skid-turn
 suspension: {damping_ratio: 0.7, travel_m: 0.06}   # stiffness derived: sag = travel / 3
 motors: {max_torque_nm: 220, max_speed_rad_s: 6}    # per wheel; 2.1 m/s top speed
-# From `groundstar calibrate --vehicle ugv-large`: 0.169 m steps at 0.21 m/s, 37.4 deg ramps;
+# From `groundstar calibrate --vehicle ugv-large`: 0.167 m steps at 0.21 m/s, 37.0 deg ramps;
 # 95 % of that, rounded down.
-limits: {max_step_m: 0.16, max_slope_deg: 35.5, clearance_m: 0.8}
+limits: {max_step_m: 0.158, max_slope_deg: 35.0, clearance_m: 0.8}

@@ -9,5 +9,5 @@ wheels: {count: 4, radius_m: 0.15, width_m: 0.08, mass_kg: 2.5, friction: 1.0, r
 suspension: {damping_ratio: 0.7, travel_m: 0.03}   # stiffness derived: sag = travel / 3
 motors: {max_torque_nm: 20, max_speed_rad_s: 12}    # per wheel; 1.8 m/s top speed
 # From `groundstar calibrate --vehicle ugv-small`: it physically climbs 0.089 m steps at its
-# slowest approach (0.18 m/s) and 37.4 deg ramps; 95 % of that, rounded down.
-limits: {max_step_m: 0.084, max_slope_deg: 35.5, clearance_m: 0.4}
+# slowest approach (0.18 m/s) and 37.0 deg ramps; 95 % of that, rounded down.
+limits: {max_step_m: 0.084, max_slope_deg: 35.0, clearance_m: 0.4}
