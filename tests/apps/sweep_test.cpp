@@ -578,8 +578,8 @@ TEST_F(Sweep, StepScaleMultipliesEachVehiclesOwnLimit) {
   ASSERT_EQ(r.code, 0) << r.out;
   const auto rows = read_jsonl(out / "results.jsonl");
   ASSERT_EQ(rows.size(), 4u);
-  // ugv-small's file says 0.084 m, ugv-large's 0.16 m.
-  const double expected[] = {0.042, 0.084, 0.08, 0.16};
+  // ugv-small's file says 0.084 m, ugv-large's 0.158 m.
+  const double expected[] = {0.042, 0.084, 0.079, 0.158};
   for (std::size_t i = 0; i < rows.size(); ++i) {
     EXPECT_NEAR(rows[i]["settings"]["max_step_m"].get<double>(), expected[i], 1e-12) << i;
     EXPECT_EQ(rows[i]["inputs"]["max_step_m"], nullptr);

@@ -10,6 +10,7 @@
 #include "groundstar/sim/simulation.hpp"
 #include "groundstar/vehicles/vehicle.hpp"
 #include "groundstar/worlds/world.hpp"
+#include "sim_worlds.hpp"
 
 namespace groundstar::sim {
 namespace {
@@ -17,24 +18,8 @@ namespace {
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 const char* const kVehicles[] = {"ugv-small", "ugv-large"};
 
-// A floor-only world, x in [0, 12], y in [0, 6].
-worlds::World flat_world() {
-  worlds::World w;
-  w.name = "flat";
-  w.source = "test:flat";
-  w.floor = true;
-  w.grid.origin_m = Vec3::Zero();
-  w.grid.resolution_m = 0.1;
-  w.grid.size_cells = {120, 60, 20};
-  return w;
-}
-
-MissionPath straight(const Vec3& a, const Vec3& b) {
-  MissionPath p;
-  const int n = int((b - a).norm() / 0.1);
-  for (int i = 0; i <= n; ++i) p.points.push_back(a + (b - a) * (double(i) / n));
-  return p;
-}
+using test_worlds::flat_world;
+using test_worlds::straight;
 
 // Braked for the whole run: while settling, the motors hold the wheels still.
 SimParams parked(double duration_s) {

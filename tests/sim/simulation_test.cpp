@@ -13,29 +13,14 @@
 #include "groundstar/vehicles/vehicle.hpp"
 #include "groundstar/worlds/builtin_scenes.hpp"
 #include "groundstar/worlds/world.hpp"
+#include "sim_worlds.hpp"
 #include "support/test_util.hpp"
 
 namespace groundstar::sim {
 namespace {
 
-// A floor-only world, x in [0, 12], y in [0, 6].
-worlds::World flat_world() {
-  worlds::World w;
-  w.name = "flat";
-  w.source = "test:flat";
-  w.floor = true;
-  w.grid.origin_m = Vec3::Zero();
-  w.grid.resolution_m = 0.1;
-  w.grid.size_cells = {120, 60, 20};
-  return w;
-}
-
-MissionPath straight(const Vec3& a, const Vec3& b, double spacing = 0.1) {
-  MissionPath p;
-  const int n = std::max(1, int((b - a).norm() / spacing));
-  for (int i = 0; i <= n; ++i) p.points.push_back(a + (b - a) * (double(i) / n));
-  return p;
-}
+using test_worlds::flat_world;
+using test_worlds::straight;
 
 TEST(Simulation, VehicleAtRestStaysAtRest) {
   const auto vehicle = vehicles::builtin_vehicle("ugv-small");

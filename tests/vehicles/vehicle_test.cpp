@@ -71,7 +71,7 @@ TEST(BuiltinVehicles, UgvSmall) {
   EXPECT_EQ(v.wheels.count, 4);
   EXPECT_NEAR(v.body.mass_kg + v.wheels.count * v.wheels.mass_kg, 40.0, 2.0);
   EXPECT_DOUBLE_EQ(v.limits.max_step_m, 0.084);
-  EXPECT_DOUBLE_EQ(v.limits.max_slope_deg, 35.5);
+  EXPECT_DOUBLE_EQ(v.limits.max_slope_deg, 35.0);
   EXPECT_DOUBLE_EQ(v.limits.clearance_m, 0.4);
   EXPECT_NEAR(v.total_mass_kg(), 40.0, 1e-9);  // 30 kg body + 4 x 2.5 kg wheels
   EXPECT_DOUBLE_EQ(v.wheels.rolling_friction, 0.01);
@@ -98,8 +98,8 @@ TEST(BuiltinVehicles, UgvLarge) {
   EXPECT_DOUBLE_EQ(v.suspension.travel_m, 0.06);
   EXPECT_DOUBLE_EQ(v.motors.max_torque_nm, 220.0);
   EXPECT_DOUBLE_EQ(v.motors.max_speed_rad_s, 6.0);
-  EXPECT_DOUBLE_EQ(v.limits.max_step_m, 0.16);
-  EXPECT_DOUBLE_EQ(v.limits.max_slope_deg, 35.5);
+  EXPECT_DOUBLE_EQ(v.limits.max_step_m, 0.158);
+  EXPECT_DOUBLE_EQ(v.limits.max_slope_deg, 35.0);
   EXPECT_DOUBLE_EQ(v.limits.clearance_m, 0.8);
   // Axles closer than the track, so it can skid-turn; wheels outside the body's sides.
   EXPECT_DOUBLE_EQ(v.wheelbase_m(), 0.8);
