@@ -15,6 +15,7 @@ string(REPLACE "-O3" "-O2" CMAKE_CXX_FLAGS_RELEASE "${CMAKE_CXX_FLAGS_RELEASE}")
 
 option(GROUNDSTAR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GROUNDSTAR_SANITIZE "Build with ASan + UBSan" OFF)
+option(GROUNDSTAR_PYTHON "Build the Python module (pybind11) and its tests" ON)
 option(GROUNDSTAR_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; `make fuzz`)" OFF)
 
 include(cmake/Warnings.cmake)
@@ -45,6 +46,10 @@ add_subdirectory(planner)
 add_subdirectory(sim)
 add_subdirectory(render)
 add_subdirectory(apps)
+# Instrumented builds (sanitizers, fuzzing) leave the module out: Python would need their runtime.
+if(GROUNDSTAR_PYTHON AND NOT GROUNDSTAR_SANITIZE AND NOT GROUNDSTAR_FUZZ)
+  add_subdirectory(python)
+endif()
 groundstar_install_package()
 
 if(GROUNDSTAR_SANITIZE)

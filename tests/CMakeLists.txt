@@ -61,3 +61,12 @@ if(NOT GROUNDSTAR_SANITIZE)
                    ${PROJECT_SOURCE_DIR}/examples/cpp ${CMAKE_CURRENT_BINARY_DIR}/install-test)
   set_tests_properties(Install.ExamplesBuildAgainstTheInstalledPackage PROPERTIES TIMEOUT 900)
 endif()
+
+# The Python module's tests (tests/python, pytest) against the module in build/python.
+if(TARGET groundstar_python)
+  add_test(NAME Python.Suite
+           COMMAND ${GROUNDSTAR_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(Python.Suite PROPERTIES TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;GS_CLI=$<TARGET_FILE:groundstar>")
+endif()

@@ -1,0 +1,459 @@
+// The `groundstar` Python module: load worlds and vehicles, plan, simulate, read the map,
+// with NumPy arrays. A thin layer over the libraries: every number comes from the same C++
+// the CLI runs, and the GIL is released while a map is built, a plan searched or a mission
+// driven.
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "groundstar/common/error.hpp"
+#include "groundstar/planner/hierarchical.hpp"
+#include "groundstar/planner/planner.hpp"
+#include "groundstar/sim/simulation.hpp"
+#include "groundstar/vehicles/vehicle.hpp"
+#include "groundstar/worlds/scene.hpp"
+
+namespace py = pybind11;
+using namespace py::literals;
+
+namespace groundstar::python {
+namespace {
+
+using Points = py::array_t<double>;
+
+Points points_array(const std::vector<Vec3>& points) {
+  Points a({py::ssize_t(points.size()), py::ssize_t{3}});
+  auto m = a.mutable_unchecked<2>();
+  for (py::ssize_t i = 0; i < py::ssize_t(points.size()); ++i) {
+    for (py::ssize_t k = 0; k < 3; ++k) m(i, k) = points[std::size_t(i)][k];
+  }
+  return a;
+}
+
+py::tuple xyz(const Vec3& p) { return py::make_tuple(p.x(), p.y(), p.z()); }
+
+Vec3 to_vec3(const py::object& o, const char* what) {
+  const auto v = o.cast<std::vector<double>>();
+  if (v.size() != 3) {
+    throw InputError(std::string(what) + ": expected 3 coordinates (x, y, z in metres), got " +
+                     std::to_string(v.size()));
+  }
+  return {v[0], v[1], v[2]};
+}
+
+// A loaded world, shared by the maps and plans made of it.
+struct PyWorld {
+  std::shared_ptr<const worlds::World> world;
+};
+
+struct PyVehicle {
+  vehicles::VehicleSpec spec;
+};
+
+// A planning map of a world (built once; plans on it share it).
+struct PyMap {
+  std::shared_ptr<const worlds::World> world;
+  std::shared_ptr<const planner::PlanningMap> map;
+};
+
+struct PyPlan {
+  std::shared_ptr<const worlds::World> world;
+  planner::PlanResult result;
+  planner::PlannerParams params;
+  std::string vehicle;
+};
+
+py::dict stats_dict(const planner::PlanStats& s) {
+  py::dict d("voxelize_ms"_a = s.voxelize_ms, "footprint_ms"_a = s.footprint_ms,
+             "build_ms"_a = s.build_ms, "search_ms"_a = s.search_ms, "total_ms"_a = s.total_ms,
+             "drape_ms"_a = s.drape_ms, "expanded"_a = s.expanded, "generated"_a = s.generated,
+             "leaves"_a = s.leaves, "structure_bytes"_a = s.structure_bytes,
+             "search_bytes"_a = s.search_bytes, "repaired_edges"_a = s.repaired_edges,
+             "peak_rss_bytes"_a = s.peak_rss_bytes);
+  return d;
+}
+
+py::list segments_list(const planner::DrapedPath& p) {
+  py::list out;
+  for (const auto& s : p.segments) {
+    out.append(py::dict("kind"_a = std::string(planner::to_string(s.kind)), "from"_a = xyz(s.from),
+                        "to"_a = xyz(s.to), "height_change_m"_a = s.height_change_m));
+  }
+  return out;
+}
+
+py::list climbs_list(const planner::DrapedPath& p) {
+  py::list out;
+  for (const auto& c : p.climbs) {
+    out.append(py::dict("at_m"_a = c.at_m, "from"_a = xyz(c.from), "to"_a = xyz(c.to),
+                        "height_m"_a = c.height_m, "exceeds_limit"_a = c.exceeds_limit));
+  }
+  return out;
+}
+
+py::list drops_list(const planner::DrapedPath& p) {
+  py::list out;
+  for (const auto& d : p.drops) {
+    out.append(py::dict("at_m"_a = d.at_m, "from"_a = xyz(d.from), "to"_a = xyz(d.to),
+                        "height_m"_a = d.height_m));
+  }
+  return out;
+}
+
+// The scene's own `planner:` section, then the keyword overrides (None: keep).
+planner::PlannerParams planner_params(const worlds::World& world, const std::string& planner_kind,
+                                      const std::optional<std::string>& constraints,
+                                      const std::optional<double>& alpha,
+                                      const std::optional<std::string>& heuristic,
+                                      const std::optional<double>& heuristic_weight,
+                                      const std::optional<std::string>& penalty,
+                                      const std::optional<std::string>& neighbors,
+                                      const std::optional<bool>& heading, int threads) {
+  planner::PlannerParams p = planner::parse_planner_params(world.planner_yaml, world.source);
+  if (!planner_kind.empty()) p.planner = planner::parse_planner_kind(planner_kind, "planner");
+  if (constraints) p.constraints = planner::parse_constraints(*constraints, "constraints");
+  if (alpha) {
+    if (!(std::isfinite(*alpha) && *alpha >= 0.0 && *alpha <= planner::kMaxAlpha)) {
+      std::ostringstream os;
+      os << "alpha = " << *alpha << ": must be in [0, " << planner::kMaxAlpha << "]";
+      throw InputError(os.str());
+    }
+    p.search.alpha = *alpha;
+  }
+  if (heuristic) p.search.heuristic = planner::parse_heuristic(*heuristic, "heuristic");
+  if (heuristic_weight) {
+    p.search.heuristic_weight =
+        planner::check_heuristic_weight(*heuristic_weight, "heuristic_weight");
+  }
+  if (penalty) p.search.penalty = planner::parse_penalty(*penalty, "penalty");
+  if (neighbors) p.neighbors = planner::parse_neighbors(*neighbors, "neighbors");
+  if (heading) p.heading.enabled = *heading;
+  p.threads = threads;
+  return p;
+}
+
+PyPlan plan_on(const PyWorld& w, const PyVehicle& v, const std::optional<PyMap>& given,
+               const std::optional<py::object>& start, const std::optional<py::object>& goal,
+               const planner::PlannerParams& params) {
+  const worlds::World& world = *w.world;
+  const auto endpoint = [&](const std::optional<py::object>& o, const std::optional<Vec3>& own,
+                            const char* what) -> Vec3 {
+    if (o && !o->is_none()) return to_vec3(*o, what);
+    if (!own)
+      throw InputError(world.source + ": no " + std::string(what) + " given or in the scene");
+    return *own;
+  };
+  const Vec3 s = endpoint(start, world.start_m, "start");
+  const Vec3 g = endpoint(goal, world.goal_m, "goal");
+  if (given && given->world != w.world) {
+    throw InputError("plan: the map was built from another world than " + world.source);
+  }
+  PyPlan out{w.world, {}, params, v.spec.name};
+  py::gil_scoped_release release;
+  if (params.planner == planner::PlannerKind::kHierarchical) {
+    out.result = planner::plan_hierarchical(world, s, g, v.spec.limits, params);
+    return out;
+  }
+  std::shared_ptr<const planner::PlanningMap> map;
+  if (given) {
+    map = given->map;
+  } else {
+    planner::MapOptions mo;
+    mo.voxelize.threads = params.threads;
+    mo.octree = params.planner == planner::PlannerKind::kOctree;
+    map = std::make_shared<const planner::PlanningMap>(planner::PlanningMap::build(world, mo));
+  }
+  out.result = planner::plan(*map, s, g, v.spec.limits, params);
+  if (out.result.status == planner::PlanStatus::kOk) {
+    out.result.body = planner::check_plan_body(*map, out.result, v.spec.limits);
+  }
+  return out;
+}
+
+py::dict report_dict(const sim::MissionReport& r) {
+  py::list climbs, drops;
+  for (const auto& c : r.climbs) {
+    climbs.append(py::dict("at_m"_a = c.at_m, "planned_height_m"_a = c.planned_height_m,
+                           "outcome"_a = std::string(sim::to_string(c.outcome)),
+                           "time_s"_a = c.time_s, "achieved_height_m"_a = c.achieved_height_m,
+                           "peak_torque_nm"_a = c.peak_torque_nm));
+  }
+  for (const auto& d : r.drops) {
+    drops.append(py::dict("at_m"_a = d.at_m, "planned_height_m"_a = d.planned_height_m,
+                          "outcome"_a = std::string(sim::to_string(d.outcome))));
+  }
+  return py::dict("outcome"_a = std::string(sim::to_string(r.outcome)), "reason"_a = r.reason,
+                  "sim_time_s"_a = r.sim_time_s, "steps"_a = r.steps,
+                  "path_length_m"_a = r.path_length_m, "progress_m"_a = r.progress_m,
+                  "distance_m"_a = r.distance_m, "cross_track_rms_m"_a = r.cross_track_rms_m,
+                  "cross_track_max_m"_a = r.cross_track_max_m, "max_roll_deg"_a = r.max_roll_deg,
+                  "max_pitch_deg"_a = r.max_pitch_deg, "chassis_strikes"_a = r.chassis_strikes,
+                  "final_position_m"_a = xyz(r.final_position_m), "climbs"_a = climbs,
+                  "drops"_a = drops);
+}
+
+}  // namespace
+}  // namespace groundstar::python
+
+PYBIND11_MODULE(groundstar, m) {
+  using namespace groundstar;
+  using namespace groundstar::python;
+  m.doc() =
+      "groundstar: 3D path planning for ground vehicles (the paper's Octree-A* and a grid A*,\n"
+      "with hard vehicle limits or the paper's soft height penalty), checked by a Bullet\n"
+      "physics vehicle. Units are SI (metres, seconds, degrees where a name says _deg).\n"
+      "Bad input raises groundstar.InputError (a ValueError) naming the file, field and value.";
+  static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      PyErr_SetString(input_error.ptr(), e.what());
+    }
+  });
+
+  py::class_<PyWorld>(m, "World", "A world: meshes, boxes, a grid, a start and a goal.")
+      .def_static(
+          "load",
+          [](const std::string& scene, std::optional<double> resolution, std::uint64_t seed) {
+            worlds::LoadOptions lo;
+            lo.resolution_m = resolution;
+            lo.seed = seed;
+            py::gil_scoped_release release;
+            return PyWorld{std::make_shared<const worlds::World>(worlds::load_world(scene, lo))};
+          },
+          "scene"_a, "resolution"_a = py::none(), "seed"_a = 1,
+          "Loads a built-in scene name ('yard', 'paper-s2', 'step:0.1', ...), a scene file\n"
+          "(.yaml) or a mesh file. resolution: the cell size in metres (default: the scene's).\n"
+          "seed: for generated built-in scenes. Raises InputError for a bad file or field.")
+      .def_property_readonly("name", [](const PyWorld& w) { return w.world->name; })
+      .def_property_readonly("source", [](const PyWorld& w) { return w.world->source; })
+      .def_property_readonly("resolution",
+                             [](const PyWorld& w) { return w.world->grid.resolution_m; })
+      .def_property_readonly("size_cells",
+                             [](const PyWorld& w) { return w.world->grid.size_cells; })
+      .def_property_readonly("start",
+                             [](const PyWorld& w) -> py::object {
+                               return w.world->start_m ? py::object(xyz(*w.world->start_m))
+                                                       : py::none();
+                             })
+      .def_property_readonly("goal",
+                             [](const PyWorld& w) -> py::object {
+                               return w.world->goal_m ? py::object(xyz(*w.world->goal_m))
+                                                      : py::none();
+                             })
+      .def_property_readonly(
+          "bounds",
+          [](const PyWorld& w) {
+            const Aabb b = w.world->grid.bounds();
+            return py::make_tuple(xyz(b.min), xyz(b.max));
+          },
+          "((xmin, ymin, zmin), (xmax, ymax, zmax)) in metres.")
+      .def(
+          "voxelize",
+          [](const PyWorld& w, bool octree, int threads) {
+            planner::MapOptions mo;
+            mo.octree = octree;
+            mo.voxelize.threads = threads;
+            py::gil_scoped_release release;
+            return PyMap{w.world, std::make_shared<const planner::PlanningMap>(
+                                      planner::PlanningMap::build(*w.world, mo))};
+          },
+          "octree"_a = true, "threads"_a = 0,
+          "The planning map of this world (column runs, surfaces, optionally the octree), to\n"
+          "plan on many times. threads: 0 = all cores (the map is the same for any count).")
+      .def("__repr__",
+           [](const PyWorld& w) { return "<groundstar.World " + w.world->source + ">"; });
+
+  py::class_<PyMap>(m, "Map", "A world voxelised for planning (World.voxelize).")
+      .def_property_readonly("resolution",
+                             [](const PyMap& p) { return p.map->grid().resolution_m; })
+      .def_property_readonly("size_cells", [](const PyMap& p) { return p.map->grid().size_cells; })
+      .def_property_readonly("origin", [](const PyMap& p) { return xyz(p.map->grid().origin_m); })
+      .def_property_readonly(
+          "leaves",
+          [](const PyMap& p) -> py::object {
+            return p.map->has_octree() ? py::object(py::int_(p.map->octree().leaf_count()))
+                                       : py::none();
+          },
+          "Octree leaves, or None for a map built without its octree.")
+      .def(
+          "surface_height",
+          [](const PyMap& p, py::array_t<double, py::array::c_style | py::array::forcecast> x,
+             py::array_t<double, py::array::c_style | py::array::forcecast> y) {
+            if (x.size() != y.size()) {
+              throw InputError("surface_height: x and y differ in size (" +
+                               std::to_string(x.size()) + " and " + std::to_string(y.size()) + ")");
+            }
+            const auto& g = p.map->grid();
+            const auto& s = p.map->surfaces();
+            py::array_t<double> out(x.request().shape);
+            // C-contiguous (a column of a path is a strided view: copied in by the cast).
+            double* o = out.mutable_data();
+            const double* xd = x.data();
+            const double* yd = y.data();
+            for (py::ssize_t i = 0; i < x.size(); ++i) {
+              const double cx = std::floor((xd[i] - g.origin_m.x()) / g.resolution_m);
+              const double cy = std::floor((yd[i] - g.origin_m.y()) / g.resolution_m);
+              double h = std::numeric_limits<double>::quiet_NaN();
+              if (cx >= 0 && cy >= 0 && cx < g.size_cells[0] && cy < g.size_cells[1]) {
+                s.for_each_surface(std::int32_t(cx), std::int32_t(cy), [&](const auto& surf) {
+                  h = g.origin_m.z() + surf.z * g.resolution_m;  // the highest, last
+                });
+              }
+              o[i] = h;
+            }
+            return out;
+          },
+          "x"_a, "y"_a,
+          "The height (m) of the highest surface in the column under each (x, y), in metres;\n"
+          "NaN outside the map or where nothing stands. x and y: arrays of the same shape.")
+      .def(
+          "occupancy",
+          [](const PyMap& p, py::object lo_m, py::object hi_m) {
+            const auto& g = p.map->grid();
+            const Vec3 lo = to_vec3(lo_m, "occupancy: lo"), hi = to_vec3(hi_m, "occupancy: hi");
+            std::array<std::int32_t, 3> a{}, b{};
+            for (int k = 0; k < 3; ++k) {
+              a[k] =
+                  std::max(0, std::int32_t(std::floor((lo[k] - g.origin_m[k]) / g.resolution_m)));
+              b[k] = std::min(g.size_cells[k],
+                              std::int32_t(std::ceil((hi[k] - g.origin_m[k]) / g.resolution_m)));
+              if (b[k] < a[k]) b[k] = a[k];
+            }
+            const double cells = double(b[0] - a[0]) * double(b[1] - a[1]) * double(b[2] - a[2]);
+            if (cells > 64e6) {
+              throw InputError("occupancy: the box has " + std::to_string(std::uint64_t(cells)) +
+                               " cells; at most 64 M are returned at once");
+            }
+            py::array_t<bool> out({b[0] - a[0], b[1] - a[1], b[2] - a[2]});
+            auto o = out.mutable_unchecked<3>();
+            const auto& s = p.map->surfaces();
+            for (std::int32_t x = a[0]; x < b[0]; ++x) {
+              for (std::int32_t y = a[1]; y < b[1]; ++y) {
+                for (std::int32_t z = a[2]; z < b[2]; ++z) {
+                  o(x - a[0], y - a[1], z - a[2]) = s.occupied(x, y, z);
+                }
+              }
+            }
+            return py::make_tuple(out, xyz(g.origin_m + Vec3(a[0], a[1], a[2]) * g.resolution_m));
+          },
+          "lo"_a, "hi"_a,
+          "The occupied cells of the box [lo, hi] (metres, clipped to the map) as a bool array\n"
+          "indexed [x, y, z], and the world position of its cell (0, 0, 0)'s corner.");
+
+  py::class_<PyVehicle>(m, "Vehicle", "A vehicle: its body, wheels, motors and planner limits.")
+      .def_static(
+          "load",
+          [](const std::string& name) { return PyVehicle{vehicles::resolve_vehicle(name)}; },
+          "name"_a,
+          "A built-in vehicle ('ugv-small', 'ugv-large', 'paper-robot') or a vehicle file.")
+      .def_property_readonly("name", [](const PyVehicle& v) { return v.spec.name; })
+      .def_property_readonly("max_step_m",
+                             [](const PyVehicle& v) { return v.spec.limits.max_step_m; })
+      .def_property_readonly("max_slope_deg",
+                             [](const PyVehicle& v) { return v.spec.limits.max_slope_deg; })
+      .def_property_readonly("clearance_m",
+                             [](const PyVehicle& v) { return v.spec.limits.clearance_m; })
+      .def_property_readonly("footprint_radius_m",
+                             [](const PyVehicle& v) { return v.spec.limits.footprint_radius_m; })
+      .def_property_readonly("mass_kg", [](const PyVehicle& v) { return v.spec.total_mass_kg(); })
+      .def("__repr__",
+           [](const PyVehicle& v) { return "<groundstar.Vehicle " + v.spec.name + ">"; });
+
+  py::class_<PyPlan>(m, "Plan", "A planned route (groundstar.plan).")
+      .def_property_readonly(
+          "status",
+          [](const PyPlan& p) { return std::string(planner::to_string(p.result.status)); })
+      .def_property_readonly(
+          "ok", [](const PyPlan& p) { return p.result.status == planner::PlanStatus::kOk; })
+      .def_property_readonly("reason", [](const PyPlan& p) { return p.result.reason; })
+      .def_property_readonly(
+          "path", [](const PyPlan& p) { return points_array(p.result.path.points); },
+          "The draped path: (N, 3) array of points on the surface, metres.")
+      .def_property_readonly(
+          "raw_path", [](const PyPlan& p) { return points_array(p.result.raw_path); },
+          "The search's nodes: (N, 3) array, metres.")
+      .def_property_readonly("length_m", [](const PyPlan& p) { return p.result.path.length_m; })
+      .def_property_readonly("raw_length_m", [](const PyPlan& p) { return p.result.raw_length_m; })
+      .def_property_readonly("cost", [](const PyPlan& p) { return p.result.cost; })
+      .def_property_readonly("start", [](const PyPlan& p) { return xyz(p.result.start.used_m); })
+      .def_property_readonly("goal", [](const PyPlan& p) { return xyz(p.result.goal.used_m); })
+      .def_property_readonly(
+          "segments", [](const PyPlan& p) { return segments_list(p.result.path); },
+          "Path segments: dicts of kind (ground, obstacle, climb, descent,\n"
+          "drop), from, to and height_change_m.")
+      .def_property_readonly("climbs", [](const PyPlan& p) { return climbs_list(p.result.path); })
+      .def_property_readonly("drops", [](const PyPlan& p) { return drops_list(p.result.path); })
+      .def_property_readonly("stats", [](const PyPlan& p) { return stats_dict(p.result.stats); })
+      .def("__repr__", [](const PyPlan& p) {
+        std::ostringstream os;
+        os << "<groundstar.Plan " << planner::to_string(p.result.status) << ", "
+           << p.result.path.length_m << " m, " << p.result.path.climbs.size() << " climbs>";
+        return os.str();
+      });
+
+  m.def(
+      "plan",
+      [](const PyWorld& world, const PyVehicle& vehicle, std::optional<py::object> start,
+         std::optional<py::object> goal, const std::string& planner_kind,
+         std::optional<std::string> constraints, std::optional<double> alpha,
+         std::optional<std::string> heuristic, std::optional<double> heuristic_weight,
+         std::optional<std::string> penalty, std::optional<std::string> neighbors,
+         std::optional<bool> heading, std::optional<PyMap> map, int threads) {
+        const planner::PlannerParams params =
+            planner_params(*world.world, planner_kind, constraints, alpha, heuristic,
+                           heuristic_weight, penalty, neighbors, heading, threads);
+        return plan_on(world, vehicle, map, start, goal, params);
+      },
+      "world"_a, "vehicle"_a, "start"_a = py::none(), "goal"_a = py::none(), py::kw_only(),
+      "planner"_a = "", "constraints"_a = py::none(), "alpha"_a = py::none(),
+      "heuristic"_a = py::none(), "heuristic_weight"_a = py::none(), "penalty"_a = py::none(),
+      "neighbors"_a = py::none(), "heading"_a = py::none(), "map"_a = py::none(), "threads"_a = 0,
+      "Plans from start to goal (x, y, z in metres; default: the scene's) for `vehicle`.\n"
+      "planner: 'octree' (default), 'grid' or 'hierarchical'; constraints: 'hard' (the\n"
+      "vehicle's limits, default), 'soft' (the paper's: only alpha * r(n)) or 'soft+hard';\n"
+      "alpha: the height penalty weight (m per m); heuristic: euclidean|octile|manhattan|zero;\n"
+      "heuristic_weight >= 1; penalty: priority|accumulated; neighbors: complete|paper;\n"
+      "heading: the heading-aware stage on or off. Unset options take the scene's `planner:`\n"
+      "section, then the defaults. map: a World.voxelize() map of the same world, to share it.\n"
+      "An unreachable goal is a Plan whose status is 'no_path'; bad input raises InputError.");
+
+  m.def(
+      "simulate",
+      [](const PyWorld& world, const PyVehicle& vehicle, const PyPlan& plan) {
+        if (plan.world != world.world) {
+          throw InputError("simulate: the plan was made on another world than " +
+                           world.world->source);
+        }
+        if (plan.result.status != planner::PlanStatus::kOk) {
+          throw InputError("simulate: the plan's status is " +
+                           std::string(planner::to_string(plan.result.status)) +
+                           "; only an ok plan can be driven");
+        }
+        const sim::SimParams params =
+            sim::parse_sim_params(world.world->sim_yaml, world.world->source);
+        sim::MissionReport r;
+        {
+          py::gil_scoped_release release;
+          r = sim::run_mission(*world.world, vehicle.spec,
+                               sim::MissionPath::from_draped(plan.result.path), params);
+        }
+        return report_dict(r);
+      },
+      "world"_a, "vehicle"_a, "plan"_a,
+      "Drives an ok plan with the Bullet vehicle (the scene's `sim:` settings) and returns the\n"
+      "report as a dict: outcome (reached, stuck, tipped, fell, off_path, timeout, unstable),\n"
+      "reason, sim_time_s, distances, and a verdict per planned climb and drop. The same\n"
+      "inputs give the same report.");
+}

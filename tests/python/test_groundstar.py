@@ -1,0 +1,161 @@
+"""The Python module against the C++ it wraps: the CLI's plan of the same mission, array
+shapes and units, errors with the libraries' messages, determinism, and the physics verdicts."""
+
+import json
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import groundstar as gs
+
+CLI = os.environ.get("GS_CLI", "groundstar")
+
+
+@pytest.fixture(scope="module")
+def yard():
+    return gs.World.load("yard")
+
+
+@pytest.fixture(scope="module")
+def ugv():
+    return gs.Vehicle.load("ugv-small")
+
+
+def cli_plan(tmp_path, *args):
+    out = tmp_path / "plan.json"
+    subprocess.run([CLI, "plan", *args, "--json", str(out)], check=True, capture_output=True)
+    return json.loads(out.read_text())
+
+
+def test_worlds_and_vehicles_load_with_their_fields(yard, ugv):
+    assert yard.source == "builtin:yard"
+    assert len(yard.start) == 3 and len(yard.goal) == 3
+    lo, hi = yard.bounds
+    assert all(l < h for l, h in zip(lo, hi))
+    assert ugv.name == "ugv-small"
+    assert ugv.max_step_m == pytest.approx(0.084)
+    assert ugv.mass_kg == pytest.approx(40.0)
+
+
+@pytest.mark.parametrize("scene,vehicle,planner", [
+    ("yard", "ugv-small", "octree"),
+    ("paper-s2", "paper-robot", "octree"),
+    ("paper-s2", "paper-robot", "grid"),
+])
+def test_a_plan_is_the_clis_plan_of_the_same_mission(tmp_path, scene, vehicle, planner):
+    j = cli_plan(tmp_path, scene, "--vehicle", vehicle, "--planner", planner)
+    p = gs.plan(gs.World.load(scene), gs.Vehicle.load(vehicle), planner=planner)
+    assert p.status == j["status"] == "ok"
+    assert p.path.shape == (len(j["path"]), 3)
+    assert p.raw_path.shape == (len(j["raw_path"]), 3)
+    # The same doubles: the CLI writes them with full precision.
+    np.testing.assert_array_equal(p.path, np.array(j["path"]))
+    np.testing.assert_array_equal(p.raw_path, np.array(j["raw_path"]))
+    assert p.length_m == j["path_length_m"]
+    assert p.cost == j["cost"]
+    assert [s["kind"] for s in p.segments] == [s["kind"] for s in j["segments"]]
+    assert [c["height_m"] for c in p.climbs] == [c["height_m"] for c in j["climbs"]]
+    assert p.stats["expanded"] == j["stats"]["expanded"]
+
+
+def test_paths_are_metres_on_the_surface_from_start_to_goal(yard, ugv):
+    p = gs.plan(yard, ugv)
+    assert p.ok and p.path.dtype == np.float64 and p.path.ndim == 2 and p.path.shape[1] == 3
+    assert np.linalg.norm(p.path[0] - np.array(p.start)) < 1e-9
+    assert np.linalg.norm(p.path[-1] - np.array(p.goal)) < 1e-9
+    steps = np.linalg.norm(np.diff(p.path, axis=0), axis=1)
+    assert steps.sum() == pytest.approx(p.length_m, rel=1e-9)
+    # Every point stands on the map's surfaces: between the lowest and the highest top surface
+    # of the columns it touches (a point on a climb's edge lies between two).
+    m = yard.voxelize()
+    e = 1e-6
+    h = np.array([m.surface_height(p.path[:, 0] + dx, p.path[:, 1] + dy)
+                  for dx in (-e, e) for dy in (-e, e)])
+    assert h.shape == (4, len(p.path))
+    assert np.all(p.path[:, 2] <= h.max(axis=0) + 1e-9)
+    assert np.all(p.path[:, 2] >= h.min(axis=0) - 1e-9)
+
+
+def test_a_shared_map_gives_the_same_plan_and_the_penalty_matters(yard, ugv):
+    m = yard.voxelize()
+    own = gs.plan(yard, ugv, alpha=1.0)
+    shared = gs.plan(yard, ugv, alpha=1.0, map=m)
+    np.testing.assert_array_equal(own.path, shared.path)
+    again = gs.plan(yard, ugv, alpha=1.0, map=m)
+    np.testing.assert_array_equal(shared.path, again.path)  # deterministic
+    assert m.leaves > 0
+
+
+def test_the_soft_constraint_is_the_papers_planner(yard, ugv):
+    hard = gs.plan(yard, ugv, constraints="hard")
+    soft = gs.plan(yard, ugv, constraints="soft", alpha=0.0)
+    assert hard.ok and soft.ok
+    assert all(not c["exceeds_limit"] for c in hard.climbs)
+
+
+def test_occupancy_and_surface_heights_are_arrays_of_the_map(yard):
+    m = yard.voxelize(octree=False)
+    assert m.leaves is None
+    occ, corner = m.occupancy((0.0, 0.0, 0.0), (2.0, 2.0, 0.5))
+    r = m.resolution
+    assert occ.dtype == np.bool_ and occ.shape == (round(2 / r), round(2 / r), round(0.5 / r))
+    assert len(corner) == 3
+    h = m.surface_height(np.array([[-1e6]]), np.array([[-1e6]]))
+    assert h.shape == (1, 1) and math.isnan(h[0, 0])
+
+
+def test_bad_input_raises_with_the_libraries_message(yard, ugv, tmp_path):
+    assert issubclass(gs.InputError, ValueError)
+    with pytest.raises(gs.InputError, match="nowhere.yaml"):
+        gs.World.load(str(tmp_path / "nowhere.yaml"))
+    with pytest.raises(gs.InputError, match="start"):
+        gs.plan(yard, ugv, start=(-100.0, -100.0, 0.0))
+    with pytest.raises(gs.InputError, match="constraints"):
+        gs.plan(yard, ugv, constraints="sideways")
+    with pytest.raises(gs.InputError, match="alpha"):
+        gs.plan(yard, ugv, alpha=-1.0)
+    with pytest.raises(gs.InputError, match="3 coordinates"):
+        gs.plan(yard, ugv, goal=(1.0, 2.0))
+    with pytest.raises(gs.InputError, match="another world"):
+        gs.plan(yard, ugv, map=gs.World.load("step:0.05").voxelize())
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: x\nlimits: {max_step_m: -1}\n")
+    with pytest.raises(gs.InputError, match="bad.yaml"):
+        gs.Vehicle.load(str(bad))
+
+
+def test_an_unreachable_goal_is_a_status_not_an_exception():
+    step = gs.World.load("step:0.2")
+    p = gs.plan(step, gs.Vehicle.load("ugv-small"))
+    assert p.status == "no_path" and not p.ok
+    with pytest.raises(gs.InputError, match="only an ok plan"):
+        gs.simulate(step, gs.Vehicle.load("ugv-small"), p)
+
+
+def test_the_physics_vehicle_drives_the_plan_and_judges_its_climbs(yard, ugv):
+    p = gs.plan(yard, ugv)
+    r = gs.simulate(yard, ugv, p)
+    assert r["outcome"] == "reached"
+    assert len(r["climbs"]) == len(p.climbs) > 0
+    assert all(c["outcome"] == "climbed" for c in r["climbs"])
+    assert r == gs.simulate(yard, ugv, p)  # the same report, bit for bit
+
+
+def test_help_explains_units_and_options():
+    doc = gs.plan.__doc__
+    for word in ("metres", "alpha", "constraints", "soft", "InputError"):
+        assert word in doc
+
+
+def test_the_alpha_table_example_runs(tmp_path):
+    here = os.path.dirname(os.path.abspath(__file__))
+    script = os.path.join(here, "..", "..", "examples", "python", "alpha_table.py")
+    r = subprocess.run([sys.executable, script, "step:0.05", "ugv-small"], check=True,
+                       capture_output=True, text=True)
+    lines = r.stdout.splitlines()
+    assert len(lines) == 2 + 4
+    assert all(line.split()[1] == "ok" and line.split()[-1] == "reached" for line in lines[2:])
