@@ -7,7 +7,10 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -19,6 +22,11 @@
 #include "groundstar/common/error.hpp"
 #include "groundstar/planner/hierarchical.hpp"
 #include "groundstar/planner/planner.hpp"
+#include "groundstar/render/camera.hpp"
+#include "groundstar/render/image.hpp"
+#include "groundstar/render/renderer.hpp"
+#include "groundstar/render/scene.hpp"
+#include "groundstar/sim/calibration.hpp"
 #include "groundstar/sim/simulation.hpp"
 #include "groundstar/vehicles/vehicle.hpp"
 #include "groundstar/worlds/scene.hpp"
@@ -200,6 +208,41 @@ py::dict report_dict(const sim::MissionReport& r) {
                   "max_pitch_deg"_a = r.max_pitch_deg, "chassis_strikes"_a = r.chassis_strikes,
                   "final_position_m"_a = xyz(r.final_position_m), "climbs"_a = climbs,
                   "drops"_a = drops);
+}
+
+// The telemetry CSV (a header, then numbers only) as one NumPy array per column.
+py::dict telemetry_columns(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string header;
+  std::getline(in, header);
+  std::vector<std::string> names;
+  for (std::size_t a = 0; a <= header.size();) {
+    const std::size_t b = std::min(header.find(',', a), header.size());
+    names.push_back(header.substr(a, b - a));
+    a = b + 1;
+  }
+  std::vector<std::vector<double>> cols(names.size());
+  std::string line;
+  while (std::getline(in, line)) {
+    const char* c = line.c_str();
+    for (std::size_t k = 0; k < cols.size(); ++k) {
+      char* end = nullptr;
+      cols[k].push_back(std::strtod(c, &end));
+      c = *end == ',' ? end + 1 : end;
+    }
+  }
+  py::dict out;
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    py::array_t<double> a(py::ssize_t(cols[k].size()));
+    std::copy(cols[k].begin(), cols[k].end(), a.mutable_data());
+    out[py::str(names[k])] = a;
+  }
+  return out;
+}
+
+py::dict bisection_dict(const sim::BisectionResult& b) {
+  return py::dict("passed"_a = b.passed, "failed"_a = b.failed, "capped"_a = b.capped,
+                  "floor_failed"_a = b.floor_failed, "runs"_a = b.runs);
 }
 
 }  // namespace
@@ -431,7 +474,8 @@ PYBIND11_MODULE(groundstar, m) {
 
   m.def(
       "simulate",
-      [](const PyWorld& world, const PyVehicle& vehicle, const PyPlan& plan) {
+      [](const PyWorld& world, const PyVehicle& vehicle, const PyPlan& plan, bool telemetry,
+         std::optional<std::string> replay) {
         if (plan.world != world.world) {
           throw InputError("simulate: the plan was made on another world than " +
                            world.world->source);
@@ -443,17 +487,160 @@ PYBIND11_MODULE(groundstar, m) {
         }
         const sim::SimParams params =
             sim::parse_sim_params(world.world->sim_yaml, world.world->source);
+        std::ostringstream csv;
+        std::ofstream replay_file;
+        sim::SimOutputs outputs;
+        if (telemetry) outputs.telemetry_csv = &csv;
+        if (replay) {
+          replay_file.open(*replay, std::ios::binary | std::ios::trunc);
+          if (!replay_file) throw InputError("simulate: replay = '" + *replay + "': cannot write");
+          outputs.replay = &replay_file;
+        }
         sim::MissionReport r;
         {
           py::gil_scoped_release release;
           r = sim::run_mission(*world.world, vehicle.spec,
-                               sim::MissionPath::from_draped(plan.result.path), params);
+                               sim::MissionPath::from_draped(plan.result.path), params, outputs);
         }
-        return report_dict(r);
+        py::dict d = report_dict(r);
+        if (telemetry) d["telemetry"] = telemetry_columns(csv.str());
+        return d;
       },
-      "world"_a, "vehicle"_a, "plan"_a,
+      "world"_a, "vehicle"_a, "plan"_a, py::kw_only(), "telemetry"_a = false,
+      "replay"_a = py::none(),
       "Drives an ok plan with the Bullet vehicle (the scene's `sim:` settings) and returns the\n"
       "report as a dict: outcome (reached, stuck, tipped, fell, off_path, timeout, unstable),\n"
-      "reason, sim_time_s, distances, and a verdict per planned climb and drop. The same\n"
-      "inputs give the same report.");
+      "reason, sim_time_s, distances, and a verdict per planned climb and drop. telemetry:\n"
+      "also a dict of NumPy arrays, one per column, one row per control tick (t_s, x_m, y_m,\n"
+      "z_m, roll_deg, pitch_deg, yaw_deg, speed_m_s, progress_m, ...). replay: a path to write\n"
+      "the groundstar.replay file to (for `groundstar render replay`). The same inputs give\n"
+      "the same report.");
+
+  m.def(
+      "render_figure",
+      [](const PyWorld& world, std::optional<PyPlan> plan, const std::string& camera,
+         std::pair<int, int> size, bool mesh, bool path, bool grid, bool octree,
+         std::optional<std::string> output) {
+        const auto mode = render::parse_camera_mode(camera);
+        if (!mode || *mode == render::CameraMode::kChase || *mode == render::CameraMode::kOrbit) {
+          throw InputError("render_figure: camera = '" + camera + "': expected iso, top or side");
+        }
+        const auto [w, h] = size;
+        render::check_image_size(w, h, "render_figure: size");
+        if (plan && plan->world != world.world) {
+          throw InputError("render_figure: the plan was made on another world than " +
+                           world.world->source);
+        }
+        render::Image img;
+        {
+          py::gil_scoped_release release;
+          render::SceneDesc scene = render::scene_from_world(*world.world);
+          if (plan && plan->result.status == planner::PlanStatus::kOk) {
+            scene.path = plan->result.path.segments;
+            scene.start = plan->result.start.used_m;
+            scene.goal = plan->result.goal.used_m;
+          }
+          if (!path) scene.start = scene.goal = std::nullopt;
+          if (octree) {
+            const auto map = planner::PlanningMap::build(*world.world);
+            scene.leaves = render::free_leaf_boxes(map.octree(), world.world->grid);
+            for (const auto& l : scene.leaves) {
+              scene.max_leaf_level = std::max(scene.max_leaf_level, l.level);
+            }
+          }
+          render::RenderOptions options;
+          options.width = w;
+          options.height = h;
+          options.layers.mesh = mesh;
+          options.layers.path = path;
+          options.layers.grid = grid;
+          options.layers.octree = octree;
+          render::Renderer renderer(scene, options);
+          renderer.render(render::fit_camera(*mode, scene.bounds(), double(w) / double(h)), {},
+                          img);
+        }
+        if (output) {
+          std::ofstream f(*output, std::ios::binary | std::ios::trunc);
+          const std::string png = render::encode_png(img);
+          if (!f.write(png.data(), std::streamsize(png.size()))) {
+            throw InputError("render_figure: output = '" + *output + "': cannot write");
+          }
+        }
+        py::array_t<std::uint8_t> out(
+            {py::ssize_t(img.height()), py::ssize_t(img.width()), py::ssize_t{3}});
+        std::copy(img.bytes().begin(), img.bytes().end(), out.mutable_data());
+        return out;
+      },
+      "world"_a, "plan"_a = py::none(), py::kw_only(), "camera"_a = "iso",
+      "size"_a = std::pair<int, int>{1600, 1200}, "mesh"_a = true, "path"_a = true, "grid"_a = true,
+      "octree"_a = false, "output"_a = py::none(),
+      "Renders the world (and the plan's path, coloured by segment kind) headless with\n"
+      "OpenGL (OSMesa) and returns the image as an (H, W, 3) uint8 array, row 0 at the top.\n"
+      "camera: iso, top or side; size: (width, height), both even; mesh/path/grid/octree:\n"
+      "the layers (octree draws the free leaves); output: also write it as a PNG file.");
+
+  m.def(
+      "calibrate",
+      [](const PyVehicle& vehicle, std::optional<std::vector<double>> speeds, bool ramps) {
+        sim::CalibrationOptions o;
+        if (speeds) o.speeds_m_s = *speeds;
+        o.ramps = ramps;
+        sim::CalibrationResult r;
+        {
+          py::gil_scoped_release release;
+          r = sim::calibrate(vehicle.spec, o);
+        }
+        py::list per_speed;
+        for (const auto& s : r.speeds) {
+          per_speed.append(py::dict("speed_m_s"_a = s.speed_m_s,
+                                    "step_m"_a = bisection_dict(s.step),
+                                    "slope_deg"_a = bisection_dict(s.slope)));
+        }
+        return py::dict(
+            "vehicle"_a = r.vehicle, "max_step_m"_a = r.max_step_m,
+            "max_slope_deg"_a = r.max_slope_deg, "speeds"_a = per_speed,
+            "suggested"_a = py::dict("max_step_m"_a = r.suggested.max_step_m,
+                                     "max_slope_deg"_a = r.suggested.max_slope_deg,
+                                     "body_margin_m"_a = r.suggested.body_margin_m),
+            "tracking"_a = py::dict("rms_m"_a = r.tracking.rms_m, "p95_m"_a = r.tracking.p95_m,
+                                    "max_m"_a = r.tracking.max_m));
+      },
+      "vehicle"_a, py::kw_only(), "speeds"_a = py::none(), "ramps"_a = true,
+      "What the vehicle physically climbs: bisects the tallest step (m) and, with ramps, the\n"
+      "steepest ramp (deg) it drives at each approach speed (m/s; default 10, 20 and 40 % of\n"
+      "its top speed), and suggests planner limits (95 % of the smallest, rounded down) and\n"
+      "body_margin_m from a tracking course. As `groundstar calibrate`.");
+
+  m.def(
+      "validate",
+      [](const PyVehicle& vehicle, std::optional<double> max_step_m, int cases) {
+        sim::ValidationOptions o;
+        if (max_step_m) {
+          vehicles::PlannerLimits l = vehicle.spec.limits;
+          l.max_step_m = *max_step_m;
+          o.limits = l;
+        }
+        o.cases = cases;
+        sim::ValidationResult r;
+        {
+          py::gil_scoped_release release;
+          r = sim::validate(vehicle.spec, o);
+        }
+        py::list rows;
+        for (const auto& c : r.cases) {
+          rows.append(py::dict("height_m"_a = c.height_m, "planner_climbs"_a = c.planner_climbs,
+                               "physics_climbed"_a = c.physics_climbed,
+                               "outcome"_a = std::string(sim::to_string(c.outcome)),
+                               "agrees"_a = c.agrees(), "unsafe"_a = c.unsafe()));
+        }
+        return py::dict("vehicle"_a = r.vehicle, "max_step_m"_a = r.limits.max_step_m,
+                        "resolution_m"_a = r.resolution_m, "speed_m_s"_a = r.speed_m_s,
+                        "agreement"_a = r.agreement, "unsafe"_a = r.unsafe,
+                        "conservative"_a = r.conservative, "passes"_a = r.passes(),
+                        "cases"_a = rows);
+      },
+      "vehicle"_a, py::kw_only(), "max_step_m"_a = py::none(), "cases"_a = 36,
+      "Checks a step limit (m; default the vehicle's own) against physics: `cases` step\n"
+      "heights from 0.25 to 2 times it, each planned and driven; passes when >= 95 % agree and\n"
+      "the planner climbs nothing physics cannot. As `groundstar validate`.");
 }

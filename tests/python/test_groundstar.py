@@ -159,3 +159,48 @@ def test_the_alpha_table_example_runs(tmp_path):
     lines = r.stdout.splitlines()
     assert len(lines) == 2 + 4
     assert all(line.split()[1] == "ok" and line.split()[-1] == "reached" for line in lines[2:])
+
+
+def test_telemetry_is_one_array_per_column_and_a_replay_is_written(yard, ugv, tmp_path):
+    p = gs.plan(yard, ugv)
+    replay = tmp_path / "run.jsonl"
+    r = gs.simulate(yard, ugv, p, telemetry=True, replay=str(replay))
+    t = r["telemetry"]
+    n = len(t["t_s"])
+    assert n > 100 and all(len(a) == n for a in t.values())
+    assert {"x_m", "y_m", "z_m", "speed_m_s", "progress_m", "climb"} <= set(t)
+    assert np.all(np.diff(t["t_s"]) > 0)
+    assert t["t_s"][-1] == pytest.approx(r["sim_time_s"], abs=0.05)
+    assert t["progress_m"].max() == pytest.approx(r["progress_m"], abs=0.01)
+    first = json.loads(replay.read_text().splitlines()[0])
+    assert first["format"] == "groundstar.replay"
+
+
+def test_calibrate_and_validate_are_the_clis(ugv):
+    c = gs.calibrate(ugv, speeds=[0.18], ramps=False)
+    assert 0.05 < c["max_step_m"] < ugv.max_step_m / 0.95 + 0.01
+    assert c["speeds"][0]["step_m"]["passed"] == c["max_step_m"]
+    assert c["suggested"]["max_step_m"] <= 0.95 * c["max_step_m"] + 1e-12
+    v = gs.validate(ugv, cases=4)
+    assert len(v["cases"]) == 4 and v["max_step_m"] == ugv.max_step_m
+    assert v["unsafe"] == sum(c["unsafe"] for c in v["cases"])
+    with pytest.raises(gs.InputError, match="cases"):
+        gs.validate(ugv, cases=1)
+
+
+def test_a_figure_is_an_image_array_with_the_paths_colours(yard, ugv, tmp_path):
+    p = gs.plan(yard, ugv)
+    png = tmp_path / "fig.png"
+    img = gs.render_figure(yard, p, camera="top", size=(320, 240), output=str(png))
+    assert img.shape == (240, 320, 3) and img.dtype == np.uint8
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    without = gs.render_figure(yard, p, camera="top", size=(320, 240), path=False)
+    # The path's pixels: where the two differ, the path layer drew red-dominant colours.
+    diff = np.any(img != without, axis=2)
+    assert diff.sum() > 100
+    drawn = img[diff].astype(int)
+    assert np.mean(drawn[:, 0] > drawn[:, 2]) > 0.5
+    with pytest.raises(gs.InputError, match="camera"):
+        gs.render_figure(yard, camera="chase")
+    with pytest.raises(gs.InputError, match="size"):
+        gs.render_figure(yard, size=(321, 240))
