@@ -8,6 +8,7 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -79,6 +80,7 @@ struct PyPlan {
   planner::PlanResult result;
   planner::PlannerParams params;
   std::string vehicle;
+  double call_ms = 0.0;  // the C++ plan (and body check) as called, wall time
 };
 
 py::dict stats_dict(const planner::PlanStats& s) {
@@ -166,7 +168,7 @@ PyPlan plan_on(const PyWorld& w, const PyVehicle& v, const std::optional<PyMap>&
   if (given && given->world != w.world) {
     throw InputError("plan: the map was built from another world than " + world.source);
   }
-  PyPlan out{w.world, {}, params, v.spec.name};
+  PyPlan out{w.world, {}, params, v.spec.name, 0.0};
   py::gil_scoped_release release;
   if (params.planner == planner::PlannerKind::kHierarchical) {
     out.result = planner::plan_hierarchical(world, s, g, v.spec.limits, params);
@@ -181,10 +183,13 @@ PyPlan plan_on(const PyWorld& w, const PyVehicle& v, const std::optional<PyMap>&
     mo.octree = params.planner == planner::PlannerKind::kOctree;
     map = std::make_shared<const planner::PlanningMap>(planner::PlanningMap::build(world, mo));
   }
+  const auto t0 = std::chrono::steady_clock::now();
   out.result = planner::plan(*map, s, g, v.spec.limits, params);
   if (out.result.status == planner::PlanStatus::kOk) {
     out.result.body = planner::check_plan_body(*map, out.result, v.spec.limits);
   }
+  out.call_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }
 
@@ -438,7 +443,15 @@ PYBIND11_MODULE(groundstar, m) {
           "drop), from, to and height_change_m.")
       .def_property_readonly("climbs", [](const PyPlan& p) { return climbs_list(p.result.path); })
       .def_property_readonly("drops", [](const PyPlan& p) { return drops_list(p.result.path); })
-      .def_property_readonly("stats", [](const PyPlan& p) { return stats_dict(p.result.stats); })
+      .def_property_readonly(
+          "stats",
+          [](const PyPlan& p) {
+            py::dict d = stats_dict(p.result.stats);
+            d["call_ms"] = p.call_ms;
+            return d;
+          },
+          "The plan's statistics (times in ms, counts, bytes) as the CLI's JSON `stats`, and\n"
+          "call_ms: the wall time of the C++ plan call itself.")
       .def("__repr__", [](const PyPlan& p) {
         std::ostringstream os;
         os << "<groundstar.Plan " << planner::to_string(p.result.status) << ", "

@@ -68,5 +68,5 @@ if(TARGET groundstar_python)
            COMMAND ${GROUNDSTAR_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
                    ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(Python.Suite PROPERTIES TIMEOUT 600
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;GS_CLI=$<TARGET_FILE:groundstar>")
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;GS_CLI=$<TARGET_FILE:groundstar>")
 endif()

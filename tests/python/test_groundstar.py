@@ -60,6 +60,7 @@ def test_a_plan_is_the_clis_plan_of_the_same_mission(tmp_path, scene, vehicle, p
     assert [s["kind"] for s in p.segments] == [s["kind"] for s in j["segments"]]
     assert [c["height_m"] for c in p.climbs] == [c["height_m"] for c in j["climbs"]]
     assert p.stats["expanded"] == j["stats"]["expanded"]
+    assert p.stats["call_ms"] > 0
 
 
 def test_paths_are_metres_on_the_surface_from_start_to_goal(yard, ugv):
@@ -204,3 +205,27 @@ def test_a_figure_is_an_image_array_with_the_paths_colours(yard, ugv, tmp_path):
         gs.render_figure(yard, camera="chase")
     with pytest.raises(gs.InputError, match="size"):
         gs.render_figure(yard, size=(321, 240))
+
+
+def test_the_gil_is_released_while_a_plan_is_searched():
+    import threading
+    world, vehicle = gs.World.load("paper-s2"), gs.Vehicle.load("paper-robot")
+    m = world.voxelize()
+    ticks = []
+    done = threading.Event()
+
+    def count():
+        while not done.is_set():
+            ticks.append(1)
+
+    t = threading.Thread(target=count)
+    t.start()
+    try:
+        for _ in range(3):
+            gs.plan(world, vehicle, planner="grid", map=m)
+    finally:
+        done.set()
+        t.join()
+    # With the GIL held through the search the counter would barely move (it runs only in
+    # the 5 ms switch intervals between Python bytecodes of the main thread).
+    assert len(ticks) > 50000
