@@ -229,3 +229,13 @@ def test_the_gil_is_released_while_a_plan_is_searched():
     # With the GIL held through the search the counter would barely move (it runs only in
     # the 5 ms switch intervals between Python bytecodes of the main thread).
     assert len(ticks) > 50000
+
+
+def test_the_profile_example_plots_a_png(tmp_path):
+    here = os.path.dirname(os.path.abspath(__file__))
+    script = os.path.join(here, "..", "..", "examples", "python", "plan_profile.py")
+    out = tmp_path / "profile.png"
+    r = subprocess.run([sys.executable, script, "step:0.05", "ugv-small", str(out)], check=True,
+                       capture_output=True, text=True)
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert sum(line.startswith("alpha") for line in r.stdout.splitlines()) == 3
