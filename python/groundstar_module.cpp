@@ -26,7 +26,9 @@
 #include "groundstar/render/camera.hpp"
 #include "groundstar/render/image.hpp"
 #include "groundstar/render/renderer.hpp"
+#include "groundstar/render/replay_render.hpp"
 #include "groundstar/render/scene.hpp"
+#include "groundstar/render/video.hpp"
 #include "groundstar/sim/calibration.hpp"
 #include "groundstar/sim/simulation.hpp"
 #include "groundstar/vehicles/vehicle.hpp"
@@ -591,6 +593,80 @@ PYBIND11_MODULE(groundstar, m) {
       "OpenGL (OSMesa) and returns the image as an (H, W, 3) uint8 array, row 0 at the top.\n"
       "camera: iso, top or side; size: (width, height), both even; mesh/path/grid/octree:\n"
       "the layers (octree draws the free leaves); output: also write it as a PNG file.");
+
+  m.def(
+      "render_replay",
+      [](const std::string& replay, const PyWorld& world, std::optional<std::string> output,
+         const std::string& camera, std::pair<int, int> size, std::optional<double> fps,
+         std::uint64_t max_frames) -> py::object {
+        const auto mode = render::parse_camera_mode(camera);
+        if (!mode || *mode == render::CameraMode::kSide) {
+          throw InputError("render_replay: camera = '" + camera +
+                           "': expected chase, orbit, iso or top");
+        }
+        const auto [w, h] = size;
+        render::check_image_size(w, h, "render_replay: size");
+        if (fps && !(*fps > 0 && *fps <= 240)) {
+          throw InputError("render_replay: fps = " + std::to_string(*fps) +
+                           ": must be in (0, 240]");
+        }
+        std::optional<render::VideoFormat> format;
+        if (output) {
+          format = render::video_format_for(*output);
+          if (!format) {
+            throw InputError("render_replay: output = '" + *output +
+                             "': expected FILE.mp4 or FILE.webm");
+          }
+        }
+        py::gil_scoped_release release;
+        const render::ReplayFile scan = render::scan_replay_file(replay, fps);
+        if (!(scan.expected_frames <= double(max_frames))) {
+          throw InputError(replay + ": " + std::to_string(std::uint64_t(scan.expected_frames)) +
+                           " frames exceed max_frames " + std::to_string(max_frames) +
+                           "; lower fps or raise max_frames");
+        }
+        render::ReplayRenderOptions ropt;
+        ropt.width = w;
+        ropt.height = h;
+        ropt.camera = *mode;
+        const render::SceneDesc scene = render::scene_from_world(*world.world);
+        if (output) {
+          render::VideoOptions vopt;
+          vopt.width = w;
+          vopt.height = h;
+          vopt.fps = scan.fps;
+          vopt.format = *format;
+          render::VideoEncoder video(*output, vopt);
+          const std::size_t n = render::render_replay_file(
+              replay, scan, scene, ropt, [&](const render::Image& img) { video.write(img); });
+          video.finish();
+          py::gil_scoped_acquire gil;
+          return py::int_(n);
+        }
+        const double bytes = scan.expected_frames * double(w) * double(h) * 3.0;
+        if (bytes > double(std::uint64_t{1} << 30)) {
+          throw InputError("render_replay: " + std::to_string(std::uint64_t(scan.expected_frames)) +
+                           " frames of " + std::to_string(w) + "x" + std::to_string(h) +
+                           " exceed 1 GiB as an array; give output=FILE.mp4 or lower fps/size");
+        }
+        std::vector<std::uint8_t> frames;
+        frames.reserve(std::size_t(bytes));
+        const std::size_t n =
+            render::render_replay_file(replay, scan, scene, ropt, [&](const render::Image& img) {
+              frames.insert(frames.end(), img.bytes().begin(), img.bytes().end());
+            });
+        py::gil_scoped_acquire gil;
+        py::array_t<std::uint8_t> out(
+            {py::ssize_t(n), py::ssize_t(h), py::ssize_t(w), py::ssize_t{3}});
+        std::copy(frames.begin(), frames.end(), out.mutable_data());
+        return out;
+      },
+      "replay"_a, "world"_a, "output"_a = py::none(), py::kw_only(), "camera"_a = "chase",
+      "size"_a = std::pair<int, int>{640, 360}, "fps"_a = py::none(), "max_frames"_a = 20000,
+      "Renders a replay file (simulate(..., replay=FILE)) over `world`, headless: with\n"
+      "output=FILE.mp4 or FILE.webm a video through ffmpeg (returns the frame count), else the\n"
+      "frames as an (N, H, W, 3) uint8 array (at most 1 GiB). camera: chase, orbit, iso or\n"
+      "top; size: (width, height), both even; fps: the output rate (default the replay's).");
 
   m.def(
       "calibrate",

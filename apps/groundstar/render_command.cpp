@@ -255,13 +255,6 @@ int run_figure(const FigureArgs& a) {
 
 // ---- replay ----
 
-std::unique_ptr<std::ifstream> open_replay(const std::string& file) {
-  files::check_input_file(file, files::kMaxReplayFileBytes, file);
-  auto in = std::make_unique<std::ifstream>(file, std::ios::binary);
-  if (!*in) throw InputError(file + ": cannot open replay file (unreadable)");
-  return in;
-}
-
 }  // namespace
 
 int run_replay(const ReplayArgs& a, std::optional<render::SceneDesc> world) {
@@ -298,22 +291,18 @@ int run_replay(const ReplayArgs& a, std::optional<render::SceneDesc> world) {
   }
 
   // First pass: check the whole file and learn its length and outcome before encoding.
-  auto in = open_replay(a.replay);
-  sim::ReplayReader scan_reader(*in, a.replay);
-  const sim::ReplayHeader header = scan_reader.header();
-  const render::ReplayInfo info = render::ReplayInfo::scan(scan_reader);
-  if (info.frames == 0) throw InputError(a.replay + ": the replay has no frames");
-
-  render::SceneDesc scene = world ? std::move(*world) : replay_scene(header, a.scene, a.replay);
+  const render::ReplayFile scan = render::scan_replay_file(a.replay, a.fps);
+  render::SceneDesc scene =
+      world ? std::move(*world) : replay_scene(scan.header, a.scene, a.replay);
   render::VideoOptions vopt;
   vopt.width = w;
   vopt.height = h;
-  vopt.fps = a.fps.value_or(header.rate_hz);
-  const double span_s = info.last_time_s - info.first_time_s;
-  const double expected_frames = std::floor(span_s * vopt.fps) + 1.0;
+  vopt.fps = scan.fps;
+  const double expected_frames = scan.expected_frames;
   if (!(expected_frames <= double(a.max_frames))) {
     std::ostringstream os;
-    os << a.replay << ": " << expected_frames << " frames (" << span_s << " s at " << vopt.fps
+    os << a.replay << ": " << expected_frames << " frames ("
+       << scan.info.last_time_s - scan.info.first_time_s << " s at " << vopt.fps
        << " fps) exceed --max-frames " << a.max_frames << "; lower --fps or raise --max-frames";
     throw InputError(os.str());
   }
@@ -329,21 +318,13 @@ int run_replay(const ReplayArgs& a, std::optional<render::SceneDesc> world) {
   ropt.width = w;
   ropt.height = h;
   ropt.camera = *mode;
-  render::ReplayRenderer renderer(std::move(scene), header, info, ropt);
-
-  auto in2 = open_replay(a.replay);
-  sim::ReplayReader reader(*in2, a.replay);
-  render::ReplayPlayer player(reader, vopt.fps);
-  sim::ReplayFrame frame;
-  render::Image img;
-  std::size_t n = 0;
   ProgressOptions popt;
   popt.enabled = !a.quiet;
   Progress progress(popt);
   ProgressStage stage(&progress, "render", std::uint64_t(expected_frames), "frames");
-  while (player.next(frame)) {
+  std::size_t n = 0;
+  render::render_replay_file(a.replay, scan, std::move(scene), ropt, [&](const render::Image& img) {
     stage.advance();
-    renderer.render(frame, img);
     if (video) {
       video->write(img);
     } else {
@@ -352,7 +333,7 @@ int run_replay(const ReplayArgs& a, std::optional<render::SceneDesc> world) {
       write_file_atomic(out / name, render::encode_png(img));
     }
     ++n;
-  }
+  });
   if (video) video->finish();
   std::printf("replay   %s: %zu frames at %g fps, %dx%d, %s camera -> %s\n", a.replay.c_str(), n,
               vopt.fps, w, h, a.camera.c_str(), a.output.c_str());

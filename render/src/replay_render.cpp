@@ -2,7 +2,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <numbers>
+
+#include "groundstar/common/error.hpp"
+#include "groundstar/common/files.hpp"
+#include "groundstar/render/replay_player.hpp"
 
 namespace groundstar::render {
 namespace {
@@ -107,6 +112,47 @@ void ReplayRenderer::overlay(const sim::ReplayFrame& frame, Image& out) const {
     const Rgb col = info_.end->outcome == "reached" ? Rgb{120, 240, 120} : Rgb{255, 120, 100};
     draw_label(out, margin, out.height() - margin - text_height(o, scale), o, col, bg, scale, 0.6);
   }
+}
+
+namespace {
+
+std::unique_ptr<std::ifstream> open_replay(const std::string& file) {
+  files::check_input_file(file, files::kMaxReplayFileBytes, file);
+  auto in = std::make_unique<std::ifstream>(file, std::ios::binary);
+  if (!*in) throw InputError(file + ": cannot open replay file (unreadable)");
+  return in;
+}
+
+}  // namespace
+
+ReplayFile scan_replay_file(const std::string& file, std::optional<double> fps) {
+  auto in = open_replay(file);
+  sim::ReplayReader reader(*in, file);
+  ReplayFile r;
+  r.header = reader.header();
+  r.info = ReplayInfo::scan(reader);
+  if (r.info.frames == 0) throw InputError(file + ": the replay has no frames");
+  r.fps = fps.value_or(r.header.rate_hz);
+  r.expected_frames = std::floor((r.info.last_time_s - r.info.first_time_s) * r.fps) + 1.0;
+  return r;
+}
+
+std::size_t render_replay_file(const std::string& file, const ReplayFile& scan, SceneDesc scene,
+                               const ReplayRenderOptions& options,
+                               const std::function<void(const Image&)>& sink) {
+  ReplayRenderer renderer(std::move(scene), scan.header, scan.info, options);
+  auto in = open_replay(file);
+  sim::ReplayReader reader(*in, file);
+  ReplayPlayer player(reader, scan.fps);
+  sim::ReplayFrame frame;
+  Image img;
+  std::size_t n = 0;
+  while (player.next(frame)) {
+    renderer.render(frame, img);
+    sink(img);
+    ++n;
+  }
+  return n;
 }
 
 }  // namespace groundstar::render

@@ -239,3 +239,21 @@ def test_the_profile_example_plots_a_png(tmp_path):
                        capture_output=True, text=True)
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert sum(line.startswith("alpha") for line in r.stdout.splitlines()) == 3
+
+
+def test_a_replay_renders_to_frames_and_to_a_video(tmp_path):
+    world, vehicle = gs.World.load("step:0.05"), gs.Vehicle.load("ugv-small")
+    replay = tmp_path / "run.jsonl"
+    r = gs.simulate(world, vehicle, gs.plan(world, vehicle), replay=str(replay))
+    assert r["outcome"] == "reached"
+    frames = gs.render_replay(str(replay), world, size=(64, 48), fps=2.0)
+    assert frames.ndim == 4 and frames.shape[1:] == (48, 64, 3) and frames.dtype == np.uint8
+    assert len(frames) >= 2
+    assert np.any(frames[0] != frames[-1])  # the vehicle moved
+    video = tmp_path / "run.mp4"
+    assert gs.render_replay(str(replay), world, str(video), size=(64, 48), fps=2.0) == len(frames)
+    assert video.stat().st_size > 0
+    with pytest.raises(gs.InputError, match="max_frames"):
+        gs.render_replay(str(replay), world, size=(64, 48), fps=2.0, max_frames=1)
+    with pytest.raises(gs.InputError, match="none.jsonl"):
+        gs.render_replay(str(tmp_path / "none.jsonl"), world)
