@@ -106,3 +106,7 @@ def render_figure(world: World, plan: Optional[Plan] = None, *, camera: str = "i
                   size: Tuple[int, int] = (1600, 1200), mesh: bool = True, path: bool = True,
                   grid: bool = True, octree: bool = False,
                   output: Optional[str] = None) -> npt.NDArray[np.uint8]: ...
+
+def render_replay(replay: str, world: World, output: Optional[str] = None, *,
+                  camera: str = "chase", size: Tuple[int, int] = (640, 360),
+                  fps: Optional[float] = None, max_frames: int = 20000): ...

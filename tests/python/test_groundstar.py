@@ -257,3 +257,13 @@ def test_a_replay_renders_to_frames_and_to_a_video(tmp_path):
         gs.render_replay(str(replay), world, size=(64, 48), fps=2.0, max_frames=1)
     with pytest.raises(gs.InputError, match="none.jsonl"):
         gs.render_replay(str(tmp_path / "none.jsonl"), world)
+
+
+def test_the_replay_example_writes_a_video(tmp_path):
+    here = os.path.dirname(os.path.abspath(__file__))
+    script = os.path.join(here, "..", "..", "examples", "python", "replay_video.py")
+    out = tmp_path / "run.mp4"
+    r = subprocess.run([sys.executable, script, "step:0.05", "ugv-small", str(out)], check=True,
+                       capture_output=True, text=True)
+    assert out.stat().st_size > 0 and (tmp_path / "run.jsonl").exists()
+    assert "sim      reached" in r.stdout
