@@ -162,9 +162,12 @@ planner::PlanResult plan_mission(const Mission& mission, Progress* progress,
   }
   planner::PlanResult r = [&] {
     const auto map = planner::PlanningMap::build(mission.world, map_options(mission, progress));
-    planner::PlanResult p =
-        planner::plan(map, mission.start_m, mission.goal_m, mission.vehicle.limits, params);
-    p.body = planner::check_plan_body(map, p, mission.vehicle.limits);
+    // Prepared once: the plan and the body check share its wall cells.
+    const planner::PreparedVehicle vehicle(map, mission.vehicle.limits,
+                                           planner::PrepareOptions::for_plans(params));
+    planner::PlanResult p = planner::plan(vehicle, mission.start_m, mission.goal_m, params);
+    p.stats.footprint_ms = vehicle.build_ms();
+    p.body = planner::check_plan_body(vehicle, p);
     return p;
   }();  // the map is released before a rescue builds its own
   return rescue_unsound(mission, std::move(r), progress, check);

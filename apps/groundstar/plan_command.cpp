@@ -207,9 +207,12 @@ Runner add_plan_command(CLI::App& app) {
     } else {
       const auto map = planner::PlanningMap::build(mission.world, map_options(mission, &progress));
       mission.params.search.progress = &progress;
-      result = planner::plan(map, mission.start_m, mission.goal_m, mission.vehicle.limits,
-                             mission.params);
-      result.body = planner::check_plan_body(map, result, mission.vehicle.limits);
+      // Prepared once: the plan and the body check share its wall cells.
+      const planner::PreparedVehicle vehicle(map, mission.vehicle.limits,
+                                             planner::PrepareOptions::for_plans(mission.params));
+      result = planner::plan(vehicle, mission.start_m, mission.goal_m, mission.params);
+      result.stats.footprint_ms = vehicle.build_ms();
+      result.body = planner::check_plan_body(vehicle, result);
       if (args->check) reports = map_checks(mission, map, result);
     }
     if (result.status == planner::PlanStatus::kUnsoundPath) {

@@ -238,9 +238,7 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
       // footprint; soft constraints on the body space (every obstacle grown by it). What a
       // prepared vehicle holds depends on the map and every one of its limits.
       const auto build_vehicle = [&] {
-        planner::PrepareOptions prepare;
-        prepare.hard = !soft;
-        prepare.soft = soft;
+        planner::PrepareOptions prepare = planner::PrepareOptions::for_plans(mission.params);
         prepare.threads = ctx.threads;
         return std::make_shared<const SharedVehicle>(
             SharedVehicle{shared_map, planner::PreparedVehicle(*shared_map, limits, prepare)});
@@ -258,9 +256,7 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
                               : build_vehicle();
       }
       const double footprint_ms =
-          !prepared || footprint_reused
-              ? 0.0
-              : (soft ? prepared->vehicle.body_space_ms() : prepared->vehicle.footprint_ms());
+          !prepared || footprint_reused ? 0.0 : prepared->vehicle.build_ms();
       planner::PlanResult r = hierarchical ? plan_mission(mission, nullptr)
                                            : planner::plan(prepared->vehicle, mission.start_m,
                                                            mission.goal_m, mission.params);

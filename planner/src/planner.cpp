@@ -373,14 +373,9 @@ PlanResult plan(const PreparedVehicle& vehicle, const Vec3& start_m, const Vec3&
 
 PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
                 const vehicles::PlannerLimits& limits, const PlannerParams& params) {
-  const bool soft = params.constraints == Constraints::kSoft;
-  PrepareOptions prepare;
-  prepare.hard = !soft;
-  prepare.soft = soft;
-  prepare.threads = params.threads;
-  const PreparedVehicle vehicle(map, limits, prepare);
+  const PreparedVehicle vehicle(map, limits, PrepareOptions::for_plans(params));
   PlanResult r = plan(vehicle, start_m, goal_m, params);
-  r.stats.footprint_ms = soft ? vehicle.body_space_ms() : vehicle.footprint_ms();
+  r.stats.footprint_ms = vehicle.build_ms();
   return r;
 }
 

@@ -256,6 +256,12 @@ struct PrepareOptions {
   bool hard = true;
   bool soft = false;
   int threads = 0;  ///< worker threads (0: all cores); never changes what is built
+
+  /// What plans with `params` need (their constraints, on params.threads).
+  [[nodiscard]] static PrepareOptions for_plans(const PlannerParams& params) {
+    const bool soft_plans = params.constraints == Constraints::kSoft;
+    return {!soft_plans, soft_plans, params.threads};
+  }
 };
 
 /// A vehicle's limits prepared for one map: its footprint mask, wall cells and body space,
@@ -284,9 +290,10 @@ class PreparedVehicle {
   /// The map soft plans search: body_space(map(), limits()), or map() itself for a point.
   /// @pre prepared_for(Constraints::kSoft) (else ContractViolation).
   [[nodiscard]] const PlanningMap& soft_map() const;
-  /// Building the footprint (and walls), and the body space.
+  /// Building the footprint and the walls, and the body space; both (PlanStats::footprint_ms).
   [[nodiscard]] double footprint_ms() const { return footprint_ms_; }
   [[nodiscard]] double body_space_ms() const { return body_space_ms_; }
+  [[nodiscard]] double build_ms() const { return footprint_ms_ + body_space_ms_; }
 
  private:
   const PlanningMap* map_;
@@ -309,8 +316,8 @@ class PreparedVehicle {
 [[nodiscard]] PlanResult plan(const PreparedVehicle& vehicle, const Vec3& start_m,
                               const Vec3& goal_m, const PlannerParams& params);
 
-/// As above, preparing the vehicle for this one plan (its build time in
-/// stats.footprint_ms).
+/// As above, preparing the vehicle for this one plan (PrepareOptions::for_plans; its build
+/// time in stats.footprint_ms).
 [[nodiscard]] PlanResult plan(const PlanningMap& map, const Vec3& start_m, const Vec3& goal_m,
                               const vehicles::PlannerLimits& limits, const PlannerParams& params);
 
