@@ -186,12 +186,15 @@ PyPlan plan_on(const PyWorld& w, const PyVehicle& v, const std::optional<PyMap>&
     map = std::make_shared<const planner::PlanningMap>(planner::PlanningMap::build(world, mo));
   }
   const auto t0 = std::chrono::steady_clock::now();
-  // As the CLI: prepared once, so the plan and the body check share its wall cells.
-  const planner::PreparedVehicle vehicle(*map, v.spec.limits,
-                                         planner::PrepareOptions::for_plans(params));
-  out.result = planner::plan(vehicle, s, g, params);
-  out.result.stats.footprint_ms = vehicle.build_ms();
-  out.result.body = planner::check_plan_body(vehicle, out.result);
+  {
+    // As the CLI: prepared once, so the plan and the body check share its wall cells (and
+    // released before the time is taken, as the CLI releases it).
+    const planner::PreparedVehicle vehicle(*map, v.spec.limits,
+                                           planner::PrepareOptions::for_plans(params));
+    out.result = planner::plan(vehicle, s, g, params);
+    out.result.stats.footprint_ms = vehicle.build_ms();
+    out.result.body = planner::check_plan_body(vehicle, out.result);
+  }
   out.call_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return out;
