@@ -25,6 +25,14 @@ def ugv():
     return gs.Vehicle.load("ugv-small")
 
 
+def run_example(name, *args):
+    """Runs examples/python/NAME with this interpreter; its completed process (checked)."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    script = os.path.join(here, "..", "..", "examples", "python", name)
+    return subprocess.run([sys.executable, script, *args], check=True, capture_output=True,
+                          text=True)
+
+
 def cli_plan(tmp_path, *args):
     out = tmp_path / "plan.json"
     subprocess.run([CLI, "plan", *args, "--json", str(out)], check=True, capture_output=True)
@@ -96,6 +104,14 @@ def test_the_soft_constraint_is_the_papers_planner(yard, ugv):
     soft = gs.plan(yard, ugv, constraints="soft", alpha=0.0)
     assert hard.ok and soft.ok
     assert all(not c["exceeds_limit"] for c in hard.climbs)
+    # Where only alpha * r(n) keeps a route low, alpha decides: on paper-s2:small the
+    # unpenalised route climbs boxes taller than the step, a heavily penalised one fewer.
+    world = gs.World.load("paper-s2:small")
+    m = world.voxelize()
+    over = [sum(c["exceeds_limit"] for c in
+                gs.plan(world, ugv, constraints="soft", alpha=a, map=m).climbs) for a in (0.0, 10.0)]
+    assert over[0] > 0 and over[1] < over[0]
+    assert not any(c["exceeds_limit"] for c in gs.plan(world, ugv, map=m).climbs)
 
 
 def test_occupancy_and_surface_heights_are_arrays_of_the_map(yard):
@@ -153,10 +169,7 @@ def test_help_explains_units_and_options():
 
 
 def test_the_alpha_table_example_runs(tmp_path):
-    here = os.path.dirname(os.path.abspath(__file__))
-    script = os.path.join(here, "..", "..", "examples", "python", "alpha_table.py")
-    r = subprocess.run([sys.executable, script, "step:0.05", "ugv-small"], check=True,
-                       capture_output=True, text=True)
+    r = run_example("alpha_table.py", "step:0.05", "ugv-small")
     lines = r.stdout.splitlines()
     assert len(lines) == 2 + 4
     assert all(line.split()[1] == "ok" and line.split()[-1] == "reached" for line in lines[2:])
@@ -232,11 +245,8 @@ def test_the_gil_is_released_while_a_plan_is_searched():
 
 
 def test_the_profile_example_plots_a_png(tmp_path):
-    here = os.path.dirname(os.path.abspath(__file__))
-    script = os.path.join(here, "..", "..", "examples", "python", "plan_profile.py")
     out = tmp_path / "profile.png"
-    r = subprocess.run([sys.executable, script, "step:0.05", "ugv-small", str(out)], check=True,
-                       capture_output=True, text=True)
+    r = run_example("plan_profile.py", "step:0.05", "ugv-small", str(out))
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert sum(line.startswith("alpha") for line in r.stdout.splitlines()) == 3
 
@@ -260,10 +270,7 @@ def test_a_replay_renders_to_frames_and_to_a_video(tmp_path):
 
 
 def test_the_replay_example_writes_a_video(tmp_path):
-    here = os.path.dirname(os.path.abspath(__file__))
-    script = os.path.join(here, "..", "..", "examples", "python", "replay_video.py")
     out = tmp_path / "run.mp4"
-    r = subprocess.run([sys.executable, script, "step:0.05", "ugv-small", str(out)], check=True,
-                       capture_output=True, text=True)
+    r = run_example("replay_video.py", "step:0.05", "ugv-small", str(out))
     assert out.stat().st_size > 0 and (tmp_path / "run.jsonl").exists()
     assert "sim      reached" in r.stdout
