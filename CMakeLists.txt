@@ -45,6 +45,7 @@ add_subdirectory(vehicles)
 add_subdirectory(planner)
 add_subdirectory(sim)
 add_subdirectory(render)
+add_subdirectory(experiment)
 add_subdirectory(apps)
 # Instrumented builds (sanitizers, fuzzing) leave the module out: Python would need their runtime.
 if(GROUNDSTAR_PYTHON AND NOT GROUNDSTAR_SANITIZE AND NOT GROUNDSTAR_FUZZ)
@@ -57,7 +58,7 @@ if(GROUNDSTAR_SANITIZE)
   # tests (JSON, CLI11): the libraries get ASan's recommended -O1, the rest stays at -O0.
   # Measured on 2 cores: suite 264 s (392 s all at -O0), build 8.8 min (13.2 all at -O1).
   foreach(lib groundstar_runtime groundstar_files groundstar_yaml groundstar_worlds groundstar_vehicles
-              groundstar_planner groundstar_sim groundstar_render)
+              groundstar_planner groundstar_sim groundstar_render groundstar_experiment)
     target_compile_options(${lib} PRIVATE $<$<CONFIG:Debug>:-O1>)
   endforeach()
 endif()

@@ -21,14 +21,14 @@ target_include_directories(groundstar_yaml PUBLIC $<BUILD_INTERFACE:${CMAKE_CURR
 target_link_libraries(groundstar_yaml PUBLIC yaml-cpp groundstar_common groundstar_files)
 groundstar_warnings(groundstar_yaml)
 
-# Runtime helpers for long runs: progress on stderr, a parallel loop, memory use.
+# Runtime helpers for long runs: progress on stderr, a parallel loop, memory use, output files.
 find_package(Threads REQUIRED)
 add_library(groundstar_runtime STATIC src/progress.cpp src/resources.cpp src/parallel.cpp
-                                      src/temp_files.cpp)
+                                      src/temp_files.cpp src/output_files.cpp)
 add_library(groundstar::runtime ALIAS groundstar_runtime)
 target_include_directories(groundstar_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(groundstar_runtime PUBLIC groundstar_common Threads::Threads)
+target_link_libraries(groundstar_runtime PUBLIC groundstar_common groundstar_files Threads::Threads)
 groundstar_warnings(groundstar_runtime)
 groundstar_install(groundstar_common common)
 groundstar_install(groundstar_files files)

@@ -1,6 +1,6 @@
 """Type stubs of the `groundstar` module (python/groundstar_module.cpp). Units are SI."""
 
-from typing import Optional, Sequence, Tuple
+from typing import Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -86,6 +86,9 @@ class Plan:
     def drops(self) -> list[dict]: ...
     @property
     def stats(self) -> dict: ...
+    def to_json(self) -> dict:
+        """The plan as `groundstar plan --json` writes it."""
+        ...
 
 def plan(world: World, vehicle: Vehicle, start: Optional[Sequence[float]] = None,
          goal: Optional[Sequence[float]] = None, *, planner: str = "",
@@ -110,3 +113,9 @@ def render_figure(world: World, plan: Optional[Plan] = None, *, camera: str = "i
 def render_replay(replay: str, world: World, output: Optional[str] = None, *,
                   camera: str = "chase", size: Tuple[int, int] = (640, 360),
                   fps: Optional[float] = None, max_frames: int = 20000): ...
+
+def sweep(spec: Union[dict, str], out_dir: str, *, jobs: int = 0, shard: Optional[str] = None,
+          allow_dirs: Sequence[str] = (), quiet: bool = True,
+          make_parents: bool = False) -> list[dict]:
+    """Runs a sweep as `groundstar sweep SPEC -o OUT_DIR`; the rows of results.jsonl."""
+    ...

@@ -21,7 +21,10 @@
 #include <vector>
 
 #include "groundstar/common/error.hpp"
-#include "groundstar/planner/hierarchical.hpp"
+#include "groundstar/common/output_files.hpp"
+#include "groundstar/experiment/json.hpp"
+#include "groundstar/experiment/mission.hpp"
+#include "groundstar/experiment/sweep.hpp"
 #include "groundstar/planner/planner.hpp"
 #include "groundstar/render/camera.hpp"
 #include "groundstar/render/image.hpp"
@@ -65,6 +68,7 @@ Vec3 to_vec3(const py::object& o, const char* what) {
 // A loaded world, shared by the maps and plans made of it.
 struct PyWorld {
   std::shared_ptr<const worlds::World> world;
+  std::uint64_t seed = 1;  // of a generated scene: its plans' and replays' seed
 };
 
 struct PyVehicle {
@@ -78,148 +82,98 @@ struct PyMap {
 };
 
 struct PyPlan {
-  std::shared_ptr<const worlds::World> world;
+  experiment::Mission mission;  // its world, vehicle, settings and endpoints
   planner::PlanResult result;
-  planner::PlannerParams params;
-  std::string vehicle;
   double call_ms = 0.0;  // the C++ plan (and body check) as called, wall time
 };
 
-py::dict stats_dict(const planner::PlanStats& s) {
-  py::dict d("voxelize_ms"_a = s.voxelize_ms, "footprint_ms"_a = s.footprint_ms,
-             "build_ms"_a = s.build_ms, "search_ms"_a = s.search_ms, "total_ms"_a = s.total_ms,
-             "drape_ms"_a = s.drape_ms, "expanded"_a = s.expanded, "generated"_a = s.generated,
-             "leaves"_a = s.leaves, "structure_bytes"_a = s.structure_bytes,
-             "search_bytes"_a = s.search_bytes, "repaired_edges"_a = s.repaired_edges,
-             "peak_rss_bytes"_a = s.peak_rss_bytes);
-  return d;
-}
-
-py::list segments_list(const planner::DrapedPath& p) {
-  py::list out;
-  for (const auto& s : p.segments) {
-    out.append(py::dict("kind"_a = std::string(planner::to_string(s.kind)), "from"_a = xyz(s.from),
-                        "to"_a = xyz(s.to), "height_change_m"_a = s.height_change_m));
-  }
-  return out;
-}
-
-py::list climbs_list(const planner::DrapedPath& p) {
-  py::list out;
-  for (const auto& c : p.climbs) {
-    out.append(py::dict("at_m"_a = c.at_m, "from"_a = xyz(c.from), "to"_a = xyz(c.to),
-                        "height_m"_a = c.height_m, "exceeds_limit"_a = c.exceeds_limit));
-  }
-  return out;
-}
-
-py::list drops_list(const planner::DrapedPath& p) {
-  py::list out;
-  for (const auto& d : p.drops) {
-    out.append(py::dict("at_m"_a = d.at_m, "from"_a = xyz(d.from), "to"_a = xyz(d.to),
-                        "height_m"_a = d.height_m));
-  }
-  return out;
-}
-
-// The scene's own `planner:` section, then the keyword overrides (None: keep).
-planner::PlannerParams planner_params(const worlds::World& world, const std::string& planner_kind,
-                                      const std::optional<std::string>& constraints,
-                                      const std::optional<double>& alpha,
-                                      const std::optional<std::string>& heuristic,
-                                      const std::optional<double>& heuristic_weight,
-                                      const std::optional<std::string>& penalty,
-                                      const std::optional<std::string>& neighbors,
-                                      const std::optional<bool>& heading, int threads) {
-  planner::PlannerParams p = planner::parse_planner_params(world.planner_yaml, world.source);
-  if (!planner_kind.empty()) p.planner = planner::parse_planner_kind(planner_kind, "planner");
-  if (constraints) p.constraints = planner::parse_constraints(*constraints, "constraints");
-  if (alpha) {
-    if (!(std::isfinite(*alpha) && *alpha >= 0.0 && *alpha <= planner::kMaxAlpha)) {
-      std::ostringstream os;
-      os << "alpha = " << *alpha << ": must be in [0, " << planner::kMaxAlpha << "]";
-      throw InputError(os.str());
+// A JSON value (the libraries' one serializer per result) as Python objects.
+template <class Json>
+py::object to_python(const Json& j) {
+  switch (j.type()) {
+    case nlohmann::json::value_t::null:
+    case nlohmann::json::value_t::discarded:
+      return py::none();
+    case nlohmann::json::value_t::boolean:
+      return py::bool_(j.template get<bool>());
+    case nlohmann::json::value_t::number_integer:
+      return py::int_(j.template get<std::int64_t>());
+    case nlohmann::json::value_t::number_unsigned:
+      return py::int_(j.template get<std::uint64_t>());
+    case nlohmann::json::value_t::number_float:
+      return py::float_(j.template get<double>());
+    case nlohmann::json::value_t::string:
+      return py::str(j.template get_ref<const std::string&>());
+    case nlohmann::json::value_t::array: {
+      py::list out;
+      for (const auto& v : j) out.append(to_python(v));
+      return out;
     }
-    p.search.alpha = *alpha;
+    case nlohmann::json::value_t::object: {
+      py::dict out;
+      for (const auto& [k, v] : j.items()) out[py::str(k)] = to_python(v);
+      return out;
+    }
+    case nlohmann::json::value_t::binary:
+      break;
   }
-  if (heuristic) p.search.heuristic = planner::parse_heuristic(*heuristic, "heuristic");
-  if (heuristic_weight) {
-    p.search.heuristic_weight =
-        planner::check_heuristic_weight(*heuristic_weight, "heuristic_weight");
-  }
-  if (penalty) p.search.penalty = planner::parse_penalty(*penalty, "penalty");
-  if (neighbors) p.neighbors = planner::parse_neighbors(*neighbors, "neighbors");
-  if (heading) p.heading.enabled = *heading;
-  p.threads = threads;
-  return p;
+  return py::none();
+}
+
+// The plan's JSON (as `groundstar plan --json` writes it).
+nlohmann::json plan_json(const PyPlan& p) { return experiment::plan_to_json(p.mission, p.result); }
+
+// The keyword options of plan() as a mission spec (strings parsed, named as the keywords).
+experiment::MissionSpec plan_spec(
+    const std::string& planner_kind, const std::optional<std::string>& constraints,
+    const std::optional<double>& alpha, const std::optional<std::string>& heuristic,
+    const std::optional<double>& heuristic_weight, const std::optional<std::string>& penalty,
+    const std::optional<std::string>& neighbors, const std::optional<bool>& heading, int threads) {
+  experiment::MissionSpec spec;
+  if (!planner_kind.empty()) spec.planner = planner::parse_planner_kind(planner_kind, "planner");
+  if (constraints) spec.constraints = planner::parse_constraints(*constraints, "constraints");
+  spec.alpha = alpha;
+  if (heuristic) spec.heuristic = planner::parse_heuristic(*heuristic, "heuristic");
+  spec.heuristic_weight = heuristic_weight;
+  if (penalty) spec.penalty = planner::parse_penalty(*penalty, "penalty");
+  if (neighbors) spec.neighbors = planner::parse_neighbors(*neighbors, "neighbors");
+  spec.heading = heading;
+  spec.threads = threads;
+  return spec;
 }
 
 PyPlan plan_on(const PyWorld& w, const PyVehicle& v, const std::optional<PyMap>& given,
                const std::optional<py::object>& start, const std::optional<py::object>& goal,
-               const planner::PlannerParams& params) {
-  const worlds::World& world = *w.world;
-  const auto endpoint = [&](const std::optional<py::object>& o, const std::optional<Vec3>& own,
-                            const char* what) -> Vec3 {
-    if (o && !o->is_none()) return to_vec3(*o, what);
-    if (!own)
-      throw InputError(world.source + ": no " + std::string(what) + " given or in the scene");
-    return *own;
-  };
-  const Vec3 s = endpoint(start, world.start_m, "start");
-  const Vec3 g = endpoint(goal, world.goal_m, "goal");
+               experiment::MissionSpec spec) {
+  spec.seed = w.seed;
+  if (start && !start->is_none()) spec.start_m = to_vec3(*start, "start");
+  if (goal && !goal->is_none()) spec.goal_m = to_vec3(*goal, "goal");
   if (given && given->world != w.world) {
-    throw InputError("plan: the map was built from another world than " + world.source);
+    throw InputError("plan: the map was built from another world than " + w.world->source);
   }
-  PyPlan out{w.world, {}, params, v.spec.name, 0.0};
+  PyPlan out{experiment::make_mission(w.world, v.spec, spec), {}, 0.0};
+  const experiment::Mission& mission = out.mission;
   py::gil_scoped_release release;
-  if (params.planner == planner::PlannerKind::kHierarchical) {
-    out.result = planner::plan_hierarchical(world, s, g, v.spec.limits, params);
-    return out;
-  }
+  // The map is the caller's (shared) or built here before the clock starts, as the CLI's
+  // plan builds it before planning; a hierarchical plan builds its own windows.
   std::shared_ptr<const planner::PlanningMap> map;
-  if (given) {
-    map = given->map;
-  } else {
-    planner::MapOptions mo;
-    mo.voxelize.threads = params.threads;
-    mo.octree = params.planner == planner::PlannerKind::kOctree;
-    map = std::make_shared<const planner::PlanningMap>(planner::PlanningMap::build(world, mo));
+  if (mission.params.planner != planner::PlannerKind::kHierarchical) {
+    if (given) {
+      map = given->map;
+    } else {
+      planner::MapOptions mo = experiment::map_options(mission, nullptr);
+      mo.octree = mission.params.planner == planner::PlannerKind::kOctree;
+      map = std::make_shared<const planner::PlanningMap>(
+          planner::PlanningMap::build(*mission.world, mo));
+    }
   }
   const auto t0 = std::chrono::steady_clock::now();
-  {
-    // As the CLI: prepared once, so the plan and the body check share its wall cells (and
-    // released before the time is taken, as the CLI releases it).
-    const planner::PreparedVehicle vehicle(*map, v.spec.limits,
-                                           planner::PrepareOptions::for_plans(params));
-    out.result = planner::plan(vehicle, s, g, params);
-    out.result.stats.footprint_ms = vehicle.build_ms();
-    out.result.body = planner::check_plan_body(vehicle, out.result);
-  }
+  // As the CLI: the vehicle prepared once (the plan and the body check share its wall
+  // cells) and released before the clock stops; an unsound route planned again.
+  out.result = experiment::plan_mission(mission, {.map = map.get()});
   out.call_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return out;
-}
-
-py::dict report_dict(const sim::MissionReport& r) {
-  py::list climbs, drops;
-  for (const auto& c : r.climbs) {
-    climbs.append(py::dict("at_m"_a = c.at_m, "planned_height_m"_a = c.planned_height_m,
-                           "outcome"_a = std::string(sim::to_string(c.outcome)),
-                           "time_s"_a = c.time_s, "achieved_height_m"_a = c.achieved_height_m,
-                           "peak_torque_nm"_a = c.peak_torque_nm));
-  }
-  for (const auto& d : r.drops) {
-    drops.append(py::dict("at_m"_a = d.at_m, "planned_height_m"_a = d.planned_height_m,
-                          "outcome"_a = std::string(sim::to_string(d.outcome))));
-  }
-  return py::dict("outcome"_a = std::string(sim::to_string(r.outcome)), "reason"_a = r.reason,
-                  "sim_time_s"_a = r.sim_time_s, "steps"_a = r.steps,
-                  "path_length_m"_a = r.path_length_m, "progress_m"_a = r.progress_m,
-                  "distance_m"_a = r.distance_m, "cross_track_rms_m"_a = r.cross_track_rms_m,
-                  "cross_track_max_m"_a = r.cross_track_max_m, "max_roll_deg"_a = r.max_roll_deg,
-                  "max_pitch_deg"_a = r.max_pitch_deg, "chassis_strikes"_a = r.chassis_strikes,
-                  "final_position_m"_a = xyz(r.final_position_m), "climbs"_a = climbs,
-                  "drops"_a = drops);
 }
 
 // The telemetry CSV (a header, then numbers only) as one NumPy array per column.
@@ -285,7 +239,8 @@ PYBIND11_MODULE(groundstar, m) {
             lo.resolution_m = resolution;
             lo.seed = seed;
             py::gil_scoped_release release;
-            return PyWorld{std::make_shared<const worlds::World>(worlds::load_world(scene, lo))};
+            return PyWorld{std::make_shared<const worlds::World>(worlds::load_world(scene, lo)),
+                           seed};
           },
           "scene"_a, "resolution"_a = py::none(), "seed"_a = 1,
           "Loads a built-in scene name ('yard', 'paper-s2', 'step:0.1', ...), a scene file\n"
@@ -445,15 +400,23 @@ PYBIND11_MODULE(groundstar, m) {
       .def_property_readonly("start", [](const PyPlan& p) { return xyz(p.result.start.used_m); })
       .def_property_readonly("goal", [](const PyPlan& p) { return xyz(p.result.goal.used_m); })
       .def_property_readonly(
-          "segments", [](const PyPlan& p) { return segments_list(p.result.path); },
+          "segments", [](const PyPlan& p) { return to_python(plan_json(p)["segments"]); },
           "Path segments: dicts of kind (ground, obstacle, climb, descent,\n"
           "drop), from, to and height_change_m.")
-      .def_property_readonly("climbs", [](const PyPlan& p) { return climbs_list(p.result.path); })
-      .def_property_readonly("drops", [](const PyPlan& p) { return drops_list(p.result.path); })
+      .def_property_readonly(
+          "climbs", [](const PyPlan& p) { return to_python(plan_json(p)["climbs"]); },
+          "Planned climbs: dicts of at_m (along the path), from, to, height_m, exceeds_limit\n"
+          "(and approach_deg, lead_in_m where the heading stage ran).")
+      .def_property_readonly(
+          "drops", [](const PyPlan& p) { return to_python(plan_json(p)["drops"]); },
+          "Planned drops: dicts of at_m, from, to, height_m.")
+      .def(
+          "to_json", [](const PyPlan& p) { return to_python(plan_json(p)); },
+          "The plan as `groundstar plan --json` writes it (format groundstar.plan), as a dict.")
       .def_property_readonly(
           "stats",
           [](const PyPlan& p) {
-            py::dict d = stats_dict(p.result.stats);
+            py::dict d = to_python(experiment::stats_to_json(p.result.stats));
             d["call_ms"] = p.call_ms;
             return d;
           },
@@ -474,10 +437,9 @@ PYBIND11_MODULE(groundstar, m) {
          std::optional<std::string> heuristic, std::optional<double> heuristic_weight,
          std::optional<std::string> penalty, std::optional<std::string> neighbors,
          std::optional<bool> heading, std::optional<PyMap> map, int threads) {
-        const planner::PlannerParams params =
-            planner_params(*world.world, planner_kind, constraints, alpha, heuristic,
-                           heuristic_weight, penalty, neighbors, heading, threads);
-        return plan_on(world, vehicle, map, start, goal, params);
+        return plan_on(world, vehicle, map, start, goal,
+                       plan_spec(planner_kind, constraints, alpha, heuristic, heuristic_weight,
+                                 penalty, neighbors, heading, threads));
       },
       "world"_a, "vehicle"_a, "start"_a = py::none(), "goal"_a = py::none(), py::kw_only(),
       "planner"_a = "", "constraints"_a = py::none(), "alpha"_a = py::none(),
@@ -496,7 +458,7 @@ PYBIND11_MODULE(groundstar, m) {
       "simulate",
       [](const PyWorld& world, const PyVehicle& vehicle, const PyPlan& plan, bool telemetry,
          std::optional<std::string> replay) {
-        if (plan.world != world.world) {
+        if (plan.mission.world != world.world) {
           throw InputError("simulate: the plan was made on another world than " +
                            world.world->source);
         }
@@ -505,24 +467,25 @@ PYBIND11_MODULE(groundstar, m) {
                            std::string(planner::to_string(plan.result.status)) +
                            "; only an ok plan can be driven");
         }
-        const sim::SimParams params =
-            sim::parse_sim_params(world.world->sim_yaml, world.world->source);
+        experiment::Mission mission = plan.mission;
+        mission.vehicle = vehicle.spec;  // the plan's route, driven by this vehicle
         std::ostringstream csv;
-        std::ofstream replay_file;
-        sim::SimOutputs outputs;
-        if (telemetry) outputs.telemetry_csv = &csv;
+        std::unique_ptr<AtomicOutputFile> replay_file;
+        experiment::DriveOptions drive;
+        if (telemetry) drive.outputs.telemetry_csv = &csv;
         if (replay) {
-          replay_file.open(*replay, std::ios::binary | std::ios::trunc);
-          if (!replay_file) throw InputError("simulate: replay = '" + *replay + "': cannot write");
-          outputs.replay = &replay_file;
+          OutputPlan outputs;
+          outputs.add_output(*replay, "replay");
+          replay_file = std::make_unique<AtomicOutputFile>(*replay);
+          drive.outputs.replay = &replay_file->stream();
         }
         sim::MissionReport r;
         {
           py::gil_scoped_release release;
-          r = sim::run_mission(*world.world, vehicle.spec,
-                               sim::MissionPath::from_draped(plan.result.path), params, outputs);
+          r = experiment::drive(mission, sim::MissionPath::from_draped(plan.result.path), drive);
         }
-        py::dict d = report_dict(r);
+        if (replay_file) replay_file->commit();
+        py::dict d = to_python(experiment::report_to_json(r));
         if (telemetry) d["telemetry"] = telemetry_columns(csv.str());
         return d;
       },
@@ -547,7 +510,7 @@ PYBIND11_MODULE(groundstar, m) {
         }
         const auto [w, h] = size;
         render::check_image_size(w, h, "render_figure: size");
-        if (plan && plan->world != world.world) {
+        if (plan && plan->mission.world != world.world) {
           throw InputError("render_figure: the plan was made on another world than " +
                            world.world->source);
         }
@@ -580,11 +543,9 @@ PYBIND11_MODULE(groundstar, m) {
                           img);
         }
         if (output) {
-          std::ofstream f(*output, std::ios::binary | std::ios::trunc);
-          const std::string png = render::encode_png(img);
-          if (!f.write(png.data(), std::streamsize(png.size()))) {
-            throw InputError("render_figure: output = '" + *output + "': cannot write");
-          }
+          OutputPlan outputs;
+          outputs.add_output(*output, "render_figure: output");
+          write_file_atomic(*output, render::encode_png(img));
         }
         py::array_t<std::uint8_t> out(
             {py::ssize_t(img.height()), py::ssize_t(img.width()), py::ssize_t{3}});
@@ -737,4 +698,50 @@ PYBIND11_MODULE(groundstar, m) {
       "Checks a step limit (m; default the vehicle's own) against physics: `cases` step\n"
       "heights from 0.25 to 2 times it, each planned and driven; passes when >= 95 % agree and\n"
       "the planner climbs nothing physics cannot. As `groundstar validate`.");
+
+  m.def(
+      "sweep",
+      [](const py::object& spec, const std::string& out_dir, int jobs,
+         std::optional<std::string> shard, std::vector<std::string> allow_dirs, bool quiet,
+         bool make_parents) {
+        experiment::SweepSpec sweep;
+        if (py::isinstance<py::str>(spec)) {
+          sweep = experiment::load_sweep_file(spec.cast<std::string>(), allow_dirs);
+        } else if (py::isinstance<py::dict>(spec)) {
+          // JSON is YAML: the dict is read by the sweep file's own parser, its paths relative
+          // to the working directory.
+          const std::string text =
+              py::module_::import("json").attr("dumps")(spec).cast<std::string>();
+          sweep = experiment::load_sweep_text(text, "sweep", allow_dirs);
+        } else {
+          throw InputError("sweep: spec is a " +
+                           std::string(py::str(spec.get_type().attr("__name__"))) +
+                           "; expected a dict (a sweep file's fields) or a sweep file's path");
+        }
+        experiment::SweepOptions options;
+        options.out = out_dir;
+        options.jobs = jobs;
+        if (shard) options.shard = experiment::parse_shard(*shard);
+        options.quiet = quiet;
+        options.make_parents = make_parents;
+        options.log = quiet ? nullptr : stdout;
+        experiment::SweepRun run;
+        {
+          py::gil_scoped_release release;
+          run = experiment::run_sweep(sweep, options);
+          if (options.log) std::fflush(options.log);
+        }
+        py::list results;
+        for (const auto& row : run.results) results.append(to_python(row));
+        return results;
+      },
+      "spec"_a, "out_dir"_a, py::kw_only(), "jobs"_a = 0, "shard"_a = py::none(),
+      "allow_dirs"_a = std::vector<std::string>{}, "quiet"_a = true, "make_parents"_a = false,
+      "Runs a sweep (as `groundstar sweep SPEC -o OUT_DIR`): spec is a dict of a sweep file's\n"
+      "fields (sweep, scenes, vehicles, seeds, planner, sim, calibrate; paths relative to the\n"
+      "working directory), a sweep file's path or a built-in sweep's name. Cases already done\n"
+      "in out_dir are kept (resume). Returns the results: one dict per case with a result in\n"
+      "out_dir, in case order, as results.jsonl holds them (index, id, label, inputs, status,\n"
+      "settings, plan: the plan JSON, mission: the report, ...). jobs: cores (0: all); shard:\n"
+      "'K/N'; quiet=False prints the run's summary on stdout. Bad input raises InputError.");
 }

@@ -42,12 +42,11 @@ gs_add_test(render_tests
   SOURCES render/render_test.cpp render/render_cli_test.cpp render/chart_test.cpp
   LIBS groundstar::render groundstar::worlds)
 add_dependencies(render_tests groundstar)
-# The sweep's plots: the apps' plot code compiled in, against synthetic records.
+# The sweep's plots against synthetic records (their header is the library's own).
 gs_add_test(sweep_plots_tests
-  SOURCES apps/sweep_plots_test.cpp ${PROJECT_SOURCE_DIR}/apps/groundstar/sweep_plots.cpp
-          ${PROJECT_SOURCE_DIR}/apps/groundstar/output.cpp
-  LIBS groundstar::render nlohmann_json::nlohmann_json CLI11::CLI11)
-target_include_directories(sweep_plots_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/groundstar)
+  SOURCES experiment/sweep_plots_test.cpp
+  LIBS groundstar::experiment groundstar::render)
+target_include_directories(sweep_plots_tests PRIVATE ${PROJECT_SOURCE_DIR}/experiment/src)
 
 # The C++ examples (examples/cpp) run as documented, and build against the installed package.
 add_test(NAME Examples.PlanAndDriveTheYard COMMAND plan_and_drive yard ugv-small)

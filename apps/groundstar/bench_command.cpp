@@ -11,10 +11,10 @@
 #include "bench_sim.hpp"
 #include "commands.hpp"
 #include "groundstar/common/error.hpp"
+#include "groundstar/common/output_files.hpp"
+#include "groundstar/experiment/json.hpp"
 #include "groundstar/worlds/builtin_scenes.hpp"
 #include "mission.hpp"
-#include "output.hpp"
-#include "plan_json.hpp"
 
 namespace groundstar::cli {
 namespace {
@@ -230,7 +230,7 @@ int run_paper(const BenchArgs& args) {
                           {"climbs", r.climbs},
                           {"fell_back_to_grid", r.fell_back},
                           {"repeat", args.repeat}};
-      j["stats"] = stats_to_json(r.stats);
+      j["stats"] = experiment::stats_to_json(r.stats);
       for (auto& [k, v] : j["stats"].items()) j[k] = v;  // flat copies for table tools
       out.push_back(j);
     }

@@ -17,12 +17,12 @@
 
 #include "bench_scale.hpp"
 #include "groundstar/common/error.hpp"
+#include "groundstar/common/output_files.hpp"
 #include "groundstar/common/resources.hpp"
 #include "groundstar/planner/hierarchical.hpp"
 #include "groundstar/planner/planner.hpp"
 #include "groundstar/vehicles/vehicle.hpp"
 #include "groundstar/worlds/scene.hpp"
-#include "output.hpp"
 
 namespace groundstar::cli {
 namespace {

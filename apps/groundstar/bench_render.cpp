@@ -13,11 +13,11 @@
 
 #include "bench_sim.hpp"
 #include "commands.hpp"
+#include "groundstar/common/output_files.hpp"
 #include "groundstar/planner/planner.hpp"
 #include "groundstar/render/replay_render.hpp"
 #include "groundstar/render/video.hpp"
 #include "groundstar/sim/simulation.hpp"
-#include "output.hpp"
 #include "render_cli.hpp"
 
 namespace groundstar::cli {

@@ -12,12 +12,12 @@
 #include <thread>
 
 #include "groundstar/common/error.hpp"
+#include "groundstar/common/output_files.hpp"
 #include "groundstar/common/progress.hpp"
 #include "groundstar/common/resources.hpp"
 #include "groundstar/planner/planner.hpp"
 #include "groundstar/vehicles/vehicle.hpp"
 #include "groundstar/worlds/builtin_scenes.hpp"
-#include "output.hpp"
 
 #if defined(__GLIBC__)
 #include <malloc.h>

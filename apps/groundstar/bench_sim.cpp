@@ -7,11 +7,11 @@
 #include <cstdio>
 
 #include "groundstar/common/error.hpp"
+#include "groundstar/common/output_files.hpp"
+#include "groundstar/experiment/json.hpp"
 #include "groundstar/planner/planner.hpp"
 #include "groundstar/sim/simulation.hpp"
 #include "groundstar/worlds/scene.hpp"
-#include "output.hpp"
-#include "report_json.hpp"
 
 namespace groundstar::cli {
 
@@ -68,7 +68,7 @@ int run_sim_bench(const SimBenchArgs& args) {
     std::printf("%-16s %-10s %10.2f %10.3f %12.0f %14.0f\n", name,
                 std::string(sim::to_string(last.outcome)).c_str(), last.sim_time_s, wall,
                 double(last.steps) / wall, rtf);
-    nlohmann::json j = report_to_json(last);
+    nlohmann::json j = experiment::report_to_json(last);
     j["collision"] = name;
     j["scene"] = world.source;
     j["vehicle"] = vehicle.name;

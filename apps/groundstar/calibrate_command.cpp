@@ -11,9 +11,9 @@
 
 #include "commands.hpp"
 #include "groundstar/common/error.hpp"
+#include "groundstar/common/output_files.hpp"
 #include "groundstar/sim/calibration.hpp"
 #include "mission.hpp"
-#include "output.hpp"
 
 namespace groundstar::cli {
 namespace {

@@ -8,7 +8,6 @@
 #include "groundstar/common/error.hpp"
 #include "groundstar/common/files.hpp"
 #include "groundstar/common/temp_files.hpp"
-#include "sweep.hpp"
 
 int main(int argc, char** argv) {
   using namespace groundstar::cli;

@@ -3,11 +3,9 @@
 #include <cctype>
 #include <cmath>
 #include <sstream>
-#include <tuple>
 
 #include "groundstar/common/error.hpp"
 #include "groundstar/common/files.hpp"
-#include "groundstar/planner/hierarchical.hpp"
 
 namespace groundstar::cli {
 
@@ -143,161 +141,69 @@ Progress make_progress(const MissionArgs& args) {
   return Progress(o);
 }
 
-planner::MapOptions map_options(const Mission& mission, Progress* progress) {
-  planner::MapOptions o;
-  o.memory_limit_bytes = mission.memory_limit_bytes;
-  o.voxelize.threads = mission.threads;
-  o.voxelize.progress = progress;
-  return o;
+const experiment::SpecNames& flag_names() {
+  static const experiment::SpecNames names = [] {
+    experiment::SpecNames n;
+    n.resolution_m = "--resolution";
+    n.start_m = "--start X,Y,Z";
+    n.goal_m = "--goal X,Y,Z";
+    n.alpha = "--alpha";
+    n.heuristic_weight = "--heuristic-weight";
+    n.coarse_resolution_m = "--coarse-resolution";
+    n.corridor_m = "--corridor-m";
+    n.window_m = "--window-m";
+    n.memory_limit = "--memory-limit";
+    n.planner = "--planner";
+    return n;
+  }();
+  return names;
 }
 
-planner::PlanResult plan_mission(const Mission& mission, Progress* progress,
-                                 planner::CheckReport* check) {
-  planner::PlannerParams params = mission.params;
-  params.search.progress = progress;
-  if (params.planner == planner::PlannerKind::kHierarchical) {
-    return planner::plan_hierarchical(mission.world, mission.start_m, mission.goal_m,
-                                      mission.vehicle.limits, params,
-                                      map_options(mission, progress), check);
-  }
-  planner::PlanResult r = [&] {
-    const auto map = planner::PlanningMap::build(mission.world, map_options(mission, progress));
-    // Prepared once: the plan and the body check share its wall cells.
-    const planner::PreparedVehicle vehicle(map, mission.vehicle.limits,
-                                           planner::PrepareOptions::for_plans(params));
-    planner::PlanResult p = planner::plan(vehicle, mission.start_m, mission.goal_m, params);
-    p.stats.footprint_ms = vehicle.build_ms();
-    p.body = planner::check_plan_body(vehicle, p);
-    return p;
-  }();  // the map is released before a rescue builds its own
-  return rescue_unsound(mission, std::move(r), progress, check);
-}
-
-planner::PlanResult rescue_unsound(const Mission& mission, planner::PlanResult result,
-                                   Progress* progress, planner::CheckReport* check) {
-  if (result.status != planner::PlanStatus::kUnsoundPath ||
-      mission.params.planner != planner::PlannerKind::kOctree) {
-    return result;
-  }
-  Mission h = mission;
-  h.params.planner = planner::PlannerKind::kHierarchical;
-  planner::PlanResult r = plan_mission(h, progress, check);
-  r.fell_back_to_hierarchical = true;
-  return r;
-}
-
-Mission load_mission(const MissionArgs& args, Progress* progress) {
-  Mission m;
-  m.threads = args.threads;
+experiment::MissionSpec to_spec(const MissionArgs& args) {
+  experiment::MissionSpec spec;
+  spec.scene = args.scene;
+  spec.vehicle = args.vehicle;
+  spec.seed = args.seed;
+  spec.threads = args.threads;
+  spec.allow_dirs = args.allow_dirs;
   if (!args.memory_limit.empty()) {
-    m.memory_limit_bytes = parse_bytes(args.memory_limit, "--memory-limit");
+    spec.memory_limit_bytes = parse_bytes(args.memory_limit, "--memory-limit");
   }
-  worlds::LoadOptions lo;
-  if (args.resolution_m) {
-    if (!(*args.resolution_m > 0.0) || !std::isfinite(*args.resolution_m)) {
-      std::ostringstream os;
-      os << "--resolution = " << *args.resolution_m << ": must be > 0";
-      throw InputError(os.str());
-    }
-    lo.resolution_m = *args.resolution_m;
-  }
+  spec.resolution_m = args.resolution_m;
   if (args.up) {
     if (*args.up == "y") {
-      lo.up_axis = worlds::UpAxis::kY;
+      spec.up_axis = worlds::UpAxis::kY;
     } else if (*args.up == "z") {
-      lo.up_axis = worlds::UpAxis::kZ;
+      spec.up_axis = worlds::UpAxis::kZ;
     } else {
       throw InputError("--up = '" + *args.up + "': expected y or z");
     }
   }
-  lo.seed = args.seed;
-  lo.allowed_dirs.assign(args.allow_dirs.begin(), args.allow_dirs.end());
-  m.seed = args.seed;
-  {
-    ProgressStage stage(progress, "load", 0);
-    m.world = worlds::load_world(args.scene, lo);
-  }
-
-  const std::string vehicle =
-      !args.vehicle.empty()
-          ? args.vehicle
-          : (!m.world.vehicle.empty() ? m.world.vehicle : std::string("paper-robot"));
-  m.vehicle = vehicles::resolve_vehicle(vehicle);
-
-  m.params = planner::parse_planner_params(m.world.planner_yaml, m.world.source);
-  if (args.planner) m.params.planner = planner::parse_planner_kind(*args.planner, "--planner");
+  if (args.planner) spec.planner = planner::parse_planner_kind(*args.planner, "--planner");
   if (args.constraints) {
-    m.params.constraints = planner::parse_constraints(*args.constraints, "--constraints");
+    spec.constraints = planner::parse_constraints(*args.constraints, "--constraints");
   }
-  if (args.heuristic)
-    m.params.search.heuristic = planner::parse_heuristic(*args.heuristic, "--heuristic");
-  if (args.heuristic_weight) {
-    m.params.search.heuristic_weight =
-        planner::check_heuristic_weight(*args.heuristic_weight, "--heuristic-weight");
-  }
-  if (args.penalty) m.params.search.penalty = planner::parse_penalty(*args.penalty, "--penalty");
+  if (args.heuristic) spec.heuristic = planner::parse_heuristic(*args.heuristic, "--heuristic");
+  spec.heuristic_weight = args.heuristic_weight;
+  if (args.penalty) spec.penalty = planner::parse_penalty(*args.penalty, "--penalty");
   if (args.heading) {
     if (*args.heading != "on" && *args.heading != "off") {
       throw InputError("--heading = '" + *args.heading + "': expected on or off");
     }
-    m.params.heading.enabled = *args.heading == "on";
+    spec.heading = *args.heading == "on";
   }
-  if (args.neighbors) m.params.neighbors = planner::parse_neighbors(*args.neighbors, "--neighbors");
-  m.params.threads = args.threads;
-  // One limit for the map and the search's state (each checked on its own).
-  if (!args.memory_limit.empty()) m.params.search.max_bytes = m.memory_limit_bytes;
-  for (const auto& [value, flag, field] :
-       {std::tuple{&args.coarse_resolution_m, "--coarse-resolution", &m.params.coarse_resolution_m},
-        std::tuple{&args.corridor_m, "--corridor-m", &m.params.corridor_m},
-        std::tuple{&args.window_m, "--window-m", &m.params.window_m}}) {
-    if (!*value) continue;
-    if (!(**value > 0.0 && **value <= planner::kMaxHierarchyLength)) {
-      std::ostringstream os;
-      os << flag << " = " << **value << ": must be > 0 and at most " << planner::kMaxHierarchyLength
-         << " m";
-      throw InputError(os.str());
-    }
-    *field = **value;
-  }
-  if (!args.planner && m.params.planner == planner::PlannerKind::kOctree &&
-      !planner::single_level_fits(m.world.grid, m.memory_limit_bytes)) {
-    m.params.planner = planner::PlannerKind::kHierarchical;
-    std::ostringstream os;
-    const auto& n = m.world.grid.size_cells;
-    os << "a map of " << n[0] << " x " << n[1] << " columns does not fit one level within "
-       << "--memory-limit: planning coarse-to-fine (--planner hierarchical)";
-    m.planner_note = os.str();
-  }
-  if (m.params.planner == planner::PlannerKind::kHierarchical) {
-    (void)planner::coarse_factor(m.world.grid, m.params);  // a bad coarse resolution fails here
-  }
-  if (const auto why = planner::inadmissible_because(m.params.planner, m.params.search.heuristic)) {
-    m.planner_note += (m.planner_note.empty() ? "" : "; ") + *why;
-  }
-  if (args.alpha) {
-    if (!(*args.alpha >= 0.0 && *args.alpha <= planner::kMaxAlpha)) {
-      std::ostringstream os;
-      os << "--alpha = " << *args.alpha << ": must be in [0, " << planner::kMaxAlpha << "]";
-      throw InputError(os.str());
-    }
-    m.params.search.alpha = *args.alpha;
-  }
+  if (args.neighbors) spec.neighbors = planner::parse_neighbors(*args.neighbors, "--neighbors");
+  spec.coarse_resolution_m = args.coarse_resolution_m;
+  spec.corridor_m = args.corridor_m;
+  spec.window_m = args.window_m;
+  spec.alpha = args.alpha;
+  if (args.start) spec.start_m = parse_point(*args.start, "--start");
+  if (args.goal) spec.goal_m = parse_point(*args.goal, "--goal");
+  return spec;
+}
 
-  if (args.start) {
-    m.start_m = parse_point(*args.start, "--start");
-  } else if (m.world.start_m) {
-    m.start_m = *m.world.start_m;
-  } else {
-    throw InputError(m.world.source + ": no start: give --start X,Y,Z or start_m in the scene");
-  }
-  if (args.goal) {
-    m.goal_m = parse_point(*args.goal, "--goal");
-  } else if (m.world.goal_m) {
-    m.goal_m = *m.world.goal_m;
-  } else {
-    throw InputError(m.world.source + ": no goal: give --goal X,Y,Z or goal_m in the scene");
-  }
-  return m;
+Mission load_mission(const MissionArgs& args, Progress* progress) {
+  return experiment::load_mission(to_spec(args), progress, flag_names());
 }
 
 }  // namespace groundstar::cli

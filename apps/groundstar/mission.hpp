@@ -1,17 +1,14 @@
 #pragma once
-// Turns CLI arguments into what the planner needs: a World, a vehicle, settings, endpoints.
+// Turns CLI arguments into a mission (experiment::MissionSpec, then a loaded Mission).
 
 #include <CLI/CLI.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "groundstar/common/output_files.hpp"
 #include "groundstar/common/progress.hpp"
-#include "groundstar/planner/check.hpp"
-#include "groundstar/planner/planner.hpp"
-#include "groundstar/vehicles/vehicle.hpp"
-#include "groundstar/worlds/scene.hpp"
-#include "output.hpp"
+#include "groundstar/experiment/mission.hpp"
 
 namespace groundstar::cli {
 
@@ -35,29 +32,16 @@ struct MissionArgs {
 /// "4G", "512M", "2048K" or plain bytes -> bytes. Throws InputError naming `flag`.
 std::uint64_t parse_bytes(const std::string& text, const std::string& flag);
 
-struct Mission {
-  worlds::World world;
-  vehicles::VehicleSpec vehicle;
-  planner::PlannerParams params;
-  Vec3 start_m = Vec3::Zero();
-  Vec3 goal_m = Vec3::Zero();
-  std::uint64_t seed = 1;
-  int threads = 0;
-  std::uint64_t memory_limit_bytes = planner::MapOptions{}.memory_limit_bytes;
-  /// Why the planner is not the one asked for (a map one level cannot hold), else empty.
-  std::string planner_note;
-};
+using experiment::Mission;
+using experiment::plan_mission;
+using experiment::PlanMissionOptions;
 
-/// Plans the mission with its planner (hierarchical plans voxelise their own maps); `check`
-/// (may be null) gets the hierarchical planner's self-checks. `progress` may be null.
-planner::PlanResult plan_mission(const Mission& mission, Progress* progress,
-                                 planner::CheckReport* check = nullptr);
+/// The flags as a typed spec: every string parsed (planner names, points, sizes) here, once.
+/// Throws InputError naming the flag and the value.
+experiment::MissionSpec to_spec(const MissionArgs& args);
 
-/// An octree plan whose route could not be made drivable on a map too large for the grid
-/// fallback (unsound_path) is planned again coarse-to-fine, whose fine windows have it;
-/// any other result is returned as it is.
-planner::PlanResult rescue_unsound(const Mission& mission, planner::PlanResult result,
-                                   Progress* progress, planner::CheckReport* check = nullptr);
+/// How the CLI's messages name a spec's fields: by their flags.
+const experiment::SpecNames& flag_names();
 
 /// Accepts a seed: a whole number from 0 to 10^19 (no wrap-around of larger ones).
 CLI::Validator seed_validator();
@@ -77,12 +61,9 @@ void add_allow_dir_option(CLI::App& cmd, std::vector<std::string>& dirs);
 OutputPlan mission_outputs(const MissionArgs& args);
 void add_world_inputs(OutputPlan& outputs, const worlds::World& world);
 
-/// Loads and checks everything; throws InputError for bad input. `progress` (may be null)
-/// reports a slow load.
+/// Loads and checks everything (to_spec, then experiment::load_mission with flag_names());
+/// throws InputError for bad input. `progress` (may be null) reports a slow load.
 Mission load_mission(const MissionArgs& args, Progress* progress = nullptr);
-
-/// How to build the mission's map: its threads, `progress` (may be null).
-planner::MapOptions map_options(const Mission& mission, Progress* progress);
 
 /// Progress on stderr for long work, silent with --quiet.
 Progress make_progress(const MissionArgs& args);

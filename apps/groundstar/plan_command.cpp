@@ -3,10 +3,10 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "groundstar/common/output_files.hpp"
+#include "groundstar/experiment/json.hpp"
 #include "groundstar/planner/check.hpp"
 #include "mission.hpp"
-#include "output.hpp"
-#include "plan_json.hpp"
 
 namespace groundstar::cli {
 namespace {
@@ -57,10 +57,10 @@ std::string format_number(double v) {
 }
 
 void print_summary(const Mission& m, const planner::PlanResult& r) {
-  const auto& g = m.world.grid;
+  const auto& g = m.world->grid;
   const double res = g.resolution_m;
   std::printf("scene    %s: %d x %d x %d cells at %g m; vehicle %s (step %g m, slope %g deg)\n",
-              m.world.source.c_str(), g.size_cells[0], g.size_cells[1], g.size_cells[2], res,
+              m.world->source.c_str(), g.size_cells[0], g.size_cells[1], g.size_cells[2], res,
               m.vehicle.name.c_str(), m.vehicle.limits.max_step_m, m.vehicle.limits.max_slope_deg);
   const std::string weight = m.params.search.heuristic_weight != 1.0
                                  ? " x" + format_number(m.params.search.heuristic_weight)
@@ -196,29 +196,27 @@ Runner add_plan_command(CLI::App& app) {
     if (!args->json.empty()) outputs.add_output(args->json, "--json");
     Progress progress = make_progress(args->mission);
     Mission mission = load_mission(args->mission, &progress);
-    add_world_inputs(outputs, mission.world);
+    add_world_inputs(outputs, *mission.world);
     planner::PlanResult result;
     Reports reports;
     if (mission.params.planner == planner::PlannerKind::kHierarchical) {
       // Its fine maps exist a window at a time: each is checked while it does.
       planner::CheckReport windows;
-      result = plan_mission(mission, &progress, args->check ? &windows : nullptr);
+      result =
+          plan_mission(mission, {.progress = &progress, .check = args->check ? &windows : nullptr});
       reports.emplace_back("windows", std::move(windows));
     } else {
-      const auto map = planner::PlanningMap::build(mission.world, map_options(mission, &progress));
-      mission.params.search.progress = &progress;
-      // Prepared once: the plan and the body check share its wall cells.
-      const planner::PreparedVehicle vehicle(map, mission.vehicle.limits,
-                                             planner::PrepareOptions::for_plans(mission.params));
-      result = planner::plan(vehicle, mission.start_m, mission.goal_m, mission.params);
-      result.stats.footprint_ms = vehicle.build_ms();
-      result.body = planner::check_plan_body(vehicle, result);
+      // Its own map, kept for the checks (and released before a rescue builds another).
+      const auto map =
+          planner::PlanningMap::build(*mission.world, experiment::map_options(mission, &progress));
+      result = plan_mission(mission, {.progress = &progress, .map = &map, .rescue = false});
       if (args->check) reports = map_checks(mission, map, result);
     }
     if (result.status == planner::PlanStatus::kUnsoundPath) {
       planner::CheckReport windows;
-      result =
-          rescue_unsound(mission, std::move(result), &progress, args->check ? &windows : nullptr);
+      result = experiment::rescue_unsound(
+          mission, std::move(result),
+          {.progress = &progress, .check = args->check ? &windows : nullptr});
       if (result.fell_back_to_hierarchical) reports = {{"windows", std::move(windows)}};
     }
     progress.end();
@@ -226,7 +224,7 @@ Runner add_plan_command(CLI::App& app) {
     const bool checks_hold = !args->check || print_checks(reports);
     // Written also when a check fails: the file then says which invariant broke.
     if (!args->json.empty()) {
-      nlohmann::json j = plan_to_json(mission, result);
+      nlohmann::json j = experiment::plan_to_json(mission, result);
       if (args->check) j["checks"] = checks_to_json(reports);
       write_file_atomic(args->json, j.dump(1) + "\n");
     }

@@ -14,7 +14,9 @@
 #include "commands.hpp"
 #include "groundstar/common/error.hpp"
 #include "groundstar/common/files.hpp"
+#include "groundstar/common/output_files.hpp"
 #include "groundstar/common/progress.hpp"
+#include "groundstar/experiment/json.hpp"
 #include "groundstar/planner/octree.hpp"
 #include "groundstar/planner/planner.hpp"
 #include "groundstar/render/profile.hpp"
@@ -25,8 +27,6 @@
 #include "groundstar/vehicles/vehicle.hpp"
 #include "groundstar/worlds/scene.hpp"
 #include "mission.hpp"
-#include "output.hpp"
-#include "plan_json.hpp"
 #include "render_cli.hpp"
 
 namespace groundstar::cli {
@@ -110,7 +110,8 @@ Vec3 point_of(const json& j, const std::string& where) {
 }
 
 PlanForFigure read_plan_for_figure(const std::string& file) {
-  const PlanFile plan = read_plan_json(file);  // checks format, version, path
+  const experiment::PlanFile plan =
+      experiment::read_plan_json(file);  // checks format, version, path
   if (plan.status != "ok") {
     throw InputError(file + ": field 'status' = \"" + plan.status + "\": no path to draw");
   }
@@ -355,7 +356,7 @@ int run_profile(const ProfileArgs& a) {
   OutputPlan outputs(a.mkdir);
   outputs.add_input(a.plan);
   outputs.add_output(a.output, "-o");
-  const PlanFile plan = read_plan_json(a.plan);
+  const experiment::PlanFile plan = experiment::read_plan_json(a.plan);
   if (plan.status != "ok") {
     throw InputError(a.plan + ": field 'status' = \"" + plan.status + "\": no path to plot");
   }

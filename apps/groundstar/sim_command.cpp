@@ -9,11 +9,10 @@
 
 #include "commands.hpp"
 #include "groundstar/common/error.hpp"
+#include "groundstar/common/output_files.hpp"
+#include "groundstar/experiment/json.hpp"
 #include "groundstar/sim/simulation.hpp"
 #include "mission.hpp"
-#include "output.hpp"
-#include "plan_json.hpp"
-#include "report_json.hpp"
 
 namespace groundstar::cli {
 namespace {
@@ -76,9 +75,9 @@ Runner add_sim_command(CLI::App& app) {
     if (!args->telemetry.empty()) files.add_output(args->telemetry, "--telemetry");
     if (!args->replay.empty()) files.add_output(args->replay, "--replay");
     const Mission mission = load_mission(args->mission);
-    add_world_inputs(files, mission.world);
+    add_world_inputs(files, *mission.world);
     sim::require_simulable(mission.vehicle);
-    sim::SimParams params = sim::parse_sim_params(mission.world.sim_yaml, mission.world.source);
+    sim::SimParams params = experiment::sim_params(mission);
     if (args->speed) {
       if (!(*args->speed > 0.0 && *args->speed <= 100.0)) {
         throw InputError("--speed = " + std::to_string(*args->speed) + ": must be in (0, 100] m/s");
@@ -97,7 +96,7 @@ Runner add_sim_command(CLI::App& app) {
     nlohmann::json plan_info;
     sim::MissionPath path;
     if (!args->plan.empty()) {
-      const PlanFile plan = read_plan_json(args->plan);
+      const experiment::PlanFile plan = experiment::read_plan_json(args->plan);
       if (plan.status != "ok") {
         throw InputError(args->plan + ": field 'status' = \"" + plan.status +
                          "\": the plan has no path to drive");
@@ -106,15 +105,15 @@ Runner add_sim_command(CLI::App& app) {
         spdlog::warn("{} was planned for vehicle '{}'; driving it with '{}'", args->plan,
                      plan.vehicle, mission.vehicle.name);
       }
-      if (!plan.scene.empty() && plan.scene != mission.world.source) {
+      if (!plan.scene.empty() && plan.scene != mission.world->source) {
         spdlog::warn("{} was planned on '{}'; simulating it on '{}'", args->plan, plan.scene,
-                     mission.world.source);
+                     mission.world->source);
       }
       // A point outside this world's map cannot be driven here (a plan of another scene, or a
       // hand-edited 1e300): refuse it as bad input, rather than simulating until the vehicle
       // "falls" off the map or the physics goes non-finite on an infinite path length.
-      const Aabb bounds = mission.world.grid.bounds();
-      const Vec3 slack = Vec3::Constant(mission.world.grid.resolution_m);
+      const Aabb bounds = mission.world->grid.bounds();
+      const Vec3 slack = Vec3::Constant(mission.world->grid.resolution_m);
       for (std::size_t i = 0; i < plan.path.points.size(); ++i) {
         const Vec3& p = plan.path.points[i];
         if (((p - bounds.min).array() < -slack.array()).any() ||
@@ -125,7 +124,7 @@ Runner add_sim_command(CLI::App& app) {
           };
           os << args->plan << ": path[" << i << "] = ";
           point(p);
-          os << ": outside the map of " << mission.world.source << ", ";
+          os << ": outside the map of " << mission.world->source << ", ";
           point(bounds.min);
           os << " .. ";
           point(bounds.max);
@@ -141,7 +140,7 @@ Runner add_sim_command(CLI::App& app) {
     } else {
       Progress progress = make_progress(args->mission);
       if (!mission.planner_note.empty()) std::printf("note     %s\n", mission.planner_note.c_str());
-      const auto result = plan_mission(mission, &progress);
+      const auto result = plan_mission(mission, {.progress = &progress});
       progress.end();
       const std::string planner_name(planner::to_string(result.planner));
       if (result.status != planner::PlanStatus::kOk) {
@@ -158,23 +157,22 @@ Runner add_sim_command(CLI::App& app) {
       std::printf(
           "plan     %s (%s constraints) on %s for %s: %.2f m, %zu climbs, %zu drops (%.0f ms)\n",
           planner_name.c_str(), std::string(planner::to_string(result.constraints)).c_str(),
-          mission.world.source.c_str(), mission.vehicle.name.c_str(), result.path.length_m,
+          mission.world->source.c_str(), mission.vehicle.name.c_str(), result.path.length_m,
           path.climbs.size(), path.drops.size(), result.stats.voxelize_ms + result.stats.total_ms);
     }
 
     std::unique_ptr<AtomicOutputFile> telemetry, replay;
-    sim::SimOutputs outputs;
+    experiment::DriveOptions drive;
+    drive.params = params;
     if (!args->telemetry.empty()) {
       telemetry = std::make_unique<AtomicOutputFile>(args->telemetry);
-      outputs.telemetry_csv = &telemetry->stream();
+      drive.outputs.telemetry_csv = &telemetry->stream();
     }
     if (!args->replay.empty()) {
       replay = std::make_unique<AtomicOutputFile>(args->replay);
-      outputs.replay = &replay->stream();
-      outputs.scene_seed = mission.seed;
+      drive.outputs.replay = &replay->stream();
     }
-    const sim::MissionReport report =
-        sim::run_mission(mission.world, mission.vehicle, path, params, outputs);
+    const sim::MissionReport report = experiment::drive(mission, path, drive);
     print_report(report);
     if (telemetry) telemetry->commit();
     if (replay) replay->commit();
@@ -182,14 +180,14 @@ Runner add_sim_command(CLI::App& app) {
       nlohmann::json j;
       j["format"] = "groundstar.report";
       j["version"] = 1;
-      j["scene"] = mission.world.source;
+      j["scene"] = mission.world->source;
       j["seed"] = mission.seed;
       j["vehicle"] = mission.vehicle.name;
       j["plan"] = plan_info;
       j["params"] = {{"time_step_s", params.time_step_s},
                      {"cruise_speed_m_s", params.controller.cruise_speed_m_s},
                      {"box_primitives", params.box_primitives}};
-      j.update(report_to_json(report));
+      j.update(experiment::report_to_json(report));
       write_file_atomic(args->json, j.dump(1) + "\n");
     }
     return report.outcome == sim::MissionOutcome::kReached ? kExitOk : kExitMissionFailed;

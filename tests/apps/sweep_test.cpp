@@ -157,7 +157,7 @@ TEST_F(Sweep, RunsEveryCaseAndWritesOneRowPerCaseInOrder) {
       EXPECT_NEAR(path.front()[0].get<double>(), 0.75, 0.05);
       EXPECT_GT(path.back()[0].get<double>(), 2.0);
     } else {
-      EXPECT_TRUE(path.is_null()) << row.dump();
+      EXPECT_TRUE(path.is_array() && path.empty()) << row.dump();
     }
     EXPECT_TRUE(fs::exists(out / "cases" / (id + ".json")));
     for (const char* key : {"label", "inputs", "status", "settings", "plan", "mission"}) {
@@ -173,9 +173,22 @@ TEST_F(Sweep, RunsEveryCaseAndWritesOneRowPerCaseInOrder) {
   // ugv-small climbs 5 cm, not 10 cm (its limit is 0.084 m).
   EXPECT_EQ(rows[0]["status"], "ok");
   EXPECT_GT(rows[0]["plan"]["path_length_m"].get<double>(), 3.0);
-  EXPECT_EQ(rows[0]["plan"]["climbs"], 1);
+  EXPECT_EQ(rows[0]["plan"]["climbs"].size(), 1u);
   EXPECT_EQ(rows[3]["status"], "no_path");
   EXPECT_TRUE(rows[0]["mission"].is_null());  // plan only
+  // One plan serializer: a case's plan is `groundstar plan --json` of the same mission, but
+  // for its times and memory (the record keeps those in its timing).
+  const fs::path plan_file = dir_ / "step-alpha5.json";
+  ASSERT_EQ(
+      run("plan step:0.05 --vehicle ugv-small --alpha 5 -q --json " + plan_file.string()).code, 0);
+  nlohmann::json cli_plan = nlohmann::json::parse(read(plan_file));
+  for (const char* key : {"voxelize_ms", "footprint_ms", "build_ms", "search_ms", "total_ms",
+                          "drape_ms", "peak_rss_bytes"}) {
+    ASSERT_TRUE(cli_plan["stats"].contains(key)) << key;
+    cli_plan["stats"].erase(key);
+  }
+  if (cli_plan.contains("heading")) cli_plan["heading"].erase("ms");
+  EXPECT_EQ(rows[2]["plan"], cli_plan);
 
   // Ids are a hash of the inputs alone, the same on every run and machine: FNV-1a 64 of
   // "groundstar.sweep.case v1\nscene=step:0.05\nseed=\nvehicle=ugv-small\nsim=false\n
@@ -449,7 +462,7 @@ TEST_F(Sweep, SoftAndSoftHardOnAStepTooTallAreJudgedAgainstThePhysicalStep) {
       // Over the step at any alpha: there is no way around it.
       ASSERT_EQ(row["status"], "ok") << row.dump();
       EXPECT_EQ(row["plan"]["climbs_over_limit"], 1);
-      EXPECT_EQ(row["plan"]["climbs_over_physical"], 1);
+      EXPECT_EQ(row["climbs_over_physical"], 1);
       EXPECT_EQ(row["mission"]["climbs_failed"], 1) << row["mission"].dump();
       EXPECT_NE(row["mission"]["outcome"], "reached");
     } else {

@@ -13,21 +13,12 @@ endfunction()
 gs_add_fuzzer(fuzz_scene SOURCES fuzz_scene.cpp LIBS groundstar::worlds)
 gs_add_fuzzer(fuzz_mesh SOURCES fuzz_mesh.cpp LIBS groundstar::worlds)
 gs_add_fuzzer(fuzz_replay SOURCES fuzz_replay.cpp LIBS groundstar::sim)
-# The plan reader lives in the CLI; its one source file is compiled in.
-gs_add_fuzzer(fuzz_plan_json
-  SOURCES fuzz_plan_json.cpp ${PROJECT_SOURCE_DIR}/apps/groundstar/plan_json.cpp
-  LIBS groundstar::sim groundstar::planner groundstar::worlds groundstar::vehicles
-       nlohmann_json::nlohmann_json CLI11::CLI11)
-target_include_directories(fuzz_plan_json PRIVATE ${PROJECT_SOURCE_DIR}/apps/groundstar)
-# The sweep-file parser lives in the CLI: its source (with the compiled-in built-in sweeps)
-# is compiled into each target that fuzzes it.
+# The plan reader and the sweep-file parser live in the experiment library.
+gs_add_fuzzer(fuzz_plan_json SOURCES fuzz_plan_json.cpp LIBS groundstar::experiment)
 function(gs_add_sweep_fuzzer name source)
-  gs_add_fuzzer(${name}
-    SOURCES ${source} ${PROJECT_SOURCE_DIR}/apps/groundstar/sweep_spec.cpp
-            ${PROJECT_BINARY_DIR}/apps/builtin_sweeps.cpp
-    LIBS groundstar::sim groundstar::planner groundstar::worlds groundstar::vehicles
-         groundstar::yaml nlohmann_json::nlohmann_json CLI11::CLI11)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/apps/groundstar)
+  gs_add_fuzzer(${name} SOURCES ${source} LIBS groundstar::experiment groundstar::yaml)
+  # load_sweep_yaml (parsed YAML in) is the library's internal entry.
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/experiment/src)
 endfunction()
 gs_add_sweep_fuzzer(fuzz_sweep fuzz_sweep.cpp)
 # Vehicle files, with the promises an accepted one makes.

@@ -6,12 +6,13 @@
 
 #include "fuzz_util.hpp"
 #include "groundstar/common/error.hpp"
-#include "plan_json.hpp"
+#include "groundstar/experiment/json.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto file = groundstar::fuzz::write_input(data, size, "plan", ".json");
   try {
-    const groundstar::cli::PlanFile plan = groundstar::cli::read_plan_json(file.string());
+    const groundstar::experiment::PlanFile plan =
+        groundstar::experiment::read_plan_json(file.string());
     (void)plan;
   } catch (const groundstar::InputError&) {
   }

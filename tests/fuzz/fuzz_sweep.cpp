@@ -7,12 +7,13 @@
 
 #include "fuzz_util.hpp"
 #include "groundstar/common/error.hpp"
-#include "sweep.hpp"
+#include "groundstar/experiment/sweep.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto file = groundstar::fuzz::write_input(data, size, "sweep", ".yaml");
   try {
-    const groundstar::cli::SweepSpec spec = groundstar::cli::load_sweep_file(file.string());
+    const groundstar::experiment::SweepSpec spec =
+        groundstar::experiment::load_sweep_file(file.string());
     (void)spec;
   } catch (const groundstar::InputError&) {
   }

@@ -14,7 +14,8 @@
 #include <vector>
 
 #include "groundstar/common/error.hpp"
-#include "sweep.hpp"
+#include "groundstar/experiment/sweep.hpp"
+#include "sweep_internal.hpp"
 
 namespace {
 
@@ -70,7 +71,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   try {
     const YAML::Node root = YAML::Load(yaml);
-    const auto spec = groundstar::cli::load_sweep_yaml(root, "fuzz.yaml");
+    const auto spec = groundstar::experiment::load_sweep_yaml(root, "fuzz.yaml");
     std::size_t expected = 0;
     const std::size_t vehicles = modes & 32 ? 2 : 1;
     const std::size_t per_setting = std::max<std::size_t>(1, alphas.size()) *
@@ -85,7 +86,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (std::size_t i = 0; i < spec.cases.size(); ++i) {
       if (spec.cases[i].index != i || !ids.insert(spec.cases[i].id).second) std::abort();
     }
-    const auto again = groundstar::cli::load_sweep_yaml(YAML::Load(yaml), "fuzz.yaml");
+    const auto again = groundstar::experiment::load_sweep_yaml(YAML::Load(yaml), "fuzz.yaml");
     for (std::size_t i = 0; i < spec.cases.size(); ++i) {
       if (again.cases[i].id != spec.cases[i].id) std::abort();
     }

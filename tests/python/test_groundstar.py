@@ -159,7 +159,52 @@ def test_the_physics_vehicle_drives_the_plan_and_judges_its_climbs(yard, ugv):
     assert r["outcome"] == "reached"
     assert len(r["climbs"]) == len(p.climbs) > 0
     assert all(c["outcome"] == "climbed" for c in r["climbs"])
-    assert r == gs.simulate(yard, ugv, p)  # the same report, bit for bit
+    again = gs.simulate(yard, ugv, p)
+    for timing in ("wall_time_s", "real_time_factor"):  # the only fields that may differ
+        assert r.pop(timing) > 0 and again.pop(timing) > 0
+    assert r == again  # the same report, bit for bit
+
+
+def test_a_plan_and_a_report_are_the_clis_json(tmp_path, yard, ugv):
+    j = cli_plan(tmp_path, "yard", "--vehicle", "ugv-small")
+    p = gs.plan(yard, ugv).to_json()
+    for stats in (j["stats"], p["stats"]):
+        for key in ("voxelize_ms", "footprint_ms", "build_ms", "search_ms", "total_ms",
+                    "drape_ms", "peak_rss_bytes"):
+            del stats[key]
+    j["heading"].pop("ms"), p["heading"].pop("ms")
+    assert p == j  # one serializer: every field, the same doubles
+
+
+SWEEP = {
+    "sweep": "py-tiny",
+    "scenes": ["step:0.05"],
+    "vehicles": ["ugv-small"],
+    "planner": {"alpha": [0, 5], "max_step_m": [0.06, 0.084]},
+    "sim": True,
+}
+
+
+def test_a_sweep_from_a_dict_is_the_clis_sweep(tmp_path):
+    rows = gs.sweep(SWEEP, str(tmp_path / "py"), jobs=2)
+    spec = tmp_path / "py-tiny.yaml"
+    spec.write_text(json.dumps(SWEEP))  # JSON is YAML
+    subprocess.run([CLI, "sweep", str(spec), "-o", str(tmp_path / "cli"), "-q", "--jobs", "1"],
+                   check=True, capture_output=True)
+    cli_rows = [json.loads(line) for line in (tmp_path / "cli" / "results.jsonl").open()]
+    assert rows == cli_rows  # the same cases, ids, plans and missions, whatever the jobs
+    assert (tmp_path / "py" / "results.jsonl").read_text() == \
+        (tmp_path / "cli" / "results.jsonl").read_text()
+    assert [r["inputs"]["alpha"] for r in rows] == [0, 5, 0, 5]
+    reached = [r for r in rows if r["status"] == "ok" and r["mission"]["outcome"] == "reached"]
+    assert reached and all(r["mission"]["climbs_climbed"] == len(r["plan"]["climbs"])
+                           for r in reached)
+    # Resumed: nothing runs again, the same rows come back.
+    assert gs.sweep(SWEEP, str(tmp_path / "py")) == rows
+    with pytest.raises(gs.InputError, match="planner"):
+        gs.sweep({**SWEEP, "planner": {"alpha": [-1]}}, str(tmp_path / "bad"))
+    with pytest.raises(gs.InputError, match="holds other files"):
+        gs.sweep(SWEEP, str(tmp_path))
 
 
 def test_help_explains_units_and_options():

@@ -247,6 +247,19 @@ TEST(Chart, BadSizesAndRangesAreClearErrors) {
   EXPECT_TRUE(FailsWith([&] { (void)render_chart(bad, 600, 400); }, {"y range"}));
 }
 
+TEST(Chart, ASpanARoundingErrorAboveARoundOneGetsItsAxis) {
+  // 0.1 + 0.2 is 0.30000000000000004: its axis is 0.3's (ticks every 0.05 m), not a
+  // coarser one.
+  Chart round, noisy;
+  round.series.push_back({"h", {{0.0, 0.0}, {1.0, 0.3}}});
+  noisy.series.push_back({"h", {{0.0, 0.0}, {1.0, 0.1 + 0.2}}});
+  ASSERT_NE(0.1 + 0.2, 0.3);
+  const ChartFrame a = chart_frame(round), b = chart_frame(noisy);  // the sweep plots' size
+  EXPECT_DOUBLE_EQ(a.y_hi, b.y_hi);
+  EXPECT_DOUBLE_EQ(a.y_lo, b.y_lo);
+  EXPECT_EQ(hash_pixels(render_chart(round)), hash_pixels(render_chart(noisy)));
+}
+
 TEST(Chart, TheSameChartGivesTheSamePixels) {
   const Chart c = two_series();
   const Image a = render_chart(c, 640, 480), b = render_chart(c, 640, 480);

@@ -13,7 +13,7 @@
 
 #include "sweep_internal.hpp"
 
-namespace groundstar::cli::sweep_detail {
+namespace groundstar::experiment::sweep_detail {
 
 /// How the cases of one alpha (of one scene) did.
 struct AlphaScore {
@@ -61,4 +61,4 @@ std::string sanitize_file_name(const std::string& name);
 std::vector<std::filesystem::path> write_sweep_plots(const std::filesystem::path& dir,
                                                      const std::vector<CollectedCase>& cases);
 
-}  // namespace groundstar::cli::sweep_detail
+}  // namespace groundstar::experiment::sweep_detail

@@ -2,21 +2,51 @@
 // Shared between the sweep's parts (spec, run, results); not used elsewhere.
 
 #include <array>
+#include <cstdarg>
+#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
-#include "sweep.hpp"
+#include "groundstar/experiment/sweep.hpp"
 
-namespace groundstar::cli::sweep_detail {
+namespace YAML {
+class Node;
+}
+
+namespace groundstar::experiment {
+/// load_sweep_text for parsed YAML.
+SweepSpec load_sweep_yaml(const YAML::Node& root, const std::string& file,
+                          const std::vector<std::string>& allow_dirs = {});
+}  // namespace groundstar::experiment
+
+namespace groundstar::experiment::sweep_detail {
 
 using Json = nlohmann::ordered_json;
 
 inline constexpr const char* kCaseFormat = "groundstar.sweep.case";
 inline constexpr const char* kSweepFormat = "groundstar.sweep";
-inline constexpr int kFormatVersion = 1;
+/// sweep.json's version.
+inline constexpr int kIndexVersion = 1;
+/// A case record's version. 2: its `plan` is the plan JSON (experiment::plan_to_json, without
+/// timing) and `climbs_over_physical` is the record's own; records of version 1 run again.
+inline constexpr int kCaseVersion = 2;
+
+/// printf to `log`; nothing when it is null (a caller that wants no report).
+#if defined(__GNUC__)
+__attribute__((format(printf, 2, 3)))
+#endif
+inline void
+say(std::FILE* log, const char* format, ...) {
+  if (!log) return;
+  va_list args;
+  va_start(args, format);
+  std::vfprintf(log, format, args);
+  va_end(args);
+}
 
 /// A member of a (possibly null or absent) object, else null: records are read leniently,
 /// since old or partial records may lack fields.
@@ -31,6 +61,12 @@ inline std::optional<double> opt_number(const Json& j) {
   if (!j.is_number()) return std::nullopt;
   return j.get<double>();
 }
+
+/// A figure of a case's plan, read from its plan JSON by the name results.csv gives it:
+/// path_length_m, raw_length_m, climbs (how many), max_climb_m, climbs_over_limit, drops (how
+/// many), max_drop_m; fell_back_to_grid, expanded, leaves, structure_bytes, search_bytes (also
+/// without a path). Null where the case has no path (or no plan).
+Json plan_figure(const Json& record, std::string_view name);
 
 /// Whether a case succeeded: a path and, when it simulated, the goal reached.
 inline bool succeeded(const Json& record) {
@@ -79,6 +115,10 @@ struct CollectedCase {
   Json record;
 };
 
+/// The row of results.jsonl: the record without its format, version and timing, after its
+/// index.
+Json result_row(const CollectedCase& c);
+
 /// Writes `dir/results.jsonl` and `dir/results.csv` (no timing: byte-identical between runs)
 /// and `dir/timing.csv` (each case's times, threads and peak RSS, as its record holds them).
 void write_results(const std::filesystem::path& dir, const std::vector<CollectedCase>& cases);
@@ -92,6 +132,6 @@ void write_results(const std::filesystem::path& dir, const std::vector<Collected
 std::vector<std::size_t> worst_cases(const std::vector<CollectedCase>& cases, std::size_t n);
 
 /// Prints the per-(alpha, max_step_m) table and the error cases on stdout.
-void print_summary_table(const std::vector<CollectedCase>& cases);
+void print_summary_table(const std::vector<CollectedCase>& cases, std::FILE* log);
 
-}  // namespace groundstar::cli::sweep_detail
+}  // namespace groundstar::experiment::sweep_detail

@@ -14,13 +14,13 @@
 #include "groundstar/common/error.hpp"
 #include "groundstar/common/files.hpp"
 #include "groundstar/common/yaml_fields.hpp"
+#include "groundstar/experiment/sweep.hpp"
 #include "groundstar/sim/simulation.hpp"
 #include "groundstar/vehicles/vehicle.hpp"
 #include "groundstar/worlds/builtin_scenes.hpp"
-#include "sweep.hpp"
 #include "sweep_internal.hpp"
 
-namespace groundstar::cli {
+namespace groundstar::experiment {
 namespace {
 
 namespace fs = std::filesystem;
@@ -412,6 +412,11 @@ SweepSpec load_sweep_file(const std::string& file, const std::vector<std::string
   return load_sweep_yaml(yaml::load_file(file), file, allow_dirs);
 }
 
+SweepSpec load_sweep_text(const std::string& text, const std::string& file,
+                          const std::vector<std::string>& allow_dirs) {
+  return load_sweep_yaml(yaml::load_text(text, file), file, allow_dirs);
+}
+
 SweepSpec load_sweep_yaml(const YAML::Node& root, const std::string& file,
                           const std::vector<std::string>& allow_dirs) {
   const Context ctx{file, ""};
@@ -423,6 +428,7 @@ SweepSpec load_sweep_yaml(const YAML::Node& root, const std::string& file,
                      {"sweep", "scenes", "vehicles", "seeds", "planner", "sim", "calibrate"});
   SweepSpec spec;
   spec.file = file;
+  spec.allow_dirs = allow_dirs;
   spec.name = yaml::get_string(root, ctx, "sweep", fs::path(file).stem().string());
   if (spec.name.empty()) throw InputError(ctx.where("sweep") + " = '': expected a name");
   spec.sim = yaml::get_bool(root, ctx, "sim", true);
@@ -641,4 +647,4 @@ Json inputs_to_json(const SweepCaseInputs& in) {
 }
 
 }  // namespace sweep_detail
-}  // namespace groundstar::cli
+}  // namespace groundstar::experiment

@@ -1,5 +1,6 @@
 #pragma once
-// Small helpers for the CLI's outputs.
+// Writing output files safely: checked before any work, written atomically, never over an
+// input or over what a run did not create.
 
 #include <filesystem>
 #include <fstream>
@@ -10,7 +11,7 @@
 
 #include "groundstar/common/temp_files.hpp"
 
-namespace groundstar::cli {
+namespace groundstar {
 
 /// Writes `content` to `path` atomically: a temporary file beside it, then a rename, so an
 /// interrupted run never leaves a half-written file under the final name. A symlink at
@@ -61,9 +62,9 @@ class AtomicOutputFile {
 };
 
 /// "12.3 KiB", "4.0 MiB".
-std::string format_bytes(double bytes);
+[[nodiscard]] std::string format_bytes(double bytes);
 
 /// The median of `v` (the mean of the middle two for an even count); 0 when empty.
-double median(std::vector<double> v);
+[[nodiscard]] double median(std::vector<double> v);
 
-}  // namespace groundstar::cli
+}  // namespace groundstar

@@ -13,10 +13,10 @@
 
 #include "groundstar/common/error.hpp"
 #include "groundstar/common/files.hpp"
-#include "output.hpp"
+#include "groundstar/common/output_files.hpp"
 #include "sweep_internal.hpp"
 
-namespace groundstar::cli::sweep_detail {
+namespace groundstar::experiment::sweep_detail {
 namespace {
 
 namespace fs = std::filesystem;
@@ -59,17 +59,6 @@ std::string csv_field(const Json& v) {
   return q + "\"";
 }
 
-// The row of results.jsonl: the record without its format, version and timing, after its index.
-Json result_row(const CollectedCase& c) {
-  Json row;
-  row["index"] = c.entry->index;
-  for (const auto& [key, value] : c.record.items()) {
-    if (key == "format" || key == "version" || key == "timing") continue;
-    row[key] = value;
-  }
-  return row;
-}
-
 // A field of the plan's heading-aware report (null where the stage did not run).
 Json heading(const CollectedCase& c, const char* key) {
   return member(member(member(c.record, "plan"), "heading"), key);
@@ -80,9 +69,9 @@ struct CsvColumn {
   Json (*get)(const CollectedCase&);
 };
 
-#define GS_PLAN(field)                                                                      \
-  {                                                                                         \
-#field, [](const CollectedCase& c) { return member(member(c.record, "plan"), #field); } \
+#define GS_PLAN(field)                                                           \
+  {                                                                              \
+#field, [](const CollectedCase& c) { return plan_figure(c.record, #field); } \
   }
 #define GS_MISSION(field)                                                                      \
   {                                                                                            \
@@ -139,7 +128,8 @@ const CsvColumn kColumns[] = {
     GS_SETTING(penalty),
     GS_SETTING(physical_max_step_m),
     GS_PLAN(climbs_over_limit),
-    GS_PLAN(climbs_over_physical),
+    {"climbs_over_physical",
+     [](const CollectedCase& c) { return member(c.record, "climbs_over_physical"); }},
     GS_PLAN(drops),
     GS_PLAN(max_drop_m),
     GS_MISSION(drops_survived),
@@ -221,6 +211,42 @@ std::string text_of(const Json& j) { return j.is_string() ? j.get<std::string>()
 
 }  // namespace
 
+Json result_row(const CollectedCase& c) {
+  Json row;
+  row["index"] = c.entry->index;
+  for (const auto& [key, value] : c.record.items()) {
+    if (key == "format" || key == "version" || key == "timing") continue;
+    row[key] = value;
+  }
+  return row;
+}
+
+Json plan_figure(const Json& record, std::string_view name) {
+  const Json& plan = member(record, "plan");
+  if (!plan.is_object()) return Json();
+  const Json& stats = member(plan, "stats");
+  if (name == "expanded" || name == "leaves" || name == "structure_bytes" ||
+      name == "search_bytes") {
+    return member(stats, std::string(name).c_str());
+  }
+  if (name == "fell_back_to_grid") return member(plan, "fell_back_to_grid");
+  if (member(record, "status") != "ok") return Json();
+  if (name == "raw_length_m") return member(plan, "raw_path_length_m");
+  if (name == "max_climb_m") return member(plan, "max_step_m");
+  if (name == "climbs" || name == "drops") {
+    const Json& list = member(plan, std::string(name).c_str());
+    return list.is_array() ? Json(list.size()) : Json();
+  }
+  if (name == "max_drop_m") {
+    double max_drop_m = 0.0;
+    for (const Json& d : member(plan, "drops")) {
+      max_drop_m = std::max(max_drop_m, opt_number(member(d, "height_m")).value_or(0.0));
+    }
+    return max_drop_m;
+  }
+  return member(plan, std::string(name).c_str());
+}
+
 SweepIndex make_index(const SweepSpec& spec) {
   SweepIndex index;
   index.name = spec.name;
@@ -238,7 +264,7 @@ Json index_to_json(const SweepIndex& index) {
     cases.push_back({{"index", e.index}, {"id", e.id}, {"label", e.label}, {"inputs", e.inputs}});
   }
   return {{"format", kSweepFormat},
-          {"version", kFormatVersion},
+          {"version", kIndexVersion},
           {"name", index.name},
           {"sim", index.sim},
           {"cases", cases}};
@@ -260,10 +286,10 @@ SweepIndex read_index(const fs::path& dir) {
   } catch (const Json::exception& e) {
     throw bad("not valid JSON: " + files::json_parse_error(e.what()));
   }
-  if (member(j, "format") != kSweepFormat || member(j, "version") != kFormatVersion) {
+  if (member(j, "format") != kSweepFormat || member(j, "version") != kIndexVersion) {
     throw bad("field 'format' = " + member(j, "format").dump() +
               ", 'version' = " + member(j, "version").dump() + ": expected \"" + kSweepFormat +
-              "\" version " + std::to_string(kFormatVersion));
+              "\" version " + std::to_string(kIndexVersion));
   }
   SweepIndex index;
   try {
@@ -295,7 +321,7 @@ std::optional<Json> read_case_record(const fs::path& path, const IndexEntry& ent
     return std::nullopt;  // truncated or corrupt: rerun it
   }
   if (!j.is_object() || member(j, "format") != kCaseFormat ||
-      member(j, "version") != kFormatVersion || member(j, "id") != entry.id ||
+      member(j, "version") != kCaseVersion || member(j, "id") != entry.id ||
       member(j, "inputs") != entry.inputs || !member(j, "status").is_string()) {
     return std::nullopt;
   }
@@ -352,7 +378,7 @@ std::vector<std::size_t> worst_cases(const std::vector<CollectedCase>& cases, st
     const Json& r = cases[i].record;
     const Json& m = member(r, "mission");
     if (!m.is_object()) continue;
-    const double length = number_or(member(member(r, "plan"), "path_length_m"), 0.0);
+    const double length = number_or(plan_figure(r, "path_length_m"), 0.0);
     const double progress = number_or(member(m, "progress_m"), 0.0);
     ranks.push_back({member(m, "outcome") == "reached" ? 1 : 0,
                      -number_or(member(m, "climbs_failed"), 0.0),
@@ -386,7 +412,7 @@ std::vector<std::size_t> worst_cases(const std::vector<CollectedCase>& cases, st
   return out;
 }
 
-void print_summary_table(const std::vector<CollectedCase>& cases) {
+void print_summary_table(const std::vector<CollectedCase>& cases, std::FILE* log) {
   // Planners, constraint modes and vehicles get columns of their own when the sweep has
   // several.
   std::set<std::string> planners, modes, vehicles;
@@ -413,18 +439,17 @@ void print_summary_table(const std::vector<CollectedCase>& cases) {
     ++g.cases;
     if (succeeded(r)) ++g.success;
     if (member(r, "status") == "error") ++g.errors;
-    const Json& plan = member(r, "plan");
     if (member(r, "status") == "ok") {
       ++g.paths;
-      g.path_sum += number_or(member(plan, "path_length_m"), 0.0);
-      g.expanded_sum += number_or(member(plan, "expanded"), 0.0);
-      g.over_limit += number_or(member(plan, "climbs_over_limit"), 0.0) > 0;
-      if (const auto over = opt_number(member(plan, "climbs_over_physical"))) {
+      g.path_sum += number_or(plan_figure(r, "path_length_m"), 0.0);
+      g.expanded_sum += number_or(plan_figure(r, "expanded"), 0.0);
+      g.over_limit += number_or(plan_figure(r, "climbs_over_limit"), 0.0) > 0;
+      if (const auto over = opt_number(member(r, "climbs_over_physical"))) {
         any_physical = true;
         ++g.over_known;
         g.over_physical += *over > 0;
       }
-      g.drops += std::size_t(number_or(member(plan, "drops"), 0.0));
+      g.drops += std::size_t(number_or(plan_figure(r, "drops"), 0.0));
     }
     const Json& mission = member(r, "mission");
     if (mission.is_object()) {
@@ -448,13 +473,13 @@ void print_summary_table(const std::vector<CollectedCase>& cases) {
   const auto of = [](std::size_t part, std::size_t whole) {
     return std::to_string(part) + " of " + std::to_string(whole);
   };
-  std::printf("%s%s%s%8s %11s %6s %8s %12s %13s %14s", by_planner ? "planner " : "",
-              by_mode ? "constraints " : "", by_vehicle ? "vehicle     " : "", "alpha",
-              "max_step_m", "cases", "success", "mean path m", "mean time s", "failed climbs");
-  if (any_soft) std::printf(" %11s", "over limit");
-  if (any_physical) std::printf(" %12s", "over phys.");
-  if (any_drops) std::printf(" %13s", "drops failed");
-  std::printf(" %13s %7s\n", "mean expanded", "errors");
+  say(log, "%s%s%s%8s %11s %6s %8s %12s %13s %14s", by_planner ? "planner " : "",
+      by_mode ? "constraints " : "", by_vehicle ? "vehicle     " : "", "alpha", "max_step_m",
+      "cases", "success", "mean path m", "mean time s", "failed climbs");
+  if (any_soft) say(log, " %11s", "over limit");
+  if (any_physical) say(log, " %12s", "over phys.");
+  if (any_drops) say(log, " %13s", "drops failed");
+  say(log, " %13s %7s\n", "mean expanded", "errors");
   for (const auto& [key, g] : groups) {
     const double rate = g.cases ? 100.0 * double(g.success) / double(g.cases) : 0.0;
     // The mean of n values summing to `sum`, or "-" (no optional: GCC 12 warns on it here).
@@ -468,50 +493,49 @@ void print_summary_table(const std::vector<CollectedCase>& cases) {
     const std::string time = mean(g.time_sum, g.reached, "%.1f");
     const std::string expanded = mean(g.expanded_sum, g.paths, "%.0f");
     const std::string failed = any_sim ? of(g.failed_climbs, g.climbs) : "-";
-    if (by_planner) std::printf("%-7s ", key.planner.c_str());
-    if (by_mode) std::printf("%-11s ", key.constraints.c_str());
-    if (by_vehicle) std::printf("%-11s ", key.vehicle.c_str());
-    std::printf("%8s %11s %6zu %7.1f%% %12s %13s %14s", cell(key.alpha, "%g").c_str(),
-                key.step_text().c_str(), g.cases, rate, path.c_str(), time.c_str(), failed.c_str());
-    if (any_soft) std::printf(" %11s", of(g.over_limit, g.paths).c_str());
-    if (any_physical) std::printf(" %12s", of(g.over_physical, g.over_known).c_str());
-    if (any_drops) std::printf(" %13s", of(g.drops_bad, g.drops).c_str());
-    std::printf(" %13s %7zu\n", expanded.c_str(), g.errors);
+    if (by_planner) say(log, "%-7s ", key.planner.c_str());
+    if (by_mode) say(log, "%-11s ", key.constraints.c_str());
+    if (by_vehicle) say(log, "%-11s ", key.vehicle.c_str());
+    say(log, "%8s %11s %6zu %7.1f%% %12s %13s %14s", cell(key.alpha, "%g").c_str(),
+        key.step_text().c_str(), g.cases, rate, path.c_str(), time.c_str(), failed.c_str());
+    if (any_soft) say(log, " %11s", of(g.over_limit, g.paths).c_str());
+    if (any_physical) say(log, " %12s", of(g.over_physical, g.over_known).c_str());
+    if (any_drops) say(log, " %13s", of(g.drops_bad, g.drops).c_str());
+    say(log, " %13s %7zu\n", expanded.c_str(), g.errors);
   }
-  std::printf(
+  say(log,
       "         success: a path%s; mean path over cases with a path, mean time over missions "
       "that reached the goal\n",
       any_sim ? " and the goal reached" : "");
   if (any_soft) {
-    std::printf(
+    say(log,
         "         over limit: routes with a planned climb above the vehicle's step limit, of "
         "the routes\n");
   }
   if (any_physical) {
-    std::printf(
+    say(log,
         "         over phys.: routes with a planned climb above the vehicle's calibrated "
         "physical step, of the routes\n");
   }
   if (any_drops) {
-    std::printf(
+    say(log,
         "         drops failed: planned drops (falls beyond the step limit) the mission tipped, "
         "fell or ended on, of those planned\n");
   }
   if (std::any_of(groups.begin(), groups.end(),
                   [](const auto& g) { return g.first.max_step_scale.has_value(); })) {
-    std::printf("         max_step_m xF: F times each vehicle's own limit\n");
+    say(log, "         max_step_m xF: F times each vehicle's own limit\n");
   }
   std::size_t shown = 0, errors = 0;
   for (const CollectedCase& c : cases) {
     if (member(c.record, "status") != "error") continue;
     ++errors;
     if (++shown > 10) continue;
-    std::printf("error    %s %s: %s\n", c.entry->id.c_str(), c.entry->label.c_str(),
-                member(c.record, "error").is_string()
-                    ? member(c.record, "error").get<std::string>().c_str()
-                    : "?");
+    say(log, "error    %s %s: %s\n", c.entry->id.c_str(), c.entry->label.c_str(),
+        member(c.record, "error").is_string() ? member(c.record, "error").get<std::string>().c_str()
+                                              : "?");
   }
-  if (errors > 10) std::printf("error    ... and %zu more (see results.csv)\n", errors - 10);
+  if (errors > 10) say(log, "error    ... and %zu more (see results.csv)\n", errors - 10);
 }
 
-}  // namespace groundstar::cli::sweep_detail
+}  // namespace groundstar::experiment::sweep_detail

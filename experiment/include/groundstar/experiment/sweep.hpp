@@ -1,30 +1,26 @@
 #pragma once
-// `groundstar sweep`: many missions from one YAML file, crossed, run in parallel, resumable,
-// shardable, and collected into one table (issue 7).
+// Sweeps (`groundstar sweep`, `groundstar.sweep` in Python): many missions from one YAML
+// file, crossed, run in parallel, resumable, shardable, and collected into one table.
 //
 // A sweep file lists scenes, vehicles, seeds and planner settings; their cross product is the
 // list of cases, in a fixed order. Each case has a stable id (a 64-bit hash of a canonical
 // string of its inputs), so a case's result file `DIR/cases/<id>.json` can be found again by a
 // rerun (resume), by another shard, or by `sweep merge`.
 
-#include <CLI/CLI.hpp>
 #include <array>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
 
-#include "commands.hpp"
 #include "groundstar/planner/planner.hpp"
 
-namespace YAML {
-class Node;
-}
-
-namespace groundstar::cli {
+namespace groundstar::experiment {
 
 /// What one case runs. Unset optionals take the scene's (or the CLI's) default.
 struct SweepCaseInputs {
@@ -65,6 +61,8 @@ struct SweepSpec {
   bool sim = true;
   bool calibrate = false;
   std::vector<SweepCase> cases;
+  /// Folders besides the sweep's own that its files (and its scenes' files) may lie in.
+  std::vector<std::string> allow_dirs;
 };
 
 /// Most cases one sweep may have, counted before any is made: the largest study here has
@@ -77,14 +75,15 @@ inline constexpr std::size_t kMaxSweepCases = 100'000;
 /// relative to the sweep file) up front. Throws InputError naming the file, the field and
 /// the value for anything wrong, before any case runs.
 /// Files the sweep names must lie in its folder or one of `allow_dirs`.
-SweepSpec load_sweep_file(const std::string& file, const std::vector<std::string>& allow_dirs = {});
+[[nodiscard]] SweepSpec load_sweep_file(const std::string& file,
+                                        const std::vector<std::string>& allow_dirs = {});
 
-/// The same for parsed YAML; `file` names it in messages ("builtin:penalty-study") and is
-/// the base of relative paths.
-SweepSpec load_sweep_yaml(const YAML::Node& root, const std::string& file,
-                          const std::vector<std::string>& allow_dirs = {});
+/// The same for the text of a sweep file (YAML, or JSON); `file` names it in messages and
+/// its folder is the base of relative paths and the sweep's own reach.
+[[nodiscard]] SweepSpec load_sweep_text(const std::string& text, const std::string& file,
+                                        const std::vector<std::string>& allow_dirs = {});
 
-/// Built-in sweeps (apps/groundstar/sweeps/*.yaml, compiled in): name and YAML text.
+/// Built-in sweeps (experiment/sweeps/*.yaml, compiled in): name and YAML text.
 const std::vector<std::pair<std::string_view, std::string_view>>& builtin_sweep_yaml();
 std::vector<std::string> builtin_sweep_names();
 
@@ -99,31 +98,38 @@ struct SweepShard {
 /// Parses "K/N". Throws InputError naming --shard and the value.
 SweepShard parse_shard(const std::string& text);
 
-struct SweepRunArgs {
-  std::string file;
-  std::string out;
-  int jobs = 0;  // 0: every core
-  std::string shard;
-  std::string replays;  // "worst:N": replay videos of the N worst simulated cases
-  std::string replay_size = "1280x720";
-  bool list = false;  // print the cases (of the shard) and run nothing
-  bool quiet = false;
-  std::vector<std::string> allow_dirs;  // --allow-dir: more folders its files may lie in
-  bool mkdir = false;                   // --mkdir: create -o's parent folders
+/// How run_sweep runs and reports.
+struct SweepOptions {
+  std::string out;  ///< output directory: new, empty, or holding this sweep (resumed)
+  int jobs = 0;     ///< cores to use, one case per core at a time; 0: every core
+  SweepShard shard;
+  /// Drive the N worst simulated cases again and render their replays (`DIR/replays/<id>.mp4`;
+  /// needs ffmpeg); 0: none.
+  std::size_t replays = 0;
+  int replay_width = 1280, replay_height = 720;
+  bool quiet = false;         ///< no progress on stderr
+  bool make_parents = false;  ///< create `out`'s missing parent folders
+  std::FILE* log = stdout;    ///< the run's report (what ran, the summary table); null: none
 };
 
-/// --replays worst:N (1 <= N <= 100) -> N. Throws InputError naming --replays and the value.
-std::size_t parse_replays(const std::string& text);
+/// What a sweep run did.
+struct SweepRun {
+  std::size_t ran = 0, skipped = 0, rerun = 0, errors = 0;
+  /// Every case of the sweep with a result in `out` (other shards' too), in case order: the
+  /// rows of results.jsonl (records without their timing, after their index).
+  std::vector<nlohmann::ordered_json> results;
+};
 
-/// Runs the sweep's cases (those of the shard) not yet done in `out`, then writes
-/// results.csv / results.jsonl for every case with a result in `out` and prints the summary.
-int run_sweep(const SweepRunArgs& args);
+/// Checks the options (replays need a simulating sweep, ffmpeg, a valid size), then runs the
+/// sweep's cases (those of the shard) not yet done in options.out, writes results.csv /
+/// results.jsonl / timing.csv and the plots for every case with a result there, and prints
+/// the summary on options.log. Throws InputError naming the option and the value, or an
+/// output folder that is not the sweep's.
+[[nodiscard]] SweepRun run_sweep(const SweepSpec& spec, const SweepOptions& options);
 
 /// Merges sweep output directories (shards) into `out`: the cases, results and summary,
-/// identical to one local run of the same sweep.
-int merge_sweeps(const std::vector<std::string>& dirs, const std::string& out,
-                 bool make_parents = false);
+/// identical to one local run of the same sweep. Returns the results as run_sweep does.
+[[nodiscard]] SweepRun merge_sweeps(const std::vector<std::string>& dirs, const std::string& out,
+                                    bool make_parents = false, std::FILE* log = stdout);
 
-Runner add_sweep_command(CLI::App& app);
-
-}  // namespace groundstar::cli
+}  // namespace groundstar::experiment

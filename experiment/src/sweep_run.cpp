@@ -1,5 +1,5 @@
-// `groundstar sweep`: runs a sweep's cases on a pool of workers, one result file per case,
-// and `groundstar sweep merge`: shard outputs into one.
+// Running a sweep: its cases on a pool of workers, one result file per case; and merging
+// shard outputs into one.
 
 #include <algorithm>
 #include <atomic>
@@ -15,23 +15,23 @@
 
 #include "groundstar/common/error.hpp"
 #include "groundstar/common/files.hpp"
+#include "groundstar/common/output_files.hpp"
 #include "groundstar/common/parallel.hpp"
 #include "groundstar/common/progress.hpp"
 #include "groundstar/common/resources.hpp"
+#include "groundstar/experiment/json.hpp"
+#include "groundstar/experiment/mission.hpp"
+#include "groundstar/experiment/sweep.hpp"
+#include "groundstar/render/image.hpp"
+#include "groundstar/render/replay_render.hpp"
 #include "groundstar/render/scene.hpp"
 #include "groundstar/render/video.hpp"
 #include "groundstar/sim/calibration.hpp"
 #include "groundstar/sim/simulation.hpp"
-#include "mission.hpp"
-#include "output.hpp"
-#include "plan_json.hpp"
-#include "render_cli.hpp"
-#include "report_json.hpp"
-#include "sweep.hpp"
 #include "sweep_internal.hpp"
 #include "sweep_plots.hpp"
 
-namespace groundstar::cli {
+namespace groundstar::experiment {
 namespace {
 
 namespace fs = std::filesystem;
@@ -40,11 +40,6 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-double round_to(double v, double step) {
-  const double r = std::round(v / step) * step;
-  return r == 0.0 ? 0.0 : r;  // no "-0"
 }
 
 void replace_all(std::string& s, const std::string& from, const std::string& to) {
@@ -142,7 +137,7 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
   const SweepCaseInputs& in = c.inputs;
   Json record;
   record["format"] = kCaseFormat;
-  record["version"] = kFormatVersion;
+  record["version"] = kCaseVersion;
   record["id"] = c.id;
   record["label"] = c.label;
   record["inputs"] = inputs_to_json(in);
@@ -151,35 +146,37 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
   record["error_stage"] = nullptr;
   record["settings"] = nullptr;
   record["plan"] = nullptr;
+  record["climbs_over_physical"] = nullptr;
   record["mission"] = nullptr;
   Json timing;
   timing["threads"] = ctx.threads;
 
   std::string stage = "load";
   try {
-    MissionArgs args;
-    args.scene = in.scene_path;
-    args.vehicle = in.vehicle_path;
-    if (in.planner) args.planner = std::string(planner::to_string(*in.planner));
-    if (in.constraints) args.constraints = std::string(planner::to_string(*in.constraints));
-    if (in.penalty) args.penalty = std::string(planner::to_string(*in.penalty));
-    if (in.heuristic) args.heuristic = std::string(planner::to_string(*in.heuristic));
-    if (in.neighbors) args.neighbors = std::string(planner::to_string(*in.neighbors));
-    args.alpha = in.alpha;
-    if (in.start_m) args.start = point_text(in.start_m);
-    if (in.goal_m) args.goal = point_text(in.goal_m);
-    args.seed = in.seed.value_or(1);
-    args.threads = ctx.threads;
-    args.quiet = true;
-    args.allow_dirs = ctx.allow_dirs;
-    Mission mission = load_mission(args);
+    experiment::MissionSpec spec;
+    spec.scene = in.scene_path;
+    spec.vehicle = in.vehicle_path;
+    spec.planner = in.planner;
+    spec.constraints = in.constraints;
+    spec.penalty = in.penalty;
+    spec.heuristic = in.heuristic;
+    spec.neighbors = in.neighbors;
+    spec.alpha = in.alpha;
+    if (in.start_m) spec.start_m = Vec3((*in.start_m)[0], (*in.start_m)[1], (*in.start_m)[2]);
+    if (in.goal_m) spec.goal_m = Vec3((*in.goal_m)[0], (*in.goal_m)[1], (*in.goal_m)[2]);
+    spec.seed = in.seed.value_or(1);
+    spec.max_step_m = in.max_step_m;
+    spec.max_step_scale = in.max_step_scale;
+    spec.threads = ctx.threads;
+    spec.allow_dirs = ctx.allow_dirs;
+    Mission mission = load_mission(spec);
     if (replay) {
       replay->seed = mission.seed;
-      replay->scene = render::scene_from_world(mission.world);
+      replay->scene = render::scene_from_world(*mission.world);
     }
-    if (in.max_step_m) mission.vehicle.limits.max_step_m = *in.max_step_m;
-    if (in.max_step_scale) mission.vehicle.limits.max_step_m *= *in.max_step_scale;
     const planner::PlannerParams& p = mission.params;
+    const std::string physics_key =
+        mission.vehicle.source + '\n' + mission.vehicle.name + '\n' + mission.world->sim_yaml;
     // The vehicle's physical step limit: the tallest step the simulated vehicle climbs at
     // its slowest calibration speed (steps only; its limits do not change it).
     std::optional<double> physical_step_m;
@@ -188,15 +185,12 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
       const auto measure = [&] {
         sim::CalibrationOptions co;
         co.ramps = false;
-        co.sim = sim::parse_sim_params(mission.world.sim_yaml, mission.world.source);
+        co.sim = sim_params(mission);
         return std::make_shared<const double>(sim::calibrate(mission.vehicle, co).max_step_m);
       };
       bool reused = false;
-      physical_step_m = ctx.shared ? *ctx.shared->physical.get(mission.vehicle.source + '\n' +
-                                                                   mission.vehicle.name + '\n' +
-                                                                   mission.world.sim_yaml,
-                                                               measure, reused)
-                                   : *measure();
+      physical_step_m =
+          ctx.shared ? *ctx.shared->physical.get(physics_key, measure, reused) : *measure();
       timing["calibration_reused"] = reused;
     }
     record["settings"] = {
@@ -214,18 +208,17 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
     timing["load_s"] = seconds_since(t0);
 
     stage = "plan";
-    sim::MissionPath path;
-    bool drive = false;
+    planner::PlanResult r;
     {
       // The world is fixed by the scene and its seed (the vehicle and planner settings do
-      // not enter the map), so that is the map's key; a footprint's adds the vehicle's
-      // width and step limit, all it depends on.
+      // not enter the map), so that is the map's key; a prepared vehicle's adds its limits
+      // and whether it plans soft, all it depends on.
       const vehicles::PlannerLimits& limits = mission.vehicle.limits;
       // A hierarchical plan voxelises its own corridor: nothing to share between cases.
-      const bool hierarchical = mission.params.planner == planner::PlannerKind::kHierarchical;
+      const bool hierarchical = p.planner == planner::PlannerKind::kHierarchical;
       const auto build_map = [&] {
         return std::make_shared<const planner::PlanningMap>(
-            planner::PlanningMap::build(mission.world, map_options(mission, nullptr)));
+            planner::PlanningMap::build(*mission.world, map_options(mission, nullptr)));
       };
       const std::string map_key = in.scene_path + '\n' + std::to_string(mission.seed);
       bool map_reused = false, footprint_reused = false;
@@ -233,19 +226,15 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
           hierarchical ? nullptr
           : ctx.shared ? ctx.shared->maps.get(map_key, build_map, map_reused)
                        : build_map();
-      const bool soft = mission.params.constraints == planner::Constraints::kSoft;
-      // Hard limits and soft+hard plan with the walls (faces above the step) dilated by the
-      // footprint; soft constraints on the body space (every obstacle grown by it). What a
-      // prepared vehicle holds depends on the map and every one of its limits.
+      const bool soft = p.constraints == planner::Constraints::kSoft;
       const auto build_vehicle = [&] {
-        planner::PrepareOptions prepare = planner::PrepareOptions::for_plans(mission.params);
+        planner::PrepareOptions prepare = planner::PrepareOptions::for_plans(p);
         prepare.threads = ctx.threads;
         return std::make_shared<const SharedVehicle>(
             SharedVehicle{shared_map, planner::PreparedVehicle(*shared_map, limits, prepare)});
       };
       std::shared_ptr<const SharedVehicle> prepared;
       if (!hierarchical) {
-        // Its windows' footprints and body spaces are its own.
         const std::string key =
             map_key + (soft ? "\nsoft" : "\nhard") + '\n' + key_of(limits.max_step_m) + ' ' +
             key_of(limits.max_slope_deg) + ' ' + key_of(limits.clearance_m) + ' ' +
@@ -257,70 +246,19 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
       }
       const double footprint_ms =
           !prepared || footprint_reused ? 0.0 : prepared->vehicle.build_ms();
-      planner::PlanResult r = hierarchical ? plan_mission(mission, nullptr)
-                                           : planner::plan(prepared->vehicle, mission.start_m,
-                                                           mission.goal_m, mission.params);
-      // The turning outline against the map's wall cells (prepared with the vehicle).
-      if (!hierarchical && !soft) r.body = planner::check_plan_body(prepared->vehicle, r);
-      if (!hierarchical) r = rescue_unsound(mission, std::move(r), nullptr);
-      const bool ok = r.status == planner::PlanStatus::kOk;
-      Json heights = Json::array(), drop_heights = Json::array();
-      for (const auto& climb : r.path.climbs) heights.push_back(climb.height_m);
-      double max_drop_m = 0.0;
-      for (const auto& drop : r.path.drops) {
-        drop_heights.push_back(drop.height_m);
-        max_drop_m = std::max(max_drop_m, drop.height_m);
-      }
-      // Planned climbs the vehicle physically cannot make (a planned height is whole cells).
-      std::size_t over_physical = 0;
-      if (physical_step_m) {
-        for (const auto& climb : r.path.climbs) over_physical += climb.height_m > *physical_step_m;
-      }
-      // The draped path, to 0.1 mm, for the sweep's elevation profiles and replays.
-      Json points = Json::array();
-      for (const Vec3& q : r.path.points) {
-        points.push_back({round_to(q.x(), 1e-4), round_to(q.y(), 1e-4), round_to(q.z(), 1e-4)});
-      }
+      PlanMissionOptions po;
+      if (prepared) po.vehicle = &prepared->vehicle;
+      r = plan_mission(mission, po);
       record["status"] = std::string(planner::to_string(r.status));
-      record["plan"] = {
-          {"status", std::string(planner::to_string(r.status))},
-          {"planner", std::string(planner::to_string(r.planner))},
-          {"fell_back_to_grid", r.fell_back_to_grid},
-          {"fell_back_to_hard", r.fell_back_to_hard},
-          {"fell_back_to_hierarchical", r.fell_back_to_hierarchical},
-          {"hard_check_expanded", r.stats.hard_check_expanded},
-          {"path_length_m", ok ? Json(r.path.length_m) : Json()},
-          {"raw_length_m", ok ? Json(r.raw_length_m) : Json()},
-          {"climbs", ok ? Json(r.path.climbs.size()) : Json()},
-          {"max_climb_m", ok ? Json(r.path.max_step_m) : Json()},
-          {"climb_heights_m", ok ? heights : Json()},
-          {"climbs_over_limit", ok ? Json(r.path.climbs_over_limit()) : Json()},
-          {"climbs_over_physical", ok && physical_step_m ? Json(over_physical) : Json()},
-          {"drops", ok ? Json(r.path.drops.size()) : Json()},
-          {"drop_heights_m", ok ? drop_heights : Json()},
-          {"max_drop_m", ok ? Json(max_drop_m) : Json()},
-          {"cost", ok ? Json(r.cost) : Json()},
-          {"expanded", r.stats.expanded},
-          {"generated", r.stats.generated},
-          {"leaves", r.stats.leaves},
-          {"structure_bytes", r.stats.structure_bytes},
-          {"search_bytes", r.stats.search_bytes},
-          {"repaired_edges", r.stats.repaired_edges},
-          {"blocked_edges", r.stats.blocked_edges},
-          {"measured_edges", r.stats.measured_edges},
-          {"start_snapped_m", r.start.snapped_m},
-          {"goal_snapped_m", r.goal.snapped_m},
-          {"path", ok ? points : Json()},
-      };
-      if (!r.reason.empty()) record["plan"]["reason"] = r.reason;
-      if (r.body) record["plan"]["body"] = body_to_json(*r.body, planner::BodyShape::of(limits));
-      if (r.heading) {
-        record["plan"]["heading"] = heading_to_json(*r.heading);
-        record["plan"]["heading"].erase("ms");  // times are the record's timing
-        timing["heading_ms"] = r.heading->ms;
+      record["plan"] = plan_to_json(mission, r, JsonOptions{.timing = false});
+      // Planned climbs the vehicle physically cannot make (a planned height is whole cells).
+      if (physical_step_m && r.status == planner::PlanStatus::kOk) {
+        std::size_t over = 0;
+        for (const auto& climb : r.path.climbs) over += climb.height_m > *physical_step_m;
+        record["climbs_over_physical"] = over;
       }
-      if (!r.stats.levels.empty()) record["plan"]["levels"] = stats_to_json(r.stats)["levels"];
-      // A reused map or footprint cost this case nothing to build.
+      if (r.heading) timing["heading_ms"] = r.heading->ms;
+      // A reused map or vehicle cost this case nothing to build.
       timing["map_reused"] = map_reused;
       // A hierarchical plan's: both levels.
       timing["voxelize_ms"] = map_reused   ? 0.0
@@ -335,43 +273,30 @@ Json run_case(const SweepCase& c, const RunContext& ctx, CaseReplay* replay = nu
       timing["search_ms"] = r.stats.search_ms;
       timing["total_ms"] = r.stats.total_ms;
       timing["drape_ms"] = r.stats.drape_ms;
-      if (ok && in.sim) {
-        path = sim::MissionPath::from_draped(r.path);
-        drive = true;
-      }
     }
 
-    if (drive) {
+    if (r.status == planner::PlanStatus::kOk && in.sim) {
       stage = "sim";
-      sim::require_simulable(mission.vehicle);
-      const sim::SimParams params =
-          sim::parse_sim_params(mission.world.sim_yaml, mission.world.source);
+      DriveOptions drive_options;
+      drive_options.params = sim_params(mission);
       // The measurement depends on the vehicle and the physics settings only.
       const auto measure = [&] {
+        sim::require_simulable(mission.vehicle);
         return std::make_shared<const double>(
-            sim::with_effective_track(mission.vehicle, params).wheels.effective_track_m);
+            sim::with_effective_track(mission.vehicle, *drive_options.params)
+                .wheels.effective_track_m);
       };
       bool track_reused = false;
-      mission.vehicle.wheels.effective_track_m =
-          ctx.shared
-              ? *ctx.shared->steering.get(mission.vehicle.source + '\n' + mission.vehicle.name +
-                                              '\n' + mission.world.sim_yaml,
-                                          measure, track_reused)
-              : *measure();
+      drive_options.effective_track_m =
+          ctx.shared ? *ctx.shared->steering.get(physics_key, measure, track_reused) : *measure();
       timing["effective_track_reused"] = track_reused;
-      sim::SimOutputs outputs;
       if (replay) {
-        outputs.replay = replay->log;
-        outputs.scene_seed = replay->seed;
+        drive_options.outputs.replay = replay->log;
+        drive_options.outputs.scene_seed = replay->seed;
       }
       const sim::MissionReport report =
-          sim::run_mission(mission.world, mission.vehicle, path, params, outputs);
-      Json m;
-      const nlohmann::json report_json = report_to_json(report);
-      for (const auto& [key, value] : report_json.items()) {
-        if (key == "wall_time_s" || key == "real_time_factor") continue;  // timing
-        m[key] = value;
-      }
+          drive(mission, sim::MissionPath::from_draped(r.path), drive_options);
+      Json m = report_to_json(report, JsonOptions{.timing = false});
       std::size_t counts[4] = {0, 0, 0, 0};
       for (const auto& v : report.climbs) ++counts[static_cast<int>(v.outcome)];
       m["climbs_climbed"] = counts[static_cast<int>(sim::ClimbOutcome::kClimbed)];
@@ -467,21 +392,51 @@ Json without_timing(const Json& record) {
   return j;
 }
 
-void write_plots(const fs::path& out, const std::vector<CollectedCase>& collected) {
+void write_plots(const fs::path& out, const std::vector<CollectedCase>& collected, std::FILE* log) {
   const std::vector<fs::path> plots = write_sweep_plots(out, collected);
   if (!plots.empty()) {
-    std::printf("plots    %zu in %s\n", plots.size(), (out / "plots").string().c_str());
+    say(log, "plots    %zu in %s\n", plots.size(), (out / "plots").string().c_str());
   }
+}
+
+// Renders a replay log to an MP4 with the chase camera at the replay's own rate.
+void render_replay_video(const fs::path& log_file, const fs::path& video, render::SceneDesc scene,
+                         const SweepOptions& options) {
+  const render::ReplayFile scan = render::scan_replay_file(log_file.string(), std::nullopt);
+  render::VideoOptions vopt;
+  vopt.width = options.replay_width;
+  vopt.height = options.replay_height;
+  vopt.fps = scan.fps;
+  vopt.format = render::VideoFormat::kMp4;
+  render::VideoEncoder encoder(video, vopt);
+  render::ReplayRenderOptions ropt;
+  ropt.width = options.replay_width;
+  ropt.height = options.replay_height;
+  ropt.camera = render::CameraMode::kChase;
+  ProgressOptions popt;
+  popt.enabled = !options.quiet;
+  Progress progress(popt);
+  ProgressStage stage(&progress, "render", std::uint64_t(scan.expected_frames), "frames");
+  std::size_t frames = 0;
+  render::render_replay_file(log_file.string(), scan, std::move(scene), ropt,
+                             [&](const render::Image& img) {
+                               stage.advance();
+                               encoder.write(img);
+                               ++frames;
+                             });
+  encoder.finish();
+  say(options.log, "replay   %s: %zu frames at %g fps, %dx%d, chase camera -> %s\n",
+      log_file.string().c_str(), frames, vopt.fps, vopt.width, vopt.height, video.string().c_str());
 }
 
 // Drives each of the worst cases again, recording a replay (deterministic: the same mission
 // as its record, which is checked), and renders it: DIR/replays/<id>.replay.jsonl and .mp4.
 void render_worst_replays(const fs::path& out, const std::vector<CollectedCase>& collected,
-                          const SweepSpec& spec, std::size_t n, const RunContext& ctx,
-                          const SweepRunArgs& args) {
-  const std::vector<std::size_t> worst = worst_cases(collected, n);
+                          const SweepSpec& spec, const RunContext& ctx,
+                          const SweepOptions& options) {
+  const std::vector<std::size_t> worst = worst_cases(collected, options.replays);
   if (worst.empty()) {
-    std::printf("replays  none: no simulated case to replay\n");
+    say(options.log, "replays  none: no simulated case to replay\n");
     return;
   }
   const fs::path dir = out / "replays";
@@ -502,113 +457,103 @@ void render_worst_replays(const fs::path& out, const std::vector<CollectedCase>&
       log.commit();
     }
     const Json& m = cc.record["mission"];
-    std::printf("replays  %zu/%zu %s %s: %s, %s\n", rank + 1, worst.size(), c.id.c_str(),
-                c.label.c_str(), m.value("outcome", std::string("?")).c_str(),
-                m.value("reason", std::string("?")).c_str());
+    say(options.log, "replays  %zu/%zu %s %s: %s, %s\n", rank + 1, worst.size(), c.id.c_str(),
+        c.label.c_str(), m.value("outcome", std::string("?")).c_str(),
+        m.value("reason", std::string("?")).c_str());
     if (without_timing(record) != without_timing(cc.record)) {
       std::fprintf(stderr,
                    "warning: case %s (%s) drove differently this time than its record says; "
                    "the replay shows this run\n",
                    c.id.c_str(), c.label.c_str());
     }
-    ReplayArgs ra;
-    ra.replay = log_file.string();
-    ra.output = video.string();
-    ra.size = args.replay_size;
-    ra.quiet = args.quiet;
-    run_replay(ra, std::move(replay.scene));
+    if (!replay.scene) continue;  // it failed to load this time (its warning says so)
+    render_replay_video(log_file, video, std::move(*replay.scene), options);
   }
+}
+
+// The rows of results.jsonl, as the caller gets them.
+SweepRun collected_results(const std::vector<CollectedCase>& collected) {
+  SweepRun run;
+  for (const CollectedCase& c : collected) run.results.push_back(result_row(c));
+  return run;
 }
 
 }  // namespace
 
-std::size_t parse_replays(const std::string& text) {
-  const std::string prefix = "worst:";
-  const std::string n = text.rfind(prefix, 0) == 0 ? text.substr(prefix.size()) : "";
-  if (n.empty() || n.size() > 3 || n.find_first_not_of("0123456789") != std::string::npos ||
-      std::stoul(n) < 1 || std::stoul(n) > 100) {
-    throw InputError("--replays = '" + text + "': expected worst:N with N from 1 to 100");
-  }
-  return std::stoul(n);
-}
-
-int run_sweep(const SweepRunArgs& args) {
+SweepRun run_sweep(const SweepSpec& spec, const SweepOptions& options) {
   const Clock::time_point t0 = Clock::now();
+  std::FILE* const log = options.log;
   // Everything is checked before anything is written.
-  const SweepSpec spec = load_sweep_file(args.file, args.allow_dirs);
-  const SweepShard shard = args.shard.empty() ? SweepShard{} : parse_shard(args.shard);
-  if (args.jobs < 0) throw InputError("--jobs = " + std::to_string(args.jobs) + ": must be >= 0");
-  const std::size_t replays = args.replays.empty() ? 0 : parse_replays(args.replays);
-  if (replays > 0) {
+  if (options.shard.n == 0 || options.shard.k >= options.shard.n) {
+    throw InputError("shard = " + std::to_string(options.shard.k) + "/" +
+                     std::to_string(options.shard.n) + ": expected K/N with 0 <= K < N");
+  }
+  if (options.jobs < 0) {
+    throw InputError("jobs = " + std::to_string(options.jobs) + ": must be >= 0");
+  }
+  if (options.out.empty()) throw InputError("sweep " + spec.name + ": no output directory given");
+  if (options.replays > 0) {
+    if (options.replays > 100) {
+      throw InputError("replays = " + std::to_string(options.replays) +
+                       ": expected from 1 to 100 worst cases");
+    }
     if (!spec.sim) {
-      throw InputError("--replays " + args.replays + ": sweep '" + spec.name +
+      throw InputError("replays: sweep '" + spec.name +
                        "' does not simulate (sim: false); nothing to replay");
     }
-    (void)parse_size(args.replay_size, "--replay-size");
+    render::check_image_size(options.replay_width, options.replay_height, "replay size");
     if (!render::program_available("ffmpeg")) {
-      throw InputError("--replays " + args.replays +
-                       ": ffmpeg not found on PATH (needed for the videos; apt-get install "
-                       "ffmpeg)");
+      throw InputError(
+          "replays: ffmpeg not found on PATH (needed for the videos; apt-get install ffmpeg)");
     }
   }
-  if (args.list) {
-    std::size_t n = 0;
-    for (const SweepCase& c : spec.cases) {
-      if (!shard.contains(c.hash)) continue;
-      std::printf("%6zu %s %s\n", c.index, c.id.c_str(), c.label.c_str());
-      ++n;
-    }
-    std::printf("%zu of %zu cases in sweep %s%s\n", n, spec.cases.size(), spec.name.c_str(),
-                shard.n > 1 ? (" shard " + args.shard).c_str() : "");
-    return kExitOk;
-  }
-  const fs::path out(args.out);
-  check_out_dir(out, "-o", spec.name, args.mkdir);
+  const fs::path out(options.out);
+  check_out_dir(out, "-o", spec.name, options.make_parents);
 
   const SweepIndex index = make_index(spec);
   std::vector<const SweepCase*> selected;
   for (const SweepCase& c : spec.cases) {
-    if (shard.contains(c.hash)) selected.push_back(&c);
+    if (options.shard.contains(c.hash)) selected.push_back(&c);
   }
   make_dirs(out);
   write_file_atomic(out / "sweep.json", index_to_json(index).dump(1) + "\n");
 
   std::vector<const SweepCase*> pending;
-  std::size_t skipped = 0, corrupt = 0;
+  SweepRun run;
   for (const SweepCase* c : selected) {
     const fs::path p = case_path(out, c->id);
     if (read_case_record(p, index.cases[c->index])) {
-      ++skipped;
+      ++run.skipped;
     } else {
       std::error_code ec;
-      if (fs::exists(p, ec)) ++corrupt;
+      if (fs::exists(p, ec)) ++run.rerun;
       pending.push_back(c);
     }
   }
 
-  // --jobs is the number of cores to use: one case per worker, and a worker's share of the
+  // `jobs` is the number of cores to use: one case per worker, and a worker's share of the
   // cores for a case's own threads (voxelising, the octree) when cases are fewer than jobs.
-  const int jobs = resolve_threads(args.jobs);
+  const int jobs = resolve_threads(options.jobs);
   const int workers = std::max(1, std::min(jobs, int(std::min<std::size_t>(pending.size(), 1024))));
   SharedWork shared{std::size_t(workers)};
   RunContext ctx;
-  ctx.allow_dirs = args.allow_dirs;
+  ctx.allow_dirs = spec.allow_dirs;
   ctx.threads = std::max(1, jobs / workers);
   ctx.shared = &shared;
   const std::string base = fs::path(spec.file).parent_path().string();
   if (!base.empty()) ctx.base_prefix = base + "/";
 
-  std::printf("sweep    %s: %zu cases", spec.name.c_str(), spec.cases.size());
-  if (shard.n > 1) {
-    std::printf(", shard %llu/%llu holds %zu", static_cast<unsigned long long>(shard.k),
-                static_cast<unsigned long long>(shard.n), selected.size());
+  say(log, "sweep    %s: %zu cases", spec.name.c_str(), spec.cases.size());
+  if (options.shard.n > 1) {
+    say(log, ", shard %llu/%llu holds %zu", static_cast<unsigned long long>(options.shard.k),
+        static_cast<unsigned long long>(options.shard.n), selected.size());
   }
-  std::printf("; %zu done, %zu to run on %d worker%s%s\n", skipped, pending.size(), workers,
-              workers == 1 ? "" : "s", spec.sim ? " (plan + sim)" : " (plan only)");
-  std::fflush(stdout);
+  say(log, "; %zu done, %zu to run on %d worker%s%s\n", run.skipped, pending.size(), workers,
+      workers == 1 ? "" : "s", spec.sim ? " (plan + sim)" : " (plan only)");
+  if (log) std::fflush(log);
 
   ProgressOptions po;
-  po.enabled = !args.quiet;
+  po.enabled = !options.quiet;
   Progress progress(po);
   const Clock::time_point run_t0 = Clock::now();
   std::atomic<std::size_t> errors{0};
@@ -630,24 +575,28 @@ int run_sweep(const SweepRunArgs& args) {
   }
   write_results(out, collected);
 
-  std::printf("ran      %zu, skipped %zu (already done)", pending.size(), skipped);
-  if (corrupt) std::printf(", %zu of them rerun (truncated or stale)", corrupt);
-  std::printf("; %zu error%s; %.1f s, %s\n", errors.load(), errors.load() == 1 ? "" : "s", run_s,
-              rate_text(pending.size(), run_s).c_str());
-  std::printf("results  %zu of %zu cases in %s (results.csv, results.jsonl)\n", collected.size(),
-              spec.cases.size(), out.string().c_str());
-  print_summary_table(collected);
-  write_plots(out, collected);
-  if (replays > 0) render_worst_replays(out, collected, spec, replays, ctx, args);
-  std::printf("memory   peak RSS %s (the whole run, %d worker%s)\n",
-              format_bytes(double(std::max(peak_rss_bytes(), current_rss_bytes()))).c_str(),
-              workers, workers == 1 ? "" : "s");
-  std::printf("time     %.1f s wall\n", seconds_since(t0));
-  return kExitOk;
+  run.ran = pending.size();
+  run.errors = errors.load();
+  say(log, "ran      %zu, skipped %zu (already done)", run.ran, run.skipped);
+  if (run.rerun) say(log, ", %zu of them rerun (truncated or stale)", run.rerun);
+  say(log, "; %zu error%s; %.1f s, %s\n", run.errors, run.errors == 1 ? "" : "s", run_s,
+      rate_text(pending.size(), run_s).c_str());
+  say(log, "results  %zu of %zu cases in %s (results.csv, results.jsonl)\n", collected.size(),
+      spec.cases.size(), out.string().c_str());
+  print_summary_table(collected, log);
+  write_plots(out, collected, log);
+  if (options.replays > 0) render_worst_replays(out, collected, spec, ctx, options);
+  say(log, "memory   peak RSS %s (the whole run, %d worker%s)\n",
+      format_bytes(double(std::max(peak_rss_bytes(), current_rss_bytes()))).c_str(), workers,
+      workers == 1 ? "" : "s");
+  say(log, "time     %.1f s wall\n", seconds_since(t0));
+  SweepRun results = collected_results(collected);
+  run.results = std::move(results.results);
+  return run;
 }
 
-int merge_sweeps(const std::vector<std::string>& dirs, const std::string& out_text,
-                 bool make_parents) {
+SweepRun merge_sweeps(const std::vector<std::string>& dirs, const std::string& out_text,
+                      bool make_parents, std::FILE* log) {
   if (dirs.empty()) throw InputError("sweep merge: give at least one sweep output directory");
   const fs::path out(out_text);
   std::vector<SweepIndex> indexes;
@@ -719,62 +668,15 @@ int merge_sweeps(const std::vector<std::string>& dirs, const std::string& out_te
     }
   }
   write_results(out, collected);
-  std::printf("merge    %s: %zu cases from %zu director%s into %s (results.csv, results.jsonl)\n",
-              index.name.c_str(), collected.size(), dirs.size(), dirs.size() == 1 ? "y" : "ies",
-              out.string().c_str());
-  if (conflicts) std::printf("warning  %zu case(s) differ between directories\n", conflicts);
-  print_summary_table(collected);
-  write_plots(out, collected);
-  std::printf("memory   peak RSS %s (the largest of the runs that made the cases)\n",
-              format_bytes(double(peak)).c_str());
-  return kExitOk;
+  say(log, "merge    %s: %zu cases from %zu director%s into %s (results.csv, results.jsonl)\n",
+      index.name.c_str(), collected.size(), dirs.size(), dirs.size() == 1 ? "y" : "ies",
+      out.string().c_str());
+  if (conflicts) say(log, "warning  %zu case(s) differ between directories\n", conflicts);
+  print_summary_table(collected, log);
+  write_plots(out, collected, log);
+  say(log, "memory   peak RSS %s (the largest of the runs that made the cases)\n",
+      format_bytes(double(peak)).c_str());
+  return collected_results(collected);
 }
 
-Runner add_sweep_command(CLI::App& app) {
-  auto args = std::make_shared<SweepRunArgs>();
-  auto merge_dirs = std::make_shared<std::vector<std::string>>();
-  auto merge_out = std::make_shared<std::string>();
-  CLI::App* cmd = app.add_subcommand(
-      "sweep",
-      "Plan (and simulate) every combination of a sweep file's scenes, vehicles and planner "
-      "settings, in parallel and resumable; or merge shard outputs");
-  cmd->add_option("sweep_file", args->file,
-                  "Sweep file (YAML), or a built-in sweep: penalty-study");
-  cmd->add_option("-o,--out", args->out,
-                  "Output directory: cases/<id>.json, results.csv, results.jsonl, sweep.json");
-  cmd->add_option("--jobs", args->jobs,
-                  "Cores to use: one case per core at a time (default 0: all cores)")
-      ->check(CLI::Range(0, 1024));
-  cmd->add_option("--shard", args->shard,
-                  "K/N: run only the cases whose id hash % N == K (K from 0), for a cluster");
-  cmd->add_option("--replays", args->replays,
-                  "worst:N: drive the N worst simulated cases again and render their replays "
-                  "(DIR/replays/<id>.mp4)");
-  cmd->add_option("--replay-size", args->replay_size, "Replay video size (default 1280x720)");
-  cmd->add_flag("--list", args->list,
-                "Print the cases (index, id, label; of the shard with --shard) and run nothing");
-  cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
-  add_allow_dir_option(*cmd, args->allow_dirs);
-  add_mkdir_flag(*cmd, args->mkdir);
-  CLI::App* merge = cmd->add_subcommand(
-      "merge", "Merge sweep output directories (shards of one sweep) into one, as a local run");
-  merge->add_option("dirs", *merge_dirs, "Sweep output directories")->required();
-  merge->add_option("-o,--out", *merge_out, "Output directory")->required();
-  auto merge_mkdir = std::make_shared<bool>(false);
-  add_mkdir_flag(*merge, *merge_mkdir);
-  cmd->require_subcommand(0, 1);
-  return [args, merge_dirs, merge_out, merge, merge_mkdir]() {
-    if (merge->parsed()) return merge_sweeps(*merge_dirs, *merge_out, *merge_mkdir);
-    if (args->file.empty()) {
-      throw InputError(
-          "sweep: give a sweep file (groundstar sweep SWEEP.yaml -o DIR) or merge shard "
-          "outputs (groundstar sweep merge DIR... -o OUT)");
-    }
-    if (args->out.empty() && !args->list) {
-      throw InputError("sweep " + args->file + ": -o DIR is required");
-    }
-    return run_sweep(*args);
-  };
-}
-
-}  // namespace groundstar::cli
+}  // namespace groundstar::experiment

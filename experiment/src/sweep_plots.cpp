@@ -12,11 +12,11 @@
 #include <string>
 #include <tuple>
 
+#include "groundstar/common/output_files.hpp"
 #include "groundstar/render/chart.hpp"
 #include "groundstar/render/profile.hpp"
-#include "output.hpp"
 
-namespace groundstar::cli::sweep_detail {
+namespace groundstar::experiment::sweep_detail {
 namespace {
 
 namespace fs = std::filesystem;
@@ -89,7 +89,7 @@ std::optional<Case> read_case(const Json& r) {
     c.drop_failed = c.drop_failed || opt_number(member(m, bad)).value_or(0.0) > 0;
   }
   if (ok) {
-    if (const auto over = opt_number(member(plan, "climbs_over_physical"))) {
+    if (const auto over = opt_number(member(r, "climbs_over_physical"))) {
       c.over_physical = *over > 0;
     }
   }
@@ -425,4 +425,4 @@ std::vector<fs::path> write_sweep_plots(const fs::path& dir,
   return written;
 }
 
-}  // namespace groundstar::cli::sweep_detail
+}  // namespace groundstar::experiment::sweep_detail

@@ -1,5 +1,3 @@
-#include "plan_json.hpp"
-
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -7,8 +5,9 @@
 
 #include "groundstar/common/error.hpp"
 #include "groundstar/common/files.hpp"
+#include "groundstar/experiment/json.hpp"
 
-namespace groundstar::cli {
+namespace groundstar::experiment {
 namespace {
 
 nlohmann::json point(const Vec3& p) { return nlohmann::json::array({p.x(), p.y(), p.z()}); }
@@ -29,14 +28,8 @@ nlohmann::json endpoint(const planner::Endpoint& e) {
 
 }  // namespace
 
-nlohmann::json stats_to_json(const planner::PlanStats& s) {
-  nlohmann::json j = {{"voxelize_ms", s.voxelize_ms},
-                      {"footprint_ms", s.footprint_ms},
-                      {"build_ms", s.build_ms},
-                      {"search_ms", s.search_ms},
-                      {"total_ms", s.total_ms},
-                      {"drape_ms", s.drape_ms},
-                      {"expanded", s.expanded},
+nlohmann::json stats_to_json(const planner::PlanStats& s, const JsonOptions& options) {
+  nlohmann::json j = {{"expanded", s.expanded},
                       {"generated", s.generated},
                       {"leaves", s.leaves},
                       {"structure_bytes", s.structure_bytes},
@@ -44,8 +37,16 @@ nlohmann::json stats_to_json(const planner::PlanStats& s) {
                       {"repaired_edges", s.repaired_edges},
                       {"blocked_edges", s.blocked_edges},
                       {"measured_edges", s.measured_edges},
-                      {"hard_check_expanded", s.hard_check_expanded},
-                      {"peak_rss_bytes", s.peak_rss_bytes}};
+                      {"hard_check_expanded", s.hard_check_expanded}};
+  if (options.timing) {
+    j["voxelize_ms"] = s.voxelize_ms;
+    j["footprint_ms"] = s.footprint_ms;
+    j["build_ms"] = s.build_ms;
+    j["search_ms"] = s.search_ms;
+    j["total_ms"] = s.total_ms;
+    j["drape_ms"] = s.drape_ms;
+    j["peak_rss_bytes"] = s.peak_rss_bytes;
+  }
   if (!s.levels.empty()) {
     nlohmann::json levels = nlohmann::json::array();
     for (const planner::LevelStats& l : s.levels) {
@@ -53,9 +54,6 @@ nlohmann::json stats_to_json(const planner::PlanStats& s) {
                         {"resolution_m", l.resolution_m},
                         {"columns", l.columns},
                         {"leaves", l.leaves},
-                        {"voxelize_ms", l.voxelize_ms},
-                        {"build_ms", l.build_ms},
-                        {"search_ms", l.search_ms},
                         {"expanded", l.expanded},
                         {"structure_bytes", l.structure_bytes},
                         {"search_bytes", l.search_bytes},
@@ -65,20 +63,26 @@ nlohmann::json stats_to_json(const planner::PlanStats& s) {
                         {"tiles_voxelized", l.tiles_voxelized},
                         {"tiles_reused", l.tiles_reused},
                         {"replans", l.replans}});
+      if (options.timing) {
+        levels.back()["voxelize_ms"] = l.voxelize_ms;
+        levels.back()["build_ms"] = l.build_ms;
+        levels.back()["search_ms"] = l.search_ms;
+      }
     }
     j["levels"] = levels;
   }
   return j;
 }
 
-nlohmann::json plan_to_json(const Mission& m, const planner::PlanResult& r) {
-  const double res = m.world.grid.resolution_m;
+nlohmann::json plan_to_json(const Mission& m, const planner::PlanResult& r,
+                            const JsonOptions& options) {
+  const double res = m.world->grid.resolution_m;
   nlohmann::json j;
   j["format"] = "groundstar.plan";
   j["version"] = 1;
   j["status"] = std::string(planner::to_string(r.status));
   j["planner"] = std::string(planner::to_string(r.planner));
-  j["scene"] = m.world.source;
+  j["scene"] = m.world->source;
   j["seed"] = m.seed;
   j["vehicle"] = m.vehicle.name;
   j["params"] = {{"constraints", std::string(planner::to_string(m.params.constraints))},
@@ -91,7 +95,7 @@ nlohmann::json plan_to_json(const Mission& m, const planner::PlanResult& r) {
                  {"max_slope_deg", m.vehicle.limits.max_slope_deg},
                  {"clearance_m", m.vehicle.limits.clearance_m},
                  {"footprint_radius_m", m.vehicle.limits.footprint_radius_m}};
-  const auto& g = m.world.grid;
+  const auto& g = m.world->grid;
   j["grid"] = {{"origin_m", point(g.origin_m)},
                {"resolution_m", res},
                {"size_cells", {g.size_cells[0], g.size_cells[1], g.size_cells[2]}}};
@@ -141,7 +145,7 @@ nlohmann::json plan_to_json(const Mission& m, const planner::PlanResult& r) {
   if (!r.reason.empty()) j["reason"] = r.reason;
   if (r.body) j["body"] = body_to_json(*r.body, planner::BodyShape::of(m.vehicle.limits));
   if (r.heading) {
-    j["heading"] = heading_to_json(*r.heading);
+    j["heading"] = heading_to_json(*r.heading, options);
     if (r.status == planner::PlanStatus::kOk) {
       j["headings_rad"] = r.path.headings_rad;
       nlohmann::json pivots = nlohmann::json::array();
@@ -154,11 +158,11 @@ nlohmann::json plan_to_json(const Mission& m, const planner::PlanResult& r) {
       j["pivots"] = pivots;
     }
   }
-  j["stats"] = stats_to_json(r.stats);
+  j["stats"] = stats_to_json(r.stats, options);
   return j;
 }
 
-nlohmann::json heading_to_json(const planner::HeadingReport& h) {
+nlohmann::json heading_to_json(const planner::HeadingReport& h, const JsonOptions& options) {
   nlohmann::json j = {{"stretches", h.stretches},
                       {"replanned", h.replanned},
                       {"widened", h.widened},
@@ -168,9 +172,9 @@ nlohmann::json heading_to_json(const planner::HeadingReport& h) {
                       {"lead_ins", h.lead_ins},
                       {"margin_m", h.margin_m},
                       {"expanded", h.expanded},
-                      {"ms", h.ms},
                       {"too_narrow", h.too_narrow_at.has_value()},
                       {"unchecked_joins", h.unchecked_joins}};
+  if (options.timing) j["ms"] = h.ms;
   if (h.too_narrow_at) j["too_narrow_at"] = point(*h.too_narrow_at);
   return j;
 }
@@ -337,4 +341,4 @@ PlanFile read_plan_json(const std::string& file) {
   return plan;
 }
 
-}  // namespace groundstar::cli
+}  // namespace groundstar::experiment

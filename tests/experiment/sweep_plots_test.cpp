@@ -16,7 +16,7 @@
 
 #include "support/test_util.hpp"
 
-namespace groundstar::cli::sweep_detail {
+namespace groundstar::experiment::sweep_detail {
 namespace {
 
 namespace fs = std::filesystem;
@@ -54,7 +54,7 @@ struct Spec {
   bool settings = true;  // false: failed to load
   bool path_field = true;
   const char* constraints = nullptr;  // settings.constraints; null: a record before them
-  std::optional<int> over_physical;   // plan.climbs_over_physical (calibrate sweeps)
+  std::optional<int> over_physical;   // climbs_over_physical (calibrate sweeps)
   int drops_tipped = 0;
 };
 
@@ -62,7 +62,7 @@ struct Spec {
 Json record(const Spec& s) {
   Json r;
   r["format"] = kCaseFormat;
-  r["version"] = kFormatVersion;
+  r["version"] = kCaseVersion;
   r["inputs"] = {{"scene", s.scene}, {"vehicle", s.vehicle}, {"sim", s.sim}, {"alpha", nullptr}};
   r["status"] = s.status;
   r["error"] = s.status == "error" ? Json("boom") : Json();
@@ -84,7 +84,7 @@ Json record(const Spec& s) {
                    {{0.5, 0.5, 0.0}, {10.0, 0.5, 0.0}, {10.0, 0.5, h}, {20.0 + s.alpha, 0.5, h}})
              : Json();
     }
-    if (s.over_physical) plan["climbs_over_physical"] = *s.over_physical;
+    if (s.over_physical) r["climbs_over_physical"] = *s.over_physical;
     r["plan"] = plan;
     if (ok && s.sim && s.outcome) {
       r["mission"] = {{"outcome", s.outcome},          {"sim_time_s", s.time_s},
@@ -316,4 +316,4 @@ TEST(SanitizeFileName, KeepsSafeCharactersOnly) {
 }
 
 }  // namespace
-}  // namespace groundstar::cli::sweep_detail
+}  // namespace groundstar::experiment::sweep_detail

@@ -1,4 +1,4 @@
-#include "output.hpp"
+#include "groundstar/common/output_files.hpp"
 
 #include <unistd.h>
 
@@ -12,7 +12,7 @@
 #include "groundstar/common/error.hpp"
 #include "groundstar/common/files.hpp"
 
-namespace groundstar::cli {
+namespace groundstar {
 
 namespace fs = std::filesystem;
 
@@ -156,4 +156,4 @@ std::string format_bytes(double bytes) {
   return os.str();
 }
 
-}  // namespace groundstar::cli
+}  // namespace groundstar
