@@ -251,8 +251,12 @@ TEST(Chart, ASpanARoundingErrorAboveARoundOneGetsItsAxis) {
   // 0.1 + 0.2 is 0.30000000000000004: its axis is 0.3's (ticks every 0.05 m), not a
   // coarser one.
   Chart round, noisy;
-  round.series.push_back({"h", {{0.0, 0.0}, {1.0, 0.3}}});
-  noisy.series.push_back({"h", {{0.0, 0.0}, {1.0, 0.1 + 0.2}}});
+  ChartSeries h;
+  h.label = "h";
+  h.points = {{0.0, 0.0}, {1.0, 0.3}};
+  round.series.push_back(h);
+  h.points[1].y() = 0.1 + 0.2;
+  noisy.series.push_back(h);
   ASSERT_NE(0.1 + 0.2, 0.3);
   const ChartFrame a = chart_frame(round), b = chart_frame(noisy);  // the sweep plots' size
   EXPECT_DOUBLE_EQ(a.y_hi, b.y_hi);
