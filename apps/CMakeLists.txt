@@ -6,12 +6,14 @@ add_executable(groundstar
   groundstar/bench_sim.cpp
   groundstar/bench_scale.cpp
   groundstar/bench_levels.cpp
+  groundstar/bench_cloud.cpp
   groundstar/sim_command.cpp
   groundstar/calibrate_command.cpp
   groundstar/validate_command.cpp
   groundstar/render_command.cpp
   groundstar/bench_render.cpp
   groundstar/sweep_command.cpp
+  groundstar/export_command.cpp
 )
 target_include_directories(groundstar PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/groundstar)
 target_link_libraries(groundstar PRIVATE groundstar::experiment groundstar::render groundstar::sim groundstar::planner groundstar::worlds groundstar::vehicles

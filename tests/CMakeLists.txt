@@ -21,6 +21,7 @@ gs_add_test(common_tests
 gs_add_test(worlds_tests
   SOURCES worlds/mesh_io_test.cpp worlds/primitives_test.cpp worlds/scene_test.cpp
           worlds/voxelizer_test.cpp worlds/builtin_scenes_test.cpp worlds/columns_test.cpp
+          worlds/point_cloud_test.cpp
   LIBS groundstar::worlds)
 gs_add_test(vehicles_tests SOURCES vehicles/vehicle_test.cpp LIBS groundstar::vehicles)
 gs_add_test(planner_tests
@@ -36,7 +37,7 @@ gs_add_test(cli_tests SOURCES apps/cli_test.cpp apps/calibrate_cli_test.cpp apps
 add_dependencies(cli_tests groundstar)
 gs_add_test(sim_tests
   SOURCES sim/simulation_test.cpp sim/replay_test.cpp sim/controller_test.cpp
-          sim/calibration_test.cpp sim/physics_test.cpp
+          sim/calibration_test.cpp sim/physics_test.cpp sim/point_cloud_sim_test.cpp
   LIBS groundstar::sim)
 gs_add_test(render_tests
   SOURCES render/render_test.cpp render/render_cli_test.cpp render/chart_test.cpp
@@ -51,8 +52,11 @@ target_include_directories(sweep_plots_tests PRIVATE ${PROJECT_SOURCE_DIR}/exper
 # The C++ examples (examples/cpp) run as documented, and build against the installed package.
 add_test(NAME Examples.PlanAndDriveTheYard COMMAND plan_and_drive yard ugv-small)
 add_test(NAME Examples.CustomWorldClimbsItsKerb COMMAND custom_world)
+# The example cloud (a scan of step:0.05 written by `groundstar export`) plans and is driven.
+add_test(NAME Examples.TheScannedStepIsDriven
+         COMMAND groundstar sim ${PROJECT_SOURCE_DIR}/examples/clouds/step-scan.yaml -q)
 set_tests_properties(Examples.PlanAndDriveTheYard Examples.CustomWorldClimbsItsKerb
-                     PROPERTIES TIMEOUT 300)
+                     Examples.TheScannedStepIsDriven PROPERTIES TIMEOUT 300)
 if(NOT GROUNDSTAR_SANITIZE)
   # An instrumented build's libraries need the sanitizer runtime the example does not link.
   add_test(NAME Install.ExamplesBuildAgainstTheInstalledPackage

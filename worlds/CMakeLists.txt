@@ -1,6 +1,7 @@
 add_library(groundstar_worlds
   src/mesh.cpp
   src/mesh_io.cpp
+  src/point_cloud_io.cpp
   src/primitives.cpp
   src/world.cpp
   src/scene.cpp

@@ -244,11 +244,13 @@ int run_paper(const BenchArgs& args) {
 Runner add_bench_command(CLI::App& app) {
   auto args = std::make_shared<BenchArgs>();
   auto scale = std::make_shared<ScaleBenchArgs>();
+  auto cloud = std::make_shared<CloudBenchArgs>();
   CLI::App* cmd = app.add_subcommand("bench",
                                      "Benchmarks (paper: the paper's Table 1; sim: simulation "
                                      "real-time factor; render: frames/s; scale: time and "
-                                     "memory against world size)");
-  cmd->add_option("suite", args->suite, "Benchmark suite: paper | sim | render | scale")
+                                     "memory against world size; cloud: reading and "
+                                     "voxelising a point cloud)");
+  cmd->add_option("suite", args->suite, "Benchmark suite: paper | sim | render | scale | cloud")
       ->required();
   CLI::Option* repeat = cmd->add_option("--repeat", args->repeat,
                                         "Runs per case; the median is reported (scale: default 1)")
@@ -273,7 +275,10 @@ Runner add_bench_command(CLI::App& app) {
   cmd->add_option("--resolutions", scale->resolutions,
                   "bench scale --levels: comma-separated cell sizes in metres (default "
                   "0.2,0.1,0.05)");
-  return [args, scale, repeat]() {
+  cmd->add_option("--points", cloud->points, "bench cloud: points (default 10000000)");
+  cmd->add_option("--size-m", cloud->size_m, "bench cloud: the square's side in m (default 1000)");
+  cmd->add_option("--resolution", cloud->resolution_m, "bench cloud: cell size in m (default 0.1)");
+  return [args, scale, cloud, repeat]() {
     if (!args->json.empty()) {  // checked here for every suite, before any work
       OutputPlan outputs(args->mkdir);
       outputs.add_input(args->scene);
@@ -295,8 +300,15 @@ Runner add_bench_command(CLI::App& app) {
       }
       return run_scale_bench(a);
     }
+    if (args->suite == "cloud") {
+      CloudBenchArgs a = *cloud;
+      a.threads = scale->threads;
+      a.seed = scale->seed;
+      a.json = args->json;
+      return run_cloud_bench(a);
+    }
     throw InputError("bench suite '" + args->suite +
-                     "': unknown (known: paper, sim, render, scale)");
+                     "': unknown (known: paper, sim, render, scale, cloud)");
   };
 }
 

@@ -95,9 +95,11 @@ json run_one(const std::string& scene, double resolution_m, planner::PlannerKind
   return j;
 }
 
+}  // namespace
+
 // Runs `f` in a child process and returns the JSON it printed; a child that fails or dies
 // is a row saying so.
-json in_child(const std::function<json()>& f) {
+nlohmann::json in_child(const std::function<nlohmann::json()>& f) {
   int fds[2];
   if (::pipe(fds) != 0) throw std::runtime_error("bench scale --levels: pipe failed");
   std::fflush(stdout);
@@ -135,8 +137,6 @@ json in_child(const std::function<json()>& f) {
   }
   return j;
 }
-
-}  // namespace
 
 int run_levels_bench(const ScaleBenchArgs& args) {
   const std::vector<double> resolutions = parse_resolutions(args.resolutions);

@@ -3,6 +3,8 @@
 // resolutions, and how time and memory grow with the side.
 
 #include <cstdint>
+#include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -39,6 +41,25 @@ std::vector<int> parse_scale_sizes(const std::string& text);
 /// for ugv-large, prints one row per size and the growth exponents between the last two.
 /// A plan that fails is a row, not an error. Returns the exit code.
 int run_scale_bench(const ScaleBenchArgs& args);
+
+/// Runs `f` in a child process (so its peak RSS is its own) and returns the JSON it printed;
+/// a child that throws is {"status": "error", "error": ...}, one that dies {"status":
+/// "crashed", ...}.
+nlohmann::json in_child(const std::function<nlohmann::json()>& f);
+
+/// bench cloud: a synthetic terrain cloud of `points` points over `size_m` x `size_m` written
+/// as a binary PCD, then read and voxelised at `resolution_m` in a child process: the time of
+/// each and the peak RSS, against the targets (< 10 s, < 2 GiB for 10 M points over 1 km^2 at
+/// 0.1 m).
+struct CloudBenchArgs {
+  std::uint64_t points = 10'000'000;
+  double size_m = 1000.0;
+  double resolution_m = 0.1;
+  int threads = 0;
+  std::uint64_t seed = 1;
+  std::string json;
+};
+int run_cloud_bench(const CloudBenchArgs& args);
 
 /// bench scale --levels: each scene at each resolution, planned corner to corner by the
 /// octree planner (where one level fits the default memory limit) and the hierarchical one,

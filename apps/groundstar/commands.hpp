@@ -23,5 +23,6 @@ Runner add_calibrate_command(CLI::App& app);
 Runner add_validate_command(CLI::App& app);
 Runner add_render_command(CLI::App& app);
 Runner add_sweep_command(CLI::App& app);
+Runner add_export_command(CLI::App& app);
 
 }  // namespace groundstar::cli

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   const Runner validate = add_validate_command(app);
   const Runner render = add_render_command(app);
   const Runner sweep = add_sweep_command(app);
+  const Runner exporter = add_export_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -42,6 +43,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("validate")) return validate();
     if (app.got_subcommand("render")) return render();
     if (app.got_subcommand("sweep")) return sweep();
+    if (app.got_subcommand("export")) return exporter();
   } catch (const groundstar::InputError& e) {
     std::cerr << "error: " << line(e.what()) << "\n";
     return kExitBadInput;

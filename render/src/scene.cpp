@@ -3,6 +3,8 @@
 #include <cmath>
 
 #include "groundstar/planner/octree.hpp"
+#include "groundstar/worlds/columns.hpp"
+#include "groundstar/worlds/voxelizer.hpp"
 #include "groundstar/worlds/world.hpp"
 
 namespace groundstar::render {
@@ -26,6 +28,13 @@ Aabb SceneDesc::bounds() const {
 SceneDesc scene_from_world(const worlds::World& world) {
   SceneDesc s;
   s.mesh = world.mesh;
+  const auto& n = world.grid.size_cells;
+  if (!world.points.empty() && double(n[0]) * double(n[1]) <= kMaxCloudSurfaceColumns) {
+    // A cloud is drawn as the surface of the cells it marks, as the planner and physics see it.
+    worlds::VoxelizeOptions vo;
+    vo.meshes = false;
+    s.mesh.append(worlds::surface_mesh(worlds::voxelize_columns(world, vo)));
+  }
   const Aabb grid = world.grid.bounds();
   if (world.floor) {
     s.floor_z = grid.min.z();

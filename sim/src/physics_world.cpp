@@ -65,14 +65,28 @@ PhysicsWorld::PhysicsWorld(const worlds::World& world, const PhysicsWorldOptions
       }
     }
   }
+  std::size_t vertex_count = indices_.empty() ? 0 : world.mesh.vertices.size();
   if (!indices_.empty()) {
     vertices_.reserve(world.mesh.vertices.size() * 3);
     for (const Vec3& v : world.mesh.vertices) {
       vertices_.insert(vertices_.end(), {v.x(), v.y(), v.z()});
     }
+  }
+  if (options.extra_mesh && !options.extra_mesh->empty()) {
+    // One shape for all static triangles, so the internal-edge info spans both.
+    const int base = static_cast<int>(vertex_count);
+    for (const auto& t : options.extra_mesh->triangles) {
+      for (std::uint32_t v : t) indices_.push_back(base + static_cast<int>(v));
+    }
+    for (const Vec3& v : options.extra_mesh->vertices) {
+      vertices_.insert(vertices_.end(), {v.x(), v.y(), v.z()});
+    }
+    vertex_count += options.extra_mesh->vertices.size();
+  }
+  if (!indices_.empty()) {
     mesh_interface_ = std::make_unique<btTriangleIndexVertexArray>(
         static_cast<int>(indices_.size() / 3), indices_.data(), int(3 * sizeof(int)),
-        static_cast<int>(world.mesh.vertices.size()), vertices_.data(), int(3 * sizeof(btScalar)));
+        static_cast<int>(vertex_count), vertices_.data(), int(3 * sizeof(btScalar)));
     auto shape = std::make_unique<btBvhTriangleMeshShape>(mesh_interface_.get(), true);
     triangle_info_ = std::make_unique<btTriangleInfoMap>();
     btGenerateInternalEdgeInfo(shape.get(), triangle_info_.get());

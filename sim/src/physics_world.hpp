@@ -16,6 +16,9 @@ struct PhysicsWorldOptions {
   double friction = 1.0;
   int solver_iterations = 12;
   Vec3 gravity_m_s2 = Vec3(0, 0, -9.81);
+  /// More static triangles beside the world's own (the surface of its cloud cells); may be
+  /// null. Must outlive the PhysicsWorld's construction only (it is copied).
+  const worlds::TriangleMesh* extra_mesh = nullptr;
 };
 
 /// Owns every Bullet object of the static scene and the dynamics world the vehicle joins.

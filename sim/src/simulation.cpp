@@ -12,6 +12,8 @@
 #include "groundstar/common/error.hpp"
 #include "groundstar/sim/controller.hpp"
 #include "groundstar/sim/replay.hpp"
+#include "groundstar/worlds/columns.hpp"
+#include "groundstar/worlds/voxelizer.hpp"
 #include "physics_world.hpp"
 #include "vehicle_model.hpp"
 
@@ -142,9 +144,77 @@ MissionPath MissionPath::from_draped(const planner::DrapedPath& path) {
   return m;
 }
 
+namespace {
+
+// The surface of a world's cloud cells within `radius_m` of the path (columns whose centre
+// lies that close): what the vehicle can reach before it is off the path. Memory grows with
+// the route, never with the cloud's extent. Empty for a world without points.
+worlds::TriangleMesh cloud_surface_near(const worlds::World& world, const std::vector<Vec3>& path,
+                                        double radius_m) {
+  if (world.points.empty() || path.empty()) return {};
+  const worlds::GridSpec& g = world.grid;
+  const double res = g.resolution_m;
+  Vec3 lo = path.front(), hi = path.front();
+  for (const Vec3& p : path) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const auto cell = [&](double v, int k) { return (v - g.origin_m[k]) / res; };
+  const std::int32_t x0 =
+      std::clamp(std::int32_t(std::floor(cell(lo.x() - radius_m, 0))), 0, g.size_cells[0]);
+  const std::int32_t x1 =
+      std::clamp(std::int32_t(std::ceil(cell(hi.x() + radius_m, 0))), 0, g.size_cells[0]);
+  const std::int32_t y0 =
+      std::clamp(std::int32_t(std::floor(cell(lo.y() - radius_m, 1))), 0, g.size_cells[1]);
+  const std::int32_t y1 =
+      std::clamp(std::int32_t(std::ceil(cell(hi.y() + radius_m, 1))), 0, g.size_cells[1]);
+  if (x1 <= x0 || y1 <= y0) return {};
+  worlds::GridSpec crop = g;
+  crop.origin_m.x() += res * x0;
+  crop.origin_m.y() += res * y0;
+  crop.size_cells[0] = x1 - x0;
+  crop.size_cells[1] = y1 - y0;
+  worlds::ColumnMask mask(crop.size_cells[0], crop.size_cells[1]);
+  const double r2 = radius_m * radius_m;
+  for (std::size_t i = 0; i + 1 < path.size() || i == 0; ++i) {
+    const Eigen::Vector2d a = path[i].head<2>();
+    const Eigen::Vector2d b = path[std::min(i + 1, path.size() - 1)].head<2>();
+    const Eigen::Vector2d d = b - a;
+    const double len2 = d.squaredNorm();
+    const auto cx = [&](double v) { return cell(v, 0) - x0; };
+    const auto cy = [&](double v) { return cell(v, 1) - y0; };
+    const std::int32_t sx0 =
+        std::max(0, std::int32_t(std::floor(cx(std::min(a.x(), b.x()) - radius_m))));
+    const std::int32_t sx1 = std::min(
+        crop.size_cells[0], std::int32_t(std::ceil(cx(std::max(a.x(), b.x()) + radius_m))));
+    const std::int32_t sy0 =
+        std::max(0, std::int32_t(std::floor(cy(std::min(a.y(), b.y()) - radius_m))));
+    const std::int32_t sy1 = std::min(
+        crop.size_cells[1], std::int32_t(std::ceil(cy(std::max(a.y(), b.y()) + radius_m))));
+    for (std::int32_t y = sy0; y < sy1; ++y) {
+      for (std::int32_t x = sx0; x < sx1; ++x) {
+        const Eigen::Vector2d c(crop.origin_m.x() + res * (x + 0.5),
+                                crop.origin_m.y() + res * (y + 0.5));
+        const double t = len2 > 0 ? std::clamp((c - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+        if ((a + t * d - c).squaredNorm() <= r2) mask.set_open(x, y);
+      }
+    }
+    if (path.size() == 1) break;
+  }
+  worlds::VoxelizeOptions vo;
+  vo.meshes = false;  // the world's triangles are in the physics already
+  vo.threads = 1;     // a run's work stays on its own thread (sweeps run many)
+  const worlds::ColumnOccupancy columns = worlds::voxelize_columns(world, crop, &mask, vo);
+  return worlds::surface_mesh(columns, mask.open);
+}
+
+}  // namespace
+
 struct Simulation::Impl {
   // Inputs (immutable for the life of the simulation).
   worlds::World world;
+  /// The surface of the cloud's cells along the path (empty without points).
+  worlds::TriangleMesh cloud_surface;
   vehicles::VehicleSpec vehicle;
   MissionPath path;
   SimParams params;
@@ -191,6 +261,7 @@ void Simulation::Impl::build() {
   wo.friction = params.world_friction;
   wo.solver_iterations = params.solver_iterations;
   wo.gravity_m_s2 = params.gravity_m_s2;
+  wo.extra_mesh = &cloud_surface;
   physics = std::make_unique<detail::PhysicsWorld>(world, wo);
   model = detail::make_skid_steer(*physics, vehicle, path.points.front(), initial_yaw(path.points));
   tracker = std::make_unique<PathTracker>(path.points);
@@ -574,10 +645,15 @@ Simulation::Simulation(const worlds::World& world, const vehicles::VehicleSpec& 
   m.cruise = std::min(params.controller.cruise_speed_m_s, 0.8 * vehicle.max_speed_m_s());
   m.goal_tol = goal_tolerance_m(vehicle, params);
   m.off_path = std::max(params.off_path_m, vehicle.track_m());
+  // A cloud's cells become triangles once, along the path: as far as the vehicle may stray
+  // before it is off the path, plus its own reach and a metre.
+  m.cloud_surface =
+      cloud_surface_near(world, m.path.points, m.off_path + climb_window_m(vehicle) + 1.0);
   m.build();
   // Derived: 30 s, three times the drive at cruise speed, and for each planned turn in place
   // the stop and a half turn at the turn rate, three times over.
-  const double pivot_s = 3.0 * (2.0 + std::numbers::pi / std::max(params.controller.turn_rate_rad_s, 0.05));
+  const double pivot_s =
+      3.0 * (2.0 + std::numbers::pi / std::max(params.controller.turn_rate_rad_s, 0.05));
   m.timeout_s =
       std::min(kMaxSimTimeS, params.timeout_s > 0
                                  ? params.timeout_s

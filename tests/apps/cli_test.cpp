@@ -385,3 +385,48 @@ TEST_F(Cli, BenchPaperWritesOneRecordPerSceneAndPlanner) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST_F(Cli, AnExportedScanPlansAndDrivesAsItsScene) {
+  // The scene at 5 cm cells, and a scan of it (5 points per cell) planned and driven between
+  // the same endpoints: the same climb, climbed. (The step's faces lie on cell boundaries,
+  // where a face's points may land in the column on either side: lengths agree to a cell.)
+  const fs::path mesh_json = dir_ / "mesh.json", cloud_json = dir_ / "cloud.json";
+  const fs::path scan = dir_ / "scan.pcd";
+  ASSERT_EQ(
+      run("plan step:0.05 --vehicle ugv-small --resolution 0.05 -q --json " + mesh_json.string())
+          .code,
+      0);
+  const Output e = run("export step:0.05 -o " + scan.string() + " --points-per-m2 2000");
+  ASSERT_EQ(e.code, 0) << e.out;
+  EXPECT_TRUE(has_line_words(e.out, {"export", "builtin:step:0.05:"})) << e.out;
+  const nlohmann::json mesh = read_json(mesh_json);
+  const auto point = [](const nlohmann::json& p) {
+    return std::to_string(p[0].get<double>()) + "," + std::to_string(p[1].get<double>()) + "," +
+           std::to_string(p[2].get<double>());
+  };
+  const std::string ends =
+      " --start " + point(mesh["start"]["used_m"]) + " --goal " + point(mesh["goal"]["used_m"]);
+  ASSERT_EQ(run("plan " + scan.string() + " --vehicle ugv-small --resolution 0.05 -q" + ends +
+                " --json " + cloud_json.string())
+                .code,
+            0);
+  const nlohmann::json cloud = read_json(cloud_json);
+  ASSERT_EQ(cloud["status"], "ok");
+  ASSERT_EQ(cloud["climbs"].size(), mesh["climbs"].size());
+  EXPECT_NEAR(cloud["climbs"][0]["height_m"].get<double>(),
+              mesh["climbs"][0]["height_m"].get<double>(), 1e-9);
+  EXPECT_NEAR(cloud["path_length_m"].get<double>(), mesh["path_length_m"].get<double>(), 0.05);
+  const Output s = run("sim " + scan.string() + " --vehicle ugv-small --resolution 0.05 -q" + ends);
+  EXPECT_EQ(s.code, 0) << s.out;
+  EXPECT_NE(s.out.find("planned: climbed"), std::string::npos) << s.out;
+  // Only .pcd, and never over an input.
+  const Output xyz = run("export step:0.05 -o " + (dir_ / "a.xyz").string());
+  EXPECT_EQ(xyz.code, 1);
+  EXPECT_NE(xyz.out.find("expected FILE.pcd"), std::string::npos) << xyz.out;
+  const Output over = run("export " + scan.string() + " -o " + scan.string());
+  EXPECT_EQ(over.code, 1) << over.out;
+}
+
+}  // namespace

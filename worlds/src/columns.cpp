@@ -1,7 +1,10 @@
 #include "groundstar/worlds/columns.hpp"
 
 #include <algorithm>
+#include <array>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "groundstar/common/contracts.hpp"
 #include "groundstar/worlds/voxel_grid.hpp"
@@ -60,6 +63,94 @@ VoxelGrid to_dense(const ColumnOccupancy& columns) {
     }
   }
   return g;
+}
+
+}  // namespace groundstar::worlds
+
+namespace groundstar::worlds {
+
+TriangleMesh surface_mesh(const ColumnOccupancy& columns, const std::vector<std::uint8_t>& open) {
+  const std::int32_t nx = columns.nx(), ny = columns.ny(), nz = columns.nz();
+  GS_CHECK(open.empty() || open.size() == std::size_t(nx) * std::size_t(ny),
+           std::to_string(open.size()) + " open flags for " + std::to_string(nx) + " x " +
+               std::to_string(ny) + " columns");
+  const auto is_open = [&](std::int32_t x, std::int32_t y) {
+    return x >= 0 && y >= 0 && x < nx && y < ny &&
+           (open.empty() || open[std::size_t(y) * std::size_t(nx) + std::size_t(x)] != 0);
+  };
+  // Faces as four lattice corners, counter-clockwise seen from outside.
+  const auto key = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
+    return (std::uint64_t(x) * std::uint64_t(ny + 1) + std::uint64_t(y)) * std::uint64_t(nz + 1) +
+           std::uint64_t(z);
+  };
+  std::vector<std::array<std::uint64_t, 4>> quads;
+  struct Side {
+    int dx, dy;
+  };
+  constexpr Side kSides[] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+  for (std::int32_t y = 0; y < ny; ++y) {
+    for (std::int32_t x = 0; x < nx; ++x) {
+      if (!is_open(x, y)) continue;
+      for (const ColumnRun& r : columns.column(x, y)) {
+        const std::int64_t t = r.z_end, b = r.z_begin;
+        quads.push_back({key(x, y, t), key(x + 1, y, t), key(x + 1, y + 1, t), key(x, y + 1, t)});
+        if (b > 0) {
+          quads.push_back({key(x, y, b), key(x, y + 1, b), key(x + 1, y + 1, b), key(x + 1, y, b)});
+        }
+        for (const Side& s : kSides) {
+          const std::int32_t ox = x + s.dx, oy = y + s.dy;
+          const std::span<const ColumnRun> other =
+              is_open(ox, oy) ? columns.column(ox, oy) : std::span<const ColumnRun>();
+          // [b, t) less the neighbour's runs: the open stretches of this side.
+          std::int64_t from = b;
+          const auto face = [&](std::int64_t lo, std::int64_t hi) {
+            if (lo >= hi) return;
+            if (s.dx == 1) {
+              quads.push_back({key(x + 1, y, lo), key(x + 1, y + 1, lo), key(x + 1, y + 1, hi),
+                               key(x + 1, y, hi)});
+            } else if (s.dx == -1) {
+              quads.push_back({key(x, y + 1, lo), key(x, y, lo), key(x, y, hi), key(x, y + 1, hi)});
+            } else if (s.dy == 1) {
+              quads.push_back({key(x + 1, y + 1, lo), key(x, y + 1, lo), key(x, y + 1, hi),
+                               key(x + 1, y + 1, hi)});
+            } else {
+              quads.push_back({key(x, y, lo), key(x + 1, y, lo), key(x + 1, y, hi), key(x, y, hi)});
+            }
+          };
+          for (const ColumnRun& o : other) {
+            if (o.z_end <= from) continue;
+            if (o.z_begin >= t) break;
+            face(from, std::min<std::int64_t>(o.z_begin, t));
+            from = std::max<std::int64_t>(from, o.z_end);
+          }
+          face(from, t);
+        }
+      }
+    }
+  }
+  std::vector<std::uint64_t> corners;
+  corners.reserve(quads.size() * 4);
+  for (const auto& q : quads) corners.insert(corners.end(), q.begin(), q.end());
+  std::sort(corners.begin(), corners.end());
+  corners.erase(std::unique(corners.begin(), corners.end()), corners.end());
+  TriangleMesh mesh;
+  const GridSpec& g = columns.spec();
+  mesh.vertices.reserve(corners.size());
+  for (const std::uint64_t k : corners) {
+    const std::uint64_t z = k % std::uint64_t(nz + 1), xy = k / std::uint64_t(nz + 1);
+    const std::uint64_t y = xy % std::uint64_t(ny + 1), x = xy / std::uint64_t(ny + 1);
+    mesh.vertices.push_back(g.origin_m + g.resolution_m * Vec3(double(x), double(y), double(z)));
+  }
+  const auto index = [&](std::uint64_t k) {
+    return std::uint32_t(std::lower_bound(corners.begin(), corners.end(), k) - corners.begin());
+  };
+  mesh.triangles.reserve(quads.size() * 2);
+  for (const auto& q : quads) {
+    const std::uint32_t a = index(q[0]), b = index(q[1]), c = index(q[2]), d = index(q[3]);
+    mesh.triangles.push_back({a, b, c});
+    mesh.triangles.push_back({a, c, d});
+  }
+  return mesh;
 }
 
 }  // namespace groundstar::worlds

@@ -6,6 +6,7 @@
 #include <climits>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
@@ -13,6 +14,7 @@
 #include "groundstar/common/files.hpp"
 #include "groundstar/common/yaml_fields.hpp"
 #include "groundstar/worlds/builtin_scenes.hpp"
+#include "groundstar/worlds/point_cloud.hpp"
 #include "groundstar/worlds/primitives.hpp"
 
 namespace groundstar::worlds {
@@ -189,6 +191,16 @@ class SceneFiles {
   }
 
   // The file's triangles as the file holds them; counts them against kMaxWorldTriangles.
+  // Counts a cloud's points against kMaxCloudPoints for the whole scene.
+  void count_points(std::size_t n, const std::string& where) {
+    points_ += n;
+    if (points_ > kMaxCloudPoints) {
+      throw InputError(where + ": the scene's clouds hold " + std::to_string(points_) +
+                       " points with this one, over the limit of " +
+                       std::to_string(kMaxCloudPoints));
+    }
+  }
+
   const TriangleMesh& mesh(const fs::path& path, const std::string& where) {
     const fs::path key = canonical(path);
     auto it = std::find_if(meshes_.begin(), meshes_.end(),
@@ -228,6 +240,7 @@ class SceneFiles {
   std::vector<Placement> placed_;
   std::vector<std::pair<fs::path, fs::path>> names_;  // as named -> canonical
   std::size_t triangles_ = 0;
+  std::size_t points_ = 0;
 };
 
 // `written` in field `where` of `scene_file`: inside the scene's reach and a readable
@@ -243,14 +256,8 @@ fs::path scene_input(const SceneFiles& sf, const fs::path& scene_file, const std
   return path;
 }
 
-void parse_mesh_item(const YAML::Node& item, const Context& ctx, const fs::path& scene_file,
-                     SceneFiles& sf, World& world) {
-  yaml::require_keys(item, ctx,
-                     {"file", "scale", "up_axis", "translation_m", "rotation_deg", "solid"});
-  const std::string file = yaml::get_string(item, ctx, "file");
-  const fs::path path = scene_input(sf, scene_file, file, ctx.where("file"));
-  world.input_files.push_back(path);
-
+// A mesh or cloud item's placement: scale, up axis, translation, rotation.
+MeshTransform parse_transform(const YAML::Node& item, const Context& ctx) {
   MeshTransform t;
   const YAML::Node scale = item["scale"];
   if (scale && !scale.IsNull()) {
@@ -274,6 +281,68 @@ void parse_mesh_item(const YAML::Node& item, const Context& ctx, const fs::path&
   if (has(item, "translation_m"))
     t.translation_m = to_vec(yaml::get_vec3(item, ctx, "translation_m"));
   if (has(item, "rotation_deg")) t.rotation_deg = to_vec(yaml::get_vec3(item, ctx, "rotation_deg"));
+  return t;
+}
+
+// A point cloud item: the file's points placed, and how they become cells.
+void parse_cloud_item(const YAML::Node& item, const Context& ctx, const fs::path& path,
+                      const std::string& file, SceneFiles& sf, World& world) {
+  yaml::require_keys(item, ctx,
+                     {"file", "scale", "up_axis", "translation_m", "rotation_deg", "min_points",
+                      "fill", "fill_depth_m", "height_tolerance_m", "skip_invalid"});
+  const MeshTransform t = parse_transform(item, ctx);
+  const int min_points = yaml::get_int(item, ctx, "min_points", 1);
+  if (min_points < 1 || min_points > 1000000) {
+    throw InputError(ctx.where("min_points") + " = " + std::to_string(min_points) +
+                     ": must be from 1 to 10^6");
+  }
+  const std::string fill = yaml::get_string(item, ctx, "fill", "below");
+  if (fill != "below" && fill != "none") {
+    throw InputError(ctx.where("fill") + " = '" + files::echo(fill) +
+                     "': expected below (solid under each surface) or none");
+  }
+  double depth = std::numeric_limits<double>::infinity();
+  if (has(item, "fill_depth_m")) {
+    if (fill == "none") {
+      throw InputError(ctx.where("fill_depth_m") + ": only with fill: below");
+    }
+    depth = yaml::get_double(item, ctx, "fill_depth_m");
+    if (!(depth > 0.0) || !std::isfinite(depth)) {
+      throw InputError(ctx.where("fill_depth_m") + " = " + fmt(depth) + ": must be > 0");
+    }
+  }
+  if (fill == "none") depth = 0.0;
+  const double tolerance = yaml::get_double(item, ctx, "height_tolerance_m", 0.0);
+  if (!(tolerance >= 0.0 && tolerance < 10.0)) {
+    throw InputError(ctx.where("height_tolerance_m") + " = " + fmt(tolerance) +
+                     ": must be from 0 to 10 m");
+  }
+  PointCloudReadOptions ro;
+  ro.skip_invalid = yaml::get_bool(item, ctx, "skip_invalid", false);
+  PointCloud cloud;
+  try {
+    cloud = read_point_cloud(path, sf.reach(), path.string(), ro);
+    place_points(cloud.points, t, path.string());
+  } catch (const InputError& e) {
+    throw InputError(ctx.where("file") + " = '" + files::echo(file) + "': " + e.what());
+  }
+  sf.count_points(cloud.points.size(), ctx.where("file"));
+  world.add_points(cloud.points, ctx.file + ": " + ctx.path + " (" + path.filename().string() + ")",
+                   std::uint32_t(min_points), depth, tolerance);
+}
+
+void parse_mesh_item(const YAML::Node& item, const Context& ctx, const fs::path& scene_file,
+                     SceneFiles& sf, World& world) {
+  const std::string file = yaml::get_string(item, ctx, "file");
+  const fs::path path = scene_input(sf, scene_file, file, ctx.where("file"));
+  world.input_files.push_back(path);
+  if (is_point_cloud_file(path)) {
+    parse_cloud_item(item, ctx, path, file, sf, world);
+    return;
+  }
+  yaml::require_keys(item, ctx,
+                     {"file", "scale", "up_axis", "translation_m", "rotation_deg", "solid"});
+  const MeshTransform t = parse_transform(item, ctx);
   const bool solid = yaml::get_bool(item, ctx, "solid", true);
   if (sf.repeats(path, t, solid)) return;
 
@@ -417,7 +486,7 @@ World parse_scene(const fs::path& file, std::uint64_t max_cells,
   for (std::size_t i = 0; i < prims.size(); ++i) {
     parse_primitive_item(prims[i], ctx.child("primitives[" + std::to_string(i) + "]"), world);
   }
-  if (world.mesh.empty() && !world.floor) {
+  if (!world.has_geometry() && !world.floor) {
     throw InputError(name + ": no geometry: add meshes, primitives or floor: true");
   }
 
@@ -455,7 +524,7 @@ World parse_scene(const fs::path& file, std::uint64_t max_cells,
         has(map, "origin_m") ? to_vec(yaml::get_vec3(map, mctx, "origin_m")) : Vec3::Zero();
   } else {
     // Fit geometry plus start and goal, so a fitted map never leaves them outside.
-    Aabb b = world.mesh.bounds();
+    Aabb b = world.geometry_bounds();
     if (world.start_m) b.extend(*world.start_m);
     if (world.goal_m) b.extend(*world.goal_m);
     if (b.empty()) {
@@ -496,6 +565,17 @@ World load_bare_mesh(const fs::path& file, const LoadOptions& options) {
   world.source = file.string();
   world.input_files.push_back(file);
   world.floor = false;
+  if (is_point_cloud_file(file)) {
+    // A bare cloud: every point counts, and the ground under each surface is solid.
+    PointCloud cloud =
+        read_point_cloud(file, files::Reach::of_file(file, options.allowed_dirs), file.string());
+    place_points(cloud.points, t, file.string());
+    world.add_points(cloud.points, file.string());
+    const Aabb b = world.geometry_bounds();
+    world.grid = fit_grid(b, options.resolution_m.value_or(default_mesh_resolution(b)),
+                          options.margin_m, file.string());
+    return world;
+  }
   MeshLoadStats stats;
   world.add_part(
       prepare_mesh(read_mesh_triangles(file, files::Reach::of_file(file, options.allowed_dirs),

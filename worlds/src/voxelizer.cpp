@@ -1,11 +1,14 @@
 #include "groundstar/worlds/voxelizer.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <limits>
 #include <list>
 #include <memory>
+#include <numbers>
+#include <optional>
 #include <span>
 #include <sstream>
 #include <stdexcept>
@@ -261,6 +264,238 @@ void fill_from_crossings(std::vector<Crossing>& crossings, int nz, F&& fill) {
   }
 }
 
+// The cell of a cloud point on grid `g`, or nothing when it lies outside the grid. A point on
+// a surface marks the cell under it: one exactly on a cell's top face (a floor at 0.05 m on
+// 0.05 m cells) marks that cell, not the one above, as a mesh face on a grid plane does; one
+// within `tolerance_m` above a face counts as on it (the cloud's noise).
+std::optional<std::array<int, 3>> point_cell(const GridSpec& g, const Eigen::Vector3f& p,
+                                             double tolerance_m) {
+  // A float holds 0.1 as 0.10000000149: a point written on a face would lie above it and mark
+  // the cell over the face. Heights within a tenth of a millimetre and float rounding of a
+  // face count as on it.
+  const double slack_m = tolerance_m + 1e-4 + 2.4e-7 * std::abs(double(p.z()));
+  std::array<int, 3> c{};
+  for (int k = 0; k < 3; ++k) {
+    const double u = (double(p[k]) - g.origin_m[k] - (k == 2 ? slack_m : 0.0)) / g.resolution_m;
+    const double v = k < 2 ? std::floor(u) : std::ceil(u) - 1.0;
+    if (!(v >= 0.0 && v < double(g.size_cells[std::size_t(k)]))) return std::nullopt;
+    c[std::size_t(k)] = int(v);
+  }
+  return c;
+}
+
+// A plane z = a x + b y + c fitted by least squares to the points `use` marks among p[0, n)
+// (noise_m: the scatter to expect at least); nothing with fewer than three or when they do
+// not span a plane in x-y.
+struct PlaneFit {
+  double a = 0.0, b = 0.0, c = 0.0;
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  float slope() const { return float(std::atan(std::hypot(a, b))); }
+};
+
+std::optional<PlaneFit> fit_plane(const World& world,
+                                  const std::pair<std::uint64_t, std::uint32_t>* p, std::size_t n,
+                                  const std::vector<std::uint8_t>& use, double noise_m) {
+  std::size_t k = 0;
+  PlaneFit f;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!use[i]) continue;
+    const Eigen::Vector3d q = world.points[p[i].second].cast<double>();
+    if (k == 0) f.origin = q;
+    mean += q - f.origin;
+    ++k;
+  }
+  if (k < 3) return std::nullopt;
+  mean /= double(k);
+  double sxx = 0, sxy = 0, syy = 0, sxz = 0, syz = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!use[i]) continue;
+    const Eigen::Vector3d d = world.points[p[i].second].cast<double>() - f.origin - mean;
+    sxx += d.x() * d.x();
+    sxy += d.x() * d.y();
+    syy += d.y() * d.y();
+    sxz += d.x() * d.z();
+    syz += d.y() * d.z();
+  }
+  const double det = sxx * syy - sxy * sxy, scale = (sxx + syy) * (sxx + syy);
+  if (!(scale > 0.0) || !(det > 1e-6 * scale)) return std::nullopt;
+  f.a = (sxz * syy - syz * sxy) / det;
+  f.b = (syz * sxx - sxz * sxy) / det;
+  f.c = mean.z() - f.a * mean.x() - f.b * mean.y();
+  // A tilt the points' scatter explains is no tilt: the gradient is kept only where it
+  // stands three standard errors clear of zero (the scatter from the residuals, and at least
+  // the cloud's noise), so a noisy floor reads flat and a ramp keeps its slope.
+  double rss = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!use[i]) continue;
+    const Eigen::Vector3d d = world.points[p[i].second].cast<double>() - f.origin - mean;
+    const double r = d.z() - (f.a * d.x() + f.b * d.y());
+    rss += r * r;
+  }
+  const double sigma2 = std::max(k > 3 ? rss / double(k - 3) : 0.0, noise_m * noise_m);
+  const double var_a = sigma2 * syy / det, var_b = sigma2 * sxx / det;
+  if (sigma2 > 0.0 && f.a * f.a / var_a + f.b * f.b / var_b < 9.0) {
+    f.a = 0.0;
+    f.b = 0.0;
+  }
+  return f;
+}
+
+// The slopes (radians) of a column's surface from its points p[0, n) (the top cell's and the
+// one's under it). Where the points reach further down than the top envelope's tilt (the
+// plane through the points within the height tolerance of the highest of each quarter of
+// the column) explains, by a quarter of a
+// cell and the cloud's height tolerance, a face stands under an edge: `flattest` is the envelope's
+// (the edge's top) and `steepest` vertical, as a mesh's wall. Otherwise all lie on one surface:
+// both are the plane through them all. 0 where no plane fits (fewer than three points or quarters).
+std::pair<float, float> point_slopes(const World& world, const GridSpec& g,
+                                     const std::pair<std::uint64_t, std::uint32_t>* p,
+                                     std::size_t n, double tolerance_m,
+                                     std::vector<std::uint8_t>& use) {
+  use.assign(n, 1);
+  const auto all = fit_plane(world, p, n, use, 0.5 * tolerance_m);
+  // The highest point of each part of the column (cells of a column share x-y).
+  std::array<std::size_t, 4> best;
+  best.fill(n);
+  double top = -std::numeric_limits<double>::infinity(), bottom = -top;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3f& q = world.points[p[i].second];
+    top = std::max(top, double(q.z()));
+    bottom = std::min(bottom, double(q.z()));
+    int part[2];
+    for (int k = 0; k < 2; ++k) {
+      const double u = (double(q[k]) - g.origin_m[k]) / g.resolution_m;
+      part[k] = std::clamp(int(std::floor((u - std::floor(u)) * 2.0)), 0, 1);
+    }
+    std::size_t& b = best[std::size_t(part[1] * 2 + part[0])];
+    if (b == n || q.z() > world.points[p[b].second].z()) b = i;
+  }
+  // Each quarter's points within the height tolerance (the noise) of its highest.
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3f& q = world.points[p[i].second];
+    int part[2];
+    for (int k = 0; k < 2; ++k) {
+      const double u = (double(q[k]) - g.origin_m[k]) / g.resolution_m;
+      part[k] = std::clamp(int(std::floor((u - std::floor(u)) * 2.0)), 0, 1);
+    }
+    const std::size_t b = best[std::size_t(part[1] * 2 + part[0])];
+    use[i] = double(q.z()) >= double(world.points[p[b].second].z()) - tolerance_m;
+  }
+  const auto envelope = fit_plane(world, p, n, use, 0.5 * tolerance_m);
+  const float on_top = envelope ? envelope->slope() : 0.0f;
+  const double across = std::tan(double(on_top)) * g.resolution_m * std::numbers::sqrt2;
+  if (top - bottom > across + 0.25 * g.resolution_m + tolerance_m) {
+    // A face under an edge: the edge's top is the envelope's, its steepest a wall's.
+    return {on_top, float(std::numbers::pi / 2)};
+  }
+  // One surface: every point is on it, and the plane through them all is the better fit.
+  const float flattest = all ? all->slope() : on_top;
+  const float steepest = flattest;
+  return {flattest, steepest};
+}
+
+// A cloud part's points as (cell key, point index), sorted: scratch of for_each_point_cell.
+using PointKeys = std::vector<std::pair<std::uint64_t, std::uint32_t>>;
+
+// The cells one cloud part's points (`indices` into world.points, all of that part) make on
+// grid `g`: each cell holding at least part.min_points of them, and the cells below it down
+// to the part's fill depth (in whole cells, rounded); calls emit(x, y, z0, z1, flattest,
+// steepest) for the cells [z0, z1] of a column (point_slopes of the points in cell z1 and the
+// cell under it), columns
+// in (y, x) order. The points of a cell are taken in index order, so the dense and the
+// tiled voxelisers fit the same numbers.
+template <class Emit>
+void for_each_point_cell(const World& world, const GridSpec& g, const PointPart& part,
+                         std::span<const std::uint32_t> indices, PointKeys& keys, Emit&& emit) {
+  const std::uint64_t nx = std::uint64_t(g.size_cells[0]), nz = std::uint64_t(g.size_cells[2]);
+  keys.clear();
+  for (const std::uint32_t i : indices) {
+    const auto c = point_cell(g, world.points[i], part.height_tolerance_m);
+    if (!c) continue;
+    keys.emplace_back(
+        (std::uint64_t((*c)[1]) * nx + std::uint64_t((*c)[0])) * nz + std::uint64_t((*c)[2]), i);
+  }
+  std::sort(keys.begin(), keys.end());
+  const double depth_cells = part.fill_depth_m / g.resolution_m;
+  const int fill = std::isfinite(depth_cells) && depth_cells < double(nz)
+                       ? int(std::lround(depth_cells))
+                       : int(nz);
+  // A surface tilted across a column crosses cell faces: the plane is fitted to the points of
+  // the cell and of the one under it, which hold the column's whole patch of surface.
+  std::vector<std::uint8_t> use;
+  std::size_t below = keys.size();  // where the previous cell's points start, if just under
+  for (std::size_t a = 0; a < keys.size();) {
+    std::size_t b = a + 1;
+    while (b < keys.size() && keys[b].first == keys[a].first) ++b;
+    const bool under =
+        below < a && keys[below].first + 1 == keys[a].first && keys[a].first % nz != 0;
+    if (b - a >= part.min_points) {
+      const int z = int(keys[a].first % nz);
+      const std::uint64_t col = keys[a].first / nz;
+      const std::size_t from = under ? below : a;
+      const auto [flattest, steepest] =
+          point_slopes(world, g, keys.data() + from, b - from, part.height_tolerance_m, use);
+      emit(int(col % nx), int(col / nx), std::max(0, z - fill), z, flattest, steepest);
+    }
+    below = a;
+    a = b;
+  }
+}
+
+// The points of `world` per tile of kTile x kTile columns of grid `g`, in index order (so by
+// part): tile t's are index[start[t] .. start[t + 1]). Points off the grid are in none.
+struct PointBins {
+  std::vector<std::uint32_t> start, index;
+  std::span<const std::uint32_t> of(std::size_t tile) const {
+    if (start.empty()) return {};
+    return {index.data() + start[tile], start[tile + 1] - start[tile]};
+  }
+};
+
+constexpr int kTileSide = 64;  // kTile, declared before it
+
+PointBins bin_points(const World& world, const GridSpec& g) {
+  PointBins bins;
+  if (world.points.empty()) return bins;
+  const std::size_t tiles_x = std::size_t((g.size_cells[0] + kTileSide - 1) / kTileSide);
+  const std::size_t tiles_y = std::size_t((g.size_cells[1] + kTileSide - 1) / kTileSide);
+  std::vector<std::uint32_t> tile(world.points.size(), std::numeric_limits<std::uint32_t>::max());
+  bins.start.assign(tiles_x * tiles_y + 1, 0);
+  for (std::size_t i = 0; i < world.points.size(); ++i) {
+    // By column only: a point above or below the grid is left out by for_each_point_cell.
+    const Eigen::Vector3f flat(world.points[i].x(), world.points[i].y(),
+                               float(g.origin_m.z() + 0.5 * g.resolution_m));
+    const auto c = point_cell(g, flat, 0.0);
+    if (!c) continue;
+    tile[i] = std::uint32_t(std::size_t((*c)[1] / kTileSide) * tiles_x +
+                            std::size_t((*c)[0] / kTileSide));
+    ++bins.start[tile[i] + 1];
+  }
+  for (std::size_t t = 1; t < bins.start.size(); ++t) bins.start[t] += bins.start[t - 1];
+  bins.index.resize(bins.start.back());
+  std::vector<std::uint32_t> at(bins.start.begin(), bins.start.end() - 1);
+  for (std::size_t i = 0; i < world.points.size(); ++i) {
+    if (tile[i] != std::numeric_limits<std::uint32_t>::max()) {
+      bins.index[at[tile[i]]++] = std::uint32_t(i);
+    }
+  }
+  return bins;
+}
+
+// Calls f(part, its indices) for each cloud part with points among `indices` (index order).
+template <class F>
+void for_each_point_part(const World& world, std::span<const std::uint32_t> indices, F&& f) {
+  auto next = indices.begin();
+  for (const PointPart& part : world.point_parts) {
+    const auto first = std::lower_bound(next, indices.end(), std::uint32_t(part.first_point));
+    const auto last =
+        std::lower_bound(first, indices.end(), std::uint32_t(part.first_point + part.point_count));
+    if (first != last) f(part, std::span<const std::uint32_t>(first, last));
+    next = last;
+  }
+}
+
 void check_grid(const std::string& source, const GridSpec& g) {
   if (!(g.resolution_m > 0.0) || !std::isfinite(g.resolution_m)) {
     throw InputError(source + ": map resolution " + std::to_string(g.resolution_m) +
@@ -325,6 +560,18 @@ class DenseVoxelizer {
         });
       }
     }
+    std::vector<std::uint32_t> all_points(world_.points.size());
+    for (std::size_t i = 0; i < all_points.size(); ++i) all_points[i] = std::uint32_t(i);
+    PointKeys keys;
+    for_each_point_part(world_, all_points, [&](const PointPart& part, auto indices) {
+      for_each_point_cell(world_, spec_, part, indices, keys,
+                          [&](int x, int y, int z0, int z1, float flattest, float steepest) {
+                            for (int z = z0; z <= z1; ++z) out_.occupancy.set({x, y, z});
+                            out_.slopes.push_back({std::uint64_t(x) + nx * (std::uint64_t(y) +
+                                                                            ny * std::uint64_t(z1)),
+                                                   flattest, steepest});
+                          });
+    });
     finish_slopes();
   }
 
@@ -358,7 +605,7 @@ class DenseVoxelizer {
 
 // Sparse: one tile of kTile x kTile columns at a time, its cells as z intervals per column,
 // merged into runs. Tiles are independent, so they run in parallel and are joined in order.
-constexpr int kTile = 64;
+constexpr int kTile = kTileSide;
 
 struct TileRuns {
   std::vector<std::uint32_t> counts;  // runs per column, tile-local row-major
@@ -459,7 +706,8 @@ void close_columns(TileRuns& t, const ColumnMask& mask, const Window& win, int n
 TileRuns voxelize_tile(const World& world, const GridSpec& spec,
                        const std::vector<GridTriangle>& tris,
                        std::span<const std::uint32_t> candidates, const Window& win,
-                       const ColumnMask* mask) {
+                       const ColumnMask* mask, std::span<const std::uint32_t> points,
+                       bool meshes = true) {
   const int w = win.x1 - win.x0;
   const std::size_t tile_columns = std::size_t(w) * std::size_t(win.y1 - win.y0);
   if (mask) {
@@ -479,6 +727,7 @@ TileRuns voxelize_tile(const World& world, const GridSpec& spec,
   std::vector<Crossing> crossings;
   auto next = candidates.begin();
   for (const MeshPart& part : world.parts) {
+    if (!meshes) break;
     const std::uint32_t end = part.first_triangle + part.triangle_count;
     next = std::lower_bound(next, candidates.end(), part.first_triangle);
     crossings.clear();
@@ -511,6 +760,15 @@ TileRuns voxelize_tile(const World& world, const GridSpec& spec,
       });
     }
   }
+  // Cloud points: their cells, filled below, sloped as the plane through each cell's points.
+  PointKeys keys;
+  for_each_point_part(world, points, [&](const PointPart& part, auto indices) {
+    for_each_point_cell(world, spec, part, indices, keys,
+                        [&](int x, int y, int z0, int z1, float flattest, float steepest) {
+                          cells.push_back({local(x, y), std::uint32_t(z0), std::uint32_t(z1) + 1,
+                                           flattest, steepest});
+                        });
+  });
   sort_by_column(cells, tile_columns);
   TileRuns out;
   out.counts.assign(tile_columns, 0);
@@ -591,10 +849,12 @@ ColumnOccupancy voxelize_columns(const World& world, const GridSpec& g, const Co
   const std::uint64_t offset_bytes = (columns + 1) * sizeof(std::uint32_t);
   if (offset_bytes > options.max_sparse_bytes) throw too_large(double(offset_bytes));
 
-  const std::vector<GridTriangle> tris = grid_triangles(world, g);
+  const std::vector<GridTriangle> tris =
+      options.meshes ? grid_triangles(world, g) : std::vector<GridTriangle>();
   // Triangles per band of kTile rows, in index order (so by part).
   const int bands = (ny + kTile - 1) / kTile, tiles_x = (nx + kTile - 1) / kTile;
   std::vector<std::vector<std::uint32_t>> band_tris(static_cast<std::size_t>(bands));
+  const PointBins point_bins = bin_points(world, g);
   for (std::size_t i = 0; i < tris.size(); ++i) {
     const GridTriangle& t = tris[i];
     if (t.x0 > t.x1 || t.y0 > t.y1) continue;
@@ -617,8 +877,9 @@ ColumnOccupancy voxelize_columns(const World& world, const GridSpec& g, const Co
     const int y0 = b * kTile, y1 = std::min(ny, y0 + kTile);
     parallel_for(std::size_t(tiles_x), threads, [&](std::size_t tx) {
       const int x0 = int(tx) * kTile;
-      band[tx] = voxelize_tile(world, g, tris, band_tris[std::size_t(b)],
-                               {x0, y0, std::min(nx, x0 + kTile), y1}, mask);
+      band[tx] = voxelize_tile(
+          world, g, tris, band_tris[std::size_t(b)], {x0, y0, std::min(nx, x0 + kTile), y1}, mask,
+          point_bins.of(std::size_t(b) * std::size_t(tiles_x) + tx), options.meshes);
     });
     band_tris[std::size_t(b)] = {};
     std::vector<ColumnRun>& runs = band_runs[std::size_t(b)];
@@ -687,6 +948,7 @@ struct TiledVoxelizer::Impl {
   std::int32_t tiles_x = 0, tiles_y = 0;
   // Triangles per tile, in index order: tile t's are bins[bin_start[t] .. bin_start[t + 1]).
   std::vector<std::uint32_t> bin_start, bins;
+  PointBins point_bins;  // the cloud points per tile
   // The cache, least recently used at the front of `order`.
   std::list<std::uint64_t> order;
   std::unordered_map<std::uint64_t, std::pair<TilePtr, std::list<std::uint64_t>::iterator>> cache;
@@ -720,6 +982,7 @@ struct TiledVoxelizer::Impl {
     for (std::size_t i = 0; i < tris.size(); ++i) {
       for_tiles(tris[i], [&](std::size_t k) { bins[at[k]++] = std::uint32_t(i); });
     }
+    point_bins = bin_points(world, g);
   }
 
   Window tile_window(std::size_t k) const {
@@ -734,7 +997,8 @@ struct TiledVoxelizer::Impl {
     tile->win = tile_window(k);
     const std::span<const std::uint32_t> candidates(bins.data() + bin_start[k],
                                                     bin_start[k + 1] - bin_start[k]);
-    TileRuns runs = voxelize_tile(world, world.grid, tris, candidates, tile->win, nullptr);
+    TileRuns runs =
+        voxelize_tile(world, world.grid, tris, candidates, tile->win, nullptr, point_bins.of(k));
     tile->start.assign(runs.counts.size() + 1, 0);
     for (std::size_t c = 0; c < runs.counts.size(); ++c) {
       tile->start[c + 1] = tile->start[c] + runs.counts[c];

@@ -3,6 +3,7 @@
 #include <numbers>
 #include <utility>
 
+#include "groundstar/common/contracts.hpp"
 #include "groundstar/worlds/mesh_io.hpp"
 #include "groundstar/worlds/primitives.hpp"
 
@@ -17,6 +18,26 @@ void World::add_part(const TriangleMesh& part, std::string part_source, bool sol
   p.solid = solid;
   mesh.append(part);
   parts.push_back(std::move(p));
+}
+
+void World::add_points(const std::vector<Eigen::Vector3f>& cloud, std::string part_source,
+                       std::uint32_t min_points, double fill_depth_m, double height_tolerance_m) {
+  GS_CHECK(min_points >= 1 && fill_depth_m >= 0.0 && height_tolerance_m >= 0.0, part_source);
+  PointPart p;
+  p.source = std::move(part_source);
+  p.first_point = points.size();
+  p.point_count = cloud.size();
+  p.min_points = min_points;
+  p.fill_depth_m = fill_depth_m;
+  p.height_tolerance_m = height_tolerance_m;
+  points.insert(points.end(), cloud.begin(), cloud.end());
+  point_parts.push_back(std::move(p));
+}
+
+Aabb World::geometry_bounds() const {
+  Aabb b = mesh.bounds();
+  for (const Eigen::Vector3f& p : points) b.extend(p.cast<double>());
+  return b;
 }
 
 void World::add_box(const Vec3& center_m, const Vec3& size_m, double yaw_rad,

@@ -54,7 +54,13 @@ struct Layers {
   bool path = true;  // path and start/goal markers
 };
 
-/// The world's mesh, floor and start/goal. The floor area is the grid's x-y extent.
+/// Maps with more columns than this draw their cloud points as nothing: the surface of a whole
+/// kilometre map would not fit a figure's memory (16 M columns: 4 km at 1 m, 200 m at 5 cm).
+inline constexpr double kMaxCloudSurfaceColumns = 16.0 * 1024 * 1024;
+
+/// The world's mesh, floor and start/goal. The floor area is the grid's x-y extent. A cloud's
+/// points are drawn as the surface of the cells they mark (worlds::surface_mesh) on maps of at
+/// most kMaxCloudSurfaceColumns columns.
 [[nodiscard]] SceneDesc scene_from_world(const worlds::World& world);
 
 /// Every free leaf of `octree` inside `grid` (leaves in the padding are occupied).

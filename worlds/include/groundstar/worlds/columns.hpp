@@ -11,6 +11,7 @@
 
 #include "groundstar/common/contracts.hpp"
 #include "groundstar/worlds/grid_spec.hpp"
+#include "groundstar/worlds/mesh.hpp"
 
 namespace groundstar::worlds {
 
@@ -79,6 +80,15 @@ class VoxelGrid;
 
 /// The dense grid of the same cells. Costs a bit per cell: for small maps only.
 [[nodiscard]] VoxelGrid to_dense(const ColumnOccupancy& columns);
+
+/// The boundary of the occupied cells as triangles (metres, outward normals): each run's top,
+/// its underside when it floats above the map's bottom, and its sides where the neighbouring
+/// column (or the edge of the grid) leaves them open; corners welded on the cell lattice, so
+/// coplanar neighbours share edges. Physics drives on it where a world has no triangles of
+/// its own (point clouds). `open` (may be empty: every column) says which columns (x + nx * y)
+/// take part; the others count as empty.
+[[nodiscard]] TriangleMesh surface_mesh(const ColumnOccupancy& columns,
+                                        const std::vector<std::uint8_t>& open = {});
 
 /// A slope in radians as ColumnRun stores it: 0.01 degree, and 0 below 1e-4 rad (flat).
 [[nodiscard]] std::uint16_t slope_cdeg(float slope_rad);

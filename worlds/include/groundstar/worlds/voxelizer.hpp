@@ -38,6 +38,9 @@ struct VoxelizeOptions {
   int threads = 0;
   /// Reports progress per band of rows when not null. Not owned.
   Progress* progress = nullptr;
+  /// voxelize_columns(): false leaves the triangles out and voxelises the cloud points only
+  /// (the physics of a cloud builds its surface from them; meshes have their own).
+  bool meshes = true;
 };
 
 /// Marks every cell a triangle overlaps (triangle-box SAT, Akenine-Moeller), except cells

@@ -1,7 +1,10 @@
 #pragma once
 // A World is built once and never changes: geometry, the planning grid, and the mission.
 
+#include <Eigen/Core>
+#include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -21,6 +24,24 @@ struct MeshPart {
   bool solid = true;
 };
 
+/// A range of `World::points` that came from one cloud file, and how its points become cells.
+struct PointPart {
+  std::string source;  // file name, for messages
+  std::size_t first_point = 0;
+  std::size_t point_count = 0;
+  /// A cell is occupied when at least this many of the part's points fall in it (an outlier
+  /// filter: single stray returns do not become obstacles). >= 1.
+  std::uint32_t min_points = 1;
+  /// A cloud is a shell: each occupied cell also fills the cells below it down to this depth
+  /// (metres; infinity: to the map's bottom), so the ground is solid. 0: only the cells
+  /// the points fall in.
+  double fill_depth_m = std::numeric_limits<double>::infinity();
+  /// A point marks the cell its surface lies on: the cell under it, and, within this many
+  /// metres above a cell's top face, that cell (so a surface on a cell boundary with this
+  /// much noise stays one level). Heights err low by at most this. >= 0.
+  double height_tolerance_m = 0.0;
+};
+
 /// An exact box obstacle (also present in `mesh`), for physics that prefers primitives.
 struct BoxObstacle {
   Vec3 center_m = Vec3::Zero();
@@ -35,6 +56,9 @@ struct World {
   std::string source;  // scene file, mesh file, or "builtin:<name>"
   TriangleMesh mesh;   // every solid surface except the floor
   std::vector<MeshPart> parts;
+  /// Every cloud point (metres, placed in the world), and the parts they came from.
+  std::vector<Eigen::Vector3f> points;
+  std::vector<PointPart> point_parts;
   std::vector<BoxObstacle> boxes;
   GridSpec grid;
   /// An infinite plane at z = grid.origin_m.z() under the whole map.
@@ -48,6 +72,15 @@ struct World {
   /// opened, so a command can refuse to write over one of them.
   std::vector<std::filesystem::path> input_files;
 
+  /// Appends a cloud's points and their part. Preconditions: min_points >= 1, depth >= 0.
+  void add_points(const std::vector<Eigen::Vector3f>& cloud, std::string part_source,
+                  std::uint32_t min_points = 1,
+                  double fill_depth_m = std::numeric_limits<double>::infinity(),
+                  double height_tolerance_m = 0.0);
+  /// The box around the triangles and the points; empty when there are none.
+  [[nodiscard]] Aabb geometry_bounds() const;
+  /// Whether there is any geometry to voxelise: triangles or points.
+  [[nodiscard]] bool has_geometry() const { return !mesh.empty() || !points.empty(); }
   /// Appends a part to `mesh` and `parts`.
   void add_part(const TriangleMesh& part, std::string part_source, bool solid = true);
   /// Adds an exact box: its closed mesh as a solid part and its record in `boxes`.

@@ -1,0 +1,91 @@
+// `groundstar export`: a scene as the maps other tools read. Today: a synthetic scan of its
+// surfaces as a point cloud (.pcd), for trying clouds on scenes whose answer is known.
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <sstream>
+
+#include "commands.hpp"
+#include "groundstar/common/error.hpp"
+#include "groundstar/common/output_files.hpp"
+#include "groundstar/worlds/point_cloud.hpp"
+#include "groundstar/worlds/scene.hpp"
+#include "mission.hpp"
+
+namespace groundstar::cli {
+namespace {
+
+struct ExportArgs {
+  std::string scene, output;
+  std::uint64_t seed = 1;        // a generated scene's
+  double points_per_m2 = 400.0;  // scan density
+  double noise_m = 0.0;          // Gaussian noise per coordinate
+  std::uint64_t scan_seed = 1;   // the scan's own random draws
+  bool floor = true;             // scan the floor plane too
+  std::vector<std::string> allow_dirs;
+  bool mkdir = false;
+};
+
+}  // namespace
+
+Runner add_export_command(CLI::App& app) {
+  auto args = std::make_shared<ExportArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "export", "Write a scene as a point cloud (.pcd): a synthetic scan of its surfaces");
+  cmd->add_option("scene", args->scene, "Built-in scene name, scene file (.yaml) or mesh file")
+      ->required();
+  cmd->add_option("-o,--output", args->output, "The cloud to write: FILE.pcd")->required();
+  cmd->add_option("--seed", args->seed, "Seed of a built-in (generated) scene (default 1)")
+      ->check(seed_validator());
+  cmd->add_option("--points-per-m2", args->points_per_m2,
+                  "Mean scan density on every surface (default 400: 4 points per 5 cm cell)");
+  cmd->add_option("--noise-m", args->noise_m,
+                  "Gaussian noise on each coordinate, metres (default 0)");
+  cmd->add_option("--scan-seed", args->scan_seed, "Seed of the scan's random draws (default 1)")
+      ->check(seed_validator());
+  cmd->add_flag("!--no-floor", args->floor, "Leave the floor plane out of the scan");
+  add_allow_dir_option(*cmd, args->allow_dirs);
+  add_mkdir_flag(*cmd, args->mkdir);
+  return [args]() {
+    OutputPlan outputs(args->mkdir);
+    outputs.add_input(args->scene);
+    std::string ext = std::filesystem::path(args->output).extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (ext != ".pcd") {
+      throw InputError("-o " + args->output + ": expected FILE.pcd (a binary PCD cloud)");
+    }
+    outputs.add_output(args->output, "-o");
+    if (!(args->points_per_m2 > 0.0 && args->points_per_m2 <= 1e7)) {
+      std::ostringstream os;
+      os << "--points-per-m2 = " << args->points_per_m2 << ": must be in (0, 1e7]";
+      throw InputError(os.str());
+    }
+    if (!(args->noise_m >= 0.0 && args->noise_m <= 10.0)) {
+      std::ostringstream os;
+      os << "--noise-m = " << args->noise_m << ": must be in [0, 10] m";
+      throw InputError(os.str());
+    }
+    worlds::LoadOptions lo;
+    lo.seed = args->seed;
+    lo.allowed_dirs.assign(args->allow_dirs.begin(), args->allow_dirs.end());
+    const worlds::World world = worlds::load_world(args->scene, lo);
+    for (const auto& f : world.input_files) outputs.add_input(f);
+    worlds::SurfaceSampleOptions so;
+    so.points_per_m2 = args->points_per_m2;
+    so.noise_m = args->noise_m;
+    so.seed = args->scan_seed;
+    so.floor = args->floor;
+    std::vector<Eigen::Vector3f> points = worlds::sample_surface(world, so);
+    // A cloud of a cloud world: its own points, then the scan of its triangles.
+    std::vector<Eigen::Vector3f> cloud = world.points;
+    cloud.insert(cloud.end(), points.begin(), points.end());
+    if (cloud.empty()) throw InputError(world.source + ": nothing to scan (no surfaces)");
+    worlds::write_pcd(args->output, cloud);
+    std::printf("export   %s: %zu points (%g per m^2, noise %g m) -> %s\n", world.source.c_str(),
+                cloud.size(), args->points_per_m2, args->noise_m, args->output.c_str());
+    return int(kExitOk);
+  };
+}
+
+}  // namespace groundstar::cli
