@@ -333,6 +333,10 @@ void parse_cloud_item(const YAML::Node& item, const Context& ctx, const fs::path
 
 void parse_mesh_item(const YAML::Node& item, const Context& ctx, const fs::path& scene_file,
                      SceneFiles& sf, World& world) {
+  // Every key a mesh or a cloud item may have; which it is depends on the file, read next.
+  yaml::require_keys(item, ctx,
+                     {"file", "scale", "up_axis", "translation_m", "rotation_deg", "solid",
+                      "min_points", "fill", "fill_depth_m", "height_tolerance_m", "skip_invalid"});
   const std::string file = yaml::get_string(item, ctx, "file");
   const fs::path path = scene_input(sf, scene_file, file, ctx.where("file"));
   world.input_files.push_back(path);
