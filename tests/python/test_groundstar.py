@@ -319,3 +319,24 @@ def test_the_replay_example_writes_a_video(tmp_path):
     r = run_example("replay_video.py", "step:0.05", "ugv-small", str(out))
     assert out.stat().st_size > 0 and (tmp_path / "run.jsonl").exists()
     assert "sim      reached" in r.stdout
+
+
+def test_a_scanned_scene_plans_as_the_cli_plans_it_and_is_driven(tmp_path):
+    # The example cloud (a scan of step:0.05) through Python and through the CLI: the same
+    # plan JSON but for times, and the climb the mesh has, climbed.
+    here = os.path.dirname(os.path.abspath(__file__))
+    scene = os.path.join(here, "..", "..", "examples", "clouds", "step-scan.yaml")
+    world = gs.World.load(scene)
+    p = gs.plan(world, gs.Vehicle.load("ugv-small"))
+    j = cli_plan(tmp_path, scene)
+    mine = p.to_json()
+    for doc in (mine, j):
+        for key in ("voxelize_ms", "footprint_ms", "build_ms", "search_ms", "total_ms",
+                    "drape_ms", "peak_rss_bytes"):
+            del doc["stats"][key]
+        doc.get("heading", {}).pop("ms", None)
+    assert mine == j
+    assert [c["height_m"] for c in p.climbs] == pytest.approx([0.05])
+    report = gs.simulate(world, gs.Vehicle.load("ugv-small"), p)
+    assert report["outcome"] == "reached"
+    assert [c["outcome"] for c in report["climbs"]] == ["climbed"]
