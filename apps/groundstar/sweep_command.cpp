@@ -45,7 +45,6 @@ int run(const SweepRunArgs& args) {
   experiment::SweepOptions options;
   options.shard =
       args.shard.empty() ? experiment::SweepShard{} : experiment::parse_shard(args.shard);
-  if (args.jobs < 0) throw InputError("--jobs = " + std::to_string(args.jobs) + ": must be >= 0");
   if (!args.replays.empty()) {
     options.replays = parse_replays(args.replays);
     if (!spec.sim) {

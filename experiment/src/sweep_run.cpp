@@ -472,10 +472,10 @@ void render_worst_replays(const fs::path& out, const std::vector<CollectedCase>&
 }
 
 // The rows of results.jsonl, as the caller gets them.
-SweepRun collected_results(const std::vector<CollectedCase>& collected) {
-  SweepRun run;
-  for (const CollectedCase& c : collected) run.results.push_back(result_row(c));
-  return run;
+std::vector<Json> result_rows(const std::vector<CollectedCase>& collected) {
+  std::vector<Json> rows;
+  for (const CollectedCase& c : collected) rows.push_back(result_row(c));
+  return rows;
 }
 
 }  // namespace
@@ -590,8 +590,7 @@ SweepRun run_sweep(const SweepSpec& spec, const SweepOptions& options) {
       format_bytes(double(std::max(peak_rss_bytes(), current_rss_bytes()))).c_str(), workers,
       workers == 1 ? "" : "s");
   say(log, "time     %.1f s wall\n", seconds_since(t0));
-  SweepRun results = collected_results(collected);
-  run.results = std::move(results.results);
+  run.results = result_rows(collected);
   return run;
 }
 
@@ -676,7 +675,9 @@ SweepRun merge_sweeps(const std::vector<std::string>& dirs, const std::string& o
   write_plots(out, collected, log);
   say(log, "memory   peak RSS %s (the largest of the runs that made the cases)\n",
       format_bytes(double(peak)).c_str());
-  return collected_results(collected);
+  SweepRun run;
+  run.results = result_rows(collected);
+  return run;
 }
 
 }  // namespace groundstar::experiment

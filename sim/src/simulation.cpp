@@ -176,7 +176,8 @@ worlds::TriangleMesh cloud_surface_near(const worlds::World& world, const std::v
   crop.size_cells[1] = y1 - y0;
   worlds::ColumnMask mask(crop.size_cells[0], crop.size_cells[1]);
   const double r2 = radius_m * radius_m;
-  for (std::size_t i = 0; i + 1 < path.size() || i == 0; ++i) {
+  // Each segment's capsule (a single point's disc).
+  for (std::size_t i = 0; i < std::max<std::size_t>(path.size(), 2) - 1; ++i) {
     const Eigen::Vector2d a = path[i].head<2>();
     const Eigen::Vector2d b = path[std::min(i + 1, path.size() - 1)].head<2>();
     const Eigen::Vector2d d = b - a;
@@ -199,7 +200,6 @@ worlds::TriangleMesh cloud_surface_near(const worlds::World& world, const std::v
         if ((a + t * d - c).squaredNorm() <= r2) mask.set_open(x, y);
       }
     }
-    if (path.size() == 1) break;
   }
   worlds::VoxelizeOptions vo;
   vo.meshes = false;  // the world's triangles are in the physics already

@@ -268,20 +268,28 @@ void fill_from_crossings(std::vector<Crossing>& crossings, int nz, F&& fill) {
 // a surface marks the cell under it: one exactly on a cell's top face (a floor at 0.05 m on
 // 0.05 m cells) marks that cell, not the one above, as a mesh face on a grid plane does; one
 // within `tolerance_m` above a face counts as on it (the cloud's noise).
-std::optional<std::array<int, 3>> point_cell(const GridSpec& g, const Eigen::Vector3f& p,
-                                             double tolerance_m) {
-  // A float holds 0.1 as 0.10000000149: a point written on a face would lie above it and mark
-  // the cell over the face. Heights within a tenth of a millimetre and float rounding of a
-  // face count as on it.
-  const double slack_m = tolerance_m + 1e-4 + 2.4e-7 * std::abs(double(p.z()));
-  std::array<int, 3> c{};
-  for (int k = 0; k < 3; ++k) {
-    const double u = (double(p[k]) - g.origin_m[k] - (k == 2 ? slack_m : 0.0)) / g.resolution_m;
-    const double v = k < 2 ? std::floor(u) : std::ceil(u) - 1.0;
+// The column (x, y) of a cloud point on grid `g`, or nothing off the grid's columns.
+std::optional<std::array<int, 2>> point_column(const GridSpec& g, const Eigen::Vector3f& p) {
+  std::array<int, 2> c{};
+  for (int k = 0; k < 2; ++k) {
+    const double v = std::floor((double(p[k]) - g.origin_m[k]) / g.resolution_m);
     if (!(v >= 0.0 && v < double(g.size_cells[std::size_t(k)]))) return std::nullopt;
     c[std::size_t(k)] = int(v);
   }
   return c;
+}
+
+std::optional<std::array<int, 3>> point_cell(const GridSpec& g, const Eigen::Vector3f& p,
+                                             double tolerance_m) {
+  const auto column = point_column(g, p);
+  if (!column) return std::nullopt;
+  // A float holds 0.1 as 0.10000000149: a point written on a face would lie above it and mark
+  // the cell over the face. Heights within a tenth of a millimetre and float rounding of a
+  // face count as on it.
+  const double slack_m = tolerance_m + 1e-4 + 2.4e-7 * std::abs(double(p.z()));
+  const double z = std::ceil((double(p.z()) - g.origin_m.z() - slack_m) / g.resolution_m) - 1.0;
+  if (!(z >= 0.0 && z < double(g.size_cells[2]))) return std::nullopt;
+  return std::array<int, 3>{(*column)[0], (*column)[1], int(z)};
 }
 
 // A plane z = a x + b y + c fitted by least squares to the points `use` marks among p[0, n)
@@ -355,7 +363,16 @@ std::pair<float, float> point_slopes(const World& world, const GridSpec& g,
                                      std::vector<std::uint8_t>& use) {
   use.assign(n, 1);
   const auto all = fit_plane(world, p, n, use, 0.5 * tolerance_m);
-  // The highest point of each part of the column (cells of a column share x-y).
+  // The quarter of the column each point lies in (cells of a column share x-y), and the
+  // highest point of each quarter.
+  const auto quarter = [&](const Eigen::Vector3f& q) {
+    int part[2];
+    for (int k = 0; k < 2; ++k) {
+      const double u = (double(q[k]) - g.origin_m[k]) / g.resolution_m;
+      part[k] = std::clamp(int(std::floor((u - std::floor(u)) * 2.0)), 0, 1);
+    }
+    return std::uint8_t(part[1] * 2 + part[0]);
+  };
   std::array<std::size_t, 4> best;
   best.fill(n);
   double top = -std::numeric_limits<double>::infinity(), bottom = -top;
@@ -363,24 +380,14 @@ std::pair<float, float> point_slopes(const World& world, const GridSpec& g,
     const Eigen::Vector3f& q = world.points[p[i].second];
     top = std::max(top, double(q.z()));
     bottom = std::min(bottom, double(q.z()));
-    int part[2];
-    for (int k = 0; k < 2; ++k) {
-      const double u = (double(q[k]) - g.origin_m[k]) / g.resolution_m;
-      part[k] = std::clamp(int(std::floor((u - std::floor(u)) * 2.0)), 0, 1);
-    }
-    std::size_t& b = best[std::size_t(part[1] * 2 + part[0])];
+    use[i] = quarter(q);  // kept until the envelope below replaces it
+    std::size_t& b = best[use[i]];
     if (b == n || q.z() > world.points[p[b].second].z()) b = i;
   }
   // Each quarter's points within the height tolerance (the noise) of its highest.
   for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3f& q = world.points[p[i].second];
-    int part[2];
-    for (int k = 0; k < 2; ++k) {
-      const double u = (double(q[k]) - g.origin_m[k]) / g.resolution_m;
-      part[k] = std::clamp(int(std::floor((u - std::floor(u)) * 2.0)), 0, 1);
-    }
-    const std::size_t b = best[std::size_t(part[1] * 2 + part[0])];
-    use[i] = double(q.z()) >= double(world.points[p[b].second].z()) - tolerance_m;
+    const double z = double(world.points[p[i].second].z());
+    use[i] = z >= double(world.points[p[best[use[i]]].second].z()) - tolerance_m;
   }
   const auto envelope = fit_plane(world, p, n, use, 0.5 * tolerance_m);
   const float on_top = envelope ? envelope->slope() : 0.0f;
@@ -464,9 +471,7 @@ PointBins bin_points(const World& world, const GridSpec& g) {
   bins.start.assign(tiles_x * tiles_y + 1, 0);
   for (std::size_t i = 0; i < world.points.size(); ++i) {
     // By column only: a point above or below the grid is left out by for_each_point_cell.
-    const Eigen::Vector3f flat(world.points[i].x(), world.points[i].y(),
-                               float(g.origin_m.z() + 0.5 * g.resolution_m));
-    const auto c = point_cell(g, flat, 0.0);
+    const auto c = point_column(g, world.points[i]);
     if (!c) continue;
     tile[i] = std::uint32_t(std::size_t((*c)[1] / kTileSide) * tiles_x +
                             std::size_t((*c)[0] / kTileSide));
