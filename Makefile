@@ -78,7 +78,7 @@ test-asan: deps
 # report, leak, 10 s input or 2 GiB RSS fails the target and leaves the input as
 # $(FUZZ_DIR)/<target>-crash-* (full log: $(FUZZ_DIR)/<target>.log), printed in base64 so a
 # CI log alone reproduces it; every target runs, then `make fuzz` fails if any did.
-FUZZ_TARGETS := fuzz_scene fuzz_mesh fuzz_point_cloud fuzz_plan_json fuzz_replay fuzz_sweep fuzz_vehicle \
+FUZZ_TARGETS := fuzz_scene fuzz_mesh fuzz_point_cloud fuzz_octomap fuzz_plan_json fuzz_replay fuzz_sweep fuzz_vehicle \
   fuzz_sweep_cases
 fuzz:
 	@bash scripts/install-deps.sh --fuzz

@@ -7,6 +7,7 @@ add_executable(groundstar
   groundstar/bench_scale.cpp
   groundstar/bench_levels.cpp
   groundstar/bench_cloud.cpp
+  groundstar/bench_octomap.cpp
   groundstar/sim_command.cpp
   groundstar/calibrate_command.cpp
   groundstar/validate_command.cpp

@@ -249,8 +249,10 @@ Runner add_bench_command(CLI::App& app) {
                                      "Benchmarks (paper: the paper's Table 1; sim: simulation "
                                      "real-time factor; render: frames/s; scale: time and "
                                      "memory against world size; cloud: reading and "
-                                     "voxelising a point cloud)");
-  cmd->add_option("suite", args->suite, "Benchmark suite: paper | sim | render | scale | cloud")
+                                     "voxelising a point cloud; octomap: the same for an "
+                                     "OctoMap)");
+  cmd->add_option("suite", args->suite,
+                  "Benchmark suite: paper | sim | render | scale | cloud | octomap")
       ->required();
   CLI::Option* repeat = cmd->add_option("--repeat", args->repeat,
                                         "Runs per case; the median is reported (scale: default 1)")
@@ -277,8 +279,12 @@ Runner add_bench_command(CLI::App& app) {
                   "0.2,0.1,0.05)");
   cmd->add_option("--points", cloud->points, "bench cloud: points (default 10000000)");
   cmd->add_option("--size-m", cloud->size_m, "bench cloud: the square's side in m (default 1000)");
-  cmd->add_option("--resolution", cloud->resolution_m, "bench cloud: cell size in m (default 0.1)");
-  return [args, scale, cloud, repeat]() {
+  CLI::Option* resolution = cmd->add_option("--resolution", cloud->resolution_m,
+                                            "bench cloud, octomap: cell size in m (default 0.1)");
+  auto octomap = std::make_shared<OctoMapBenchArgs>();
+  cmd->add_option("--leaves", octomap->leaves,
+                  "bench octomap: about this many occupied leaves (default 10000000)");
+  return [args, scale, cloud, octomap, resolution, repeat]() {
     if (!args->json.empty()) {  // checked here for every suite, before any work
       OutputPlan outputs(args->mkdir);
       outputs.add_input(args->scene);
@@ -307,8 +313,16 @@ Runner add_bench_command(CLI::App& app) {
       a.json = args->json;
       return run_cloud_bench(a);
     }
+    if (args->suite == "octomap") {
+      OctoMapBenchArgs a = *octomap;
+      if (resolution->count() > 0) a.resolution_m = cloud->resolution_m;
+      a.threads = scale->threads;
+      a.seed = scale->seed;
+      a.json = args->json;
+      return run_octomap_bench(a);
+    }
     throw InputError("bench suite '" + args->suite +
-                     "': unknown (known: paper, sim, render, scale, cloud)");
+                     "': unknown (known: paper, sim, render, scale, cloud, octomap)");
   };
 }
 

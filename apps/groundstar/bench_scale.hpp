@@ -61,6 +61,17 @@ struct CloudBenchArgs {
 };
 int run_cloud_bench(const CloudBenchArgs& args);
 
+/// bench octomap: a .bt of about `leaves` occupied leaves (a rough site, written by our
+/// exporter), read and voxelised in a child process: time and peak RSS.
+struct OctoMapBenchArgs {
+  std::uint64_t leaves = 10'000'000;
+  double resolution_m = 0.1;
+  int threads = 0;
+  std::uint64_t seed = 1;
+  std::string json;
+};
+int run_octomap_bench(const OctoMapBenchArgs& args);
+
 /// bench scale --levels: each scene at each resolution, planned corner to corner by the
 /// octree planner (where one level fits the default memory limit) and the hierarchical one,
 /// each in a child process: status, load + voxelise + plan wall time, peak RSS, path length.

@@ -1,16 +1,20 @@
-// `groundstar export`: a scene as the maps other tools read. Today: a synthetic scan of its
-// surfaces as a point cloud (.pcd), for trying clouds on scenes whose answer is known.
+// `groundstar export`: a scene as the maps other tools read: a synthetic scan of its surfaces
+// as a point cloud (.pcd), for trying clouds on scenes whose answer is known, or its
+// voxelisation as an OctoMap (.bt, .ot) for octovis, MoveIt and octomap_server.
 
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "commands.hpp"
 #include "groundstar/common/error.hpp"
 #include "groundstar/common/output_files.hpp"
+#include "groundstar/worlds/octomap.hpp"
 #include "groundstar/worlds/point_cloud.hpp"
 #include "groundstar/worlds/scene.hpp"
+#include "groundstar/worlds/voxelizer.hpp"
 #include "mission.hpp"
 
 namespace groundstar::cli {
@@ -18,24 +22,45 @@ namespace {
 
 struct ExportArgs {
   std::string scene, output;
-  std::uint64_t seed = 1;        // a generated scene's
-  double points_per_m2 = 400.0;  // scan density
-  double noise_m = 0.0;          // Gaussian noise per coordinate
-  std::uint64_t scan_seed = 1;   // the scan's own random draws
-  bool floor = true;             // scan the floor plane too
+  std::uint64_t seed = 1;              // a generated scene's
+  double points_per_m2 = 400.0;        // scan density
+  double noise_m = 0.0;                // Gaussian noise per coordinate
+  std::uint64_t scan_seed = 1;         // the scan's own random draws
+  bool floor = true;                   // scan the floor plane too
+  std::optional<double> resolution_m;  // an OctoMap's cells
+  int threads = 0;
   std::vector<std::string> allow_dirs;
   bool mkdir = false;
 };
+
+// The scene's voxelisation as an OctoMap (its floor plane a layer of occupied cells).
+int export_octomap(const ExportArgs& args, const worlds::World& world) {
+  worlds::VoxelizeOptions vo;
+  vo.threads = args.threads;
+  const worlds::ColumnOccupancy columns = worlds::voxelize_columns(world, vo);
+  worlds::OctoMapWriteOptions wo;
+  wo.floor = world.floor;
+  worlds::write_octomap(args.output, columns, wo);
+  const auto& n = columns.spec().size_cells;
+  std::printf("export   %s: %llu occupied cells of %d x %d x %d at %g m%s -> %s\n",
+              world.source.c_str(), static_cast<unsigned long long>(columns.count_occupied()), n[0],
+              n[1], n[2], columns.spec().resolution_m, world.floor ? " (and the floor)" : "",
+              args.output.c_str());
+  return int(kExitOk);
+}
 
 }  // namespace
 
 Runner add_export_command(CLI::App& app) {
   auto args = std::make_shared<ExportArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "export", "Write a scene as a point cloud (.pcd): a synthetic scan of its surfaces");
+      "export",
+      "Write a scene as a point cloud (.pcd: a synthetic scan of its surfaces) or as an OctoMap "
+      "(.bt, .ot: its voxelisation)");
   cmd->add_option("scene", args->scene, "Built-in scene name, scene file (.yaml) or mesh file")
       ->required();
-  cmd->add_option("-o,--output", args->output, "The cloud to write: FILE.pcd")->required();
+  cmd->add_option("-o,--output", args->output, "The map to write: FILE.pcd, FILE.bt or FILE.ot")
+      ->required();
   cmd->add_option("--seed", args->seed, "Seed of a built-in (generated) scene (default 1)")
       ->check(seed_validator());
   cmd->add_option("--points-per-m2", args->points_per_m2,
@@ -45,6 +70,10 @@ Runner add_export_command(CLI::App& app) {
   cmd->add_option("--scan-seed", args->scan_seed, "Seed of the scan's random draws (default 1)")
       ->check(seed_validator());
   cmd->add_flag("!--no-floor", args->floor, "Leave the floor plane out of the scan");
+  cmd->add_option("--resolution", args->resolution_m,
+                  "OctoMap: cell size, metres (default: the scene's map resolution)");
+  cmd->add_option("--threads", args->threads, "OctoMap: voxeliser threads (default 0: all cores)")
+      ->check(CLI::Range(0, 1024));
   add_allow_dir_option(*cmd, args->allow_dirs);
   add_mkdir_flag(*cmd, args->mkdir);
   return [args]() {
@@ -52,8 +81,9 @@ Runner add_export_command(CLI::App& app) {
     outputs.add_input(args->scene);
     std::string ext = std::filesystem::path(args->output).extension().string();
     for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-    if (ext != ".pcd") {
-      throw InputError("-o " + args->output + ": expected FILE.pcd (a binary PCD cloud)");
+    if (ext != ".pcd" && ext != ".bt" && ext != ".ot") {
+      throw InputError("-o " + args->output +
+                       ": expected FILE.pcd (a binary PCD cloud), FILE.bt or FILE.ot (an OctoMap)");
     }
     outputs.add_output(args->output, "-o");
     if (!(args->points_per_m2 > 0.0 && args->points_per_m2 <= 1e7)) {
@@ -68,9 +98,11 @@ Runner add_export_command(CLI::App& app) {
     }
     worlds::LoadOptions lo;
     lo.seed = args->seed;
+    lo.resolution_m = args->resolution_m;
     lo.allowed_dirs.assign(args->allow_dirs.begin(), args->allow_dirs.end());
     const worlds::World world = worlds::load_world(args->scene, lo);
     for (const auto& f : world.input_files) outputs.add_input(f);
+    if (ext != ".pcd") return export_octomap(*args, world);
     worlds::SurfaceSampleOptions so;
     so.points_per_m2 = args->points_per_m2;
     so.noise_m = args->noise_m;

@@ -29,8 +29,9 @@ SceneDesc scene_from_world(const worlds::World& world) {
   SceneDesc s;
   s.mesh = world.mesh;
   const auto& n = world.grid.size_cells;
-  if (!world.points.empty() && double(n[0]) * double(n[1]) <= kMaxCloudSurfaceColumns) {
-    // A cloud is drawn as the surface of the cells it marks, as the planner and physics see it.
+  if (world.has_cell_geometry() && double(n[0]) * double(n[1]) <= kMaxCloudSurfaceColumns) {
+    // Clouds and voxel maps are drawn as the surface of the cells they mark, as the planner
+    // and physics see them.
     worlds::VoxelizeOptions vo;
     vo.meshes = false;
     s.mesh.append(worlds::surface_mesh(worlds::voxelize_columns(world, vo)));

@@ -146,12 +146,13 @@ MissionPath MissionPath::from_draped(const planner::DrapedPath& path) {
 
 namespace {
 
-// The surface of a world's cloud cells within `radius_m` of the path (columns whose centre
-// lies that close): what the vehicle can reach before it is off the path. Memory grows with
-// the route, never with the cloud's extent. Empty for a world without points.
-worlds::TriangleMesh cloud_surface_near(const worlds::World& world, const std::vector<Vec3>& path,
-                                        double radius_m) {
-  if (world.points.empty() || path.empty()) return {};
+// The surface of the cells a world's clouds and voxel maps mark within `radius_m` of the path
+// (columns whose centre lies that close): what the vehicle can reach before it is off the
+// path. Memory grows with the route, never with the map's extent. Empty for a world whose
+// geometry is all triangles.
+worlds::TriangleMesh cell_surface_near(const worlds::World& world, const std::vector<Vec3>& path,
+                                       double radius_m) {
+  if (!world.has_cell_geometry() || path.empty()) return {};
   const worlds::GridSpec& g = world.grid;
   const double res = g.resolution_m;
   Vec3 lo = path.front(), hi = path.front();
@@ -648,7 +649,7 @@ Simulation::Simulation(const worlds::World& world, const vehicles::VehicleSpec& 
   // A cloud's cells become triangles once, along the path: as far as the vehicle may stray
   // before it is off the path, plus its own reach and a metre.
   m.cloud_surface =
-      cloud_surface_near(world, m.path.points, m.off_path + climb_window_m(vehicle) + 1.0);
+      cell_surface_near(world, m.path.points, m.off_path + climb_window_m(vehicle) + 1.0);
   m.build();
   // Derived: 30 s, three times the drive at cruise speed, and for each planned turn in place
   // the stop and a half turn at the turn rate, three times over.

@@ -429,4 +429,44 @@ TEST_F(Cli, AnExportedScanPlansAndDrivesAsItsScene) {
   EXPECT_EQ(over.code, 1) << over.out;
 }
 
+TEST_F(Cli, AnExportedOctoMapPlansAndDrivesAsItsScene) {
+  // The scene's voxelisation at 5 cm as a .bt and a .ot, planned (unknown space occupied)
+  // and driven between the scene's endpoints: the same climb, a length within 1 %, climbed.
+  const fs::path mesh_json = dir_ / "mesh.json";
+  ASSERT_EQ(
+      run("plan step:0.05 --vehicle ugv-small --resolution 0.05 -q --json " + mesh_json.string())
+          .code,
+      0);
+  const nlohmann::json mesh = read_json(mesh_json);
+  const auto point = [](const nlohmann::json& p) {
+    return std::to_string(p[0].get<double>()) + "," + std::to_string(p[1].get<double>()) + "," +
+           std::to_string(p[2].get<double>());
+  };
+  const std::string ends = " --vehicle ugv-small -q --start " + point(mesh["start"]["used_m"]) +
+                           " --goal " + point(mesh["goal"]["used_m"]);
+  for (const char* name : {"map.bt", "map.ot"}) {
+    const fs::path map = dir_ / name, out = dir_ / (std::string(name) + ".json");
+    const Output e = run("export step:0.05 --resolution 0.05 -o " + map.string());
+    ASSERT_EQ(e.code, 0) << e.out;
+    EXPECT_TRUE(has_line_words(e.out, {"export", "builtin:step:0.05:", "3200", "occupied"}))
+        << e.out;
+    ASSERT_EQ(run("plan " + map.string() + ends + " --json " + out.string()).code, 0);
+    const nlohmann::json j = read_json(out);
+    ASSERT_EQ(j["status"], "ok");
+    EXPECT_DOUBLE_EQ(j["grid"]["resolution_m"].get<double>(), 0.05);  // the tree's
+    ASSERT_EQ(j["climbs"].size(), mesh["climbs"].size());
+    EXPECT_NEAR(j["climbs"][0]["height_m"].get<double>(),
+                mesh["climbs"][0]["height_m"].get<double>(), 1e-9);
+    EXPECT_NEAR(j["path_length_m"].get<double>(), mesh["path_length_m"].get<double>(),
+                0.01 * mesh["path_length_m"].get<double>());
+    const Output s = run("sim " + map.string() + ends);
+    EXPECT_EQ(s.code, 0) << s.out;
+    EXPECT_NE(s.out.find("planned: climbed"), std::string::npos) << s.out;
+  }
+  // Never over an input.
+  const Output over =
+      run("export " + (dir_ / "map.bt").string() + " -o " + (dir_ / "map.bt").string());
+  EXPECT_EQ(over.code, 1) << over.out;
+}
+
 }  // namespace

@@ -14,6 +14,8 @@ gs_add_fuzzer(fuzz_scene SOURCES fuzz_scene.cpp LIBS groundstar::worlds)
 gs_add_fuzzer(fuzz_mesh SOURCES fuzz_mesh.cpp LIBS groundstar::worlds)
 # Point cloud files (PCD, PLY point sets, XYZ), their cells and the surface of those cells.
 gs_add_fuzzer(fuzz_point_cloud SOURCES fuzz_point_cloud.cpp LIBS groundstar::worlds)
+# OctoMap files (.bt, .ot), their cells and the round trip through liboctomap's writer.
+gs_add_fuzzer(fuzz_octomap SOURCES fuzz_octomap.cpp LIBS groundstar::worlds)
 gs_add_fuzzer(fuzz_replay SOURCES fuzz_replay.cpp LIBS groundstar::sim)
 # The plan reader and the sweep-file parser live in the experiment library.
 gs_add_fuzzer(fuzz_plan_json SOURCES fuzz_plan_json.cpp LIBS groundstar::experiment)

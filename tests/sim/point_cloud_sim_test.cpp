@@ -1,4 +1,5 @@
-// A world scanned as a point cloud plans and drives as its mesh does.
+// A world scanned as a point cloud, or written as an OctoMap and read back, plans and drives
+// as its mesh does.
 
 #include <gtest/gtest.h>
 
@@ -9,7 +10,9 @@
 #include "groundstar/sim/simulation.hpp"
 #include "groundstar/vehicles/vehicle.hpp"
 #include "groundstar/worlds/builtin_scenes.hpp"
+#include "groundstar/worlds/octomap.hpp"
 #include "groundstar/worlds/point_cloud.hpp"
+#include "groundstar/worlds/voxelizer.hpp"
 
 namespace groundstar::sim {
 namespace {
@@ -33,6 +36,24 @@ worlds::World as_cloud(const worlds::World& mesh_world, std::uint64_t seed) {
   return w;
 }
 
+// The same scene as the .bt `groundstar export` writes of it (its voxelisation, the floor a
+// layer of occupied cells under the grid) read back: blocks, no triangles, no floor plane.
+worlds::World as_octomap(const worlds::World& mesh_world) {
+  worlds::OctoMapWriteOptions wo;
+  wo.floor = mesh_world.floor;
+  const std::string bt =
+      worlds::octomap_bytes(worlds::voxelize_columns(mesh_world), /*binary=*/true, wo);
+  worlds::World w = mesh_world;
+  w.mesh = {};
+  w.parts.clear();
+  w.boxes.clear();
+  w.floor = false;
+  w.blocks = worlds::parse_octomap(bt, "step.bt").blocks;
+  w.grid.origin_m.z() -= w.grid.resolution_m;  // the floor's layer
+  ++w.grid.size_cells[2];
+  return w;
+}
+
 struct Driven {
   planner::PlanResult plan;
   MissionReport report;
@@ -52,37 +73,51 @@ Driven plan_and_drive(const worlds::World& world, const vehicles::VehicleSpec& v
   return d;
 }
 
-TEST(PointCloudPhysics, AStepScannedAsACloudGetsTheMeshsPlanAndClimbVerdict) {
+// Plans and drives step:0.05 (within the step limit: climbed) and step:0.12 (over it and
+// over what the wheels climb: planned only under the paper's soft constraint, and failed)
+// as meshes and as `convert` makes them: the same climbs, a length within 1 % (the issue's
+// target), the same verdicts from physics on the converted map's cells.
+template <class Convert>
+void expect_the_meshs_plan_and_verdicts(Convert&& convert) {
   const vehicles::VehicleSpec ugv = vehicles::resolve_vehicle("ugv-small");
-  // 5 cm: within the step limit, climbed; 12 cm: over it and over what the wheels climb,
-  // planned only under the paper's soft constraint, and failed either way.
   for (const auto& [scene, constraints, verdict] :
        {std::tuple{"step:0.05", planner::Constraints::kHard, ClimbOutcome::kClimbed},
         std::tuple{"step:0.12", planner::Constraints::kSoft, ClimbOutcome::kFailed}}) {
     const worlds::World mesh = worlds::builtin_scene(scene);
     const Driven a = plan_and_drive(mesh, ugv, constraints);
-    for (const std::uint64_t seed : {1u}) {
-      const worlds::World cloud = as_cloud(mesh, seed);
-      ASSERT_GT(cloud.points.size(), 1000u);
-      const Driven b = plan_and_drive(cloud, ugv, constraints);
-      ASSERT_EQ(a.plan.status, planner::PlanStatus::kOk) << scene;
-      ASSERT_EQ(b.plan.status, planner::PlanStatus::kOk) << scene << " seed " << seed;
-      // The same climbs, and a length within 1 % (the target).
-      ASSERT_EQ(a.plan.path.climbs.size(), b.plan.path.climbs.size()) << scene;
-      for (std::size_t i = 0; i < a.plan.path.climbs.size(); ++i) {
-        EXPECT_DOUBLE_EQ(a.plan.path.climbs[i].height_m, b.plan.path.climbs[i].height_m);
-      }
-      EXPECT_NEAR(b.plan.path.length_m, a.plan.path.length_m, 0.01 * a.plan.path.length_m) << scene;
-      // Physics on the cloud's cells judges the climb as on the mesh.
-      ASSERT_EQ(a.report.climbs.size(), b.report.climbs.size()) << scene;
-      for (std::size_t i = 0; i < a.report.climbs.size(); ++i) {
-        EXPECT_EQ(a.report.climbs[i].outcome, verdict) << scene;
-        EXPECT_EQ(b.report.climbs[i].outcome, verdict) << scene << " seed " << seed;
-      }
-      EXPECT_EQ(a.report.outcome, b.report.outcome)
-          << scene << " seed " << seed << ": " << b.report.reason;
+    const worlds::World other = convert(mesh);
+    ASSERT_TRUE(other.mesh.empty());
+    const Driven b = plan_and_drive(other, ugv, constraints);
+    ASSERT_EQ(a.plan.status, planner::PlanStatus::kOk) << scene;
+    ASSERT_EQ(b.plan.status, planner::PlanStatus::kOk) << scene;
+    ASSERT_EQ(a.plan.path.climbs.size(), b.plan.path.climbs.size()) << scene;
+    for (std::size_t i = 0; i < a.plan.path.climbs.size(); ++i) {
+      EXPECT_DOUBLE_EQ(a.plan.path.climbs[i].height_m, b.plan.path.climbs[i].height_m);
     }
+    EXPECT_NEAR(b.plan.path.length_m, a.plan.path.length_m, 0.01 * a.plan.path.length_m) << scene;
+    ASSERT_EQ(a.report.climbs.size(), b.report.climbs.size()) << scene;
+    for (std::size_t i = 0; i < a.report.climbs.size(); ++i) {
+      EXPECT_EQ(a.report.climbs[i].outcome, verdict) << scene;
+      EXPECT_EQ(b.report.climbs[i].outcome, verdict) << scene;
+    }
+    EXPECT_EQ(a.report.outcome, b.report.outcome) << scene << ": " << b.report.reason;
   }
+}
+
+TEST(PointCloudPhysics, AStepScannedAsACloudGetsTheMeshsPlanAndClimbVerdict) {
+  expect_the_meshs_plan_and_verdicts([](const worlds::World& mesh) {
+    worlds::World cloud = as_cloud(mesh, 1);
+    EXPECT_GT(cloud.points.size(), 1000u);
+    return cloud;
+  });
+}
+
+TEST(OctoMapPhysics, AStepWrittenAsAnOctoMapGetsTheMeshsPlanAndClimbVerdict) {
+  expect_the_meshs_plan_and_verdicts([](const worlds::World& mesh) {
+    worlds::World map = as_octomap(mesh);
+    EXPECT_GT(map.blocks.size(), 100u);
+    return map;
+  });
 }
 
 }  // namespace

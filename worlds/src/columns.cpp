@@ -4,6 +4,7 @@
 #include <array>
 #include <span>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "groundstar/common/contracts.hpp"
@@ -88,15 +89,54 @@ TriangleMesh surface_mesh(const ColumnOccupancy& columns, const std::vector<std:
     int dx, dy;
   };
   constexpr Side kSides[] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+  // A side face of column (plane, along) (x-facing) or (along, plane) (y-facing), cells [lo, hi).
+  struct SideFace {
+    int side;
+    std::int32_t plane, along;
+    std::int64_t lo, hi;
+  };
+  std::vector<SideFace> sides;
+  // Tops (and undersides) at one height merge greedily into rectangles: a wheel on a flat
+  // patch of 1 cm cells touches two triangles, not hundreds (Bullet's contact cost grows
+  // with the triangles under a wheel). Corners stay on the lattice, so merged faces meet
+  // their neighbours exactly.
+  const ColumnRun* const first_run = columns.column(0, 0).data();
+  std::vector<std::uint8_t> done(columns.run_count(), 0);  // bit 0: top merged, bit 1: underside
+  const auto face_at = [&](std::int32_t x, std::int32_t y, std::int64_t z,
+                           std::uint8_t which) -> std::uint8_t* {
+    if (!is_open(x, y)) return nullptr;
+    for (const ColumnRun& r : columns.column(x, y)) {
+      if ((which == 1 ? r.z_end : r.z_begin) == z) {
+        std::uint8_t* d = &done[std::size_t(&r - first_run)];
+        return (*d & which) ? nullptr : d;
+      }
+    }
+    return nullptr;
+  };
+  const auto merge = [&](std::int32_t x0, std::int32_t y0, std::int64_t z, std::uint8_t which) {
+    std::int32_t x1 = x0 + 1, y1 = y0 + 1;
+    while (face_at(x1, y0, z, which)) ++x1;
+    for (;; ++y1) {
+      std::int32_t x = x0;
+      while (x < x1 && face_at(x, y1, z, which)) ++x;
+      if (x < x1) break;
+    }
+    for (std::int32_t y = y0; y < y1; ++y) {
+      for (std::int32_t x = x0; x < x1; ++x) *face_at(x, y, z, which) |= which;
+    }
+    if (which == 1) {
+      quads.push_back({key(x0, y0, z), key(x1, y0, z), key(x1, y1, z), key(x0, y1, z)});
+    } else {
+      quads.push_back({key(x0, y0, z), key(x0, y1, z), key(x1, y1, z), key(x1, y0, z)});
+    }
+  };
   for (std::int32_t y = 0; y < ny; ++y) {
     for (std::int32_t x = 0; x < nx; ++x) {
       if (!is_open(x, y)) continue;
       for (const ColumnRun& r : columns.column(x, y)) {
         const std::int64_t t = r.z_end, b = r.z_begin;
-        quads.push_back({key(x, y, t), key(x + 1, y, t), key(x + 1, y + 1, t), key(x, y + 1, t)});
-        if (b > 0) {
-          quads.push_back({key(x, y, b), key(x, y + 1, b), key(x + 1, y + 1, b), key(x + 1, y, b)});
-        }
+        if (face_at(x, y, t, 1)) merge(x, y, t, 1);
+        if (b > 0 && face_at(x, y, b, 2)) merge(x, y, b, 2);
         for (const Side& s : kSides) {
           const std::int32_t ox = x + s.dx, oy = y + s.dy;
           const std::span<const ColumnRun> other =
@@ -105,17 +145,9 @@ TriangleMesh surface_mesh(const ColumnOccupancy& columns, const std::vector<std:
           std::int64_t from = b;
           const auto face = [&](std::int64_t lo, std::int64_t hi) {
             if (lo >= hi) return;
-            if (s.dx == 1) {
-              quads.push_back({key(x + 1, y, lo), key(x + 1, y + 1, lo), key(x + 1, y + 1, hi),
-                               key(x + 1, y, hi)});
-            } else if (s.dx == -1) {
-              quads.push_back({key(x, y + 1, lo), key(x, y, lo), key(x, y, hi), key(x, y + 1, hi)});
-            } else if (s.dy == 1) {
-              quads.push_back({key(x + 1, y + 1, lo), key(x, y + 1, lo), key(x, y + 1, hi),
-                               key(x + 1, y + 1, hi)});
-            } else {
-              quads.push_back({key(x, y, lo), key(x + 1, y, lo), key(x + 1, y, hi), key(x, y, hi)});
-            }
+            const int side = int(&s - kSides);
+            sides.push_back(s.dx != 0 ? SideFace{side, x, y, lo, hi}
+                                      : SideFace{side, y, x, lo, hi});
           };
           for (const ColumnRun& o : other) {
             if (o.z_end <= from) continue;
@@ -127,6 +159,40 @@ TriangleMesh surface_mesh(const ColumnOccupancy& columns, const std::vector<std:
         }
       }
     }
+  }
+  // Side faces of one side and plane with the same heights, next to one another, merge into
+  // one (a step's riser is one face, its edge one line with the top's).
+  std::sort(sides.begin(), sides.end(), [](const SideFace& l, const SideFace& r) {
+    return std::tie(l.side, l.plane, l.lo, l.hi, l.along) <
+           std::tie(r.side, r.plane, r.lo, r.hi, r.along);
+  });
+  for (std::size_t i = 0; i < sides.size();) {
+    const SideFace& f = sides[i];
+    std::size_t j = i + 1;
+    while (j < sides.size() && sides[j].side == f.side && sides[j].plane == f.plane &&
+           sides[j].lo == f.lo && sides[j].hi == f.hi &&
+           sides[j].along == f.along + std::int32_t(j - i)) {
+      ++j;
+    }
+    const std::int64_t a0 = f.along, a1 = f.along + std::int64_t(j - i), lo = f.lo, hi = f.hi;
+    const std::int64_t p = f.plane;
+    switch (f.side) {
+      case 0:  // +x
+        quads.push_back(
+            {key(p + 1, a0, lo), key(p + 1, a1, lo), key(p + 1, a1, hi), key(p + 1, a0, hi)});
+        break;
+      case 1:  // -x
+        quads.push_back({key(p, a1, lo), key(p, a0, lo), key(p, a0, hi), key(p, a1, hi)});
+        break;
+      case 2:  // +y
+        quads.push_back(
+            {key(a1, p + 1, lo), key(a0, p + 1, lo), key(a0, p + 1, hi), key(a1, p + 1, hi)});
+        break;
+      default:  // -y
+        quads.push_back({key(a0, p, lo), key(a1, p, lo), key(a1, p, hi), key(a0, p, hi)});
+        break;
+    }
+    i = j;
   }
   std::vector<std::uint64_t> corners;
   corners.reserve(quads.size() * 4);

@@ -14,6 +14,7 @@
 #include "groundstar/common/files.hpp"
 #include "groundstar/common/yaml_fields.hpp"
 #include "groundstar/worlds/builtin_scenes.hpp"
+#include "groundstar/worlds/octomap.hpp"
 #include "groundstar/worlds/point_cloud.hpp"
 #include "groundstar/worlds/primitives.hpp"
 
@@ -331,17 +332,64 @@ void parse_cloud_item(const YAML::Node& item, const Context& ctx, const fs::path
                    std::uint32_t(min_points), depth, tolerance);
 }
 
+// Moves blocks by `t`; a block placed beyond 1e7 m is refused (as a mesh's vertex).
+void place_blocks(std::vector<VoxelBlock>& blocks, const Vec3& t, const std::string& name) {
+  for (VoxelBlock& b : blocks) {
+    const Vec3 lo = b.min_m.cast<double>() + t, hi = b.max_m.cast<double>() + t;
+    if (!(lo.array().abs() <= 1e7).all() || !(hi.array().abs() <= 1e7).all()) {
+      throw InputError(name + ": a block placed beyond 1e7 m");
+    }
+    b.min_m = lo.cast<float>();
+    b.max_m = hi.cast<float>();
+  }
+}
+
+// An OctoMap item: its occupied (and unknown) blocks, moved by translation_m; an OctoMap's
+// cells stay axis-aligned, so it takes no rotation, scale or up axis.
+void parse_octomap_item(const YAML::Node& item, const Context& ctx, const fs::path& path,
+                        const std::string& file, SceneFiles& sf, World& world) {
+  yaml::require_keys(item, ctx, {"file", "translation_m", "unknown", "occupancy_threshold"});
+  OctoMapReadOptions ro;
+  const std::string unknown = yaml::get_string(item, ctx, "unknown", "occupied");
+  const auto u = parse_unknown_space(unknown);
+  if (!u) {
+    throw InputError(ctx.where("unknown") + " = '" + files::echo(unknown) +
+                     "': expected occupied or free");
+  }
+  ro.unknown = *u;
+  ro.occupancy_threshold = yaml::get_double(item, ctx, "occupancy_threshold", 0.5);
+  if (!(ro.occupancy_threshold > 0.0 && ro.occupancy_threshold < 1.0)) {
+    throw InputError(ctx.where("occupancy_threshold") + " = " + fmt(ro.occupancy_threshold) +
+                     ": must be in (0, 1)");
+  }
+  const Vec3 t = has(item, "translation_m") ? to_vec(yaml::get_vec3(item, ctx, "translation_m"))
+                                            : Vec3::Zero();
+  OctoMap map;
+  try {
+    map = read_octomap(path, sf.reach(), path.string(), ro);
+    place_blocks(map.blocks, t, path.string());
+  } catch (const InputError& e) {
+    throw InputError(ctx.where("file") + " = '" + files::echo(file) + "': " + e.what());
+  }
+  world.blocks.insert(world.blocks.end(), map.blocks.begin(), map.blocks.end());
+}
+
 void parse_mesh_item(const YAML::Node& item, const Context& ctx, const fs::path& scene_file,
                      SceneFiles& sf, World& world) {
   // Every key a mesh or a cloud item may have; which it is depends on the file, read next.
-  yaml::require_keys(item, ctx,
-                     {"file", "scale", "up_axis", "translation_m", "rotation_deg", "solid",
-                      "min_points", "fill", "fill_depth_m", "height_tolerance_m", "skip_invalid"});
+  yaml::require_keys(
+      item, ctx,
+      {"file", "scale", "up_axis", "translation_m", "rotation_deg", "solid", "min_points", "fill",
+       "fill_depth_m", "height_tolerance_m", "skip_invalid", "unknown", "occupancy_threshold"});
   const std::string file = yaml::get_string(item, ctx, "file");
   const fs::path path = scene_input(sf, scene_file, file, ctx.where("file"));
   world.input_files.push_back(path);
   if (is_point_cloud_file(path)) {
     parse_cloud_item(item, ctx, path, file, sf, world);
+    return;
+  }
+  if (is_octomap_file(path)) {
+    parse_octomap_item(item, ctx, path, file, sf, world);
     return;
   }
   yaml::require_keys(item, ctx,
@@ -449,6 +497,20 @@ YAML::Node optional_list(const YAML::Node& root, const Context& ctx, const char*
   return v;
 }
 
+// A voxel map's blocks lie on the lattice of its resolution: a fitted grid's origin moves
+// down onto it (growing by a cell where it moved), so a map at its tree's resolution has
+// the tree's cells, not cells straddling two of them.
+void snap_to_lattice(const World& world, GridSpec& g) {
+  if (world.blocks.empty()) return;
+  for (int k = 0; k < 3; ++k) {
+    const double on = std::floor(g.origin_m[k] / g.resolution_m + 1e-6) * g.resolution_m;
+    if (g.origin_m[k] - on > 1e-9 * g.resolution_m) {
+      g.origin_m[k] = on;
+      if (g.size_cells[std::size_t(k)] < INT32_MAX) ++g.size_cells[std::size_t(k)];
+    }
+  }
+}
+
 World parse_scene(const fs::path& file, std::uint64_t max_cells,
                   const std::vector<fs::path>& allowed_dirs) {
   const std::string name = file.string();
@@ -535,6 +597,7 @@ World parse_scene(const fs::path& file, std::uint64_t max_cells,
       throw InputError(mctx.where() + ": a scene with only a floor needs map.size_cells");
     }
     world.grid = fit_grid(b, resolution, margin, name);
+    snap_to_lattice(world, world.grid);
     if (world.floor) {
       // The floor lies at the map's bottom; put it under the lowest geometry, not a margin below.
       const double top = world.grid.origin_m.z() + resolution * world.grid.size_cells[2];
@@ -578,6 +641,18 @@ World load_bare_mesh(const fs::path& file, const LoadOptions& options) {
     const Aabb b = world.geometry_bounds();
     world.grid = fit_grid(b, options.resolution_m.value_or(default_mesh_resolution(b)),
                           options.margin_m, file.string());
+    return world;
+  }
+  if (is_octomap_file(file)) {
+    // A bare OctoMap: unknown space occupied, at the tree's resolution unless overridden,
+    // with a margin of whole cells.
+    OctoMap map =
+        read_octomap(file, files::Reach::of_file(file, options.allowed_dirs), file.string());
+    world.blocks = std::move(map.blocks);
+    const double res = options.resolution_m.value_or(map.resolution_m);
+    world.grid = fit_grid(world.geometry_bounds(), res,
+                          std::ceil(options.margin_m / res - 1e-9) * res, file.string());
+    snap_to_lattice(world, world.grid);
     return world;
   }
   MeshLoadStats stats;

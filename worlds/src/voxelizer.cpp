@@ -292,6 +292,27 @@ std::optional<std::array<int, 3>> point_cell(const GridSpec& g, const Eigen::Vec
   return std::array<int, 3>{(*column)[0], (*column)[1], int(z)};
 }
 
+// The cells [lo, hi) per axis a voxel-map block covers on grid `g` (clipped to it), or nothing
+// when it covers none. A block that only reaches into a cell by float rounding (an OctoMap's
+// leaf on the same lattice, a float off at 1 km) does not cover it: a thousandth of a cell
+// and the float's precision at that coordinate count as on the face.
+std::optional<std::array<int, 6>> block_cells(const GridSpec& g, const VoxelBlock& b) {
+  std::array<int, 6> r{};
+  for (int k = 0; k < 3; ++k) {
+    const auto cells = [&](float v, double sign) {
+      const double slack = 1e-3 + 2.4e-7 * std::abs(double(v)) / g.resolution_m;
+      return (double(v) - g.origin_m[k]) / g.resolution_m + sign * slack;
+    };
+    const double n = double(g.size_cells[std::size_t(k)]);
+    const double lo = std::clamp(std::floor(cells(b.min_m[k], 1.0)), 0.0, n);
+    const double hi = std::clamp(std::ceil(cells(b.max_m[k], -1.0)), 0.0, n);
+    if (!(hi > lo)) return std::nullopt;
+    r[std::size_t(2 * k)] = int(lo);
+    r[std::size_t(2 * k + 1)] = int(hi);
+  }
+  return r;
+}
+
 // A plane z = a x + b y + c fitted by least squares to the points `use` marks among p[0, n)
 // (noise_m: the scatter to expect at least); nothing with fewer than three or when they do
 // not span a plane in x-y.
@@ -488,6 +509,38 @@ PointBins bin_points(const World& world, const GridSpec& g) {
   return bins;
 }
 
+// The voxel-map blocks of `world` per tile, as PointBins (a block is in every tile it covers).
+PointBins bin_blocks(const World& world, const GridSpec& g) {
+  PointBins bins;
+  if (world.blocks.empty()) return bins;
+  const std::size_t tiles_x = std::size_t((g.size_cells[0] + kTileSide - 1) / kTileSide);
+  const std::size_t tiles_y = std::size_t((g.size_cells[1] + kTileSide - 1) / kTileSide);
+  bins.start.assign(tiles_x * tiles_y + 1, 0);
+  const auto for_tiles = [&](const VoxelBlock& b, auto&& f) {
+    const auto c = block_cells(g, b);
+    if (!c) return;
+    for (int ty = (*c)[2] / kTileSide; ty <= ((*c)[3] - 1) / kTileSide; ++ty) {
+      for (int tx = (*c)[0] / kTileSide; tx <= ((*c)[1] - 1) / kTileSide; ++tx) {
+        f(std::size_t(ty) * tiles_x + std::size_t(tx));
+      }
+    }
+  };
+  for (const VoxelBlock& b : world.blocks)
+    for_tiles(b, [&](std::size_t t) { ++bins.start[t + 1]; });
+  for (std::size_t t = 1; t < bins.start.size(); ++t) bins.start[t] += bins.start[t - 1];
+  bins.index.resize(bins.start.back());
+  std::vector<std::uint32_t> at(bins.start.begin(), bins.start.end() - 1);
+  for (std::size_t i = 0; i < world.blocks.size(); ++i) {
+    for_tiles(world.blocks[i], [&](std::size_t t) { bins.index[at[t]++] = std::uint32_t(i); });
+  }
+  return bins;
+}
+
+// What a tile voxelises beside the triangles: the indices of its points and its blocks.
+struct TileCells {
+  std::span<const std::uint32_t> points, blocks;
+};
+
 // Calls f(part, its indices) for each cloud part with points among `indices` (index order).
 template <class F>
 void for_each_point_part(const World& world, std::span<const std::uint32_t> indices, F&& f) {
@@ -577,6 +630,15 @@ class DenseVoxelizer {
                                                    flattest, steepest});
                           });
     });
+    for (const VoxelBlock& b : world_.blocks) {
+      const auto c = block_cells(spec_, b);
+      if (!c) continue;
+      for (int z = (*c)[4]; z < (*c)[5]; ++z) {
+        for (int y = (*c)[2]; y < (*c)[3]; ++y) {
+          for (int x = (*c)[0]; x < (*c)[1]; ++x) out_.occupancy.set({x, y, z});
+        }
+      }
+    }
     finish_slopes();
   }
 
@@ -711,8 +773,7 @@ void close_columns(TileRuns& t, const ColumnMask& mask, const Window& win, int n
 TileRuns voxelize_tile(const World& world, const GridSpec& spec,
                        const std::vector<GridTriangle>& tris,
                        std::span<const std::uint32_t> candidates, const Window& win,
-                       const ColumnMask* mask, std::span<const std::uint32_t> points,
-                       bool meshes = true) {
+                       const ColumnMask* mask, const TileCells& given, bool meshes = true) {
   const int w = win.x1 - win.x0;
   const std::size_t tile_columns = std::size_t(w) * std::size_t(win.y1 - win.y0);
   if (mask) {
@@ -767,13 +828,23 @@ TileRuns voxelize_tile(const World& world, const GridSpec& spec,
   }
   // Cloud points: their cells, filled below, sloped as the plane through each cell's points.
   PointKeys keys;
-  for_each_point_part(world, points, [&](const PointPart& part, auto indices) {
+  for_each_point_part(world, given.points, [&](const PointPart& part, auto indices) {
     for_each_point_cell(world, spec, part, indices, keys,
                         [&](int x, int y, int z0, int z1, float flattest, float steepest) {
                           cells.push_back({local(x, y), std::uint32_t(z0), std::uint32_t(z1) + 1,
                                            flattest, steepest});
                         });
   });
+  // Voxel-map blocks: the cells they cover, flat (a block's top is a face on the lattice).
+  for (const std::uint32_t i : given.blocks) {
+    const auto c = block_cells(spec, world.blocks[i]);
+    if (!c) continue;
+    for (int y = std::max((*c)[2], win.y0); y < std::min((*c)[3], win.y1); ++y) {
+      for (int x = std::max((*c)[0], win.x0); x < std::min((*c)[1], win.x1); ++x) {
+        cells.push_back({local(x, y), std::uint32_t((*c)[4]), std::uint32_t((*c)[5]), kNone, 0.0f});
+      }
+    }
+  }
   sort_by_column(cells, tile_columns);
   TileRuns out;
   out.counts.assign(tile_columns, 0);
@@ -860,6 +931,7 @@ ColumnOccupancy voxelize_columns(const World& world, const GridSpec& g, const Co
   const int bands = (ny + kTile - 1) / kTile, tiles_x = (nx + kTile - 1) / kTile;
   std::vector<std::vector<std::uint32_t>> band_tris(static_cast<std::size_t>(bands));
   const PointBins point_bins = bin_points(world, g);
+  const PointBins block_bins = bin_blocks(world, g);
   for (std::size_t i = 0; i < tris.size(); ++i) {
     const GridTriangle& t = tris[i];
     if (t.x0 > t.x1 || t.y0 > t.y1) continue;
@@ -882,9 +954,11 @@ ColumnOccupancy voxelize_columns(const World& world, const GridSpec& g, const Co
     const int y0 = b * kTile, y1 = std::min(ny, y0 + kTile);
     parallel_for(std::size_t(tiles_x), threads, [&](std::size_t tx) {
       const int x0 = int(tx) * kTile;
-      band[tx] = voxelize_tile(
-          world, g, tris, band_tris[std::size_t(b)], {x0, y0, std::min(nx, x0 + kTile), y1}, mask,
-          point_bins.of(std::size_t(b) * std::size_t(tiles_x) + tx), options.meshes);
+      band[tx] = voxelize_tile(world, g, tris, band_tris[std::size_t(b)],
+                               {x0, y0, std::min(nx, x0 + kTile), y1}, mask,
+                               {point_bins.of(std::size_t(b) * std::size_t(tiles_x) + tx),
+                                block_bins.of(std::size_t(b) * std::size_t(tiles_x) + tx)},
+                               options.meshes);
     });
     band_tris[std::size_t(b)] = {};
     std::vector<ColumnRun>& runs = band_runs[std::size_t(b)];
@@ -954,6 +1028,7 @@ struct TiledVoxelizer::Impl {
   // Triangles per tile, in index order: tile t's are bins[bin_start[t] .. bin_start[t + 1]).
   std::vector<std::uint32_t> bin_start, bins;
   PointBins point_bins;  // the cloud points per tile
+  PointBins block_bins;  // the voxel-map blocks per tile
   // The cache, least recently used at the front of `order`.
   std::list<std::uint64_t> order;
   std::unordered_map<std::uint64_t, std::pair<TilePtr, std::list<std::uint64_t>::iterator>> cache;
@@ -988,6 +1063,7 @@ struct TiledVoxelizer::Impl {
       for_tiles(tris[i], [&](std::size_t k) { bins[at[k]++] = std::uint32_t(i); });
     }
     point_bins = bin_points(world, g);
+    block_bins = bin_blocks(world, g);
   }
 
   Window tile_window(std::size_t k) const {
@@ -1002,8 +1078,8 @@ struct TiledVoxelizer::Impl {
     tile->win = tile_window(k);
     const std::span<const std::uint32_t> candidates(bins.data() + bin_start[k],
                                                     bin_start[k + 1] - bin_start[k]);
-    TileRuns runs =
-        voxelize_tile(world, world.grid, tris, candidates, tile->win, nullptr, point_bins.of(k));
+    TileRuns runs = voxelize_tile(world, world.grid, tris, candidates, tile->win, nullptr,
+                                  {point_bins.of(k), block_bins.of(k)});
     tile->start.assign(runs.counts.size() + 1, 0);
     for (std::size_t c = 0; c < runs.counts.size(); ++c) {
       tile->start[c + 1] = tile->start[c] + runs.counts[c];

@@ -37,6 +37,10 @@ void World::add_points(const std::vector<Eigen::Vector3f>& cloud, std::string pa
 Aabb World::geometry_bounds() const {
   Aabb b = mesh.bounds();
   for (const Eigen::Vector3f& p : points) b.extend(p.cast<double>());
+  for (const VoxelBlock& k : blocks) {
+    b.extend(k.min_m.cast<double>());
+    b.extend(k.max_m.cast<double>());
+  }
   return b;
 }
 

@@ -42,6 +42,14 @@ struct PointPart {
   double height_tolerance_m = 0.0;
 };
 
+/// An axis-aligned block of occupied space (metres): a leaf of a voxel map such as an
+/// OctoMap (or a block of its unknown space, where that counts as occupied). A cell is
+/// occupied when a block covers part of it, not only a face or an edge of it.
+struct VoxelBlock {
+  Eigen::Vector3f min_m = Eigen::Vector3f::Zero();
+  Eigen::Vector3f max_m = Eigen::Vector3f::Zero();
+};
+
 /// An exact box obstacle (also present in `mesh`), for physics that prefers primitives.
 struct BoxObstacle {
   Vec3 center_m = Vec3::Zero();
@@ -59,6 +67,8 @@ struct World {
   /// Every cloud point (metres, placed in the world), and the parts they came from.
   std::vector<Eigen::Vector3f> points;
   std::vector<PointPart> point_parts;
+  /// Occupied blocks of voxel maps (OctoMap files), placed in the world.
+  std::vector<VoxelBlock> blocks;
   std::vector<BoxObstacle> boxes;
   GridSpec grid;
   /// An infinite plane at z = grid.origin_m.z() under the whole map.
@@ -77,10 +87,13 @@ struct World {
                   std::uint32_t min_points = 1,
                   double fill_depth_m = std::numeric_limits<double>::infinity(),
                   double height_tolerance_m = 0.0);
-  /// The box around the triangles and the points; empty when there are none.
+  /// The box around the triangles, the points and the blocks; empty when there are none.
   [[nodiscard]] Aabb geometry_bounds() const;
-  /// Whether there is any geometry to voxelise: triangles or points.
-  [[nodiscard]] bool has_geometry() const { return !mesh.empty() || !points.empty(); }
+  /// Whether there is any geometry to voxelise: triangles, points or blocks.
+  [[nodiscard]] bool has_geometry() const { return !mesh.empty() || has_cell_geometry(); }
+  /// Whether some geometry is given as cells rather than surfaces (cloud points, voxel-map
+  /// blocks): physics and figures use the surface of the cells it marks.
+  [[nodiscard]] bool has_cell_geometry() const { return !points.empty() || !blocks.empty(); }
   /// Appends a part to `mesh` and `parts`.
   void add_part(const TriangleMesh& part, std::string part_source, bool solid = true);
   /// Adds an exact box: its closed mesh as a solid part and its record in `boxes`.
