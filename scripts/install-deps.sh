@@ -9,7 +9,7 @@ set -euo pipefail
 # `make test-slurm`, which runs daemons of its own (own config, ports, key) beside any system ones.
 packages=(
   build-essential cmake pkg-config
-  libeigen3-dev libassimp-dev liboctomap-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev
+  libeigen3-dev libassimp-dev liboctomap-dev libgdal-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libbullet-dev
   libosmesa6-dev libpng-dev ffmpeg

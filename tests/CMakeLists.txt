@@ -21,8 +21,8 @@ gs_add_test(common_tests
 gs_add_test(worlds_tests
   SOURCES worlds/mesh_io_test.cpp worlds/primitives_test.cpp worlds/scene_test.cpp
           worlds/voxelizer_test.cpp worlds/builtin_scenes_test.cpp worlds/columns_test.cpp
-          worlds/point_cloud_test.cpp worlds/octomap_test.cpp
-  LIBS groundstar::worlds octomap)
+          worlds/point_cloud_test.cpp worlds/octomap_test.cpp worlds/raster_test.cpp
+  LIBS groundstar::worlds octomap GDAL::GDAL)
 gs_add_test(vehicles_tests SOURCES vehicles/vehicle_test.cpp LIBS groundstar::vehicles)
 gs_add_test(planner_tests
   SOURCES planner/surface_index_test.cpp planner/octree_test.cpp planner/search_test.cpp
@@ -58,9 +58,12 @@ add_test(NAME Examples.TheScannedStepIsDriven
 # The example OctoMap (step:0.05 written by `groundstar export -o step-0.05.bt`) likewise.
 add_test(NAME Examples.TheOctoMapStepIsDriven
          COMMAND groundstar sim ${PROJECT_SOURCE_DIR}/examples/octomaps/step-octomap.yaml -q)
+# The example elevation raster (step:0.05 written by `groundstar export -o step-0.01.tif`) too.
+add_test(NAME Examples.TheRasterStepIsDriven
+         COMMAND groundstar sim ${PROJECT_SOURCE_DIR}/examples/rasters/step-dem.yaml -q)
 set_tests_properties(Examples.PlanAndDriveTheYard Examples.CustomWorldClimbsItsKerb
                      Examples.TheScannedStepIsDriven Examples.TheOctoMapStepIsDriven
-                     PROPERTIES TIMEOUT 300)
+                     Examples.TheRasterStepIsDriven PROPERTIES TIMEOUT 300)
 if(NOT GROUNDSTAR_SANITIZE)
   # An instrumented build's libraries need the sanitizer runtime the example does not link.
   add_test(NAME Install.ExamplesBuildAgainstTheInstalledPackage

@@ -1,6 +1,7 @@
 // `groundstar export`: a scene as the maps other tools read: a synthetic scan of its surfaces
-// as a point cloud (.pcd), for trying clouds on scenes whose answer is known, or its
-// voxelisation as an OctoMap (.bt, .ot) for octovis, MoveIt and octomap_server.
+// as a point cloud (.pcd), for trying clouds on scenes whose answer is known, its
+// voxelisation as an OctoMap (.bt, .ot) for octovis, MoveIt and octomap_server, or the top of
+// each column as an elevation raster (.tif, .asc) for GIS tools.
 
 #include <cmath>
 #include <cstdio>
@@ -13,6 +14,7 @@
 #include "groundstar/common/output_files.hpp"
 #include "groundstar/worlds/octomap.hpp"
 #include "groundstar/worlds/point_cloud.hpp"
+#include "groundstar/worlds/raster.hpp"
 #include "groundstar/worlds/scene.hpp"
 #include "groundstar/worlds/voxelizer.hpp"
 #include "mission.hpp"
@@ -33,15 +35,24 @@ struct ExportArgs {
   bool mkdir = false;
 };
 
-// The scene's voxelisation as an OctoMap (its floor plane a layer of occupied cells).
-int export_octomap(const ExportArgs& args, const worlds::World& world) {
+// The scene's voxelisation as an OctoMap (its floor plane a layer of occupied cells), or the
+// top of each of its columns as an elevation raster.
+int export_cells(const ExportArgs& args, const worlds::World& world, bool raster) {
   worlds::VoxelizeOptions vo;
   vo.threads = args.threads;
   const worlds::ColumnOccupancy columns = worlds::voxelize_columns(world, vo);
+  const auto& n = columns.spec().size_cells;
+  if (raster) {
+    worlds::RasterWriteOptions ro;
+    ro.floor = world.floor;
+    worlds::write_raster(args.output, columns, ro);
+    std::printf("export   %s: the tops of %d x %d columns at %g m -> %s\n", world.source.c_str(),
+                n[0], n[1], columns.spec().resolution_m, args.output.c_str());
+    return int(kExitOk);
+  }
   worlds::OctoMapWriteOptions wo;
   wo.floor = world.floor;
   worlds::write_octomap(args.output, columns, wo);
-  const auto& n = columns.spec().size_cells;
   std::printf("export   %s: %llu occupied cells of %d x %d x %d at %g m%s -> %s\n",
               world.source.c_str(), static_cast<unsigned long long>(columns.count_occupied()), n[0],
               n[1], n[2], columns.spec().resolution_m, world.floor ? " (and the floor)" : "",
@@ -55,11 +66,11 @@ Runner add_export_command(CLI::App& app) {
   auto args = std::make_shared<ExportArgs>();
   CLI::App* cmd = app.add_subcommand(
       "export",
-      "Write a scene as a point cloud (.pcd: a synthetic scan of its surfaces) or as an OctoMap "
-      "(.bt, .ot: its voxelisation)");
+      "Write a scene as a point cloud (.pcd: a synthetic scan of its surfaces), an OctoMap "
+      "(.bt, .ot: its voxelisation) or an elevation raster (.tif, .asc: its columns' tops)");
   cmd->add_option("scene", args->scene, "Built-in scene name, scene file (.yaml) or mesh file")
       ->required();
-  cmd->add_option("-o,--output", args->output, "The map to write: FILE.pcd, FILE.bt or FILE.ot")
+  cmd->add_option("-o,--output", args->output, "The map to write: FILE.pcd, .bt, .ot, .tif or .asc")
       ->required();
   cmd->add_option("--seed", args->seed, "Seed of a built-in (generated) scene (default 1)")
       ->check(seed_validator());
@@ -71,8 +82,9 @@ Runner add_export_command(CLI::App& app) {
       ->check(seed_validator());
   cmd->add_flag("!--no-floor", args->floor, "Leave the floor plane out of the scan");
   cmd->add_option("--resolution", args->resolution_m,
-                  "OctoMap: cell size, metres (default: the scene's map resolution)");
-  cmd->add_option("--threads", args->threads, "OctoMap: voxeliser threads (default 0: all cores)")
+                  "OctoMap, raster: cell size, metres (default: the scene's map resolution)");
+  cmd->add_option("--threads", args->threads,
+                  "OctoMap, raster: voxeliser threads (default 0: all cores)")
       ->check(CLI::Range(0, 1024));
   add_allow_dir_option(*cmd, args->allow_dirs);
   add_mkdir_flag(*cmd, args->mkdir);
@@ -81,9 +93,11 @@ Runner add_export_command(CLI::App& app) {
     outputs.add_input(args->scene);
     std::string ext = std::filesystem::path(args->output).extension().string();
     for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-    if (ext != ".pcd" && ext != ".bt" && ext != ".ot") {
+    const bool raster = ext == ".tif" || ext == ".tiff" || ext == ".asc";
+    if (ext != ".pcd" && ext != ".bt" && ext != ".ot" && !raster) {
       throw InputError("-o " + args->output +
-                       ": expected FILE.pcd (a binary PCD cloud), FILE.bt or FILE.ot (an OctoMap)");
+                       ": expected FILE.pcd (a binary PCD cloud), FILE.bt or FILE.ot (an "
+                       "OctoMap), FILE.tif or FILE.asc (an elevation raster)");
     }
     outputs.add_output(args->output, "-o");
     if (!(args->points_per_m2 > 0.0 && args->points_per_m2 <= 1e7)) {
@@ -102,7 +116,7 @@ Runner add_export_command(CLI::App& app) {
     lo.allowed_dirs.assign(args->allow_dirs.begin(), args->allow_dirs.end());
     const worlds::World world = worlds::load_world(args->scene, lo);
     for (const auto& f : world.input_files) outputs.add_input(f);
-    if (ext != ".pcd") return export_octomap(*args, world);
+    if (ext != ".pcd") return export_cells(*args, world, raster);
     worlds::SurfaceSampleOptions so;
     so.points_per_m2 = args->points_per_m2;
     so.noise_m = args->noise_m;

@@ -36,6 +36,18 @@ SceneDesc scene_from_world(const worlds::World& world) {
     vo.meshes = false;
     s.mesh.append(worlds::surface_mesh(worlds::voxelize_columns(world, vo)));
   }
+  for (const worlds::HeightField& f : world.fields) {
+    // A raster is drawn as its triangles (those the planner and physics use), up to a
+    // million samples (larger ones are left out of figures: 144 MB of triangles).
+    if (double(f.nx) * double(f.ny) > 1024.0 * 1024.0) continue;
+    worlds::TriangleMesh m;
+    f.for_each_triangle(0, f.nx, 0, f.ny, [&](const Vec3& a, const Vec3& b, const Vec3& c, float) {
+      const auto v = std::uint32_t(m.vertices.size());
+      m.vertices.insert(m.vertices.end(), {a, b, c});
+      m.triangles.push_back({v, v + 1, v + 2});
+    });
+    s.mesh.append(m);
+  }
   const Aabb grid = world.grid.bounds();
   if (world.floor) {
     s.floor_z = grid.min.z();

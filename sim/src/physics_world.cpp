@@ -1,6 +1,7 @@
 #include "physics_world.hpp"
 
 #include <BulletCollision/CollisionDispatch/btInternalEdgeUtility.h>
+#include <BulletCollision/CollisionShapes/btHeightfieldTerrainShape.h>
 
 #include <mutex>
 
@@ -93,6 +94,23 @@ PhysicsWorld::PhysicsWorld(const worlds::World& world, const PhysicsWorldOptions
     btTransform pose;
     pose.setIdentity();
     add_static(std::move(shape), pose, true);
+  }
+  if (options.fields) {
+    // Each patch a heightfield centred on its box (Bullet's local origin), split into
+    // triangles as worlds::HeightField splits them for the planner.
+    for (const FieldPatch& f : *options.fields) {
+      field_heights_.push_back(f.z_m);
+      auto shape = std::make_unique<btHeightfieldTerrainShape>(
+          f.nx, f.ny, field_heights_.back().data(), f.min_z_m, f.max_z_m, 2, false);
+      shape->setLocalScaling(btVector3(f.dx_m, f.dy_m, 1.0));
+      field_info_.push_back(std::make_unique<btTriangleInfoMap>());
+      btGenerateInternalEdgeInfo(shape.get(), field_info_.back().get());
+      btTransform pose;
+      pose.setIdentity();
+      pose.setOrigin(btVector3(f.x0_m + 0.5 * f.dx_m * (f.nx - 1),
+                               f.y0_m + 0.5 * f.dy_m * (f.ny - 1), 0.5 * (f.min_z_m + f.max_z_m)));
+      add_static(std::move(shape), pose, true);
+    }
   }
   for (auto& body : bodies_) body->setFriction(friction);
 }

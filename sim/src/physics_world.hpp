@@ -11,6 +11,15 @@
 namespace groundstar::sim::detail {
 
 /// Set from SimParams (which holds the defaults).
+/// A rectangle of a height field's samples, as Bullet's btHeightfieldTerrainShape reads them:
+/// nx x ny heights (x fastest, no NaN), sample (0, 0) at (x0, y0), spacing dx, dy (metres).
+struct FieldPatch {
+  std::int32_t nx = 0, ny = 0;
+  double x0_m = 0.0, y0_m = 0.0, dx_m = 1.0, dy_m = 1.0;
+  std::vector<double> z_m;
+  double min_z_m = 0.0, max_z_m = 0.0;
+};
+
 struct PhysicsWorldOptions {
   bool box_primitives = true;
   double friction = 1.0;
@@ -19,6 +28,9 @@ struct PhysicsWorldOptions {
   /// More static triangles beside the world's own (the surface of its cloud cells); may be
   /// null. Must outlive the PhysicsWorld's construction only (it is copied).
   const worlds::TriangleMesh* extra_mesh = nullptr;
+  /// Height-field ground (a raster's samples along the route); may be null. Must outlive the
+  /// PhysicsWorld's construction only (copied).
+  const std::vector<FieldPatch>* fields = nullptr;
 };
 
 /// Owns every Bullet object of the static scene and the dynamics world the vehicle joins.
@@ -50,6 +62,9 @@ class PhysicsWorld {
   std::vector<int> indices_;
   std::unique_ptr<btTriangleIndexVertexArray> mesh_interface_;
   std::unique_ptr<btTriangleInfoMap> triangle_info_;
+  // Height fields Bullet reads in place, and their internal-edge maps.
+  std::vector<std::vector<double>> field_heights_;
+  std::vector<std::unique_ptr<btTriangleInfoMap>> field_info_;
 
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
   std::vector<std::unique_ptr<btRigidBody>> bodies_;

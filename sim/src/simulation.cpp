@@ -209,6 +209,68 @@ worlds::TriangleMesh cell_surface_near(const worlds::World& world, const std::ve
   return worlds::surface_mesh(columns, mask.open);
 }
 
+// The world's height fields under the route, in patches of kPatch x kPatch quads (a patch's
+// edge samples shared with the next, so the ground is continuous): those whose box comes
+// within `radius_m` of the route's box per segment. Samples without data lie a metre below the
+// patch's lowest (a pit the planner never routes into: it has no ground there). Memory
+// grows with the route, never with the raster.
+std::vector<detail::FieldPatch> field_patches_near(const worlds::World& world,
+                                                   const std::vector<Vec3>& path, double radius_m) {
+  constexpr std::int32_t kPatch = 128;
+  std::vector<detail::FieldPatch> out;
+  if (path.empty()) return out;
+  for (const worlds::HeightField& f : world.fields) {
+    const std::int32_t px = (f.nx - 2) / kPatch + 1, py = (f.ny - 2) / kPatch + 1;
+    std::vector<std::uint8_t> use(std::size_t(px) * std::size_t(py), 0);
+    for (std::size_t i = 0; i < std::max<std::size_t>(path.size(), 2) - 1; ++i) {
+      const Vec3& a = path[i];
+      const Vec3& b = path[std::min(i + 1, path.size() - 1)];
+      const auto q =
+          f.quads_over(std::min(a.x(), b.x()) - radius_m, std::max(a.x(), b.x()) + radius_m,
+                       std::min(a.y(), b.y()) - radius_m, std::max(a.y(), b.y()) + radius_m);
+      if (q[1] <= q[0] || q[3] <= q[2]) continue;
+      for (std::int32_t ty = q[2] / kPatch; ty <= (q[3] - 1) / kPatch; ++ty) {
+        for (std::int32_t tx = q[0] / kPatch; tx <= (q[1] - 1) / kPatch; ++tx) {
+          use[std::size_t(ty) * std::size_t(px) + std::size_t(tx)] = 1;
+        }
+      }
+    }
+    for (std::int32_t ty = 0; ty < py; ++ty) {
+      for (std::int32_t tx = 0; tx < px; ++tx) {
+        if (!use[std::size_t(ty) * std::size_t(px) + std::size_t(tx)]) continue;
+        detail::FieldPatch p;
+        const std::int32_t i0 = tx * kPatch, j0 = ty * kPatch;
+        p.nx = std::min(kPatch, f.nx - 1 - i0) + 1;
+        p.ny = std::min(kPatch, f.ny - 1 - j0) + 1;
+        p.x0_m = f.x0_m + f.dx_m * i0;
+        p.y0_m = f.y0_m + f.dy_m * j0;
+        p.dx_m = f.dx_m;
+        p.dy_m = f.dy_m;
+        p.z_m.resize(std::size_t(p.nx) * std::size_t(p.ny));
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        for (std::int32_t j = 0; j < p.ny; ++j) {
+          for (std::int32_t i = 0; i < p.nx; ++i) {
+            const double z = f.z(i0 + i, j0 + j);
+            p.z_m[std::size_t(j) * std::size_t(p.nx) + std::size_t(i)] = z;
+            if (std::isfinite(z)) {
+              lo = std::min(lo, z);
+              hi = std::max(hi, z);
+            }
+          }
+        }
+        if (!(lo <= hi)) continue;  // no data in the patch: no ground
+        for (double& z : p.z_m) {
+          if (!std::isfinite(z)) z = lo - 1.0;
+        }
+        p.min_z_m = *std::min_element(p.z_m.begin(), p.z_m.end());
+        p.max_z_m = hi;
+        out.push_back(std::move(p));
+      }
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 struct Simulation::Impl {
@@ -216,6 +278,8 @@ struct Simulation::Impl {
   worlds::World world;
   /// The surface of the cloud's cells along the path (empty without points).
   worlds::TriangleMesh cloud_surface;
+  /// The height fields' samples along the path (empty without fields).
+  std::vector<detail::FieldPatch> field_patches;
   vehicles::VehicleSpec vehicle;
   MissionPath path;
   SimParams params;
@@ -263,6 +327,7 @@ void Simulation::Impl::build() {
   wo.solver_iterations = params.solver_iterations;
   wo.gravity_m_s2 = params.gravity_m_s2;
   wo.extra_mesh = &cloud_surface;
+  wo.fields = &field_patches;
   physics = std::make_unique<detail::PhysicsWorld>(world, wo);
   model = detail::make_skid_steer(*physics, vehicle, path.points.front(), initial_yaw(path.points));
   tracker = std::make_unique<PathTracker>(path.points);
@@ -648,8 +713,9 @@ Simulation::Simulation(const worlds::World& world, const vehicles::VehicleSpec& 
   m.off_path = std::max(params.off_path_m, vehicle.track_m());
   // A cloud's cells become triangles once, along the path: as far as the vehicle may stray
   // before it is off the path, plus its own reach and a metre.
-  m.cloud_surface =
-      cell_surface_near(world, m.path.points, m.off_path + climb_window_m(vehicle) + 1.0);
+  const double reach_m = m.off_path + climb_window_m(vehicle) + 1.0;
+  m.cloud_surface = cell_surface_near(world, m.path.points, reach_m);
+  m.field_patches = field_patches_near(world, m.path.points, reach_m);
   m.build();
   // Derived: 30 s, three times the drive at cruise speed, and for each planned turn in place
   // the stop and a half turn at the turn rate, three times over.

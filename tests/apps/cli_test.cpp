@@ -469,4 +469,36 @@ TEST_F(Cli, AnExportedOctoMapPlansAndDrivesAsItsScene) {
   EXPECT_EQ(over.code, 1) << over.out;
 }
 
+TEST_F(Cli, AnExportedRasterPlansAsItsScene) {
+  // The tops of step:0.05's 5 cm columns as a GeoTIFF and an ASCII grid, planned at their
+  // pixel between the scene's endpoints: the map's resolution and extent, a path as long
+  // within a cell. (At 5 cm the kerb is a 26.6 deg slope between samples: a ramp, no climb.)
+  const fs::path mesh_json = dir_ / "mesh.json";
+  ASSERT_EQ(
+      run("plan step:0.05 --vehicle ugv-small --resolution 0.05 -q --json " + mesh_json.string())
+          .code,
+      0);
+  const nlohmann::json mesh = read_json(mesh_json);
+  const auto point = [](const nlohmann::json& p) {
+    return std::to_string(p[0].get<double>()) + "," + std::to_string(p[1].get<double>()) + "," +
+           std::to_string(p[2].get<double>());
+  };
+  const std::string ends = " --vehicle ugv-small -q --start " + point(mesh["start"]["used_m"]) +
+                           " --goal " + point(mesh["goal"]["used_m"]);
+  for (const char* name : {"dem.tif", "dem.asc"}) {
+    const fs::path dem = dir_ / name, out = dir_ / (std::string(name) + ".json");
+    const Output e = run("export step:0.05 --resolution 0.05 -o " + dem.string());
+    ASSERT_EQ(e.code, 0) << e.out;
+    EXPECT_TRUE(has_line_words(
+        e.out, {"export", "builtin:step:0.05:", "the", "tops", "of", "120", "x", "40"}))
+        << e.out;
+    const Output p = run("plan " + dem.string() + ends + " --json " + out.string());
+    ASSERT_EQ(p.code, 0) << p.out;
+    const nlohmann::json j = read_json(out);
+    ASSERT_EQ(j["status"], "ok");
+    EXPECT_DOUBLE_EQ(j["grid"]["resolution_m"].get<double>(), 0.05);  // the raster's pixel
+    EXPECT_NEAR(j["path_length_m"].get<double>(), mesh["path_length_m"].get<double>(), 0.05);
+  }
+}
+
 }  // namespace

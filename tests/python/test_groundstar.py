@@ -321,10 +321,12 @@ def test_the_replay_example_writes_a_video(tmp_path):
     assert "sim      reached" in r.stdout
 
 
-@pytest.mark.parametrize("example", ["clouds/step-scan.yaml", "octomaps/step-octomap.yaml"])
+@pytest.mark.parametrize(
+    "example", ["clouds/step-scan.yaml", "octomaps/step-octomap.yaml", "rasters/step-dem.yaml"])
 def test_a_scanned_or_mapped_scene_plans_as_the_cli_plans_it_and_is_driven(tmp_path, example):
-    # The example cloud (a scan of step:0.05) and OctoMap (its voxelisation) through Python
-    # and through the CLI: the same plan JSON but for times, and the mesh's climb, climbed.
+    # The example cloud (a scan of step:0.05), OctoMap (its voxelisation) and raster (its
+    # columns' tops) through Python and through the CLI: the same plan JSON but for times, and
+    # the mesh's climb, climbed.
     here = os.path.dirname(os.path.abspath(__file__))
     scene = os.path.join(here, "..", "..", "examples", *example.split("/"))
     world = gs.World.load(scene)

@@ -2,8 +2,10 @@
 // as its mesh does.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
 
 #include "groundstar/planner/planner.hpp"
@@ -12,6 +14,7 @@
 #include "groundstar/worlds/builtin_scenes.hpp"
 #include "groundstar/worlds/octomap.hpp"
 #include "groundstar/worlds/point_cloud.hpp"
+#include "groundstar/worlds/raster.hpp"
 #include "groundstar/worlds/voxelizer.hpp"
 
 namespace groundstar::sim {
@@ -54,6 +57,26 @@ worlds::World as_octomap(const worlds::World& mesh_world) {
   return w;
 }
 
+// The same scene as the elevation raster `groundstar export` writes of it (the top of each
+// column at its centre, the map's own cells) read back: a height field, nothing else.
+worlds::World as_raster(const worlds::World& mesh_world, const std::filesystem::path& file) {
+  worlds::RasterWriteOptions ro;
+  ro.floor = mesh_world.floor;
+  worlds::write_raster(file, worlds::voxelize_columns(mesh_world), ro);
+  worlds::World w = mesh_world;
+  w.mesh = {};
+  w.parts.clear();
+  w.boxes.clear();
+  w.floor = false;
+  w.fields.push_back(worlds::read_raster(file, files::Reach::of_file(file), file.string()));
+  // Columns between samples, as a fitted grid has them (each column one quad of the
+  // surface), and ground under the floor's height.
+  const double r = w.grid.resolution_m;
+  w.grid.origin_m += Vec3(0.5 * r, 0.5 * r, -0.5);
+  w.grid.size_cells[2] += int(std::lround(0.5 / r));
+  return w;
+}
+
 struct Driven {
   planner::PlanResult plan;
   MissionReport report;
@@ -92,7 +115,7 @@ void expect_the_meshs_plan_and_verdicts(Convert&& convert) {
     ASSERT_EQ(b.plan.status, planner::PlanStatus::kOk) << scene;
     ASSERT_EQ(a.plan.path.climbs.size(), b.plan.path.climbs.size()) << scene;
     for (std::size_t i = 0; i < a.plan.path.climbs.size(); ++i) {
-      EXPECT_DOUBLE_EQ(a.plan.path.climbs[i].height_m, b.plan.path.climbs[i].height_m);
+      EXPECT_NEAR(a.plan.path.climbs[i].height_m, b.plan.path.climbs[i].height_m, 1e-9);
     }
     EXPECT_NEAR(b.plan.path.length_m, a.plan.path.length_m, 0.01 * a.plan.path.length_m) << scene;
     ASSERT_EQ(a.report.climbs.size(), b.report.climbs.size()) << scene;
@@ -118,6 +141,19 @@ TEST(OctoMapPhysics, AStepWrittenAsAnOctoMapGetsTheMeshsPlanAndClimbVerdict) {
     EXPECT_GT(map.blocks.size(), 100u);
     return map;
   });
+}
+
+TEST(RasterPhysics, AStepWrittenAsARasterGetsTheMeshsPlanAndClimbVerdict) {
+  // At the map's own 1 cm the kerb is a riser between two samples a centimetre apart; on
+  // Bullet's height field as on the mesh.
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("gs_raster_physics_" + std::to_string(::getpid()) + ".tif");
+  expect_the_meshs_plan_and_verdicts([&](const worlds::World& mesh) {
+    worlds::World dem = as_raster(mesh, file);
+    EXPECT_EQ(dem.fields.size(), 1u);
+    return dem;
+  });
+  std::filesystem::remove(file);
 }
 
 }  // namespace

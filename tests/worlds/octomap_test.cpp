@@ -57,9 +57,15 @@ std::string ot_bytes(const octomap::OcTree& tree) {
   return os.str();
 }
 
-using Box = std::tuple<float, float, float, float, float, float>;
-Box box_of(const VoxelBlock& b) {
-  return {b.min_m.x(), b.min_m.y(), b.min_m.z(), b.max_m.x(), b.max_m.y(), b.max_m.z()};
+// A box's corners on the tree's lattice (multiples of `res`): exact integers to compare, where
+// the float corners of ours and liboctomap's differ in their last bits.
+using Box = std::tuple<long, long, long, long, long, long>;
+Box box_of(const Vec3& lo, const Vec3& hi, double res) {
+  const auto k = [&](double v) { return std::lround(v / res); };
+  return {k(lo.x()), k(lo.y()), k(lo.z()), k(hi.x()), k(hi.y()), k(hi.z())};
+}
+Box box_of(const VoxelBlock& b, double res) {
+  return box_of(b.min_m.cast<double>(), b.max_m.cast<double>(), res);
 }
 
 // liboctomap's own leaves, occupied or free, as boxes.
@@ -69,8 +75,8 @@ std::set<Box> octomap_leaves(const octomap::OcTree& tree, bool occupied) {
     if (tree.isNodeOccupied(*it) != occupied) continue;
     const double h = it.getSize() / 2;
     const octomap::point3d c = it.getCoordinate();
-    out.insert({float(c.x() - h), float(c.y() - h), float(c.z() - h), float(c.x() + h),
-                float(c.y() + h), float(c.z() + h)});
+    out.insert(box_of(Vec3(c.x() - h, c.y() - h, c.z() - h), Vec3(c.x() + h, c.y() + h, c.z() + h),
+                      tree.getResolution()));
   }
   return out;
 }
@@ -92,16 +98,9 @@ TEST(OctoMap, BinaryAndFullFilesGiveLibOctomapsOwnLeaves) {
         EXPECT_EQ(map.occupied_leaves, occupied.size());
         EXPECT_EQ(map.free_leaves, octomap_leaves(tree, false).size());
         std::set<Box> ours;
-        for (const VoxelBlock& b : map.blocks) ours.insert(box_of(b));
+        for (const VoxelBlock& b : map.blocks) ours.insert(box_of(b, res));
         EXPECT_EQ(ours.size(), map.blocks.size());
-        // Corners are sums of a key and a size times the resolution in float: compare exactly
-        // what liboctomap's centre +- half size gives, within a float's rounding.
-        ASSERT_EQ(ours.size(), occupied.size());
-        auto a = ours.begin();
-        for (auto b = occupied.begin(); b != occupied.end(); ++a, ++b) {
-          EXPECT_NEAR(std::get<0>(*a), std::get<0>(*b), 1e-5);
-          EXPECT_NEAR(std::get<5>(*a), std::get<5>(*b), 1e-5);
-        }
+        EXPECT_EQ(ours, occupied);
       }
     }
   }

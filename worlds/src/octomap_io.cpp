@@ -447,6 +447,12 @@ void write_octomap(const fs::path& file, const ColumnOccupancy& columns,
 std::string octomap_bytes(const ColumnOccupancy& columns, bool binary,
                           const OctoMapWriteOptions& options) {
   GridSpec g = columns.spec();
+  if (!(g.resolution_m >= 1e-4 && g.resolution_m <= 100.0)) {
+    std::ostringstream os;
+    os << "an OctoMap's resolution must be in [0.0001, 100] m (as its readers take it), not "
+       << g.resolution_m << " m";
+    throw InputError(os.str());
+  }
   if (options.floor) {
     g.origin_m.z() -= g.resolution_m;
     ++g.size_cells[2];

@@ -17,6 +17,7 @@
 #include "groundstar/worlds/octomap.hpp"
 #include "groundstar/worlds/point_cloud.hpp"
 #include "groundstar/worlds/primitives.hpp"
+#include "groundstar/worlds/raster.hpp"
 
 namespace groundstar::worlds {
 namespace {
@@ -374,13 +375,42 @@ void parse_octomap_item(const YAML::Node& item, const Context& ctx, const fs::pa
   world.blocks.insert(world.blocks.end(), map.blocks.begin(), map.blocks.end());
 }
 
+// Moves a height field by `t` (a DEM's UTM coordinates into a local frame).
+void place_field(HeightField& f, const Vec3& t) {
+  f.x0_m += t.x();
+  f.y0_m += t.y();
+  for (float& z : f.z_m) z = float(double(z) + t.z());
+}
+
+// An elevation raster item: a ground surface, solid below, moved by translation_m.
+void parse_raster_item(const YAML::Node& item, const Context& ctx, const fs::path& path,
+                       const std::string& file, SceneFiles& sf, World& world) {
+  yaml::require_keys(item, ctx, {"file", "translation_m", "band"});
+  RasterReadOptions ro;
+  ro.band = yaml::get_int(item, ctx, "band", 1);
+  if (ro.band < 1 || ro.band > 65535) {
+    throw InputError(ctx.where("band") + " = " + std::to_string(ro.band) + ": must be >= 1");
+  }
+  const Vec3 t = has(item, "translation_m") ? to_vec(yaml::get_vec3(item, ctx, "translation_m"))
+                                            : Vec3::Zero();
+  HeightField f;
+  try {
+    f = read_raster(path, sf.reach(), path.string(), ro);
+  } catch (const InputError& e) {
+    throw InputError(ctx.where("file") + " = '" + files::echo(file) + "': " + e.what());
+  }
+  place_field(f, t);
+  f.source = ctx.file + ": " + ctx.path + " (" + path.filename().string() + ")";
+  world.fields.push_back(std::move(f));
+}
+
 void parse_mesh_item(const YAML::Node& item, const Context& ctx, const fs::path& scene_file,
                      SceneFiles& sf, World& world) {
   // Every key a mesh or a cloud item may have; which it is depends on the file, read next.
-  yaml::require_keys(
-      item, ctx,
-      {"file", "scale", "up_axis", "translation_m", "rotation_deg", "solid", "min_points", "fill",
-       "fill_depth_m", "height_tolerance_m", "skip_invalid", "unknown", "occupancy_threshold"});
+  yaml::require_keys(item, ctx,
+                     {"file", "scale", "up_axis", "translation_m", "rotation_deg", "solid",
+                      "min_points", "fill", "fill_depth_m", "height_tolerance_m", "skip_invalid",
+                      "unknown", "occupancy_threshold", "band"});
   const std::string file = yaml::get_string(item, ctx, "file");
   const fs::path path = scene_input(sf, scene_file, file, ctx.where("file"));
   world.input_files.push_back(path);
@@ -390,6 +420,10 @@ void parse_mesh_item(const YAML::Node& item, const Context& ctx, const fs::path&
   }
   if (is_octomap_file(path)) {
     parse_octomap_item(item, ctx, path, file, sf, world);
+    return;
+  }
+  if (is_raster_file(path)) {
+    parse_raster_item(item, ctx, path, file, sf, world);
     return;
   }
   yaml::require_keys(item, ctx,
@@ -497,15 +531,26 @@ YAML::Node optional_list(const YAML::Node& root, const Context& ctx, const char*
   return v;
 }
 
-// A voxel map's blocks lie on the lattice of its resolution: a fitted grid's origin moves
-// down onto it (growing by a cell where it moved), so a map at its tree's resolution has
-// the tree's cells, not cells straddling two of them.
+// A fitted grid's origin moves down (growing by a cell where it moved) onto the lattice its
+// geometry lies on: a voxel map's blocks on multiples of the resolution, so each cell is one
+// of the tree's leaves; a raster sampled at the resolution on its samples, so each column
+// holds one quad of its surface (a kerb between two samples in one column, not two).
 void snap_to_lattice(const World& world, GridSpec& g) {
-  if (world.blocks.empty()) return;
-  for (int k = 0; k < 3; ++k) {
-    const double on = std::floor(g.origin_m[k] / g.resolution_m + 1e-6) * g.resolution_m;
-    if (g.origin_m[k] - on > 1e-9 * g.resolution_m) {
-      g.origin_m[k] = on;
+  const double r = g.resolution_m;
+  Vec3 on = Vec3::Zero();  // a point of the lattice
+  bool xy_only = false;
+  if (!world.blocks.empty()) {
+  } else if (!world.fields.empty() && std::abs(world.fields[0].dx_m - r) < 1e-9 * r &&
+             std::abs(world.fields[0].dy_m - r) < 1e-9 * r) {
+    on = Vec3(world.fields[0].x0_m, world.fields[0].y0_m, 0.0);
+    xy_only = true;
+  } else {
+    return;
+  }
+  for (int k = 0; k < (xy_only ? 2 : 3); ++k) {
+    const double snapped = on[k] + std::floor((g.origin_m[k] - on[k]) / r + 1e-6) * r;
+    if (g.origin_m[k] - snapped > 1e-9 * r) {
+      g.origin_m[k] = snapped;
       if (g.size_cells[std::size_t(k)] < INT32_MAX) ++g.size_cells[std::size_t(k)];
     }
   }
@@ -652,6 +697,17 @@ World load_bare_mesh(const fs::path& file, const LoadOptions& options) {
     const double res = options.resolution_m.value_or(map.resolution_m);
     world.grid = fit_grid(world.geometry_bounds(), res,
                           std::ceil(options.margin_m / res - 1e-9) * res, file.string());
+    snap_to_lattice(world, world.grid);
+    return world;
+  }
+  if (is_raster_file(file)) {
+    // A bare raster: its heights, solid below, planned at its pixel unless overridden.
+    world.fields.push_back(
+        read_raster(file, files::Reach::of_file(file, options.allowed_dirs), file.string()));
+    const HeightField& f = world.fields.back();
+    world.grid =
+        fit_grid(world.geometry_bounds(), options.resolution_m.value_or(std::min(f.dx_m, f.dy_m)),
+                 options.margin_m, file.string());
     snap_to_lattice(world, world.grid);
     return world;
   }

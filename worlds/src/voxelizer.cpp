@@ -220,7 +220,14 @@ void for_each_crossing(const GridSpec& spec, const Window& win, Vec3 a, Vec3 b, 
         const Vec3& p = *v[e];
         const Vec3& q = *v[(e + 1) % 3];
         const double dx = q.x() - p.x(), dy = q.y() - p.y();
-        w[e] = dx * (py - p.y()) - dy * (px - p.x());
+        // From the edge's lower endpoint (x, then y), whichever way the triangle runs it: the
+        // two triangles sharing an edge compute the same number with opposite signs, so a
+        // centre on (or within rounding of) a long shared edge is counted exactly once.
+        const bool flip = q.x() < p.x() || (q.x() == p.x() && q.y() < p.y());
+        const Vec3& s = flip ? q : p;
+        const Vec3& t = flip ? p : q;
+        const double wc = (t.x() - s.x()) * (py - s.y()) - (t.y() - s.y()) * (px - s.x());
+        w[e] = flip ? -wc : wc;
         inside = edge_includes(w[e], dx, dy);
       }
       if (!inside) continue;
@@ -618,6 +625,26 @@ class DenseVoxelizer {
         });
       }
     }
+    for (const HeightField& f : world_.fields) {
+      crossings.clear();
+      f.for_each_triangle(
+          0, f.nx, 0, f.ny, [&](const Vec3& p, const Vec3& q, const Vec3& r, float tilt) {
+            const Vec3 a = to_grid(spec_, p), b = to_grid(spec_, q), c = to_grid(spec_, r);
+            for_each_surface_cell(spec_, all, a, b, c, [&](int x, int y, int z, float) {
+              out_.occupancy.set({x, y, z});
+              out_.slopes.push_back(
+                  {std::uint64_t(x) + nx * (std::uint64_t(y) + ny * std::uint64_t(z)),
+                   flattest_of(tilt), steepest_of(tilt)});
+            });
+            for_each_crossing(spec_, all, a, b, c, [&](int x, int y, double z) {
+              crossings.push_back({std::uint64_t(x) + nx * std::uint64_t(y), z});
+            });
+          });
+      fill_from_crossings(crossings, spec_.size_cells[2], [&](std::uint64_t col, int z0, int z1) {
+        const auto x = std::int32_t(col % nx), y = std::int32_t(col / nx);
+        for (int z = z0; z <= z1; ++z) out_.occupancy.set({x, y, z});
+      });
+    }
     std::vector<std::uint32_t> all_points(world_.points.size());
     for (std::size_t i = 0; i < all_points.size(); ++i) all_points[i] = std::uint32_t(i);
     PointKeys keys;
@@ -791,6 +818,37 @@ TileRuns voxelize_tile(const World& world, const GridSpec& spec,
   constexpr float kNone = std::numeric_limits<float>::infinity();
   std::vector<Interval> cells;
   std::vector<Crossing> crossings;
+  // A triangle (grid units): the cells it touches, and its crossings of the columns' centre
+  // lines when its part is solid.
+  // `slope` (>= 0) stands for the triangle's tilt where the slope comes from elsewhere (a
+  // height field's).
+  const auto triangle = [&](const Vec3& a, const Vec3& b, const Vec3& c, bool solid,
+                            float slope = -1.0f) {
+    for_each_surface_cell(spec, win, a, b, c, [&](int x, int y, int z, float tilt) {
+      if (slope >= 0.0f) tilt = slope;
+      const std::uint32_t col = local(x, y);
+      // Consecutive cells of one column make one interval; its top is the newest cell.
+      if (!cells.empty() && cells.back().column == col && cells.back().z1 == std::uint32_t(z)) {
+        Interval& i = cells.back();
+        ++i.z1;
+        i.flattest = flattest_of(tilt);
+        i.steepest = steepest_of(tilt);
+      } else {
+        cells.push_back(
+            {col, std::uint32_t(z), std::uint32_t(z) + 1, flattest_of(tilt), steepest_of(tilt)});
+      }
+    });
+    if (solid) {
+      for_each_crossing(spec, win, a, b, c, [&](int x, int y, double z) {
+        crossings.push_back({local(x, y), z});
+      });
+    }
+  };
+  const auto fill = [&] {
+    fill_from_crossings(crossings, spec.size_cells[2], [&](std::uint64_t col, int z0, int z1) {
+      cells.push_back({std::uint32_t(col), std::uint32_t(z0), std::uint32_t(z1) + 1, kNone, 0.0f});
+    });
+  };
   auto next = candidates.begin();
   for (const MeshPart& part : world.parts) {
     if (!meshes) break;
@@ -800,31 +858,24 @@ TileRuns voxelize_tile(const World& world, const GridSpec& spec,
     for (; next != candidates.end() && *next < end; ++next) {
       const GridTriangle& t = tris[*next];
       if (t.x1 < win.x0 || t.x0 >= win.x1 || t.y1 < win.y0 || t.y0 >= win.y1) continue;
-      for_each_surface_cell(spec, win, t.a, t.b, t.c, [&](int x, int y, int z, float tilt) {
-        const std::uint32_t col = local(x, y);
-        // Consecutive cells of one column make one interval; its top is the newest cell.
-        if (!cells.empty() && cells.back().column == col && cells.back().z1 == std::uint32_t(z)) {
-          Interval& i = cells.back();
-          ++i.z1;
-          i.flattest = flattest_of(tilt);
-          i.steepest = steepest_of(tilt);
-        } else {
-          cells.push_back(
-              {col, std::uint32_t(z), std::uint32_t(z) + 1, flattest_of(tilt), steepest_of(tilt)});
-        }
-      });
-      if (part.solid) {
-        for_each_crossing(spec, win, t.a, t.b, t.c, [&](int x, int y, double z) {
-          crossings.push_back({local(x, y), z});
+      triangle(t.a, t.b, t.c, part.solid);
+    }
+    if (part.solid) fill();
+  }
+  // Height fields: the triangles over the tile (and a column around it), made here, solid
+  // below: memory per tile, never per field.
+  for (const HeightField& f : world.fields) {
+    if (!meshes) break;
+    crossings.clear();
+    const double r = spec.resolution_m;
+    const auto q =
+        f.quads_over(spec.origin_m.x() + r * (win.x0 - 1), spec.origin_m.x() + r * (win.x1 + 1),
+                     spec.origin_m.y() + r * (win.y0 - 1), spec.origin_m.y() + r * (win.y1 + 1));
+    f.for_each_triangle(
+        q[0], q[1], q[2], q[3], [&](const Vec3& a, const Vec3& b, const Vec3& c, float slope) {
+          triangle(to_grid(spec, a), to_grid(spec, b), to_grid(spec, c), true, slope);
         });
-      }
-    }
-    if (part.solid) {
-      fill_from_crossings(crossings, spec.size_cells[2], [&](std::uint64_t col, int z0, int z1) {
-        cells.push_back(
-            {std::uint32_t(col), std::uint32_t(z0), std::uint32_t(z1) + 1, kNone, 0.0f});
-      });
-    }
+    fill();
   }
   // Cloud points: their cells, filled below, sloped as the plane through each cell's points.
   PointKeys keys;

@@ -1,5 +1,8 @@
 #include "groundstar/worlds/world.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <numbers>
 #include <utility>
 
@@ -41,6 +44,28 @@ Aabb World::geometry_bounds() const {
     b.extend(k.min_m.cast<double>());
     b.extend(k.max_m.cast<double>());
   }
+  for (const HeightField& f : fields) {
+    const Aabb fb = f.bounds();
+    if (!fb.empty()) {
+      b.extend(fb.min);
+      b.extend(fb.max);
+    }
+  }
+  return b;
+}
+
+Aabb HeightField::bounds() const {
+  Aabb b;
+  float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+  for (const float z : z_m) {
+    if (std::isfinite(z)) {
+      lo = std::min(lo, z);
+      hi = std::max(hi, z);
+    }
+  }
+  if (!(lo <= hi)) return b;
+  b.extend(Vec3(x0_m, y0_m, double(lo)));
+  b.extend(Vec3(x0_m + dx_m * (nx - 1), y0_m + dy_m * (ny - 1), double(hi)));
   return b;
 }
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "groundstar/worlds/grid_spec.hpp"
+#include "groundstar/worlds/height_field.hpp"
 #include "groundstar/worlds/mesh.hpp"
 
 namespace groundstar::worlds {
@@ -69,6 +70,8 @@ struct World {
   std::vector<PointPart> point_parts;
   /// Occupied blocks of voxel maps (OctoMap files), placed in the world.
   std::vector<VoxelBlock> blocks;
+  /// Elevation rasters, placed in the world: ground surfaces, solid below.
+  std::vector<HeightField> fields;
   std::vector<BoxObstacle> boxes;
   GridSpec grid;
   /// An infinite plane at z = grid.origin_m.z() under the whole map.
@@ -87,10 +90,13 @@ struct World {
                   std::uint32_t min_points = 1,
                   double fill_depth_m = std::numeric_limits<double>::infinity(),
                   double height_tolerance_m = 0.0);
-  /// The box around the triangles, the points and the blocks; empty when there are none.
+  /// The box around the triangles, the points, the blocks and the height fields; empty when
+  /// there are none.
   [[nodiscard]] Aabb geometry_bounds() const;
-  /// Whether there is any geometry to voxelise: triangles, points or blocks.
-  [[nodiscard]] bool has_geometry() const { return !mesh.empty() || has_cell_geometry(); }
+  /// Whether there is any geometry to voxelise: triangles, points, blocks or height fields.
+  [[nodiscard]] bool has_geometry() const {
+    return !mesh.empty() || has_cell_geometry() || !fields.empty();
+  }
   /// Whether some geometry is given as cells rather than surfaces (cloud points, voxel-map
   /// blocks): physics and figures use the surface of the cells it marks.
   [[nodiscard]] bool has_cell_geometry() const { return !points.empty() || !blocks.empty(); }
