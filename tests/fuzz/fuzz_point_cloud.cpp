@@ -1,5 +1,5 @@
 // libFuzzer target: point cloud files (PCD ascii / binary / binary_compressed, PLY point sets,
-// XYZ) and their voxelisation. The first byte picks the format, the rest is the file. A cloud
+// XYZ, LAS) and their voxelisation. The first byte picks the format, the rest is the file. A cloud
 // that parses is voxelised on a grid fitted to it at <= 64 cells a side, densely and into
 // column runs, which must agree; and the surface of those cells, voxelised as a solid mesh,
 // must give the same cells back.
@@ -36,20 +36,20 @@ bool same_cells(const groundstar::worlds::ColumnOccupancy& a,
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const char* const kExt[] = {".pcd", ".ply", ".xyz"};
+  static const char* const kExt[] = {".pcd", ".ply", ".xyz", ".las"};
   if (size < 1) return 0;
-  const std::string ext = kExt[data[0] % 3];
+  const std::string ext = kExt[data[0] % 4];
   const std::string bytes(reinterpret_cast<const char*>(data + 1), size - 1);
   using namespace groundstar::worlds;
   try {
     PointCloudReadOptions ro;
-    ro.skip_invalid = (data[0] / 3) % 2 == 1;
+    ro.skip_invalid = (data[0] / 4) % 2 == 1;
     PointCloud cloud = parse_point_cloud(bytes, ext, "fuzz" + ext, ro);
     place_points(cloud.points, MeshTransform{}, "fuzz");
     World world;
     world.source = "fuzz";
-    world.add_points(cloud.points, "fuzz", 1 + (data[0] / 6) % 3,
-                     (data[0] / 18) % 2 ? 0.0 : std::numeric_limits<double>::infinity());
+    world.add_points(cloud.points, "fuzz", 1 + (data[0] / 8) % 3,
+                     (data[0] / 24) % 2 ? 0.0 : std::numeric_limits<double>::infinity());
     const groundstar::Aabb b = world.geometry_bounds();
     const double longest = std::max(b.size().maxCoeff(), 1e-3);
     world.grid = fit_grid(b, longest / 60.0, longest / 60.0, "fuzz");

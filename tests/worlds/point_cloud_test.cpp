@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -163,6 +164,84 @@ TEST(PointCloud, PcdInEveryEncodingAndPlyAndXyzReadTheSamePoints) {
   }
   // The compressed stream really used back references (a cloud of repeated values).
   EXPECT_LT(lzf_compress(std::string(4096, 'a')).size(), 200u);
+}
+
+// An ASPRS LAS file: 1.2 with point format 1 (28-byte records), or 1.4 with format 6 (30
+// bytes) and the point count only in the 64-bit field, as LAS 1.4 writers leave it.
+std::string las(const std::vector<std::array<std::int32_t, 3>>& xyz, bool v14, const Vec3& scale,
+                const Vec3& offset) {
+  const std::size_t header = v14 ? 375 : 227, record = v14 ? 30 : 28;
+  std::string out(header, '\0');
+  out.replace(0, 4, "LASF");
+  out[24] = 1;
+  out[25] = v14 ? 4 : 2;
+  const auto at = [&](std::size_t pos, auto v) { std::memcpy(out.data() + pos, &v, sizeof v); };
+  at(94, std::uint16_t(header));
+  at(96, std::uint32_t(header));
+  out[104] = char(v14 ? 6 : 1);
+  at(105, std::uint16_t(record));
+  at(107, std::uint32_t(v14 ? 0 : xyz.size()));
+  for (int k = 0; k < 3; ++k) {
+    at(131 + 8 * std::size_t(k), scale[k]);
+    at(155 + 8 * std::size_t(k), offset[k]);
+  }
+  if (v14) at(247, std::uint64_t(xyz.size()));
+  for (const auto& p : xyz) {
+    std::string r(record, '\x5a');  // intensity, returns, classes...: skipped
+    std::memcpy(r.data(), p.data(), 12);
+    out += r;
+  }
+  return out;
+}
+
+TEST(PointCloud, LasFilesReadTheirScaledPoints) {
+  std::vector<std::array<std::int32_t, 3>> q;
+  for (int i = 0; i < 200; ++i) q.push_back({i * 37 - 3000, i * i - 500, -i * 11});
+  const Vec3 scale(0.001, 0.002, 0.0005), offset(500000.0, -20.0, 250.0);
+  for (const bool v14 : {false, true}) {
+    const PointCloud c = parse_point_cloud(las(q, v14, scale, offset), ".las", "scan.las");
+    ASSERT_EQ(c.points.size(), q.size());
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      for (int k = 0; k < 3; ++k) {
+        const double want = q[i][std::size_t(k)] * scale[k] + offset[k];
+        ASSERT_EQ(c.points[i][k], float(want)) << i << " " << k;
+      }
+    }
+  }
+  std::string laz = las(q, false, scale, offset);
+  laz[104] = char(0x81);  // LASzip sets the high bit of the format
+  EXPECT_TRUE(FailsWith([&] { (void)parse_point_cloud(laz, ".las", "scan.las"); },
+                        {"scan.las", "compressed (LAZ)", "laszip"}));
+  const std::string full = las(q, false, scale, offset);
+  EXPECT_TRUE(
+      FailsWith([&] { (void)parse_point_cloud(full.substr(0, full.size() - 40), ".las", "s.las"); },
+                {"s.las", "holds 198 of the 200 points"}));
+  std::string zero = full;
+  std::memset(zero.data() + 139, 0, 8);
+  EXPECT_TRUE(FailsWith([&] { (void)parse_point_cloud(zero, ".las", "z.las"); },
+                        {"z.las", "the y scale or offset is zero"}));
+  EXPECT_TRUE(FailsWith([&] { (void)parse_point_cloud("LASF", ".las", "t.las"); },
+                        {"t.las", "not a LAS file"}));
+}
+
+TEST(PointCloud, AVoxelFilterKeepsEachCubesCentroid) {
+  // Four points in one 10 cm cube, one in each of two others (one across zero).
+  const Points p = {{0.01f, 0.01f, 0.01f}, {0.03f, 0.05f, 0.07f}, {0.05f, 0.09f, 0.01f},
+                    {0.07f, 0.01f, 0.05f}, {0.25f, 0.01f, 0.01f}, {-0.05f, 0.02f, 0.03f}};
+  const Points f = voxel_filter(p, 0.1, "c");
+  ASSERT_EQ(f.size(), 3u);
+  // By cube: (-1, 0, 0), (0, 0, 0), (2, 0, 0).
+  EXPECT_FLOAT_EQ(f[0].x(), -0.05f);
+  EXPECT_NEAR(f[1].x(), 0.04, 1e-7);
+  EXPECT_NEAR(f[1].y(), 0.04, 1e-7);
+  EXPECT_NEAR(f[1].z(), 0.035, 1e-7);
+  EXPECT_FLOAT_EQ(f[2].x(), 0.25f);
+  EXPECT_EQ(voxel_filter(p, 0.1, "c"), f);  // deterministic
+  EXPECT_TRUE(FailsWith(
+      [&] {
+        (void)voxel_filter({{0, 0, 0}, {5000, 0, 0}}, 0.001, "far.pcd");
+      },
+      {"far.pcd", "voxel_filter_m = 0.001", "2^21 cubes along x"}));
 }
 
 TEST(PointCloud, CompressedDataWithLongRepeatsUnpacks) {
@@ -446,6 +525,10 @@ TEST_F(PointCloudScene, ASceneNamesACloudLikeAMeshWithItsOptions) {
   };
   EXPECT_TRUE(FailsWith([&] { (void)load_world(bad("min_points: 0")); },
                         {"bad.yaml", "meshes[0].min_points", "= 0"}));
+  // A voxel filter of 0.2 m keeps a point per 2 x 2 of the 10 cm lattice.
+  EXPECT_EQ(load_world(bad("voxel_filter_m: 0.2")).points.size(), p.size() / 4);
+  EXPECT_TRUE(FailsWith([&] { (void)load_world(bad("voxel_filter_m: -1")); },
+                        {"bad.yaml", "meshes[0].voxel_filter_m", "= -1"}));
   EXPECT_TRUE(FailsWith([&] { (void)load_world(bad("fill: up")); },
                         {"meshes[0].fill", "'up'", "expected below"}));
   EXPECT_TRUE(FailsWith([&] { (void)load_world(bad("solid: true")); }, {"meshes[0]", "solid"}));

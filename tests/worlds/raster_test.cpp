@@ -143,6 +143,25 @@ TEST(HeightFields, VoxeliseAsTheirTrianglesDoAsASolidMesh) {
   }
 }
 
+TEST(HeightFields, AGroundOnACellFaceMakesNoCellAboveIt) {
+  // 0.3 as a float is 0.30000001: the ground lies on the face 26 cells above z = -1, as the
+  // mesh of that ground does, not one cell higher.
+  HeightField f;
+  f.nx = f.ny = 10;
+  f.dx_m = f.dy_m = 0.05;
+  f.z_m.assign(100, 0.3f);
+  World w;
+  w.source = "field";
+  w.fields.push_back(f);
+  w.grid.origin_m = Vec3(-0.5, -0.5, -1.0);
+  w.grid.resolution_m = 0.05;
+  w.grid.size_cells = {30, 30, 40};
+  const ColumnOccupancy cols = voxelize_columns(w);
+  ASSERT_EQ(cols.column(12, 12).size(), 1u);
+  EXPECT_EQ(cols.column(12, 12)[0].z_end, 26);
+  EXPECT_EQ(cols.column(12, 12)[0].z_begin, 0);
+}
+
 TEST(HeightFields, SlopesAreHornsAndAKerbsFacetIsARiser) {
   HeightField f;
   f.nx = 40;

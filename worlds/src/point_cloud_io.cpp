@@ -14,6 +14,7 @@
 #include <span>
 #include <string_view>
 
+#include "groundstar/common/contracts.hpp"
 #include "groundstar/common/error.hpp"
 #include "groundstar/common/output_files.hpp"
 #include "groundstar/common/rng.hpp"
@@ -608,11 +609,80 @@ void parse_xyz(const std::string& bytes, const std::string& name, PointSink& sin
   }
 }
 
+// --- LAS ------------------------------------------------------------------------------------
+
+// ASPRS LAS 1.0-1.4 (uncompressed): a little-endian header, then fixed-size point records
+// whose first 12 bytes are X, Y, Z as int32, scaled and offset by the header's doubles.
+template <class T>
+T le(const std::string& bytes, std::size_t at) {
+  T v;
+  std::memcpy(&v, bytes.data() + at, sizeof v);
+  if constexpr (std::endian::native == std::endian::big && sizeof(T) > 1) {
+    auto u = std::bit_cast<
+        std::conditional_t<sizeof(T) == 8, std::uint64_t,
+                           std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint16_t>>>(v);
+    u = sizeof(T) == 8   ? decltype(u)(__builtin_bswap64(u))
+        : sizeof(T) == 4 ? decltype(u)(__builtin_bswap32(std::uint32_t(u)))
+                         : decltype(u)(__builtin_bswap16(std::uint16_t(u)));
+    v = std::bit_cast<T>(u);
+  }
+  return v;
+}
+
+void parse_las(const std::string& bytes, const std::string& name, PointSink& sink) {
+  const auto bad = [&](const std::string& why) { return InputError(name + ": " + why); };
+  if (bytes.size() < 227 || bytes.compare(0, 4, "LASF") != 0) {
+    throw bad("not a LAS file (no 'LASF' signature and 227-byte header)");
+  }
+  const unsigned major = std::uint8_t(bytes[24]), minor = std::uint8_t(bytes[25]);
+  const std::uint16_t header_size = le<std::uint16_t>(bytes, 94);
+  const std::uint32_t data_at = le<std::uint32_t>(bytes, 96);
+  const std::uint8_t format = std::uint8_t(bytes[104]);
+  const std::uint16_t record = le<std::uint16_t>(bytes, 105);
+  std::uint64_t count = le<std::uint32_t>(bytes, 107);
+  if (major != 1 || minor > 4) {
+    throw bad("LAS version " + std::to_string(major) + "." + std::to_string(minor) +
+              " (known: 1.0 to 1.4)");
+  }
+  if (format & 0xC0) {
+    throw bad(
+        "the points are compressed (LAZ); decompress them first (laszip -i in.laz -o out.las)");
+  }
+  if (format > 10) throw bad("point data format " + std::to_string(format) + " (known: 0 to 10)");
+  if (header_size < 227 || data_at < header_size || data_at > bytes.size()) {
+    throw bad("header size " + std::to_string(header_size) + " and point data offset " +
+              std::to_string(data_at) + " do not fit a file of " + std::to_string(bytes.size()) +
+              " bytes");
+  }
+  if (record < 12) throw bad("point record length " + std::to_string(record) + " < 12");
+  if (minor >= 4 && header_size >= 255 && count == 0) count = le<std::uint64_t>(bytes, 247);
+  double scale[3], offset[3];
+  for (int k = 0; k < 3; ++k) {
+    scale[k] = le<double>(bytes, 131 + 8 * std::size_t(k));
+    offset[k] = le<double>(bytes, 155 + 8 * std::size_t(k));
+    if (!(std::isfinite(scale[k]) && scale[k] != 0.0 && std::isfinite(offset[k]))) {
+      throw bad(std::string("the ") + "xyz"[k] + " scale or offset is zero or not finite");
+    }
+  }
+  const std::uint64_t room = (bytes.size() - data_at) / record;
+  if (count > room) {
+    throw bad("the point data holds " + std::to_string(room) + " of the " + std::to_string(count) +
+              " points the header declares");
+  }
+  sink.reserve(count);
+  for (std::uint64_t i = 0; i < count; ++i) {
+    const std::size_t at = data_at + std::size_t(i) * record;
+    sink.add(le<std::int32_t>(bytes, at) * scale[0] + offset[0],
+             le<std::int32_t>(bytes, at + 4) * scale[1] + offset[1],
+             le<std::int32_t>(bytes, at + 8) * scale[2] + offset[2], i);
+  }
+}
+
 }  // namespace
 
 bool is_point_cloud_file(const fs::path& file) {
   const std::string ext = lower(file.extension().string());
-  if (ext == ".pcd" || ext == ".xyz") return true;
+  if (ext == ".pcd" || ext == ".xyz" || ext == ".las") return true;
   if (ext != ".ply" || !files::why_unreadable(file).empty()) return false;
   std::ifstream in(file, std::ios::binary);
   std::string head(64 * 1024, '\0');
@@ -638,9 +708,11 @@ PointCloud parse_point_cloud(const std::string& bytes, const std::string& extens
     parse_ply(bytes, name, sink);
   } else if (ext == ".xyz") {
     parse_xyz(bytes, name, sink);
+  } else if (ext == ".las") {
+    parse_las(bytes, name, sink);
   } else {
     throw InputError(name + ": '" + files::echo(extension) +
-                     "' is not a point cloud format (.pcd, .ply, .xyz)");
+                     "' is not a point cloud format (.pcd, .ply, .xyz, .las)");
   }
   sink.finish();
   return cloud;
@@ -654,6 +726,47 @@ PointCloud read_point_cloud(const fs::path& file, const files::Reach& reach,
   }
   const std::string bytes = files::read_input_file(file, kMaxCloudFileBytes, name);
   return parse_point_cloud(bytes, file.extension().string(), name, options);
+}
+
+std::vector<Eigen::Vector3f> voxel_filter(const std::vector<Eigen::Vector3f>& points,
+                                          double voxel_m, const std::string& name) {
+  GS_CHECK(voxel_m > 0.0, "voxel_filter: voxel_m = " + std::to_string(voxel_m));
+  if (points.empty()) return {};
+  // A cube's key: its three indices from the lowest cube, 21 bits each.
+  Eigen::Vector3d lo = points[0].cast<double>();
+  for (const Eigen::Vector3f& p : points) lo = lo.cwiseMin(p.cast<double>());
+  std::array<double, 3> first{};
+  for (int a = 0; a < 3; ++a) first[std::size_t(a)] = std::floor(lo[a] / voxel_m);
+  const auto key = [&](const Eigen::Vector3f& p) {
+    std::uint64_t k = 0;
+    for (int a = 0; a < 3; ++a) {
+      const double i = std::floor(double(p[a]) / voxel_m) - first[std::size_t(a)];
+      if (!(i < double(1 << 21))) {
+        char buf[200];
+        std::snprintf(buf, sizeof buf,
+                      ": voxel_filter_m = %g: the cloud spans more than 2^21 cubes along %c; use "
+                      "a coarser filter",
+                      voxel_m, "xyz"[a]);
+        throw InputError(name + buf);
+      }
+      k = (k << 21) | std::uint64_t(i);
+    }
+    return k;
+  };
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> order(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) order[i] = {key(points[i]), std::uint32_t(i)};
+  std::sort(order.begin(), order.end());
+  std::vector<Eigen::Vector3f> out;
+  for (std::size_t i = 0; i < order.size();) {
+    std::size_t j = i;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (; j < order.size() && order[j].first == order[i].first; ++j) {
+      sum += points[order[j].second].cast<double>();
+    }
+    out.push_back((sum / double(j - i)).cast<float>());
+    i = j;
+  }
+  return out;
 }
 
 void place_points(std::vector<Eigen::Vector3f>& points, const MeshTransform& transform,

@@ -289,9 +289,10 @@ MeshTransform parse_transform(const YAML::Node& item, const Context& ctx) {
 // A point cloud item: the file's points placed, and how they become cells.
 void parse_cloud_item(const YAML::Node& item, const Context& ctx, const fs::path& path,
                       const std::string& file, SceneFiles& sf, World& world) {
-  yaml::require_keys(item, ctx,
-                     {"file", "scale", "up_axis", "translation_m", "rotation_deg", "min_points",
-                      "fill", "fill_depth_m", "height_tolerance_m", "skip_invalid"});
+  yaml::require_keys(
+      item, ctx,
+      {"file", "scale", "up_axis", "translation_m", "rotation_deg", "min_points", "fill",
+       "fill_depth_m", "height_tolerance_m", "skip_invalid", "voxel_filter_m"});
   const MeshTransform t = parse_transform(item, ctx);
   const int min_points = yaml::get_int(item, ctx, "min_points", 1);
   if (min_points < 1 || min_points > 1000000) {
@@ -319,12 +320,18 @@ void parse_cloud_item(const YAML::Node& item, const Context& ctx, const fs::path
     throw InputError(ctx.where("height_tolerance_m") + " = " + fmt(tolerance) +
                      ": must be from 0 to 10 m");
   }
+  const double voxel = yaml::get_double(item, ctx, "voxel_filter_m", 0.0);
+  if (!(voxel >= 0.0 && voxel <= 100.0)) {
+    throw InputError(ctx.where("voxel_filter_m") + " = " + fmt(voxel) +
+                     ": must be from 0 (no filter) to 100 m");
+  }
   PointCloudReadOptions ro;
   ro.skip_invalid = yaml::get_bool(item, ctx, "skip_invalid", false);
   PointCloud cloud;
   try {
     cloud = read_point_cloud(path, sf.reach(), path.string(), ro);
     place_points(cloud.points, t, path.string());
+    if (voxel > 0.0) cloud.points = voxel_filter(cloud.points, voxel, path.string());
   } catch (const InputError& e) {
     throw InputError(ctx.where("file") + " = '" + files::echo(file) + "': " + e.what());
   }
@@ -410,7 +417,7 @@ void parse_mesh_item(const YAML::Node& item, const Context& ctx, const fs::path&
   yaml::require_keys(item, ctx,
                      {"file", "scale", "up_axis", "translation_m", "rotation_deg", "solid",
                       "min_points", "fill", "fill_depth_m", "height_tolerance_m", "skip_invalid",
-                      "unknown", "occupancy_threshold", "band"});
+                      "voxel_filter_m", "unknown", "occupancy_threshold", "band"});
   const std::string file = yaml::get_string(item, ctx, "file");
   const fs::path path = scene_input(sf, scene_file, file, ctx.where("file"));
   world.input_files.push_back(path);

@@ -275,6 +275,16 @@ void fill_from_crossings(std::vector<Crossing>& crossings, int nz, F&& fill) {
 // a surface marks the cell under it: one exactly on a cell's top face (a floor at 0.05 m on
 // 0.05 m cells) marks that cell, not the one above, as a mesh face on a grid plane does; one
 // within `tolerance_m` above a face counts as on it (the cloud's noise).
+// A height field's vertex in grid units. Its height is a float (0.3 is 0.30000001): one within
+// a float's rounding (and a micrometre) of a cell's face lies on it, so a raster of a ground on
+// the grid's planes makes the cells the ground's mesh makes, not a cell more.
+Vec3 field_to_grid(const GridSpec& g, const Vec3& p) {
+  Vec3 q = to_grid(g, p);
+  const double face = std::round(q.z());
+  if (std::abs(q.z() - face) <= (1e-6 + 2.4e-7 * std::abs(p.z())) / g.resolution_m) q.z() = face;
+  return q;
+}
+
 // The column (x, y) of a cloud point on grid `g`, or nothing off the grid's columns.
 std::optional<std::array<int, 2>> point_column(const GridSpec& g, const Eigen::Vector3f& p) {
   std::array<int, 2> c{};
@@ -629,7 +639,8 @@ class DenseVoxelizer {
       crossings.clear();
       f.for_each_triangle(
           0, f.nx, 0, f.ny, [&](const Vec3& p, const Vec3& q, const Vec3& r, float tilt) {
-            const Vec3 a = to_grid(spec_, p), b = to_grid(spec_, q), c = to_grid(spec_, r);
+            const Vec3 a = field_to_grid(spec_, p), b = field_to_grid(spec_, q),
+                       c = field_to_grid(spec_, r);
             for_each_surface_cell(spec_, all, a, b, c, [&](int x, int y, int z, float) {
               out_.occupancy.set({x, y, z});
               out_.slopes.push_back(
@@ -871,10 +882,11 @@ TileRuns voxelize_tile(const World& world, const GridSpec& spec,
     const auto q =
         f.quads_over(spec.origin_m.x() + r * (win.x0 - 1), spec.origin_m.x() + r * (win.x1 + 1),
                      spec.origin_m.y() + r * (win.y0 - 1), spec.origin_m.y() + r * (win.y1 + 1));
-    f.for_each_triangle(
-        q[0], q[1], q[2], q[3], [&](const Vec3& a, const Vec3& b, const Vec3& c, float slope) {
-          triangle(to_grid(spec, a), to_grid(spec, b), to_grid(spec, c), true, slope);
-        });
+    f.for_each_triangle(q[0], q[1], q[2], q[3],
+                        [&](const Vec3& a, const Vec3& b, const Vec3& c, float slope) {
+                          triangle(field_to_grid(spec, a), field_to_grid(spec, b),
+                                   field_to_grid(spec, c), true, slope);
+                        });
     fill();
   }
   // Cloud points: their cells, filled below, sloped as the plane through each cell's points.

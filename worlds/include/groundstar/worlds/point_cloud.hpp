@@ -1,6 +1,7 @@
 #pragma once
 // Point clouds (SLAM maps, scans): .pcd (ASCII, binary, binary_compressed), .ply point sets
-// (a vertex element, no faces; ASCII or binary) and .xyz (one "x y z" per line). A cloud
+// (a vertex element, no faces; ASCII or binary), .xyz (one "x y z" per line) and .las
+// (ASPRS LAS 1.0-1.4, point formats 0-10, uncompressed: airborne and mobile LiDAR). A cloud
 // marks the cells its points fall in, through the same column-run voxeliser as meshes.
 //
 // The readers are our own, not PCL's: the three formats are small and documented, and
@@ -39,7 +40,7 @@ inline constexpr std::size_t kMaxCloudPoints = 100'000'000;
 /// A cloud file above this size is refused (a 10^8-point binary PCD of x y z is 1.2 GB).
 inline constexpr std::uintmax_t kMaxCloudFileBytes = std::uintmax_t{4} << 30;
 
-/// Whether `file` is read as a point cloud: a .pcd or .xyz, or a .ply whose header declares
+/// Whether `file` is read as a point cloud: a .pcd, .xyz or .las, or a .ply whose header declares
 /// no faces (a .ply with faces is a mesh). Reads at most a PLY header; false for files it
 /// cannot open (the mesh reader then says why).
 [[nodiscard]] bool is_point_cloud_file(const std::filesystem::path& file);
@@ -54,7 +55,7 @@ inline constexpr std::uintmax_t kMaxCloudFileBytes = std::uintmax_t{4} << 30;
                                           const files::Reach& reach, const std::string& name,
                                           const PointCloudReadOptions& options = {});
 
-/// As above for text already read (fuzzing, tests): `extension` (".pcd", ".ply", ".xyz")
+/// As above for text already read (fuzzing, tests): `extension` (".pcd", ".ply", ".xyz", ".las")
 /// says the format.
 [[nodiscard]] PointCloud parse_point_cloud(const std::string& bytes, const std::string& extension,
                                            const std::string& name,
@@ -64,6 +65,14 @@ inline constexpr std::uintmax_t kMaxCloudFileBytes = std::uintmax_t{4} << 30;
 /// Throws InputError naming `name` when a placed point lies beyond 1e7 m.
 void place_points(std::vector<Eigen::Vector3f>& points, const MeshTransform& transform,
                   const std::string& name);
+
+/// One point per cube of `voxel_m` (cubes on multiples of it): the centroid of the points in
+/// it, as PCL's VoxelGrid filter. Thins a dense scan before it is voxelised (memory, and the
+/// cells' point counts); the order is by cube, the same for the same points. Precondition:
+/// voxel_m > 0. Throws InputError naming `name` when the cloud spans more than 2^21 cubes
+/// along an axis.
+[[nodiscard]] std::vector<Eigen::Vector3f> voxel_filter(const std::vector<Eigen::Vector3f>& points,
+                                                        double voxel_m, const std::string& name);
 
 /// How sample_surface scans a world.
 struct SurfaceSampleOptions {
