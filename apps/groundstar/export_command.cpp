@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "groundstar/common/error.hpp"
+#include "groundstar/common/files.hpp"
 #include "groundstar/common/output_files.hpp"
 #include "groundstar/worlds/octomap.hpp"
 #include "groundstar/worlds/point_cloud.hpp"
@@ -91,8 +92,7 @@ Runner add_export_command(CLI::App& app) {
   return [args]() {
     OutputPlan outputs(args->mkdir);
     outputs.add_input(args->scene);
-    std::string ext = std::filesystem::path(args->output).extension().string();
-    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    const std::string ext = files::extension_of(args->output);
     const bool raster = ext == ".tif" || ext == ".tiff" || ext == ".asc";
     if (ext != ".pcd" && ext != ".bt" && ext != ".ot" && !raster) {
       throw InputError("-o " + args->output +

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 
@@ -160,6 +161,13 @@ std::string Reach::describe() const {
   for (const auto& f : folders_) out += (out.empty() ? "'" : ", '") + echo(f.string()) + "'";
   return out;
 }
+
+std::string to_lower(std::string s) {
+  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::string extension_of(const fs::path& file) { return to_lower(file.extension().string()); }
 
 std::string echo(std::string_view value, std::size_t max_chars) {
   std::string out;

@@ -16,17 +16,12 @@
 #include <vector>
 
 #include "groundstar/common/error.hpp"
+#include "groundstar/common/files.hpp"
 
 extern char** environ;
 
 namespace groundstar::render {
 namespace {
-
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return char(std::tolower(c)); });
-  return s;
-}
 
 std::string format_number(double v) {
   std::ostringstream os;
@@ -38,7 +33,7 @@ std::string format_number(double v) {
 }  // namespace
 
 std::optional<VideoFormat> video_format_for(const std::filesystem::path& path) {
-  const std::string ext = lower(path.extension().string());
+  const std::string ext = files::extension_of(path);
   if (ext == ".mp4") return VideoFormat::kMp4;
   if (ext == ".webm") return VideoFormat::kWebm;
   return std::nullopt;

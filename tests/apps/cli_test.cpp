@@ -429,21 +429,29 @@ TEST_F(Cli, AnExportedScanPlansAndDrivesAsItsScene) {
   EXPECT_EQ(over.code, 1) << over.out;
 }
 
-TEST_F(Cli, AnExportedOctoMapPlansAndDrivesAsItsScene) {
-  // The scene's voxelisation at 5 cm as a .bt and a .ot, planned (unknown space occupied)
-  // and driven between the scene's endpoints: the same climb, a length within 1 %, climbed.
-  const fs::path mesh_json = dir_ / "mesh.json";
-  ASSERT_EQ(
-      run("plan step:0.05 --vehicle ugv-small --resolution 0.05 -q --json " + mesh_json.string())
-          .code,
-      0);
-  const nlohmann::json mesh = read_json(mesh_json);
+// The plan JSON of step:0.05 at 5 cm for ugv-small, the reference the map formats meet.
+nlohmann::json plan_step_at_5cm(const fs::path& dir) {
+  const fs::path json = dir / "mesh.json";
+  const Output r =
+      run("plan step:0.05 --vehicle ugv-small --resolution 0.05 -q --json " + json.string());
+  EXPECT_EQ(r.code, 0) << r.out;
+  return read_json(json);
+}
+
+// --start and --goal at the endpoints a plan used.
+std::string endpoints_of(const nlohmann::json& plan) {
   const auto point = [](const nlohmann::json& p) {
     return std::to_string(p[0].get<double>()) + "," + std::to_string(p[1].get<double>()) + "," +
            std::to_string(p[2].get<double>());
   };
-  const std::string ends = " --vehicle ugv-small -q --start " + point(mesh["start"]["used_m"]) +
-                           " --goal " + point(mesh["goal"]["used_m"]);
+  return " --start " + point(plan["start"]["used_m"]) + " --goal " + point(plan["goal"]["used_m"]);
+}
+
+TEST_F(Cli, AnExportedOctoMapPlansAndDrivesAsItsScene) {
+  // The scene's voxelisation at 5 cm as a .bt and a .ot, planned (unknown space occupied)
+  // and driven between the scene's endpoints: the same climb, a length within 1 %, climbed.
+  const nlohmann::json mesh = plan_step_at_5cm(dir_);
+  const std::string ends = " --vehicle ugv-small -q" + endpoints_of(mesh);
   for (const char* name : {"map.bt", "map.ot"}) {
     const fs::path map = dir_ / name, out = dir_ / (std::string(name) + ".json");
     const Output e = run("export step:0.05 --resolution 0.05 -o " + map.string());
@@ -473,18 +481,8 @@ TEST_F(Cli, AnExportedRasterPlansAsItsScene) {
   // The tops of step:0.05's 5 cm columns as a GeoTIFF and an ASCII grid, planned at their
   // pixel between the scene's endpoints: the map's resolution and extent, a path as long
   // within a cell. (At 5 cm the kerb is a 26.6 deg slope between samples: a ramp, no climb.)
-  const fs::path mesh_json = dir_ / "mesh.json";
-  ASSERT_EQ(
-      run("plan step:0.05 --vehicle ugv-small --resolution 0.05 -q --json " + mesh_json.string())
-          .code,
-      0);
-  const nlohmann::json mesh = read_json(mesh_json);
-  const auto point = [](const nlohmann::json& p) {
-    return std::to_string(p[0].get<double>()) + "," + std::to_string(p[1].get<double>()) + "," +
-           std::to_string(p[2].get<double>());
-  };
-  const std::string ends = " --vehicle ugv-small -q --start " + point(mesh["start"]["used_m"]) +
-                           " --goal " + point(mesh["goal"]["used_m"]);
+  const nlohmann::json mesh = plan_step_at_5cm(dir_);
+  const std::string ends = " --vehicle ugv-small -q" + endpoints_of(mesh);
   for (const char* name : {"dem.tif", "dem.asc"}) {
     const fs::path dem = dir_ / name, out = dir_ / (std::string(name) + ".json");
     const Output e = run("export step:0.05 --resolution 0.05 -o " + dem.string());

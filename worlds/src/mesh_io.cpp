@@ -302,8 +302,7 @@ void check_format_gate(const std::filesystem::path& file, const std::string& nam
 // one byte of the file, so a count beyond the file size is refused up front. PLY headers
 // must follow the grammar and end; ASCII OFF face indices must be in range.
 void check_off_and_ply(const std::filesystem::path& file, const std::string& name) {
-  std::string ext = file.extension().string();
-  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  const std::string ext = files::extension_of(file);
   if (ext != ".off" && ext != ".ply") return;  // check_format_gate keeps other files from them
   std::error_code ec;
   const auto size = std::filesystem::file_size(file, ec);

@@ -23,11 +23,6 @@ constexpr int kTreeDepth = 16;                // OctoMap's, fixed
 constexpr std::int32_t kTreeCells = 1 << 16;  // keys per axis
 constexpr std::int32_t kKeyOrigin = 1 << 15;  // the key of the cell at coordinate 0
 
-std::string lower(std::string s) {
-  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
 // A cube of the tree in keys: [origin, origin + 2^(16 - depth)) on every axis.
 struct KeyCube {
   std::array<std::int32_t, 3> origin{};
@@ -217,48 +212,62 @@ class LeafSink {
   std::vector<KeyCube> unknown_;
 };
 
-// A .bt tree: each inner node is two bytes, two bits per child (children 0-3, then 4-7):
-// 00 unknown, 01 occupied leaf, 10 free leaf, 11 inner; inner children follow depth-first.
-std::uint64_t read_binary_tree(Cursor& in, LeafSink& sink) {
+// Depth-first over a tree stored in pre-order: open(cube) reads the node at `cube` and returns
+// which of its children (bit i: child i) are stored after it, in order. open() refuses to
+// descend below the tree's 16 levels, so the stack holds at most 17 frames.
+template <class Open>
+void walk_tree(Open&& open) {
   struct Frame {
     KeyCube cube;
-    std::uint16_t codes;  // two bits per child
-    unsigned next;        // the next child to descend into
+    std::uint8_t descend;
+    unsigned next;  // the next child to descend into
   };
   std::array<Frame, kTreeDepth + 1> stack{};
   int top = -1;
-  std::uint64_t nodes = 0;
-  const auto open = [&](const KeyCube& cube) {
-    const char* b = in.take(2, nodes);
-    ++nodes;
-    const std::uint16_t codes =
-        std::uint16_t(std::uint8_t(b[0]) | (std::uint16_t(std::uint8_t(b[1])) << 8));
-    for (unsigned i = 0; i < 8; ++i) {
-      const unsigned code = (codes >> (2 * i)) & 3u;
-      if (code == 3u && cube.depth + 1 >= kTreeDepth) {
-        throw InputError(sink.name() + ": node " + std::to_string(nodes - 1) +
-                         " has children below the tree's 16 levels");
-      }
-      if (code == 1u || code == 2u) {
-        ++nodes;
-        sink.leaf(cube.child(i), code == 2u);  // the low bit alone: free; the high bit: occupied
-      } else if (code == 0u) {
-        sink.unknown(cube.child(i));
-      }
-    }
-    stack[std::size_t(++top)] = {cube, codes, 0};
+  const auto visit = [&](const KeyCube& cube) {
+    const std::uint8_t descend = open(cube);
+    if (descend) stack[std::size_t(++top)] = {cube, descend, 0};
   };
-  open(KeyCube{});
+  visit(KeyCube{});
   while (top >= 0) {
     Frame& f = stack[std::size_t(top)];
-    while (f.next < 8 && ((f.codes >> (2 * f.next)) & 3u) != 3u) ++f.next;
+    while (f.next < 8 && !(f.descend & (1u << f.next))) ++f.next;
     if (f.next == 8) {
       --top;
       continue;
     }
     const KeyCube child = f.cube.child(f.next++);
-    open(child);
+    visit(child);
   }
+}
+
+// A .bt tree: each inner node is two bytes, two bits per child (children 0-3, then 4-7):
+// 00 unknown, 01 occupied leaf, 10 free leaf, 11 inner; inner children follow depth-first.
+std::uint64_t read_binary_tree(Cursor& in, LeafSink& sink) {
+  std::uint64_t nodes = 0;
+  walk_tree([&](const KeyCube& cube) {
+    const char* b = in.take(2, nodes);
+    ++nodes;
+    const std::uint16_t codes =
+        std::uint16_t(std::uint8_t(b[0]) | (std::uint16_t(std::uint8_t(b[1])) << 8));
+    std::uint8_t inner = 0;
+    for (unsigned i = 0; i < 8; ++i) {
+      const unsigned code = (codes >> (2 * i)) & 3u;
+      if (code == 3u) {
+        if (cube.depth + 1 >= kTreeDepth) {
+          throw InputError(sink.name() + ": node " + std::to_string(nodes - 1) +
+                           " has children below the tree's 16 levels");
+        }
+        inner = std::uint8_t(inner | (1u << i));
+      } else if (code == 0u) {
+        sink.unknown(cube.child(i));
+      } else {
+        ++nodes;
+        sink.leaf(cube.child(i), code == 2u);  // the low bit alone: free; the high bit: occupied
+      }
+    }
+    return inner;
+  });
   return nodes;
 }
 
@@ -266,15 +275,8 @@ std::uint64_t read_binary_tree(Cursor& in, LeafSink& sink) {
 // children depth-first. A node without children is a leaf.
 std::uint64_t read_full_tree(Cursor& in, LeafSink& sink, std::size_t value_size,
                              double threshold_log_odds) {
-  struct Frame {
-    KeyCube cube;
-    std::uint8_t children;
-    unsigned next;
-  };
-  std::array<Frame, kTreeDepth + 1> stack{};
-  int top = -1;
   std::uint64_t nodes = 0;
-  const auto open = [&](const KeyCube& cube) {
+  walk_tree([&](const KeyCube& cube) -> std::uint8_t {
     const char* v = in.take(value_size + 1, nodes);
     ++nodes;
     float log_odds = 0.0f;
@@ -289,7 +291,7 @@ std::uint64_t read_full_tree(Cursor& in, LeafSink& sink, std::size_t value_size,
                          " has a non-finite value");
       }
       sink.leaf(cube, double(log_odds) >= threshold_log_odds);
-      return;
+      return 0;
     }
     if (cube.depth >= kTreeDepth) {
       throw InputError(sink.name() + ": node " + std::to_string(nodes - 1) +
@@ -298,19 +300,8 @@ std::uint64_t read_full_tree(Cursor& in, LeafSink& sink, std::size_t value_size,
     for (unsigned i = 0; i < 8; ++i) {
       if (!(children & (1u << i))) sink.unknown(cube.child(i));
     }
-    stack[std::size_t(++top)] = {cube, children, 0};
-  };
-  open(KeyCube{});
-  while (top >= 0) {
-    Frame& f = stack[std::size_t(top)];
-    while (f.next < 8 && !(f.children & (1u << f.next))) ++f.next;
-    if (f.next == 8) {
-      --top;
-      continue;
-    }
-    const KeyCube child = f.cube.child(f.next++);
-    open(child);
-  }
+    return children;
+  });
   return nodes;
 }
 
@@ -325,7 +316,7 @@ std::optional<UnknownSpace> parse_unknown_space(std::string_view s) {
 }
 
 bool is_octomap_file(const fs::path& file) {
-  const std::string ext = lower(file.extension().string());
+  const std::string ext = files::extension_of(file);
   return ext == ".bt" || ext == ".ot";
 }
 
@@ -431,7 +422,7 @@ CubeClass classify(const ColumnOccupancy& cols, bool floor, const std::array<std
 
 void write_octomap(const fs::path& file, const ColumnOccupancy& columns,
                    const OctoMapWriteOptions& options) {
-  const std::string ext = lower(file.extension().string());
+  const std::string ext = files::extension_of(file);
   if (ext != ".bt" && ext != ".ot") {
     throw InputError(file.string() + ": an OctoMap is written as .bt or .ot");
   }

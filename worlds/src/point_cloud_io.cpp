@@ -26,11 +26,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string lower(std::string s) {
-  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
 // Whitespace-separated words of one line.
 std::vector<std::string_view> words(std::string_view line) {
   std::vector<std::string_view> out;
@@ -245,7 +240,7 @@ void parse_pcd(const std::string& bytes, const std::string& name, PointSink& sin
     }
     const auto w = words(line);
     if (w.empty() || w[0].front() == '#') continue;
-    const std::string key = lower(std::string(w[0]));
+    const std::string key = files::to_lower(std::string(w[0]));
     const auto values = std::span(w).subspan(1);
     const auto need_per_field = [&](const char* what) {
       if (fields.empty()) throw bad(std::string("header line ") + what + " before FIELDS");
@@ -300,7 +295,7 @@ void parse_pcd(const std::string& bytes, const std::string& name, PointSink& sin
       continue;  // a sensor pose; the points are already in the cloud's frame
     } else if (key == "data") {
       if (values.size() != 1) throw bad("header DATA = '" + files::echo(line) + "'");
-      data = lower(std::string(values[0]));
+      data = files::to_lower(std::string(values[0]));
       if (data != "ascii" && data != "binary" && data != "binary_compressed") {
         throw bad("header DATA = '" + files::echo(values[0]) +
                   "': expected ascii, binary or binary_compressed");
@@ -681,7 +676,7 @@ void parse_las(const std::string& bytes, const std::string& name, PointSink& sin
 }  // namespace
 
 bool is_point_cloud_file(const fs::path& file) {
-  const std::string ext = lower(file.extension().string());
+  const std::string ext = files::extension_of(file);
   if (ext == ".pcd" || ext == ".xyz" || ext == ".las") return true;
   if (ext != ".ply" || !files::why_unreadable(file).empty()) return false;
   std::ifstream in(file, std::ios::binary);
@@ -701,7 +696,7 @@ PointCloud parse_point_cloud(const std::string& bytes, const std::string& extens
                              const std::string& name, const PointCloudReadOptions& options) {
   PointCloud cloud;
   PointSink sink(cloud, name, options);
-  const std::string ext = lower(extension);
+  const std::string ext = files::to_lower(extension);
   if (ext == ".pcd") {
     parse_pcd(bytes, name, sink);
   } else if (ext == ".ply") {

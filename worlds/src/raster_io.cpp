@@ -23,11 +23,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string lower(std::string s) {
-  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
 void register_drivers() {
   static std::once_flag once;  // GDAL's driver table is process-wide: fill it once
   std::call_once(once, [] { GDALAllRegister(); });
@@ -88,7 +83,7 @@ struct MemoryFile {
 }  // namespace
 
 bool is_raster_file(const fs::path& file) {
-  const std::string ext = lower(file.extension().string());
+  const std::string ext = files::extension_of(file);
   return ext == ".tif" || ext == ".tiff" || ext == ".asc";
 }
 
@@ -102,7 +97,7 @@ HeightField read_raster(const fs::path& file, const files::Reach& reach, const s
       files::read_input_file(file, std::uintmax_t(kMaxRasterSamples) * 4 + (1u << 20), name);
   register_drivers();
   const QuietErrors quiet;
-  const MemoryFile memory(memory_path(lower(file.extension().string())), bytes);
+  const MemoryFile memory(memory_path(files::extension_of(file)), bytes);
   const char* const drivers[] = {"GTiff", "AAIGrid", nullptr};
   Dataset ds;
   ds.h =
@@ -196,7 +191,7 @@ HeightField read_raster(const fs::path& file, const files::Reach& reach, const s
 
 void write_raster(const fs::path& file, const ColumnOccupancy& columns,
                   const RasterWriteOptions& options) {
-  const std::string ext = lower(file.extension().string());
+  const std::string ext = files::extension_of(file);
   if (!is_raster_file(file)) {
     throw InputError(file.string() + ": an elevation raster is written as .tif, .tiff or .asc");
   }

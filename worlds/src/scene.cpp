@@ -64,11 +64,6 @@ bool has(const YAML::Node& node, const char* key) {
   return v && !v.IsNull();
 }
 
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
 std::string join(const std::vector<std::string>& items) {
   std::string out;
   for (const auto& s : items) out += (out.empty() ? "" : ", ") + s;
@@ -165,7 +160,7 @@ void check_inside(const std::optional<Vec3>& p, const GridSpec& g, const std::st
 
 // A path-like value (has a separator or a YAML extension) names a file relative to the scene.
 bool looks_like_path(const std::string& s) {
-  const std::string ext = lower(fs::path(s).extension().string());
+  const std::string ext = files::extension_of(fs::path(s));
   return s.find('/') != std::string::npos || ext == ".yaml" || ext == ".yml";
 }
 
@@ -767,7 +762,7 @@ World load_world(const std::string& scene, const LoadOptions& options) {
     world = builtin_scene(scene, BuiltinOptions{options.seed});
   } else {
     const fs::path path(scene);
-    const std::string ext = lower(path.extension().string());
+    const std::string ext = files::extension_of(path);
     const std::string why = files::why_unreadable(path);
     if (why == "no such file" && ext.empty() && scene.find('/') == std::string::npos) {
       throw InputError("unknown scene '" + files::echo(scene) + "': not a built-in (" +

@@ -60,6 +60,12 @@ class Reach {
   std::vector<std::filesystem::path> folders_;  // canonical
 };
 
+/// `s` in lower case (ASCII letters only: file extensions, header keywords).
+[[nodiscard]] std::string to_lower(std::string s);
+/// The extension of `file` in lower case (".PCD" -> ".pcd"), which says its format; empty
+/// when it has none.
+[[nodiscard]] std::string extension_of(const std::filesystem::path& file);
+
 /// `value` for a one-line message: newlines, tabs and other control bytes escaped (`\n`, `\t`,
 /// `\xNN`), cut to at most `max_chars` characters ending in "..." when longer.
 [[nodiscard]] std::string echo(std::string_view value, std::size_t max_chars = 80);
