@@ -98,6 +98,7 @@ PhysicsWorld::PhysicsWorld(const worlds::World& world, const PhysicsWorldOptions
   if (options.fields) {
     // Each patch a heightfield centred on its box (Bullet's local origin), split into
     // triangles as worlds::HeightField splits them for the planner.
+    field_heights_.reserve(options.fields->size());  // Bullet keeps pointers into them
     for (const FieldPatch& f : *options.fields) {
       field_heights_.push_back(f.z_m);
       auto shape = std::make_unique<btHeightfieldTerrainShape>(

@@ -276,8 +276,8 @@ std::vector<detail::FieldPatch> field_patches_near(const worlds::World& world,
 struct Simulation::Impl {
   // Inputs (immutable for the life of the simulation).
   worlds::World world;
-  /// The surface of the cloud's cells along the path (empty without points).
-  worlds::TriangleMesh cloud_surface;
+  /// The surface of the clouds' and voxel maps' cells along the path (empty without them).
+  worlds::TriangleMesh cell_surface;
   /// The height fields' samples along the path (empty without fields).
   std::vector<detail::FieldPatch> field_patches;
   vehicles::VehicleSpec vehicle;
@@ -326,7 +326,7 @@ void Simulation::Impl::build() {
   wo.friction = params.world_friction;
   wo.solver_iterations = params.solver_iterations;
   wo.gravity_m_s2 = params.gravity_m_s2;
-  wo.extra_mesh = &cloud_surface;
+  wo.extra_mesh = &cell_surface;
   wo.fields = &field_patches;
   physics = std::make_unique<detail::PhysicsWorld>(world, wo);
   model = detail::make_skid_steer(*physics, vehicle, path.points.front(), initial_yaw(path.points));
@@ -711,10 +711,11 @@ Simulation::Simulation(const worlds::World& world, const vehicles::VehicleSpec& 
   m.cruise = std::min(params.controller.cruise_speed_m_s, 0.8 * vehicle.max_speed_m_s());
   m.goal_tol = goal_tolerance_m(vehicle, params);
   m.off_path = std::max(params.off_path_m, vehicle.track_m());
-  // A cloud's cells become triangles once, along the path: as far as the vehicle may stray
-  // before it is off the path, plus its own reach and a metre.
+  // Cells of clouds and voxel maps become triangles, and rasters height-field patches, once,
+  // along the path: as far as the vehicle may stray before it is off the path, plus its own
+  // reach and a metre.
   const double reach_m = m.off_path + climb_window_m(vehicle) + 1.0;
-  m.cloud_surface = cell_surface_near(world, m.path.points, reach_m);
+  m.cell_surface = cell_surface_near(world, m.path.points, reach_m);
   m.field_patches = field_patches_near(world, m.path.points, reach_m);
   m.build();
   // Derived: 30 s, three times the drive at cruise speed, and for each planned turn in place

@@ -252,7 +252,17 @@ TEST_F(OctoMapFiles, ASceneItemPlacesTheMapAndSaysWhatUnknownSpaceIs) {
   const OctoMap map = parse_octomap(bt_bytes(tree), "t", ro);
   ASSERT_EQ(w.blocks.size(), map.blocks.size());
   EXPECT_FLOAT_EQ(w.blocks[0].min_m.x(), map.blocks[0].min_m.x() + 10.0f);
-  EXPECT_NEAR(std::remainder(w.grid.origin_m.x(), 0.1), 0.0, 1e-9);  // on the tree's lattice
+  // On the tree's lattice, to a float's precision (blocks are floats).
+  EXPECT_NEAR(std::remainder(w.grid.origin_m.x(), 0.1), 0.0, 1e-6);
+  // Moved off the lattice, the grid follows the moved tree: each cell still one leaf.
+  const auto moved = write("m.yaml",
+                           "map: {resolution_m: 0.1}\n"
+                           "meshes:\n"
+                           "  - {file: maps/site.bt, translation_m: [0.03, -0.04, 0.01]}\n");
+  const World m = load_world(moved.string());
+  EXPECT_NEAR(std::remainder(m.grid.origin_m.x() - 0.03, 0.1), 0.0, 1e-6);
+  EXPECT_NEAR(std::remainder(m.grid.origin_m.y() + 0.04, 0.1), 0.0, 1e-6);
+  EXPECT_NEAR(std::remainder(m.grid.origin_m.z() - 0.01, 0.1), 0.0, 1e-6);
   const auto bad = write(
       "b.yaml", "map: {resolution_m: 0.1}\nmeshes:\n  - {file: maps/site.bt, unknown: maybe}\n");
   EXPECT_TRUE(FailsWith([&] { (void)load_world(bad.string()); },

@@ -534,22 +534,24 @@ YAML::Node optional_list(const YAML::Node& root, const Context& ctx, const char*
 }
 
 // A fitted grid's origin moves down (growing by a cell where it moved) onto the lattice its
-// geometry lies on: a voxel map's blocks on multiples of the resolution, so each cell is one
-// of the tree's leaves; a raster sampled at the resolution on its samples, so each column
-// holds one quad of its surface (a kerb between two samples in one column, not two).
+// geometry lies on: a voxel map's blocks' corners (the tree's lattice, wherever translation_m
+// put it), so each cell is one of the tree's leaves; a raster sampled at the resolution on
+// its samples, so each column holds one quad of its surface (a kerb between two samples in one
+// column, not two). The floor plane keeps its height: z moves only without one, for blocks.
 void snap_to_lattice(const World& world, GridSpec& g) {
   const double r = g.resolution_m;
-  Vec3 on = Vec3::Zero();  // a point of the lattice
-  bool xy_only = false;
+  Vec3 on;       // a point of the lattice
+  int axes = 2;  // the axes it fixes
   if (!world.blocks.empty()) {
+    on = world.blocks[0].min_m.cast<double>();
+    axes = world.floor ? 2 : 3;
   } else if (!world.fields.empty() && std::abs(world.fields[0].dx_m - r) < 1e-9 * r &&
              std::abs(world.fields[0].dy_m - r) < 1e-9 * r) {
     on = Vec3(world.fields[0].x0_m, world.fields[0].y0_m, 0.0);
-    xy_only = true;
   } else {
     return;
   }
-  for (int k = 0; k < (xy_only ? 2 : 3); ++k) {
+  for (int k = 0; k < axes; ++k) {
     const double snapped = on[k] + std::floor((g.origin_m[k] - on[k]) / r + 1e-6) * r;
     if (g.origin_m[k] - snapped > 1e-9 * r) {
       g.origin_m[k] = snapped;
