@@ -26,10 +26,6 @@ namespace {
 using json = nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
 // Rolling ground (a few metres of relief) seen from above at uniform random positions.
 void write_terrain_cloud(const std::filesystem::path& file, const CloudBenchArgs& a) {
   SplitMix64 rng(a.seed);
@@ -92,11 +88,7 @@ int run_cloud_bench(const CloudBenchArgs& a) {
                 {"total_s", load_s + voxelize_s},
                 {"peak_rss_bytes", std::max(peak_rss_bytes(), current_rss_bytes())}};
   });
-  if (row.value("status", std::string()) != "ok") {
-    std::printf("cloud    %s: %s\n", row.value("status", std::string("?")).c_str(),
-                row.value("error", std::string()).c_str());
-    return kExitMissionFailed;
-  }
+  if (child_failed(row, "cloud")) return kExitMissionFailed;
   const double total = row["total_s"].get<double>();
   const double peak = double(row["peak_rss_bytes"].get<std::uint64_t>());
   std::printf(

@@ -99,6 +99,13 @@ json run_one(const std::string& scene, double resolution_m, planner::PlannerKind
 
 // Runs `f` in a child process and returns the JSON it printed; a child that fails or dies
 // is a row saying so.
+bool child_failed(const nlohmann::json& row, const char* label) {
+  if (row.value("status", std::string()) == "ok") return false;
+  std::printf("%-8s %s: %s\n", label, row.value("status", std::string("?")).c_str(),
+              row.value("error", std::string()).c_str());
+  return true;
+}
+
 nlohmann::json in_child(const std::function<nlohmann::json()>& f) {
   int fds[2];
   if (::pipe(fds) != 0) throw std::runtime_error("bench scale --levels: pipe failed");

@@ -26,10 +26,6 @@ namespace {
 using json = nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
 // Solid rolling ground with up to two cells of roughness per column, as a mapped site looks:
 // about 1.5 occupied leaves per column survive pruning (measured at 10 M; 1.8 at 0.1 M), so
 // `leaves` sets the columns.
@@ -101,11 +97,7 @@ int run_octomap_bench(const OctoMapBenchArgs& a) {
                 {"total_s", read_s + voxelize_s},
                 {"peak_rss_bytes", std::max(peak_rss_bytes(), current_rss_bytes())}};
   });
-  if (row.value("status", std::string()) != "ok") {
-    std::printf("octomap  %s: %s\n", row.value("status", std::string("?")).c_str(),
-                row.value("error", std::string()).c_str());
-    return kExitMissionFailed;
-  }
+  if (child_failed(row, "octomap")) return kExitMissionFailed;
   const double total = row["total_s"].get<double>();
   const double peak = double(row["peak_rss_bytes"].get<std::uint64_t>());
   const auto n = [&](const char* k) {

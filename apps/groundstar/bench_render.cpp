@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "bench_scale.hpp"
 #include "bench_sim.hpp"
 #include "commands.hpp"
 #include "groundstar/common/output_files.hpp"
@@ -24,10 +25,6 @@ namespace groundstar::cli {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 }  // namespace
 

@@ -2,6 +2,7 @@
 // The scaling benchmark behind `groundstar bench scale`: one generated world at growing
 // resolutions, and how time and memory grow with the side.
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -46,6 +47,14 @@ int run_scale_bench(const ScaleBenchArgs& args);
 /// a child that throws is {"status": "error", "error": ...}, one that dies {"status":
 /// "crashed", ...}.
 nlohmann::json in_child(const std::function<nlohmann::json()>& f);
+
+/// Prints "<label> <status>: <error>" and returns true when an in_child() row is not "ok".
+bool child_failed(const nlohmann::json& row, const char* label);
+
+/// Seconds of the steady clock since `t0`.
+inline double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
 
 /// bench cloud: a synthetic terrain cloud of `points` points over `size_m` x `size_m` written
 /// as a binary PCD, then read and voxelised at `resolution_m` in a child process: the time of
