@@ -281,7 +281,7 @@ TEST(OctoMap, HostileFilesAreRefusedWithTheirFault) {
                         {"m.bt", "ends inside node", "truncated"}));
   EXPECT_TRUE(FailsWith([&] { (void)parse_octomap(ot.substr(0, ot.size() - 3), "m.ot"); },
                         {"m.ot", "ends inside node"}));
-  // liboctomap's reader recurses on these bytes until the stack overflows.
+  // liboctomap's reader recurses on these bytes without a bound (a megabyte of them crashes it).
   const std::string deep = bt.substr(0, data) + std::string(1 << 16, '\xff');
   EXPECT_TRUE(FailsWith([&] { (void)parse_octomap(deep, "deep.bt"); },
                         {"deep.bt", "below the tree's 16 levels"}));
