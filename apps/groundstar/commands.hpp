@@ -15,6 +15,11 @@ enum ExitCode : int {
   kExitCheckFailed = 4,  // --check found a broken invariant: a bug, never bad input
 };
 
+/// The help of every command's SCENE: what load_world() takes.
+inline constexpr const char* kSceneHelp =
+    "Built-in scene name, scene file (.yaml), or a map file: mesh (OBJ, STL, PLY, glTF, ...), "
+    "point cloud (.pcd, .ply, .xyz, .las), OctoMap (.bt, .ot) or elevation raster (.tif, .asc)";
+
 using Runner = std::function<int()>;
 Runner add_plan_command(CLI::App& app);
 Runner add_bench_command(CLI::App& app);

@@ -69,8 +69,7 @@ Runner add_export_command(CLI::App& app) {
       "export",
       "Write a scene as a point cloud (.pcd: a synthetic scan of its surfaces), an OctoMap "
       "(.bt, .ot: its voxelisation) or an elevation raster (.tif, .asc: its columns' tops)");
-  cmd->add_option("scene", args->scene, "Built-in scene name, scene file (.yaml) or mesh file")
-      ->required();
+  cmd->add_option("scene", args->scene, kSceneHelp)->required();
   cmd->add_option("-o,--output", args->output, "The map to write: FILE.pcd, .bt, .ot, .tif or .asc")
       ->required();
   cmd->add_option("--seed", args->seed, "Seed of a built-in (generated) scene (default 1)")

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "commands.hpp"
 #include "groundstar/common/error.hpp"
 #include "groundstar/common/files.hpp"
 
@@ -40,8 +41,7 @@ CLI::Validator seed_validator() {
 }
 
 void add_mission_options(CLI::App& cmd, MissionArgs& args) {
-  cmd.add_option("scene", args.scene, "Built-in scene name, scene file (.yaml) or mesh file")
-      ->required();
+  cmd.add_option("scene", args.scene, kSceneHelp)->required();
   cmd.add_option("--planner", args.planner,
                  "grid | octree | hierarchical (default: octree, hierarchical on maps one level "
                  "cannot hold within --memory-limit)");

@@ -400,7 +400,7 @@ Runner add_render_command(CLI::App& app) {
 
   auto fig = std::make_shared<FigureArgs>();
   CLI::App* f = cmd->add_subcommand("figure", "A still figure of a scene, its octree and a plan");
-  f->add_option("scene", fig->scene, "Built-in scene, scene file or mesh file")->required();
+  f->add_option("scene", fig->scene, kSceneHelp)->required();
   f->add_option("--plan", fig->plan, "A plan from groundstar plan --json to draw");
   f->add_option("--show", fig->show, "Layers, comma-separated: mesh,octree,path,grid");
   f->add_option("--camera", fig->camera, "iso | top | side (default iso)");
