@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <initializer_list>
 #include <limits>
 
 #include "groundstar/planner/planner.hpp"
@@ -40,8 +41,9 @@ worlds::World as_cloud(const worlds::World& mesh_world, std::uint64_t seed) {
 }
 
 // The same scene as the .bt `groundstar export` writes of it (its voxelisation, the floor a
-// layer of occupied cells under the grid) read back: blocks, no triangles, no floor plane.
-worlds::World as_octomap(const worlds::World& mesh_world) {
+// layer of occupied cells under the grid) read back: blocks, no triangles, no floor plane;
+// or (`floor_plane`) on the mesh's own grid over its floor plane, the floor's layer under it.
+worlds::World as_octomap(const worlds::World& mesh_world, bool floor_plane = false) {
   worlds::OctoMapWriteOptions wo;
   wo.floor = mesh_world.floor;
   const std::string bt =
@@ -50,10 +52,12 @@ worlds::World as_octomap(const worlds::World& mesh_world) {
   w.mesh = {};
   w.parts.clear();
   w.boxes.clear();
-  w.floor = false;
   w.blocks = worlds::parse_octomap(bt, "step.bt").blocks;
-  w.grid.origin_m.z() -= w.grid.resolution_m;  // the floor's layer
-  ++w.grid.size_cells[2];
+  if (!floor_plane) {
+    w.floor = false;
+    w.grid.origin_m.z() -= w.grid.resolution_m;  // the floor's layer
+    ++w.grid.size_cells[2];
+  }
   return w;
 }
 
@@ -96,16 +100,23 @@ Driven plan_and_drive(const worlds::World& world, const vehicles::VehicleSpec& v
   return d;
 }
 
+struct Case {
+  const char* scene;
+  planner::Constraints constraints;
+  ClimbOutcome verdict;  // every climb's
+};
+
 // Plans and drives step:0.05 (within the step limit: climbed) and step:0.12 (over it and
-// over what the wheels climb: planned only under the paper's soft constraint, and failed)
-// as meshes and as `convert` makes them: the same climbs, a length within 1 % (the issue's
-// target), the same verdicts from physics on the converted map's cells.
+// over what the wheels climb: planned only under the paper's soft constraint, and failed),
+// or `cases`, as meshes and as `convert` makes them: the same climbs, a length within 1 % (the
+// issue's target), the same verdicts from physics on the converted map's cells.
 template <class Convert>
-void expect_the_meshs_plan_and_verdicts(Convert&& convert) {
+void expect_the_meshs_plan_and_verdicts(
+    Convert&& convert, std::initializer_list<Case> cases = {
+                           {"step:0.05", planner::Constraints::kHard, ClimbOutcome::kClimbed},
+                           {"step:0.12", planner::Constraints::kSoft, ClimbOutcome::kFailed}}) {
   const vehicles::VehicleSpec ugv = vehicles::resolve_vehicle("ugv-small");
-  for (const auto& [scene, constraints, verdict] :
-       {std::tuple{"step:0.05", planner::Constraints::kHard, ClimbOutcome::kClimbed},
-        std::tuple{"step:0.12", planner::Constraints::kSoft, ClimbOutcome::kFailed}}) {
+  for (const auto& [scene, constraints, verdict] : cases) {
     const worlds::World mesh = worlds::builtin_scene(scene);
     const Driven a = plan_and_drive(mesh, ugv, constraints);
     const worlds::World other = convert(mesh);
@@ -141,6 +152,18 @@ TEST(OctoMapPhysics, AStepWrittenAsAnOctoMapGetsTheMeshsPlanAndClimbVerdict) {
     EXPECT_GT(map.blocks.size(), 100u);
     return map;
   });
+}
+
+TEST(OctoMapPhysics, TheYardWrittenAsAnOctoMapGetsTheMeshsClimbsAndIsDriven) {
+  // Its 11 degree ramp arrives as a staircase of six one-cell rises (an OctoMap has no
+  // slopes): read as a ramp, not as six climbs; its kerbs stay the mesh's two climbs, and
+  // the vehicle drives them on the map's cells (a kerb failed on merged faces whose edges
+  // passed a neighbour's corner, before those were split). On the mesh's own grid: the
+  // octree's leaves follow the grid's origin, and one cell lower moves its route by 1.1 %
+  // (the uniform grid's route by 0.03 %).
+  expect_the_meshs_plan_and_verdicts(
+      [](const worlds::World& mesh) { return as_octomap(mesh, /*floor_plane=*/true); },
+      {{"yard", planner::Constraints::kHard, ClimbOutcome::kClimbed}});
 }
 
 TEST(RasterPhysics, AStepWrittenAsARasterGetsTheMeshsPlanAndClimbVerdict) {

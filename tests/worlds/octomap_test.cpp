@@ -4,12 +4,15 @@
 #include <octomap/OcTree.h>
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <random>
 #include <set>
 #include <sstream>
 #include <tuple>
 
 #include "groundstar/worlds/builtin_scenes.hpp"
+#include "groundstar/worlds/primitives.hpp"
 #include "groundstar/worlds/scene.hpp"
 #include "groundstar/worlds/voxel_grid.hpp"
 #include "groundstar/worlds/voxelizer.hpp"
@@ -271,6 +274,93 @@ TEST_F(OctoMapFiles, ASceneItemPlacesTheMapAndSaysWhatUnknownSpaceIs) {
       "r.yaml",
       "map: {resolution_m: 0.1}\nmeshes:\n  - {file: maps/site.bt, rotation_deg: [0, 0, 5]}\n");
   EXPECT_TRUE(FailsWith([&] { (void)load_world(rot.string()); }, {"r.yaml", "rotation_deg"}));
+}
+
+// The cells of `columns` as voxel-map blocks, one per run (what an OctoMap of them holds).
+std::vector<VoxelBlock> blocks_of(const ColumnOccupancy& columns) {
+  std::vector<VoxelBlock> out;
+  const GridSpec& g = columns.spec();
+  for (std::int32_t y = 0; y < columns.ny(); ++y) {
+    for (std::int32_t x = 0; x < columns.nx(); ++x) {
+      for (const ColumnRun& r : columns.column(x, y)) {
+        const Vec3 lo = g.origin_m + g.resolution_m * Vec3(x, y, r.z_begin);
+        const Vec3 hi = g.origin_m + g.resolution_m * Vec3(x + 1, y + 1, r.z_end);
+        out.push_back({lo.cast<float>(), hi.cast<float>()});
+      }
+    }
+  }
+  return out;
+}
+
+TEST(OctoMapSlopes, ARampsStaircaseReadsAsItsSlopeAndAKerbStaysAStep) {
+  // A ramp voxelised (as an OctoMap of a scan holds it) is flat cells rising a cell at a time;
+  // read back, the tops beside each rise take the ramp's slope. A one-cell kerb beside it
+  // (two levels, not three) and rubble (steps of two cells, no plane) keep flat tops.
+  for (const double deg : {8.0, 11.0, 20.0, 30.0}) {
+    for (const double yaw_deg : {0.0, 90.0, 30.0}) {
+      World mesh;
+      mesh.source = "ramp";
+      mesh.floor = true;
+      mesh.grid.resolution_m = 0.05;
+      mesh.grid.size_cells = {140, 140, 40};
+      RampSpec ramp;
+      ramp.origin_m = Vec3(1.5, 3.5, 0.0);
+      ramp.length_m = 2.5;
+      ramp.width_m = 2.5;
+      ramp.height_m = ramp.length_m * std::tan(deg * std::numbers::pi / 180.0);
+      ramp.yaw_deg = yaw_deg;
+      mesh.add_part(make_ramp(ramp), "ramp");
+      mesh.add_box(Vec3(6.0, 3.5, 0.025), Vec3(1.0, 5.0, 0.05), 0.0, "kerb");
+      World map;
+      map.source = "ramp.bt";
+      map.floor = true;
+      map.grid = mesh.grid;
+      map.blocks = blocks_of(voxelize_columns(mesh));
+      // And rubble past the kerb: one to three cells, at random (flat tops: steps, not ramps).
+      std::mt19937 rng(std::uint32_t(deg + yaw_deg));
+      for (int y = 125; y < 138; ++y) {
+        for (int x = 100; x < 135; ++x) {
+          const float h = 0.05f * float(1 + rng() % 3);
+          map.blocks.push_back({Eigen::Vector3f(0.05f * float(x), 0.05f * float(y), 0.0f),
+                                Eigen::Vector3f(0.05f * float(x + 1), 0.05f * float(y + 1), h)});
+        }
+      }
+      const ColumnOccupancy c = voxelize_columns(map);
+      ASSERT_TRUE(c == to_columns(voxelize(map))) << deg << " " << yaw_deg;
+      const double yaw = yaw_deg * std::numbers::pi / 180.0;
+      const auto top = [&](int x, int y) {
+        return c.column(x, y).empty() ? 0 : int(c.column(x, y).back().z_end);
+      };
+      std::vector<double> errors;
+      int rises = 0;
+      for (int y = 1; y + 1 < c.ny(); ++y) {
+        for (int x = 1; x + 1 < c.nx(); ++x) {
+          if (c.column(x, y).empty()) continue;  // the floor: flat
+          const int t = top(x, y);
+          const bool rise = std::abs(top(x + 1, y) - t) == 1 || std::abs(top(x - 1, y) - t) == 1 ||
+                            std::abs(top(x, y + 1) - t) == 1 || std::abs(top(x, y - 1) - t) == 1;
+          if (!rise) continue;
+          const Vec3 p = mesh.grid.origin_m + 0.05 * Vec3(x + 0.5, y + 0.5, 0.0) - ramp.origin_m;
+          const double u = std::cos(yaw) * p.x() + std::sin(yaw) * p.y();
+          const double v = -std::sin(yaw) * p.x() + std::cos(yaw) * p.y();
+          const ColumnRun& r = c.column(x, y).back();
+          if (p.x() + ramp.origin_m.x() > 5.0) {  // the kerb's and the rubble's
+            EXPECT_EQ(r.top_slope_cdeg, 0) << deg << " " << yaw_deg << ": " << x << " " << y;
+            continue;
+          }
+          // Well inside the ramp (a window clear of its sides, foot and brow).
+          if (u < 0.5 || u > ramp.length_m - 0.5 || std::abs(v) > ramp.width_m / 2 - 0.5) continue;
+          ++rises;
+          EXPECT_LE(r.top_steepest_cdeg, 4500);
+          errors.push_back(std::abs(r.top_slope_cdeg / 100.0 - deg));
+        }
+      }
+      ASSERT_GT(rises, 20) << deg << " " << yaw_deg;
+      std::sort(errors.begin(), errors.end());
+      EXPECT_LT(errors[errors.size() / 2], 1.0) << deg << " " << yaw_deg;
+      EXPECT_LT(errors[errors.size() * 9 / 10], 2.0) << deg << " " << yaw_deg;
+    }
+  }
 }
 
 TEST(OctoMap, HostileFilesAreRefusedWithTheirFault) {

@@ -199,22 +199,74 @@ TriangleMesh surface_mesh(const ColumnOccupancy& columns, const std::vector<std:
   for (const auto& q : quads) corners.insert(corners.end(), q.begin(), q.end());
   std::sort(corners.begin(), corners.end());
   corners.erase(std::unique(corners.begin(), corners.end()), corners.end());
+  using Lattice = std::array<std::int64_t, 3>;
+  const auto decode = [&](std::uint64_t k) -> Lattice {
+    const std::uint64_t z = k % std::uint64_t(nz + 1), xy = k / std::uint64_t(nz + 1);
+    return {std::int64_t(xy / std::uint64_t(ny + 1)), std::int64_t(xy % std::uint64_t(ny + 1)),
+            std::int64_t(z)};
+  };
   TriangleMesh mesh;
   const GridSpec& g = columns.spec();
   mesh.vertices.reserve(corners.size());
   for (const std::uint64_t k : corners) {
-    const std::uint64_t z = k % std::uint64_t(nz + 1), xy = k / std::uint64_t(nz + 1);
-    const std::uint64_t y = xy % std::uint64_t(ny + 1), x = xy / std::uint64_t(ny + 1);
-    mesh.vertices.push_back(g.origin_m + g.resolution_m * Vec3(double(x), double(y), double(z)));
+    const Lattice c = decode(k);
+    mesh.vertices.push_back(g.origin_m +
+                            g.resolution_m * Vec3(double(c[0]), double(c[1]), double(c[2])));
   }
   const auto index = [&](std::uint64_t k) {
     return std::uint32_t(std::lower_bound(corners.begin(), corners.end(), k) - corners.begin());
   };
+  // A merged face's edge may pass corners of its neighbours (a T-junction: a long riser beside
+  // tops merged differently). Bullet's internal-edge info only knows edges two triangles
+  // share, and a wheel rolling over an unshared seam catches on it (measured: the yard's kerb
+  // as an OctoMap failed so, and climbed on unmerged cells). So each edge is split at every
+  // corner on it, and a face with such corners becomes a fan around its centre. Per axis, the
+  // corners sorted by the other two coordinates, then this one: an edge's corners are a range.
+  const std::array<std::int64_t, 3> extent = {nx + 1, ny + 1, nz + 1};
+  std::array<std::vector<std::uint64_t>, 3> on_line;
+  const auto line_key = [&](int axis, const Lattice& c) {
+    const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+    return (std::uint64_t(c[a]) * std::uint64_t(extent[b]) + std::uint64_t(c[b])) *
+               std::uint64_t(extent[axis]) +
+           std::uint64_t(c[axis]);
+  };
+  for (int axis = 0; axis < 3; ++axis) {
+    on_line[axis].reserve(corners.size());
+    for (const std::uint64_t k : corners) on_line[axis].push_back(line_key(axis, decode(k)));
+    std::sort(on_line[axis].begin(), on_line[axis].end());
+  }
   mesh.triangles.reserve(quads.size() * 2);
+  std::vector<std::uint32_t> ring;
   for (const auto& q : quads) {
-    const std::uint32_t a = index(q[0]), b = index(q[1]), c = index(q[2]), d = index(q[3]);
-    mesh.triangles.push_back({a, b, c});
-    mesh.triangles.push_back({a, c, d});
+    ring.clear();
+    for (int e = 0; e < 4; ++e) {
+      const Lattice p = decode(q[e]), r = decode(q[(e + 1) % 4]);
+      ring.push_back(index(q[e]));
+      const int axis = p[0] != r[0] ? 0 : p[1] != r[1] ? 1 : 2;
+      const std::int64_t from = std::min(p[axis], r[axis]), to = std::max(p[axis], r[axis]);
+      Lattice c = p;
+      c[axis] = from + 1;
+      const auto lo =
+          std::lower_bound(on_line[axis].begin(), on_line[axis].end(), line_key(axis, c));
+      c[axis] = to;
+      const auto hi = std::lower_bound(lo, on_line[axis].end(), line_key(axis, c));
+      const std::size_t first = ring.size();
+      for (auto it = lo; it != hi; ++it) {
+        c[axis] = std::int64_t(*it % std::uint64_t(extent[axis]));
+        ring.push_back(index(key(c[0], c[1], c[2])));
+      }
+      if (r[axis] < p[axis]) std::reverse(ring.begin() + std::ptrdiff_t(first), ring.end());
+    }
+    if (ring.size() == 4) {
+      mesh.triangles.push_back({ring[0], ring[1], ring[2]});
+      mesh.triangles.push_back({ring[0], ring[2], ring[3]});
+      continue;
+    }
+    const auto centre = std::uint32_t(mesh.vertices.size());
+    mesh.vertices.push_back(0.5 * (mesh.vertices[index(q[0])] + mesh.vertices[index(q[2])]));
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      mesh.triangles.push_back({centre, ring[i], ring[(i + 1) % ring.size()]});
+    }
   }
   return mesh;
 }

@@ -498,7 +498,8 @@ struct PointBins {
   }
 };
 
-constexpr int kTileSide = 64;  // kTile, declared before it
+constexpr int kTileSide = 64;   // kTile, declared before it
+constexpr int kRampWindow = 8;  // columns around a voxel map's rise that tell a ramp (below)
 
 PointBins bin_points(const World& world, const GridSpec& g) {
   PointBins bins;
@@ -526,7 +527,8 @@ PointBins bin_points(const World& world, const GridSpec& g) {
   return bins;
 }
 
-// The voxel-map blocks of `world` per tile, as PointBins (a block is in every tile it covers).
+// The voxel-map blocks of `world` per tile, as PointBins: a block is in every tile it covers
+// or comes within kRampWindow columns of (a tile's ramps look that far).
 PointBins bin_blocks(const World& world, const GridSpec& g) {
   PointBins bins;
   if (world.blocks.empty()) return bins;
@@ -536,8 +538,12 @@ PointBins bin_blocks(const World& world, const GridSpec& g) {
   const auto for_tiles = [&](const VoxelBlock& b, auto&& f) {
     const auto c = block_cells(g, b);
     if (!c) return;
-    for (int ty = (*c)[2] / kTileSide; ty <= ((*c)[3] - 1) / kTileSide; ++ty) {
-      for (int tx = (*c)[0] / kTileSide; tx <= ((*c)[1] - 1) / kTileSide; ++tx) {
+    const int tx0 = std::max((*c)[0] - kRampWindow, 0) / kTileSide;
+    const int tx1 = std::min((*c)[1] - 1 + kRampWindow, g.size_cells[0] - 1) / kTileSide;
+    const int ty0 = std::max((*c)[2] - kRampWindow, 0) / kTileSide;
+    const int ty1 = std::min((*c)[3] - 1 + kRampWindow, g.size_cells[1] - 1) / kTileSide;
+    for (int ty = ty0; ty <= ty1; ++ty) {
+      for (int tx = tx0; tx <= tx1; ++tx) {
         f(std::size_t(ty) * tiles_x + std::size_t(tx));
       }
     }
@@ -596,6 +602,216 @@ std::string gib(double bytes) {
   os.precision(3);
   os << bytes / double(1ull << 30) << " GiB";
   return os.str();
+}
+
+// Cells [z0, z1) of one column, and the triangles touching the top cell (flattest_of and
+// steepest_of over them; none: infinity and 0). A run's top cell is the top of every interval
+// that touches it, so keeping each interval's top is enough to know every run's top.
+struct Interval {
+  std::uint32_t column;  // tile-local
+  std::uint32_t z0, z1;
+  float flattest, steepest;
+  bool operator<(const Interval& o) const {
+    return column != o.column ? column < o.column : z0 < o.z0;
+  }
+};
+
+// Sorts a tile's intervals by column, then z0: counting sort over the tile's columns, then
+// insertion sort within each, which holds a handful (std::sort of the tile took a tenth of
+// voxelising terrain-1km). Intervals of one column with equal z0 may end in either order:
+// the merge into runs does not depend on it.
+void sort_by_column(std::vector<Interval>& cells, std::size_t columns) {
+  std::vector<std::uint32_t> start(columns + 1, 0);
+  for (const Interval& c : cells) ++start[c.column + 1];
+  for (std::size_t k = 0; k < columns; ++k) start[k + 1] += start[k];
+  std::vector<Interval> sorted(cells.size());
+  {
+    std::vector<std::uint32_t> at(start.begin(), start.end() - 1);
+    for (const Interval& c : cells) sorted[at[c.column]++] = c;
+  }
+  for (std::size_t k = 0; k < columns; ++k) {
+    const auto first = sorted.begin() + std::ptrdiff_t(start[k]);
+    const auto last = sorted.begin() + std::ptrdiff_t(start[k + 1]);
+    for (auto i = first; i != last; ++i) {
+      const Interval v = *i;
+      auto j = i;
+      for (; j != first && v.z0 < (j - 1)->z0; --j) *j = *(j - 1);
+      *j = v;
+    }
+  }
+  cells.swap(sorted);
+}
+
+// --- Ramps in voxel maps ----------------------------------------------------------------
+// A voxel map (an OctoMap) has flat cells only, so a ramp arrives as a staircase of one-cell
+// rises, each of which the planner would count as a climb (the yard's 11 degree ramp: six).
+// A plane fit alone cannot tell a quantised ramp from a one-cell kerb (both leave about 0.29
+// cell of scatter); the number of levels can: a rise is a ramp's when the tops around it
+// (kRampWindow columns each way) step by at most a cell between side neighbours, take three
+// levels or more (a kerb takes two) and lie on one plane to within a quantised plane's
+// scatter. The tops beside such a rise take the plane's slope, so the planner drives it as a
+// slope, as on the mesh the map was made from. kRampWindow: 8 columns each way (two rises of
+// a ramp down to 7 degrees).
+constexpr double kRampMaxRms = 0.4;  // cells; a plane cut into cells leaves 0.29
+
+// The runs of the voxel-map blocks over a window of columns (a tile and its halo): z [z0, z1)
+// per column, merged where they touch.
+class BlockRuns {
+ public:
+  BlockRuns(const World& world, const GridSpec& g, const Window& win,
+            std::span<const std::uint32_t> blocks)
+      : win_(win), nx_(g.size_cells[0]), ny_(g.size_cells[1]), floor_(world.floor) {
+    const std::size_t w = std::size_t(win.x1 - win.x0), h = std::size_t(win.y1 - win.y0);
+    std::vector<Interval> cells;
+    for (const std::uint32_t i : blocks) {
+      const auto c = block_cells(g, world.blocks[i]);
+      if (!c) continue;
+      for (int y = std::max((*c)[2], win.y0); y < std::min((*c)[3], win.y1); ++y) {
+        for (int x = std::max((*c)[0], win.x0); x < std::min((*c)[1], win.x1); ++x) {
+          cells.push_back({std::uint32_t(std::size_t(y - win.y0) * w + std::size_t(x - win.x0)),
+                           std::uint32_t((*c)[4]), std::uint32_t((*c)[5]), 0.0f, 0.0f});
+        }
+      }
+    }
+    sort_by_column(cells, w * h);
+    offsets_.assign(w * h + 1, 0);
+    for (std::size_t i = 0; i < cells.size();) {
+      const std::uint32_t col = cells[i].column;
+      const std::uint32_t z0 = cells[i].z0;
+      std::uint32_t z1 = cells[i].z1;
+      std::size_t j = i + 1;
+      for (; j < cells.size() && cells[j].column == col && cells[j].z0 <= z1; ++j) {
+        z1 = std::max(z1, cells[j].z1);
+      }
+      runs_.push_back({int(z0), int(z1)});
+      ++offsets_[col + 1];
+      i = j;
+    }
+    for (std::size_t k = 0; k < w * h; ++k) offsets_[k + 1] += offsets_[k];
+    // Most columns hold one surface: its height, looked up without a scan.
+    top_.resize(w * h);
+    for (std::size_t k = 0; k < w * h; ++k) {
+      const std::uint32_t n = offsets_[k + 1] - offsets_[k];
+      const bool on_floor = floor_ && (n == 0 || runs_[offsets_[k]][0] > 0);
+      top_[k] = n == 0                ? (on_floor ? 0 : kNoTop)
+                : n == 1 && !on_floor ? runs_[offsets_[k]][1]
+                                      : kManyTops;
+    }
+  }
+
+  /// The runs [z0, z1) of column (x, y) of the window.
+  std::span<const std::array<int, 2>> column(int x, int y) const {
+    const std::size_t k = index(x, y);
+    return {runs_.data() + offsets_[k], offsets_[k + 1] - offsets_[k]};
+  }
+
+  /// The top of column (x, y) nearest z within kRampWindow cells (the floor's at 0, where no
+  /// run stands on it), or nothing (none, or (x, y) off the grid or the window).
+  std::optional<int> top_near(int x, int y, int z) const {
+    if (x < std::max(win_.x0, 0) || y < std::max(win_.y0, 0) || x >= std::min(win_.x1, nx_) ||
+        y >= std::min(win_.y1, ny_)) {
+      return std::nullopt;
+    }
+    const std::size_t k = index(x, y);
+    const int t = top_[k];
+    if (t >= 0) return std::abs(t - z) <= kRampWindow ? std::optional<int>(t) : std::nullopt;
+    if (t == kNoTop) return std::nullopt;
+    const auto runs = column(x, y);
+    std::optional<int> best;
+    if (floor_ && z <= kRampWindow && (runs.empty() || runs.front()[0] > 0)) best = 0;
+    for (const auto& r : runs) {
+      if (std::abs(r[1] - z) <= kRampWindow &&
+          (!best || std::abs(r[1] - z) < std::abs(*best - z))) {
+        best = r[1];
+      }
+    }
+    return best;
+  }
+
+ private:
+  static constexpr int kNoTop = -1, kManyTops = -2;
+  std::size_t index(int x, int y) const {
+    return std::size_t(y - win_.y0) * std::size_t(win_.x1 - win_.x0) + std::size_t(x - win_.x0);
+  }
+
+  Window win_;
+  int nx_, ny_;
+  bool floor_;  // World::floor: a surface at the grid's bottom under every column
+  std::vector<std::uint32_t> offsets_;
+  std::vector<std::array<int, 2>> runs_;
+  std::vector<int> top_;  // per column: its one surface's height, or kNoTop / kManyTops
+};
+
+// The slope (radians) of the ramp whose one-cell rise the top z of column (x, y) stands
+// beside, or 0: no rise there, or not a ramp's (see kRampWindow). Needs the columns
+// kRampWindow around (x, y) in `runs`.
+float ramp_slope(const BlockRuns& runs, int x, int y, int z) {
+  constexpr int kR = kRampWindow, kSide = 2 * kR + 1;
+  constexpr int kNone = std::numeric_limits<int>::min(), kUnread = kNone + 1;
+  bool rise = false;
+  for (const auto& [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+    const auto t = runs.top_near(x + dx, y + dy, z);
+    rise = rise || (t && std::abs(*t - z) == 1);
+  }
+  if (!rise) return 0.0f;
+  std::array<int, kSide * kSide> dz;
+  dz.fill(kUnread);
+  const auto at = [&](int i, int j) {  // window coordinates [0, kSide)
+    int& v = dz[std::size_t(j * kSide + i)];
+    if (v == kUnread) {
+      const auto t = runs.top_near(x + i - kR, y + j - kR, z);
+      v = t ? *t - z : kNone;
+    }
+    return v;
+  };
+  // A step of more than a cell between side neighbours: a kerb, a wall or rubble, not a
+  // ramp. Rough ground shows one near the rise: looked for there first.
+  const auto steps = [&](int i, int j) {
+    const int v = at(i, j);
+    if (v == kNone) return false;
+    const int right = i + 1 < kSide ? at(i + 1, j) : kNone;
+    const int up = j + 1 < kSide ? at(i, j + 1) : kNone;
+    return (right != kNone && std::abs(right - v) > 1) || (up != kNone && std::abs(up - v) > 1);
+  };
+  for (int j = kR - 2; j <= kR + 2; ++j) {
+    for (int i = kR - 2; i <= kR + 2; ++i) {
+      if (steps(i, j)) return 0.0f;
+    }
+  }
+  int n = 0, lo = 0, hi = 0;
+  Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  double tt = 0.0;
+  for (int j = 0; j < kSide; ++j) {
+    for (int i = 0; i < kSide; ++i) {
+      if (steps(i, j)) return 0.0f;
+      const int v = at(i, j);
+      if (v == kNone) continue;
+      ++n;
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+      const Eigen::Vector3d p(i - kR, j - kR, 1.0);
+      a += p * p.transpose();
+      b += p * double(v);
+      tt += double(v) * double(v);
+    }
+  }
+  if (hi - lo < 2 || 2 * n < kSide * kSide) return 0.0f;  // a kerb, or too little ground
+  const Eigen::Vector3d plane = a.ldlt().solve(b);
+  // The least-squares residual: sum v^2 - plane . b.
+  if (!(tt - plane.dot(b) <= kRampMaxRms * kRampMaxRms * n)) return 0.0f;
+  return float(std::atan(std::hypot(plane[0], plane[1])));
+}
+
+// Calls f(x, y, z0, z1, slope) for each block run of the columns of `win` (z1 its top; slope
+// ramp_slope's, 0 for flat), from `runs` (which holds kRampWindow columns around `win`).
+template <class F>
+void for_each_block_run(const BlockRuns& runs, const Window& win, F&& f) {
+  for (int y = win.y0; y < win.y1; ++y) {
+    for (int x = win.x0; x < win.x1; ++x) {
+      for (const auto& r : runs.column(x, y)) f(x, y, r[0], r[1], ramp_slope(runs, x, y, r[1]));
+    }
+  }
 }
 
 // The reference: every cell a bit of a dense grid.
@@ -668,15 +884,18 @@ class DenseVoxelizer {
                                                    flattest, steepest});
                           });
     });
-    for (const VoxelBlock& b : world_.blocks) {
-      const auto c = block_cells(spec_, b);
-      if (!c) continue;
-      for (int z = (*c)[4]; z < (*c)[5]; ++z) {
-        for (int y = (*c)[2]; y < (*c)[3]; ++y) {
-          for (int x = (*c)[0]; x < (*c)[1]; ++x) out_.occupancy.set({x, y, z});
-        }
-      }
-    }
+    std::vector<std::uint32_t> all_blocks(world_.blocks.size());
+    for (std::size_t i = 0; i < all_blocks.size(); ++i) all_blocks[i] = std::uint32_t(i);
+    for_each_block_run(
+        BlockRuns(world_, spec_, all, all_blocks), all,
+        [&](int x, int y, int z0, int z1, float slope) {
+          for (int z = z0; z < z1; ++z) out_.occupancy.set({x, y, z});
+          if (slope > 0.0f) {
+            out_.slopes.push_back(
+                {std::uint64_t(x) + nx * (std::uint64_t(y) + ny * std::uint64_t(z1 - 1)), slope,
+                 slope});
+          }
+        });
     finish_slopes();
   }
 
@@ -717,49 +936,11 @@ struct TileRuns {
   std::vector<ColumnRun> runs;        // in that column order
 };
 
-// Cells [z0, z1) of one column, and the triangles touching the top cell (flattest_of and
-// steepest_of over them; none: infinity and 0). A run's top cell is the top of every interval
-// that touches it, so keeping each interval's top is enough to know every run's top.
-struct Interval {
-  std::uint32_t column;  // tile-local
-  std::uint32_t z0, z1;
-  float flattest, steepest;
-  bool operator<(const Interval& o) const {
-    return column != o.column ? column < o.column : z0 < o.z0;
-  }
-};
-
 // Triangles in grid units with the columns their bounding box reaches (clipped).
 struct GridTriangle {
   Vec3 a, b, c;
   int x0, y0, x1, y1;  // columns [x0, x1] x [y0, y1]; x0 > x1 when off the grid
 };
-
-// Sorts a tile's intervals by column, then z0: counting sort over the tile's columns, then
-// insertion sort within each, which holds a handful (std::sort of the tile took a tenth of
-// voxelising terrain-1km). Intervals of one column with equal z0 may end in either order:
-// the merge into runs does not depend on it.
-void sort_by_column(std::vector<Interval>& cells, std::size_t columns) {
-  std::vector<std::uint32_t> start(columns + 1, 0);
-  for (const Interval& c : cells) ++start[c.column + 1];
-  for (std::size_t k = 0; k < columns; ++k) start[k + 1] += start[k];
-  std::vector<Interval> sorted(cells.size());
-  {
-    std::vector<std::uint32_t> at(start.begin(), start.end() - 1);
-    for (const Interval& c : cells) sorted[at[c.column]++] = c;
-  }
-  for (std::size_t k = 0; k < columns; ++k) {
-    const auto first = sorted.begin() + std::ptrdiff_t(start[k]);
-    const auto last = sorted.begin() + std::ptrdiff_t(start[k + 1]);
-    for (auto i = first; i != last; ++i) {
-      const Interval v = *i;
-      auto j = i;
-      for (; j != first && v.z0 < (j - 1)->z0; --j) *j = *(j - 1);
-      *j = v;
-    }
-  }
-  cells.swap(sorted);
-}
 
 // The world's triangles in grid units of `g`, with the columns they reach (clipped).
 std::vector<GridTriangle> grid_triangles(const World& world, const GridSpec& g) {
@@ -898,15 +1079,16 @@ TileRuns voxelize_tile(const World& world, const GridSpec& spec,
                                            flattest, steepest});
                         });
   });
-  // Voxel-map blocks: the cells they cover, flat (a block's top is a face on the lattice).
-  for (const std::uint32_t i : given.blocks) {
-    const auto c = block_cells(spec, world.blocks[i]);
-    if (!c) continue;
-    for (int y = std::max((*c)[2], win.y0); y < std::min((*c)[3], win.y1); ++y) {
-      for (int x = std::max((*c)[0], win.x0); x < std::min((*c)[1], win.x1); ++x) {
-        cells.push_back({local(x, y), std::uint32_t((*c)[4]), std::uint32_t((*c)[5]), kNone, 0.0f});
-      }
-    }
+  // Voxel-map blocks: the cells they cover, flat (a block's top is a face on the lattice) but
+  // where a ramp's staircase is read (ramp_slope).
+  if (!given.blocks.empty()) {
+    const Window halo{win.x0 - kRampWindow, win.y0 - kRampWindow, win.x1 + kRampWindow,
+                      win.y1 + kRampWindow};
+    for_each_block_run(BlockRuns(world, spec, halo, given.blocks), win,
+                       [&](int x, int y, int z0, int z1, float slope) {
+                         cells.push_back({local(x, y), std::uint32_t(z0), std::uint32_t(z1),
+                                          slope > 0.0f ? slope : kNone, slope});
+                       });
   }
   sort_by_column(cells, tile_columns);
   TileRuns out;
