@@ -70,6 +70,17 @@ void add_mission_options(CLI::App& cmd, MissionArgs& args) {
   cmd.add_option("--goal", args.goal, "Goal X,Y,Z in metres");
   cmd.add_option("--resolution", args.resolution_m, "Cell size in metres (re-fits the grid)");
   cmd.add_option("--up", args.up, "Up axis of a mesh file: y | z");
+  cmd.add_option("--min-points", args.min_points,
+                 "A point-cloud file: points a cell needs, an outlier filter (default 1)");
+  cmd.add_option("--fill-depth", args.fill_depth_m,
+                 "A point-cloud file: solid this deep in metres under each surface; 0: none, "
+                 "the scan's shell only (default: down to the map's bottom)");
+  cmd.add_option("--height-tolerance", args.height_tolerance_m,
+                 "A point-cloud file: heights this close in metres above a cell's face lie on "
+                 "it (default 0)");
+  cmd.add_option("--voxel-filter", args.voxel_filter_m,
+                 "A point-cloud file: first one point (the centroid) per cube of this side in "
+                 "metres (default 0: none)");
   cmd.add_option("--vehicle", args.vehicle, "Built-in vehicle name or vehicle file");
   cmd.add_option("--seed", args.seed, "Seed of a built-in (generated) scene (default 1)")
       ->check(seed_validator());
@@ -154,6 +165,10 @@ const experiment::SpecNames& flag_names() {
     n.window_m = "--window-m";
     n.memory_limit = "--memory-limit";
     n.planner = "--planner";
+    n.min_points = "--min-points";
+    n.fill_depth_m = "--fill-depth";
+    n.height_tolerance_m = "--height-tolerance";
+    n.voxel_filter_m = "--voxel-filter";
     return n;
   }();
   return names;
@@ -170,6 +185,16 @@ experiment::MissionSpec to_spec(const MissionArgs& args) {
     spec.memory_limit_bytes = parse_bytes(args.memory_limit, "--memory-limit");
   }
   spec.resolution_m = args.resolution_m;
+  if (args.min_points) {
+    if (*args.min_points < 1 || *args.min_points > 1000000) {
+      throw InputError("--min-points = " + std::to_string(*args.min_points) +
+                       ": must be from 1 to 10^6");
+    }
+    spec.cloud.min_points = std::uint32_t(*args.min_points);
+  }
+  if (args.fill_depth_m) spec.cloud.fill_depth_m = *args.fill_depth_m;
+  if (args.height_tolerance_m) spec.cloud.height_tolerance_m = *args.height_tolerance_m;
+  if (args.voxel_filter_m) spec.cloud.voxel_filter_m = *args.voxel_filter_m;
   if (args.up) {
     if (*args.up == "y") {
       spec.up_axis = worlds::UpAxis::kY;

@@ -27,6 +27,9 @@ struct MissionArgs {
   std::vector<std::string> allow_dirs;  // --allow-dir: more folders a scene may read
   bool mkdir = false;                   // --mkdir: create the folders of outputs
   std::string memory_limit;             // --memory-limit: "2G" (default), "512M"
+  // A bare point-cloud file's cells (worlds::CloudOptions).
+  std::optional<std::int64_t> min_points;
+  std::optional<double> fill_depth_m, height_tolerance_m, voxel_filter_m;
 };
 
 /// "4G", "512M", "2048K" or plain bytes -> bytes. Throws InputError naming `flag`.

@@ -2,11 +2,14 @@
 
 #include <cmath>
 #include <sstream>
+#include <string_view>
 #include <tuple>
 
 #include "groundstar/common/contracts.hpp"
 #include "groundstar/common/error.hpp"
+#include "groundstar/common/files.hpp"
 #include "groundstar/planner/hierarchical.hpp"
+#include "groundstar/worlds/point_cloud.hpp"
 
 namespace groundstar::experiment {
 namespace {
@@ -202,6 +205,30 @@ Mission load_mission(const MissionSpec& spec, Progress* progress, const SpecName
     lo.resolution_m = *spec.resolution_m;
   }
   if (spec.up_axis) lo.up_axis = *spec.up_axis;
+  const worlds::CloudOptions defaults;
+  const worlds::CloudOptions& c = spec.cloud;
+  const auto cloud_name = [&](std::string_view field) -> const std::string& {
+    return field == "min_points"           ? names.min_points
+           : field == "fill_depth_m"       ? names.fill_depth_m
+           : field == "height_tolerance_m" ? names.height_tolerance_m
+                                           : names.voxel_filter_m;
+  };
+  worlds::check_cloud_options(c, [&](const char* field) { return cloud_name(field); });
+  if (!worlds::is_point_cloud_file(spec.scene)) {
+    const auto refuse = [&](const char* field, bool set) {
+      if (set) {
+        throw InputError(cloud_name(field) +
+                         ": only for a point-cloud file (.pcd, .ply, .xyz, "
+                         ".las), not '" +
+                         files::echo(spec.scene) + "' (a scene file sets it per cloud item)");
+      }
+    };
+    refuse("min_points", c.min_points != defaults.min_points);
+    refuse("fill_depth_m", c.fill_depth_m != defaults.fill_depth_m);
+    refuse("height_tolerance_m", c.height_tolerance_m != defaults.height_tolerance_m);
+    refuse("voxel_filter_m", c.voxel_filter_m != defaults.voxel_filter_m);
+  }
+  lo.cloud = c;
   lo.seed = spec.seed;
   lo.allowed_dirs.assign(spec.allow_dirs.begin(), spec.allow_dirs.end());
   std::shared_ptr<const worlds::World> world;

@@ -146,67 +146,112 @@ MissionPath MissionPath::from_draped(const planner::DrapedPath& path) {
 
 namespace {
 
+// The cells (ix, iy) of a lattice of `cell_m` rectangles from `origin` (nx x ny of them) that a
+// segment of the path (x-y) may come within `radius_m` of, with the segment's index: sorted
+// by cell, then segment. A superset (each segment's box per row of cells), but work and memory
+// follow the path's length, never its bounding box (a kilometre's diagonal is not its square).
+struct LatticeHit {
+  std::int32_t iy, ix;
+  std::uint32_t segment;
+  auto operator<=>(const LatticeHit&) const = default;
+};
+
+std::vector<LatticeHit> lattice_cells_near(const std::vector<Vec3>& path,
+                                           const Eigen::Vector2d& origin,
+                                           const Eigen::Vector2d& cell_m, std::int32_t nx,
+                                           std::int32_t ny, double radius_m) {
+  std::vector<LatticeHit> out;
+  const auto index = [&](double v, int k, std::int32_t n) {
+    return std::int32_t(std::clamp(std::floor((v - origin[k]) / cell_m[k]), -1.0, double(n)));
+  };
+  for (std::size_t i = 0; i < std::max<std::size_t>(path.size(), 2) - 1; ++i) {
+    const Eigen::Vector2d a = path[i].head<2>();
+    const Eigen::Vector2d b = path[std::min(i + 1, path.size() - 1)].head<2>();
+    const std::int32_t iy0 = std::max(0, index(std::min(a.y(), b.y()) - radius_m, 1, ny));
+    const std::int32_t iy1 = std::min(ny - 1, index(std::max(a.y(), b.y()) + radius_m, 1, ny));
+    for (std::int32_t iy = iy0; iy <= iy1; ++iy) {
+      // The part of the segment within radius_m of this row, in y: its x extent.
+      const double y0 = origin.y() + cell_m.y() * iy - radius_m;
+      const double y1 = y0 + cell_m.y() + 2 * radius_m;
+      double t0 = 0.0, t1 = 1.0;
+      if (b.y() != a.y()) {
+        const double u = (y0 - a.y()) / (b.y() - a.y()), v = (y1 - a.y()) / (b.y() - a.y());
+        t0 = std::max(0.0, std::min(u, v));
+        t1 = std::min(1.0, std::max(u, v));
+        if (t0 > t1) continue;
+      }
+      const double xa = a.x() + t0 * (b.x() - a.x()), xb = a.x() + t1 * (b.x() - a.x());
+      const std::int32_t ix0 = std::max(0, index(std::min(xa, xb) - radius_m, 0, nx));
+      const std::int32_t ix1 = std::min(nx - 1, index(std::max(xa, xb) + radius_m, 0, nx));
+      for (std::int32_t ix = ix0; ix <= ix1; ++ix) out.push_back({iy, ix, std::uint32_t(i)});
+    }
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
 // The surface of the cells a world's clouds and voxel maps mark within `radius_m` of the path
 // (columns whose centre lies that close): what the vehicle can reach before it is off the
-// path. Memory grows with the route, never with the map's extent. Empty for a world whose
-// geometry is all triangles.
+// path. Built tile by tile along the route (each tile voxelised with a column around it, so
+// its sides meet its neighbours'), welded into one mesh: memory grows with the route, never
+// with the map's extent. Empty for a world whose geometry is all triangles.
 worlds::TriangleMesh cell_surface_near(const worlds::World& world, const std::vector<Vec3>& path,
                                        double radius_m) {
   if (!world.has_cell_geometry() || path.empty()) return {};
   const worlds::GridSpec& g = world.grid;
   const double res = g.resolution_m;
-  Vec3 lo = path.front(), hi = path.front();
-  for (const Vec3& p : path) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  const auto cell = [&](double v, int k) { return (v - g.origin_m[k]) / res; };
-  const std::int32_t x0 =
-      std::clamp(std::int32_t(std::floor(cell(lo.x() - radius_m, 0))), 0, g.size_cells[0]);
-  const std::int32_t x1 =
-      std::clamp(std::int32_t(std::ceil(cell(hi.x() + radius_m, 0))), 0, g.size_cells[0]);
-  const std::int32_t y0 =
-      std::clamp(std::int32_t(std::floor(cell(lo.y() - radius_m, 1))), 0, g.size_cells[1]);
-  const std::int32_t y1 =
-      std::clamp(std::int32_t(std::ceil(cell(hi.y() + radius_m, 1))), 0, g.size_cells[1]);
-  if (x1 <= x0 || y1 <= y0) return {};
-  worlds::GridSpec crop = g;
-  crop.origin_m.x() += res * x0;
-  crop.origin_m.y() += res * y0;
-  crop.size_cells[0] = x1 - x0;
-  crop.size_cells[1] = y1 - y0;
-  worlds::ColumnMask mask(crop.size_cells[0], crop.size_cells[1]);
-  const double r2 = radius_m * radius_m;
-  // Each segment's capsule (a single point's disc).
-  for (std::size_t i = 0; i < std::max<std::size_t>(path.size(), 2) - 1; ++i) {
-    const Eigen::Vector2d a = path[i].head<2>();
-    const Eigen::Vector2d b = path[std::min(i + 1, path.size() - 1)].head<2>();
-    const Eigen::Vector2d d = b - a;
-    const double len2 = d.squaredNorm();
-    const auto cx = [&](double v) { return cell(v, 0) - x0; };
-    const auto cy = [&](double v) { return cell(v, 1) - y0; };
-    const std::int32_t sx0 =
-        std::max(0, std::int32_t(std::floor(cx(std::min(a.x(), b.x()) - radius_m))));
-    const std::int32_t sx1 = std::min(
-        crop.size_cells[0], std::int32_t(std::ceil(cx(std::max(a.x(), b.x()) + radius_m))));
-    const std::int32_t sy0 =
-        std::max(0, std::int32_t(std::floor(cy(std::min(a.y(), b.y()) - radius_m))));
-    const std::int32_t sy1 = std::min(
-        crop.size_cells[1], std::int32_t(std::ceil(cy(std::max(a.y(), b.y()) + radius_m))));
-    for (std::int32_t y = sy0; y < sy1; ++y) {
-      for (std::int32_t x = sx0; x < sx1; ++x) {
-        const Eigen::Vector2d c(crop.origin_m.x() + res * (x + 0.5),
-                                crop.origin_m.y() + res * (y + 0.5));
-        const double t = len2 > 0 ? std::clamp((c - a).dot(d) / len2, 0.0, 1.0) : 0.0;
-        if ((a + t * d - c).squaredNorm() <= r2) mask.set_open(x, y);
-      }
-    }
-  }
+  constexpr std::int32_t kTile = worlds::TiledVoxelizer::kTileColumns;
+  const std::int32_t nx = g.size_cells[0], ny = g.size_cells[1];
+  const std::vector<LatticeHit> hits =
+      lattice_cells_near(path, g.origin_m.head<2>(), Eigen::Vector2d(kTile * res, kTile * res),
+                         (nx + kTile - 1) / kTile, (ny + kTile - 1) / kTile, radius_m);
   worlds::VoxelizeOptions vo;
   vo.meshes = false;  // the world's triangles are in the physics already
   vo.threads = 1;     // a run's work stays on its own thread (sweeps run many)
-  const worlds::ColumnOccupancy columns = worlds::voxelize_columns(world, crop, &mask, vo);
-  return worlds::surface_mesh(columns, mask.open);
+  worlds::TiledVoxelizer voxels(world, vo, std::size_t{32} << 20);
+  worlds::CellSurface surface(g);
+  const double r2 = radius_m * radius_m;
+  for (std::size_t h = 0; h < hits.size();) {
+    std::size_t end = h + 1;
+    while (end < hits.size() && hits[end].iy == hits[h].iy && hits[end].ix == hits[h].ix) ++end;
+    // The tile's columns, and one more each way where the grid has them.
+    const std::int32_t x0 = hits[h].ix * kTile, y0 = hits[h].iy * kTile;
+    const std::int32_t x1 = std::min(nx, x0 + kTile), y1 = std::min(ny, y0 + kTile);
+    const std::int32_t cx0 = std::max(0, x0 - 1), cy0 = std::max(0, y0 - 1);
+    const std::int32_t cx1 = std::min(nx, x1 + 1), cy1 = std::min(ny, y1 + 1);
+    worlds::GridSpec crop = g;
+    crop.origin_m.x() += res * cx0;
+    crop.origin_m.y() += res * cy0;
+    crop.size_cells[0] = cx1 - cx0;
+    crop.size_cells[1] = cy1 - cy0;
+    worlds::ColumnMask mask(crop.size_cells[0], crop.size_cells[1]);
+    bool any = false;
+    for (std::size_t k = h; k < end; ++k) {  // each segment's capsule (a single point's disc)
+      const std::size_t i = hits[k].segment;
+      const Eigen::Vector2d a = path[i].head<2>();
+      const Eigen::Vector2d b = path[std::min(i + 1, path.size() - 1)].head<2>();
+      const Eigen::Vector2d d = b - a;
+      const double len2 = d.squaredNorm();
+      for (std::int32_t y = 0; y < crop.size_cells[1]; ++y) {
+        for (std::int32_t x = 0; x < crop.size_cells[0]; ++x) {
+          const Eigen::Vector2d c(crop.origin_m.x() + res * (x + 0.5),
+                                  crop.origin_m.y() + res * (y + 0.5));
+          const double t = len2 > 0 ? std::clamp((c - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+          if ((a + t * d - c).squaredNorm() <= r2) {
+            mask.set_open(x, y);
+            any = true;
+          }
+        }
+      }
+    }
+    if (any) {
+      surface.add(voxels.voxelize(crop, &mask), mask.open,
+                  {x0 - cx0, y0 - cy0, x1 - cx0, y1 - cy0});
+    }
+    h = end;
+  }
+  return surface.mesh();
 }
 
 // The world's height fields under the route, in patches of kPatch x kPatch quads (a patch's
@@ -221,51 +266,39 @@ std::vector<detail::FieldPatch> field_patches_near(const worlds::World& world,
   if (path.empty()) return out;
   for (const worlds::HeightField& f : world.fields) {
     const std::int32_t px = (f.nx - 2) / kPatch + 1, py = (f.ny - 2) / kPatch + 1;
-    std::vector<std::uint8_t> use(std::size_t(px) * std::size_t(py), 0);
-    for (std::size_t i = 0; i < std::max<std::size_t>(path.size(), 2) - 1; ++i) {
-      const Vec3& a = path[i];
-      const Vec3& b = path[std::min(i + 1, path.size() - 1)];
-      const auto q =
-          f.quads_over(std::min(a.x(), b.x()) - radius_m, std::max(a.x(), b.x()) + radius_m,
-                       std::min(a.y(), b.y()) - radius_m, std::max(a.y(), b.y()) + radius_m);
-      if (q[1] <= q[0] || q[3] <= q[2]) continue;
-      for (std::int32_t ty = q[2] / kPatch; ty <= (q[3] - 1) / kPatch; ++ty) {
-        for (std::int32_t tx = q[0] / kPatch; tx <= (q[1] - 1) / kPatch; ++tx) {
-          use[std::size_t(ty) * std::size_t(px) + std::size_t(tx)] = 1;
-        }
-      }
-    }
-    for (std::int32_t ty = 0; ty < py; ++ty) {
-      for (std::int32_t tx = 0; tx < px; ++tx) {
-        if (!use[std::size_t(ty) * std::size_t(px) + std::size_t(tx)]) continue;
-        detail::FieldPatch p;
-        const std::int32_t i0 = tx * kPatch, j0 = ty * kPatch;
-        p.nx = std::min(kPatch, f.nx - 1 - i0) + 1;
-        p.ny = std::min(kPatch, f.ny - 1 - j0) + 1;
-        p.x0_m = f.x0_m + f.dx_m * i0;
-        p.y0_m = f.y0_m + f.dy_m * j0;
-        p.dx_m = f.dx_m;
-        p.dy_m = f.dy_m;
-        p.z_m.resize(std::size_t(p.nx) * std::size_t(p.ny));
-        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-        for (std::int32_t j = 0; j < p.ny; ++j) {
-          for (std::int32_t i = 0; i < p.nx; ++i) {
-            const double z = f.z(i0 + i, j0 + j);
-            p.z_m[std::size_t(j) * std::size_t(p.nx) + std::size_t(i)] = z;
-            if (std::isfinite(z)) {
-              lo = std::min(lo, z);
-              hi = std::max(hi, z);
-            }
+    const std::vector<LatticeHit> hits =
+        lattice_cells_near(path, Eigen::Vector2d(f.x0_m, f.y0_m),
+                           Eigen::Vector2d(kPatch * f.dx_m, kPatch * f.dy_m), px, py, radius_m);
+    for (std::size_t h = 0; h < hits.size(); ++h) {
+      if (h > 0 && hits[h].iy == hits[h - 1].iy && hits[h].ix == hits[h - 1].ix) continue;
+      const std::int32_t tx = hits[h].ix, ty = hits[h].iy;
+      detail::FieldPatch p;
+      const std::int32_t i0 = tx * kPatch, j0 = ty * kPatch;
+      p.nx = std::min(kPatch, f.nx - 1 - i0) + 1;
+      p.ny = std::min(kPatch, f.ny - 1 - j0) + 1;
+      p.x0_m = f.x0_m + f.dx_m * i0;
+      p.y0_m = f.y0_m + f.dy_m * j0;
+      p.dx_m = f.dx_m;
+      p.dy_m = f.dy_m;
+      p.z_m.resize(std::size_t(p.nx) * std::size_t(p.ny));
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (std::int32_t j = 0; j < p.ny; ++j) {
+        for (std::int32_t i = 0; i < p.nx; ++i) {
+          const double z = f.z(i0 + i, j0 + j);
+          p.z_m[std::size_t(j) * std::size_t(p.nx) + std::size_t(i)] = z;
+          if (std::isfinite(z)) {
+            lo = std::min(lo, z);
+            hi = std::max(hi, z);
           }
         }
-        if (!(lo <= hi)) continue;  // no data in the patch: no ground
-        for (double& z : p.z_m) {
-          if (!std::isfinite(z)) z = lo - 1.0;
-        }
-        p.min_z_m = *std::min_element(p.z_m.begin(), p.z_m.end());
-        p.max_z_m = hi;
-        out.push_back(std::move(p));
       }
+      if (!(lo <= hi)) continue;  // no data in the patch: no ground
+      for (double& z : p.z_m) {
+        if (!std::isfinite(z)) z = lo - 1.0;
+      }
+      p.min_z_m = *std::min_element(p.z_m.begin(), p.z_m.end());
+      p.max_z_m = hi;
+      out.push_back(std::move(p));
     }
   }
   return out;
@@ -275,7 +308,7 @@ std::vector<detail::FieldPatch> field_patches_near(const worlds::World& world,
 
 struct Simulation::Impl {
   // Inputs (immutable for the life of the simulation).
-  worlds::World world;
+  worlds::World world;  // its triangles, boxes and floor (what physics is built from)
   /// The surface of the clouds' and voxel maps' cells along the path (empty without them).
   worlds::TriangleMesh cell_surface;
   /// The height fields' samples along the path (empty without fields).
@@ -702,7 +735,16 @@ Simulation::Simulation(const worlds::World& world, const vehicles::VehicleSpec& 
     if (!p.allFinite()) throw InputError("the path to simulate has a non-finite point");
   }
   Impl& m = *impl_;
-  m.world = world;
+  // What physics rebuilds from at each reset: the triangles, the exact boxes, the floor. The
+  // clouds, voxel maps and rasters enter only as their surface along the path (below), so
+  // their points, blocks and samples are not copied (a run would hold the map twice).
+  m.world.name = world.name;
+  m.world.source = world.source;
+  m.world.mesh = world.mesh;
+  m.world.parts = world.parts;
+  m.world.boxes = world.boxes;
+  m.world.grid = world.grid;
+  m.world.floor = world.floor;
   m.vehicle = with_effective_track(vehicle, params);
   m.path = std::move(path);
   m.params = params;

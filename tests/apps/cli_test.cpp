@@ -388,6 +388,40 @@ TEST_F(Cli, BenchPaperWritesOneRecordPerSceneAndPlanner) {
 
 namespace {
 
+TEST_F(Cli, ABareCloudsFlagsFilterItsPoints) {
+  // A floor scanned densely (4 points a 5 cm cell) and a wall of lone points across it (one a
+  // cell, sensor noise): every point counts by default, so the wall blocks the way; with
+  // --min-points 2 it is noise and the route goes straight through.
+  const fs::path scan = dir_ / "ghost.xyz";
+  {
+    std::ofstream f(scan);
+    for (int i = 0; i < 80; ++i) {
+      for (int j = 0; j < 40; ++j) {
+        for (int k = 0; k < 4; ++k) {
+          f << 0.05 * i + 0.0125 + 0.025 * (k % 2) << ' ' << 0.05 * j + 0.0125 + 0.025 * (k / 2)
+            << " 0\n";
+        }
+      }
+    }
+    for (int j = 0; j < 40; ++j) {
+      for (int h = 1; h <= 20; ++h)
+        f << "2.025 " << 0.05 * j + 0.025 << ' ' << 0.05 * h + 0.01 << '\n';
+    }
+  }
+  const std::string plan = "plan " + scan.string() +
+                           " --resolution 0.05 --vehicle ugv-small --start 0.5,1,0 "
+                           "--goal 3.5,1,0 -q --json ";
+  const fs::path all = dir_ / "all.json", filtered = dir_ / "filtered.json";
+  EXPECT_EQ(run(plan + all.string()).code, 2);  // no path
+  EXPECT_EQ(read_json(all)["status"], "no_path");
+  ASSERT_EQ(run(plan + filtered.string() + " --min-points 2").code, 0);
+  const nlohmann::json f = read_json(filtered);
+  EXPECT_EQ(f["status"], "ok");
+  EXPECT_NEAR(f["path_length_m"].get<double>(), 3.0, 0.1);
+  // A voxel filter of 5 cm leaves one point a cell: the floor too is then under two points.
+  EXPECT_EQ(run(plan + filtered.string() + " --min-points 2 --voxel-filter 0.05").code, 2);
+}
+
 TEST_F(Cli, AnExportedScanPlansAndDrivesAsItsScene) {
   // The scene at 5 cm cells, and a scan of it (5 points per cell) planned and driven between
   // the same endpoints: the same climb, climbed. (The step's faces lie on cell boundaries,

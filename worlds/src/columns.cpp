@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <span>
 #include <string>
 #include <tuple>
@@ -70,8 +71,24 @@ VoxelGrid to_dense(const ColumnOccupancy& columns) {
 
 namespace groundstar::worlds {
 
-TriangleMesh surface_mesh(const ColumnOccupancy& columns, const std::vector<std::uint8_t>& open) {
+CellSurface::CellSurface(const GridSpec& grid) : grid_(grid) {}
+
+void CellSurface::add(const ColumnOccupancy& columns, const std::vector<std::uint8_t>& open,
+                      const ColumnWindow& own) {
   const std::int32_t nx = columns.nx(), ny = columns.ny(), nz = columns.nz();
+  const GridSpec& g = columns.spec();
+  const double res = grid_.resolution_m;
+  const double fx = (g.origin_m.x() - grid_.origin_m.x()) / res;
+  const double fy = (g.origin_m.y() - grid_.origin_m.y()) / res;
+  const auto at_x = std::int64_t(std::llround(fx)), at_y = std::int64_t(std::llround(fy));
+  GS_CHECK(g.resolution_m == res && g.origin_m.z() == grid_.origin_m.z() &&
+               nz == grid_.size_cells[2] && std::abs(fx - double(at_x)) < 1e-6 &&
+               std::abs(fy - double(at_y)) < 1e-6 && at_x >= 0 && at_y >= 0 &&
+               at_x + nx <= grid_.size_cells[0] && at_y + ny <= grid_.size_cells[1],
+           "a piece of " + std::to_string(nx) + " x " + std::to_string(ny) + " x " +
+               std::to_string(nz) + " cells not on the surface's grid");
+  GS_CHECK(own.x0 >= 0 && own.y0 >= 0 && own.x1 <= nx && own.y1 <= ny,
+           "own columns outside the piece");
   GS_CHECK(open.empty() || open.size() == std::size_t(nx) * std::size_t(ny),
            std::to_string(open.size()) + " open flags for " + std::to_string(nx) + " x " +
                std::to_string(ny) + " columns");
@@ -79,12 +96,14 @@ TriangleMesh surface_mesh(const ColumnOccupancy& columns, const std::vector<std:
     return x >= 0 && y >= 0 && x < nx && y < ny &&
            (open.empty() || open[std::size_t(y) * std::size_t(nx) + std::size_t(x)] != 0);
   };
-  // Faces as four lattice corners, counter-clockwise seen from outside.
-  const auto key = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
-    return (std::uint64_t(x) * std::uint64_t(ny + 1) + std::uint64_t(y)) * std::uint64_t(nz + 1) +
-           std::uint64_t(z);
+  const auto mine = [&](std::int32_t x, std::int32_t y) {
+    return x >= own.x0 && y >= own.y0 && x < own.x1 && y < own.y1 && is_open(x, y);
   };
-  std::vector<std::array<std::uint64_t, 4>> quads;
+  // Faces as four corners on the surface's lattice, counter-clockwise seen from outside.
+  const auto key = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
+    return lattice_key(x + at_x, y + at_y, z);
+  };
+  std::vector<std::array<std::uint64_t, 4>>& quads = quads_;
   struct Side {
     int dx, dy;
   };
@@ -104,7 +123,7 @@ TriangleMesh surface_mesh(const ColumnOccupancy& columns, const std::vector<std:
   std::vector<std::uint8_t> done(columns.run_count(), 0);  // bit 0: top merged, bit 1: underside
   const auto face_at = [&](std::int32_t x, std::int32_t y, std::int64_t z,
                            std::uint8_t which) -> std::uint8_t* {
-    if (!is_open(x, y)) return nullptr;
+    if (!mine(x, y)) return nullptr;  // a face merges over this piece's own columns only
     for (const ColumnRun& r : columns.column(x, y)) {
       if ((which == 1 ? r.z_end : r.z_begin) == z) {
         std::uint8_t* d = &done[std::size_t(&r - first_run)];
@@ -130,8 +149,8 @@ TriangleMesh surface_mesh(const ColumnOccupancy& columns, const std::vector<std:
       quads.push_back({key(x0, y0, z), key(x0, y1, z), key(x1, y1, z), key(x1, y0, z)});
     }
   };
-  for (std::int32_t y = 0; y < ny; ++y) {
-    for (std::int32_t x = 0; x < nx; ++x) {
+  for (std::int32_t y = own.y0; y < own.y1; ++y) {
+    for (std::int32_t x = own.x0; x < own.x1; ++x) {
       if (!is_open(x, y)) continue;
       for (const ColumnRun& r : columns.column(x, y)) {
         const std::int64_t t = r.z_end, b = r.z_begin;
@@ -194,6 +213,20 @@ TriangleMesh surface_mesh(const ColumnOccupancy& columns, const std::vector<std:
     }
     i = j;
   }
+}
+
+std::uint64_t CellSurface::lattice_key(std::int64_t x, std::int64_t y, std::int64_t z) const {
+  return (std::uint64_t(x) * std::uint64_t(grid_.size_cells[1] + 1) + std::uint64_t(y)) *
+             std::uint64_t(grid_.size_cells[2] + 1) +
+         std::uint64_t(z);
+}
+
+TriangleMesh CellSurface::mesh() const {
+  const std::int64_t nx = grid_.size_cells[0], ny = grid_.size_cells[1], nz = grid_.size_cells[2];
+  const std::vector<std::array<std::uint64_t, 4>>& quads = quads_;
+  const auto key = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
+    return lattice_key(x, y, z);
+  };
   std::vector<std::uint64_t> corners;
   corners.reserve(quads.size() * 4);
   for (const auto& q : quads) corners.insert(corners.end(), q.begin(), q.end());
@@ -206,7 +239,7 @@ TriangleMesh surface_mesh(const ColumnOccupancy& columns, const std::vector<std:
             std::int64_t(z)};
   };
   TriangleMesh mesh;
-  const GridSpec& g = columns.spec();
+  const GridSpec& g = grid_;
   mesh.vertices.reserve(corners.size());
   for (const std::uint64_t k : corners) {
     const Lattice c = decode(k);
@@ -269,6 +302,12 @@ TriangleMesh surface_mesh(const ColumnOccupancy& columns, const std::vector<std:
     }
   }
   return mesh;
+}
+
+TriangleMesh surface_mesh(const ColumnOccupancy& columns, const std::vector<std::uint8_t>& open) {
+  CellSurface surface(columns.spec());
+  surface.add(columns, open, {0, 0, columns.nx(), columns.ny()});
+  return surface.mesh();
 }
 
 }  // namespace groundstar::worlds

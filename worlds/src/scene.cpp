@@ -281,6 +281,30 @@ MeshTransform parse_transform(const YAML::Node& item, const Context& ctx) {
   return t;
 }
 
+}  // namespace
+
+void check_cloud_options(const CloudOptions& o,
+                         const std::function<std::string(const char* field)>& where) {
+  if (o.min_points < 1 || o.min_points > 1000000) {
+    throw InputError(where("min_points") + " = " + std::to_string(o.min_points) +
+                     ": must be from 1 to 10^6");
+  }
+  if (!(o.fill_depth_m >= 0.0)) {
+    throw InputError(where("fill_depth_m") + " = " + fmt(o.fill_depth_m) +
+                     ": must be >= 0 (0: no fill)");
+  }
+  if (!(o.height_tolerance_m >= 0.0 && o.height_tolerance_m < 10.0)) {
+    throw InputError(where("height_tolerance_m") + " = " + fmt(o.height_tolerance_m) +
+                     ": must be from 0 to 10 m");
+  }
+  if (!(o.voxel_filter_m >= 0.0 && o.voxel_filter_m <= 100.0)) {
+    throw InputError(where("voxel_filter_m") + " = " + fmt(o.voxel_filter_m) +
+                     ": must be from 0 (no filter) to 100 m");
+  }
+}
+
+namespace {
+
 // A point cloud item: the file's points placed, and how they become cells.
 void parse_cloud_item(const YAML::Node& item, const Context& ctx, const fs::path& path,
                       const std::string& file, SceneFiles& sf, World& world) {
@@ -289,50 +313,46 @@ void parse_cloud_item(const YAML::Node& item, const Context& ctx, const fs::path
       {"file", "scale", "up_axis", "translation_m", "rotation_deg", "min_points", "fill",
        "fill_depth_m", "height_tolerance_m", "skip_invalid", "voxel_filter_m"});
   const MeshTransform t = parse_transform(item, ctx);
+  CloudOptions co;
   const int min_points = yaml::get_int(item, ctx, "min_points", 1);
   if (min_points < 1 || min_points > 1000000) {
     throw InputError(ctx.where("min_points") + " = " + std::to_string(min_points) +
                      ": must be from 1 to 10^6");
   }
+  co.min_points = std::uint32_t(min_points);
   const std::string fill = yaml::get_string(item, ctx, "fill", "below");
   if (fill != "below" && fill != "none") {
     throw InputError(ctx.where("fill") + " = '" + files::echo(fill) +
                      "': expected below (solid under each surface) or none");
   }
-  double depth = std::numeric_limits<double>::infinity();
   if (has(item, "fill_depth_m")) {
     if (fill == "none") {
       throw InputError(ctx.where("fill_depth_m") + ": only with fill: below");
     }
-    depth = yaml::get_double(item, ctx, "fill_depth_m");
-    if (!(depth > 0.0) || !std::isfinite(depth)) {
-      throw InputError(ctx.where("fill_depth_m") + " = " + fmt(depth) + ": must be > 0");
+    co.fill_depth_m = yaml::get_double(item, ctx, "fill_depth_m");
+    if (!(co.fill_depth_m > 0.0)) {
+      throw InputError(ctx.where("fill_depth_m") + " = " + fmt(co.fill_depth_m) + ": must be > 0");
     }
   }
-  if (fill == "none") depth = 0.0;
-  const double tolerance = yaml::get_double(item, ctx, "height_tolerance_m", 0.0);
-  if (!(tolerance >= 0.0 && tolerance < 10.0)) {
-    throw InputError(ctx.where("height_tolerance_m") + " = " + fmt(tolerance) +
-                     ": must be from 0 to 10 m");
-  }
-  const double voxel = yaml::get_double(item, ctx, "voxel_filter_m", 0.0);
-  if (!(voxel >= 0.0 && voxel <= 100.0)) {
-    throw InputError(ctx.where("voxel_filter_m") + " = " + fmt(voxel) +
-                     ": must be from 0 (no filter) to 100 m");
-  }
+  if (fill == "none") co.fill_depth_m = 0.0;
+  co.height_tolerance_m = yaml::get_double(item, ctx, "height_tolerance_m", 0.0);
+  co.voxel_filter_m = yaml::get_double(item, ctx, "voxel_filter_m", 0.0);
+  check_cloud_options(co, [&](const char* field) { return ctx.where(field); });
   PointCloudReadOptions ro;
   ro.skip_invalid = yaml::get_bool(item, ctx, "skip_invalid", false);
   PointCloud cloud;
   try {
     cloud = read_point_cloud(path, sf.reach(), path.string(), ro);
     place_points(cloud.points, t, path.string());
-    if (voxel > 0.0) cloud.points = voxel_filter(cloud.points, voxel, path.string());
+    if (co.voxel_filter_m > 0.0) {
+      cloud.points = voxel_filter(cloud.points, co.voxel_filter_m, path.string());
+    }
   } catch (const InputError& e) {
     throw InputError(ctx.where("file") + " = '" + files::echo(file) + "': " + e.what());
   }
   sf.count_points(cloud.points.size(), ctx.where("file"));
   world.add_points(cloud.points, ctx.file + ": " + ctx.path + " (" + path.filename().string() + ")",
-                   std::uint32_t(min_points), depth, tolerance);
+                   co.min_points, co.fill_depth_m, co.height_tolerance_m);
 }
 
 // Moves blocks by `t`; a block placed beyond 1e7 m is refused (as a mesh's vertex).
@@ -682,11 +702,18 @@ World load_bare_mesh(const fs::path& file, const LoadOptions& options) {
   world.input_files.push_back(file);
   world.floor = false;
   if (is_point_cloud_file(file)) {
-    // A bare cloud: every point counts, and the ground under each surface is solid.
+    // A bare cloud: as `options.cloud` says (by default every point counts, and the ground
+    // under each surface is solid).
     PointCloud cloud =
         read_point_cloud(file, files::Reach::of_file(file, options.allowed_dirs), file.string());
     place_points(cloud.points, t, file.string());
-    world.add_points(cloud.points, file.string());
+    const CloudOptions& co = options.cloud;
+    check_cloud_options(co, [](const char* field) { return std::string("cloud.") + field; });
+    if (co.voxel_filter_m > 0.0) {
+      cloud.points = voxel_filter(cloud.points, co.voxel_filter_m, file.string());
+    }
+    world.add_points(cloud.points, file.string(), co.min_points, co.fill_depth_m,
+                     co.height_tolerance_m);
     const Aabb b = world.geometry_bounds();
     world.grid = fit_grid(b, options.resolution_m.value_or(default_mesh_resolution(b)),
                           options.margin_m, file.string());

@@ -1288,7 +1288,7 @@ struct TiledVoxelizer::Impl {
       throw InputError(world.source + ": map of " + std::to_string(g.size_cells[2]) +
                        " cells high is taller than 65535 cells; use a coarser resolution");
     }
-    tris = grid_triangles(world, g);
+    if (options.meshes) tris = grid_triangles(world, g);
     tiles_x = (g.size_cells[0] + kTile - 1) / kTile;
     tiles_y = (g.size_cells[1] + kTile - 1) / kTile;
     bin_start.assign(std::size_t(tiles_x) * std::size_t(tiles_y) + 1, 0);
@@ -1324,7 +1324,7 @@ struct TiledVoxelizer::Impl {
     const std::span<const std::uint32_t> candidates(bins.data() + bin_start[k],
                                                     bin_start[k + 1] - bin_start[k]);
     TileRuns runs = voxelize_tile(world, world.grid, tris, candidates, tile->win, nullptr,
-                                  {point_bins.of(k), block_bins.of(k)});
+                                  {point_bins.of(k), block_bins.of(k)}, options.meshes);
     tile->start.assign(runs.counts.size() + 1, 0);
     for (std::size_t c = 0; c < runs.counts.size(); ++c) {
       tile->start[c + 1] = tile->start[c] + runs.counts[c];

@@ -29,7 +29,10 @@ struct MissionSpec {
   std::uint64_t seed = 1;                 ///< built-in generated scenes
   std::optional<double> resolution_m;     ///< re-fits the grid (> 0)
   std::optional<worlds::UpAxis> up_axis;  ///< a mesh file's up axis
-  std::optional<Vec3> start_m, goal_m;    ///< metres; none: the scene's
+  /// A bare point-cloud file's cells (outlier filter, fill, voxel filter); refused for any
+  /// other scene when not the defaults (a scene file sets them per cloud item).
+  worlds::CloudOptions cloud;
+  std::optional<Vec3> start_m, goal_m;  ///< metres; none: the scene's
   std::optional<planner::PlannerKind>
       planner;  ///< none: the scene's, hierarchical if one level cannot hold the map
   std::optional<planner::Constraints> constraints;
@@ -64,6 +67,10 @@ struct SpecNames {
   std::string max_step_scale = "max_step_scale";
   std::string memory_limit = "memory_limit_bytes";
   std::string planner = "planner";
+  std::string min_points = "min_points";  // CloudOptions' fields
+  std::string fill_depth_m = "fill_depth_m";
+  std::string height_tolerance_m = "height_tolerance_m";
+  std::string voxel_filter_m = "voxel_filter_m";
 };
 
 /// A loaded mission: immutable inputs of one plan (and its drive).

@@ -11,7 +11,7 @@
 #include "groundstar/sim/mission.hpp"
 
 namespace groundstar::planner {
-struct PlanningMap;
+class PlanningMap;
 }
 
 namespace groundstar::render {

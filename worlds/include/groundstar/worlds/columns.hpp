@@ -4,6 +4,7 @@
 // kilometre of terrain at 0.25 m (4000 x 4000 x 800 cells, 1.6 GB as dense bits) takes
 // about 200 MB. This is the map the planner works on; the dense VoxelGrid is the reference.
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -89,6 +90,34 @@ class VoxelGrid;
 /// take part; the others count as empty.
 [[nodiscard]] TriangleMesh surface_mesh(const ColumnOccupancy& columns,
                                         const std::vector<std::uint8_t>& open = {});
+
+/// Columns [x0, x1) x [y0, y1) of a grid.
+struct ColumnWindow {
+  std::int32_t x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+
+/// surface_mesh() of a map given in pieces (the tiles of a corridor along a route), so memory
+/// follows the pieces and the faces, never the map's area: faces merge within a piece, and
+/// corners weld and edges split across pieces as within one.
+class CellSurface {
+ public:
+  /// `grid`: the lattice every piece lies on.
+  explicit CellSurface(const GridSpec& grid);
+  /// Adds the faces of the columns `own` (piece-local) of `piece`, a crop of the grid in x and
+  /// y (same resolution and z, origin on the lattice) whose `open` columns (may be empty:
+  /// all) take part. Columns of the piece outside `own` decide where `own`'s sides are open
+  /// but draw nothing: a piece one column wider than what it owns meets its neighbours' faces.
+  void add(const ColumnOccupancy& piece, const std::vector<std::uint8_t>& open,
+           const ColumnWindow& own);
+  /// The surface of everything added, as surface_mesh() describes.
+  [[nodiscard]] TriangleMesh mesh() const;
+
+ private:
+  std::uint64_t lattice_key(std::int64_t x, std::int64_t y, std::int64_t z) const;
+
+  GridSpec grid_;
+  std::vector<std::array<std::uint64_t, 4>> quads_;  // corners on the lattice, outward order
+};
 
 /// A slope in radians as ColumnRun stores it: 0.01 degree, and 0 below 1e-4 rad (flat).
 [[nodiscard]] std::uint16_t slope_cdeg(float slope_rad);

@@ -3,6 +3,8 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -37,6 +39,22 @@ inline constexpr std::uint64_t kMaxColumns = std::uint64_t{1} << 36;
 /// twice) are refused: a real city block is a few million.
 inline constexpr std::size_t kMaxWorldTriangles = 50'000'000;
 
+/// How a point cloud's points become cells: a scene's cloud item (its keys have these names),
+/// or a bare cloud file's flags (LoadOptions::cloud).
+struct CloudOptions {
+  std::uint32_t min_points = 1;  ///< points a cell needs (the outlier filter): 1 to 10^6
+  /// Solid this deep under each surface cell (a cloud is a shell); infinity: down to the
+  /// map's bottom (`fill: below`), 0: no fill (`fill: none`).
+  double fill_depth_m = std::numeric_limits<double>::infinity();
+  double height_tolerance_m = 0.0;  ///< heights this close above a cell's face lie on it, [0, 10)
+  double voxel_filter_m = 0.0;      ///< first a centroid per cube of this side; 0: none; <= 100
+};
+
+/// Throws InputError when a field is out of range: "<where(field)> = value: must be ...",
+/// `where` naming the field as the user wrote it (a scene key, a CLI flag).
+void check_cloud_options(const CloudOptions& options,
+                         const std::function<std::string(const char* field)>& where);
+
 /// Overrides that apply to whatever `load_world` loads.
 struct LoadOptions {
   std::optional<double> resolution_m;  // re-fit the grid at this cell size
@@ -46,6 +64,7 @@ struct LoadOptions {
   /// against absurd sizes; the real limit is kMaxColumns.
   std::uint64_t max_cells = 1ull << 50;
   std::uint64_t seed = 1;  // for built-in (generated) scenes
+  CloudOptions cloud;      // for a bare point-cloud file (a scene sets them per cloud item)
   /// Folders a scene file's meshes and vehicle may lie in besides the scene's own folder
   /// (and a bare mesh's sidecars besides the mesh's folder): --allow-dir.
   std::vector<std::filesystem::path> allowed_dirs;

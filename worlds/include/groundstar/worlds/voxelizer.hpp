@@ -38,8 +38,9 @@ struct VoxelizeOptions {
   int threads = 0;
   /// Reports progress per band of rows when not null. Not owned.
   Progress* progress = nullptr;
-  /// voxelize_columns(): false leaves the triangles out and voxelises the cloud points only
-  /// (the physics of a cloud builds its surface from them; meshes have their own).
+  /// voxelize_columns() and TiledVoxelizer: false leaves the triangles (and height fields)
+  /// out and voxelises the cells given as cells, cloud points and voxel-map blocks (the
+  /// physics of those builds its surface from them; meshes have their own).
   bool meshes = true;
 };
 
