@@ -190,11 +190,11 @@ experiment::MissionSpec to_spec(const MissionArgs& args) {
       throw InputError("--min-points = " + std::to_string(*args.min_points) +
                        ": must be from 1 to 10^6");
     }
-    spec.cloud.min_points = std::uint32_t(*args.min_points);
+    spec.min_points = std::uint32_t(*args.min_points);
   }
-  if (args.fill_depth_m) spec.cloud.fill_depth_m = *args.fill_depth_m;
-  if (args.height_tolerance_m) spec.cloud.height_tolerance_m = *args.height_tolerance_m;
-  if (args.voxel_filter_m) spec.cloud.voxel_filter_m = *args.voxel_filter_m;
+  spec.fill_depth_m = args.fill_depth_m;
+  spec.height_tolerance_m = args.height_tolerance_m;
+  spec.voxel_filter_m = args.voxel_filter_m;
   if (args.up) {
     if (*args.up == "y") {
       spec.up_axis = worlds::UpAxis::kY;

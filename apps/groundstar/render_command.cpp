@@ -99,6 +99,18 @@ struct PlanForFigure {
   std::optional<Vec3> start, goal;
   std::optional<double> resolution_m;
   std::uint64_t seed = 1;
+  std::optional<worlds::UpAxis> up_axis;  // the plan's `load`: how its scene was read
+  worlds::CloudOptions cloud;
+
+  // Loads the scene as the plan's was loaded (seed, cell size, `load`).
+  worlds::LoadOptions load_options() const {
+    worlds::LoadOptions lo;
+    lo.seed = seed;
+    lo.resolution_m = resolution_m;
+    lo.up_axis = up_axis;
+    lo.cloud = cloud;
+    return lo;
+  }
 };
 
 Vec3 point_of(const json& j, const std::string& where) {
@@ -123,6 +135,32 @@ PlanForFigure read_plan_for_figure(const std::string& file) {
   if (j.contains("grid") && j["grid"].is_object() && j["grid"].contains("resolution_m") &&
       j["grid"]["resolution_m"].is_number()) {
     out.resolution_m = j["grid"]["resolution_m"].get<double>();
+  }
+  if (j.contains("load")) {
+    const json& l = j["load"];
+    const auto field = [&](const char* name) { return file + ": field 'load." + name + "'"; };
+    const auto number = [&](const char* name, auto& to) {
+      if (!l.contains(name)) return;
+      if (!l[name].is_number())
+        throw InputError(field(name) + " = " + l[name].dump() + ": expected a number");
+      to = l[name].get<std::remove_reference_t<decltype(to)>>();
+    };
+    if (!l.is_object())
+      throw InputError(file + ": field 'load' = " + l.dump() + ": expected an object");
+    if (l.contains("up")) {
+      if (l["up"] != "y" && l["up"] != "z") {
+        throw InputError(field("up") + " = " + l["up"].dump() + ": expected \"y\" or \"z\"");
+      }
+      out.up_axis = l["up"] == "y" ? worlds::UpAxis::kY : worlds::UpAxis::kZ;
+    }
+    if (l.contains("min_points") && !l["min_points"].is_number_unsigned()) {
+      throw InputError(field("min_points") + " = " + l["min_points"].dump() + ": expected a count");
+    }
+    number("min_points", out.cloud.min_points);
+    number("fill_depth_m", out.cloud.fill_depth_m);
+    number("height_tolerance_m", out.cloud.height_tolerance_m);
+    number("voxel_filter_m", out.cloud.voxel_filter_m);
+    worlds::check_cloud_options(out.cloud, [&](const char* name) { return field(name); });
   }
   for (const char* key : {"start", "goal"}) {
     if (j.contains(key) && j[key].is_object() && j[key].contains("used_m")) {
@@ -218,9 +256,8 @@ int run_figure(const FigureArgs& a) {
   std::optional<PlanForFigure> plan;
   if (!a.plan.empty()) plan = read_plan_for_figure(a.plan);
 
-  worlds::LoadOptions load;
+  worlds::LoadOptions load = plan ? plan->load_options() : worlds::LoadOptions{};
   load.seed = a.seed ? *a.seed : (plan ? plan->seed : 1);
-  if (plan && plan->resolution_m) load.resolution_m = plan->resolution_m;
   const worlds::World world = worlds::load_world(a.scene, load);
   render::SceneDesc scene = render::scene_from_world(world);
   if (plan) {
@@ -369,12 +406,9 @@ int run_profile(const ProfileArgs& a) {
   std::optional<planner::PlanningMap> map;
   if (!plan.scene.empty()) {
     const PlanForFigure extra = read_plan_for_figure(a.plan);
-    worlds::LoadOptions load;
-    load.seed = extra.seed;
-    if (extra.resolution_m) load.resolution_m = extra.resolution_m;
     try {
-      map =
-          planner::PlanningMap::build(worlds::load_world(scene_named_by(a.plan, plan.scene), load));
+      map = planner::PlanningMap::build(
+          worlds::load_world(scene_named_by(a.plan, plan.scene), extra.load_options()));
     } catch (const InputError& e) {
       std::fprintf(stderr, "warning: %s: scene '%s' not loaded (%s): plotting the path only\n",
                    a.plan.c_str(), files::echo(plan.scene).c_str(), e.what());

@@ -205,8 +205,11 @@ Mission load_mission(const MissionSpec& spec, Progress* progress, const SpecName
     lo.resolution_m = *spec.resolution_m;
   }
   if (spec.up_axis) lo.up_axis = *spec.up_axis;
-  const worlds::CloudOptions defaults;
-  const worlds::CloudOptions& c = spec.cloud;
+  worlds::CloudOptions& c = lo.cloud;
+  c.min_points = spec.min_points.value_or(c.min_points);
+  c.fill_depth_m = spec.fill_depth_m.value_or(c.fill_depth_m);
+  c.height_tolerance_m = spec.height_tolerance_m.value_or(c.height_tolerance_m);
+  c.voxel_filter_m = spec.voxel_filter_m.value_or(c.voxel_filter_m);
   const auto cloud_name = [&](std::string_view field) -> const std::string& {
     return field == "min_points"           ? names.min_points
            : field == "fill_depth_m"       ? names.fill_depth_m
@@ -215,20 +218,18 @@ Mission load_mission(const MissionSpec& spec, Progress* progress, const SpecName
   };
   worlds::check_cloud_options(c, [&](const char* field) { return cloud_name(field); });
   if (!worlds::is_point_cloud_file(spec.scene)) {
-    const auto refuse = [&](const char* field, bool set) {
-      if (set) {
-        throw InputError(cloud_name(field) +
-                         ": only for a point-cloud file (.pcd, .ply, .xyz, "
-                         ".las), not '" +
-                         files::echo(spec.scene) + "' (a scene file sets it per cloud item)");
-      }
+    const auto refuse = [&](const char* field, bool given) {
+      if (!given) return;
+      throw InputError(cloud_name(field) +
+                       ": only for a point-cloud file (.pcd, .ply, .xyz, "
+                       ".las), not '" +
+                       files::echo(spec.scene) + "' (a scene file sets it per cloud item)");
     };
-    refuse("min_points", c.min_points != defaults.min_points);
-    refuse("fill_depth_m", c.fill_depth_m != defaults.fill_depth_m);
-    refuse("height_tolerance_m", c.height_tolerance_m != defaults.height_tolerance_m);
-    refuse("voxel_filter_m", c.voxel_filter_m != defaults.voxel_filter_m);
+    refuse("min_points", spec.min_points.has_value());
+    refuse("fill_depth_m", spec.fill_depth_m.has_value());
+    refuse("height_tolerance_m", spec.height_tolerance_m.has_value());
+    refuse("voxel_filter_m", spec.voxel_filter_m.has_value());
   }
-  lo.cloud = c;
   lo.seed = spec.seed;
   lo.allowed_dirs.assign(spec.allow_dirs.begin(), spec.allow_dirs.end());
   std::shared_ptr<const worlds::World> world;
@@ -236,7 +237,10 @@ Mission load_mission(const MissionSpec& spec, Progress* progress, const SpecName
     ProgressStage stage(progress, "load", 0);
     world = std::make_shared<const worlds::World>(worlds::load_world(spec.scene, lo));
   }
-  return make_mission(std::move(world), spec, names);
+  Mission m = make_mission(std::move(world), spec, names);
+  m.up_axis = spec.up_axis;
+  m.cloud = lo.cloud;
+  return m;
 }
 
 sim::SimParams sim_params(const Mission& mission) {

@@ -84,6 +84,22 @@ nlohmann::json plan_to_json(const Mission& m, const planner::PlanResult& r,
   j["planner"] = std::string(planner::to_string(r.planner));
   j["scene"] = m.world->source;
   j["seed"] = m.seed;
+  {
+    // What else the scene was read with, where not the defaults (fill_depth_m: none when
+    // down to the map's bottom).
+    nlohmann::json load = nlohmann::json::object();
+    if (m.up_axis) load["up"] = *m.up_axis == worlds::UpAxis::kY ? "y" : "z";
+    const worlds::CloudOptions defaults;
+    if (m.cloud.min_points != defaults.min_points) load["min_points"] = m.cloud.min_points;
+    if (std::isfinite(m.cloud.fill_depth_m)) load["fill_depth_m"] = m.cloud.fill_depth_m;
+    if (m.cloud.height_tolerance_m != defaults.height_tolerance_m) {
+      load["height_tolerance_m"] = m.cloud.height_tolerance_m;
+    }
+    if (m.cloud.voxel_filter_m != defaults.voxel_filter_m) {
+      load["voxel_filter_m"] = m.cloud.voxel_filter_m;
+    }
+    if (!load.empty()) j["load"] = std::move(load);
+  }
   j["vehicle"] = m.vehicle.name;
   j["params"] = {{"constraints", std::string(planner::to_string(m.params.constraints))},
                  {"alpha", m.params.search.alpha},

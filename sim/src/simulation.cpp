@@ -203,9 +203,12 @@ worlds::TriangleMesh cell_surface_near(const worlds::World& world, const std::ve
   const double res = g.resolution_m;
   constexpr std::int32_t kTile = worlds::TiledVoxelizer::kTileColumns;
   const std::int32_t nx = g.size_cells[0], ny = g.size_cells[1];
+  // A tile takes the segments that reach its column of halo too (half a cell past its edge,
+  // a centre at most another half cell on): the halo's open columns are those of the tile
+  // next door, so the side faces between them agree.
   const std::vector<LatticeHit> hits =
       lattice_cells_near(path, g.origin_m.head<2>(), Eigen::Vector2d(kTile * res, kTile * res),
-                         (nx + kTile - 1) / kTile, (ny + kTile - 1) / kTile, radius_m);
+                         (nx + kTile - 1) / kTile, (ny + kTile - 1) / kTile, radius_m + 1.5 * res);
   worlds::VoxelizeOptions vo;
   vo.meshes = false;  // the world's triangles are in the physics already
   vo.threads = 1;     // a run's work stays on its own thread (sweeps run many)
@@ -240,7 +243,8 @@ worlds::TriangleMesh cell_surface_near(const worlds::World& world, const std::ve
           const double t = len2 > 0 ? std::clamp((c - a).dot(d) / len2, 0.0, 1.0) : 0.0;
           if ((a + t * d - c).squaredNorm() <= r2) {
             mask.set_open(x, y);
-            any = true;
+            const std::int32_t gx = cx0 + x, gy = cy0 + y;  // one of the tile's own columns
+            any = any || (gx >= x0 && gx < x1 && gy >= y0 && gy < y1);
           }
         }
       }

@@ -418,6 +418,9 @@ TEST_F(Cli, ABareCloudsFlagsFilterItsPoints) {
   const nlohmann::json f = read_json(filtered);
   EXPECT_EQ(f["status"], "ok");
   EXPECT_NEAR(f["path_length_m"].get<double>(), 3.0, 0.1);
+  // The plan says how its scene was read, so a figure of it reads the same cells.
+  EXPECT_EQ(f["load"]["min_points"], 2);
+  EXPECT_FALSE(read_json(all).contains("load"));
   // A voxel filter of 5 cm leaves one point a cell: the floor too is then under two points.
   EXPECT_EQ(run(plan + filtered.string() + " --min-points 2 --voxel-filter 0.05").code, 2);
 }

@@ -292,39 +292,52 @@ std::vector<VoxelBlock> blocks_of(const ColumnOccupancy& columns) {
   return out;
 }
 
+// A ramp (`deg`, turned by `yaw_deg`), a one-cell kerb and rubble (one to three cells, at
+// random) on a floor, at 5 cm: the ramp and the kerb voxelised from meshes, then all as
+// voxel-map blocks (what an OctoMap of a scan of them holds).
+struct RampMap {
+  World mesh, map;
+  RampSpec ramp;
+};
+RampMap ramp_map(double deg, double yaw_deg) {
+  RampMap r;
+  World& mesh = r.mesh;
+  mesh.source = "ramp";
+  mesh.floor = true;
+  mesh.grid.resolution_m = 0.05;
+  mesh.grid.size_cells = {140, 140, 40};
+  r.ramp.origin_m = Vec3(1.5, 3.5, 0.0);
+  r.ramp.length_m = 2.5;
+  r.ramp.width_m = 2.5;
+  r.ramp.height_m = r.ramp.length_m * std::tan(deg * std::numbers::pi / 180.0);
+  r.ramp.yaw_deg = yaw_deg;
+  mesh.add_part(make_ramp(r.ramp), "ramp");
+  mesh.add_box(Vec3(6.0, 3.5, 0.025), Vec3(1.0, 5.0, 0.05), 0.0, "kerb");
+  r.map.source = "ramp.bt";
+  r.map.floor = true;
+  r.map.grid = mesh.grid;
+  r.map.blocks = blocks_of(voxelize_columns(mesh));
+  std::mt19937 rng(std::uint32_t(deg + yaw_deg));
+  for (int y = 125; y < 138; ++y) {
+    for (int x = 100; x < 135; ++x) {
+      const float h = 0.05f * float(1 + rng() % 3);
+      r.map.blocks.push_back({Eigen::Vector3f(0.05f * float(x), 0.05f * float(y), 0.0f),
+                              Eigen::Vector3f(0.05f * float(x + 1), 0.05f * float(y + 1), h)});
+    }
+  }
+  return r;
+}
+
 TEST(OctoMapSlopes, ARampsStaircaseReadsAsItsSlopeAndAKerbStaysAStep) {
   // A ramp voxelised (as an OctoMap of a scan holds it) is flat cells rising a cell at a time;
   // read back, the tops beside each rise take the ramp's slope. A one-cell kerb beside it
   // (two levels, not three) and rubble (steps of two cells, no plane) keep flat tops.
   for (const double deg : {8.0, 11.0, 20.0, 30.0}) {
     for (const double yaw_deg : {0.0, 90.0, 30.0}) {
-      World mesh;
-      mesh.source = "ramp";
-      mesh.floor = true;
-      mesh.grid.resolution_m = 0.05;
-      mesh.grid.size_cells = {140, 140, 40};
-      RampSpec ramp;
-      ramp.origin_m = Vec3(1.5, 3.5, 0.0);
-      ramp.length_m = 2.5;
-      ramp.width_m = 2.5;
-      ramp.height_m = ramp.length_m * std::tan(deg * std::numbers::pi / 180.0);
-      ramp.yaw_deg = yaw_deg;
-      mesh.add_part(make_ramp(ramp), "ramp");
-      mesh.add_box(Vec3(6.0, 3.5, 0.025), Vec3(1.0, 5.0, 0.05), 0.0, "kerb");
-      World map;
-      map.source = "ramp.bt";
-      map.floor = true;
-      map.grid = mesh.grid;
-      map.blocks = blocks_of(voxelize_columns(mesh));
-      // And rubble past the kerb: one to three cells, at random (flat tops: steps, not ramps).
-      std::mt19937 rng(std::uint32_t(deg + yaw_deg));
-      for (int y = 125; y < 138; ++y) {
-        for (int x = 100; x < 135; ++x) {
-          const float h = 0.05f * float(1 + rng() % 3);
-          map.blocks.push_back({Eigen::Vector3f(0.05f * float(x), 0.05f * float(y), 0.0f),
-                                Eigen::Vector3f(0.05f * float(x + 1), 0.05f * float(y + 1), h)});
-        }
-      }
+      const RampMap made = ramp_map(deg, yaw_deg);
+      const World& mesh = made.mesh;
+      const World& map = made.map;
+      const RampSpec& ramp = made.ramp;
       const ColumnOccupancy c = voxelize_columns(map);
       ASSERT_TRUE(c == to_columns(voxelize(map))) << deg << " " << yaw_deg;
       const double yaw = yaw_deg * std::numbers::pi / 180.0;
@@ -359,6 +372,29 @@ TEST(OctoMapSlopes, ARampsStaircaseReadsAsItsSlopeAndAKerbStaysAStep) {
       std::sort(errors.begin(), errors.end());
       EXPECT_LT(errors[errors.size() / 2], 1.0) << deg << " " << yaw_deg;
       EXPECT_LT(errors[errors.size() * 9 / 10], 2.0) << deg << " " << yaw_deg;
+    }
+  }
+}
+
+TEST(OctoMapSlopes, ACropOfTheMapReadsTheSlopesTheWholeMapReads) {
+  // A planner's window (a crop, not on the tiles) and the tiled voxeliser's windows see the
+  // columns past their edge that the whole map's ramps see: the same runs and slopes.
+  const RampMap r = ramp_map(20.0, 30.0);
+  const ColumnOccupancy whole = voxelize_columns(r.map);
+  TiledVoxelizer tiled(r.map);
+  for (const auto& [x0, y0, w, h] : {std::array{37, 50, 23, 19}, std::array{0, 0, 70, 90},
+                                     std::array{60, 61, 5, 7}, std::array{100, 120, 40, 20}}) {
+    GridSpec crop = r.map.grid;
+    crop.origin_m += 0.05 * Vec3(x0, y0, 0);
+    crop.size_cells = {w, h, crop.size_cells[2]};
+    const ColumnOccupancy part = voxelize_columns(r.map, crop, nullptr);
+    const ColumnOccupancy window = tiled.voxelize(crop, nullptr);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const auto a = whole.column(x0 + x, y0 + y);
+        ASSERT_TRUE(std::ranges::equal(a, part.column(x, y))) << x0 + x << " " << y0 + y;
+        ASSERT_TRUE(std::ranges::equal(a, window.column(x, y))) << x0 + x << " " << y0 + y;
+      }
     }
   }
 }

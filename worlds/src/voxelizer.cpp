@@ -330,6 +330,41 @@ std::optional<std::array<int, 6>> block_cells(const GridSpec& g, const VoxelBloc
   return r;
 }
 
+constexpr int kRampWindow = 8;  // columns around a voxel map's rise that tell a ramp (below)
+
+// block_cells() on `g` widened by kRampWindow columns each way, in g's own columns (x and y
+// from -kRampWindow to n + kRampWindow): the blocks a tile's ramps look at past g's edge.
+std::optional<std::array<int, 6>> block_cells_widened(const GridSpec& g, const VoxelBlock& b) {
+  GridSpec wide = g;
+  for (int k = 0; k < 2; ++k) {
+    wide.origin_m[k] -= kRampWindow * g.resolution_m;
+    wide.size_cells[std::size_t(k)] += 2 * kRampWindow;
+  }
+  auto c = block_cells(wide, b);
+  if (c) {
+    for (int i = 0; i < 4; ++i) (*c)[std::size_t(i)] -= kRampWindow;
+  }
+  return c;
+}
+
+// The columns whose tops a ramp on grid `g` may look at, in g's columns: those of the world's
+// grid when `g` is a crop of it (same lattice, resolution and z; a planner's window), so a
+// crop reads the slopes the whole map reads; else g's own.
+Window ramp_columns(const GridSpec& world_grid, const GridSpec& g) {
+  const Window own{0, 0, g.size_cells[0], g.size_cells[1]};
+  if (g.resolution_m != world_grid.resolution_m || g.origin_m.z() != world_grid.origin_m.z() ||
+      g.size_cells[2] != world_grid.size_cells[2]) {
+    return own;
+  }
+  std::array<int, 2> o{};
+  for (int k = 0; k < 2; ++k) {
+    const double at = (g.origin_m[k] - world_grid.origin_m[k]) / g.resolution_m;
+    o[std::size_t(k)] = int(std::lround(at));
+    if (!(std::abs(at - o[std::size_t(k)]) < 1e-6)) return own;
+  }
+  return {-o[0], -o[1], world_grid.size_cells[0] - o[0], world_grid.size_cells[1] - o[1]};
+}
+
 // A plane z = a x + b y + c fitted by least squares to the points `use` marks among p[0, n)
 // (noise_m: the scatter to expect at least); nothing with fewer than three or when they do
 // not span a plane in x-y.
@@ -498,8 +533,7 @@ struct PointBins {
   }
 };
 
-constexpr int kTileSide = 64;   // kTile, declared before it
-constexpr int kRampWindow = 8;  // columns around a voxel map's rise that tell a ramp (below)
+constexpr int kTileSide = 64;  // kTile, declared before it
 
 PointBins bin_points(const World& world, const GridSpec& g) {
   PointBins bins;
@@ -528,20 +562,29 @@ PointBins bin_points(const World& world, const GridSpec& g) {
 }
 
 // The voxel-map blocks of `world` per tile, as PointBins: a block is in every tile it covers
-// or comes within kRampWindow columns of (a tile's ramps look that far).
+// or comes within kRampWindow columns of (a tile's ramps look that far, past g's edge within
+// the world's grid: ramp_columns).
 PointBins bin_blocks(const World& world, const GridSpec& g) {
   PointBins bins;
   if (world.blocks.empty()) return bins;
   const std::size_t tiles_x = std::size_t((g.size_cells[0] + kTileSide - 1) / kTileSide);
   const std::size_t tiles_y = std::size_t((g.size_cells[1] + kTileSide - 1) / kTileSide);
   bins.start.assign(tiles_x * tiles_y + 1, 0);
+  const Window seen = ramp_columns(world.grid, g);
   const auto for_tiles = [&](const VoxelBlock& b, auto&& f) {
-    const auto c = block_cells(g, b);
+    const auto c = block_cells_widened(g, b);
     if (!c) return;
-    const int tx0 = std::max((*c)[0] - kRampWindow, 0) / kTileSide;
-    const int tx1 = std::min((*c)[1] - 1 + kRampWindow, g.size_cells[0] - 1) / kTileSide;
-    const int ty0 = std::max((*c)[2] - kRampWindow, 0) / kTileSide;
-    const int ty1 = std::min((*c)[3] - 1 + kRampWindow, g.size_cells[1] - 1) / kTileSide;
+    // Its columns that exist, then the tiles within kRampWindow of them.
+    const int x0 = std::max((*c)[0], seen.x0), x1 = std::min((*c)[1], seen.x1);
+    const int y0 = std::max((*c)[2], seen.y0), y1 = std::min((*c)[3], seen.y1);
+    if (x1 <= x0 || y1 <= y0 || x1 + kRampWindow <= 0 || y1 + kRampWindow <= 0 ||
+        x0 - kRampWindow >= g.size_cells[0] || y0 - kRampWindow >= g.size_cells[1]) {
+      return;
+    }
+    const int tx0 = std::max(x0 - kRampWindow, 0) / kTileSide;
+    const int tx1 = std::min(x1 - 1 + kRampWindow, g.size_cells[0] - 1) / kTileSide;
+    const int ty0 = std::max(y0 - kRampWindow, 0) / kTileSide;
+    const int ty1 = std::min(y1 - 1 + kRampWindow, g.size_cells[1] - 1) / kTileSide;
     for (int ty = ty0; ty <= ty1; ++ty) {
       for (int tx = tx0; tx <= tx1; ++tx) {
         f(std::size_t(ty) * tiles_x + std::size_t(tx));
@@ -654,20 +697,24 @@ void sort_by_column(std::vector<Interval>& cells, std::size_t columns) {
 // a ramp down to 7 degrees).
 constexpr double kRampMaxRms = 0.4;  // cells; a plane cut into cells leaves 0.29
 
-// The runs of the voxel-map blocks over a window of columns (a tile and its halo): z [z0, z1)
-// per column, merged where they touch.
+// The runs of the voxel-map blocks over a window of columns of grid `g` (a tile and its halo):
+// z [z0, z1) per column, merged where they touch; columns outside `seen` (ramp_columns) have
+// none.
 class BlockRuns {
  public:
-  BlockRuns(const World& world, const GridSpec& g, const Window& win,
+  BlockRuns(const World& world, const GridSpec& g, const Window& win, const Window& seen,
             std::span<const std::uint32_t> blocks)
-      : win_(win), nx_(g.size_cells[0]), ny_(g.size_cells[1]), floor_(world.floor) {
+      : win_(win),
+        seen_{std::max(win.x0, seen.x0), std::max(win.y0, seen.y0), std::min(win.x1, seen.x1),
+              std::min(win.y1, seen.y1)},
+        floor_(world.floor) {
     const std::size_t w = std::size_t(win.x1 - win.x0), h = std::size_t(win.y1 - win.y0);
     std::vector<Interval> cells;
     for (const std::uint32_t i : blocks) {
-      const auto c = block_cells(g, world.blocks[i]);
+      const auto c = block_cells_widened(g, world.blocks[i]);
       if (!c) continue;
-      for (int y = std::max((*c)[2], win.y0); y < std::min((*c)[3], win.y1); ++y) {
-        for (int x = std::max((*c)[0], win.x0); x < std::min((*c)[1], win.x1); ++x) {
+      for (int y = std::max((*c)[2], seen_.y0); y < std::min((*c)[3], seen_.y1); ++y) {
+        for (int x = std::max((*c)[0], seen_.x0); x < std::min((*c)[1], seen_.x1); ++x) {
           cells.push_back({std::uint32_t(std::size_t(y - win.y0) * w + std::size_t(x - win.x0)),
                            std::uint32_t((*c)[4]), std::uint32_t((*c)[5]), 0.0f, 0.0f});
         }
@@ -706,12 +753,9 @@ class BlockRuns {
   }
 
   /// The top of column (x, y) nearest z within kRampWindow cells (the floor's at 0, where no
-  /// run stands on it), or nothing (none, or (x, y) off the grid or the window).
+  /// run stands on it), or nothing (none, or (x, y) outside the window or `seen`).
   std::optional<int> top_near(int x, int y, int z) const {
-    if (x < std::max(win_.x0, 0) || y < std::max(win_.y0, 0) || x >= std::min(win_.x1, nx_) ||
-        y >= std::min(win_.y1, ny_)) {
-      return std::nullopt;
-    }
+    if (x < seen_.x0 || y < seen_.y0 || x >= seen_.x1 || y >= seen_.y1) return std::nullopt;
     const std::size_t k = index(x, y);
     const int t = top_[k];
     if (t >= 0) return std::abs(t - z) <= kRampWindow ? std::optional<int>(t) : std::nullopt;
@@ -734,9 +778,8 @@ class BlockRuns {
     return std::size_t(y - win_.y0) * std::size_t(win_.x1 - win_.x0) + std::size_t(x - win_.x0);
   }
 
-  Window win_;
-  int nx_, ny_;
-  bool floor_;  // World::floor: a surface at the grid's bottom under every column
+  Window win_, seen_;  // seen_: the window's columns that exist
+  bool floor_;         // World::floor: a surface at the grid's bottom under every column
   std::vector<std::uint32_t> offsets_;
   std::vector<std::array<int, 2>> runs_;
   std::vector<int> top_;  // per column: its one surface's height, or kNoTop / kManyTops
@@ -886,16 +929,18 @@ class DenseVoxelizer {
     });
     std::vector<std::uint32_t> all_blocks(world_.blocks.size());
     for (std::size_t i = 0; i < all_blocks.size(); ++i) all_blocks[i] = std::uint32_t(i);
-    for_each_block_run(
-        BlockRuns(world_, spec_, all, all_blocks), all,
-        [&](int x, int y, int z0, int z1, float slope) {
-          for (int z = z0; z < z1; ++z) out_.occupancy.set({x, y, z});
-          if (slope > 0.0f) {
-            out_.slopes.push_back(
-                {std::uint64_t(x) + nx * (std::uint64_t(y) + ny * std::uint64_t(z1 - 1)), slope,
-                 slope});
-          }
-        });
+    if (!all_blocks.empty()) {  // else a whole-grid array for nothing
+      for_each_block_run(
+          BlockRuns(world_, spec_, all, ramp_columns(world_.grid, spec_), all_blocks), all,
+          [&](int x, int y, int z0, int z1, float slope) {
+            for (int z = z0; z < z1; ++z) out_.occupancy.set({x, y, z});
+            if (slope > 0.0f) {
+              out_.slopes.push_back(
+                  {std::uint64_t(x) + nx * (std::uint64_t(y) + ny * std::uint64_t(z1 - 1)), slope,
+                   slope});
+            }
+          });
+    }
     finish_slopes();
   }
 
@@ -1084,8 +1129,8 @@ TileRuns voxelize_tile(const World& world, const GridSpec& spec,
   if (!given.blocks.empty()) {
     const Window halo{win.x0 - kRampWindow, win.y0 - kRampWindow, win.x1 + kRampWindow,
                       win.y1 + kRampWindow};
-    for_each_block_run(BlockRuns(world, spec, halo, given.blocks), win,
-                       [&](int x, int y, int z0, int z1, float slope) {
+    for_each_block_run(BlockRuns(world, spec, halo, ramp_columns(world.grid, spec), given.blocks),
+                       win, [&](int x, int y, int z0, int z1, float slope) {
                          cells.push_back({local(x, y), std::uint32_t(z0), std::uint32_t(z1),
                                           slope > 0.0f ? slope : kNone, slope});
                        });

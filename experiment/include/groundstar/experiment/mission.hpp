@@ -29,9 +29,10 @@ struct MissionSpec {
   std::uint64_t seed = 1;                 ///< built-in generated scenes
   std::optional<double> resolution_m;     ///< re-fits the grid (> 0)
   std::optional<worlds::UpAxis> up_axis;  ///< a mesh file's up axis
-  /// A bare point-cloud file's cells (outlier filter, fill, voxel filter); refused for any
-  /// other scene when not the defaults (a scene file sets them per cloud item).
-  worlds::CloudOptions cloud;
+  /// A bare point-cloud file's cells: worlds::CloudOptions' fields (none: its default).
+  /// Refused for any other scene (a scene file sets them per cloud item).
+  std::optional<std::uint32_t> min_points;
+  std::optional<double> fill_depth_m, height_tolerance_m, voxel_filter_m;
   std::optional<Vec3> start_m, goal_m;  ///< metres; none: the scene's
   std::optional<planner::PlannerKind>
       planner;  ///< none: the scene's, hierarchical if one level cannot hold the map
@@ -81,6 +82,10 @@ struct Mission {
   Vec3 start_m = Vec3::Zero();
   Vec3 goal_m = Vec3::Zero();
   std::uint64_t seed = 1;
+  /// How the scene was read beyond its seed and cell size (a mesh file's up axis, a bare
+  /// cloud's options), so a plan file can say (its `load` field) and a figure read it alike.
+  std::optional<worlds::UpAxis> up_axis;
+  worlds::CloudOptions cloud;
   int threads = 0;
   std::uint64_t memory_limit_bytes = planner::MapOptions{}.memory_limit_bytes;
   /// Why the planner is not the one asked for (a map one level cannot hold), or why its
