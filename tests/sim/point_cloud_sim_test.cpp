@@ -155,7 +155,8 @@ TEST(OctoMapPhysics, AStepWrittenAsAnOctoMapGetsTheMeshsPlanAndClimbVerdict) {
 }
 
 TEST(OctoMapPhysics, TheYardWrittenAsAnOctoMapGetsTheMeshsClimbsAndIsDriven) {
-  // Its 11 degree ramp arrives as a staircase of six one-cell rises (an OctoMap has no
+  // And ramp:20 at 1 cm (no climbs: its foot a kink no window's plane fits, its half's does).
+  // The yard's 11 degree ramp arrives as a staircase of six one-cell rises (an OctoMap has no
   // slopes): read as a ramp, not as six climbs; its kerbs stay the mesh's two climbs, and
   // the vehicle drives them on the map's cells (a kerb failed on merged faces whose edges
   // passed a neighbour's corner, before those were split). On the mesh's own grid: the
@@ -163,7 +164,8 @@ TEST(OctoMapPhysics, TheYardWrittenAsAnOctoMapGetsTheMeshsClimbsAndIsDriven) {
   // (the uniform grid's route by 0.03 %).
   expect_the_meshs_plan_and_verdicts(
       [](const worlds::World& mesh) { return as_octomap(mesh, /*floor_plane=*/true); },
-      {{"yard", planner::Constraints::kHard, ClimbOutcome::kClimbed}});
+      {{"yard", planner::Constraints::kHard, ClimbOutcome::kClimbed},
+       {"ramp:20", planner::Constraints::kHard, ClimbOutcome::kClimbed}});
 }
 
 TEST(RasterPhysics, AStepWrittenAsARasterGetsTheMeshsPlanAndClimbVerdict) {

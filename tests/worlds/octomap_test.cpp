@@ -372,6 +372,31 @@ TEST(OctoMapSlopes, ARampsStaircaseReadsAsItsSlopeAndAKerbStaysAStep) {
       std::sort(errors.begin(), errors.end());
       EXPECT_LT(errors[errors.size() / 2], 1.0) << deg << " " << yaw_deg;
       EXPECT_LT(errors[errors.size() * 9 / 10], 2.0) << deg << " " << yaw_deg;
+      // From the foot (a kink the whole window fits no plane to) to near the brow (the wedge
+      // ends in a cliff, whose edge cells are steep on a mesh too), four cells clear of the
+      // sides: every one-cell rise has a sloped top on one side, so the planner drives it as
+      // a slope.
+      const auto sloped = [&](int x, int y) {
+        return !c.column(x, y).empty() && c.column(x, y).back().top_slope_cdeg > 0;
+      };
+      int unsloped = 0, pairs = 0;
+      for (int y = 1; y + 1 < c.ny(); ++y) {
+        for (int x = 1; x + 1 < c.nx(); ++x) {
+          const Vec3 p = mesh.grid.origin_m + 0.05 * Vec3(x + 0.5, y + 0.5, 0.0) - ramp.origin_m;
+          const double u = std::cos(yaw) * p.x() + std::sin(yaw) * p.y();
+          const double v = -std::sin(yaw) * p.x() + std::cos(yaw) * p.y();
+          if (u < -0.2 || u > ramp.length_m - 0.15 || std::abs(v) > ramp.width_m / 2 - 0.2) {
+            continue;
+          }
+          for (const auto& [dx, dy] : {std::pair{1, 0}, {0, 1}}) {
+            if (std::abs(top(x + dx, y + dy) - top(x, y)) != 1) continue;
+            ++pairs;
+            unsloped += !sloped(x, y) && !sloped(x + dx, y + dy);
+          }
+        }
+      }
+      EXPECT_GT(pairs, 50) << deg << " " << yaw_deg;
+      EXPECT_EQ(unsloped, 0) << deg << " " << yaw_deg;
     }
   }
 }

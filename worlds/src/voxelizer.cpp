@@ -690,11 +690,11 @@ void sort_by_column(std::vector<Interval>& cells, std::size_t columns) {
 // rises, each of which the planner would count as a climb (the yard's 11 degree ramp: six).
 // A plane fit alone cannot tell a quantised ramp from a one-cell kerb (both leave about 0.29
 // cell of scatter); the number of levels can: a rise is a ramp's when the tops around it
-// (kRampWindow columns each way) step by at most a cell between side neighbours, take three
-// levels or more (a kerb takes two) and lie on one plane to within a quantised plane's
-// scatter. The tops beside such a rise take the plane's slope, so the planner drives it as a
-// slope, as on the mesh the map was made from. kRampWindow: 8 columns each way (two rises of
-// a ramp down to 7 degrees).
+// (kRampWindow columns each way, or the half of them on one side: ramp_slope) step by at most
+// a cell between side neighbours, take three levels or more (a kerb takes two) and lie on one
+// plane to within a quantised plane's scatter. The tops beside such a rise take the plane's slope,
+// so the planner drives it as a slope, as on the mesh the map was made from. kRampWindow: 8 columns
+// each way (two rises of a ramp down to 7 degrees).
 constexpr double kRampMaxRms = 0.4;  // cells; a plane cut into cells leaves 0.29
 
 // The runs of the voxel-map blocks over a window of columns of grid `g` (a tile and its halo):
@@ -808,42 +808,65 @@ float ramp_slope(const BlockRuns& runs, int x, int y, int z) {
     return v;
   };
   // A step of more than a cell between side neighbours: a kerb, a wall or rubble, not a
-  // ramp. Rough ground shows one near the rise: looked for there first.
-  const auto steps = [&](int i, int j) {
-    const int v = at(i, j);
-    if (v == kNone) return false;
-    const int right = i + 1 < kSide ? at(i + 1, j) : kNone;
-    const int up = j + 1 < kSide ? at(i, j + 1) : kNone;
-    return (right != kNone && std::abs(right - v) > 1) || (up != kNone && std::abs(up - v) > 1);
+  // ramp. Beside the column itself it is an edge (a mesh's side face makes that cell steep
+  // too); rough ground shows one there, so that is looked at first.
+  const auto step_right = [&](int i, int j) {
+    const int v = at(i, j), w = i + 1 < kSide ? at(i + 1, j) : kNone;
+    return v != kNone && w != kNone && std::abs(w - v) > 1;
   };
-  for (int j = kR - 2; j <= kR + 2; ++j) {
-    for (int i = kR - 2; i <= kR + 2; ++i) {
-      if (steps(i, j)) return 0.0f;
+  const auto step_up = [&](int i, int j) {
+    const int v = at(i, j), w = j + 1 < kSide ? at(i, j + 1) : kNone;
+    return v != kNone && w != kNone && std::abs(w - v) > 1;
+  };
+  for (int j = kR - 1; j <= kR + 1; ++j) {
+    for (int i = kR - 1; i <= kR + 1; ++i) {
+      if ((i <= kR && step_right(i, j)) || (j <= kR && step_up(i, j))) return 0.0f;
     }
   }
-  int n = 0, lo = 0, hi = 0;
-  Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d b = Eigen::Vector3d::Zero();
-  double tt = 0.0;
-  for (int j = 0; j < kSide; ++j) {
-    for (int i = 0; i < kSide; ++i) {
-      if (steps(i, j)) return 0.0f;
-      const int v = at(i, j);
-      if (v == kNone) continue;
-      ++n;
-      lo = std::min(lo, v);
-      hi = std::max(hi, v);
-      const Eigen::Vector3d p(i - kR, j - kR, 1.0);
-      a += p * p.transpose();
-      b += p * double(v);
-      tt += double(v) * double(v);
+  // The plane through the whole window, or else through the half (then the quarter) of it on
+  // one side of the column: at a ramp's foot or brow (a kink) or near its side (a drop) the
+  // whole fits no plane, the part beyond does. Each region must hold no step, three levels or more,
+  // tops in at least half its columns, and a plane to within kRampMaxRms.
+  struct Region {
+    int i0, i1, j0, j1;  // window columns [i0, i1) x [j0, j1)
+  };
+  constexpr Region kRegions[] = {
+      {0, kSide, 0, kSide},                            // the whole
+      {kR, kSide, 0, kSide},  {0, kR + 1, 0, kSide},   // halves
+      {0, kSide, kR, kSide},  {0, kSide, 0, kR + 1},   //
+      {kR, kSide, kR, kSide}, {0, kR + 1, kR, kSide},  // quarters (a foot's corner)
+      {kR, kSide, 0, kR + 1}, {0, kR + 1, 0, kR + 1}};
+  for (const Region& r : kRegions) {
+    int n = 0, lo = 0, hi = 0;
+    bool stepped = false;
+    Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    double tt = 0.0;
+    for (int j = r.j0; j < r.j1 && !stepped; ++j) {
+      for (int i = r.i0; i < r.i1; ++i) {
+        if ((i + 1 < r.i1 && step_right(i, j)) || (j + 1 < r.j1 && step_up(i, j))) {
+          stepped = true;
+          break;
+        }
+        const int v = at(i, j);
+        if (v == kNone) continue;
+        ++n;
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+        const Eigen::Vector3d p(i - kR, j - kR, 1.0);
+        a += p * p.transpose();
+        b += p * double(v);
+        tt += double(v) * double(v);
+      }
     }
+    // A kerb (two levels), or too little ground.
+    if (stepped || hi - lo < 2 || 2 * n < (r.i1 - r.i0) * (r.j1 - r.j0)) continue;
+    const Eigen::Vector3d plane = a.ldlt().solve(b);
+    // The least-squares residual: sum v^2 - plane . b.
+    if (!(tt - plane.dot(b) <= kRampMaxRms * kRampMaxRms * n)) continue;
+    return float(std::atan(std::hypot(plane[0], plane[1])));
   }
-  if (hi - lo < 2 || 2 * n < kSide * kSide) return 0.0f;  // a kerb, or too little ground
-  const Eigen::Vector3d plane = a.ldlt().solve(b);
-  // The least-squares residual: sum v^2 - plane . b.
-  if (!(tt - plane.dot(b) <= kRampMaxRms * kRampMaxRms * n)) return 0.0f;
-  return float(std::atan(std::hypot(plane[0], plane[1])));
+  return 0.0f;
 }
 
 // Calls f(x, y, z0, z1, slope) for each block run of the columns of `win` (z1 its top; slope
