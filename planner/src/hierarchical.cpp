@@ -103,38 +103,6 @@ worlds::GridSpec window_grid(const worlds::GridSpec& fine, const std::vector<Vec
   return g;
 }
 
-// Sets (`open`) or clears every column of `grid` whose centre lies within `reach` (x-y) of
-// the polyline `pts` (a single point: a disc). Returns how many it changed.
-std::uint64_t open_capsules(worlds::ColumnMask& mask, const worlds::GridSpec& grid,
-                            const std::vector<Vec3>& pts, double reach, bool open = true) {
-  const double res = grid.resolution_m;
-  std::uint64_t opened = 0;
-  const auto capsule = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    const Eigen::Vector2d lo = a.cwiseMin(b).array() - reach, hi = a.cwiseMax(b).array() + reach;
-    const Eigen::Vector2d o = grid.origin_m.head<2>();
-    const std::int32_t x0 = std::max(0, std::int32_t(std::floor((lo.x() - o.x()) / res)));
-    const std::int32_t y0 = std::max(0, std::int32_t(std::floor((lo.y() - o.y()) / res)));
-    const std::int32_t x1 = std::min(mask.nx - 1, std::int32_t(std::floor((hi.x() - o.x()) / res)));
-    const std::int32_t y1 = std::min(mask.ny - 1, std::int32_t(std::floor((hi.y() - o.y()) / res)));
-    const Eigen::Vector2d d = b - a;
-    const double dd = d.squaredNorm();
-    for (std::int32_t y = y0; y <= y1; ++y) {
-      for (std::int32_t x = x0; x <= x1; ++x) {
-        if (mask.is_open(x, y) == open) continue;
-        const Eigen::Vector2d c = o + res * Eigen::Vector2d(x + 0.5, y + 0.5);
-        const double t = dd > 0.0 ? std::clamp((c - a).dot(d) / dd, 0.0, 1.0) : 0.0;
-        if ((c - (a + t * d)).norm() <= reach) {
-          mask.open[std::size_t(y) * std::size_t(mask.nx) + std::size_t(x)] = open ? 1 : 0;
-          ++opened;
-        }
-      }
-    }
-  };
-  if (pts.size() == 1) capsule(pts[0].head<2>(), pts[0].head<2>());
-  for (std::size_t i = 1; i < pts.size(); ++i) capsule(pts[i - 1].head<2>(), pts[i].head<2>());
-  return opened;
-}
-
 // The vehicle's limits at the coarse cell. A wall or a ceiling grows by up to a cell into a
 // gap there, so the footprint and the clearance shrink (by half a cell, and a cell). The
 // step limit is the vehicle's, rounded down to whole coarse cells (a kerb under a cell is a
@@ -233,8 +201,8 @@ FineWindow build_window(const WindowSpec& spec, const std::vector<Vec3>& arc,
   all.insert(all.end(), points.begin(), points.end());
   const worlds::GridSpec g = window_grid(spec.world->grid, all, reach);
   worlds::ColumnMask mask(g.size_cells[0], g.size_cells[1]);
-  std::uint64_t opened = arc.empty() ? 0 : open_capsules(mask, g, arc, reach);
-  for (const Vec3& p : points) opened += open_capsules(mask, g, {p}, reach);
+  std::uint64_t opened = arc.empty() ? 0 : worlds::open_capsules(mask, g, arc, reach);
+  for (const Vec3& p : points) opened += worlds::open_capsules(mask, g, {&p, 1}, reach);
   FineWindow w{
       // Corridor windows from the cached tiles; a small map around an endpoint on its own
       // (it is not a corridor's, and it keeps the whole height: the point may be in the air).
@@ -564,8 +532,8 @@ PlanResult plan_hierarchical(const worlds::World& world, const Vec3& start_m, co
     if (!out_of_budget && coarse_replans < kMaxCoarseReplans) {
       ++coarse_replans;
       worlds::ColumnMask closed(coarse.size_cells[0], coarse.size_cells[1]);
-      open_capsules(closed, coarse, stretch, 1.5 * coarse_m);
-      open_capsules(closed, coarse, {from}, 2.5 * coarse_m, false);
+      worlds::open_capsules(closed, coarse, stretch, 1.5 * coarse_m);
+      worlds::open_capsules(closed, coarse, {&from, 1}, 2.5 * coarse_m, false);
       cmap = detail::close_columns(cmap, closed, params.threads);
       cs.build_ms += cmap.voxelize_ms() + cmap.octree_ms();
       cs.leaves = cmap.octree().leaf_count();

@@ -214,7 +214,6 @@ worlds::TriangleMesh cell_surface_near(const worlds::World& world, const std::ve
   vo.threads = 1;     // a run's work stays on its own thread (sweeps run many)
   worlds::TiledVoxelizer voxels(world, vo, std::size_t{32} << 20);
   worlds::CellSurface surface(g);
-  const double r2 = radius_m * radius_m;
   for (std::size_t h = 0; h < hits.size();) {
     std::size_t end = h + 1;
     while (end < hits.size() && hits[end].iy == hits[h].iy && hits[end].ix == hits[h].ix) ++end;
@@ -229,25 +228,14 @@ worlds::TriangleMesh cell_surface_near(const worlds::World& world, const std::ve
     crop.size_cells[0] = cx1 - cx0;
     crop.size_cells[1] = cy1 - cy0;
     worlds::ColumnMask mask(crop.size_cells[0], crop.size_cells[1]);
-    bool any = false;
     for (std::size_t k = h; k < end; ++k) {  // each segment's capsule (a single point's disc)
       const std::size_t i = hits[k].segment;
-      const Eigen::Vector2d a = path[i].head<2>();
-      const Eigen::Vector2d b = path[std::min(i + 1, path.size() - 1)].head<2>();
-      const Eigen::Vector2d d = b - a;
-      const double len2 = d.squaredNorm();
-      for (std::int32_t y = 0; y < crop.size_cells[1]; ++y) {
-        for (std::int32_t x = 0; x < crop.size_cells[0]; ++x) {
-          const Eigen::Vector2d c(crop.origin_m.x() + res * (x + 0.5),
-                                  crop.origin_m.y() + res * (y + 0.5));
-          const double t = len2 > 0 ? std::clamp((c - a).dot(d) / len2, 0.0, 1.0) : 0.0;
-          if ((a + t * d - c).squaredNorm() <= r2) {
-            mask.set_open(x, y);
-            const std::int32_t gx = cx0 + x, gy = cy0 + y;  // one of the tile's own columns
-            any = any || (gx >= x0 && gx < x1 && gy >= y0 && gy < y1);
-          }
-        }
-      }
+      worlds::open_capsules(mask, crop,
+                            {path.data() + i, std::min<std::size_t>(2, path.size() - i)}, radius_m);
+    }
+    bool any = false;  // an open column of the tile's own
+    for (std::int32_t y = y0; y < y1 && !any; ++y) {
+      for (std::int32_t x = x0; x < x1 && !any; ++x) any = mask.is_open(x - cx0, y - cy0);
     }
     if (any) {
       surface.add(voxels.voxelize(crop, &mask), mask.open,

@@ -1191,6 +1191,36 @@ TileRuns voxelize_tile(const World& world, const GridSpec& spec,
 
 }  // namespace
 
+std::uint64_t open_capsules(ColumnMask& mask, const GridSpec& grid, std::span<const Vec3> pts,
+                            double reach, bool open) {
+  const double res = grid.resolution_m;
+  std::uint64_t opened = 0;
+  const auto capsule = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    const Eigen::Vector2d lo = a.cwiseMin(b).array() - reach, hi = a.cwiseMax(b).array() + reach;
+    const Eigen::Vector2d o = grid.origin_m.head<2>();
+    const std::int32_t x0 = std::max(0, std::int32_t(std::floor((lo.x() - o.x()) / res)));
+    const std::int32_t y0 = std::max(0, std::int32_t(std::floor((lo.y() - o.y()) / res)));
+    const std::int32_t x1 = std::min(mask.nx - 1, std::int32_t(std::floor((hi.x() - o.x()) / res)));
+    const std::int32_t y1 = std::min(mask.ny - 1, std::int32_t(std::floor((hi.y() - o.y()) / res)));
+    const Eigen::Vector2d d = b - a;
+    const double dd = d.squaredNorm();
+    for (std::int32_t y = y0; y <= y1; ++y) {
+      for (std::int32_t x = x0; x <= x1; ++x) {
+        if (mask.is_open(x, y) == open) continue;
+        const Eigen::Vector2d c = o + res * Eigen::Vector2d(x + 0.5, y + 0.5);
+        const double t = dd > 0.0 ? std::clamp((c - a).dot(d) / dd, 0.0, 1.0) : 0.0;
+        if ((c - (a + t * d)).norm() <= reach) {
+          mask.open[std::size_t(y) * std::size_t(mask.nx) + std::size_t(x)] = open ? 1 : 0;
+          ++opened;
+        }
+      }
+    }
+  };
+  if (pts.size() == 1) capsule(pts[0].head<2>(), pts[0].head<2>());
+  for (std::size_t i = 1; i < pts.size(); ++i) capsule(pts[i - 1].head<2>(), pts[i].head<2>());
+  return opened;
+}
+
 std::uint16_t slope_cdeg(float slope_rad) {
   if (!(slope_rad >= kFlatRad)) return 0;  // flat, as the dense voxeliser drops it
   return std::uint16_t(std::lround(double(slope_rad) * 18000.0 / 3.14159265358979));

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "groundstar/worlds/columns.hpp"
@@ -77,6 +78,12 @@ struct ColumnMask {
     open[std::size_t(y) * std::size_t(nx) + std::size_t(x)] = 1;
   }
 };
+
+/// Opens (`open`; else closes) every column of `mask`, the columns of `grid`, whose centre lies
+/// within `reach_m` (x-y) of the polyline `pts` (a single point: a disc). Returns how many it
+/// changed.
+std::uint64_t open_capsules(ColumnMask& mask, const GridSpec& grid, std::span<const Vec3> pts,
+                            double reach_m, bool open = true);
 
 /// voxelize_columns() of the world's triangles into `grid` instead of world.grid (a crop of
 /// it, or a coarser grid over the same space). `mask` (may be null: every column open) must
