@@ -84,10 +84,12 @@ class VoxelGrid;
 
 /// The boundary of the occupied cells as triangles (metres, outward normals): each run's top,
 /// its underside when it floats above the map's bottom, and its sides where the neighbouring
-/// column (or the edge of the grid) leaves them open; corners welded on the cell lattice, so
-/// coplanar neighbours share edges. Physics drives on it where a world has no triangles of
-/// its own (point clouds). `open` (may be empty: every column) says which columns (x + nx * y)
-/// take part; the others count as empty.
+/// column (or the edge of the grid) leaves them open. Flat faces merge into rectangles and
+/// strips; corners are welded on the cell lattice and every edge is split at the corners on
+/// it, so each edge is shared by two triangles (none passes a neighbour's corner: Bullet's
+/// internal-edge info then covers every seam). Physics drives on it where a world has no
+/// triangles of its own (point clouds, voxel maps). `open` (may be empty: every column) says
+/// which columns (x + nx * y) take part; the others count as empty.
 [[nodiscard]] TriangleMesh surface_mesh(const ColumnOccupancy& columns,
                                         const std::vector<std::uint8_t>& open = {});
 
